@@ -1,0 +1,179 @@
+//! The crate's error type.
+//!
+//! Every fallible function of the crate returns [`Error`]. Each variant carries
+//! the data a user needs to find what is wrong: the body or joint by name, the
+//! index of the offending value, the value itself.
+
+use thiserror::Error as ThisError;
+
+/// What is wrong with an inertia tensor given for a body.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum InertiaDefect {
+    /// An entry is NaN or infinite.
+    NonFinite,
+    /// `I[i][j] != I[j][i]` beyond round-off.
+    NotSymmetric,
+    /// An eigenvalue (principal moment) is negative.
+    NegativePrincipalMoment,
+    /// Two principal moments sum to less than the third (`I1 + I2 < I3`),
+    /// which no distribution of positive mass can produce.
+    TriangleInequality,
+}
+
+impl std::fmt::Display for InertiaDefect {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let text = match self {
+            InertiaDefect::NonFinite => "an entry is NaN or infinite",
+            InertiaDefect::NotSymmetric => "it is not symmetric",
+            InertiaDefect::NegativePrincipalMoment => "a principal moment is negative",
+            InertiaDefect::TriangleInequality => {
+                "its principal moments break the triangle inequality I1 + I2 >= I3"
+            }
+        };
+        f.write_str(text)
+    }
+}
+
+/// The error type of every fallible operation in `kane`.
+#[derive(Debug, Clone, PartialEq, ThisError)]
+#[non_exhaustive]
+pub enum Error {
+    // ----- model description -------------------------------------------------
+    /// A body's mass is not a finite positive number.
+    #[error("body `{body}`: mass must be finite and positive, got {mass}")]
+    InvalidMass {
+        /// Name of the body.
+        body: String,
+        /// The mass given, in kg.
+        mass: f64,
+    },
+    /// A body's inertia tensor about its centre of mass is not physical.
+    #[error("body `{body}`: invalid inertia tensor: {defect}")]
+    InvalidInertia {
+        /// Name of the body.
+        body: String,
+        /// What is wrong with the tensor.
+        defect: InertiaDefect,
+    },
+    /// A geometric or physical parameter is out of its range (a negative
+    /// length, a NaN centre of mass, a non-finite placement, ...).
+    #[error("{context}: parameter `{name}` = {value} is invalid: {reason}")]
+    InvalidParameter {
+        /// Where the parameter was given (a body, a joint, a motion, a solver).
+        context: String,
+        /// The parameter's name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What the parameter must satisfy.
+        reason: &'static str,
+    },
+    /// A joint axis is zero, too short to normalize, or not finite.
+    #[error("joint `{joint}`: axis {axis:?} must be finite and non-zero")]
+    InvalidAxis {
+        /// Name of the joint.
+        joint: String,
+        /// The axis given, in joint-frame components.
+        axis: [f64; 3],
+    },
+    /// A joint names a parent body that has not been added to the model.
+    #[error("joint `{joint}`: parent body index {parent} does not exist (the model has {bodies} bodies so far)")]
+    UnknownParent {
+        /// Name of the joint.
+        joint: String,
+        /// The parent index given.
+        parent: usize,
+        /// How many bodies existed when the joint was added.
+        bodies: usize,
+    },
+    /// Two bodies were given the same name.
+    #[error("body name `{name}` is used twice")]
+    DuplicateName {
+        /// The repeated name.
+        name: String,
+    },
+    /// A model with no bodies was built.
+    #[error("the model has no bodies")]
+    EmptyModel,
+
+    // ----- states and evaluation -----------------------------------------------
+    /// A state vector (q, u, or an output buffer) has the wrong length.
+    #[error("`{what}` has length {found}, expected {expected}")]
+    StateLength {
+        /// Which vector (`"q"`, `"u"`, `"du/dt"`, `"dq/dt"`, `"y"`, ...).
+        what: &'static str,
+        /// The length the model needs.
+        expected: usize,
+        /// The length given.
+        found: usize,
+    },
+    /// A state vector holds NaN or an infinity.
+    #[error("`{what}`[{index}] is not finite ({value})")]
+    NonFiniteState {
+        /// Which vector.
+        what: &'static str,
+        /// Index of the first non-finite entry.
+        index: usize,
+        /// The value found there.
+        value: f64,
+    },
+    /// A quaternion in `q` has (near) zero norm and cannot be normalized.
+    #[error("joint `{joint}`: quaternion q[{index}..{}] has norm {norm}, cannot be normalized", index + 4)]
+    DegenerateQuaternion {
+        /// Name of the joint the quaternion belongs to.
+        joint: String,
+        /// Index in `q` of the quaternion's scalar part.
+        index: usize,
+        /// Its norm.
+        norm: f64,
+    },
+    /// A prescribed motion, force element or user callback returned NaN or infinity.
+    #[error("{source_name} returned a non-finite value at t = {t}")]
+    NonFiniteInput {
+        /// The motion or force element that misbehaved, by joint or body name.
+        source_name: String,
+        /// Time of the evaluation.
+        t: f64,
+    },
+    /// The mass matrix is not positive definite: the generalized speed named
+    /// has no inertia left once the earlier speeds are accounted for.
+    #[error("mass matrix is not positive definite at speed u[{index}] (`{speed}`): pivot {pivot}")]
+    MassMatrixNotPositiveDefinite {
+        /// Index of the generalized speed whose Cholesky pivot failed.
+        index: usize,
+        /// Its name, `body/coordinate`.
+        speed: String,
+        /// The pivot found (<= 0 or NaN).
+        pivot: f64,
+    },
+    /// A workspace was used with a model it was not created for.
+    #[error("the workspace was created for a different model ({ws_bodies} bodies, {ws_nu} speeds; this model has {bodies} bodies, {nu} speeds)")]
+    WorkspaceMismatch {
+        /// Bodies the workspace was sized for.
+        ws_bodies: usize,
+        /// Speeds the workspace was sized for.
+        ws_nu: usize,
+        /// Bodies of the model.
+        bodies: usize,
+        /// Speeds of the model.
+        nu: usize,
+    },
+    /// A body index is out of range.
+    #[error("body index {index} is out of range (the model has {bodies} bodies)")]
+    UnknownBody {
+        /// The index given.
+        index: usize,
+        /// Number of bodies.
+        bodies: usize,
+    },
+    /// A generalized speed index is out of range.
+    #[error("speed index {index} is out of range (the model has {nu} speeds)")]
+    UnknownSpeed {
+        /// The index given.
+        index: usize,
+        /// Number of generalized speeds.
+        nu: usize,
+    },
+    // ----- ODE layer (src/ode) ---------------------------------------------------
+}
