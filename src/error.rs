@@ -93,6 +93,14 @@ pub enum Error {
         /// The repeated name.
         name: String,
     },
+    /// A joint with more than one degree of freedom (free, spherical) or none
+    /// (fixed) was given a prescribed motion; only revolute and prismatic
+    /// coordinates can be prescribed.
+    #[error("joint `{joint}`: only revolute and prismatic joints can be prescribed")]
+    PrescribedMultiDof {
+        /// Name of the joint.
+        joint: String,
+    },
     /// A model with no bodies was built.
     #[error("the model has no bodies")]
     EmptyModel,
@@ -176,4 +184,119 @@ pub enum Error {
         nu: usize,
     },
     // ----- ODE layer (src/ode) ---------------------------------------------------
+    /// A tolerance (`rtol`, or `atol` of one component) is not a finite
+    /// positive number.
+    #[error("tolerance `{name}`[{index}] = {value} must be finite and positive")]
+    InvalidTolerance {
+        /// `"rtol"` or `"atol"`.
+        name: &'static str,
+        /// Component index (0 for a scalar tolerance).
+        index: usize,
+        /// The value given.
+        value: f64,
+    },
+    /// A step size, step bound, step count or output interval is not a finite
+    /// positive number (`h_min` may be zero, `h_max` may be infinite).
+    #[error("`{name}` = {value} is invalid: it must be finite and positive")]
+    InvalidStepSize {
+        /// Which setting (`"h_init"`, `"h_min"`, `"h_max"`, `"h"`, `"steps"`,
+        /// `"output interval"`).
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The minimum step size exceeds the maximum one.
+    #[error("minimum step size {h_min} exceeds the maximum step size {h_max}")]
+    StepBounds {
+        /// The minimum step size given.
+        h_min: f64,
+        /// The maximum step size given.
+        h_max: f64,
+    },
+    /// The start or end time of an integration is not finite.
+    #[error("integration span [{t0}, {t_end}] is not finite")]
+    InvalidSpan {
+        /// Start time.
+        t0: f64,
+        /// End time.
+        t_end: f64,
+    },
+    /// The right-hand side f(t, y) returned NaN or an infinity (at the initial
+    /// state, or in every retry of a step with a smaller step size).
+    #[error("the derivative is not finite at t = {t}: dy/dt[{index}] = {value}")]
+    NonFiniteDerivative {
+        /// Time of the evaluation that failed.
+        t: f64,
+        /// Index of the first non-finite component.
+        index: usize,
+        /// The value found there.
+        value: f64,
+    },
+    /// The step-size controller asked for a step smaller than the minimum
+    /// (`h_min`, or the round-off floor `10 eps |t|`).
+    #[error("step size {h} at t = {t} is below the minimum {h_min}")]
+    StepSizeTooSmall {
+        /// Time at which the step was attempted.
+        t: f64,
+        /// The step size asked for (signed).
+        h: f64,
+        /// The minimum in force there.
+        h_min: f64,
+    },
+    /// The integration needed more accepted steps than allowed.
+    #[error("maximum number of steps ({max_steps}) reached at t = {t}")]
+    TooManySteps {
+        /// Time reached.
+        t: f64,
+        /// The limit.
+        max_steps: usize,
+    },
+    /// A requested output time lies outside the integration span.
+    #[error("output time [{index}] = {time} is outside the span [{t0}, {t_end}]")]
+    OutputTimeOutsideSpan {
+        /// Index in the list of output times.
+        index: usize,
+        /// The time given.
+        time: f64,
+        /// Start of the span.
+        t0: f64,
+        /// End of the span.
+        t_end: f64,
+    },
+    /// Requested output times are not strictly monotonic in the direction of
+    /// integration.
+    #[error("output times must be strictly monotonic in the direction of integration: [{index}] = {time} follows {previous}")]
+    OutputTimesNotMonotonic {
+        /// Index of the offending time.
+        index: usize,
+        /// The time given there.
+        time: f64,
+        /// The time before it.
+        previous: f64,
+    },
+    /// An event function returned NaN or an infinity.
+    #[error("event function {index} returned {value} at t = {t}")]
+    NonFiniteEvent {
+        /// Index of the event (order of registration).
+        index: usize,
+        /// Time of the evaluation.
+        t: f64,
+        /// The value returned.
+        value: f64,
+    },
+    /// Output at requested times or event location was asked of a stepper
+    /// that has no dense output.
+    #[error("the stepper has no dense output, which output at requested times and events need")]
+    DenseOutputUnavailable,
+    /// A stepper returned a time that does not advance towards `t_end` or
+    /// passes it.
+    #[error("the stepper went from t = {t} to t = {t_new}, which does not advance towards t_end = {t_end} without passing it")]
+    StepperNoProgress {
+        /// Time before the step.
+        t: f64,
+        /// Time the stepper returned.
+        t_new: f64,
+        /// End of the span.
+        t_end: f64,
+    },
 }

@@ -1,7 +1,21 @@
 #![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
 
+pub mod attitude;
+pub mod diagnostics;
 pub mod error;
+pub mod kane;
+pub mod kinematics;
+pub mod model;
+pub mod models;
+pub mod motion;
 pub mod ode;
+mod spatial;
+pub mod workspace;
 
 pub use error::{Error, InertiaDefect};
+pub use kane::Dynamics;
+pub use kinematics::Kinematics;
+pub use model::force::{BodyLoad, ForceAccumulator, JointForce, SpringDamper, UniformGravity};
+pub use model::{Body, BodyId, Drive, ForceElement, Joint, JointKind, Model, ModelBuilder, Parent};
+pub use workspace::Workspace;

@@ -1,0 +1,152 @@
+//! Conservation diagnostics: centre of mass, momentum, energy, and their rates.
+//!
+//! All vectors are in inertial (E) components. Sums over bodies are formed
+//! from positions relative to the computation origin O' (see
+//! [`Kinematics::computation_origin`]), so a system far from the inertial
+//! origin (a satellite 7871 km from Earth's centre) keeps every digit of its
+//! relative motion:
+//!
+//! ```text
+//! P   = Σ_k m_k v_k
+//! H_C = Σ_k [ m_k (r_k − r_C) × (v_k − v_C) + I_k ω_k ]      (about the system centre of mass C)
+//! T   = ½ Σ_k [ m_k v_k · v_k + ω_k · I_k ω_k ]
+//! ```
+//!
+//! Angular momentum about a far-away point is dominated by `r_C × P` and hides
+//! errors in the relative motion: prefer [`Kinematics::angular_momentum_about_center_of_mass`].
+
+use nalgebra::Vector3;
+
+use crate::error::Error;
+use crate::kane::Dynamics;
+use crate::kinematics::Kinematics;
+use crate::model::BodyId;
+
+impl Kinematics<'_> {
+    /// Relative (to O') system centre of mass and its velocity.
+    fn com_relative(&self) -> (Vector3<f64>, Vector3<f64>) {
+        let mut r = Vector3::zeros();
+        let mut v = Vector3::zeros();
+        for (k, b) in self.model.bodies.iter().enumerate() {
+            r += self.buf.com[k] * b.mass();
+            v += self.buf.twist[k].velocity_at(&self.buf.com[k]) * b.mass();
+        }
+        let m = self.model.total_mass();
+        (r / m, v / m)
+    }
+
+    /// Absolute position of the system centre of mass, m.
+    pub fn system_center_of_mass(&self) -> Vector3<f64> {
+        self.buf.origin + self.com_relative().0
+    }
+
+    /// Velocity of the system centre of mass, m/s.
+    pub fn system_center_of_mass_velocity(&self) -> Vector3<f64> {
+        self.com_relative().1
+    }
+
+    /// Total linear momentum `P = Σ m_k v_k`, kg m/s.
+    pub fn linear_momentum(&self) -> Vector3<f64> {
+        self.com_relative().1 * self.model.total_mass()
+    }
+
+    /// Total angular momentum about the system centre of mass,
+    /// `H_C = Σ m_k (r_k − r_C) × (v_k − v_C) + I_k ω_k`, kg m²/s.
+    pub fn angular_momentum_about_center_of_mass(&self) -> Vector3<f64> {
+        let (r_c, v_c) = self.com_relative();
+        let mut h = Vector3::zeros();
+        for (k, b) in self.model.bodies.iter().enumerate() {
+            let tw = &self.buf.twist[k];
+            let c = &self.buf.com[k];
+            h += (c - r_c).cross(&(tw.velocity_at(c) - v_c)) * b.mass() + self.buf.inertia_world[k] * tw.ang;
+        }
+        h
+    }
+
+    /// Total angular momentum about the fixed point `point` (absolute, m):
+    /// `H_P = H_C + (r_C − P) × P_total`, kg m²/s.
+    pub fn angular_momentum_about(&self, point: &Vector3<f64>) -> Vector3<f64> {
+        let (r_c, v_c) = self.com_relative();
+        let arm = (self.buf.origin - point) + r_c;
+        self.angular_momentum_about_center_of_mass() + arm.cross(&(v_c * self.model.total_mass()))
+    }
+
+    /// Kinetic energy `T = ½ Σ (m_k v_k · v_k + ω_k · I_k ω_k)`, J.
+    pub fn kinetic_energy(&self) -> f64 {
+        let mut t = 0.0;
+        for (k, b) in self.model.bodies.iter().enumerate() {
+            let tw = &self.buf.twist[k];
+            let v = tw.velocity_at(&self.buf.com[k]);
+            t += b.mass() * v.dot(&v) + tw.ang.dot(&(self.buf.inertia_world[k] * tw.ang));
+        }
+        0.5 * t
+    }
+
+    /// Total potential energy of the conservative force elements, J.
+    pub fn potential_energy(&self) -> Result<f64, Error> {
+        let mut v = 0.0;
+        for element in &self.model.forces {
+            v += element.potential_energy(self)?.unwrap_or(0.0);
+        }
+        Ok(v)
+    }
+}
+
+impl Dynamics<'_> {
+    /// Rate of the total linear momentum, `dP/dt = Σ m_k a_k`, N.
+    /// With no external forces it is zero to round-off.
+    pub fn linear_momentum_rate(&self) -> Vector3<f64> {
+        let kin = self.kinematics();
+        let mut p = Vector3::zeros();
+        for k in kin.model.body_ids() {
+            let m = kin.model.bodies[k.0].mass();
+            p += self.acceleration(k).unwrap_or_default() * m;
+        }
+        p
+    }
+
+    /// Rate of the angular momentum about the system centre of mass,
+    /// `dH_C/dt = Σ [ m_k (r_k − r_C) × a_k + I_k α_k + ω_k × I_k ω_k ]`, N m.
+    /// With no external forces it is zero to round-off.
+    pub fn angular_momentum_rate_about_center_of_mass(&self) -> Vector3<f64> {
+        let kin = self.kinematics();
+        let (r_c, _) = kin.com_relative();
+        let mut h = Vector3::zeros();
+        for k in kin.model.body_ids() {
+            let i = k.0;
+            let m = kin.model.bodies[i].mass();
+            let a = self.acceleration(k).unwrap_or_default();
+            let alpha = self.angular_acceleration(k).unwrap_or_default();
+            let w = kin.buf.twist[i].ang;
+            let iw = &kin.buf.inertia_world[i];
+            h += (kin.buf.com[i] - r_c).cross(&a) * m + iw * alpha + w.cross(&(iw * w));
+        }
+        h
+    }
+
+    /// Rate of the kinetic energy, `dT/dt = Σ (m_k v_k · a_k + ω_k · I_k α_k)`, W.
+    pub fn kinetic_energy_rate(&self) -> f64 {
+        let kin = self.kinematics();
+        let mut p = 0.0;
+        for k in kin.model.body_ids() {
+            let i = k.0;
+            let m = kin.model.bodies[i].mass();
+            let v = kin.velocity(k).unwrap_or_default();
+            let a = self.acceleration(k).unwrap_or_default();
+            let w = kin.buf.twist[i].ang;
+            let alpha = self.angular_acceleration(k).unwrap_or_default();
+            p += m * v.dot(&a) + w.dot(&(kin.buf.inertia_world[i] * alpha));
+        }
+        p
+    }
+
+    /// Acceleration of the system centre of mass, m/s².
+    pub fn system_center_of_mass_acceleration(&self) -> Vector3<f64> {
+        self.linear_momentum_rate() / self.kinematics().model.total_mass()
+    }
+}
+
+#[allow(dead_code)]
+fn _assert_body_id_is_copy(b: BodyId) -> (BodyId, BodyId) {
+    (b, b)
+}

@@ -1,0 +1,337 @@
+//! Kane's equations: generalized active forces, generalized inertia forces,
+//! the mass matrix, and the solve for du/dt.
+//!
+//! For a system of rigid bodies `k` with mass `m_k`, central inertia `I_k`,
+//! mass-centre acceleration `a^k` and angular acceleration `α^k`, Kane's
+//! equations are `F_r + F*_r = 0` for every generalized speed `u_r`, with
+//!
+//! ```text
+//! F_r  = Σ_k ( v_r^k · R_k + ω_r^k · T_k )                 (active forces)
+//! F*_r = −Σ_k ( v_r^k · m_k a^k + ω_r^k · (I_k α^k + ω^k × I_k ω^k) )
+//! ```
+//!
+//! The accelerations are linear in du/dt, `a^k = Σ_s v_s^k du_s/dt + ...`, so
+//! `F*_r = −Σ_s M_rs du_s/dt − C_r` and the equations of motion read
+//! `M du/dt = F − C`, with the symmetric positive definite mass matrix
+//! `M_rs = Σ_k ( m_k v_r^k · v_s^k + ω_r^k · I_k ω_s^k )`.
+//!
+//! The sums over bodies are organized over the tree: a speed moves exactly
+//! the bodies of its joint's subtree, with the same partial twist, so each
+//! `F_r`, `C_r` and `M_rs` is one inner product with a subtree total
+//! (composite inertia and summed wrenches). The mass matrix costs O(n d) for
+//! n bodies at depth d, and the Cholesky solve O(nu³/6).
+
+use nalgebra::DMatrix;
+
+use crate::Model;
+use crate::error::Error;
+use crate::kinematics::{Kinematics, forward_pass, kinematic_equations};
+use crate::model::force::ForceAccumulator;
+use crate::model::{BodyId, check_len};
+use crate::spatial::{Force, Inertia, Motion};
+use crate::workspace::{DynamicsBuffers, KinematicsBuffers, Workspace};
+
+impl Model {
+    /// Evaluates the equations of motion at `(t, q, u)` and writes the
+    /// generalized accelerations du/dt into `udot` (length [`nu`](Self::nu)).
+    /// This is the allocation-free hot path.
+    ///
+    /// Errors: those of [`Model::kinematics`], a force element's error, and
+    /// [`Error::MassMatrixNotPositiveDefinite`] naming the speed.
+    pub fn udot(&self, ws: &mut Workspace, t: f64, q: &[f64], u: &[f64], udot: &mut [f64]) -> Result<(), Error> {
+        check_len("du/dt", self.nu, udot.len())?;
+        ws.check(self)?;
+        forward_pass(self, &mut ws.kin, t, q, u)?;
+        dynamics_pass(self, &ws.kin, &mut ws.dynamics)?;
+        udot.copy_from_slice(&ws.dynamics.udot);
+        Ok(())
+    }
+
+    /// The state derivative `(dq/dt, du/dt)` at `(t, q, u)`: the kinematic
+    /// differential equations and Kane's dynamical equations in one call.
+    pub fn state_derivative(
+        &self,
+        ws: &mut Workspace,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        qdot: &mut [f64],
+        udot: &mut [f64],
+    ) -> Result<(), Error> {
+        check_len("dq/dt", self.nq, qdot.len())?;
+        self.udot(ws, t, q, u, udot)?;
+        kinematic_equations(self, q, u, qdot);
+        Ok(())
+    }
+
+    /// Evaluates the equations of motion at `(t, q, u)` and returns a view of
+    /// every intermediate result: the kinematics, the mass matrix, the
+    /// generalized active and inertia forces, du/dt and the body accelerations.
+    pub fn dynamics<'a>(&'a self, ws: &'a mut Workspace, t: f64, q: &[f64], u: &[f64]) -> Result<Dynamics<'a>, Error> {
+        ws.check(self)?;
+        forward_pass(self, &mut ws.kin, t, q, u)?;
+        dynamics_pass(self, &ws.kin, &mut ws.dynamics)?;
+        body_accelerations(self, &ws.kin, &mut ws.dynamics);
+        Ok(Dynamics {
+            kin: Kinematics {
+                model: self,
+                buf: &ws.kin,
+            },
+            dynamics: &ws.dynamics,
+        })
+    }
+}
+
+/// Forces, the mass matrix, Cholesky and the solve. Needs the kinematics pass.
+pub(crate) fn dynamics_pass(model: &Model, kin: &KinematicsBuffers, d: &mut DynamicsBuffers) -> Result<(), Error> {
+    d.external.iter_mut().for_each(|w| *w = Force::ZERO);
+    d.joint_forces.iter_mut().for_each(|f| *f = 0.0);
+    {
+        let view = Kinematics { model, buf: kin };
+        let mut acc = ForceAccumulator {
+            kin: view,
+            wrenches: &mut d.external,
+            generalized: &mut d.joint_forces,
+        };
+        for element in &model.forces {
+            element.accumulate(&view, &mut acc)?;
+        }
+    }
+    // Backward pass: composite inertias and subtree force sums; children have
+    // larger indices than their parents, so a reverse sweep sees every child
+    // before its parent.
+    for k in 0..model.bodies.len() {
+        let inertia = Inertia::from_body(model.bodies[k].mass(), &kin.com[k], &kin.inertia_world[k]);
+        let tw = &kin.twist[k];
+        d.composite[k] = inertia;
+        d.inertial_bias[k] = inertia.mul(&kin.bias_acceleration[k]) + tw.cross_force(&inertia.mul(tw));
+    }
+    let m = &mut d.mass_matrix;
+    for k in (0..model.bodies.len()).rev() {
+        let j = &model.joints[k];
+        let ic = d.composite[k];
+        for r in j.u_offset..j.u_offset + j.nu {
+            let s_r = &kin.partial_twist[r];
+            d.active[r] = d.joint_forces[r] + s_r.dot(&d.external[k]);
+            d.bias[r] = s_r.dot(&d.inertial_bias[k]);
+            // Column r of M: the subtree's momentum per unit u_r, paired with
+            // the partial twists of this joint and of every ancestor joint.
+            let f = ic.mul(s_r);
+            for s in j.u_offset..=r {
+                let v = kin.partial_twist[s].dot(&f);
+                m[(r, s)] = v;
+                m[(s, r)] = v;
+            }
+            let mut anc = j.parent;
+            while let Some(a) = anc {
+                let ja = &model.joints[a];
+                for s in ja.u_offset..ja.u_offset + ja.nu {
+                    let v = kin.partial_twist[s].dot(&f);
+                    m[(r, s)] = v;
+                    m[(s, r)] = v;
+                }
+                anc = ja.parent;
+            }
+        }
+        // Entries between speeds of bodies on different branches are
+        // structurally zero and never written.
+        if let Some(p) = j.parent {
+            let (c, b, e) = (d.composite[k], d.inertial_bias[k], d.external[k]);
+            d.composite[p] += c;
+            d.inertial_bias[p] += b;
+            d.external[p] += e;
+        }
+    }
+    for r in 0..model.nu {
+        d.udot[r] = d.active[r] - d.bias[r];
+    }
+    cholesky_in_place(model, &d.mass_matrix, &mut d.factor)?;
+    solve_in_place(&d.factor, &mut d.udot);
+    Ok(())
+}
+
+/// Cholesky factor `M = L Lᵀ` into the lower triangle of `l`.
+///
+/// A pivot that is not positive, or tiny against the diagonal entry it came
+/// from (the speed is numerically dependent on earlier ones), is reported with
+/// the speed's index and name.
+fn cholesky_in_place(model: &Model, m: &DMatrix<f64>, l: &mut DMatrix<f64>) -> Result<(), Error> {
+    let n = m.nrows();
+    for j in 0..n {
+        let mut pivot = m[(j, j)];
+        for k in 0..j {
+            pivot -= l[(j, k)] * l[(j, k)];
+        }
+        // Relative threshold: below ~1e3 ulps of the diagonal the pivot is
+        // round-off, and du/dt would be noise.
+        if pivot.is_nan() || pivot <= 1e-13 * m[(j, j)].abs() {
+            return Err(Error::MassMatrixNotPositiveDefinite {
+                index: j,
+                speed: model.speed_names[j].clone(),
+                pivot,
+            });
+        }
+        let ljj = pivot.sqrt();
+        l[(j, j)] = ljj;
+        for i in j + 1..n {
+            let mut s = m[(i, j)];
+            for k in 0..j {
+                s -= l[(i, k)] * l[(j, k)];
+            }
+            l[(i, j)] = s / ljj;
+        }
+    }
+    Ok(())
+}
+
+/// Solves `L Lᵀ x = b` in place.
+fn solve_in_place(l: &DMatrix<f64>, x: &mut [f64]) {
+    let n = x.len();
+    for i in 0..n {
+        let mut s = x[i];
+        for k in 0..i {
+            s -= l[(i, k)] * x[k];
+        }
+        x[i] = s / l[(i, i)];
+    }
+    for i in (0..n).rev() {
+        let mut s = x[i];
+        for k in i + 1..n {
+            s -= l[(k, i)] * x[k];
+        }
+        x[i] = s / l[(i, i)];
+    }
+}
+
+/// Spatial accelerations of the bodies at the solved du/dt.
+fn body_accelerations(model: &Model, kin: &KinematicsBuffers, d: &mut DynamicsBuffers) {
+    for (k, j) in model.joints.iter().enumerate() {
+        let (a_par, a0_par) = match j.parent {
+            Some(p) => (d.acceleration[p], kin.bias_acceleration[p]),
+            None => (Motion::ZERO, Motion::ZERO),
+        };
+        // a_k = a_parent + (a0_k − a0_parent) + Σ_r S_r du_r/dt
+        let mut a = a_par + kin.bias_acceleration[k];
+        a.ang -= a0_par.ang;
+        a.lin -= a0_par.lin;
+        for r in j.u_offset..j.u_offset + j.nu {
+            a += kin.partial_twist[r].scaled(d.udot[r]);
+        }
+        d.acceleration[k] = a;
+    }
+}
+
+/// A read-only view of one evaluation of the equations of motion, returned by
+/// [`Model::dynamics`].
+#[derive(Debug, Clone, Copy)]
+pub struct Dynamics<'a> {
+    kin: Kinematics<'a>,
+    dynamics: &'a DynamicsBuffers,
+}
+
+impl<'a> Dynamics<'a> {
+    /// The kinematics of the state (poses, velocities, partial velocities).
+    pub fn kinematics(&self) -> Kinematics<'a> {
+        self.kin
+    }
+
+    /// The mass matrix `M` (nu x nu, symmetric positive definite).
+    pub fn mass_matrix(&self) -> &'a DMatrix<f64> {
+        &self.dynamics.mass_matrix
+    }
+
+    /// The generalized accelerations du/dt.
+    pub fn udot(&self) -> &'a [f64] {
+        &self.dynamics.udot
+    }
+
+    /// The generalized active forces `F_r`.
+    #[doc(alias = "fr")]
+    pub fn generalized_active_forces(&self) -> &'a [f64] {
+        &self.dynamics.active
+    }
+
+    /// The generalized inertia forces `F*_r = −(M du/dt)_r − C_r` for a given
+    /// `udot` (any vector, not only the solution), written into `out`.
+    #[doc(alias = "fr_star")]
+    pub fn generalized_inertia_forces(&self, udot: &[f64], out: &mut [f64]) -> Result<(), Error> {
+        let nu = self.kin.model.nu;
+        check_len("du/dt", nu, udot.len())?;
+        check_len("out", nu, out.len())?;
+        let m = &self.dynamics.mass_matrix;
+        for r in 0..nu {
+            let mut s = self.dynamics.bias[r];
+            for c in 0..nu {
+                s += m[(r, c)] * udot[c];
+            }
+            out[r] = -s;
+        }
+        Ok(())
+    }
+
+    /// Spatial acceleration of body `k` at the solved du/dt: angular
+    /// acceleration (rad/s², E components) of the body.
+    pub fn angular_acceleration(&self, body: BodyId) -> Result<nalgebra::Vector3<f64>, Error> {
+        let k = self.kin.model.check_body(body)?;
+        Ok(self.dynamics.acceleration[k].ang)
+    }
+
+    /// Acceleration of body `k`'s mass centre in E at the solved du/dt, m/s².
+    pub fn acceleration(&self, body: BodyId) -> Result<nalgebra::Vector3<f64>, Error> {
+        let k = self.kin.model.check_body(body)?;
+        Ok(self.point_acceleration_rel(k, &self.kin.buf.com[k]))
+    }
+
+    /// Acceleration of the body point at `point` (body-frame components).
+    pub fn point_acceleration(&self, body: BodyId, point: &nalgebra::Vector3<f64>) -> Result<nalgebra::Vector3<f64>, Error> {
+        let k = self.kin.model.check_body(body)?;
+        let p = self.kin.buf.position[k] + self.kin.buf.rotation[k] * point;
+        Ok(self.point_acceleration_rel(k, &p))
+    }
+
+    /// Classical acceleration of the body-k point at `p` (relative to O'):
+    /// `a_p = a.lin + α × p + ω × v_p` from the spatial acceleration `a`.
+    fn point_acceleration_rel(&self, k: usize, p: &nalgebra::Vector3<f64>) -> nalgebra::Vector3<f64> {
+        let a = &self.dynamics.acceleration[k];
+        let tw = &self.kin.buf.twist[k];
+        a.lin + a.ang.cross(p) + tw.ang.cross(&tw.velocity_at(p))
+    }
+
+    /// Generalized force each prescribed joint's drive exerts (N m or N) at
+    /// the solved motion: the inverse dynamics of the prescribed coordinate,
+    /// `τ = S · Σ_subtree (I a + v ×* I v − F_ext)`. Written into `out`, one
+    /// `(body, force)` entry per prescribed joint in body order.
+    pub fn drive_forces(&self, out: &mut [(BodyId, f64)]) -> Result<(), Error> {
+        let model = self.kin.model;
+        let n = model.joints.iter().filter(|j| j.joint.is_prescribed()).count();
+        check_len("out", n, out.len())?;
+        let prescribed = model.joints.iter().enumerate().filter(|(_, j)| j.joint.is_prescribed());
+        for (slot, (k, _)) in out.iter_mut().zip(prescribed) {
+            *slot = (BodyId(k), self.drive_force(k));
+        }
+        Ok(())
+    }
+
+    /// Power delivered by the prescribed-motion drives, W: `Σ_j τ_j dq_j/dt`.
+    /// With no force elements it equals the rate of the kinetic energy.
+    pub fn drive_power(&self) -> f64 {
+        let model = self.kin.model;
+        (0..model.bodies.len())
+            .filter(|&k| model.joints[k].joint.is_prescribed())
+            .map(|k| self.drive_force(k) * self.kin.buf.joint_sample[k].velocity)
+            .sum()
+    }
+
+    fn drive_force(&self, k: usize) -> f64 {
+        let model = self.kin.model;
+        let kin = self.kin.buf;
+        let mut total = Force::ZERO - self.dynamics.external[k]; // subtree sum
+        for b in (k..model.bodies.len()).filter(|&b| model.supports(k, b)) {
+            let inertia = Inertia::from_body(model.bodies[b].mass(), &kin.com[b], &kin.inertia_world[b]);
+            let tw = &kin.twist[b];
+            total += inertia.mul(&self.dynamics.acceleration[b]) + tw.cross_force(&inertia.mul(tw));
+        }
+        kin.joint_axis[k].dot(&total)
+    }
+}
+

@@ -1,0 +1,263 @@
+//! Force elements: what contributes to the generalized active forces F_r.
+//!
+//! A force element reads the kinematics of the current state and adds forces,
+//! torques and joint forces into a [`ForceAccumulator`]. The generalized active
+//! force of a force `F` applied at a body point `P` is `F_r = v_r^P · F`, of a
+//! torque `T` on body `k` it is `F_r = ω_r^k · T`; the accumulator forms these
+//! sums without the element having to know about partial velocities.
+
+use std::fmt;
+
+use nalgebra::Vector3;
+
+use crate::error::Error;
+use crate::kinematics::Kinematics;
+use crate::model::{BodyId, JointKind};
+use crate::spatial::Force;
+
+/// A source of applied forces. Implement it to add your own (aerodynamic
+/// drag, thrusters, contact, a controller's joint torques, ...).
+///
+/// `accumulate` is called once per evaluation of the equations of motion; it
+/// must not allocate if the evaluation is to stay allocation-free.
+pub trait ForceElement: Send + Sync + fmt::Debug {
+    /// Adds this element's forces at the state `kin` into `forces`.
+    fn accumulate(&self, kin: &Kinematics<'_>, forces: &mut ForceAccumulator<'_>) -> Result<(), Error>;
+
+    /// Potential energy of a conservative element at `kin`, J; `None` (the
+    /// default) for elements that have none.
+    fn potential_energy(&self, kin: &Kinematics<'_>) -> Result<Option<f64>, Error> {
+        let _ = kin;
+        Ok(None)
+    }
+}
+
+/// Collects the forces of the force elements: a wrench per body and a
+/// generalized force per speed.
+#[derive(Debug)]
+pub struct ForceAccumulator<'a> {
+    pub(crate) kin: Kinematics<'a>,
+    pub(crate) wrenches: &'a mut [Force],
+    pub(crate) generalized: &'a mut [f64],
+}
+
+impl ForceAccumulator<'_> {
+    /// Adds the force `force` (N, E components) acting at the body point
+    /// `point` (body-frame components, m).
+    pub fn add_force_at_point(&mut self, body: BodyId, force: &Vector3<f64>, point: &Vector3<f64>) -> Result<(), Error> {
+        let k = self.kin.model.check_body(body)?;
+        let p = self.kin.buf.position[k] + self.kin.buf.rotation[k] * point;
+        self.wrenches[k] += Force::at_point(*force, &p);
+        Ok(())
+    }
+
+    /// Adds the force `force` (N, E components) acting at the body's mass centre.
+    pub fn add_force_at_center_of_mass(&mut self, body: BodyId, force: &Vector3<f64>) -> Result<(), Error> {
+        let k = self.kin.model.check_body(body)?;
+        self.wrenches[k] += Force::at_point(*force, &self.kin.buf.com[k]);
+        Ok(())
+    }
+
+    /// Adds a pure torque `torque` (N m, E components) on the body.
+    pub fn add_torque(&mut self, body: BodyId, torque: &Vector3<f64>) -> Result<(), Error> {
+        let k = self.kin.model.check_body(body)?;
+        self.wrenches[k].ang += torque;
+        Ok(())
+    }
+
+    /// Adds `value` to the generalized active force of speed `r` (a joint
+    /// torque or force acting between a joint's parent and child).
+    pub fn add_generalized_force(&mut self, r: usize, value: f64) -> Result<(), Error> {
+        self.kin.model.check_speed(r)?;
+        self.generalized[r] += value;
+        Ok(())
+    }
+
+    /// Adds a force or torque `value` along body `joint`'s 1-DOF coordinate
+    /// (N m for revolute, N for prismatic joints). On a prescribed coordinate
+    /// it has no effect on the motion (the drive takes it up) and is not added.
+    pub fn add_joint_force(&mut self, joint: BodyId, value: f64) -> Result<(), Error> {
+        let k = self.kin.model.check_body(joint)?;
+        let j = &self.kin.model.joints[k];
+        match j.joint.kind {
+            JointKind::Revolute { .. } | JointKind::Prismatic { .. } => {
+                if j.nu == 1 {
+                    self.generalized[j.u_offset] += value;
+                }
+                Ok(())
+            }
+            _ => Err(Error::InvalidParameter {
+                context: format!("joint `{}`", j.joint.name),
+                name: "joint force",
+                value,
+                reason: "add_joint_force needs a revolute or prismatic joint; use add_generalized_force",
+            }),
+        }
+    }
+}
+
+fn finite_or(name: impl FnOnce() -> String, t: f64, v: &[f64]) -> Result<(), Error> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(Error::NonFiniteInput { source_name: name(), t })
+    }
+}
+
+/// Uniform gravity `g` (m/s², E components) on every body:
+/// `F_r = Σ_k v_r^k · m_k g`, potential energy `V = −Σ_k m_k g · r_k`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UniformGravity {
+    /// Gravitational acceleration, m/s², E components (e.g. (0, 0, −9.81)).
+    pub acceleration: Vector3<f64>,
+}
+
+impl ForceElement for UniformGravity {
+    fn accumulate(&self, kin: &Kinematics<'_>, forces: &mut ForceAccumulator<'_>) -> Result<(), Error> {
+        for (k, body) in kin.model.bodies.iter().enumerate() {
+            forces.wrenches[k] += Force::at_point(self.acceleration * body.mass(), &kin.buf.com[k]);
+        }
+        Ok(())
+    }
+
+    fn potential_energy(&self, kin: &Kinematics<'_>) -> Result<Option<f64>, Error> {
+        let v = kin
+            .model
+            .bodies
+            .iter()
+            .zip(&kin.buf.com)
+            .map(|(b, c)| -b.mass() * self.acceleration.dot(&(kin.buf.origin + c)))
+            .sum();
+        Ok(Some(v))
+    }
+}
+
+/// The signature of a body load function: force (N) and torque (N m), E
+/// components, at the state `kin` for the body.
+pub type LoadFn = dyn Fn(&Kinematics<'_>, BodyId) -> (Vector3<f64>, Vector3<f64>) + Send + Sync;
+
+/// A force at a body point and a torque on the body, constant or a function
+/// of time and state.
+pub struct BodyLoad {
+    body: BodyId,
+    point: Vector3<f64>,
+    load: Box<LoadFn>,
+}
+
+impl fmt::Debug for BodyLoad {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("BodyLoad")
+            .field("body", &self.body)
+            .field("point", &self.point)
+            .finish_non_exhaustive()
+    }
+}
+
+impl BodyLoad {
+    /// A constant force (N, E components) at `point` (body frame, m) and a
+    /// constant torque (N m, E components).
+    pub fn constant(body: BodyId, point: Vector3<f64>, force: Vector3<f64>, torque: Vector3<f64>) -> BodyLoad {
+        BodyLoad {
+            body,
+            point,
+            load: Box::new(move |_, _| (force, torque)),
+        }
+    }
+
+    /// A force at `point` (body frame, m) and a torque, both given by `load`
+    /// from the state (time, coordinates, the body's motion: see
+    /// [`Kinematics`]).
+    pub fn from_fn(
+        body: BodyId,
+        point: Vector3<f64>,
+        load: impl Fn(&Kinematics<'_>, BodyId) -> (Vector3<f64>, Vector3<f64>) + Send + Sync + 'static,
+    ) -> BodyLoad {
+        BodyLoad {
+            body,
+            point,
+            load: Box::new(load),
+        }
+    }
+}
+
+impl ForceElement for BodyLoad {
+    fn accumulate(&self, kin: &Kinematics<'_>, forces: &mut ForceAccumulator<'_>) -> Result<(), Error> {
+        let (f, tq) = (self.load)(kin, self.body);
+        finite_or(|| format!("load on body {}", self.body.0), kin.time(), &[f.x, f.y, f.z, tq.x, tq.y, tq.z])?;
+        forces.add_force_at_point(self.body, &f, &self.point)?;
+        forces.add_torque(self.body, &tq)
+    }
+}
+
+/// The signature of a joint force law: `(t, q, dq/dt) -> force`.
+pub type JointForceFn = dyn Fn(f64, f64, f64) -> f64 + Send + Sync;
+
+/// A torque (revolute) or force (prismatic) on a 1-DOF joint as a function of
+/// time, the joint coordinate and its rate: a motor, a controller.
+pub struct JointForce {
+    joint: BodyId,
+    law: Box<JointForceFn>,
+}
+
+impl fmt::Debug for JointForce {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("JointForce").field("joint", &self.joint).finish_non_exhaustive()
+    }
+}
+
+impl JointForce {
+    /// The force law `law(t, q, dq/dt)` on body `joint`'s joint.
+    pub fn new(joint: BodyId, law: impl Fn(f64, f64, f64) -> f64 + Send + Sync + 'static) -> JointForce {
+        JointForce {
+            joint,
+            law: Box::new(law),
+        }
+    }
+}
+
+impl ForceElement for JointForce {
+    fn accumulate(&self, kin: &Kinematics<'_>, forces: &mut ForceAccumulator<'_>) -> Result<(), Error> {
+        let s = joint_sample(kin, self.joint)?;
+        let f = (self.law)(kin.time(), s.position, s.velocity);
+        finite_or(|| format!("joint force on joint {}", self.joint.0), kin.time(), &[f])?;
+        forces.add_joint_force(self.joint, f)
+    }
+}
+
+/// A linear spring-damper on a 1-DOF joint coordinate:
+/// `force = −stiffness (q − rest) − damping dq/dt`, potential energy
+/// `½ stiffness (q − rest)²`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpringDamper {
+    /// The body whose joint the element acts on.
+    pub joint: BodyId,
+    /// Stiffness, N m/rad (revolute) or N/m (prismatic).
+    pub stiffness: f64,
+    /// Damping, N m s/rad or N s/m.
+    pub damping: f64,
+    /// Coordinate at which the spring is relaxed.
+    pub rest: f64,
+}
+
+fn joint_sample(kin: &Kinematics<'_>, joint: BodyId) -> Result<crate::motion::MotionSample, Error> {
+    kin.joint_coordinate(joint)?.ok_or_else(|| Error::InvalidParameter {
+        context: format!("joint `{}`", kin.model.joints[joint.0].joint.name),
+        name: "joint",
+        value: joint.0 as f64,
+        reason: "joint force elements need a revolute or prismatic joint",
+    })
+}
+
+impl ForceElement for SpringDamper {
+    fn accumulate(&self, kin: &Kinematics<'_>, forces: &mut ForceAccumulator<'_>) -> Result<(), Error> {
+        let s = joint_sample(kin, self.joint)?;
+        let f = -self.stiffness * (s.position - self.rest) - self.damping * s.velocity;
+        forces.add_joint_force(self.joint, f)
+    }
+
+    fn potential_energy(&self, kin: &Kinematics<'_>) -> Result<Option<f64>, Error> {
+        let s = joint_sample(kin, self.joint)?;
+        let d = s.position - self.rest;
+        Ok(Some(0.5 * self.stiffness * d * d))
+    }
+}

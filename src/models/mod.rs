@@ -1,0 +1,3 @@
+//! Built-in models, built through the public API like any user model.
+
+pub mod space_robot;

@@ -1,0 +1,265 @@
+//! The three-body space robot: a satellite with two arms whose joint angles
+//! are prescribed functions of time, free-floating with no external forces.
+//!
+//! It is built through the public core API like any user model: the generic
+//! Kane core derives its equations of motion; nothing here is hand-derived.
+//!
+//! # The model
+//! - Satellite: box `L x L/5 x L/5`, mass `M`, frame B at its centre of mass,
+//!   `b1` along the long side; inertia `M L² diag(1/150, 13/150, 13/150)`.
+//!   Free joint to the inertial frame E: `q = (r_B, quaternion)`,
+//!   `u1..u3` the velocity of B (E components), `u4..u6` the angular velocity
+//!   of B (B components).
+//! - Yellow arm: slender rod, length `L`, mass `M/4`, hinged at
+//!   `r_BM = (L/2) b1` about `b2`, angle `θy(t) = θy0 sin(Ωy t)`; at `θy = 0`
+//!   it points along `−b1`, in general along `(−cos θy, 0, sin θy)`.
+//! - Green arm: slender rod, length `L`, mass `M/4`, hinged at
+//!   `r_BN = −(L/2) b1 + (L/10) b2` about `b3`, angle
+//!   `θz(t) = θz0 (1 − cos(Ωz t))`; it points along `(cos θz, sin θz, 0)`.
+//!
+//! # Where the seed document is wrong, and what the crate does instead
+//! The scenario comes from a graduate assignment (Kane's method, MATLAB
+//! `ode45`). Its kinematics (II.14–II.25) are right; the following are not,
+//! so a comparison with its figures will differ:
+//! 1. Satellite inertia: the seed writes `1/125`, `13/125`; a box
+//!    `L x L/5 x L/5` has `M L² diag(1/150, 13/150, 13/150)`.
+//! 2. Arm inertia: the seed uses `M L²/12` for arms of mass `M/4`, and
+//!    constant tensors for rods along `b2`/`b3`. The arms have `(M/4) L²/12`
+//!    and lie along `(−cos θy, 0, sin θy)` and `(cos θz, sin θz, 0)`, so their
+//!    tensors in B change with the joint angles.
+//! 3. Translation: the seed drops the arms' accelerations from `F1*..F3*` and
+//!    sets `du1/dt = du2/dt = du3/dt = 0`. The satellite's centre of mass does
+//!    not move uniformly; the *system's* does.
+//! 4. Kinematic equations: the seed's code sets `dq4..6/dt = u4..6`; the true
+//!    relation inverts (II.14), singular at `θ = ±90°`, and the scenario starts
+//!    6° from it. The crate keeps attitude as a unit quaternion.
+//! 5. The seed's code integrates Euler rates as if they were `du/dt`,
+//!    multiplies the right-hand side by `E` instead of solving `E du/dt = rhs`,
+//!    sets `E(3,1) = E(3,2) = 0`, and has typos (`gamma_delta`, `beta²/300`;
+//!    (II.45) defines `γ` and `δ` identically, `δ` should be `1 − cos θy`).
+//! 6. Verification: the seed's "angular momentum" is `(I1 + I2 + I3)` times
+//!    three state entries, with the wrong inertias, without the arms' offsets
+//!    and relative rates, and in body components (which a conserved vector
+//!    does not keep constant). Its Table 1 proves nothing. The crate checks
+//!    the total angular momentum about the system centre of mass in inertial
+//!    components, and the total linear momentum.
+//! 7. Initial angular velocity: the seed's table prints 0.045, its code 0.45
+//!    and reads the numbers as Euler-angle rates; the scenario uses the code's
+//!    numbers as body angular velocity components `(u4, u5, u6)`.
+//! 8. Units: SI throughout (the seed labels positions in km). No gravity, as
+//!    in the seed.
+//!
+//! ```
+//! use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
+//! use kane::Workspace;
+//! let robot = SpaceRobot::new(&SpaceRobotParams::default())?;
+//! let scenario = Scenario::seed();
+//! let mut ws = Workspace::new(robot.model());
+//! let kin = robot.model().kinematics(&mut ws, 0.0, &scenario.initial_q(), &scenario.initial_u())?;
+//! // SPACE_ROBOT.md: kinetic energy at t = 0 is 77.96217729250338 J.
+//! assert!((kin.kinetic_energy() - 77.96217729250338).abs() < 1e-12);
+//! # Ok::<(), kane::Error>(())
+//! ```
+
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+
+use crate::attitude::quaternion_from_euler_123;
+use crate::error::Error;
+use crate::model::{Body, BodyId, Joint, Model, ModelBuilder, Parent};
+use crate::motion::{OneMinusCos, Sinusoid};
+
+/// Physical parameters of the space robot. `Default` gives the seed's values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpaceRobotParams {
+    /// Satellite mass `M`, kg (each arm has `M/4`). Default 5.
+    pub satellite_mass: f64,
+    /// Length `L`, m: satellite long side and arm length. Default 1.
+    pub length: f64,
+    /// Yellow arm amplitude `θy0`, rad. Default 20° = 20π/180 exactly.
+    pub yellow_amplitude: f64,
+    /// Yellow arm angular frequency `Ωy`, rad/s. Default 1.5.
+    pub yellow_frequency: f64,
+    /// Green arm amplitude `θz0`, rad. Default −10° = −10π/180 exactly.
+    pub green_amplitude: f64,
+    /// Green arm angular frequency `Ωz`, rad/s. Default 0.8.
+    pub green_frequency: f64,
+}
+
+impl Default for SpaceRobotParams {
+    fn default() -> Self {
+        SpaceRobotParams {
+            satellite_mass: 5.0,
+            length: 1.0,
+            yellow_amplitude: 20.0f64.to_radians(),
+            yellow_frequency: 1.5,
+            green_amplitude: (-10.0f64).to_radians(),
+            green_frequency: 0.8,
+        }
+    }
+}
+
+/// The built space robot: the model and the ids of its three bodies.
+#[derive(Debug, Clone)]
+pub struct SpaceRobot {
+    model: Model,
+    params: SpaceRobotParams,
+    satellite: BodyId,
+    yellow_arm: BodyId,
+    green_arm: BodyId,
+}
+
+impl SpaceRobot {
+    /// Builds the model. Errors name the parameter if a mass or length is not
+    /// positive and finite.
+    pub fn new(params: &SpaceRobotParams) -> Result<SpaceRobot, Error> {
+        let (m, l) = (params.satellite_mass, params.length);
+        if !(l.is_finite() && l > 0.0) {
+            return Err(Error::InvalidParameter {
+                context: "space robot".into(),
+                name: "length",
+                value: l,
+                reason: "must be finite and positive",
+            });
+        }
+        for (name, value) in [
+            ("yellow_amplitude", params.yellow_amplitude),
+            ("yellow_frequency", params.yellow_frequency),
+            ("green_amplitude", params.green_amplitude),
+            ("green_frequency", params.green_frequency),
+        ] {
+            if !value.is_finite() {
+                return Err(Error::InvalidParameter {
+                    context: "space robot".into(),
+                    name,
+                    value,
+                    reason: "must be finite",
+                });
+            }
+        }
+        let mut b = ModelBuilder::new();
+        let satellite = b.add_body(
+            Body::cuboid("satellite", m, Vector3::new(l, l / 5.0, l / 5.0))?,
+            Parent::Ground,
+            Joint::free("satellite"),
+        )?;
+        // Each arm's frame turns with its joint; the rod lies along −x
+        // (yellow) or +x (green) of that frame.
+        let yellow = Body::slender_rod("yellow arm", m / 4.0, l, Vector3::x())?
+            .with_center_of_mass(Vector3::new(-l / 2.0, 0.0, 0.0))?;
+        let yellow_arm = b.add_body(
+            yellow,
+            satellite,
+            Joint::revolute("yellow hinge", Vector3::y())
+                .with_parent_placement(Isometry3::translation(l / 2.0, 0.0, 0.0))
+                .prescribed(Sinusoid::new(params.yellow_amplitude, params.yellow_frequency)),
+        )?;
+        let green = Body::slender_rod("green arm", m / 4.0, l, Vector3::x())?
+            .with_center_of_mass(Vector3::new(l / 2.0, 0.0, 0.0))?;
+        let green_arm = b.add_body(
+            green,
+            satellite,
+            Joint::revolute("green hinge", Vector3::z())
+                .with_parent_placement(Isometry3::translation(-l / 2.0, l / 10.0, 0.0))
+                .prescribed(OneMinusCos {
+                    amplitude: params.green_amplitude,
+                    angular_frequency: params.green_frequency,
+                }),
+        )?;
+        Ok(SpaceRobot {
+            model: b.build()?,
+            params: *params,
+            satellite,
+            yellow_arm,
+            green_arm,
+        })
+    }
+
+    /// The multibody model: `q = (x, y, z, qw, qx, qy, qz)`, `u = (u1..u6)`.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// The parameters it was built from.
+    pub fn params(&self) -> &SpaceRobotParams {
+        &self.params
+    }
+
+    /// The satellite body (B).
+    pub fn satellite(&self) -> BodyId {
+        self.satellite
+    }
+
+    /// The yellow arm (hinge about b2).
+    pub fn yellow_arm(&self) -> BodyId {
+        self.yellow_arm
+    }
+
+    /// The green arm (hinge about b3).
+    pub fn green_arm(&self) -> BodyId {
+        self.green_arm
+    }
+}
+
+/// The seed's simulation scenario (SI units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scenario {
+    /// Satellite centre of mass at t = 0, m, E components.
+    pub initial_position: Vector3<f64>,
+    /// Satellite orientation at t = 0 (maps B components to E components).
+    pub initial_orientation: UnitQuaternion<f64>,
+    /// Satellite centre-of-mass velocity at t = 0, m/s, E components (u1..u3).
+    pub initial_velocity: Vector3<f64>,
+    /// Satellite angular velocity at t = 0, rad/s, B components (u4..u6).
+    pub initial_angular_velocity: Vector3<f64>,
+    /// Start time, s.
+    pub t_start: f64,
+    /// End time, s.
+    pub t_end: f64,
+    /// Relative tolerance of the seed's `ode45`.
+    pub rtol: f64,
+    /// Absolute tolerance of the seed's `ode45`.
+    pub atol: f64,
+}
+
+impl Scenario {
+    /// The seed's scenario: r_B(0) = (5681, 3161, 4437) km, body 1-2-3 angles
+    /// (45°, −84°, 6°), v = (2, 4, 1) m/s, ω = (0.45, 0.03, −0.02) rad/s in
+    /// B, 0 to 300 s, RelTol 1e-8, AbsTol 1e-10.
+    pub fn seed() -> Scenario {
+        Scenario {
+            initial_position: Vector3::new(5681e3, 3161e3, 4437e3),
+            initial_orientation: quaternion_from_euler_123(
+                45.0f64.to_radians(),
+                (-84.0f64).to_radians(),
+                6.0f64.to_radians(),
+            ),
+            initial_velocity: Vector3::new(2.0, 4.0, 1.0),
+            initial_angular_velocity: Vector3::new(0.45, 0.03, -0.02),
+            t_start: 0.0,
+            t_end: 300.0,
+            rtol: 1e-8,
+            atol: 1e-10,
+        }
+    }
+
+    /// `q` at t = 0: position then quaternion (w, x, y, z).
+    pub fn initial_q(&self) -> Vec<f64> {
+        let p = &self.initial_position;
+        let q = self.initial_orientation.quaternion();
+        vec![p.x, p.y, p.z, q.w, q.i, q.j, q.k]
+    }
+
+    /// `u` at t = 0: (u1..u6).
+    pub fn initial_u(&self) -> Vec<f64> {
+        let v = &self.initial_velocity;
+        let w = &self.initial_angular_velocity;
+        vec![v.x, v.y, v.z, w.x, w.y, w.z]
+    }
+
+    /// The full state `y = (q, u)` at t = 0.
+    pub fn initial_state(&self) -> Vec<f64> {
+        let mut y = self.initial_q();
+        y.extend(self.initial_u());
+        y
+    }
+}
