@@ -45,7 +45,12 @@ mod tests {
         // SPACE_ROBOT.md: qx(45°) qy(-84°) qz(6°) = (0.699036781954006, ...).
         let d = std::f64::consts::PI / 180.0;
         let q = quaternion_from_euler_123(45.0 * d, -84.0 * d, 6.0 * d);
-        let expected = [0.699036781954006, 0.25164558446320373, -0.6322326369449692, -0.21978164181107326];
+        let expected = [
+            0.699036781954006,
+            0.25164558446320373,
+            -0.6322326369449692,
+            -0.21978164181107326,
+        ];
         for (got, want) in [q.w, q.i, q.j, q.k].iter().zip(expected) {
             assert_relative_eq!(*got, want, epsilon = 2e-16);
         }

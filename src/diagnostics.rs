@@ -58,7 +58,8 @@ impl Kinematics<'_> {
         for (k, b) in self.model.bodies.iter().enumerate() {
             let tw = &self.buf.twist[k];
             let c = &self.buf.com[k];
-            h += (c - r_c).cross(&(tw.velocity_at(c) - v_c)) * b.mass() + self.buf.inertia_world[k] * tw.ang;
+            h += (c - r_c).cross(&(tw.velocity_at(c) - v_c)) * b.mass()
+                + self.buf.inertia_world[k] * tw.ang;
         }
         h
     }

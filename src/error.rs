@@ -78,7 +78,9 @@ pub enum Error {
         axis: [f64; 3],
     },
     /// A joint names a parent body that has not been added to the model.
-    #[error("joint `{joint}`: parent body index {parent} does not exist (the model has {bodies} bodies so far)")]
+    #[error(
+        "joint `{joint}`: parent body index {parent} does not exist (the model has {bodies} bodies so far)"
+    )]
     UnknownParent {
         /// Name of the joint.
         joint: String,
@@ -156,7 +158,9 @@ pub enum Error {
         pivot: f64,
     },
     /// A workspace was used with a model it was not created for.
-    #[error("the workspace was created for a different model ({ws_bodies} bodies, {ws_nu} speeds; this model has {bodies} bodies, {nu} speeds)")]
+    #[error(
+        "the workspace was created for a different model ({ws_bodies} bodies, {ws_nu} speeds; this model has {bodies} bodies, {nu} speeds)"
+    )]
     WorkspaceMismatch {
         /// Bodies the workspace was sized for.
         ws_bodies: usize,
@@ -265,7 +269,9 @@ pub enum Error {
     },
     /// Requested output times are not strictly monotonic in the direction of
     /// integration.
-    #[error("output times must be strictly monotonic in the direction of integration: [{index}] = {time} follows {previous}")]
+    #[error(
+        "output times must be strictly monotonic in the direction of integration: [{index}] = {time} follows {previous}"
+    )]
     OutputTimesNotMonotonic {
         /// Index of the offending time.
         index: usize,
@@ -290,7 +296,9 @@ pub enum Error {
     DenseOutputUnavailable,
     /// A stepper returned a time that does not advance towards `t_end` or
     /// passes it.
-    #[error("the stepper went from t = {t} to t = {t_new}, which does not advance towards t_end = {t_end} without passing it")]
+    #[error(
+        "the stepper went from t = {t} to t = {t_new}, which does not advance towards t_end = {t_end} without passing it"
+    )]
     StepperNoProgress {
         /// Time before the step.
         t: f64,

@@ -38,7 +38,14 @@ impl Model {
     ///
     /// Errors: those of [`Model::kinematics`], a force element's error, and
     /// [`Error::MassMatrixNotPositiveDefinite`] naming the speed.
-    pub fn udot(&self, ws: &mut Workspace, t: f64, q: &[f64], u: &[f64], udot: &mut [f64]) -> Result<(), Error> {
+    pub fn udot(
+        &self,
+        ws: &mut Workspace,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        udot: &mut [f64],
+    ) -> Result<(), Error> {
         check_len("du/dt", self.nu, udot.len())?;
         ws.check(self)?;
         forward_pass(self, &mut ws.kin, t, q, u)?;
@@ -64,10 +71,33 @@ impl Model {
         Ok(())
     }
 
+    /// The mass matrix `M(q, t)` (nu x nu, symmetric positive definite) alone,
+    /// without forces or the solve. Prescribed rates do not enter M.
+    pub fn mass_matrix<'a>(
+        &self,
+        ws: &'a mut Workspace,
+        t: f64,
+        q: &[f64],
+    ) -> Result<&'a DMatrix<f64>, Error> {
+        ws.check(self)?;
+        // Speeds do not enter M: evaluate the kinematics at u = 0 (the du/dt
+        // buffer serves as the zero vector).
+        ws.dynamics.udot.iter_mut().for_each(|x| *x = 0.0);
+        forward_pass(self, &mut ws.kin, t, q, &ws.dynamics.udot)?;
+        mass_matrix_pass(self, &ws.kin, &mut ws.dynamics);
+        Ok(&ws.dynamics.mass_matrix)
+    }
+
     /// Evaluates the equations of motion at `(t, q, u)` and returns a view of
     /// every intermediate result: the kinematics, the mass matrix, the
     /// generalized active and inertia forces, du/dt and the body accelerations.
-    pub fn dynamics<'a>(&'a self, ws: &'a mut Workspace, t: f64, q: &[f64], u: &[f64]) -> Result<Dynamics<'a>, Error> {
+    pub fn dynamics<'a>(
+        &'a self,
+        ws: &'a mut Workspace,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+    ) -> Result<Dynamics<'a>, Error> {
         ws.check(self)?;
         forward_pass(self, &mut ws.kin, t, q, u)?;
         dynamics_pass(self, &ws.kin, &mut ws.dynamics)?;
@@ -83,7 +113,11 @@ impl Model {
 }
 
 /// Forces, the mass matrix, Cholesky and the solve. Needs the kinematics pass.
-pub(crate) fn dynamics_pass(model: &Model, kin: &KinematicsBuffers, d: &mut DynamicsBuffers) -> Result<(), Error> {
+pub(crate) fn dynamics_pass(
+    model: &Model,
+    kin: &KinematicsBuffers,
+    d: &mut DynamicsBuffers,
+) -> Result<(), Error> {
     d.external.iter_mut().for_each(|w| *w = Force::ZERO);
     d.joint_forces.iter_mut().for_each(|f| *f = 0.0);
     {
@@ -101,10 +135,12 @@ pub(crate) fn dynamics_pass(model: &Model, kin: &KinematicsBuffers, d: &mut Dyna
     // larger indices than their parents, so a reverse sweep sees every child
     // before its parent.
     for k in 0..model.bodies.len() {
-        let inertia = Inertia::from_body(model.bodies[k].mass(), &kin.com[k], &kin.inertia_world[k]);
+        let inertia =
+            Inertia::from_body(model.bodies[k].mass(), &kin.com[k], &kin.inertia_world[k]);
         let tw = &kin.twist[k];
         d.composite[k] = inertia;
-        d.inertial_bias[k] = inertia.mul(&kin.bias_acceleration[k]) + tw.cross_force(&inertia.mul(tw));
+        d.inertial_bias[k] =
+            inertia.mul(&kin.bias_acceleration[k]) + tw.cross_force(&inertia.mul(tw));
     }
     let m = &mut d.mass_matrix;
     for k in (0..model.bodies.len()).rev() {
@@ -116,22 +152,7 @@ pub(crate) fn dynamics_pass(model: &Model, kin: &KinematicsBuffers, d: &mut Dyna
             d.bias[r] = s_r.dot(&d.inertial_bias[k]);
             // Column r of M: the subtree's momentum per unit u_r, paired with
             // the partial twists of this joint and of every ancestor joint.
-            let f = ic.mul(s_r);
-            for s in j.u_offset..=r {
-                let v = kin.partial_twist[s].dot(&f);
-                m[(r, s)] = v;
-                m[(s, r)] = v;
-            }
-            let mut anc = j.parent;
-            while let Some(a) = anc {
-                let ja = &model.joints[a];
-                for s in ja.u_offset..ja.u_offset + ja.nu {
-                    let v = kin.partial_twist[s].dot(&f);
-                    m[(r, s)] = v;
-                    m[(s, r)] = v;
-                }
-                anc = ja.parent;
-            }
+            fill_mass_matrix_column(model, kin, m, k, r, &ic.mul(s_r));
         }
         // Entries between speeds of bodies on different branches are
         // structurally zero and never written.
@@ -148,6 +169,60 @@ pub(crate) fn dynamics_pass(model: &Model, kin: &KinematicsBuffers, d: &mut Dyna
     cholesky_in_place(model, &d.mass_matrix, &mut d.factor)?;
     solve_in_place(&d.factor, &mut d.udot);
     Ok(())
+}
+
+/// Composite inertias and the mass matrix only.
+fn mass_matrix_pass(model: &Model, kin: &KinematicsBuffers, d: &mut DynamicsBuffers) {
+    for k in 0..model.bodies.len() {
+        d.composite[k] =
+            Inertia::from_body(model.bodies[k].mass(), &kin.com[k], &kin.inertia_world[k]);
+    }
+    for k in (0..model.bodies.len()).rev() {
+        let j = &model.joints[k];
+        let ic = d.composite[k];
+        for r in j.u_offset..j.u_offset + j.nu {
+            fill_mass_matrix_column(
+                model,
+                kin,
+                &mut d.mass_matrix,
+                k,
+                r,
+                &ic.mul(&kin.partial_twist[r]),
+            );
+        }
+        if let Some(p) = j.parent {
+            d.composite[p] += ic;
+        }
+    }
+}
+
+/// Writes `M[r][s] = M[s][r] = S_s · f` for the speeds `s <= r` of body `k`'s
+/// joint and all speeds of its ancestors' joints, where `f = I^c_k S_r` is the
+/// momentum of body k's subtree per unit `u_r`.
+fn fill_mass_matrix_column(
+    model: &Model,
+    kin: &KinematicsBuffers,
+    m: &mut DMatrix<f64>,
+    k: usize,
+    r: usize,
+    f: &Force,
+) {
+    let j = &model.joints[k];
+    for s in j.u_offset..=r {
+        let v = kin.partial_twist[s].dot(f);
+        m[(r, s)] = v;
+        m[(s, r)] = v;
+    }
+    let mut anc = j.parent;
+    while let Some(a) = anc {
+        let ja = &model.joints[a];
+        for s in ja.u_offset..ja.u_offset + ja.nu {
+            let v = kin.partial_twist[s].dot(f);
+            m[(r, s)] = v;
+            m[(s, r)] = v;
+        }
+        anc = ja.parent;
+    }
 }
 
 /// Cholesky factor `M = L Lᵀ` into the lower triangle of `l`.
@@ -283,7 +358,11 @@ impl<'a> Dynamics<'a> {
     }
 
     /// Acceleration of the body point at `point` (body-frame components).
-    pub fn point_acceleration(&self, body: BodyId, point: &nalgebra::Vector3<f64>) -> Result<nalgebra::Vector3<f64>, Error> {
+    pub fn point_acceleration(
+        &self,
+        body: BodyId,
+        point: &nalgebra::Vector3<f64>,
+    ) -> Result<nalgebra::Vector3<f64>, Error> {
         let k = self.kin.model.check_body(body)?;
         let p = self.kin.buf.position[k] + self.kin.buf.rotation[k] * point;
         Ok(self.point_acceleration_rel(k, &p))
@@ -291,7 +370,11 @@ impl<'a> Dynamics<'a> {
 
     /// Classical acceleration of the body-k point at `p` (relative to O'):
     /// `a_p = a.lin + α × p + ω × v_p` from the spatial acceleration `a`.
-    fn point_acceleration_rel(&self, k: usize, p: &nalgebra::Vector3<f64>) -> nalgebra::Vector3<f64> {
+    fn point_acceleration_rel(
+        &self,
+        k: usize,
+        p: &nalgebra::Vector3<f64>,
+    ) -> nalgebra::Vector3<f64> {
         let a = &self.dynamics.acceleration[k];
         let tw = &self.kin.buf.twist[k];
         a.lin + a.ang.cross(p) + tw.ang.cross(&tw.velocity_at(p))
@@ -303,9 +386,17 @@ impl<'a> Dynamics<'a> {
     /// `(body, force)` entry per prescribed joint in body order.
     pub fn drive_forces(&self, out: &mut [(BodyId, f64)]) -> Result<(), Error> {
         let model = self.kin.model;
-        let n = model.joints.iter().filter(|j| j.joint.is_prescribed()).count();
+        let n = model
+            .joints
+            .iter()
+            .filter(|j| j.joint.is_prescribed())
+            .count();
         check_len("out", n, out.len())?;
-        let prescribed = model.joints.iter().enumerate().filter(|(_, j)| j.joint.is_prescribed());
+        let prescribed = model
+            .joints
+            .iter()
+            .enumerate()
+            .filter(|(_, j)| j.joint.is_prescribed());
         for (slot, (k, _)) in out.iter_mut().zip(prescribed) {
             *slot = (BodyId(k), self.drive_force(k));
         }
@@ -327,11 +418,11 @@ impl<'a> Dynamics<'a> {
         let kin = self.kin.buf;
         let mut total = Force::ZERO - self.dynamics.external[k]; // subtree sum
         for b in (k..model.bodies.len()).filter(|&b| model.supports(k, b)) {
-            let inertia = Inertia::from_body(model.bodies[b].mass(), &kin.com[b], &kin.inertia_world[b]);
+            let inertia =
+                Inertia::from_body(model.bodies[b].mass(), &kin.com[b], &kin.inertia_world[b]);
             let tw = &kin.twist[b];
             total += inertia.mul(&self.dynamics.acceleration[b]) + tw.cross_force(&inertia.mul(tw));
         }
         kin.joint_axis[k].dot(&total)
     }
 }
-

@@ -50,7 +50,9 @@ impl Model {
 
     /// Writes the kinematic differential equations `dq/dt = f(q, u)` into
     /// `qdot` (length [`nq`](Self::nq)): free translations `dp/dt = v`,
-    /// quaternions `dq/dt = ½ q ⊗ (0, ω)` (ω in the child-side joint frame),
+    /// quaternions `dq/dt = ½ q̂ ⊗ (0, ω)` with `q̂ = q/|q|` (ω in the
+    /// child-side joint frame; the rates keep |q| constant and do not change
+    /// when q is rescaled),
     /// revolute and prismatic coordinates `dq/dt = u`.
     pub fn qdot(&self, q: &[f64], u: &[f64], qdot: &mut [f64]) -> Result<(), Error> {
         check_len("q", self.nq, q.len())?;
@@ -93,7 +95,14 @@ pub(crate) fn kinematic_equations(model: &Model, q: &[f64], u: &[f64], qdot: &mu
             }
         };
         if let Some((qi, ui)) = quat_at {
-            let (w, x, y, z) = (q[qi], q[qi + 1], q[qi + 2], q[qi + 3]);
+            // The normalized quaternion: the rates then do not change when a
+            // projection rescales q, so a cached derivative stays exact.
+            let n = (q[qi] * q[qi]
+                + q[qi + 1] * q[qi + 1]
+                + q[qi + 2] * q[qi + 2]
+                + q[qi + 3] * q[qi + 3])
+                .sqrt();
+            let (w, x, y, z) = (q[qi] / n, q[qi + 1] / n, q[qi + 2] / n, q[qi + 3] / n);
             let (p, r, s) = (u[ui], u[ui + 1], u[ui + 2]);
             // ½ q ⊗ (0, ω), written out.
             qdot[qi] = 0.5 * (-x * p - y * r - z * s);
@@ -104,7 +113,12 @@ pub(crate) fn kinematic_equations(model: &Model, q: &[f64], u: &[f64], qdot: &mu
     }
 }
 
-fn unit_quaternion(model: &Model, body: usize, q: &[f64], at: usize) -> Result<Matrix3<f64>, Error> {
+fn unit_quaternion(
+    model: &Model,
+    body: usize,
+    q: &[f64],
+    at: usize,
+) -> Result<Matrix3<f64>, Error> {
     let raw = Quaternion::new(q[at], q[at + 1], q[at + 2], q[at + 3]);
     let n = raw.norm();
     if n.is_nan() || n <= f64::MIN_POSITIVE.sqrt() {
@@ -154,8 +168,18 @@ pub(crate) fn forward_pass(
                 buf.bias_acceleration[p],
             ),
             None => {
-                let ground = if k == 0 { Vector3::zeros() } else { -buf.origin };
-                (Matrix3::identity(), ground, Motion::ZERO, Motion::ZERO, Motion::ZERO)
+                let ground = if k == 0 {
+                    Vector3::zeros()
+                } else {
+                    -buf.origin
+                };
+                (
+                    Matrix3::identity(),
+                    ground,
+                    Motion::ZERO,
+                    Motion::ZERO,
+                    Motion::ZERO,
+                )
             }
         };
         let r_j = r_par * j.parent_rotation;
@@ -348,7 +372,11 @@ impl<'a> Kinematics<'a> {
     }
 
     /// Velocity in E of the body point at `point` (body-frame components, m).
-    pub fn point_velocity(&self, body: BodyId, point: &Vector3<f64>) -> Result<Vector3<f64>, Error> {
+    pub fn point_velocity(
+        &self,
+        body: BodyId,
+        point: &Vector3<f64>,
+    ) -> Result<Vector3<f64>, Error> {
         let k = self.model.check_body(body)?;
         let p = self.buf.position[k] + self.buf.rotation[k] * point;
         Ok(self.buf.twist[k].velocity_at(&p))
@@ -399,7 +427,9 @@ impl<'a> Kinematics<'a> {
     pub fn joint_coordinate(&self, body: BodyId) -> Result<Option<MotionSample>, Error> {
         let k = self.model.check_body(body)?;
         Ok(match self.model.joints[k].joint.kind {
-            JointKind::Revolute { .. } | JointKind::Prismatic { .. } => Some(self.buf.joint_sample[k]),
+            JointKind::Revolute { .. } | JointKind::Prismatic { .. } => {
+                Some(self.buf.joint_sample[k])
+            }
             _ => None,
         })
     }

@@ -11,6 +11,7 @@ pub mod models;
 pub mod motion;
 pub mod ode;
 mod spatial;
+pub mod system;
 pub mod workspace;
 
 pub use error::{Error, InertiaDefect};
@@ -18,4 +19,5 @@ pub use kane::Dynamics;
 pub use kinematics::Kinematics;
 pub use model::force::{BodyLoad, ForceAccumulator, JointForce, SpringDamper, UniformGravity};
 pub use model::{Body, BodyId, Drive, ForceElement, Joint, JointKind, Model, ModelBuilder, Parent};
+pub use system::MultibodySystem;
 pub use workspace::Workspace;

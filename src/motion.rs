@@ -194,7 +194,11 @@ mod tests {
         let h = 1e-5;
         for &t in ts {
             let (s, sp, sm) = (m.sample(t), m.sample(t + h), m.sample(t - h));
-            assert_relative_eq!(s.velocity, (sp.position - sm.position) / (2.0 * h), epsilon = 1e-8);
+            assert_relative_eq!(
+                s.velocity,
+                (sp.position - sm.position) / (2.0 * h),
+                epsilon = 1e-8
+            );
             assert_relative_eq!(
                 s.acceleration,
                 (sp.velocity - sm.velocity) / (2.0 * h),
@@ -230,7 +234,10 @@ mod tests {
         );
         check_derivatives(&Constant(2.0), &ts);
         check_derivatives(
-            &Sum(vec![Arc::new(Sinusoid::new(0.1, 2.0)), Arc::new(Constant(0.3))]),
+            &Sum(vec![
+                Arc::new(Sinusoid::new(0.1, 2.0)),
+                Arc::new(Constant(0.3)),
+            ]),
             &ts,
         );
     }
@@ -249,7 +256,13 @@ mod tests {
                 acceleration: 6.0
             }
         );
-        assert_eq!(Polynomial { coefficients: vec![] }.sample(3.0), MotionSample::default());
+        assert_eq!(
+            Polynomial {
+                coefficients: vec![]
+            }
+            .sample(3.0),
+            MotionSample::default()
+        );
     }
 
     #[test]

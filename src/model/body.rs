@@ -261,7 +261,11 @@ mod tests {
         // Zero about the axis, m L^2/12 about any perpendicular.
         assert_relative_eq!((b.inertia() * a).norm(), 0.0, epsilon = 1e-15);
         let perp = Vector3::new(0.8, 0.0, 0.6);
-        assert_relative_eq!(perp.dot(&(b.inertia() * perp)), 1.25 / 12.0, max_relative = 1e-14);
+        assert_relative_eq!(
+            perp.dot(&(b.inertia() * perp)),
+            1.25 / 12.0,
+            max_relative = 1e-14
+        );
     }
 
     #[test]
@@ -278,7 +282,11 @@ mod tests {
     fn cylinder_and_sphere() {
         let c = Body::solid_cylinder("c", 2.0, 0.5, 3.0, Vector3::z()).unwrap();
         assert_relative_eq!(c.inertia()[(2, 2)], 2.0 * 0.25 / 2.0, max_relative = 1e-14);
-        assert_relative_eq!(c.inertia()[(0, 0)], 2.0 * (0.75 + 9.0) / 12.0, max_relative = 1e-14);
+        assert_relative_eq!(
+            c.inertia()[(0, 0)],
+            2.0 * (0.75 + 9.0) / 12.0,
+            max_relative = 1e-14
+        );
         let s = Body::sphere("s", 2.0, 0.5).unwrap();
         assert_relative_eq!(s.inertia()[(1, 1)], 0.4 * 2.0 * 0.25, max_relative = 1e-14);
     }
@@ -311,14 +319,32 @@ mod tests {
     #[test]
     fn bad_inertia_tensors_are_rejected_with_the_reason() {
         let cases = [
-            (Matrix3::new(1.0, 0.5, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0), InertiaDefect::NotSymmetric),
-            (Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, -0.1)), InertiaDefect::NegativePrincipalMoment),
-            (Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, 2.5)), InertiaDefect::TriangleInequality),
-            (Matrix3::from_diagonal(&Vector3::new(1.0, f64::NAN, 1.0)), InertiaDefect::NonFinite),
+            (
+                Matrix3::new(1.0, 0.5, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0),
+                InertiaDefect::NotSymmetric,
+            ),
+            (
+                Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, -0.1)),
+                InertiaDefect::NegativePrincipalMoment,
+            ),
+            (
+                Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, 2.5)),
+                InertiaDefect::TriangleInequality,
+            ),
+            (
+                Matrix3::from_diagonal(&Vector3::new(1.0, f64::NAN, 1.0)),
+                InertiaDefect::NonFinite,
+            ),
         ];
         for (tensor, defect) in cases {
             let err = Body::new("b", 1.0, Vector3::zeros(), tensor).unwrap_err();
-            assert_eq!(err, Error::InvalidInertia { body: "b".into(), defect });
+            assert_eq!(
+                err,
+                Error::InvalidInertia {
+                    body: "b".into(),
+                    defect
+                }
+            );
         }
     }
 
@@ -333,8 +359,13 @@ mod tests {
             Err(Error::InvalidParameter { name: "axis", .. })
         ));
         assert!(matches!(
-            Body::sphere("s", 1.0, 1.0).unwrap().with_center_of_mass(Vector3::new(f64::NAN, 0.0, 0.0)),
-            Err(Error::InvalidParameter { name: "center_of_mass", .. })
+            Body::sphere("s", 1.0, 1.0)
+                .unwrap()
+                .with_center_of_mass(Vector3::new(f64::NAN, 0.0, 0.0)),
+            Err(Error::InvalidParameter {
+                name: "center_of_mass",
+                ..
+            })
         ));
     }
 }

@@ -22,7 +22,11 @@ use crate::spatial::Force;
 /// must not allocate if the evaluation is to stay allocation-free.
 pub trait ForceElement: Send + Sync + fmt::Debug {
     /// Adds this element's forces at the state `kin` into `forces`.
-    fn accumulate(&self, kin: &Kinematics<'_>, forces: &mut ForceAccumulator<'_>) -> Result<(), Error>;
+    fn accumulate(
+        &self,
+        kin: &Kinematics<'_>,
+        forces: &mut ForceAccumulator<'_>,
+    ) -> Result<(), Error>;
 
     /// Potential energy of a conservative element at `kin`, J; `None` (the
     /// default) for elements that have none.
@@ -44,7 +48,12 @@ pub struct ForceAccumulator<'a> {
 impl ForceAccumulator<'_> {
     /// Adds the force `force` (N, E components) acting at the body point
     /// `point` (body-frame components, m).
-    pub fn add_force_at_point(&mut self, body: BodyId, force: &Vector3<f64>, point: &Vector3<f64>) -> Result<(), Error> {
+    pub fn add_force_at_point(
+        &mut self,
+        body: BodyId,
+        force: &Vector3<f64>,
+        point: &Vector3<f64>,
+    ) -> Result<(), Error> {
         let k = self.kin.model.check_body(body)?;
         let p = self.kin.buf.position[k] + self.kin.buf.rotation[k] * point;
         self.wrenches[k] += Force::at_point(*force, &p);
@@ -52,7 +61,11 @@ impl ForceAccumulator<'_> {
     }
 
     /// Adds the force `force` (N, E components) acting at the body's mass centre.
-    pub fn add_force_at_center_of_mass(&mut self, body: BodyId, force: &Vector3<f64>) -> Result<(), Error> {
+    pub fn add_force_at_center_of_mass(
+        &mut self,
+        body: BodyId,
+        force: &Vector3<f64>,
+    ) -> Result<(), Error> {
         let k = self.kin.model.check_body(body)?;
         self.wrenches[k] += Force::at_point(*force, &self.kin.buf.com[k]);
         Ok(())
@@ -100,7 +113,10 @@ fn finite_or(name: impl FnOnce() -> String, t: f64, v: &[f64]) -> Result<(), Err
     if v.iter().all(|x| x.is_finite()) {
         Ok(())
     } else {
-        Err(Error::NonFiniteInput { source_name: name(), t })
+        Err(Error::NonFiniteInput {
+            source_name: name(),
+            t,
+        })
     }
 }
 
@@ -113,7 +129,11 @@ pub struct UniformGravity {
 }
 
 impl ForceElement for UniformGravity {
-    fn accumulate(&self, kin: &Kinematics<'_>, forces: &mut ForceAccumulator<'_>) -> Result<(), Error> {
+    fn accumulate(
+        &self,
+        kin: &Kinematics<'_>,
+        forces: &mut ForceAccumulator<'_>,
+    ) -> Result<(), Error> {
         for (k, body) in kin.model.bodies.iter().enumerate() {
             forces.wrenches[k] += Force::at_point(self.acceleration * body.mass(), &kin.buf.com[k]);
         }
@@ -156,7 +176,12 @@ impl fmt::Debug for BodyLoad {
 impl BodyLoad {
     /// A constant force (N, E components) at `point` (body frame, m) and a
     /// constant torque (N m, E components).
-    pub fn constant(body: BodyId, point: Vector3<f64>, force: Vector3<f64>, torque: Vector3<f64>) -> BodyLoad {
+    pub fn constant(
+        body: BodyId,
+        point: Vector3<f64>,
+        force: Vector3<f64>,
+        torque: Vector3<f64>,
+    ) -> BodyLoad {
         BodyLoad {
             body,
             point,
@@ -181,9 +206,17 @@ impl BodyLoad {
 }
 
 impl ForceElement for BodyLoad {
-    fn accumulate(&self, kin: &Kinematics<'_>, forces: &mut ForceAccumulator<'_>) -> Result<(), Error> {
+    fn accumulate(
+        &self,
+        kin: &Kinematics<'_>,
+        forces: &mut ForceAccumulator<'_>,
+    ) -> Result<(), Error> {
         let (f, tq) = (self.load)(kin, self.body);
-        finite_or(|| format!("load on body {}", self.body.0), kin.time(), &[f.x, f.y, f.z, tq.x, tq.y, tq.z])?;
+        finite_or(
+            || format!("load on body {}", self.body.0),
+            kin.time(),
+            &[f.x, f.y, f.z, tq.x, tq.y, tq.z],
+        )?;
         forces.add_force_at_point(self.body, &f, &self.point)?;
         forces.add_torque(self.body, &tq)
     }
@@ -201,13 +234,18 @@ pub struct JointForce {
 
 impl fmt::Debug for JointForce {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_struct("JointForce").field("joint", &self.joint).finish_non_exhaustive()
+        f.debug_struct("JointForce")
+            .field("joint", &self.joint)
+            .finish_non_exhaustive()
     }
 }
 
 impl JointForce {
     /// The force law `law(t, q, dq/dt)` on body `joint`'s joint.
-    pub fn new(joint: BodyId, law: impl Fn(f64, f64, f64) -> f64 + Send + Sync + 'static) -> JointForce {
+    pub fn new(
+        joint: BodyId,
+        law: impl Fn(f64, f64, f64) -> f64 + Send + Sync + 'static,
+    ) -> JointForce {
         JointForce {
             joint,
             law: Box::new(law),
@@ -216,10 +254,18 @@ impl JointForce {
 }
 
 impl ForceElement for JointForce {
-    fn accumulate(&self, kin: &Kinematics<'_>, forces: &mut ForceAccumulator<'_>) -> Result<(), Error> {
+    fn accumulate(
+        &self,
+        kin: &Kinematics<'_>,
+        forces: &mut ForceAccumulator<'_>,
+    ) -> Result<(), Error> {
         let s = joint_sample(kin, self.joint)?;
         let f = (self.law)(kin.time(), s.position, s.velocity);
-        finite_or(|| format!("joint force on joint {}", self.joint.0), kin.time(), &[f])?;
+        finite_or(
+            || format!("joint force on joint {}", self.joint.0),
+            kin.time(),
+            &[f],
+        )?;
         forces.add_joint_force(self.joint, f)
     }
 }
@@ -240,16 +286,21 @@ pub struct SpringDamper {
 }
 
 fn joint_sample(kin: &Kinematics<'_>, joint: BodyId) -> Result<crate::motion::MotionSample, Error> {
-    kin.joint_coordinate(joint)?.ok_or_else(|| Error::InvalidParameter {
-        context: format!("joint `{}`", kin.model.joints[joint.0].joint.name),
-        name: "joint",
-        value: joint.0 as f64,
-        reason: "joint force elements need a revolute or prismatic joint",
-    })
+    kin.joint_coordinate(joint)?
+        .ok_or_else(|| Error::InvalidParameter {
+            context: format!("joint `{}`", kin.model.joints[joint.0].joint.name),
+            name: "joint",
+            value: joint.0 as f64,
+            reason: "joint force elements need a revolute or prismatic joint",
+        })
 }
 
 impl ForceElement for SpringDamper {
-    fn accumulate(&self, kin: &Kinematics<'_>, forces: &mut ForceAccumulator<'_>) -> Result<(), Error> {
+    fn accumulate(
+        &self,
+        kin: &Kinematics<'_>,
+        forces: &mut ForceAccumulator<'_>,
+    ) -> Result<(), Error> {
         let s = joint_sample(kin, self.joint)?;
         let f = -self.stiffness * (s.position - self.rest) - self.damping * s.velocity;
         forces.add_joint_force(self.joint, f)

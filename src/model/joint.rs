@@ -234,12 +234,20 @@ impl Joint {
 
     /// Entries of q this joint contributes (0 when prescribed).
     pub fn nq(&self) -> usize {
-        if self.is_prescribed() { 0 } else { self.kind.nq() }
+        if self.is_prescribed() {
+            0
+        } else {
+            self.kind.nq()
+        }
     }
 
     /// Generalized speeds this joint contributes (0 when prescribed).
     pub fn nu(&self) -> usize {
-        if self.is_prescribed() { 0 } else { self.kind.nu() }
+        if self.is_prescribed() {
+            0
+        } else {
+            self.kind.nu()
+        }
     }
 
     /// Short names of the joint's coordinates and speeds, for labels.

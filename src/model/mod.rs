@@ -111,7 +111,10 @@ impl Model {
 
     /// The body named `name`, if any.
     pub fn body_id(&self, name: &str) -> Option<BodyId> {
-        self.bodies.iter().position(|b| b.name() == name).map(BodyId)
+        self.bodies
+            .iter()
+            .position(|b| b.name() == name)
+            .map(BodyId)
     }
 
     /// Range of body `id`'s joint coordinates in q (empty when prescribed or fixed).
@@ -129,7 +132,10 @@ impl Model {
         self.speed_names
             .get(r)
             .map(String::as_str)
-            .ok_or(Error::UnknownSpeed { index: r, nu: self.nu })
+            .ok_or(Error::UnknownSpeed {
+                index: r,
+                nu: self.nu,
+            })
     }
 
     /// The body whose joint owns generalized speed `r`.
@@ -137,7 +143,10 @@ impl Model {
         self.speed_body
             .get(r)
             .map(|&b| BodyId(b))
-            .ok_or(Error::UnknownSpeed { index: r, nu: self.nu })
+            .ok_or(Error::UnknownSpeed {
+                index: r,
+                nu: self.nu,
+            })
     }
 
     /// The force elements acting on the model.
@@ -215,7 +224,10 @@ impl Model {
         if r < self.nu {
             Ok(())
         } else {
-            Err(Error::UnknownSpeed { index: r, nu: self.nu })
+            Err(Error::UnknownSpeed {
+                index: r,
+                nu: self.nu,
+            })
         }
     }
 }
@@ -334,7 +346,11 @@ impl ModelBuilder {
         let data = JointData {
             parent,
             axis,
-            parent_rotation: *joint.parent_placement.rotation.to_rotation_matrix().matrix(),
+            parent_rotation: *joint
+                .parent_placement
+                .rotation
+                .to_rotation_matrix()
+                .matrix(),
             parent_translation: joint.parent_placement.translation.vector,
             child_rotation: *joint.child_placement.rotation.to_rotation_matrix().matrix(),
             child_translation: joint.child_placement.translation.vector,

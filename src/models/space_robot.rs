@@ -151,7 +151,10 @@ impl SpaceRobot {
             satellite,
             Joint::revolute("yellow hinge", Vector3::y())
                 .with_parent_placement(Isometry3::translation(l / 2.0, 0.0, 0.0))
-                .prescribed(Sinusoid::new(params.yellow_amplitude, params.yellow_frequency)),
+                .prescribed(Sinusoid::new(
+                    params.yellow_amplitude,
+                    params.yellow_frequency,
+                )),
         )?;
         let green = Body::slender_rod("green arm", m / 4.0, l, Vector3::x())?
             .with_center_of_mass(Vector3::new(l / 2.0, 0.0, 0.0))?;
@@ -261,5 +264,219 @@ impl Scenario {
         let mut y = self.initial_q();
         y.extend(self.initial_u());
         y
+    }
+}
+
+/// The integration method of a [`SpaceRobot::simulate`] run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Method {
+    /// Adaptive Dormand–Prince 5(4) with these tolerances.
+    Rk45 {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance (every component).
+        atol: f64,
+    },
+    /// Classical fixed-step RK4 with at most this step, s.
+    Rk4 {
+        /// Step size, s.
+        dt: f64,
+    },
+}
+
+/// Options of a [`SpaceRobot::simulate`] run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimulationOptions {
+    /// Integration method. Default: RK45 at the seed's tolerances (1e-8, 1e-10).
+    pub method: Method,
+    /// End time, s. Default 300.
+    pub t_end: f64,
+    /// Spacing of the output samples, s (from the dense output: it does not
+    /// change the steps). Default 0.5.
+    pub output_dt: f64,
+}
+
+impl Default for SimulationOptions {
+    fn default() -> Self {
+        let s = Scenario::seed();
+        SimulationOptions {
+            method: Method::Rk45 {
+                rtol: s.rtol,
+                atol: s.atol,
+            },
+            t_end: s.t_end,
+            output_dt: 0.5,
+        }
+    }
+}
+
+/// The state and diagnostics at one output time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time, s.
+    pub t: f64,
+    /// Satellite centre of mass, m, E components.
+    pub position: Vector3<f64>,
+    /// Satellite orientation (B to E), unit quaternion.
+    pub orientation: UnitQuaternion<f64>,
+    /// Body-fixed 1-2-3 Euler angles (φ, θ, ψ) of the orientation, rad.
+    pub euler_123: (f64, f64, f64),
+    /// Satellite centre-of-mass velocity, m/s, E components (u1..u3).
+    pub velocity: Vector3<f64>,
+    /// Satellite angular velocity, rad/s, B components (u4..u6).
+    pub angular_velocity: Vector3<f64>,
+    /// Yellow arm angle θy, rad.
+    pub theta_y: f64,
+    /// Green arm angle θz, rad.
+    pub theta_z: f64,
+    /// Total linear momentum, kg m/s, E components.
+    pub linear_momentum: Vector3<f64>,
+    /// Total angular momentum about the system centre of mass, kg m²/s, E
+    /// components.
+    pub angular_momentum: Vector3<f64>,
+    /// Kinetic energy, J.
+    pub kinetic_energy: f64,
+    /// System centre of mass, m, E components.
+    pub system_center_of_mass: Vector3<f64>,
+}
+
+/// The result of [`SpaceRobot::simulate`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// Samples at t = 0, output_dt, 2 output_dt, ..., t_end.
+    pub samples: Vec<Sample>,
+    /// The integrator's work counters.
+    pub stats: crate::ode::Stats,
+}
+
+impl Trajectory {
+    /// Largest relative drift `max_t |X(t) − X(0)| / |X(0)|` of the angular
+    /// momentum about the system centre of mass.
+    pub fn angular_momentum_drift(&self) -> f64 {
+        self.drift(|s| s.angular_momentum)
+    }
+
+    /// Largest relative drift of the total linear momentum.
+    pub fn linear_momentum_drift(&self) -> f64 {
+        self.drift(|s| s.linear_momentum)
+    }
+
+    fn drift(&self, f: impl Fn(&Sample) -> Vector3<f64>) -> f64 {
+        let Some(first) = self.samples.first() else {
+            return 0.0;
+        };
+        let x0 = f(first);
+        let scale = x0.norm();
+        self.samples
+            .iter()
+            .map(|s| (f(s) - x0).norm() / scale)
+            .fold(0.0, f64::max)
+    }
+}
+
+fn project_quaternion(q: &mut [f64]) {
+    let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+    q.iter_mut().for_each(|x| *x /= n);
+}
+
+impl SpaceRobot {
+    /// Integrates `scenario` with `options`; see [`simulate_with_progress`](Self::simulate_with_progress).
+    pub fn simulate(
+        &self,
+        scenario: &Scenario,
+        options: &SimulationOptions,
+    ) -> Result<Trajectory, Error> {
+        self.simulate_with_progress(scenario, options, &mut |_| {})
+    }
+
+    /// Integrates `scenario` from its start to `options.t_end`, sampling every
+    /// `options.output_dt` from the dense output, and calls `progress` with
+    /// the fraction of the span done after each step.
+    pub fn simulate_with_progress(
+        &self,
+        scenario: &Scenario,
+        options: &SimulationOptions,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<Trajectory, Error> {
+        use crate::ode::{
+            Integrator, Output, PostStep, Rk4, Rk4Step, Rk45, Rk45Options, Tolerances,
+        };
+        use crate::system::MultibodySystem;
+
+        let mut system = MultibodySystem::new(&self.model);
+        let y0 = scenario.initial_state();
+        let (t0, t_end) = (scenario.t_start, options.t_end);
+        let span = t_end - t0;
+        let q_at = 3; // the satellite quaternion's place in y
+        let mut integrator = Integrator::new()
+            .output(Output::Interval(options.output_dt))
+            .max_steps(10_000_000)
+            .post_step(|t, y: &mut [f64]| {
+                progress(((t - t0) / span).clamp(0.0, 1.0));
+                // Renormalize the quaternion after every step. The right-hand
+                // side depends on q only through q/|q|, so f at the projected
+                // state equals the cached FSAL derivative to round-off: no
+                // re-evaluation is needed (hence `Continue`, not `Modified`).
+                project_quaternion(&mut y[q_at..q_at + 4]);
+                Ok(PostStep::Continue)
+            });
+        let dim = y0.len();
+        let solution = match options.method {
+            Method::Rk45 { rtol, atol } => {
+                let opts = Rk45Options {
+                    tol: Tolerances {
+                        rtol,
+                        atol: atol.into(),
+                    },
+                    ..Rk45Options::default()
+                };
+                integrator.run(&mut system, &mut Rk45::new(dim, opts)?, t0, &y0, t_end)?
+            }
+            Method::Rk4 { dt } => integrator.run(
+                &mut system,
+                &mut Rk4::new(dim, Rk4Step::Size(dt))?,
+                t0,
+                &y0,
+                t_end,
+            )?,
+        };
+        drop(integrator);
+        let mut samples = Vec::with_capacity(solution.len());
+        for (t, y) in solution.iter() {
+            samples.push(self.sample(&mut system, t, y)?);
+        }
+        Ok(Trajectory {
+            samples,
+            stats: solution.stats,
+        })
+    }
+
+    /// The state and diagnostics at `(t, y)`.
+    pub fn sample(
+        &self,
+        system: &mut crate::system::MultibodySystem<'_>,
+        t: f64,
+        y: &[f64],
+    ) -> Result<Sample, Error> {
+        let kin = system.kinematics(t, y)?;
+        let sat = self.satellite;
+        let orientation = kin.orientation(sat)?;
+        let angle = |b: BodyId| -> Result<f64, Error> {
+            Ok(kin.joint_coordinate(b)?.map_or(0.0, |s| s.position))
+        };
+        Ok(Sample {
+            t,
+            position: kin.center_of_mass(sat)?,
+            orientation,
+            euler_123: crate::attitude::euler_123_from_rotation(&orientation.to_rotation_matrix()),
+            velocity: Vector3::new(y[7], y[8], y[9]),
+            angular_velocity: Vector3::new(y[10], y[11], y[12]),
+            theta_y: angle(self.yellow_arm)?,
+            theta_z: angle(self.green_arm)?,
+            linear_momentum: kin.linear_momentum(),
+            angular_momentum: kin.angular_momentum_about_center_of_mass(),
+            kinetic_energy: kin.kinetic_energy(),
+            system_center_of_mass: kin.system_center_of_mass(),
+        })
     }
 }

@@ -1,0 +1,243 @@
+//! The classical fixed-step fourth-order Runge–Kutta method.
+
+use super::{OdeSystem, Stats, Stepper, eval_checked};
+use crate::Error;
+
+/// How [`Rk4`] chooses its fixed step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Rk4Step {
+    /// At most this step size (> 0): the span is cut into
+    /// n = ⌈|t_end − t0| / h⌉ equal steps, so the last one lands on `t_end`
+    /// (a quotient within 1e-9 of an integer counts as that integer, so that
+    /// h = 0.1 on [0, 1] gives 10 steps, not 11).
+    Size(f64),
+    /// This number of equal steps (> 0) over the span.
+    Steps(usize),
+}
+
+/// Classical Runge–Kutta method of order 4 with fixed, equal steps:
+///
+/// k₁ = f(t, y), k₂ = f(t + h/2, y + h/2 k₁), k₃ = f(t + h/2, y + h/2 k₂),
+/// k₄ = f(t + h, y + h k₃), y_new = y + h/6 (k₁ + 2k₂ + 2k₃ + k₄).
+///
+/// f(t_new, y_new) is evaluated at the end of each step and reused as the
+/// next k₁, so a step costs 4 evaluations; it also gives the dense output, the
+/// cubic Hermite interpolant through (y, f) at both ends of the step (third
+/// order). There is no error control: a non-finite stage is an
+/// [`Error::NonFiniteDerivative`] at once.
+#[derive(Debug, Clone)]
+pub struct Rk4 {
+    dim: usize,
+    spec: Rk4Step,
+    /// Signed step size, set by `init`.
+    h: f64,
+    /// f at the current state (the next step's k₁).
+    f: Vec<f64>,
+    k2: Vec<f64>,
+    k3: Vec<f64>,
+    k4: Vec<f64>,
+    y_stage: Vec<f64>,
+    /// Hermite data of the last step: states and derivatives at both ends.
+    y_old: Vec<f64>,
+    f_old: Vec<f64>,
+    y_end: Vec<f64>,
+    f_end: Vec<f64>,
+    t_old: f64,
+    h_last: f64,
+    f_valid: bool,
+    initialized: bool,
+}
+
+impl Rk4 {
+    /// Creates a stepper for states of `dim` components.
+    ///
+    /// # Errors
+    /// [`Error::InvalidStepSize`] for a step size that is not finite and
+    /// positive, or zero steps.
+    pub fn new(dim: usize, step: Rk4Step) -> Result<Self, Error> {
+        match step {
+            Rk4Step::Size(h) if !(h.is_finite() && h > 0.0) => {
+                return Err(Error::InvalidStepSize {
+                    name: "h",
+                    value: h,
+                });
+            }
+            Rk4Step::Steps(0) => {
+                return Err(Error::InvalidStepSize {
+                    name: "steps",
+                    value: 0.0,
+                });
+            }
+            _ => {}
+        }
+        let z = || vec![0.0; dim];
+        Ok(Self {
+            dim,
+            spec: step,
+            h: 0.0,
+            f: z(),
+            k2: z(),
+            k3: z(),
+            k4: z(),
+            y_stage: z(),
+            y_old: z(),
+            f_old: z(),
+            y_end: z(),
+            f_end: z(),
+            t_old: 0.0,
+            h_last: 0.0,
+            f_valid: false,
+            initialized: false,
+        })
+    }
+
+    /// Signed step size chosen for the current span (0 before
+    /// [`Stepper::init`]).
+    pub fn step_size(&self) -> f64 {
+        self.h
+    }
+
+    fn check_len(&self, what: &'static str, len: usize) -> Result<(), Error> {
+        if len != self.dim {
+            return Err(Error::StateLength {
+                what,
+                expected: self.dim,
+                found: len,
+            });
+        }
+        Ok(())
+    }
+
+    fn eval<S: OdeSystem + ?Sized>(
+        sys: &mut S,
+        t: f64,
+        y: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), Error> {
+        match eval_checked(sys, t, y, out)? {
+            None => Ok(()),
+            Some((index, value)) => Err(Error::NonFiniteDerivative { t, index, value }),
+        }
+    }
+}
+
+impl Stepper for Rk4 {
+    fn init<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        y0: &[f64],
+        t_end: f64,
+    ) -> Result<(), Error> {
+        self.check_len("y0", y0.len())?;
+        let span = t_end - t0;
+        let n = match self.spec {
+            Rk4Step::Steps(n) => n as f64,
+            Rk4Step::Size(h) => {
+                let q = span.abs() / h;
+                let n = if (q - q.round()).abs() <= 1e-9 * q.max(1.0) {
+                    q.round()
+                } else {
+                    q.ceil()
+                };
+                n.max(1.0)
+            }
+        };
+        self.h = span / n;
+        Self::eval(sys, t0, y0, &mut self.f)?;
+        self.f_valid = true;
+        self.y_old.copy_from_slice(y0);
+        self.y_end.copy_from_slice(y0);
+        self.t_old = t0;
+        self.h_last = 0.0;
+        self.initialized = true;
+        Ok(())
+    }
+
+    fn step<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        y: &mut [f64],
+        t_end: f64,
+        _stats: &mut Stats,
+    ) -> Result<f64, Error> {
+        self.check_len("y", y.len())?;
+        if !self.initialized {
+            self.init(sys, t, y, t_end)?;
+        }
+        if !self.f_valid {
+            Self::eval(sys, t, y, &mut self.f)?;
+            self.f_valid = true;
+        }
+        let r = t_end - t;
+        if r == 0.0 {
+            return Ok(t);
+        }
+        // The last of the equal steps takes the exact remainder (the
+        // accumulated t differs from t0 + k h by round-off only).
+        let (h, t_new) = if self.h == 0.0 || r.abs() < 1.5 * self.h.abs() {
+            (r, t_end)
+        } else {
+            (self.h, t + self.h)
+        };
+        let th = t + 0.5 * h;
+        let axpy = |out: &mut [f64], y: &[f64], a: f64, k: &[f64]| {
+            for ((o, y), k) in out.iter_mut().zip(y).zip(k) {
+                *o = y + a * k;
+            }
+        };
+        axpy(&mut self.y_stage, y, 0.5 * h, &self.f);
+        Self::eval(sys, th, &self.y_stage, &mut self.k2)?;
+        axpy(&mut self.y_stage, y, 0.5 * h, &self.k2);
+        Self::eval(sys, th, &self.y_stage, &mut self.k3)?;
+        axpy(&mut self.y_stage, y, h, &self.k3);
+        Self::eval(sys, t_new, &self.y_stage, &mut self.k4)?;
+        self.y_old.copy_from_slice(y);
+        self.f_old.copy_from_slice(&self.f);
+        for (i, yi) in y.iter_mut().enumerate() {
+            *yi += h / 6.0 * (self.f[i] + 2.0 * self.k2[i] + 2.0 * self.k3[i] + self.k4[i]);
+        }
+        Self::eval(sys, t_new, y, &mut self.f)?;
+        self.y_end.copy_from_slice(y);
+        self.f_end.copy_from_slice(&self.f);
+        self.t_old = t;
+        self.h_last = h;
+        Ok(t_new)
+    }
+
+    fn dense_output(&self, t: f64, out: &mut [f64]) -> Result<(), Error> {
+        self.check_len("dense output", out.len())?;
+        if self.h_last == 0.0 {
+            out.copy_from_slice(&self.y_end);
+            return Ok(());
+        }
+        let h = self.h_last;
+        let s = (t - self.t_old) / h;
+        let s1 = s - 1.0;
+        // Cubic Hermite basis functions.
+        let h00 = (1.0 + 2.0 * s) * s1 * s1;
+        let h10 = s * s1 * s1;
+        let h01 = s * s * (3.0 - 2.0 * s);
+        let h11 = s * s * s1;
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = h00 * self.y_old[i]
+                + h10 * h * self.f_old[i]
+                + h01 * self.y_end[i]
+                + h11 * h * self.f_end[i];
+        }
+        Ok(())
+    }
+
+    fn state_modified<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        y: &[f64],
+    ) -> Result<(), Error> {
+        self.check_len("y", y.len())?;
+        Self::eval(sys, t, y, &mut self.f)?;
+        self.f_valid = true;
+        Ok(())
+    }
+}

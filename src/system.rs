@@ -1,0 +1,89 @@
+//! The adapter from a multibody [`Model`] to the ODE layer.
+//!
+//! The state is `y = (q, u)`, of length `nq + nu`, and its derivative
+//! `(dq/dt, du/dt)`: the kinematic differential equations and Kane's
+//! dynamical equations. The ODE layer knows nothing of bodies.
+
+use crate::error::Error;
+use crate::kane::Dynamics;
+use crate::kinematics::Kinematics;
+use crate::model::{Model, check_len};
+use crate::ode::OdeSystem;
+use crate::workspace::Workspace;
+
+/// A [`Model`] with its own [`Workspace`], as a first-order system
+/// `dy/dt = f(t, y)`, `y = (q, u)`. Evaluating it allocates nothing.
+///
+/// ```
+/// use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
+/// use kane::ode::OdeSystem;
+/// use kane::MultibodySystem;
+/// let robot = SpaceRobot::new(&SpaceRobotParams::default())?;
+/// let mut system = MultibodySystem::new(robot.model());
+/// let y = Scenario::seed().initial_state();
+/// let mut dydt = vec![0.0; system.dim()];
+/// system.rhs(0.0, &y, &mut dydt)?;
+/// // dx/dt = u1: the satellite's velocity.
+/// assert_eq!(dydt[0], 2.0);
+/// # Ok::<(), kane::Error>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct MultibodySystem<'m> {
+    model: &'m Model,
+    ws: Workspace,
+}
+
+impl<'m> MultibodySystem<'m> {
+    /// The system of `model`, with a workspace sized for it.
+    pub fn new(model: &'m Model) -> MultibodySystem<'m> {
+        MultibodySystem {
+            model,
+            ws: Workspace::new(model),
+        }
+    }
+
+    /// The model.
+    pub fn model(&self) -> &'m Model {
+        self.model
+    }
+
+    /// Splits a state `y` into `(q, u)`.
+    pub fn split<'y>(&self, y: &'y [f64]) -> Result<(&'y [f64], &'y [f64]), Error> {
+        check_len("y", self.model.nq() + self.model.nu(), y.len())?;
+        Ok(y.split_at(self.model.nq()))
+    }
+
+    /// Normalizes the quaternions of a state `y` in place: the projection to
+    /// apply after each accepted step, which keeps them unit to round-off.
+    pub fn project(&self, y: &mut [f64]) -> Result<(), Error> {
+        check_len("y", self.model.nq() + self.model.nu(), y.len())?;
+        self.model.normalize_quaternions(&mut y[..self.model.nq()])
+    }
+
+    /// The kinematics (and diagnostics) at `(t, y)`.
+    pub fn kinematics(&mut self, t: f64, y: &[f64]) -> Result<Kinematics<'_>, Error> {
+        let (q, u) = self.split(y)?;
+        self.model.kinematics(&mut self.ws, t, q, u)
+    }
+
+    /// The full dynamics at `(t, y)`: mass matrix, generalized forces,
+    /// accelerations.
+    pub fn dynamics(&mut self, t: f64, y: &[f64]) -> Result<Dynamics<'_>, Error> {
+        let (q, u) = self.split(y)?;
+        self.model.dynamics(&mut self.ws, t, q, u)
+    }
+}
+
+impl OdeSystem for MultibodySystem<'_> {
+    fn dim(&self) -> usize {
+        self.model.nq() + self.model.nu()
+    }
+
+    fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), Error> {
+        let (q, u) = self.split(y)?;
+        check_len("dy/dt", y.len(), dydt.len())?;
+        let (qdot, udot) = dydt.split_at_mut(self.model.nq());
+        self.model
+            .state_derivative(&mut self.ws, t, q, u, qdot, udot)
+    }
+}
