@@ -63,6 +63,24 @@ fn bench(c: &mut Criterion) {
             BatchSize::SmallInput,
         )
     });
+    // The same stepper marching along the orbit, warm in cache: the mean
+    // cost per accepted step, rejected attempts (~6 % here) included; the
+    // rare restart at t = T is part of the mean (1 in ~340 steps).
+    let mut st = stepper.clone();
+    let (mut t_run, mut y_run) = (t, y);
+    let mut stats_run = Stats::default();
+    c.bench_function("rk45_step_arenstorf_marching", |b| {
+        b.iter(|| {
+            if t_run == T {
+                st.init(&mut sys, 0.0, &Y0, T).unwrap();
+                (t_run, y_run) = (0.0, Y0);
+            }
+            t_run = st
+                .step(&mut sys, t_run, &mut y_run, T, &mut stats_run)
+                .unwrap();
+            black_box(t_run)
+        })
+    });
     // For reference: one right-hand side evaluation.
     let mut d = [0.0; 4];
     c.bench_function("arenstorf_rhs", |b| {

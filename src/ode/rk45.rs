@@ -206,7 +206,8 @@ impl Default for PiController {
 ///
 /// Defaults: tolerances of [`Tolerances::default`] (rtol 1e-3, atol 1e-6),
 /// automatic initial step (Hairer's heuristic), `h_min = 0` (only the
-/// round-off floor 10·eps·|t| applies), `h_max = ∞` (as SciPy), the DOPRI5
+/// round-off floor 10·eps·|t| applies), `h_max = ∞` (as SciPy; MATLAB's
+/// `ode45` uses a tenth of the span, set `h_max` for that), the DOPRI5
 /// controller of [`PiController::default`]. The maximum number of steps is
 /// a setting of the driver, [`Integrator::max_steps`](super::Integrator::max_steps).
 #[derive(Debug, Clone, PartialEq)]
@@ -246,9 +247,10 @@ impl Default for Rk45Options {
 /// difference to the embedded fourth-order one estimates the local error,
 /// measured in the norm of [`Tolerances`]. Step sizes follow the
 /// [`PiController`]. A stage that is NaN or infinite rejects the trial step
-/// and shrinks h by 4 (after 12 such retries in a row the integration fails
-/// with [`Error::NonFiniteDerivative`]), so a bad trial never reaches the
-/// solution.
+/// and shrinks h by 4 (after 12 such retries in a row, or when h would fall
+/// below the minimum because of them, the integration fails with
+/// [`Error::NonFiniteDerivative`] at the time of the bad stage), so a bad
+/// trial never reaches the solution.
 ///
 /// The initial step, unless given, is Hairer's heuristic (*Solving ODEs I*,
 /// §II.4): h₀ = 0.01 ‖y₀‖/‖f₀‖, one explicit Euler probe to estimate the

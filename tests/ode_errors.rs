@@ -1,0 +1,568 @@
+//! Every bad input and failure mode gives a typed error (no panic, no endless
+//! loop).
+
+use kane::Error;
+use kane::ode::{
+    AbsTol, Event, FnSystem, Integrator, OdeSystem, Output, PiController, PostStep, Rk4, Rk4Step,
+    Rk45, Rk45Options, Stats, Stepper, Tolerances,
+};
+
+fn decay() -> FnSystem<impl FnMut(f64, &[f64], &mut [f64])> {
+    FnSystem::new(1, |_t: f64, y: &[f64], d: &mut [f64]| d[0] = -y[0])
+}
+
+fn with_tol(rtol: f64, atol: AbsTol) -> Result<Rk45, Error> {
+    Rk45::new(
+        2,
+        Rk45Options {
+            tol: Tolerances { rtol, atol },
+            ..Default::default()
+        },
+    )
+}
+
+#[test]
+fn non_positive_or_non_finite_tolerances() {
+    for rtol in [0.0, -1e-6, f64::NAN, f64::INFINITY] {
+        let err = with_tol(rtol, 1e-6.into()).unwrap_err();
+        assert!(
+            matches!(err, Error::InvalidTolerance { name: "rtol", index: 0, value } if value.to_bits() == rtol.to_bits()),
+            "{err:?}"
+        );
+    }
+    for atol in [0.0, -1.0, f64::NAN] {
+        let err = with_tol(1e-3, atol.into()).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                Error::InvalidTolerance {
+                    name: "atol",
+                    index: 0,
+                    ..
+                }
+            ),
+            "{err:?}"
+        );
+    }
+    // Per component: the bad component is named.
+    let err = with_tol(1e-3, vec![1e-6, f64::INFINITY].into()).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            Error::InvalidTolerance {
+                name: "atol",
+                index: 1,
+                ..
+            }
+        ),
+        "{err:?}"
+    );
+    let err = with_tol(1e-3, vec![1e-6; 3].into()).unwrap_err();
+    assert_eq!(
+        err,
+        Error::StateLength {
+            what: "atol",
+            expected: 2,
+            found: 3
+        }
+    );
+    assert!(with_tol(1e-3, vec![1e-6, 1e-9].into()).is_ok());
+}
+
+#[test]
+fn bad_step_sizes_and_bounds() {
+    let make = |o: Rk45Options| Rk45::new(1, o).unwrap_err();
+    for h in [0.0, -0.1, f64::NAN, f64::INFINITY] {
+        let err = make(Rk45Options {
+            h_init: Some(h),
+            ..Default::default()
+        });
+        assert!(
+            matches!(err, Error::InvalidStepSize { name: "h_init", .. }),
+            "{err:?}"
+        );
+    }
+    for h in [0.0, -1.0, f64::NAN] {
+        let err = make(Rk45Options {
+            h_max: h,
+            ..Default::default()
+        });
+        assert!(
+            matches!(err, Error::InvalidStepSize { name: "h_max", .. }),
+            "{err:?}"
+        );
+    }
+    for h in [-1e-9, f64::NAN, f64::INFINITY] {
+        let err = make(Rk45Options {
+            h_min: h,
+            ..Default::default()
+        });
+        assert!(
+            matches!(err, Error::InvalidStepSize { name: "h_min", .. }),
+            "{err:?}"
+        );
+    }
+    let err = make(Rk45Options {
+        h_min: 0.1,
+        h_max: 0.01,
+        ..Default::default()
+    });
+    assert_eq!(
+        err,
+        Error::StepBounds {
+            h_min: 0.1,
+            h_max: 0.01
+        }
+    );
+    for h in [0.0, -0.1, f64::NAN] {
+        let err = Rk4::new(1, Rk4Step::Size(h)).unwrap_err();
+        assert!(
+            matches!(err, Error::InvalidStepSize { name: "h", .. }),
+            "{err:?}"
+        );
+    }
+    let err = Rk4::new(1, Rk4Step::Steps(0)).unwrap_err();
+    assert!(
+        matches!(err, Error::InvalidStepSize { name: "steps", .. }),
+        "{err:?}"
+    );
+}
+
+#[test]
+fn controller_parameters_out_of_range() {
+    let bad = [
+        PiController {
+            safety: 1.5,
+            ..Default::default()
+        },
+        PiController {
+            fac_min: 0.0,
+            ..Default::default()
+        },
+        PiController {
+            fac_max: 0.5,
+            ..Default::default()
+        },
+        PiController {
+            beta: 0.3,
+            ..Default::default()
+        },
+    ];
+    for controller in bad {
+        let err = Rk45::new(
+            1,
+            Rk45Options {
+                controller,
+                ..Default::default()
+            },
+        )
+        .unwrap_err();
+        assert!(matches!(err, Error::InvalidParameter { .. }), "{err:?}");
+    }
+}
+
+#[test]
+fn non_finite_span_or_initial_state() {
+    let mut st = Rk45::new(1, Rk45Options::default()).unwrap();
+    let err = Integrator::new()
+        .run(&mut decay(), &mut st, 0.0, &[1.0], f64::NAN)
+        .unwrap_err();
+    assert!(matches!(err, Error::InvalidSpan { t0: 0.0, .. }), "{err:?}");
+    let err = Integrator::new()
+        .run(&mut decay(), &mut st, 0.0, &[f64::INFINITY], 1.0)
+        .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            Error::NonFiniteState {
+                what: "y0",
+                index: 0,
+                ..
+            }
+        ),
+        "{err:?}"
+    );
+}
+
+#[test]
+fn wrong_state_length() {
+    let mut st = Rk45::new(1, Rk45Options::default()).unwrap();
+    let err = Integrator::new()
+        .run(&mut decay(), &mut st, 0.0, &[1.0, 2.0], 1.0)
+        .unwrap_err();
+    assert_eq!(
+        err,
+        Error::StateLength {
+            what: "y0",
+            expected: 1,
+            found: 2
+        }
+    );
+    // A stepper sized for another dimension than the system.
+    let mut sys2 = FnSystem::new(2, |_t: f64, y: &[f64], d: &mut [f64]| d.copy_from_slice(y));
+    for err in [
+        Integrator::new()
+            .run(&mut sys2, &mut st, 0.0, &[1.0, 2.0], 1.0)
+            .unwrap_err(),
+        Integrator::new()
+            .run(
+                &mut sys2,
+                &mut Rk4::new(1, Rk4Step::Steps(4)).unwrap(),
+                0.0,
+                &[1.0, 2.0],
+                1.0,
+            )
+            .unwrap_err(),
+    ] {
+        assert!(
+            matches!(
+                err,
+                Error::StateLength {
+                    expected: 1,
+                    found: 2,
+                    ..
+                }
+            ),
+            "{err:?}"
+        );
+    }
+}
+
+#[test]
+fn nan_derivative_at_the_initial_state_reports_t0() {
+    let mut sys = FnSystem::new(1, |_t: f64, _y: &[f64], d: &mut [f64]| d[0] = f64::NAN);
+    let mut st = Rk45::new(1, Rk45Options::default()).unwrap();
+    let err = Integrator::new()
+        .run(&mut sys, &mut st, 0.25, &[1.0], 1.0)
+        .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            Error::NonFiniteDerivative {
+                t: 0.25,
+                index: 0,
+                ..
+            }
+        ),
+        "{err:?}"
+    );
+    let mut st = Rk4::new(1, Rk4Step::Steps(3)).unwrap();
+    let err = Integrator::new()
+        .run(&mut sys, &mut st, 0.25, &[1.0], 1.0)
+        .unwrap_err();
+    assert!(
+        matches!(err, Error::NonFiniteDerivative { t: 0.25, .. }),
+        "{err:?}"
+    );
+}
+
+#[test]
+fn derivative_that_stays_nan_errors_out_with_its_time() {
+    // f is NaN for every t > 1: no step size helps past t = 1.
+    let mut sys = FnSystem::new(1, |t: f64, y: &[f64], d: &mut [f64]| {
+        d[0] = if t > 1.0 { f64::INFINITY } else { -y[0] };
+    });
+    let mut st = Rk45::new(1, Rk45Options::default()).unwrap();
+    let err = Integrator::new()
+        .run(&mut sys, &mut st, 0.0, &[1.0], 2.0)
+        .unwrap_err();
+    let Error::NonFiniteDerivative { t, index: 0, value } = err else {
+        panic!("{err:?}");
+    };
+    assert!(t > 1.0 && t <= 2.0, "t = {t}");
+    assert_eq!(value, f64::INFINITY);
+}
+
+#[test]
+fn step_size_below_h_min() {
+    // y' = y², y(0) = 1: y = 1/(1 - t) blows up at t = 1, so the controller's
+    // steps shrink like (1 - t) and soon fall under h_min = 1e-6.
+    let mut sys = FnSystem::new(1, |_t: f64, y: &[f64], d: &mut [f64]| d[0] = y[0] * y[0]);
+    let opts = Rk45Options {
+        h_min: 1e-6,
+        ..Default::default()
+    };
+    let err = Integrator::new()
+        .run(&mut sys, &mut Rk45::new(1, opts).unwrap(), 0.0, &[1.0], 2.0)
+        .unwrap_err();
+    let Error::StepSizeTooSmall { t, h, h_min } = err else {
+        panic!("{err:?}");
+    };
+    assert_eq!(h_min, 1e-6);
+    assert!(h.abs() < 1e-6 && h > 0.0);
+    assert!(t < 1.0 && t > 0.99, "t = {t}");
+}
+
+#[test]
+fn step_size_underflow_without_h_min() {
+    // The same blow-up with the default h_min = 0: the round-off floor
+    // 10·eps·|t| (≈ 2.2e-15 near t = 1) stops it, before y (~1e15 there)
+    // overflows.
+    let mut sys = FnSystem::new(1, |_t: f64, y: &[f64], d: &mut [f64]| d[0] = y[0] * y[0]);
+    let err = Integrator::new()
+        .run(
+            &mut sys,
+            &mut Rk45::new(1, Rk45Options::default()).unwrap(),
+            0.0,
+            &[1.0],
+            2.0,
+        )
+        .unwrap_err();
+    let Error::StepSizeTooSmall { t, h, h_min } = err else {
+        panic!("{err:?}");
+    };
+    assert_eq!(h_min, 10.0 * f64::EPSILON * t);
+    assert!(h.abs() < h_min);
+    // The numerical solution blows up where the exact one does, up to the
+    // global error in the blow-up time, of the order of rtol = 1e-3.
+    assert!(t < 1.0 && 1.0 - t < 1e-3, "t = {t}");
+}
+
+#[test]
+fn too_many_steps() {
+    let mut st = Rk45::new(1, Rk45Options::default()).unwrap();
+    let err = Integrator::new()
+        .max_steps(10)
+        .run(&mut decay(), &mut st, 0.0, &[1.0], 1e4)
+        .unwrap_err();
+    let Error::TooManySteps { t, max_steps: 10 } = err else {
+        panic!("{err:?}");
+    };
+    assert!(t > 0.0 && t < 1e4);
+}
+
+#[test]
+fn output_times_outside_the_span() {
+    let mut st = Rk45::new(1, Rk45Options::default()).unwrap();
+    let mut run = |times: Vec<f64>, t_end: f64| {
+        Integrator::new()
+            .output(Output::Times(times))
+            .run(&mut decay(), &mut st, 0.0, &[1.0], t_end)
+            .unwrap_err()
+    };
+    assert_eq!(
+        run(vec![-0.1, 0.5], 1.0),
+        Error::OutputTimeOutsideSpan {
+            index: 0,
+            time: -0.1,
+            t0: 0.0,
+            t_end: 1.0
+        }
+    );
+    assert!(matches!(
+        run(vec![0.5, 1.5], 1.0),
+        Error::OutputTimeOutsideSpan { index: 1, .. }
+    ));
+    // Backwards: the span is [-1, 0].
+    assert!(matches!(
+        run(vec![-0.5, 0.5], -1.0),
+        Error::OutputTimeOutsideSpan { index: 1, .. }
+    ));
+    assert!(matches!(
+        run(vec![f64::NAN], 1.0),
+        Error::OutputTimeOutsideSpan { index: 0, .. }
+    ));
+}
+
+#[test]
+fn output_times_not_monotonic() {
+    let mut st = Rk45::new(1, Rk45Options::default()).unwrap();
+    let mut run = |times: Vec<f64>, t_end: f64| {
+        Integrator::new()
+            .output(Output::Times(times))
+            .run(&mut decay(), &mut st, 0.0, &[1.0], t_end)
+            .unwrap_err()
+    };
+    assert_eq!(
+        run(vec![0.2, 0.6, 0.4], 1.0),
+        Error::OutputTimesNotMonotonic {
+            index: 2,
+            time: 0.4,
+            previous: 0.6
+        }
+    );
+    // A repeated time is not strictly monotonic.
+    assert!(matches!(
+        run(vec![0.2, 0.2], 1.0),
+        Error::OutputTimesNotMonotonic { index: 1, .. }
+    ));
+    // Increasing times for a backward integration.
+    assert!(matches!(
+        run(vec![-0.8, -0.2], -1.0),
+        Error::OutputTimesNotMonotonic { index: 1, .. }
+    ));
+}
+
+#[test]
+fn bad_output_interval() {
+    for dt in [0.0, -0.1, f64::NAN] {
+        let err = Integrator::new()
+            .output(Output::Interval(dt))
+            .run(
+                &mut decay(),
+                &mut Rk45::new(1, Rk45Options::default()).unwrap(),
+                0.0,
+                &[1.0],
+                1.0,
+            )
+            .unwrap_err();
+        assert!(
+            matches!(
+                err,
+                Error::InvalidStepSize {
+                    name: "output interval",
+                    ..
+                }
+            ),
+            "{err:?}"
+        );
+    }
+}
+
+#[test]
+fn non_finite_event_function() {
+    let err = Integrator::new()
+        .event(Event::new(|t, _y| if t > 0.5 { f64::NAN } else { 1.0 }))
+        .run(
+            &mut decay(),
+            &mut Rk45::new(1, Rk45Options::default()).unwrap(),
+            0.0,
+            &[1.0],
+            1.0,
+        )
+        .unwrap_err();
+    let Error::NonFiniteEvent { index: 0, t, .. } = err else {
+        panic!("{err:?}");
+    };
+    assert!(t > 0.5);
+}
+
+/// A stepper without dense output (only `step` implemented).
+struct Euler(Vec<f64>);
+
+impl Stepper for Euler {
+    fn step<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        y: &mut [f64],
+        t_end: f64,
+        _stats: &mut Stats,
+    ) -> Result<f64, Error> {
+        sys.rhs(t, y, &mut self.0)?;
+        let h = (t_end - t).clamp(-0.1, 0.1);
+        y.iter_mut().zip(&self.0).for_each(|(y, f)| *y += h * f);
+        Ok(if (t_end - t).abs() <= 0.1 {
+            t_end
+        } else {
+            t + h
+        })
+    }
+}
+
+#[test]
+fn dense_output_requested_of_a_stepper_without_it() {
+    let err = Integrator::new()
+        .output(Output::Times(vec![0.55]))
+        .run(&mut decay(), &mut Euler(vec![0.0]), 0.0, &[1.0], 1.0)
+        .unwrap_err();
+    assert_eq!(err, Error::DenseOutputUnavailable);
+    let err = Integrator::new()
+        .event(Event::new(|_t, y| y[0] - 0.5))
+        .run(&mut decay(), &mut Euler(vec![0.0]), 0.0, &[1.0], 1.0)
+        .unwrap_err();
+    assert_eq!(err, Error::DenseOutputUnavailable);
+}
+
+/// A broken user stepper that never advances.
+struct Stuck;
+
+impl Stepper for Stuck {
+    fn step<S: OdeSystem + ?Sized>(
+        &mut self,
+        _sys: &mut S,
+        t: f64,
+        _y: &mut [f64],
+        _t_end: f64,
+        _stats: &mut Stats,
+    ) -> Result<f64, Error> {
+        Ok(t)
+    }
+}
+
+#[test]
+fn a_stepper_that_does_not_advance_is_caught() {
+    let err = Integrator::new()
+        .run(&mut decay(), &mut Stuck, 0.0, &[1.0], 1.0)
+        .unwrap_err();
+    assert_eq!(
+        err,
+        Error::StepperNoProgress {
+            t: 0.0,
+            t_new: 0.0,
+            t_end: 1.0
+        }
+    );
+}
+
+#[test]
+fn errors_from_the_system_and_the_hook_are_passed_through() {
+    struct Failing;
+    impl OdeSystem for Failing {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&mut self, t: f64, y: &[f64], d: &mut [f64]) -> Result<(), Error> {
+            if t > 0.5 {
+                return Err(Error::NonFiniteInput {
+                    source_name: "test force".into(),
+                    t,
+                });
+            }
+            d[0] = -y[0];
+            Ok(())
+        }
+    }
+    let err = Integrator::new()
+        .run(
+            &mut Failing,
+            &mut Rk45::new(1, Rk45Options::default()).unwrap(),
+            0.0,
+            &[1.0],
+            1.0,
+        )
+        .unwrap_err();
+    assert!(
+        matches!(err, Error::NonFiniteInput { t, .. } if t > 0.5),
+        "{err:?}"
+    );
+
+    let err = Integrator::new()
+        .post_step(|_t, y| {
+            y[0] = f64::NAN;
+            Ok(PostStep::Modified)
+        })
+        .run(
+            &mut decay(),
+            &mut Rk45::new(1, Rk45Options::default()).unwrap(),
+            0.0,
+            &[1.0],
+            1.0,
+        )
+        .unwrap_err();
+    assert!(
+        matches!(err, Error::NonFiniteState { index: 0, .. }),
+        "{err:?}"
+    );
+    let err = Integrator::new()
+        .post_step(|_t, _y| Err(Error::EmptyModel))
+        .run(
+            &mut decay(),
+            &mut Rk45::new(1, Rk45Options::default()).unwrap(),
+            0.0,
+            &[1.0],
+            1.0,
+        )
+        .unwrap_err();
+    assert_eq!(err, Error::EmptyModel);
+}
