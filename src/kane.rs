@@ -85,6 +85,7 @@ impl Model {
         ws.dynamics.udot.iter_mut().for_each(|x| *x = 0.0);
         forward_pass(self, &mut ws.kin, t, q, &ws.dynamics.udot)?;
         mass_matrix_pass(self, &ws.kin, &mut ws.dynamics);
+        symmetrize(&mut ws.dynamics.mass_matrix);
         Ok(&ws.dynamics.mass_matrix)
     }
 
@@ -101,6 +102,7 @@ impl Model {
         ws.check(self)?;
         forward_pass(self, &mut ws.kin, t, q, u)?;
         dynamics_pass(self, &ws.kin, &mut ws.dynamics)?;
+        symmetrize(&mut ws.dynamics.mass_matrix);
         body_accelerations(self, &ws.kin, &mut ws.dynamics);
         Ok(Dynamics {
             kin: Kinematics {
@@ -196,9 +198,11 @@ fn mass_matrix_pass(model: &Model, kin: &KinematicsBuffers, d: &mut DynamicsBuff
     }
 }
 
-/// Writes `M[r][s] = M[s][r] = S_s · f` for the speeds `s <= r` of body `k`'s
-/// joint and all speeds of its ancestors' joints, where `f = I^c_k S_r` is the
-/// momentum of body k's subtree per unit `u_r`.
+/// Writes column `r` of the upper triangle, `M[s][r] = S_s · f` for the
+/// speeds `s <= r` of body `k`'s joint and all speeds of its ancestors' joints
+/// (which come earlier in u), where `f = I^c_k S_r` is the momentum of body k's
+/// subtree per unit `u_r`. Entries between speeds on different branches are
+/// structurally zero and never written.
 fn fill_mass_matrix_column(
     model: &Model,
     kin: &KinematicsBuffers,
@@ -207,74 +211,82 @@ fn fill_mass_matrix_column(
     r: usize,
     f: &Force,
 ) {
+    let nu = model.nu;
+    let column = &mut m.as_mut_slice()[r * nu..r * nu + r + 1];
     let j = &model.joints[k];
-    for s in j.u_offset..=r {
-        let v = kin.partial_twist[s].dot(f);
-        m[(r, s)] = v;
-        m[(s, r)] = v;
+    for s in j.u_offset..r + 1 {
+        column[s] = kin.partial_twist[s].dot(f);
     }
     let mut anc = j.parent;
     while let Some(a) = anc {
         let ja = &model.joints[a];
         for s in ja.u_offset..ja.u_offset + ja.nu {
-            let v = kin.partial_twist[s].dot(f);
-            m[(r, s)] = v;
-            m[(s, r)] = v;
+            column[s] = kin.partial_twist[s].dot(f);
         }
         anc = ja.parent;
     }
 }
 
-/// Cholesky factor `M = L Lᵀ` into the lower triangle of `l`.
+/// Copies the upper triangle of `m` into its lower triangle.
+pub(crate) fn symmetrize(m: &mut DMatrix<f64>) {
+    let n = m.nrows();
+    for c in 0..n {
+        for r in c + 1..n {
+            m[(r, c)] = m[(c, r)];
+        }
+    }
+}
+
+/// Cholesky factor `M = Uᵀ U` of the upper triangle of `m` (column-major,
+/// so every inner product below runs over contiguous column prefixes).
 ///
 /// A pivot that is not positive, or tiny against the diagonal entry it came
 /// from (the speed is numerically dependent on earlier ones), is reported with
 /// the speed's index and name.
-fn cholesky_in_place(model: &Model, m: &DMatrix<f64>, l: &mut DMatrix<f64>) -> Result<(), Error> {
+fn cholesky_in_place(model: &Model, m: &DMatrix<f64>, u: &mut DMatrix<f64>) -> Result<(), Error> {
     let n = m.nrows();
+    let m = m.as_slice();
+    let u = u.as_mut_slice();
     for j in 0..n {
-        let mut pivot = m[(j, j)];
-        for k in 0..j {
-            pivot -= l[(j, k)] * l[(j, k)];
+        let (done, rest) = u.split_at_mut(j * n);
+        let col_j = &mut rest[..=j];
+        col_j.copy_from_slice(&m[j * n..j * n + j + 1]);
+        for i in 0..j {
+            let col_i = &done[i * n..i * n + i + 1];
+            let dot: f64 = col_i[..i].iter().zip(&col_j[..i]).map(|(a, b)| a * b).sum();
+            col_j[i] = (col_j[i] - dot) / col_i[i];
         }
+        let pivot = col_j[j] - col_j[..j].iter().map(|x| x * x).sum::<f64>();
         // Relative threshold: below ~1e3 ulps of the diagonal the pivot is
         // round-off, and du/dt would be noise.
-        if pivot.is_nan() || pivot <= 1e-13 * m[(j, j)].abs() {
+        if pivot.is_nan() || pivot <= 1e-13 * m[j * n + j].abs() {
             return Err(Error::MassMatrixNotPositiveDefinite {
                 index: j,
                 speed: model.speed_names[j].clone(),
                 pivot,
             });
         }
-        let ljj = pivot.sqrt();
-        l[(j, j)] = ljj;
-        for i in j + 1..n {
-            let mut s = m[(i, j)];
-            for k in 0..j {
-                s -= l[(i, k)] * l[(j, k)];
-            }
-            l[(i, j)] = s / ljj;
-        }
+        col_j[j] = pivot.sqrt();
     }
     Ok(())
 }
 
-/// Solves `L Lᵀ x = b` in place.
-fn solve_in_place(l: &DMatrix<f64>, x: &mut [f64]) {
+/// Solves `Uᵀ U x = b` in place (`x` holds `b` on entry).
+fn solve_in_place(u: &DMatrix<f64>, x: &mut [f64]) {
     let n = x.len();
+    let u = u.as_slice();
     for i in 0..n {
-        let mut s = x[i];
-        for k in 0..i {
-            s -= l[(i, k)] * x[k];
-        }
-        x[i] = s / l[(i, i)];
+        let col = &u[i * n..i * n + i + 1];
+        let dot: f64 = col[..i].iter().zip(&x[..i]).map(|(a, b)| a * b).sum();
+        x[i] = (x[i] - dot) / col[i];
     }
     for i in (0..n).rev() {
-        let mut s = x[i];
-        for k in i + 1..n {
-            s -= l[(k, i)] * x[k];
+        let col = &u[i * n..i * n + i + 1];
+        x[i] /= col[i];
+        let xi = x[i];
+        for (xk, ukj) in x[..i].iter_mut().zip(&col[..i]) {
+            *xk -= ukj * xi;
         }
-        x[i] = s / l[(i, i)];
     }
 }
 

@@ -21,7 +21,7 @@ use crate::Model;
 use crate::error::Error;
 use crate::model::{BodyId, Drive, JointKind, check_len};
 use crate::motion::MotionSample;
-use crate::spatial::Motion;
+use crate::spatial::{Motion, mat_mat, mat_vec, rotate_inertia};
 use crate::workspace::{KinematicsBuffers, Workspace};
 
 impl Model {
@@ -182,8 +182,12 @@ pub(crate) fn forward_pass(
                 )
             }
         };
-        let r_j = r_par * j.parent_rotation;
-        let mut p_j = p_par + r_par * j.parent_translation;
+        let r_j = if j.parent_rotation_is_identity {
+            r_par
+        } else {
+            mat_mat(&r_par, &j.parent_rotation)
+        };
+        let mut p_j = p_par + mat_vec(&r_par, &j.parent_translation);
 
         // 1-DOF coordinate value and rate (prescribed or free).
         let sample = match (&j.joint.drive, j.nq) {
@@ -210,19 +214,27 @@ pub(crate) fn forward_pass(
         let (r_jc, mut p_jc) = match j.joint.kind {
             JointKind::Revolute { .. } => {
                 let rot = Rotation3::from_axis_angle(&Unit::new_unchecked(j.axis), sample.position);
-                (r_j * rot.matrix(), p_j)
+                (mat_mat(&r_j, rot.matrix()), p_j)
             }
-            JointKind::Prismatic { .. } => (r_j, p_j + r_j * (j.axis * sample.position)),
+            JointKind::Prismatic { .. } => (r_j, p_j + mat_vec(&r_j, &(j.axis * sample.position))),
             JointKind::Free => {
                 let qo = j.q_offset;
                 let t_j = Vector3::new(q[qo], q[qo + 1], q[qo + 2]);
-                (r_j * unit_quaternion(model, k, q, qo + 3)?, p_j + r_j * t_j)
+                let r = unit_quaternion(model, k, q, qo + 3)?;
+                (mat_mat(&r_j, &r), p_j + mat_vec(&r_j, &t_j))
             }
-            JointKind::Spherical => (r_j * unit_quaternion(model, k, q, j.q_offset)?, p_j),
+            JointKind::Spherical => (
+                mat_mat(&r_j, &unit_quaternion(model, k, q, j.q_offset)?),
+                p_j,
+            ),
             JointKind::Fixed => (r_j, p_j),
         };
-        let r_k = r_jc * j.child_rotation;
-        let mut p_k = p_jc + r_jc * j.child_translation;
+        let r_k = if j.child_rotation_is_identity {
+            r_jc
+        } else {
+            mat_mat(&r_jc, &j.child_rotation)
+        };
+        let mut p_k = p_jc + mat_vec(&r_jc, &j.child_translation);
         if k == 0 {
             // O' := body 0's origin; shift everything computed so far.
             buf.origin = p_k;
@@ -238,9 +250,9 @@ pub(crate) fn forward_pass(
         match j.joint.kind {
             JointKind::Revolute { .. } | JointKind::Prismatic { .. } => {
                 let s = if let JointKind::Revolute { .. } = j.joint.kind {
-                    Motion::rotation_about(r_j * j.axis, &p_j)
+                    Motion::rotation_about(mat_vec(&r_j, &j.axis), &p_j)
                 } else {
-                    Motion::translation(r_j * j.axis)
+                    Motion::translation(mat_vec(&r_j, &j.axis))
                 };
                 buf.joint_axis[k] = s;
                 v_rel = s.scaled(sample.velocity);
@@ -278,8 +290,8 @@ pub(crate) fn forward_pass(
         let body = &model.bodies[k];
         buf.rotation[k] = r_k;
         buf.position[k] = p_k;
-        buf.com[k] = p_k + r_k * body.center_of_mass();
-        buf.inertia_world[k] = r_k * body.inertia() * r_k.transpose();
+        buf.com[k] = p_k + mat_vec(&r_k, body.center_of_mass());
+        buf.inertia_world[k] = rotate_inertia(&r_k, body.inertia());
         buf.twist[k] = tw_par + v_rel;
         buf.twist_remainder[k] = if j.joint.is_prescribed() {
             tw_rem_par + v_rel

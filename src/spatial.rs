@@ -10,6 +10,43 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+/// `m v` written out: the hot paths multiply many 3x3 matrices and vectors,
+/// and the explicit form compiles to straight-line code.
+#[inline(always)]
+pub(crate) fn mat_vec(m: &Matrix3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(
+        m.m11 * v.x + m.m12 * v.y + m.m13 * v.z,
+        m.m21 * v.x + m.m22 * v.y + m.m23 * v.z,
+        m.m31 * v.x + m.m32 * v.y + m.m33 * v.z,
+    )
+}
+
+/// `a b` written out (see [`mat_vec`]).
+#[inline(always)]
+pub(crate) fn mat_mat(a: &Matrix3<f64>, b: &Matrix3<f64>) -> Matrix3<f64> {
+    let c0 = mat_vec(a, &Vector3::new(b.m11, b.m21, b.m31));
+    let c1 = mat_vec(a, &Vector3::new(b.m12, b.m22, b.m32));
+    let c2 = mat_vec(a, &Vector3::new(b.m13, b.m23, b.m33));
+    Matrix3::from_columns(&[c0, c1, c2])
+}
+
+/// `r i rᵀ` for a symmetric `i`: a body-frame inertia tensor in world
+/// components (the result is exactly symmetric).
+#[inline(always)]
+pub(crate) fn rotate_inertia(r: &Matrix3<f64>, i: &Matrix3<f64>) -> Matrix3<f64> {
+    let ri = mat_mat(r, i);
+    let row = |k: usize| Vector3::new(r[(k, 0)], r[(k, 1)], r[(k, 2)]);
+    let (r0, r1, r2) = (row(0), row(1), row(2));
+    let a00 = mat_vec(&ri, &r0).x;
+    let (a01, a11) = {
+        let v = mat_vec(&ri, &r1);
+        (v.x, v.y)
+    };
+    let v2 = mat_vec(&ri, &r2);
+    let (a02, a12, a22) = (v2.x, v2.y, v2.z);
+    Matrix3::new(a00, a01, a02, a01, a11, a12, a02, a12, a22)
+}
+
 /// A motion vector `(ω, v_O')`: angular velocity and the velocity of the body
 /// point at O', world components.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -175,8 +212,19 @@ impl Inertia {
     /// `i_c` about its centre of mass (world components).
     #[inline]
     pub fn from_body(m: f64, c: &Vector3<f64>, i_c: &Matrix3<f64>) -> Inertia {
-        let cc = c.dot(c);
-        let rot = i_c + (Matrix3::from_diagonal_element(cc) - c * c.transpose()) * m;
+        let (x, y, z) = (c.x, c.y, c.z);
+        let (mxy, mxz, myz) = (-m * x * y, -m * x * z, -m * y * z);
+        let rot = Matrix3::new(
+            i_c.m11 + m * (y * y + z * z),
+            i_c.m12 + mxy,
+            i_c.m13 + mxz,
+            i_c.m21 + mxy,
+            i_c.m22 + m * (x * x + z * z),
+            i_c.m23 + myz,
+            i_c.m31 + mxz,
+            i_c.m32 + myz,
+            i_c.m33 + m * (x * x + y * y),
+        );
         Inertia {
             mass: m,
             first_moment: c * m,
@@ -188,7 +236,7 @@ impl Inertia {
     #[inline]
     pub fn mul(&self, v: &Motion) -> Force {
         Force {
-            ang: self.rot * v.ang + self.first_moment.cross(&v.lin),
+            ang: mat_vec(&self.rot, &v.ang) + self.first_moment.cross(&v.lin),
             lin: v.lin * self.mass + v.ang.cross(&self.first_moment),
         }
     }

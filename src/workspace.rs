@@ -72,7 +72,8 @@ pub(crate) struct DynamicsBuffers {
     /// Velocity-dependent part of −F*_r: F*_r = −(M du/dt)_r − bias_r.
     pub bias: Vec<f64>,
     pub mass_matrix: DMatrix<f64>,
-    /// Cholesky factor L (lower triangle) of the mass matrix.
+    /// Cholesky factor U (upper triangle, M = Uᵀ U) of the mass matrix; the
+    /// hot path fills only the upper triangle of `mass_matrix`.
     pub factor: DMatrix<f64>,
     pub udot: Vec<f64>,
     /// Spatial acceleration of each body at the solved du/dt.

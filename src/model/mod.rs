@@ -10,7 +10,7 @@ pub mod joint;
 
 use std::sync::Arc;
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use crate::error::Error;
 pub use body::{Body, parallel_axis};
@@ -28,6 +28,9 @@ pub(crate) struct JointData {
     pub parent_translation: Vector3<f64>,
     pub child_rotation: Matrix3<f64>,
     pub child_translation: Vector3<f64>,
+    /// Placement rotations that are exactly the identity are skipped.
+    pub parent_rotation_is_identity: bool,
+    pub child_rotation_is_identity: bool,
     /// First index of the joint's coordinates in q.
     pub q_offset: usize,
     /// First index of the joint's speeds in u.
@@ -354,6 +357,10 @@ impl ModelBuilder {
             parent_translation: joint.parent_placement.translation.vector,
             child_rotation: *joint.child_placement.rotation.to_rotation_matrix().matrix(),
             child_translation: joint.child_placement.translation.vector,
+            parent_rotation_is_identity: joint.parent_placement.rotation
+                == UnitQuaternion::identity(),
+            child_rotation_is_identity: joint.child_placement.rotation
+                == UnitQuaternion::identity(),
             q_offset: self.nq,
             u_offset: self.nu,
             nq,
