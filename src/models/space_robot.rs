@@ -270,7 +270,10 @@ impl Scenario {
 /// The integration method of a [`SpaceRobot::simulate`] run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Method {
-    /// Adaptive Dormand–Prince 5(4) with these tolerances.
+    /// Adaptive Dormand–Prince 5(4) with these tolerances and the step-size
+    /// control of MATLAB's `ode45` and SciPy's `RK45` (an I controller:
+    /// safety 0.9, growth at most 10x, shrink at most 5x), so that a run
+    /// takes the same steps as the seed's tool and SciPy.
     Rk45 {
         /// Relative tolerance.
         rtol: f64,
@@ -399,7 +402,7 @@ impl SpaceRobot {
         progress: &mut dyn FnMut(f64),
     ) -> Result<Trajectory, Error> {
         use crate::ode::{
-            Integrator, Output, PostStep, Rk4, Rk4Step, Rk45, Rk45Options, Tolerances,
+            Integrator, Output, PiController, PostStep, Rk4, Rk4Step, Rk45, Rk45Options, Tolerances,
         };
         use crate::system::MultibodySystem;
 
@@ -427,6 +430,10 @@ impl SpaceRobot {
                     tol: Tolerances {
                         rtol,
                         atol: atol.into(),
+                    },
+                    controller: PiController {
+                        beta: 0.0,
+                        ..PiController::default()
                     },
                     ..Rk45Options::default()
                 };
