@@ -1,0 +1,183 @@
+//! Evaluating the equations of motion and taking integrator steps allocate
+//! nothing once the model, workspace and stepper are set up.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use kane::MultibodySystem;
+use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
+use kane::ode::{OdeSystem, Rk4, Rk4Step, Rk45, Rk45Options, Stats, Stepper, Tolerances};
+use kane::{Body, Joint, ModelBuilder, Parent, SpringDamper, UniformGravity, Workspace};
+use nalgebra::{Isometry3, Vector3};
+
+/// Counts allocations per thread, so that tests running in parallel do not
+/// see each other's.
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_in(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.with(|c| c.get());
+    f();
+    ALLOCATIONS.with(|c| c.get()) - before
+}
+
+#[test]
+fn counting_allocator_sees_allocations() {
+    // The counter itself must work, or the tests below prove nothing.
+    let n = allocations_in(|| {
+        let v: Vec<f64> = std::hint::black_box(vec![1.0; 16]);
+        drop(v);
+    });
+    assert_eq!(n, 1);
+}
+
+#[test]
+fn udot_allocates_nothing() {
+    let robot = SpaceRobot::new(&SpaceRobotParams::default()).unwrap();
+    let model = robot.model();
+    let s = Scenario::seed();
+    let (q, u) = (s.initial_q(), s.initial_u());
+    let mut ws = Workspace::new(model);
+    let mut udot = vec![0.0; model.nu()];
+    let mut qdot = vec![0.0; model.nq()];
+    let n = allocations_in(|| {
+        for i in 0..100 {
+            let t = i as f64 * 0.37;
+            model.udot(&mut ws, t, &q, &u, &mut udot).unwrap();
+            model
+                .state_derivative(&mut ws, t, &q, &u, &mut qdot, &mut udot)
+                .unwrap();
+        }
+    });
+    assert_eq!(n, 0, "du/dt allocated {n} times in 200 evaluations");
+}
+
+#[test]
+fn udot_with_force_elements_allocates_nothing() {
+    // A pendulum chain with gravity and a spring: the force-element path.
+    let mut b = ModelBuilder::new();
+    let base = b
+        .add_body(
+            Body::sphere("base", 2.0, 0.3).unwrap(),
+            Parent::Ground,
+            Joint::spherical("ball"),
+        )
+        .unwrap();
+    let link = b
+        .add_body(
+            Body::slender_rod("link", 1.0, 1.0, Vector3::x())
+                .unwrap()
+                .with_center_of_mass(Vector3::new(0.5, 0.0, 0.0))
+                .unwrap(),
+            base,
+            Joint::revolute("elbow", Vector3::z())
+                .with_parent_placement(Isometry3::translation(0.3, 0.0, 0.0)),
+        )
+        .unwrap();
+    b.add_force(UniformGravity {
+        acceleration: Vector3::new(0.0, 0.0, -9.81),
+    });
+    b.add_force(SpringDamper {
+        joint: link,
+        stiffness: 3.0,
+        damping: 0.1,
+        rest: 0.2,
+    });
+    let model = b.build().unwrap();
+    let mut ws = Workspace::new(&model);
+    let q = [0.9, 0.1, -0.3, 0.2, 0.4];
+    let u = [0.1, -0.2, 0.3, 0.5];
+    let mut udot = [0.0; 4];
+    let n = allocations_in(|| {
+        for _ in 0..100 {
+            model.udot(&mut ws, 0.0, &q, &u, &mut udot).unwrap();
+        }
+    });
+    assert_eq!(n, 0, "du/dt with force elements allocated {n} times");
+}
+
+#[test]
+fn integrator_steps_allocate_nothing() {
+    let robot = SpaceRobot::new(&SpaceRobotParams::default()).unwrap();
+    let y0 = Scenario::seed().initial_state();
+    let mut system = MultibodySystem::new(robot.model());
+    let dim = system.dim();
+    let options = Rk45Options {
+        tol: Tolerances {
+            rtol: 1e-8,
+            atol: 1e-10.into(),
+        },
+        ..Rk45Options::default()
+    };
+    let mut rk45 = Rk45::new(dim, options).unwrap();
+    let mut rk4 = Rk4::new(dim, Rk4Step::Size(0.01)).unwrap();
+    let mut out = vec![0.0; dim];
+    for stepper in [&mut rk45 as &mut dyn StepperObject, &mut rk4] {
+        let mut y = y0.clone();
+        let mut stats = Stats::default();
+        stepper.init_dyn(&mut system, 0.0, &y, 300.0);
+        let mut t = 0.0;
+        let n = allocations_in(|| {
+            for _ in 0..200 {
+                t = stepper.step_dyn(&mut system, t, &mut y, 300.0, &mut stats);
+                stepper.dense_dyn(t, &mut out);
+                system.project(&mut y).unwrap();
+            }
+        });
+        assert_eq!(n, 0, "200 steps allocated {n} times");
+        assert!(t > 0.0);
+    }
+}
+
+/// Object-safe wrapper so one loop covers both steppers.
+trait StepperObject {
+    fn init_dyn(&mut self, sys: &mut MultibodySystem<'_>, t0: f64, y0: &[f64], t_end: f64);
+    fn step_dyn(
+        &mut self,
+        sys: &mut MultibodySystem<'_>,
+        t: f64,
+        y: &mut [f64],
+        t_end: f64,
+        stats: &mut Stats,
+    ) -> f64;
+    fn dense_dyn(&self, t: f64, out: &mut [f64]);
+}
+
+impl<S: Stepper> StepperObject for S {
+    fn init_dyn(&mut self, sys: &mut MultibodySystem<'_>, t0: f64, y0: &[f64], t_end: f64) {
+        self.init(sys, t0, y0, t_end).unwrap();
+    }
+    fn step_dyn(
+        &mut self,
+        sys: &mut MultibodySystem<'_>,
+        t: f64,
+        y: &mut [f64],
+        t_end: f64,
+        stats: &mut Stats,
+    ) -> f64 {
+        self.step(sys, t, y, t_end, stats).unwrap()
+    }
+    fn dense_dyn(&self, t: f64, out: &mut [f64]) {
+        self.dense_output(t, out).unwrap();
+    }
+}
