@@ -168,8 +168,79 @@ pub(crate) fn dynamics_pass(
     for r in 0..model.nu {
         d.udot[r] = d.active[r] - d.bias[r];
     }
-    cholesky_in_place(model, &d.mass_matrix, &mut d.factor)?;
-    solve_in_place(&d.factor, &mut d.udot);
+    solve_mass_matrix(model, d)
+}
+
+/// Solves `M du/dt = F − C` (right-hand side in `d.udot`) by Cholesky. Small
+/// systems (the common case: a free base and a few joints) use a kernel whose
+/// size is a compile-time constant, so that every loop unrolls; larger ones
+/// factor in the workspace.
+fn solve_mass_matrix(model: &Model, d: &mut DynamicsBuffers) -> Result<(), Error> {
+    macro_rules! fixed {
+        ($($n:literal)*) => {
+            match model.nu {
+                $($n => solve_fixed::<$n>(d.mass_matrix.as_slice(), &mut d.udot),)*
+                _ => {
+                    cholesky_in_place(model, &d.mass_matrix, &mut d.factor)?;
+                    solve_in_place(&d.factor, &mut d.udot);
+                    Ok(())
+                }
+            }
+        };
+    }
+    fixed!(1 2 3 4 5 6 7 8 9 10 11 12).map_err(|(index, pivot)| {
+        Error::MassMatrixNotPositiveDefinite {
+            index,
+            speed: model.speed_names[index].clone(),
+            pivot,
+        }
+    })
+}
+
+/// Relative pivot threshold of the Cholesky factorizations: below ~1e3 ulps
+/// of the diagonal entry it came from, the pivot is round-off (the speed is
+/// numerically dependent on earlier ones) and du/dt would be noise.
+const PIVOT_RTOL: f64 = 1e-13;
+
+/// Cholesky `M = Uᵀ U` of the upper triangle of the column-major `m` (N x N)
+/// and the solve of `M x = b` in place, on the stack. Errors give the failing
+/// pivot's index and value.
+fn solve_fixed<const N: usize>(m: &[f64], x: &mut [f64]) -> Result<(), (usize, f64)> {
+    // u[j][i] = U[i][j]: column j of U, rows 0..=j.
+    let mut u = [[0.0f64; N]; N];
+    for j in 0..N {
+        for i in 0..j {
+            let mut s = m[j * N + i];
+            for k in 0..i {
+                s -= u[i][k] * u[j][k];
+            }
+            u[j][i] = s / u[i][i];
+        }
+        let mut pivot = m[j * N + j];
+        for k in 0..j {
+            pivot -= u[j][k] * u[j][k];
+        }
+        if pivot.is_nan() || pivot <= PIVOT_RTOL * m[j * N + j].abs() {
+            return Err((j, pivot));
+        }
+        u[j][j] = pivot.sqrt();
+    }
+    let mut y = [0.0f64; N];
+    y.copy_from_slice(&x[..N]);
+    for i in 0..N {
+        let mut s = y[i];
+        for k in 0..i {
+            s -= u[i][k] * y[k];
+        }
+        y[i] = s / u[i][i];
+    }
+    for i in (0..N).rev() {
+        y[i] /= u[i][i];
+        for k in 0..i {
+            y[k] -= u[i][k] * y[i];
+        }
+    }
+    x[..N].copy_from_slice(&y);
     Ok(())
 }
 
@@ -257,9 +328,7 @@ fn cholesky_in_place(model: &Model, m: &DMatrix<f64>, u: &mut DMatrix<f64>) -> R
             col_j[i] = (col_j[i] - dot) / col_i[i];
         }
         let pivot = col_j[j] - col_j[..j].iter().map(|x| x * x).sum::<f64>();
-        // Relative threshold: below ~1e3 ulps of the diagonal the pivot is
-        // round-off, and du/dt would be noise.
-        if pivot.is_nan() || pivot <= 1e-13 * m[j * n + j].abs() {
+        if pivot.is_nan() || pivot <= PIVOT_RTOL * m[j * n + j].abs() {
             return Err(Error::MassMatrixNotPositiveDefinite {
                 index: j,
                 speed: model.speed_names[j].clone(),

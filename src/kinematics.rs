@@ -263,16 +263,16 @@ pub(crate) fn forward_pass(
                 }
             }
             JointKind::Free => {
-                let mut v_trans = Motion::ZERO;
-                let mut v_rot = Motion::ZERO;
                 for i in 0..3 {
-                    let s_t = Motion::translation(r_j.column(i).into_owned());
-                    let s_a = Motion::rotation_about(r_jc.column(i).into_owned(), &p_jc);
-                    buf.partial_twist[uo + i] = s_t;
-                    buf.partial_twist[uo + 3 + i] = s_a;
-                    v_trans += s_t.scaled(u[uo + i]);
-                    v_rot += s_a.scaled(u[uo + 3 + i]);
+                    buf.partial_twist[uo + i] = Motion::translation(r_j.column(i).into_owned());
+                    buf.partial_twist[uo + 3 + i] =
+                        Motion::rotation_about(r_jc.column(i).into_owned(), &p_jc);
                 }
+                // Σ S_r u_r, formed directly rather than column by column.
+                let v_t = mat_vec(&r_j, &Vector3::new(u[uo], u[uo + 1], u[uo + 2]));
+                let w = mat_vec(&r_jc, &Vector3::new(u[uo + 3], u[uo + 4], u[uo + 5]));
+                let v_trans = Motion::translation(v_t);
+                let v_rot = Motion::rotation_about(w, &p_jc);
                 v_rel = v_trans + v_rot;
                 // Translation directions are fixed in the parent, rotation
                 // axes in the child: their rates differ by this term.
