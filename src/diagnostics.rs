@@ -20,7 +20,6 @@ use nalgebra::Vector3;
 use crate::error::Error;
 use crate::kane::Dynamics;
 use crate::kinematics::Kinematics;
-use crate::model::BodyId;
 
 impl Kinematics<'_> {
     /// Relative (to O') system centre of mass and its velocity.
@@ -97,13 +96,10 @@ impl Dynamics<'_> {
     /// Rate of the total linear momentum, `dP/dt = Σ m_k a_k`, N.
     /// With no external forces it is zero to round-off.
     pub fn linear_momentum_rate(&self) -> Vector3<f64> {
-        let kin = self.kinematics();
-        let mut p = Vector3::zeros();
-        for k in kin.model.body_ids() {
-            let m = kin.model.bodies[k.0].mass();
-            p += self.acceleration(k).unwrap_or_default() * m;
-        }
-        p
+        let model = self.kinematics().model;
+        (0..model.bodies.len()).fold(Vector3::zeros(), |p, k| {
+            p + self.com_acceleration(k) * model.bodies[k].mass()
+        })
     }
 
     /// Rate of the angular momentum about the system centre of mass,
@@ -113,14 +109,12 @@ impl Dynamics<'_> {
         let kin = self.kinematics();
         let (r_c, _) = kin.com_relative();
         let mut h = Vector3::zeros();
-        for k in kin.model.body_ids() {
-            let i = k.0;
-            let m = kin.model.bodies[i].mass();
-            let a = self.acceleration(k).unwrap_or_default();
-            let alpha = self.angular_acceleration(k).unwrap_or_default();
-            let w = kin.buf.twist[i].ang;
-            let iw = &kin.buf.inertia_world[i];
-            h += (kin.buf.com[i] - r_c).cross(&a) * m + iw * alpha + w.cross(&(iw * w));
+        for (k, body) in kin.model.bodies.iter().enumerate() {
+            let w = kin.buf.twist[k].ang;
+            let iw = &kin.buf.inertia_world[k];
+            h += (kin.buf.com[k] - r_c).cross(&self.com_acceleration(k)) * body.mass()
+                + iw * self.body_angular_acceleration(k)
+                + w.cross(&(iw * w));
         }
         h
     }
@@ -129,14 +123,12 @@ impl Dynamics<'_> {
     pub fn kinetic_energy_rate(&self) -> f64 {
         let kin = self.kinematics();
         let mut p = 0.0;
-        for k in kin.model.body_ids() {
-            let i = k.0;
-            let m = kin.model.bodies[i].mass();
-            let v = kin.velocity(k).unwrap_or_default();
-            let a = self.acceleration(k).unwrap_or_default();
-            let w = kin.buf.twist[i].ang;
-            let alpha = self.angular_acceleration(k).unwrap_or_default();
-            p += m * v.dot(&a) + w.dot(&(kin.buf.inertia_world[i] * alpha));
+        for (k, body) in kin.model.bodies.iter().enumerate() {
+            let tw = &kin.buf.twist[k];
+            let v = tw.velocity_at(&kin.buf.com[k]);
+            p += body.mass() * v.dot(&self.com_acceleration(k))
+                + tw.ang
+                    .dot(&(kin.buf.inertia_world[k] * self.body_angular_acceleration(k)));
         }
         p
     }
@@ -145,9 +137,4 @@ impl Dynamics<'_> {
     pub fn system_center_of_mass_acceleration(&self) -> Vector3<f64> {
         self.linear_momentum_rate() / self.kinematics().model.total_mass()
     }
-}
-
-#[allow(dead_code)]
-fn _assert_body_id_is_copy(b: BodyId) -> (BodyId, BodyId) {
-    (b, b)
 }

@@ -210,16 +210,10 @@ fn solve_fixed<const N: usize>(m: &[f64], x: &mut [f64]) -> Result<(), (usize, f
     let mut u = [[0.0f64; N]; N];
     for j in 0..N {
         for i in 0..j {
-            let mut s = m[j * N + i];
-            for k in 0..i {
-                s -= u[i][k] * u[j][k];
-            }
-            u[j][i] = s / u[i][i];
+            let dot = dot_prefix(&u[i], &u[j], i);
+            u[j][i] = (m[j * N + i] - dot) / u[i][i];
         }
-        let mut pivot = m[j * N + j];
-        for k in 0..j {
-            pivot -= u[j][k] * u[j][k];
-        }
+        let pivot = m[j * N + j] - dot_prefix(&u[j], &u[j], j);
         if pivot.is_nan() || pivot <= PIVOT_RTOL * m[j * N + j].abs() {
             return Err((j, pivot));
         }
@@ -228,20 +222,23 @@ fn solve_fixed<const N: usize>(m: &[f64], x: &mut [f64]) -> Result<(), (usize, f
     let mut y = [0.0f64; N];
     y.copy_from_slice(&x[..N]);
     for i in 0..N {
-        let mut s = y[i];
-        for k in 0..i {
-            s -= u[i][k] * y[k];
-        }
-        y[i] = s / u[i][i];
+        y[i] = (y[i] - dot_prefix(&u[i], &y, i)) / u[i][i];
     }
     for i in (0..N).rev() {
         y[i] /= u[i][i];
-        for k in 0..i {
-            y[k] -= u[i][k] * y[i];
+        let yi = y[i];
+        for (yk, uik) in y[..i].iter_mut().zip(&u[i][..i]) {
+            *yk -= uik * yi;
         }
     }
     x[..N].copy_from_slice(&y);
     Ok(())
+}
+
+/// `Σ_{k < n} a_k b_k`.
+#[inline(always)]
+fn dot_prefix(a: &[f64], b: &[f64], n: usize) -> f64 {
+    a[..n].iter().zip(&b[..n]).map(|(x, y)| x * y).sum()
 }
 
 /// Composite inertias and the mass matrix only.
@@ -285,15 +282,19 @@ fn fill_mass_matrix_column(
     let nu = model.nu;
     let column = &mut m.as_mut_slice()[r * nu..r * nu + r + 1];
     let j = &model.joints[k];
-    for s in j.u_offset..r + 1 {
-        column[s] = kin.partial_twist[s].dot(f);
-    }
+    let mut fill = |speeds: std::ops::Range<usize>| {
+        for (entry, s) in column[speeds.clone()]
+            .iter_mut()
+            .zip(&kin.partial_twist[speeds])
+        {
+            *entry = s.dot(f);
+        }
+    };
+    fill(j.u_offset..r + 1);
     let mut anc = j.parent;
     while let Some(a) = anc {
         let ja = &model.joints[a];
-        for s in ja.u_offset..ja.u_offset + ja.nu {
-            column[s] = kin.partial_twist[s].dot(f);
-        }
+        fill(ja.u_offset..ja.u_offset + ja.nu);
         anc = ja.parent;
     }
 }
@@ -425,20 +426,20 @@ impl<'a> Dynamics<'a> {
         Ok(())
     }
 
-    /// Spatial acceleration of body `k` at the solved du/dt: angular
-    /// acceleration (rad/s², E components) of the body.
+    /// Angular acceleration of body `body` at the solved du/dt, rad/s², E
+    /// components.
     pub fn angular_acceleration(&self, body: BodyId) -> Result<nalgebra::Vector3<f64>, Error> {
         let k = self.kin.model.check_body(body)?;
-        Ok(self.dynamics.acceleration[k].ang)
+        Ok(self.body_angular_acceleration(k))
     }
 
-    /// Acceleration of body `k`'s mass centre in E at the solved du/dt, m/s².
+    /// Acceleration of body `body`'s mass centre in E at the solved du/dt, m/s².
     pub fn acceleration(&self, body: BodyId) -> Result<nalgebra::Vector3<f64>, Error> {
         let k = self.kin.model.check_body(body)?;
-        Ok(self.point_acceleration_rel(k, &self.kin.buf.com[k]))
+        Ok(self.com_acceleration(k))
     }
 
-    /// Acceleration of the body point at `point` (body-frame components).
+    /// Acceleration of the body point at `point` (body-frame components), m/s².
     pub fn point_acceleration(
         &self,
         body: BodyId,
@@ -447,6 +448,14 @@ impl<'a> Dynamics<'a> {
         let k = self.kin.model.check_body(body)?;
         let p = self.kin.buf.position[k] + self.kin.buf.rotation[k] * point;
         Ok(self.point_acceleration_rel(k, &p))
+    }
+
+    pub(crate) fn body_angular_acceleration(&self, k: usize) -> nalgebra::Vector3<f64> {
+        self.dynamics.acceleration[k].ang
+    }
+
+    pub(crate) fn com_acceleration(&self, k: usize) -> nalgebra::Vector3<f64> {
+        self.point_acceleration_rel(k, &self.kin.buf.com[k])
     }
 
     /// Classical acceleration of the body-k point at `p` (relative to O'):
