@@ -208,24 +208,27 @@ const PIVOT_RTOL: f64 = 1e-13;
 fn solve_fixed<const N: usize>(m: &[f64], x: &mut [f64]) -> Result<(), (usize, f64)> {
     // u[j][i] = U[i][j]: column j of U, rows 0..=j.
     let mut u = [[0.0f64; N]; N];
+    // Reciprocals of the diagonal: N divisions instead of N (N + 3) / 2.
+    let mut inv = [0.0f64; N];
     for j in 0..N {
         for i in 0..j {
             let dot = dot_prefix(&u[i], &u[j], i);
-            u[j][i] = (m[j * N + i] - dot) / u[i][i];
+            u[j][i] = (m[j * N + i] - dot) * inv[i];
         }
         let pivot = m[j * N + j] - dot_prefix(&u[j], &u[j], j);
         if pivot.is_nan() || pivot <= PIVOT_RTOL * m[j * N + j].abs() {
             return Err((j, pivot));
         }
         u[j][j] = pivot.sqrt();
+        inv[j] = 1.0 / u[j][j];
     }
     let mut y = [0.0f64; N];
     y.copy_from_slice(&x[..N]);
     for i in 0..N {
-        y[i] = (y[i] - dot_prefix(&u[i], &y, i)) / u[i][i];
+        y[i] = (y[i] - dot_prefix(&u[i], &y, i)) * inv[i];
     }
     for i in (0..N).rev() {
-        y[i] /= u[i][i];
+        y[i] *= inv[i];
         let yi = y[i];
         for (yk, uik) in y[..i].iter_mut().zip(&u[i][..i]) {
             *yk -= uik * yi;

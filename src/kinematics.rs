@@ -113,24 +113,12 @@ pub(crate) fn kinematic_equations(model: &Model, q: &[f64], u: &[f64], qdot: &mu
     }
 }
 
-fn unit_quaternion(
-    model: &Model,
-    body: usize,
-    q: &[f64],
-    at: usize,
-) -> Result<Matrix3<f64>, Error> {
-    let raw = Quaternion::new(q[at], q[at + 1], q[at + 2], q[at + 3]);
-    let n = raw.norm();
-    if n.is_nan() || n <= f64::MIN_POSITIVE.sqrt() {
-        return Err(Error::DegenerateQuaternion {
-            joint: model.joints[body].joint.name.clone(),
-            index: at,
-            norm: n,
-        });
-    }
-    Ok(*UnitQuaternion::new_unchecked(raw / n)
+/// The rotation matrix of the unit quaternion (w, x, y, z) at `q[at..at + 4]`.
+fn rotation_from_unit_quaternion(q: &[f64], at: usize) -> Matrix3<f64> {
+    let unit = Quaternion::new(q[at], q[at + 1], q[at + 2], q[at + 3]);
+    *UnitQuaternion::new_unchecked(unit)
         .to_rotation_matrix()
-        .matrix())
+        .matrix()
 }
 
 /// The kinematics pass (see the module docs). Fills `buf` at `(t, q, u)`.
@@ -154,6 +142,8 @@ pub(crate) fn forward_pass(
     check_finite("u", u)?;
     buf.t = t;
     buf.q.copy_from_slice(q);
+    // Quaternions are normalized on use; the view reports what was used.
+    model.normalize_quaternions(&mut buf.q)?;
     buf.u.copy_from_slice(u);
 
     for (k, j) in model.joints.iter().enumerate() {
@@ -220,11 +210,11 @@ pub(crate) fn forward_pass(
             JointKind::Free => {
                 let qo = j.q_offset;
                 let t_j = Vector3::new(q[qo], q[qo + 1], q[qo + 2]);
-                let r = unit_quaternion(model, k, q, qo + 3)?;
+                let r = rotation_from_unit_quaternion(&buf.q, qo + 3);
                 (mat_mat(&r_j, &r), p_j + mat_vec(&r_j, &t_j))
             }
             JointKind::Spherical => (
-                mat_mat(&r_j, &unit_quaternion(model, k, q, j.q_offset)?),
+                mat_mat(&r_j, &rotation_from_unit_quaternion(&buf.q, j.q_offset)),
                 p_j,
             ),
             JointKind::Fixed => (r_j, p_j),
