@@ -17,8 +17,8 @@
 
 use nalgebra::Vector3;
 
+use crate::equations::Dynamics;
 use crate::error::Error;
-use crate::kane::Dynamics;
 use crate::kinematics::Kinematics;
 
 impl Kinematics<'_> {

@@ -89,8 +89,8 @@ pub enum Error {
         /// How many bodies existed when the joint was added.
         bodies: usize,
     },
-    /// Two bodies were given the same name.
-    #[error("body name `{name}` is used twice")]
+    /// Two bodies, or two joints, were given the same name.
+    #[error("name `{name}` is used twice (body names and joint names must each be unique)")]
     DuplicateName {
         /// The repeated name.
         name: String,
@@ -152,7 +152,7 @@ pub enum Error {
     MassMatrixNotPositiveDefinite {
         /// Index of the generalized speed whose Cholesky pivot failed.
         index: usize,
-        /// Its name, `body/coordinate`.
+        /// Its name, `joint/speed` (e.g. `satellite/wx`).
         speed: String,
         /// The pivot found (<= 0 or NaN).
         pivot: f64,
@@ -294,6 +294,55 @@ pub enum Error {
     /// that has no dense output.
     #[error("the stepper has no dense output, which output at requested times and events need")]
     DenseOutputUnavailable,
+    /// A fixed step (of [`Rk4`](crate::ode::Rk4)) is too small to resolve on
+    /// the span: the step count is not finite, or the step is below
+    /// 4·eps·max(|t0|, |t_end|), where consecutive times t0 + k·h are no
+    /// longer distinct and increasing in floating point.
+    #[error(
+        "`{name}` = {value} cuts the span [{t0}, {t_end}] into {steps} steps of {h}, too small to resolve (the step must be at least {h_min})"
+    )]
+    FixedStepTooSmall {
+        /// Which setting (`"h"` or `"steps"`).
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// Start of the span.
+        t0: f64,
+        /// End of the span.
+        t_end: f64,
+        /// The step count it implies (may be infinite).
+        steps: f64,
+        /// The signed step size it implies.
+        h: f64,
+        /// The smallest step resolvable on the span.
+        h_min: f64,
+    },
+    /// Uniform output ([`Output::Interval`](crate::ode::Output::Interval))
+    /// would record more points than the limit.
+    #[error(
+        "output interval {dt} on [{t0}, {t_end}] asks for {count} output points, more than the limit {max}"
+    )]
+    TooManyOutputs {
+        /// The output interval given.
+        dt: f64,
+        /// Start of the span.
+        t0: f64,
+        /// End of the span.
+        t_end: f64,
+        /// Number of output points it implies (may be infinite).
+        count: f64,
+        /// The limit.
+        max: usize,
+    },
+    /// The buffers of a stepper for this state dimension cannot be
+    /// allocated (the size overflows, or the allocator refused).
+    #[error("cannot allocate the buffers of {what} for a state of dimension {dim}")]
+    DimensionTooLarge {
+        /// Which stepper.
+        what: &'static str,
+        /// The dimension given.
+        dim: usize,
+    },
     /// A stepper returned a time that does not advance towards `t_end` or
     /// passes it.
     #[error(

@@ -60,6 +60,16 @@ impl Model {
         check_len("dq/dt", self.nq, qdot.len())?;
         check_finite("q", q)?;
         check_finite("u", u)?;
+        for &(at, body) in &self.quaternion_offsets {
+            let n = q[at..at + 4].iter().map(|x| x * x).sum::<f64>().sqrt();
+            if n <= f64::MIN_POSITIVE.sqrt() {
+                return Err(Error::DegenerateQuaternion {
+                    joint: self.joints[body].joint.name.clone(),
+                    index: at,
+                    norm: n,
+                });
+            }
+        }
         kinematic_equations(self, q, u, qdot);
         Ok(())
     }
@@ -200,37 +210,44 @@ pub(crate) fn forward_pass(
         };
         buf.joint_sample[k] = sample;
 
-        // Child-side joint frame.
-        let (r_jc, mut p_jc) = match j.joint.kind {
+        // Child-side joint frame: its orientation, and the joint's own
+        // displacement of its origin from the joint frame's.
+        let (r_jc, joint_displacement) = match j.joint.kind {
             JointKind::Revolute { .. } => {
                 let rot = Rotation3::from_axis_angle(&Unit::new_unchecked(j.axis), sample.position);
-                (mat_mat(&r_j, rot.matrix()), p_j)
+                (mat_mat(&r_j, rot.matrix()), Vector3::zeros())
             }
-            JointKind::Prismatic { .. } => (r_j, p_j + mat_vec(&r_j, &(j.axis * sample.position))),
+            JointKind::Prismatic { .. } => (r_j, mat_vec(&r_j, &(j.axis * sample.position))),
             JointKind::Free => {
                 let qo = j.q_offset;
                 let t_j = Vector3::new(q[qo], q[qo + 1], q[qo + 2]);
                 let r = rotation_from_unit_quaternion(&buf.q, qo + 3);
-                (mat_mat(&r_j, &r), p_j + mat_vec(&r_j, &t_j))
+                (mat_mat(&r_j, &r), mat_vec(&r_j, &t_j))
             }
             JointKind::Spherical => (
                 mat_mat(&r_j, &rotation_from_unit_quaternion(&buf.q, j.q_offset)),
-                p_j,
+                Vector3::zeros(),
             ),
-            JointKind::Fixed => (r_j, p_j),
+            JointKind::Fixed => (r_j, Vector3::zeros()),
         };
         let r_k = if j.child_rotation_is_identity {
             r_jc
         } else {
             mat_mat(&r_jc, &j.child_rotation)
         };
-        let mut p_k = p_jc + mat_vec(&r_jc, &j.child_translation);
+        let child_offset = mat_vec(&r_jc, &j.child_translation);
+        let (p_jc, p_k);
         if k == 0 {
-            // O' := body 0's origin; shift everything computed so far.
-            buf.origin = p_k;
-            p_j -= p_k;
-            p_jc -= p_k;
+            // O' := body 0's origin. Positions relative to it are formed from
+            // the relative offsets alone, never as differences of absolute
+            // positions, so no digit is lost however far the body is.
+            buf.origin = p_j + joint_displacement + child_offset;
             p_k = Vector3::zeros();
+            p_jc = -child_offset;
+            p_j = p_jc - joint_displacement;
+        } else {
+            p_jc = p_j + joint_displacement;
+            p_k = p_jc + child_offset;
         }
 
         // Motion subspace columns, relative twist, bias acceleration.

@@ -3,8 +3,8 @@
 
 pub mod attitude;
 pub mod diagnostics;
+pub mod equations;
 pub mod error;
-pub mod kane;
 pub mod kinematics;
 pub mod model;
 pub mod models;
@@ -14,8 +14,8 @@ mod spatial;
 pub mod system;
 pub mod workspace;
 
+pub use equations::Dynamics;
 pub use error::{Error, InertiaDefect};
-pub use kane::Dynamics;
 pub use kinematics::Kinematics;
 pub use model::force::{BodyLoad, ForceAccumulator, JointForce, SpringDamper, UniformGravity};
 pub use model::{Body, BodyId, Drive, ForceElement, Joint, JointKind, Model, ModelBuilder, Parent};

@@ -4,8 +4,8 @@
 //! `(dq/dt, du/dt)`: the kinematic differential equations and Kane's
 //! dynamical equations. The ODE layer knows nothing of bodies.
 
+use crate::equations::Dynamics;
 use crate::error::Error;
-use crate::kane::Dynamics;
 use crate::kinematics::Kinematics;
 use crate::model::{Model, check_len};
 use crate::ode::OdeSystem;

@@ -11,11 +11,13 @@ use crate::spatial::{Force, Inertia, Motion};
 /// [`Workspace::new`] so that evaluating the equations of motion allocates
 /// nothing.
 ///
-/// A workspace belongs to the model it was created from; using it with
-/// another model of a different size returns [`Error::WorkspaceMismatch`].
-/// It is cheap to create one per thread.
+/// A workspace belongs to the model it was created from (or a clone of it);
+/// using it with any other model returns [`Error::WorkspaceMismatch`]. It is
+/// cheap to create one per thread.
 #[derive(Debug, Clone)]
 pub struct Workspace {
+    /// The id of the model the buffers were sized (and structurally zeroed) for.
+    pub(crate) model_id: u64,
     pub(crate) kin: KinematicsBuffers,
     pub(crate) dynamics: DynamicsBuffers,
 }
@@ -63,6 +65,8 @@ pub(crate) struct DynamicsBuffers {
     pub external: Vec<Force>,
     /// Generalized forces added directly on speeds (joint torques, springs).
     pub joint_forces: Vec<f64>,
+    /// Joint forces on prescribed coordinates, per body.
+    pub prescribed_joint_forces: Vec<f64>,
     /// Subtree sums of `I a_bias + v ×* I v`.
     pub inertial_bias: Vec<Force>,
     /// Composite (subtree) spatial inertias.
@@ -85,6 +89,7 @@ impl Workspace {
     pub fn new(model: &Model) -> Workspace {
         let (nb, nq, nu) = (model.num_bodies(), model.nq(), model.nu());
         Workspace {
+            model_id: model.id,
             kin: KinematicsBuffers {
                 t: 0.0,
                 q: vec![0.0; nq],
@@ -104,6 +109,7 @@ impl Workspace {
             dynamics: DynamicsBuffers {
                 external: vec![Force::ZERO; nb],
                 joint_forces: vec![0.0; nu],
+                prescribed_joint_forces: vec![0.0; nb],
                 inertial_bias: vec![Force::ZERO; nb],
                 composite: vec![Inertia::ZERO; nb],
                 active: vec![0.0; nu],
@@ -120,8 +126,9 @@ impl Workspace {
     pub(crate) fn check(&self, model: &Model) -> Result<(), Error> {
         let ws_bodies = self.kin.rotation.len();
         let ws_nu = self.kin.u.len();
-        if ws_bodies != model.num_bodies() || ws_nu != model.nu() || self.kin.q.len() != model.nq()
-        {
+        // The id, not only the sizes: the mass matrix's structural zeros
+        // depend on the tree, and are never rewritten.
+        if self.model_id != model.id {
             return Err(Error::WorkspaceMismatch {
                 ws_bodies,
                 ws_nu,

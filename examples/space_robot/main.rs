@@ -1,8 +1,8 @@
 //! Space robot: a free-floating satellite with two prescribed-motion arms.
 //!
 //! The satellite (a box `L x L/5 x L/5`, mass `M`) carries one arm rotating
-//! about the body z axis by `theta_z(t) = -0.1745 (1 - cos 0.8 t)` and one
-//! rotating about the y axis by `theta_y(t) = 0.3491 sin 1.5 t` (each arm of
+//! about the body z axis by `theta_z(t) = -10° (1 - cos 0.8 t)` and one
+//! rotating about the y axis by `theta_y(t) = 20° sin 1.5 t` (each arm of
 //! length `L`, mass `M/4`). The arms' motion is prescribed, so with no external
 //! forces the total linear momentum and the angular momentum about the system
 //! centre of mass are constant: the run reports how well the integrator keeps

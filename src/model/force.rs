@@ -43,6 +43,9 @@ pub struct ForceAccumulator<'a> {
     pub(crate) kin: Kinematics<'a>,
     pub(crate) wrenches: &'a mut [Force],
     pub(crate) generalized: &'a mut [f64],
+    /// Joint forces on prescribed coordinates, per body: taken up by the
+    /// drive, they enter only the drive forces reported by the dynamics.
+    pub(crate) on_prescribed: &'a mut [f64],
 }
 
 impl ForceAccumulator<'_> {
@@ -88,7 +91,9 @@ impl ForceAccumulator<'_> {
 
     /// Adds a force or torque `value` along body `joint`'s 1-DOF coordinate
     /// (N m for revolute, N for prismatic joints). On a prescribed coordinate
-    /// it has no effect on the motion (the drive takes it up) and is not added.
+    /// it does not change the motion: the drive takes it up, and the drive
+    /// forces of [`Dynamics::drive_forces`](crate::Dynamics::drive_forces)
+    /// are net of it.
     pub fn add_joint_force(&mut self, joint: BodyId, value: f64) -> Result<(), Error> {
         let k = self.kin.model.check_body(joint)?;
         let j = &self.kin.model.joints[k];
@@ -96,6 +101,8 @@ impl ForceAccumulator<'_> {
             JointKind::Revolute { .. } | JointKind::Prismatic { .. } => {
                 if j.nu == 1 {
                     self.generalized[j.u_offset] += value;
+                } else {
+                    self.on_prescribed[k] += value;
                 }
                 Ok(())
             }
@@ -107,6 +114,20 @@ impl ForceAccumulator<'_> {
             }),
         }
     }
+}
+
+fn body_name(kin: &Kinematics<'_>, id: BodyId) -> String {
+    kin.model
+        .bodies
+        .get(id.0)
+        .map_or_else(|| format!("#{}", id.0), |b| b.name().to_owned())
+}
+
+fn joint_name(kin: &Kinematics<'_>, id: BodyId) -> String {
+    kin.model
+        .joints
+        .get(id.0)
+        .map_or_else(|| format!("#{}", id.0), |j| j.joint.name.clone())
 }
 
 fn finite_or(name: impl FnOnce() -> String, t: f64, v: &[f64]) -> Result<(), Error> {
@@ -121,7 +142,9 @@ fn finite_or(name: impl FnOnce() -> String, t: f64, v: &[f64]) -> Result<(), Err
 }
 
 /// Uniform gravity `g` (m/s², E components) on every body:
-/// `F_r = Σ_k v_r^k · m_k g`, potential energy `V = −Σ_k m_k g · r_k`.
+/// `F_r = Σ_k v_r^k · m_k g`, potential energy `V = −Σ_k m_k g · r_k` with
+/// `r_k` measured from the inertial origin (far from it, `V` is large and
+/// `T + V` keeps fewer digits of `T`: compare energy differences).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct UniformGravity {
     /// Gravitational acceleration, m/s², E components (e.g. (0, 0, −9.81)).
@@ -213,7 +236,7 @@ impl ForceElement for BodyLoad {
     ) -> Result<(), Error> {
         let (f, tq) = (self.load)(kin, self.body);
         finite_or(
-            || format!("load on body {}", self.body.0),
+            || format!("load on body `{}`", body_name(kin, self.body)),
             kin.time(),
             &[f.x, f.y, f.z, tq.x, tq.y, tq.z],
         )?;
@@ -262,7 +285,7 @@ impl ForceElement for JointForce {
         let s = joint_sample(kin, self.joint)?;
         let f = (self.law)(kin.time(), s.position, s.velocity);
         finite_or(
-            || format!("joint force on joint {}", self.joint.0),
+            || format!("joint force on joint `{}`", joint_name(kin, self.joint)),
             kin.time(),
             &[f],
         )?;

@@ -38,16 +38,17 @@ impl From<BodyId> for Parent {
 ///
 /// | kind | q (coordinates) | u (generalized speeds) |
 /// |---|---|---|
-/// | `Free` | position (3, joint frame), quaternion (w, x, y, z) | velocity of the child-side joint origin relative to the parent (3, parent joint-frame components), angular velocity relative to the parent (3, child-side joint-frame components) |
+/// | `Free` | position of the child-side joint origin (3, parent joint-frame components), quaternion (w, x, y, z) | velocity of the child-side joint origin relative to the parent (3, parent joint-frame components), angular velocity relative to the parent (3, child-side joint-frame components) |
 /// | `Revolute` | angle, rad | angle rate, rad/s |
 /// | `Prismatic` | displacement, m | its rate, m/s |
 /// | `Spherical` | quaternion (w, x, y, z) | relative angular velocity, child-side joint-frame components |
 /// | `Fixed` | none | none |
 ///
-/// With the default (identity) child placement the child-side joint frame is
-/// the child's body frame, so a free joint to the ground has exactly the speeds
-/// of a free-floating base: the velocity of the body origin in inertial
-/// components and the angular velocity in body components.
+/// With the default (identity) placements the parent joint frame is the
+/// parent's frame and the child-side joint frame is the child's body frame, so
+/// a free joint to the ground has exactly the speeds of a free-floating base:
+/// the velocity of the body origin in inertial components and the angular
+/// velocity in body components.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub enum JointKind {

@@ -57,9 +57,16 @@ pub struct Model {
     /// For each speed: the body whose joint owns it.
     pub(crate) speed_body: Vec<usize>,
     pub(crate) speed_names: Vec<String>,
-    /// Offsets in q of every quaternion (free and spherical joints).
+    /// Offsets in q of every quaternion (free and spherical joints), with
+    /// the body whose joint owns it.
     pub(crate) quaternion_offsets: Vec<(usize, usize)>,
+    /// Identifies the model for its workspaces (clones share it: they are the
+    /// same system).
+    pub(crate) id: u64,
 }
+
+/// Source of [`Model`] ids.
+static NEXT_MODEL_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
 
 impl Model {
     /// Number of bodies.
@@ -303,10 +310,15 @@ impl ModelBuilder {
                 name: body.name().to_owned(),
             });
         }
+        if self.joints.iter().any(|j| j.joint.name == joint.name) {
+            return Err(Error::DuplicateName { name: joint.name });
+        }
         let axis = match joint.kind {
             JointKind::Revolute { axis } | JointKind::Prismatic { axis } => {
                 let n = axis.norm();
-                if !(n.is_finite() && n > 1e-12) {
+                // The same rule as for body axes: any finite direction that
+                // can be normalized.
+                if !(n.is_finite() && n > f64::MIN_POSITIVE.sqrt()) {
                     return Err(Error::InvalidAxis {
                         joint: joint.name,
                         axis: [axis.x, axis.y, axis.z],
@@ -342,6 +354,17 @@ impl ModelBuilder {
                     name,
                     value,
                     reason: "placements must be finite",
+                });
+            }
+            // A `UnitQuaternion` built unchecked may not be unit; a scaled
+            // rotation would silently scale the child's geometry.
+            let norm = iso.rotation.coords.norm();
+            if (norm - 1.0).abs() > 1e-12 {
+                return Err(Error::InvalidParameter {
+                    context: format!("joint `{}`", joint.name),
+                    name,
+                    value: norm,
+                    reason: "the placement's rotation quaternion must have unit norm",
                 });
             }
         }
@@ -410,6 +433,7 @@ impl ModelBuilder {
             speed_body,
             speed_names,
             quaternion_offsets,
+            id: NEXT_MODEL_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         })
     }
 }

@@ -270,10 +270,11 @@ impl Scenario {
 /// The integration method of a [`SpaceRobot::simulate`] run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Method {
-    /// Adaptive Dormand–Prince 5(4) with these tolerances and the step-size
-    /// control of MATLAB's `ode45` and SciPy's `RK45` (an I controller:
-    /// safety 0.9, growth at most 10x, shrink at most 5x), so that a run
-    /// takes the same steps as the seed's tool and SciPy.
+    /// Adaptive Dormand–Prince 5(4) with these tolerances and SciPy's `RK45`
+    /// step-size control (an I controller: safety 0.9, growth at most 10x,
+    /// shrink at most 5x; the error norm is the same scaled RMS norm). On the
+    /// seed scenario it takes the same steps as SciPy's `solve_ivp` (3640
+    /// accepted, 415 rejected); only the handling of the last step differs.
     Rk45 {
         /// Relative tolerance.
         rtol: f64,
@@ -354,7 +355,8 @@ pub struct Trajectory {
 
 impl Trajectory {
     /// Largest relative drift `max_t |X(t) − X(0)| / |X(0)|` of the angular
-    /// momentum about the system centre of mass.
+    /// momentum about the system centre of mass (the absolute drift if
+    /// `X(0) = 0`).
     pub fn angular_momentum_drift(&self) -> f64 {
         self.drift(|s| s.angular_momentum)
     }
@@ -369,7 +371,8 @@ impl Trajectory {
             return 0.0;
         };
         let x0 = f(first);
-        let scale = x0.norm();
+        // A zero initial value (a system at rest) has only an absolute drift.
+        let scale = if x0.norm() > 0.0 { x0.norm() } else { 1.0 };
         self.samples
             .iter()
             .map(|s| (f(s) - x0).norm() / scale)
@@ -458,8 +461,8 @@ impl SpaceRobot {
         })
     }
 
-    /// The state and diagnostics at `(t, y)`.
-    pub fn sample(
+    /// The state and diagnostics at `(t, y)`; `system` is this robot's.
+    fn sample(
         &self,
         system: &mut crate::system::MultibodySystem<'_>,
         t: f64,
@@ -467,7 +470,11 @@ impl SpaceRobot {
     ) -> Result<Sample, Error> {
         let kin = system.kinematics(t, y)?;
         let sat = self.satellite;
-        let orientation = kin.orientation(sat)?;
+        // The state's own (normalized) quaternion: continuous along the
+        // trajectory, unlike one re-derived from the rotation matrix.
+        let (q, u) = (kin.q(), kin.u());
+        let orientation =
+            UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(q[3], q[4], q[5], q[6]));
         let angle = |b: BodyId| -> Result<f64, Error> {
             Ok(kin.joint_coordinate(b)?.map_or(0.0, |s| s.position))
         };
@@ -476,8 +483,8 @@ impl SpaceRobot {
             position: kin.center_of_mass(sat)?,
             orientation,
             euler_123: crate::attitude::euler_123_from_rotation(&orientation.to_rotation_matrix()),
-            velocity: Vector3::new(y[7], y[8], y[9]),
-            angular_velocity: Vector3::new(y[10], y[11], y[12]),
+            velocity: Vector3::new(u[0], u[1], u[2]),
+            angular_velocity: Vector3::new(u[3], u[4], u[5]),
             theta_y: angle(self.yellow_arm)?,
             theta_z: angle(self.green_arm)?,
             linear_momentum: kin.linear_momentum(),

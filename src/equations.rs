@@ -122,17 +122,20 @@ pub(crate) fn dynamics_pass(
 ) -> Result<(), Error> {
     d.external.iter_mut().for_each(|w| *w = Force::ZERO);
     d.joint_forces.iter_mut().for_each(|f| *f = 0.0);
+    d.prescribed_joint_forces.iter_mut().for_each(|f| *f = 0.0);
     {
         let view = Kinematics { model, buf: kin };
         let mut acc = ForceAccumulator {
             kin: view,
             wrenches: &mut d.external,
             generalized: &mut d.joint_forces,
+            on_prescribed: &mut d.prescribed_joint_forces,
         };
         for element in &model.forces {
             element.accumulate(&view, &mut acc)?;
         }
     }
+    check_forces_finite(model, kin.t, d)?;
     // Backward pass: composite inertias and subtree force sums; children have
     // larger indices than their parents, so a reverse sweep sees every child
     // before its parent.
@@ -169,6 +172,41 @@ pub(crate) fn dynamics_pass(
         d.udot[r] = d.active[r] - d.bias[r];
     }
     solve_mass_matrix(model, d)
+}
+
+/// A NaN force would silently poison du/dt: report the body or speed.
+fn check_forces_finite(model: &Model, t: f64, d: &DynamicsBuffers) -> Result<(), Error> {
+    let finite = |v: &nalgebra::Vector3<f64>| v.iter().all(|x| x.is_finite());
+    if let Some(k) = d
+        .external
+        .iter()
+        .position(|w| !(finite(&w.ang) && finite(&w.lin)))
+    {
+        return Err(Error::NonFiniteInput {
+            source_name: format!(
+                "the force elements acting on body `{}`",
+                model.bodies[k].name()
+            ),
+            t,
+        });
+    }
+    if let Some(k) = d
+        .prescribed_joint_forces
+        .iter()
+        .position(|f| !f.is_finite())
+    {
+        return Err(Error::NonFiniteInput {
+            source_name: format!("the joint forces on joint `{}`", model.joints[k].joint.name),
+            t,
+        });
+    }
+    if let Some(r) = d.joint_forces.iter().position(|f| !f.is_finite()) {
+        return Err(Error::NonFiniteInput {
+            source_name: format!("the joint forces on speed `{}`", model.speed_names[r]),
+            t,
+        });
+    }
+    Ok(())
 }
 
 /// Solves `M du/dt = F − C` (right-hand side in `d.udot`) by Cholesky. Small
@@ -475,7 +513,10 @@ impl<'a> Dynamics<'a> {
 
     /// Generalized force each prescribed joint's drive exerts (N m or N) at
     /// the solved motion: the inverse dynamics of the prescribed coordinate,
-    /// `τ = S · Σ_subtree (I a + v ×* I v − F_ext)`. Written into `out`, one
+    /// `τ = S · Σ_subtree (I a + v ×* I v − F_ext) − τ_elements`, where
+    /// `τ_elements` are the joint force elements acting on the coordinate
+    /// (springs, motors), so that `d(T + V)/dt` equals the drive power.
+    /// Written into `out`, one
     /// `(body, force)` entry per prescribed joint in body order.
     pub fn drive_forces(&self, out: &mut [(BodyId, f64)]) -> Result<(), Error> {
         let model = self.kin.model;
@@ -497,7 +538,8 @@ impl<'a> Dynamics<'a> {
     }
 
     /// Power delivered by the prescribed-motion drives, W: `Σ_j τ_j dq_j/dt`.
-    /// With no force elements it equals the rate of the kinetic energy.
+    /// With only conservative force elements it equals `d(T + V)/dt`; with
+    /// none, the rate of the kinetic energy.
     pub fn drive_power(&self) -> f64 {
         let model = self.kin.model;
         (0..model.bodies.len())
@@ -516,6 +558,7 @@ impl<'a> Dynamics<'a> {
             let tw = &kin.twist[b];
             total += inertia.mul(&self.dynamics.acceleration[b]) + tw.cross_force(&inertia.mul(tw));
         }
-        kin.joint_axis[k].dot(&total)
+        // Joint force elements on the coordinate share the load with the drive.
+        kin.joint_axis[k].dot(&total) - self.dynamics.prescribed_joint_forces[k]
     }
 }
