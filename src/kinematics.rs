@@ -353,7 +353,10 @@ impl<'a> Kinematics<'a> {
         Ok(Rotation3::from_matrix_unchecked(self.buf.rotation[k]))
     }
 
-    /// Orientation of the body frame as a unit quaternion (w, x, y, z).
+    /// Orientation of the body frame as a unit quaternion (w, x, y, z),
+    /// converted from the rotation matrix: its sign is not continuous along
+    /// a trajectory (for a free or spherical joint the state's own quaternion
+    /// is in [`q`](Self::q)).
     pub fn orientation(&self, body: BodyId) -> Result<UnitQuaternion<f64>, Error> {
         Ok(UnitQuaternion::from_rotation_matrix(&self.rotation(body)?))
     }
