@@ -380,10 +380,6 @@ impl Trajectory {
     }
 }
 
-fn project_quaternion(q: &mut [f64]) {
-    let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
-    q.iter_mut().for_each(|x| *x /= n);
-}
 
 impl SpaceRobot {
     /// Integrates `scenario` with `options`; see [`simulate_with_progress`](Self::simulate_with_progress).
@@ -410,10 +406,10 @@ impl SpaceRobot {
         use crate::system::MultibodySystem;
 
         let mut system = MultibodySystem::new(&self.model);
+        let (model, nq) = (&self.model, self.model.nq());
         let y0 = scenario.initial_state();
         let (t0, t_end) = (scenario.t_start, options.t_end);
         let span = t_end - t0;
-        let q_at = 3; // the satellite quaternion's place in y
         let mut integrator = Integrator::new()
             .output(Output::Interval(options.output_dt))
             .max_steps(10_000_000)
@@ -422,9 +418,9 @@ impl SpaceRobot {
                 // Renormalize the quaternion after every step. The right-hand
                 // side depends on q only through q/|q|, so f at the projected
                 // state equals the cached FSAL derivative to round-off: no
-                // re-evaluation is needed (hence `Continue`, not `Modified`).
-                project_quaternion(&mut y[q_at..q_at + 4]);
-                Ok(PostStep::Continue)
+                // re-evaluation is needed (hence `Projected`, not `Modified`).
+                model.normalize_quaternions(&mut y[..nq])?;
+                Ok(PostStep::Projected)
             });
         let dim = y0.len();
         let solution = match options.method {

@@ -1,8 +1,6 @@
 //! The integration driver shared by all steppers: output, post-step hook,
 //! events and statistics.
 
-use std::borrow::Cow;
-
 use super::{OdeSystem, Stats, Stepper, first_non_finite};
 use crate::Error;
 
@@ -20,20 +18,56 @@ pub enum Output {
     Times(Vec<f64>),
     /// Uniform output every `dt` (> 0): at t0, t0 ± dt, t0 ± 2dt, ... and at
     /// `t_end` (a multiple of dt within 1e-9·dt of `t_end` is replaced by it).
+    /// The times are generated as the integration proceeds, not stored; more
+    /// than [`Output::MAX_INTERVAL_OUTPUTS`] of them is an
+    /// [`Error::TooManyOutputs`].
     Interval(f64),
     /// Only the final state (at `t_end`, or where the integration stopped).
     Final,
 }
 
+impl Output {
+    /// Largest number of output points [`Output::Interval`] may ask for
+    /// (10^8: with the states, at least 1.6 GB of output).
+    pub const MAX_INTERVAL_OUTPUTS: usize = 100_000_000;
+}
+
 /// What the post-step hook asks of the driver.
+///
+/// The variants differ in what the driver assumes about the state `y` the
+/// hook was given and about the derivative f(t, y) the stepper cached at the
+/// step end (the FSAL derivative of [`Rk45`](super::Rk45) and
+/// [`Rk4`](super::Rk4)):
+///
+/// | variant      | `y`       | f(t, y)   | finiteness check, events re-evaluated | [`Stepper::state_modified`] |
+/// |--------------|-----------|-----------|------|-----|
+/// | `Continue`   | untouched | unchanged | no   | no  |
+/// | `Modified`   | changed   | changed   | yes  | yes (one extra f evaluation for the built-in steppers) |
+/// | `Projected`  | changed   | unchanged | yes  | no  |
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PostStep {
-    /// The state was left alone; go on.
+    /// The state was left untouched; go on. (A hook that did change it must
+    /// not return this: the change would escape the finiteness check and the
+    /// event functions.)
     Continue,
-    /// The state was changed (a projection, such as renormalizing
-    /// quaternions); the stepper recomputes what it cached from the old
-    /// state (the FSAL derivative) and the integration goes on.
+    /// The state was changed in any way; the driver checks that it is
+    /// finite, the stepper recomputes what it cached from the old state (the
+    /// FSAL derivative: one more evaluation of f per call), the event
+    /// functions are re-evaluated on the new state, and the integration goes
+    /// on.
     Modified,
+    /// The state was changed in a way that leaves f(t, y) unchanged (for
+    /// example renormalizing quaternions when f depends on q only through
+    /// q/|q|): as for [`Modified`](Self::Modified) the driver checks that the
+    /// state is finite and re-evaluates the event functions on it, but the
+    /// cached derivative stays valid and is not recomputed (no
+    /// [`Stepper::state_modified`], no extra evaluation of f).
+    ///
+    /// The driver cannot check the promise: if f does change, the next step
+    /// starts from a stale derivative (an O(h) error in its first stage,
+    /// which for [`Rk45`](super::Rk45) also shows in the error estimate).
+    /// Equality up to round-off, as after a renormalization, is fine.
+    Projected,
     /// Stop the integration here, with the state as the hook left it.
     Stop,
 }
@@ -186,9 +220,14 @@ impl Solution {
         self.t.is_empty()
     }
 
-    /// The state at output point `i` (panics if `i >= len()`, like indexing).
-    pub fn y_at(&self, i: usize) -> &[f64] {
-        &self.y[i * self.dim..(i + 1) * self.dim]
+    /// The state at output point `i`, or `None` if `i >= len()` (or the
+    /// public fields were changed so that `y` has no row `i`).
+    pub fn y_at(&self, i: usize) -> Option<&[f64]> {
+        if i >= self.len() {
+            return None;
+        }
+        let start = i.checked_mul(self.dim)?;
+        self.y.get(start..start.checked_add(self.dim)?)
     }
 
     /// Output points as `(t, y)` pairs.
@@ -233,8 +272,10 @@ impl<S: OdeSystem + ?Sized> OdeSystem for Counted<'_, S> {
 ///    output and recorded; the first terminal one ends the integration there
 ///    (outputs up to the root are recorded, the hook is not called);
 /// 2. the post-step hook may modify the state at t_{n+1} or stop; after
-///    [`PostStep::Modified`] the stepper's [`Stepper::state_modified`] is
-///    called and the event functions are re-evaluated on the new state;
+///    [`PostStep::Modified`] or [`PostStep::Projected`] the new state is
+///    checked for finiteness and the event functions are re-evaluated on it,
+///    and after [`PostStep::Modified`] only, the stepper's
+///    [`Stepper::state_modified`] is called;
 /// 3. requested output times in (t_n, t_{n+1}) are taken from the dense output
 ///    (of the step as computed, before the hook), a time equal to t_{n+1} and
 ///    [`Output::Steps`] take the state after the hook.
@@ -327,9 +368,10 @@ impl<'a> Integrator<'a> {
     }
 
     /// Sets the hook `hook(t, y)` called after each accepted step with the new
-    /// state, which it may modify (returning [`PostStep::Modified`]) or end
-    /// the integration with ([`PostStep::Stop`]). An error it returns ends
-    /// the integration with that error.
+    /// state, which it may modify (returning [`PostStep::Modified`], or
+    /// [`PostStep::Projected`] if f(t, y) is unchanged by it) or end the
+    /// integration with ([`PostStep::Stop`]). An error it returns ends the
+    /// integration with that error.
     pub fn post_step(
         mut self,
         hook: impl FnMut(f64, &mut [f64]) -> Result<PostStep, Error> + 'a,
@@ -349,12 +391,13 @@ impl<'a> Integrator<'a> {
     /// be less than `t0`).
     ///
     /// # Errors
-    /// [`Error::InvalidSpan`] for a non-finite `t0` or `t_end`;
+    /// [`Error::InvalidSpan`] for a non-finite `t0`, `t_end` or `t_end − t0`;
     /// [`Error::StateLength`] if `y0` does not have `sys.dim()` components (or
     /// the stepper was sized for another dimension); [`Error::NonFiniteState`]
     /// for a non-finite `y0` or a hook that leaves one;
     /// [`Error::OutputTimeOutsideSpan`], [`Error::OutputTimesNotMonotonic`],
-    /// [`Error::InvalidStepSize`] (output interval) for bad output requests;
+    /// [`Error::InvalidStepSize`] (output interval),
+    /// [`Error::TooManyOutputs`] for bad output requests;
     /// [`Error::DenseOutputUnavailable`] if output times or events are asked
     /// of a stepper without dense output; [`Error::TooManySteps`];
     /// [`Error::NonFiniteEvent`]; [`Error::StepperNoProgress`]; and whatever
@@ -372,7 +415,7 @@ impl<'a> Integrator<'a> {
         S: OdeSystem + ?Sized,
         M: Stepper + ?Sized,
     {
-        if !(t0.is_finite() && t_end.is_finite()) {
+        if !(t0.is_finite() && t_end.is_finite() && (t_end - t0).is_finite()) {
             return Err(Error::InvalidSpan { t0, t_end });
         }
         let n = sys.dim();
@@ -399,14 +442,17 @@ impl<'a> Integrator<'a> {
         } = self;
         let times = output_times(output, t0, t_end, dir)?;
         let record_steps = matches!(output, Output::Steps);
-        let needs_dense = !times.is_empty() || !events.is_empty();
+        let needs_dense = times.get(0).is_some() || !events.is_empty();
 
         let mut sys = Counted { sys, count: 0 };
         let mut stats = Stats::default();
+        // Reserved up front only up to a bound: an early stop may need far
+        // less than requested.
+        let reserve = times.len().min(RESERVE_OUTPUTS);
         let mut sol = Solution {
             dim: n,
-            t: Vec::with_capacity(times.len()),
-            y: Vec::with_capacity(times.len() * n),
+            t: Vec::with_capacity(reserve),
+            y: Vec::with_capacity(reserve.saturating_mul(n).min(RESERVE_OUTPUTS)),
             t_final: t0,
             y_final: Vec::new(),
             events: Vec::new(),
@@ -423,7 +469,7 @@ impl<'a> Integrator<'a> {
         if record_steps {
             sol.push(t0, &y);
         }
-        if times.first() == Some(&t0) {
+        if times.get(0) == Some(t0) {
             sol.push(t0, &y);
             next_out = 1;
         }
@@ -491,9 +537,11 @@ impl<'a> Integrator<'a> {
                     }
                 }
                 if let Some((k, tr)) = terminal {
-                    while next_out < times.len() && (times[next_out] - tr) * dir <= 0.0 {
-                        stepper.dense_output(times[next_out], &mut tmp)?;
-                        sol.push(times[next_out], &tmp);
+                    while let Some(to) = times.get(next_out)
+                        && (to - tr) * dir <= 0.0
+                    {
+                        stepper.dense_output(to, &mut tmp)?;
+                        sol.push(to, &tmp);
                         next_out += 1;
                     }
                     if tr != t_new {
@@ -512,7 +560,7 @@ impl<'a> Integrator<'a> {
                 if let Some(hook) = post_step.as_mut() {
                     match hook(t_new, &mut y)? {
                         PostStep::Continue => {}
-                        PostStep::Modified => {
+                        action @ (PostStep::Modified | PostStep::Projected) => {
                             if let Some((index, value)) = first_non_finite(&y) {
                                 return Err(Error::NonFiniteState {
                                     what: "y (after the post-step hook)",
@@ -520,7 +568,9 @@ impl<'a> Integrator<'a> {
                                     value,
                                 });
                             }
-                            stepper.state_modified(&mut sys, t_new, &y)?;
+                            if action == PostStep::Modified {
+                                stepper.state_modified(&mut sys, t_new, &y)?;
+                            }
                             for (k, ev) in events.iter_mut().enumerate() {
                                 g_new[k] = eval_event(ev, k, t_new, &y)?;
                             }
@@ -530,8 +580,9 @@ impl<'a> Integrator<'a> {
                 }
 
                 // 3. Output.
-                while next_out < times.len() && (times[next_out] - t_new) * dir <= 0.0 {
-                    let tr = times[next_out];
+                while let Some(tr) = times.get(next_out)
+                    && (tr - t_new) * dir <= 0.0
+                {
                     if tr == t_new {
                         sol.push(tr, &y);
                     } else {
@@ -562,10 +613,67 @@ impl<'a> Integrator<'a> {
     }
 }
 
-/// The requested output times, validated, or none for step-wise output.
-fn output_times(output: &Output, t0: f64, t_end: f64, dir: f64) -> Result<Cow<'_, [f64]>, Error> {
+/// Output points reserved up front, at most.
+const RESERVE_OUTPUTS: usize = 1 << 16;
+
+/// The requested output times, in the direction of integration.
+enum OutputTimes<'a> {
+    /// Step-wise or final output: no requested times.
+    None,
+    /// The list of [`Output::Times`].
+    List(&'a [f64]),
+    /// [`Output::Interval`]: `count` times t0 + dir·k·dt, the last replaced
+    /// by `t_end` (if there is more than one).
+    Grid {
+        t0: f64,
+        t_end: f64,
+        step: f64,
+        count: usize,
+    },
+}
+
+impl OutputTimes<'_> {
+    fn len(&self) -> usize {
+        match self {
+            OutputTimes::None => 0,
+            OutputTimes::List(times) => times.len(),
+            &OutputTimes::Grid { count, .. } => count,
+        }
+    }
+
+    /// The k-th output time.
+    fn get(&self, k: usize) -> Option<f64> {
+        match self {
+            OutputTimes::None => None,
+            OutputTimes::List(times) => times.get(k).copied(),
+            &OutputTimes::Grid {
+                t0,
+                t_end,
+                step,
+                count,
+            } => {
+                if k >= count {
+                    None
+                } else if k == 0 {
+                    Some(t0)
+                } else if k == count - 1 {
+                    Some(t_end)
+                } else {
+                    // count ≤ MAX_INTERVAL_OUTPUTS: k is exact in f64. The
+                    // clamp guards against round-off past t_end, which would
+                    // hide the output at t_end.
+                    let t = t0 + k as f64 * step;
+                    Some(if (t - t_end) * step > 0.0 { t_end } else { t })
+                }
+            }
+        }
+    }
+}
+
+/// The requested output times, validated.
+fn output_times(output: &Output, t0: f64, t_end: f64, dir: f64) -> Result<OutputTimes<'_>, Error> {
     match output {
-        Output::Steps | Output::Final => Ok(Cow::Borrowed(&[])),
+        Output::Steps | Output::Final => Ok(OutputTimes::None),
         Output::Times(times) => {
             for (index, &time) in times.iter().enumerate() {
                 if !(time.is_finite() && (time - t0) * dir >= 0.0 && (time - t_end) * dir <= 0.0) {
@@ -584,7 +692,7 @@ fn output_times(output: &Output, t0: f64, t_end: f64, dir: f64) -> Result<Cow<'_
                     });
                 }
             }
-            Ok(Cow::Borrowed(times))
+            Ok(OutputTimes::List(times))
         }
         &Output::Interval(dt) => {
             if !(dt.is_finite() && dt > 0.0) {
@@ -594,18 +702,34 @@ fn output_times(output: &Output, t0: f64, t_end: f64, dir: f64) -> Result<Cow<'_
                 });
             }
             let span = (t_end - t0).abs();
-            let m = (span / dt).floor() as usize;
-            let mut times: Vec<f64> = (0..=m).map(|k| t0 + dir * k as f64 * dt).collect();
-            if span - m as f64 * dt <= 1e-9 * dt {
-                if m > 0 {
-                    times[m] = t_end;
-                } else if span > 0.0 {
-                    times.push(t_end);
-                }
-            } else {
-                times.push(t_end);
+            // Multiples of dt in the span: t0 + k dt for k = 0..=m.
+            let m = (span / dt).floor();
+            let max = Output::MAX_INTERVAL_OUTPUTS;
+            // m + 2 bounds the count.
+            if !m.is_finite() || m + 2.0 > max as f64 {
+                return Err(Error::TooManyOutputs {
+                    dt,
+                    t0,
+                    t_end,
+                    count: m + 2.0,
+                    max,
+                });
             }
-            Ok(Cow::Owned(times))
+            let m = m as usize;
+            // The last multiple is replaced by t_end when within 1e-9 dt of
+            // it (unless it is t0 itself); otherwise t_end follows it.
+            let near = span - m as f64 * dt <= 1e-9 * dt;
+            let count = if near && (m > 0 || span == 0.0) {
+                m + 1
+            } else {
+                m + 2
+            };
+            Ok(OutputTimes::Grid {
+                t0,
+                t_end,
+                step: dir * dt,
+                count,
+            })
         }
     }
 }

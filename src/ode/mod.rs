@@ -114,9 +114,13 @@ pub struct Stats {
 ///
 /// Contract, as the driver calls it: [`init`](Self::init) once, then
 /// [`step`](Self::step) repeatedly, each time with the `t` it returned last
-/// and the `y` it left; if the state is changed between two steps (a
-/// projection by the post-step hook), [`state_modified`](Self::state_modified)
-/// is called first.
+/// and the `y` it left; if the state is changed between two steps in a way
+/// that changes f (the post-step hook returned
+/// [`PostStep::Modified`]),
+/// [`state_modified`](Self::state_modified) is called first. After
+/// [`PostStep::Projected`] the state changed
+/// but f(t, y) did not, and `step` is called without it: a cached derivative
+/// stays in use.
 pub trait Stepper {
     /// Prepares an integration from `(t0, y0)` towards `t_end` (either side of
     /// `t0`): checks the state length, evaluates and caches f(t0, y0) if the
@@ -177,6 +181,22 @@ pub(crate) fn eval_checked<S: OdeSystem + ?Sized>(
 ) -> Result<Option<(usize, f64)>, crate::Error> {
     sys.rhs(t, y, dydt)?;
     Ok(first_non_finite(dydt))
+}
+
+/// A zero vector of `factor · dim` entries, or [`Error::DimensionTooLarge`](crate::Error::DimensionTooLarge)
+/// if that size overflows or cannot be allocated (instead of a panic or an
+/// abort).
+pub(crate) fn zeros(
+    what: &'static str,
+    dim: usize,
+    factor: usize,
+) -> Result<Vec<f64>, crate::Error> {
+    let err = || crate::Error::DimensionTooLarge { what, dim };
+    let len = dim.checked_mul(factor).ok_or_else(err)?;
+    let mut v = Vec::new();
+    v.try_reserve_exact(len).map_err(|_| err())?;
+    v.resize(len, 0.0);
+    Ok(v)
 }
 
 /// Index and value of the first NaN or infinite entry.

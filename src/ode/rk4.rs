@@ -1,21 +1,32 @@
 //! The classical fixed-step fourth-order Runge–Kutta method.
 
-use super::{OdeSystem, Stats, Stepper, eval_checked};
+use super::{OdeSystem, Stats, Stepper, eval_checked, zeros};
 use crate::Error;
 
 /// How [`Rk4`] chooses its fixed step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Rk4Step {
-    /// At most this step size (> 0): the span is cut into
-    /// n = ⌈|t_end − t0| / h⌉ equal steps, so the last one lands on `t_end`
-    /// (a quotient within 1e-9 of an integer counts as that integer, so that
-    /// h = 0.1 on [0, 1] gives 10 steps, not 11).
+    /// This step size (> 0), adjusted so that equal steps land on `t_end`:
+    /// with q = |t_end − t0| / h, the span is cut into n = max(1, ⌈q⌉) steps,
+    /// except that a q within 1e-9·max(q, 1) of an integer m (a relative
+    /// tolerance) gives n = max(1, m), so that h = 0.1 on [0, 1] gives 10
+    /// steps, not 11. The step |t_end − t0| / n is then at most h, or, when q
+    /// was rounded down, larger than h by a relative 1e-9 at most (a factor
+    /// 1/(1 − 1e-9)).
+    ///
+    /// [`Stepper::init`] fails with [`Error::FixedStepTooSmall`] if n is not
+    /// finite or the step is below 4·eps·max(|t0|, |t_end|) (about 2^−50
+    /// of the largest time), where the times t0 + k·h no longer advance
+    /// reliably in floating point.
     Size(f64),
-    /// This number of equal steps (> 0) over the span.
+    /// This number of equal steps (> 0) over the span (subject to the same
+    /// resolution limit as [`Size`](Self::Size)).
     Steps(usize),
 }
 
-/// Classical Runge–Kutta method of order 4 with fixed, equal steps:
+/// Classical Runge–Kutta method of order 4 with fixed, equal steps
+/// (step k ends at t0 + k·h, computed from t0, so that round-off does not
+/// accumulate in t; each step uses the exact difference of its end times):
 ///
 /// k₁ = f(t, y), k₂ = f(t + h/2, y + h/2 k₁), k₃ = f(t + h/2, y + h/2 k₂),
 /// k₄ = f(t + h, y + h k₃), y_new = y + h/6 (k₁ + 2k₂ + 2k₃ + k₄).
@@ -31,6 +42,13 @@ pub struct Rk4 {
     spec: Rk4Step,
     /// Signed step size, set by `init`.
     h: f64,
+    /// The grid set up by `init`: start, end, number of steps, steps taken
+    /// and the time reached (the `t` the next step is expected from).
+    grid_t0: f64,
+    grid_t_end: f64,
+    grid_n: f64,
+    grid_k: f64,
+    grid_t: f64,
     /// f at the current state (the next step's k₁).
     f: Vec<f64>,
     k2: Vec<f64>,
@@ -53,7 +71,8 @@ impl Rk4 {
     ///
     /// # Errors
     /// [`Error::InvalidStepSize`] for a step size that is not finite and
-    /// positive, or zero steps.
+    /// positive, or zero steps; [`Error::DimensionTooLarge`] if the buffers
+    /// for `dim` components cannot be allocated.
     pub fn new(dim: usize, step: Rk4Step) -> Result<Self, Error> {
         match step {
             Rk4Step::Size(h) if !(h.is_finite() && h > 0.0) => {
@@ -70,20 +89,25 @@ impl Rk4 {
             }
             _ => {}
         }
-        let z = || vec![0.0; dim];
+        let z = || zeros("Rk4", dim, 1);
         Ok(Self {
             dim,
             spec: step,
             h: 0.0,
-            f: z(),
-            k2: z(),
-            k3: z(),
-            k4: z(),
-            y_stage: z(),
-            y_old: z(),
-            f_old: z(),
-            y_end: z(),
-            f_end: z(),
+            grid_t0: 0.0,
+            grid_t_end: 0.0,
+            grid_n: 0.0,
+            grid_k: 0.0,
+            grid_t: 0.0,
+            f: z()?,
+            k2: z()?,
+            k3: z()?,
+            k4: z()?,
+            y_stage: z()?,
+            y_old: z()?,
+            f_old: z()?,
+            y_end: z()?,
+            f_end: z()?,
             t_old: 0.0,
             h_last: 0.0,
             f_valid: false,
@@ -131,8 +155,8 @@ impl Stepper for Rk4 {
     ) -> Result<(), Error> {
         self.check_len("y0", y0.len())?;
         let span = t_end - t0;
-        let n = match self.spec {
-            Rk4Step::Steps(n) => n as f64,
+        let (name, value, n) = match self.spec {
+            Rk4Step::Steps(n) => ("steps", n as f64, n as f64),
             Rk4Step::Size(h) => {
                 let q = span.abs() / h;
                 let n = if (q - q.round()).abs() <= 1e-9 * q.max(1.0) {
@@ -140,10 +164,31 @@ impl Stepper for Rk4 {
                 } else {
                     q.ceil()
                 };
-                n.max(1.0)
+                ("h", h, n.max(1.0))
             }
         };
-        self.h = span / n;
+        let h = span / n;
+        // Times t0 + k h are computed to within 1.5 eps max(|t0|, |t_end|);
+        // a step above twice that keeps them strictly increasing. (A span of
+        // zero needs no step.)
+        let h_min = 4.0 * f64::EPSILON * t0.abs().max(t_end.abs());
+        if span != 0.0 && !(n.is_finite() && h.abs() >= h_min) {
+            return Err(Error::FixedStepTooSmall {
+                name,
+                value,
+                t0,
+                t_end,
+                steps: n,
+                h,
+                h_min,
+            });
+        }
+        self.h = h;
+        self.grid_t0 = t0;
+        self.grid_t_end = t_end;
+        self.grid_n = n;
+        self.grid_k = 0.0;
+        self.grid_t = t0;
         Self::eval(sys, t0, y0, &mut self.f)?;
         self.f_valid = true;
         self.y_old.copy_from_slice(y0);
@@ -163,24 +208,28 @@ impl Stepper for Rk4 {
         _stats: &mut Stats,
     ) -> Result<f64, Error> {
         self.check_len("y", y.len())?;
-        if !self.initialized {
+        if t == t_end {
+            return Ok(t);
+        }
+        // Off the grid of the last `init` (a new span, or a step from
+        // another time): set up a grid from here.
+        if !self.initialized || t != self.grid_t || t_end != self.grid_t_end {
             self.init(sys, t, y, t_end)?;
         }
         if !self.f_valid {
             Self::eval(sys, t, y, &mut self.f)?;
             self.f_valid = true;
         }
-        let r = t_end - t;
-        if r == 0.0 {
-            return Ok(t);
-        }
-        // The last of the equal steps takes the exact remainder (the
-        // accumulated t differs from t0 + k h by round-off only).
-        let (h, t_new) = if self.h == 0.0 || r.abs() < 1.5 * self.h.abs() {
-            (r, t_end)
+        // Step k ends at t0 + k h, the last one exactly at t_end; the step
+        // is the difference of representable times, so that the state and
+        // the time advance together.
+        let k = self.grid_k + 1.0;
+        let t_new = if k >= self.grid_n {
+            t_end
         } else {
-            (self.h, t + self.h)
+            self.grid_t0 + k * self.h
         };
+        let h = t_new - t;
         let th = t + 0.5 * h;
         let axpy = |out: &mut [f64], y: &[f64], a: f64, k: &[f64]| {
             for ((o, y), k) in out.iter_mut().zip(y).zip(k) {
@@ -203,6 +252,8 @@ impl Stepper for Rk4 {
         self.f_end.copy_from_slice(&self.f);
         self.t_old = t;
         self.h_last = h;
+        self.grid_k = k;
+        self.grid_t = t_new;
         Ok(t_new)
     }
 

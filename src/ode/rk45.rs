@@ -10,7 +10,7 @@
 // iterators would hide the tableau structure.
 #![allow(clippy::needless_range_loop)]
 
-use super::{OdeSystem, Stats, Stepper, eval_checked, first_non_finite};
+use super::{OdeSystem, Stats, Stepper, eval_checked, first_non_finite, zeros};
 use crate::Error;
 
 /// Nodes c_i of the seven stages (c_6 = c_7 = 1).
@@ -306,7 +306,9 @@ impl Rk45 {
     /// `atol` entry, [`Error::StateLength`] for a per-component `atol` of the
     /// wrong length, [`Error::InvalidStepSize`] for a bad `h_init`, `h_min` or
     /// `h_max`, [`Error::StepBounds`] if `h_min > h_max`, and
-    /// [`Error::InvalidParameter`] for controller parameters out of range.
+    /// [`Error::InvalidParameter`] for controller parameters out of range,
+    /// and [`Error::DimensionTooLarge`] if the buffers for `dim` components
+    /// cannot be allocated.
     pub fn new(dim: usize, options: Rk45Options) -> Result<Self, Error> {
         let Rk45Options {
             tol,
@@ -323,7 +325,11 @@ impl Rk45 {
             });
         }
         let atol = match tol.atol {
-            AbsTol::Scalar(a) => vec![a; dim],
+            AbsTol::Scalar(a) => {
+                let mut v = zeros("Rk45", dim, 1)?;
+                v.fill(a);
+                v
+            }
             AbsTol::PerComponent(v) => {
                 if v.len() != dim {
                     return Err(Error::StateLength {
@@ -399,10 +405,10 @@ impl Rk45 {
             h_min,
             h_max,
             ctrl: controller,
-            k: vec![0.0; 7 * dim],
-            y_stage: vec![0.0; dim],
-            y_new: vec![0.0; dim],
-            cont: vec![0.0; 5 * dim],
+            k: zeros("Rk45", dim, 7)?,
+            y_stage: zeros("Rk45", dim, 1)?,
+            y_new: zeros("Rk45", dim, 1)?,
+            cont: zeros("Rk45", dim, 5)?,
             t_old: 0.0,
             h_last: 0.0,
             h: 0.0,
