@@ -380,7 +380,6 @@ impl Trajectory {
     }
 }
 
-
 impl SpaceRobot {
     /// Integrates `scenario` with `options`; see [`simulate_with_progress`](Self::simulate_with_progress).
     pub fn simulate(
