@@ -120,10 +120,13 @@ pub(crate) fn dynamics_pass(
     kin: &KinematicsBuffers,
     d: &mut DynamicsBuffers,
 ) -> Result<(), Error> {
-    d.external.iter_mut().for_each(|w| *w = Force::ZERO);
-    d.joint_forces.iter_mut().for_each(|f| *f = 0.0);
-    d.prescribed_joint_forces.iter_mut().for_each(|f| *f = 0.0);
-    {
+    // Without force elements the force buffers stay zero from
+    // `Workspace::new` on (the backward pass only adds zeros to them).
+    let has_forces = !model.forces.is_empty();
+    if has_forces {
+        d.external.iter_mut().for_each(|w| *w = Force::ZERO);
+        d.joint_forces.iter_mut().for_each(|f| *f = 0.0);
+        d.prescribed_joint_forces.iter_mut().for_each(|f| *f = 0.0);
         let view = Kinematics { model, buf: kin };
         let mut acc = ForceAccumulator {
             kin: view,
@@ -134,8 +137,8 @@ pub(crate) fn dynamics_pass(
         for element in &model.forces {
             element.accumulate(&view, &mut acc)?;
         }
+        check_forces_finite(model, kin.t, d)?;
     }
-    check_forces_finite(model, kin.t, d)?;
     // Backward pass: composite inertias and subtree force sums; children have
     // larger indices than their parents, so a reverse sweep sees every child
     // before its parent.

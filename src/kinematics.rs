@@ -123,6 +123,19 @@ pub(crate) fn kinematic_equations(model: &Model, q: &[f64], u: &[f64], qdot: &mu
     }
 }
 
+/// `r R_i(angle)` for a rotation about the i-th coordinate axis: only the
+/// other two columns of `r` mix (`e_a -> c e_a + s e_b`, `e_b -> -s e_a + c e_b`
+/// with `(i, a, b)` cyclic).
+fn rotate_about_coordinate_axis(r: &Matrix3<f64>, i: usize, angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    let (a, b) = ((i + 1) % 3, (i + 2) % 3);
+    let (col_a, col_b) = (r.column(a).into_owned(), r.column(b).into_owned());
+    let mut out = *r;
+    out.set_column(a, &(col_a * c + col_b * s));
+    out.set_column(b, &(col_b * c - col_a * s));
+    out
+}
+
 /// The rotation matrix of the unit quaternion (w, x, y, z) at `q[at..at + 4]`.
 fn rotation_from_unit_quaternion(q: &[f64], at: usize) -> Matrix3<f64> {
     let unit = Quaternion::new(q[at], q[at + 1], q[at + 2], q[at + 3]);
@@ -214,8 +227,17 @@ pub(crate) fn forward_pass(
         // displacement of its origin from the joint frame's.
         let (r_jc, joint_displacement) = match j.joint.kind {
             JointKind::Revolute { .. } => {
-                let rot = Rotation3::from_axis_angle(&Unit::new_unchecked(j.axis), sample.position);
-                (mat_mat(&r_j, rot.matrix()), Vector3::zeros())
+                let r = match j.coordinate_axis {
+                    Some(i) => rotate_about_coordinate_axis(&r_j, i, sample.position),
+                    None => {
+                        let rot = Rotation3::from_axis_angle(
+                            &Unit::new_unchecked(j.axis),
+                            sample.position,
+                        );
+                        mat_mat(&r_j, rot.matrix())
+                    }
+                };
+                (r, Vector3::zeros())
             }
             JointKind::Prismatic { .. } => (r_j, mat_vec(&r_j, &(j.axis * sample.position))),
             JointKind::Free => {

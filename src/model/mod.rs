@@ -24,6 +24,9 @@ pub(crate) struct JointData {
     pub parent: Option<usize>,
     /// Unit axis (revolute/prismatic), joint-frame components.
     pub axis: Vector3<f64>,
+    /// `Some(i)` when the axis is exactly the joint frame's i-th coordinate
+    /// axis: a revolute rotation then mixes only two columns.
+    pub coordinate_axis: Option<usize>,
     pub parent_rotation: Matrix3<f64>,
     pub parent_translation: Vector3<f64>,
     pub child_rotation: Matrix3<f64>,
@@ -369,9 +372,11 @@ impl ModelBuilder {
             }
         }
         let (nq, nu) = (joint.nq(), joint.nu());
+        let coordinate_axis = (0..3).find(|&i| axis == Vector3::ith(i, 1.0));
         let data = JointData {
             parent,
             axis,
+            coordinate_axis,
             parent_rotation: *joint
                 .parent_placement
                 .rotation
