@@ -17,44 +17,10 @@
 use approx::assert_relative_eq;
 use kane::Workspace;
 use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
-use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use nalgebra::Vector3;
 
-/// SplitMix64: a tiny seeded generator, so that the tests are reproducible
-/// without a dependency.
-struct Rng(u64);
-
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [0, 1).
-    fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-    /// Uniform in [lo, hi).
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-    /// A random unit quaternion (rejection from the 4-cube, then normalized).
-    fn quaternion(&mut self) -> UnitQuaternion<f64> {
-        loop {
-            let q = Quaternion::new(
-                self.range(-1.0, 1.0),
-                self.range(-1.0, 1.0),
-                self.range(-1.0, 1.0),
-                self.range(-1.0, 1.0),
-            );
-            let n = q.norm();
-            if n > 0.1 && n <= 1.0 {
-                return UnitQuaternion::from_quaternion(q);
-            }
-        }
-    }
-}
+mod common;
+use common::Rng;
 
 /// One random state of the space robot and the seed's formulas evaluated there.
 struct Seed {
