@@ -34,7 +34,7 @@
 //!   body-to-inertial quaternion, body-fixed 1-2-3 Euler angles, body angular
 //!   velocity in body components, arm angles, total linear momentum, angular
 //!   momentum about the system centre of mass in inertial components, kinetic
-//!   energy; SI units, radians), every value with round-trip precision;
+//!   energy; SI units, radians), every value with 17 significant digits;
 //! * `summary.json`: options, integrator statistics, maximal relative momentum
 //!   drifts and the kinetic energy range (also printed on stdout);
 //! * PNG plots (unless `--no-plots`): `position.png`, `velocity.png`,

@@ -30,9 +30,9 @@ pub fn angular_momentum(r: &Row) -> [f64; 3] {
     [r.hx, r.hy, r.hz]
 }
 
-/// Writes `rows` as CSV to `path`. Every value is written with Rust's
-/// shortest round-trip `{:e}` formatting, so parsing it gives back the
-/// exact `f64`.
+/// Writes `rows` as CSV to `path`. Every value is written with 17
+/// significant digits (`{:.16e}`), enough for any `f64` to parse back to
+/// itself exactly.
 pub fn write_csv(path: &Path, rows: &[Row]) -> io::Result<()> {
     let mut w = BufWriter::new(File::create(path)?);
     writeln!(w, "{CSV_HEADER}")?;
@@ -43,7 +43,7 @@ pub fn write_csv(path: &Path, rows: &[Row]) -> io::Result<()> {
                 line.push(',');
             }
             // Writing to a String cannot fail.
-            let _ = write!(line, "{v:e}");
+            let _ = write!(line, "{v:.16e}");
         }
         writeln!(w, "{line}")?;
     }
@@ -309,7 +309,10 @@ mod tests {
         ] {
             assert_eq!(num(v).parse::<f64>(), Ok(v));
             assert_eq!(json_number(v).parse::<f64>(), Ok(v));
-            assert_eq!(format!("{v:e}").parse::<f64>(), Ok(v));
+            let csv = format!("{v:.16e}");
+            assert_eq!(csv.parse::<f64>(), Ok(v));
+            let mantissa = csv.split('e').next().unwrap().trim_start_matches('-');
+            assert_eq!(mantissa.chars().filter(char::is_ascii_digit).count(), 17);
         }
         assert_eq!(json_number(f64::NAN), "null");
     }
