@@ -301,3 +301,13 @@ fn trajectory_quaternions_do_not_flip_sign() {
         );
     }
 }
+
+#[test]
+fn models_and_their_parts_can_be_shared_across_threads() {
+    // The model is immutable and meant to be shared (Monte Carlo studies run
+    // one workspace per thread): a compile-time check.
+    fn shareable<T: Send + Sync>() {}
+    shareable::<Model>();
+    shareable::<Workspace>();
+    shareable::<SpaceRobot>();
+}
