@@ -84,11 +84,11 @@ const ROUNDOFF: f64 = 1e-12;
 /// Cases per property that integrates (one or two RK45 runs of 1.5 s, about
 /// 1-3 ms each in release) and per instantaneous property (one evaluation
 /// of the dynamics, or nu² kinetic energies). Measured: the whole file runs
-/// in about 10 s of wall time in release on two cores (`time cargo test
+/// in 13 to 20 s of wall time in release on two cores (`time cargo test
 /// --release --test properties`), shrinking a failure takes up to two more
 /// minutes (capped by `max_shrink_time`).
-const INTEGRATION_CASES: u32 = 1500;
-const INSTANT_CASES: u32 = 3000;
+const INTEGRATION_CASES: u32 = 4000;
+const INSTANT_CASES: u32 = 8000;
 
 const REGRESSIONS: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
