@@ -238,8 +238,8 @@ fn solve_mass_matrix(model: &Model, d: &mut DynamicsBuffers) -> Result<(), Error
     })
 }
 
-/// Relative pivot threshold of the Cholesky factorizations: below ~1e3 ulps
-/// of the diagonal entry it came from, the pivot is round-off (the speed is
+/// Relative pivot threshold of the Cholesky factorizations: below ~450 ulps
+/// (1e-13) of the diagonal entry it came from, the pivot is round-off (the speed is
 /// numerically dependent on earlier ones) and du/dt would be noise.
 const PIVOT_RTOL: f64 = 1e-13;
 

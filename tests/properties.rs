@@ -22,8 +22,8 @@
 //! ```
 //!
 //! (about two minutes). The measured distributions are tabulated at
-//! [`K_MOMENTUM`]. Case counts are sized for the whole file to run in about
-//! ten seconds in release mode on two cores. Failing seeds are persisted to
+//! [`K_MOMENTUM`]. Case counts are sized for the whole file to run in 13 to
+//! 20 s in release mode on two cores. Failing seeds are persisted to
 //! `proptest-regressions/properties.txt` and replayed first on every run;
 //! the committed ones are the minimal counterexamples of deliberately broken
 //! cores (a dropped transport acceleration term, the seed's rod inertia),
@@ -36,7 +36,7 @@ use kane::attitude::rotation_angle_between;
 use kane::models::space_robot::{SpaceRobot, SpaceRobotParams};
 use kane::ode::{Integrator, Output, PostStep, Rk45, Rk45Options, Solution, Tolerances};
 use kane::{Model, MultibodySystem};
-use nalgebra::{DMatrix, Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
 
@@ -70,14 +70,14 @@ const SAMPLES: usize = 15;
 /// cases (20 over the 99th percentile); K = 100 for the trajectory
 /// comparisons a margin of 12 (100 over the 99th percentile). A wrong term
 /// in the equations of motion drifts by 1e-6 to 1 relative, i.e. 1e4 to
-/// 1e10 in these units (see the mutation runs in the report of this suite).
+/// 1e10 in these units (measured on deliberately broken cores: see the regression file).
 const K_MOMENTUM: f64 = 200.0;
 const K_ENERGY: f64 = 200.0;
 const K_TRAJECTORY: f64 = 100.0;
-/// Relative bound on pure round-off (no integration): Kane residual,
-/// linearity of F*, Hessian of T. Measured maxima over 20 000 cases: 2.4e-16
-/// (residual), 1.7e-16 (linearity), 1.8e-15 (Hessian, four energies of
-/// size |M| + T0 combined); 1e-12 leaves a margin of 500 and is still far
+/// Relative bound on pure round-off (no integration): Kane's equations term
+/// by term, Hessian of T. Measured maxima over 20 000
+/// cases: 2.6e-15 (Kane's equations), 1.8e-15 (Hessian, four energies of
+/// size |M| + T0 combined); 1e-12 leaves a margin of 400 and is still far
 /// below what a wrong term gives (1e-3 and more).
 const ROUNDOFF: f64 = 1e-12;
 
@@ -400,13 +400,12 @@ fn at_a_state() -> impl Strategy<Value = (SystemSpec, Vector3<f64>, f64)> {
 proptest! {
     #![proptest_config(config(INSTANT_CASES))]
 
-    /// The mass matrix is symmetric positive definite. Symmetry to round-off
-    /// (1e-12 of its largest entry; the core writes both triangles from one
-    /// value, so it is exact in practice); definiteness: a Cholesky
-    /// factorization exists and the smallest eigenvalue is positive and
-    /// above 1e-9 of the largest (the strategies keep the mass matrix well
-    /// conditioned: the smallest ratio measured on 20 000 cases is 5.5e-6,
-    /// the worst cases being the slender rods on hinges).
+    /// The mass matrix is positive definite: a Cholesky factorization exists
+    /// and the smallest eigenvalue is positive and above 1e-9 of the largest
+    /// (the strategies keep the mass matrix well conditioned: the smallest
+    /// ratio measured on 20 000 cases is 5.5e-6, the worst cases being the
+    /// slender rods on hinges). Its symmetry is checked entry by entry,
+    /// independently of how the core fills it, by the Hessian property below.
     #[test]
     fn mass_matrix_is_symmetric_positive_definite((spec, g, t) in at_a_state()) {
         let built = build(&spec, Some(g));
@@ -415,8 +414,6 @@ proptest! {
         let m = d.mass_matrix().clone();
         let scale = m.amax();
         prop_assert!(scale > 0.0);
-        let asym = (&m - m.transpose()).amax();
-        prop_assert!(asym <= 1e-12 * scale, "asymmetry {asym:e} of a matrix of size {scale:e}");
         prop_assert!(m.clone().cholesky().is_some(), "no Cholesky factor: {m}");
         let ev = m.symmetric_eigen().eigenvalues;
         let (lo, hi) = (ev.min(), ev.max());
@@ -471,67 +468,58 @@ proptest! {
         prop_assert!(worst <= ROUNDOFF * scale, "M differs from the Hessian of T by {worst:e} (scale {scale:e})");
     }
 
-    /// Kane's equations hold at the computed du/dt: F_r + F*_r(du/dt) = 0,
-    /// i.e. M du/dt − f = 0. Scale: |M| |du/dt| + |F| + |C| (the terms that
-    /// cancel); bound ROUNDOFF of it, for the Cholesky solve's round-off
-    /// (backward stable: residual ~ eps |M| |x| whatever the conditioning);
-    /// measured at most 2.4e-16 on 20 000 cases.
-    ///
-    /// The generalized inertia forces are affine in du/dt with linear part
-    /// −M: F*(α x + β y) − F*(0) = α (F*(x) − F*(0)) + β (F*(y) − F*(0)) and
-    /// F*(x) − F*(0) = −M x, to the same relative round-off.
+    /// Kane's equations hold at the computed du/dt, written out from their
+    /// definitions rather than from the core's matrices:
+    /// F_r = Σ_k v_r^k · m_k g and
+    /// F*_r = −Σ_k [ v_r^k · m_k a^k + ω_r^k · (I_k α^k + ω^k × I_k ω^k) ],
+    /// with the partial velocities, velocities and accelerations the core
+    /// reports body by body, and I_k = R_k I_body R_kᵀ. Then F + F* = 0, and
+    /// the core's own F_r and F*_r(du/dt) = −(M du/dt + C) equal these sums.
+    /// (F* is affine in du/dt by that formula; its linear part M is checked
+    /// against the Hessian of T above.) Scale: Σ_k of the magnitudes of the
+    /// summed terms; bound ROUNDOFF of it (sums of O(nu · bodies) products);
+    /// measured on 20 000 cases: median 1.1e-16, 99th percentile 4.0e-16,
+    /// maximum 2.6e-15.
     #[test]
-    fn kanes_equations_hold_and_inertia_forces_are_linear_in_udot(
-        (spec, g, t) in at_a_state(),
-        seed in any::<u64>(),
-        alpha in -2.0..2.0f64,
-        beta in -2.0..2.0f64,
-    ) {
+    fn kanes_equations_hold_term_by_term((spec, g, t) in at_a_state()) {
         let built = build(&spec, Some(g));
-        let nu = built.model.nu();
-        let mut sys = MultibodySystem::new(&built.model);
+        let model = &built.model;
+        let nu = model.nu();
+        let mut sys = MultibodySystem::new(model);
         let d = sys.dynamics(t, &built.y0).map_err(kin_err)?;
-        let m = d.mass_matrix();
+        let kin = d.kinematics();
         let udot = d.udot().to_vec();
-        let f = d.generalized_active_forces().to_vec();
-        let mut fstar = vec![0.0; nu];
-        d.generalized_inertia_forces(&udot, &mut fstar).map_err(kin_err)?;
-        let mut f0 = vec![0.0; nu];
-        d.generalized_inertia_forces(&vec![0.0; nu], &mut f0).map_err(kin_err)?;
-        let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
-        let residual: Vec<f64> = f.iter().zip(&fstar).map(|(a, b)| a + b).collect();
-        let scale = m.norm() * norm(&udot) + norm(&f) + norm(&f0) + 1e-12;
-        measure("kane/residual", norm(&residual) / scale);
-        prop_assert!(norm(&residual) <= ROUNDOFF * scale,
-            "|F + F*(du/dt)| = {:e} (scale {scale:e})", norm(&residual));
-
-        // Two arbitrary acceleration vectors from the seed.
-        let mut state = seed | 1;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
-        let x: Vec<f64> = (0..nu).map(|_| next()).collect();
-        let y: Vec<f64> = (0..nu).map(|_| next()).collect();
-        let combo: Vec<f64> = x.iter().zip(&y).map(|(a, b)| alpha * a + beta * b).collect();
-        let (mut fx, mut fy, mut fc) = (vec![0.0; nu], vec![0.0; nu], vec![0.0; nu]);
-        d.generalized_inertia_forces(&x, &mut fx).map_err(kin_err)?;
-        d.generalized_inertia_forces(&y, &mut fy).map_err(kin_err)?;
-        d.generalized_inertia_forces(&combo, &mut fc).map_err(kin_err)?;
-        let scale = m.norm() * (1.0 + alpha.abs() + beta.abs()) * (norm(&x) + norm(&y)) + norm(&f0) + 1e-12;
-        let mut lin = 0.0f64;
-        let mut lin_part = 0.0f64;
-        let mx = m * DMatrix::from_column_slice(nu, 1, &x);
+        let mut fstar_core = vec![0.0; nu];
+        d.generalized_inertia_forces(&udot, &mut fstar_core).map_err(kin_err)?;
+        let f_core = d.generalized_active_forces().to_vec();
+        let mut worst = 0.0f64;
+        let mut scale = 1e-12f64;
         for r in 0..nu {
-            let expect = alpha * (fx[r] - f0[r]) + beta * (fy[r] - f0[r]);
-            lin = lin.max((fc[r] - f0[r] - expect).abs());
-            lin_part = lin_part.max((fx[r] - f0[r] + mx[r]).abs());
+            let (mut f, mut fstar, mut size) = (0.0, 0.0, 0.0);
+            for body in model.body_ids() {
+                let b = model.body(body).map_err(kin_err)?;
+                let rot = kin.rotation(body).map_err(kin_err)?;
+                let i_w = rot.matrix() * b.inertia() * rot.matrix().transpose();
+                let w = kin.angular_velocity(body).map_err(kin_err)?;
+                let v_r = kin.partial_velocity(body, r).map_err(kin_err)?;
+                let w_r = kin.partial_angular_velocity(body, r).map_err(kin_err)?;
+                let a = d.acceleration(body).map_err(kin_err)?;
+                let alpha = d.angular_acceleration(body).map_err(kin_err)?;
+                let gravity = g * b.mass();
+                let inertial = a * b.mass();
+                let torque = i_w * alpha + w.cross(&(i_w * w));
+                f += v_r.dot(&gravity);
+                fstar -= v_r.dot(&inertial) + w_r.dot(&torque);
+                size += v_r.norm() * (gravity.norm() + inertial.norm()) + w_r.norm() * torque.norm();
+            }
+            scale = scale.max(size);
+            worst = worst
+                .max((f + fstar).abs())
+                .max((f - f_core[r]).abs())
+                .max((fstar - fstar_core[r]).abs());
         }
-        measure("kane/linearity", lin.max(lin_part) / scale);
-        prop_assert!(lin <= ROUNDOFF * scale, "F* not linear in du/dt: {lin:e} (scale {scale:e})");
-        prop_assert!(lin_part <= ROUNDOFF * scale, "F*(x) - F*(0) != -M x: {lin_part:e}");
+        measure("kane/term_by_term", worst / scale);
+        prop_assert!(worst <= ROUNDOFF * scale, "Kane's equations off by {worst:e} (scale {scale:e})");
     }
 
     /// The space robot's arms are homogeneous slender rods of their own mass

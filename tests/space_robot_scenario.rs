@@ -26,6 +26,7 @@ fn run(method: Method) -> Trajectory {
 /// One run of the SciPy reference file.
 struct ScipyRun {
     nfev: usize,
+    n_steps: usize,
     h_drift: f64,
     p_drift: f64,
     final_y: Vec<f64>,
@@ -42,6 +43,7 @@ fn scipy_run(method: &str, rtol: f64) -> ScipyRun {
             let list = &fy[fy.find('[').unwrap() + 1..fy.find(']').unwrap()];
             return ScipyRun {
                 nfev: field(chunk, "\"nfev\"").parse().unwrap(),
+                n_steps: field(chunk, "\"n_steps\"").parse().unwrap(),
                 h_drift: field(chunk, "\"h_drift_max_rel\"").parse().unwrap(),
                 p_drift: field(chunk, "\"p_drift_max_rel\"").parse().unwrap(),
                 final_y: list.split(',').map(|v| v.trim().parse().unwrap()).collect(),
@@ -89,7 +91,7 @@ fn diagnostics_at_t0_equal_the_specification() {
 }
 
 #[test]
-fn seed_tolerances_conserve_momentum_as_well_as_scipy_with_no_more_evaluations() {
+fn seed_tolerances_take_scipys_steps_and_are_as_accurate() {
     let tr = run(Method::Rk45 {
         rtol: 1e-8,
         atol: 1e-10,
@@ -107,17 +109,29 @@ fn seed_tolerances_conserve_momentum_as_well_as_scipy_with_no_more_evaluations()
         "scipy: nfev {}, H drift {:e}, P drift {:e}; kane vs scipy final: attitude {att_scipy:e} rad, position {pos_scipy:e} m",
         scipy.nfev, scipy.h_drift, scipy.p_drift
     );
-    // The same method and controller as SciPy's RK45: no more evaluations.
-    assert!(tr.stats.rhs_evaluations <= scipy.nfev);
+    // The same method, error norm and controller as SciPy's RK45: the same
+    // accepted steps and evaluations (so no more evaluations).
+    assert_eq!(tr.stats.accepted_steps, scipy.n_steps);
+    assert_eq!(tr.stats.rhs_evaluations, scipy.nfev);
     // SciPy's drift on the same grid is 1.14e-7 (H) and 1.03e-9 (P); the
     // integration error is what drifts, so ours must be no larger than
     // SciPy's with a 10 % allowance for round-off in the step sequence.
     assert!(h <= 1.1 * scipy.h_drift, "H drift {h:e}");
     assert!(p <= 1.1 * scipy.p_drift, "P drift {p:e}");
-    // SciPy's own final error against the DOP853 truth is 4.9e-6 rad and
-    // 1.4e-7 m (truth uncertainty ~4e-8 m): ours must be as accurate.
-    assert!(att <= 5.5e-6, "attitude error {att:e} rad");
-    assert!(pos <= 2e-7, "position error {pos:e} m");
+    // SciPy's own final error against the same DOP853 truth, computed here
+    // from the two reference states: ours must be as small, up to the
+    // truth's own uncertainty (~7e-9 rad, ~4e-8 m: the reference file's
+    // restart and tolerance checks). Positions also carry a round-off random
+    // walk from adding h v to absolute coordinates (ulp 9.3e-10 m at 5.7e6 m,
+    // 3640 steps): kane and SciPy differ from each other by 9e-8 m.
+    let q = |y: &[f64]| UnitQuaternion::from_quaternion(Quaternion::new(y[3], y[4], y[5], y[6]));
+    let att_of_scipy = rotation_angle_between(&q(&scipy.final_y), &q(&truth.final_y));
+    let pos_of_scipy = (Vector3::new(scipy.final_y[0], scipy.final_y[1], scipy.final_y[2])
+        - Vector3::new(truth.final_y[0], truth.final_y[1], truth.final_y[2]))
+    .norm();
+    println!("scipy vs truth: attitude {att_of_scipy:e} rad, position {pos_of_scipy:e} m");
+    assert!(att <= att_of_scipy + 7e-9, "attitude error {att:e} rad");
+    assert!(pos <= pos_of_scipy + 4e-8, "position error {pos:e} m");
 }
 
 #[test]
@@ -154,25 +168,37 @@ fn system_centre_of_mass_moves_uniformly_but_the_satellite_does_not() {
     let first = tr.samples[0];
     let v_c = tr.samples[0].linear_momentum / robot().model().total_mass();
     let mut system_dev: f64 = 0.0;
+    let mut wobble: f64 = 0.0;
     let mut satellite_dev: f64 = 0.0;
     let v_b = first.velocity;
+    let offset0 = first.position - first.system_center_of_mass;
     for s in &tr.samples {
         let t = s.t;
         system_dev = system_dev
             .max((s.system_center_of_mass - first.system_center_of_mass - v_c * t).norm());
+        wobble = wobble.max((s.position - s.system_center_of_mass - offset0).norm());
         satellite_dev = satellite_dev.max((s.position - first.position - v_b * t).norm());
     }
-    println!("straight-line deviation: system {system_dev:e} m, satellite {satellite_dev:e} m");
+    println!(
+        "straight-line deviation: system {system_dev:e} m; satellite about the system centre {wobble:e} m, from its own initial line {satellite_dev:e} m"
+    );
     // The system's centre of mass travels ~1370 m on a straight line; the
     // integration error in position at 1e-10 is ~1e-8 m (7.9e6 m * 1e-15
     // round-off in the absolute positions is 1e-8 m as well).
     assert!(system_dev < 1e-6, "system COM deviates {system_dev:e} m");
-    // The arms (1/3 of the mass, 1 m long) swing by 0.35 rad: the satellite's
-    // centre of mass wobbles by centimetres and drifts away from its initial
-    // straight line.
+    // The arms (1/3 of the mass, 1 m long) swing by up to 0.35 rad: the
+    // satellite's centre of mass moves about the system's by centimetres
+    // (their mass ratio times the arms' centre-of-mass excursion), far above
+    // the integration error.
     assert!(
-        satellite_dev > 1e-2,
-        "satellite COM deviates only {satellite_dev:e} m"
+        wobble > 1e-2,
+        "satellite moves about the system COM by only {wobble:e} m"
+    );
+    // Its own velocity at t = 0 is not the system's (the arms move), so it
+    // also leaves its initial straight line by metres over 300 s.
+    assert!(
+        satellite_dev > 1.0,
+        "satellite leaves its line by only {satellite_dev:e} m"
     );
 }
 
@@ -220,9 +246,9 @@ fn rk4_with_a_small_step_agrees_with_tight_rk45_at_fourth_order() {
     // error here, so the difference is RK4's global error C h^4: halving h
     // must divide it by 2^4 = 16 (10..22 allows for the non-asymptotic part).
     assert!((10.0..22.0).contains(&ratio), "error ratio {ratio}");
-    // At h = 0.005 s the two integrators then agree to RK4's error, at most
-    // a tenth of the h = 0.01 s one by the ratio just checked.
-    assert!(fine.0 < coarse.0 / 10.0, "attitude {:e} rad", fine.0);
+    // At h = 0.005 s the two integrators then agree to RK4's error: by the
+    // ratio just checked, at most a tenth of the 1.5e-7 rad at h = 0.01 s.
+    assert!(fine.0 < 1.5e-8, "attitude {:e} rad", fine.0);
     // Positions are absolute (7.9e6 m from the origin, ulp 9.3e-10 m): each
     // of the 60,000 steps rounds x + h v, a random walk of ~sqrt(N) ulp
     // ~ 2e-7 m, which dominates RK4's position error at this step size.

@@ -43,7 +43,8 @@ pub fn write_csv(path: &Path, rows: &[Row]) -> io::Result<()> {
                 line.push(',');
             }
             // Writing to a String cannot fail.
-            let _ = write!(line, "{v:.16e}");
+            // `+ 0.0` turns -0 (e.g. sin of an angle of -0) into 0.
+            let _ = write!(line, "{:.16e}", v + 0.0);
         }
         writeln!(w, "{line}")?;
     }

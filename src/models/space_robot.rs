@@ -113,6 +113,14 @@ impl SpaceRobot {
     /// positive and finite.
     pub fn new(params: &SpaceRobotParams) -> Result<SpaceRobot, Error> {
         let (m, l) = (params.satellite_mass, params.length);
+        if !(m.is_finite() && m > 0.0) {
+            return Err(Error::InvalidParameter {
+                context: "space robot".into(),
+                name: "satellite_mass",
+                value: m,
+                reason: "must be finite and positive",
+            });
+        }
         if !(l.is_finite() && l > 0.0) {
             return Err(Error::InvalidParameter {
                 context: "space robot".into(),
@@ -216,11 +224,14 @@ pub struct Scenario {
     pub initial_angular_velocity: Vector3<f64>,
     /// Start time, s.
     pub t_start: f64,
-    /// End time, s.
+    /// End time of the seed's run, s. [`SpaceRobot::simulate`] integrates to
+    /// [`SimulationOptions::t_end`], whose default is this value.
     pub t_end: f64,
-    /// Relative tolerance of the seed's `ode45`.
+    /// Relative tolerance of the seed's `ode45` (the default of
+    /// [`SimulationOptions::method`]).
     pub rtol: f64,
-    /// Absolute tolerance of the seed's `ode45`.
+    /// Absolute tolerance of the seed's `ode45` (the default of
+    /// [`SimulationOptions::method`]).
     pub atol: f64,
 }
 
@@ -347,7 +358,7 @@ pub struct Sample {
 /// The result of [`SpaceRobot::simulate`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trajectory {
-    /// Samples at t = 0, output_dt, 2 output_dt, ..., t_end.
+    /// Samples at `t_start + k output_dt` for k = 0, 1, ... and at `t_end`.
     pub samples: Vec<Sample>,
     /// The integrator's work counters.
     pub stats: crate::ode::Stats,
