@@ -59,8 +59,11 @@ fn arenstorf_orbit_closes_after_one_period() {
         "arenstorf 1e-10: position {pos:.3e}, state {full:.3e}, {:?}",
         sol.stats
     );
-    // The bound, ~1e-6, on the position (measured: ~2e-8).
+    // The published closure, ~1e-6, on the position (measured: 1.6e-8),
+    // and 10x the measured value, which a loss of fifth-order accuracy
+    // would exceed.
     assert!(pos < 1e-6, "position error {pos}");
+    assert!(pos < 1.6e-7, "position error {pos} (measured 1.6e-8)");
     // The orbit closes 6.3e-3 from the moon, where |ÿ| = 315 against
     // |ẏ| = 2: a phase error δt costs 2δt in position but 315δt in velocity.
     // Budget: ~840 steps of local error <= 1e-10 each, i.e. ~1e-7 in
@@ -150,6 +153,16 @@ fn kepler_orbit_conserves_energy_and_angular_momentum_and_closes() {
     );
     assert!(dh < bound_h, "energy drift {dh}");
     assert!(dl < bound_l, "angular momentum drift {dl}");
+    // The a-priori bounds above would also hold for a stepper that
+    // propagated the fourth-order solution (whose local error is the
+    // estimate itself, ~tol per step). The fifth-order solution's is far
+    // smaller: measured dH 2.2e-10, dL 1.7e-10 over 181 steps; 10x that
+    // guards the local extrapolation.
+    assert!(dh < 2.2e-9, "energy drift {dh} (measured 2.2e-10)");
+    assert!(
+        dl < 1.7e-9,
+        "angular momentum drift {dl} (measured 1.7e-10)"
+    );
     // Closure: an energy error δH changes the period by δT = 3π δH (Kepler's
     // third law, T = 2π (-2H)^{-3/2}), which at pericentre (|ẏ| <= 4, |ÿ| = 4)
     // costs <= 4·δT in the state, on top of the local errors themselves.
