@@ -114,6 +114,46 @@ fn nan_forces_are_reported_not_propagated() {
 }
 
 #[test]
+fn nan_loads_and_joint_forces_of_user_functions_are_reported() {
+    use kane::{BodyLoad, JointForce};
+    let build = |load: bool| {
+        let mut b = ModelBuilder::new();
+        let base = b
+            .add_body(
+                Body::sphere("ball", 1.0, 0.2).unwrap(),
+                Parent::Ground,
+                Joint::free("float"),
+            )
+            .unwrap();
+        let arm = b
+            .add_body(rod("arm"), base, Joint::revolute("elbow", Vector3::z()))
+            .unwrap();
+        if load {
+            b.add_force(BodyLoad::from_fn(arm, Vector3::zeros(), |_, _| {
+                (Vector3::new(f64::NAN, 0.0, 0.0), Vector3::zeros())
+            }));
+        } else {
+            b.add_force(JointForce::new(arm, |_, _, _| f64::INFINITY));
+        }
+        b.build().unwrap()
+    };
+    let q = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.2];
+    let u = [0.0; 7];
+    let mut udot = [0.0; 7];
+    for (load, needle) in [(true, "arm"), (false, "elbow")] {
+        let model = build(load);
+        let mut ws = Workspace::new(&model);
+        match model.udot(&mut ws, 0.25, &q, &u, &mut udot).unwrap_err() {
+            Error::NonFiniteInput { source_name, t } => {
+                assert!(source_name.contains(needle), "{source_name}");
+                assert_eq!(t, 0.25);
+            }
+            other => panic!("unexpected {other}"),
+        }
+    }
+}
+
+#[test]
 fn a_far_root_with_a_child_placement_keeps_its_digits() {
     // Moving the whole system 7871 km changed du/dt by 3e-9 relative when
     // the root had a child placement translation: relative positions were

@@ -116,31 +116,6 @@ impl ForceAccumulator<'_> {
     }
 }
 
-fn body_name(kin: &Kinematics<'_>, id: BodyId) -> String {
-    kin.model
-        .bodies
-        .get(id.0)
-        .map_or_else(|| format!("#{}", id.0), |b| b.name().to_owned())
-}
-
-fn joint_name(kin: &Kinematics<'_>, id: BodyId) -> String {
-    kin.model
-        .joints
-        .get(id.0)
-        .map_or_else(|| format!("#{}", id.0), |j| j.joint.name.clone())
-}
-
-fn finite_or(name: impl FnOnce() -> String, t: f64, v: &[f64]) -> Result<(), Error> {
-    if v.iter().all(|x| x.is_finite()) {
-        Ok(())
-    } else {
-        Err(Error::NonFiniteInput {
-            source_name: name(),
-            t,
-        })
-    }
-}
-
 /// Uniform gravity `g` (m/s², E components) on every body:
 /// `F_r = Σ_k v_r^k · m_k g`, potential energy `V = −Σ_k m_k g · r_k` with
 /// `r_k` measured from the inertial origin (far from it, `V` is large and
@@ -234,12 +209,9 @@ impl ForceElement for BodyLoad {
         kin: &Kinematics<'_>,
         forces: &mut ForceAccumulator<'_>,
     ) -> Result<(), Error> {
+        // Non-finite loads are reported, with the body's name, by the
+        // evaluation's check of all accumulated forces.
         let (f, tq) = (self.load)(kin, self.body);
-        finite_or(
-            || format!("load on body `{}`", body_name(kin, self.body)),
-            kin.time(),
-            &[f.x, f.y, f.z, tq.x, tq.y, tq.z],
-        )?;
         forces.add_force_at_point(self.body, &f, &self.point)?;
         forces.add_torque(self.body, &tq)
     }
@@ -284,11 +256,6 @@ impl ForceElement for JointForce {
     ) -> Result<(), Error> {
         let s = joint_sample(kin, self.joint)?;
         let f = (self.law)(kin.time(), s.position, s.velocity);
-        finite_or(
-            || format!("joint force on joint `{}`", joint_name(kin, self.joint)),
-            kin.time(),
-            &[f],
-        )?;
         forces.add_joint_force(self.joint, f)
     }
 }
