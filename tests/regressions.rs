@@ -3,7 +3,8 @@
 use kane::models::space_robot::{Scenario, SimulationOptions, SpaceRobot, SpaceRobotParams};
 use kane::motion::Sinusoid;
 use kane::{
-    Body, Error, Joint, Model, ModelBuilder, Parent, SpringDamper, UniformGravity, Workspace,
+    Body, BodyId, BodyLoad, Error, Joint, JointForce, Model, ModelBuilder, Parent, SpringDamper,
+    UniformGravity, Workspace,
 };
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
@@ -61,8 +62,9 @@ fn a_workspace_of_a_same_size_model_is_rejected() {
     clone.udot(&mut ws, 0.0, &q, &u, &mut udot).unwrap();
 }
 
-#[test]
-fn nan_forces_are_reported_not_propagated() {
+/// A free ball carrying an arm on a hinge named `elbow`, with one force
+/// element added by `force` (given the arm's id).
+fn ball_and_arm(force: impl FnOnce(&mut ModelBuilder, BodyId)) -> Model {
     let mut b = ModelBuilder::new();
     let base = b
         .add_body(
@@ -74,79 +76,59 @@ fn nan_forces_are_reported_not_propagated() {
     let arm = b
         .add_body(rod("arm"), base, Joint::revolute("elbow", Vector3::z()))
         .unwrap();
-    b.add_force(UniformGravity {
-        acceleration: Vector3::new(0.0, f64::NAN, 0.0),
-    });
-    let gravity = b.build().unwrap();
-    let mut b2 = ModelBuilder::new();
-    let base2 = b2
-        .add_body(
-            Body::sphere("ball", 1.0, 0.2).unwrap(),
-            Parent::Ground,
-            Joint::free("float"),
-        )
-        .unwrap();
-    let arm2 = b2
-        .add_body(rod("arm"), base2, Joint::revolute("elbow", Vector3::z()))
-        .unwrap();
-    assert_eq!(arm, arm2);
-    b2.add_force(SpringDamper {
-        joint: arm2,
-        stiffness: f64::NAN,
-        damping: 0.0,
-        rest: 0.0,
-    });
-    let spring = b2.build().unwrap();
-    let q = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.2];
-    let u = [0.0; 7];
-    let mut udot = [0.0; 7];
-    for (model, needle) in [(&gravity, "ball"), (&spring, "elbow")] {
-        let mut ws = Workspace::new(model);
-        let err = model.udot(&mut ws, 0.5, &q, &u, &mut udot).unwrap_err();
-        match err {
-            Error::NonFiniteInput { source_name, t } => {
-                assert!(source_name.contains(needle), "{source_name}");
-                assert_eq!(t, 0.5);
-            }
-            other => panic!("unexpected {other}"),
-        }
-    }
+    force(&mut b, arm);
+    b.build().unwrap()
 }
 
 #[test]
-fn nan_loads_and_joint_forces_of_user_functions_are_reported() {
-    use kane::{BodyLoad, JointForce};
-    let build = |load: bool| {
-        let mut b = ModelBuilder::new();
-        let base = b
-            .add_body(
-                Body::sphere("ball", 1.0, 0.2).unwrap(),
-                Parent::Ground,
-                Joint::free("float"),
-            )
-            .unwrap();
-        let arm = b
-            .add_body(rod("arm"), base, Joint::revolute("elbow", Vector3::z()))
-            .unwrap();
-        if load {
-            b.add_force(BodyLoad::from_fn(arm, Vector3::zeros(), |_, _| {
-                (Vector3::new(f64::NAN, 0.0, 0.0), Vector3::zeros())
-            }));
-        } else {
-            b.add_force(JointForce::new(arm, |_, _, _| f64::INFINITY));
-        }
-        b.build().unwrap()
-    };
+fn nan_forces_are_reported_not_propagated() {
+    // Built-in elements with NaN parameters and user functions returning
+    // NaN or infinity: each must be an error naming the body or joint, not
+    // a NaN du/dt.
+    let cases: [(Model, &str); 4] = [
+        (
+            ball_and_arm(|b, _| {
+                b.add_force(UniformGravity {
+                    acceleration: Vector3::new(0.0, f64::NAN, 0.0),
+                });
+            }),
+            "ball",
+        ),
+        (
+            ball_and_arm(|b, arm| {
+                b.add_force(SpringDamper {
+                    joint: arm,
+                    stiffness: f64::NAN,
+                    damping: 0.0,
+                    rest: 0.0,
+                });
+            }),
+            "elbow",
+        ),
+        (
+            ball_and_arm(|b, arm| {
+                b.add_force(BodyLoad::from_fn(arm, Vector3::zeros(), |_, _| {
+                    (Vector3::new(f64::NAN, 0.0, 0.0), Vector3::zeros())
+                }));
+            }),
+            "arm",
+        ),
+        (
+            ball_and_arm(|b, arm| {
+                b.add_force(JointForce::new(arm, |_, _, _| f64::INFINITY));
+            }),
+            "elbow",
+        ),
+    ];
     let q = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.2];
     let u = [0.0; 7];
     let mut udot = [0.0; 7];
-    for (load, needle) in [(true, "arm"), (false, "elbow")] {
-        let model = build(load);
-        let mut ws = Workspace::new(&model);
-        match model.udot(&mut ws, 0.25, &q, &u, &mut udot).unwrap_err() {
+    for (model, needle) in &cases {
+        let mut ws = Workspace::new(model);
+        match model.udot(&mut ws, 0.5, &q, &u, &mut udot).unwrap_err() {
             Error::NonFiniteInput { source_name, t } => {
                 assert!(source_name.contains(needle), "{source_name}");
-                assert_eq!(t, 0.25);
+                assert_eq!(t, 0.5);
             }
             other => panic!("unexpected {other}"),
         }
