@@ -1,11 +1,13 @@
 #![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
 
+mod algorithms;
 pub mod attitude;
 pub mod diagnostics;
 pub mod equations;
 pub mod error;
 pub mod kinematics;
+mod math;
 pub mod model;
 pub mod models;
 pub mod motion;

@@ -5,6 +5,7 @@
 //! than its children's).
 
 pub mod body;
+mod evaluate;
 pub mod force;
 pub mod joint;
 

@@ -1,0 +1,72 @@
+//! The applied forces: every force element's wrenches on bodies and forces
+//! on joint coordinates, accumulated into the workspace, and checked finite.
+
+use crate::Model;
+use crate::error::Error;
+use crate::kinematics::Kinematics;
+use crate::model::force::ForceAccumulator;
+use crate::spatial::Force;
+use crate::workspace::{DynamicsBuffers, KinematicsBuffers};
+
+/// Fills `d.external`, `d.joint_forces` and `d.prescribed_joint_forces` from
+/// the model's force elements. Without force elements the buffers stay zero
+/// from `Workspace::new` on (the backward pass only adds zeros to them), and
+/// nothing is done.
+pub(crate) fn accumulate(
+    model: &Model,
+    kin: &KinematicsBuffers,
+    d: &mut DynamicsBuffers,
+) -> Result<(), Error> {
+    if model.forces.is_empty() {
+        return Ok(());
+    }
+    d.external.iter_mut().for_each(|w| *w = Force::ZERO);
+    d.joint_forces.iter_mut().for_each(|f| *f = 0.0);
+    d.prescribed_joint_forces.iter_mut().for_each(|f| *f = 0.0);
+    let view = Kinematics { model, buf: kin };
+    let mut acc = ForceAccumulator {
+        kin: view,
+        wrenches: &mut d.external,
+        generalized: &mut d.joint_forces,
+        on_prescribed: &mut d.prescribed_joint_forces,
+    };
+    for element in &model.forces {
+        element.accumulate(&view, &mut acc)?;
+    }
+    check_forces_finite(model, kin.t, d)
+}
+
+/// A NaN force would silently poison du/dt: report the body or speed.
+fn check_forces_finite(model: &Model, t: f64, d: &DynamicsBuffers) -> Result<(), Error> {
+    let finite = |v: &nalgebra::Vector3<f64>| v.iter().all(|x| x.is_finite());
+    if let Some(k) = d
+        .external
+        .iter()
+        .position(|w| !(finite(&w.ang) && finite(&w.lin)))
+    {
+        return Err(Error::NonFiniteInput {
+            source_name: format!(
+                "the force elements acting on body `{}`",
+                model.bodies[k].name()
+            ),
+            t,
+        });
+    }
+    if let Some(k) = d
+        .prescribed_joint_forces
+        .iter()
+        .position(|f| !f.is_finite())
+    {
+        return Err(Error::NonFiniteInput {
+            source_name: format!("the joint forces on joint `{}`", model.joints[k].joint.name),
+            t,
+        });
+    }
+    if let Some(r) = d.joint_forces.iter().position(|f| !f.is_finite()) {
+        return Err(Error::NonFiniteInput {
+            source_name: format!("the joint forces on speed `{}`", model.speed_names[r]),
+            t,
+        });
+    }
+    Ok(())
+}

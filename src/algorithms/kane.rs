@@ -1,0 +1,153 @@
+//! Kane's equations over the tree (see [`crate::equations`] for the
+//! formulation): one backward sweep (children before parents) forms the
+//! composite inertias and the subtree sums of applied and inertial wrenches,
+//! and from them `F_r`, `C_r` and the columns of the mass matrix; the dense
+//! Cholesky solve gives du/dt.
+
+use nalgebra::DMatrix;
+
+use super::applied_forces;
+use crate::Model;
+use crate::error::Error;
+use crate::math::cholesky::{cholesky_in_place, solve_in_place};
+use crate::math::cholesky_fixed::solve_fixed;
+use crate::spatial::{Force, Inertia};
+use crate::workspace::{DynamicsBuffers, KinematicsBuffers};
+
+/// Forces, the mass matrix, Cholesky and the solve. Needs the kinematics pass.
+pub(crate) fn dynamics_pass(
+    model: &Model,
+    kin: &KinematicsBuffers,
+    d: &mut DynamicsBuffers,
+) -> Result<(), Error> {
+    applied_forces::accumulate(model, kin, d)?;
+    // Backward pass: composite inertias and subtree force sums; children have
+    // larger indices than their parents, so a reverse sweep sees every child
+    // before its parent.
+    for k in 0..model.bodies.len() {
+        let inertia =
+            Inertia::from_body(model.bodies[k].mass(), &kin.com[k], &kin.inertia_world[k]);
+        let tw = &kin.twist[k];
+        d.composite[k] = inertia;
+        d.inertial_bias[k] =
+            inertia.mul(&kin.bias_acceleration[k]) + tw.cross_force(&inertia.mul(tw));
+    }
+    let m = &mut d.mass_matrix;
+    for k in (0..model.bodies.len()).rev() {
+        let j = &model.joints[k];
+        let ic = d.composite[k];
+        for r in j.u_offset..j.u_offset + j.nu {
+            let s_r = &kin.partial_twist[r];
+            d.active[r] = d.joint_forces[r] + s_r.dot(&d.external[k]);
+            d.bias[r] = s_r.dot(&d.inertial_bias[k]);
+            // Column r of M: the subtree's momentum per unit u_r, paired with
+            // the partial twists of this joint and of every ancestor joint.
+            fill_mass_matrix_column(model, kin, m, k, r, &ic.mul(s_r));
+        }
+        // Entries between speeds of bodies on different branches are
+        // structurally zero and never written.
+        if let Some(p) = j.parent {
+            let (c, b, e) = (d.composite[k], d.inertial_bias[k], d.external[k]);
+            d.composite[p] += c;
+            d.inertial_bias[p] += b;
+            d.external[p] += e;
+        }
+    }
+    for r in 0..model.nu {
+        d.udot[r] = d.active[r] - d.bias[r];
+    }
+    solve_mass_matrix(model, d)
+}
+
+/// Solves `M du/dt = F − C` (right-hand side in `d.udot`) by Cholesky. Small
+/// systems (the common case: a free base and a few joints) use a kernel whose
+/// size is a compile-time constant, so that every loop unrolls; larger ones
+/// factor in the workspace.
+fn solve_mass_matrix(model: &Model, d: &mut DynamicsBuffers) -> Result<(), Error> {
+    macro_rules! fixed {
+        ($($n:literal)*) => {
+            match model.nu {
+                $($n => solve_fixed::<$n>(d.mass_matrix.as_slice(), &mut d.udot),)*
+                _ => {
+                    cholesky_in_place(&d.mass_matrix, &mut d.factor)
+                        .map(|()| solve_in_place(&d.factor, &mut d.udot))
+                }
+            }
+        };
+    }
+    fixed!(1 2 3 4 5 6 7 8 9 10 11 12).map_err(|(index, pivot)| {
+        Error::MassMatrixNotPositiveDefinite {
+            index,
+            speed: model.speed_names[index].clone(),
+            pivot,
+        }
+    })
+}
+
+/// Composite inertias and the mass matrix only.
+pub(crate) fn mass_matrix_pass(model: &Model, kin: &KinematicsBuffers, d: &mut DynamicsBuffers) {
+    for k in 0..model.bodies.len() {
+        d.composite[k] =
+            Inertia::from_body(model.bodies[k].mass(), &kin.com[k], &kin.inertia_world[k]);
+    }
+    for k in (0..model.bodies.len()).rev() {
+        let j = &model.joints[k];
+        let ic = d.composite[k];
+        for r in j.u_offset..j.u_offset + j.nu {
+            fill_mass_matrix_column(
+                model,
+                kin,
+                &mut d.mass_matrix,
+                k,
+                r,
+                &ic.mul(&kin.partial_twist[r]),
+            );
+        }
+        if let Some(p) = j.parent {
+            d.composite[p] += ic;
+        }
+    }
+}
+
+/// Writes column `r` of the upper triangle, `M[s][r] = S_s · f` for the
+/// speeds `s <= r` of body `k`'s joint and all speeds of its ancestors' joints
+/// (which come earlier in u), where `f = I^c_k S_r` is the momentum of body k's
+/// subtree per unit `u_r`. Entries between speeds on different branches are
+/// structurally zero and never written.
+fn fill_mass_matrix_column(
+    model: &Model,
+    kin: &KinematicsBuffers,
+    m: &mut DMatrix<f64>,
+    k: usize,
+    r: usize,
+    f: &Force,
+) {
+    let nu = model.nu;
+    let column = &mut m.as_mut_slice()[r * nu..r * nu + r + 1];
+    let j = &model.joints[k];
+    let mut fill = |speeds: std::ops::Range<usize>| {
+        for (entry, s) in column[speeds.clone()]
+            .iter_mut()
+            .zip(&kin.partial_twist[speeds])
+        {
+            *entry = s.dot(f);
+        }
+    };
+    fill(j.u_offset..r + 1);
+    let mut anc = j.parent;
+    while let Some(a) = anc {
+        let ja = &model.joints[a];
+        fill(ja.u_offset..ja.u_offset + ja.nu);
+        anc = ja.parent;
+    }
+}
+
+/// Copies the upper triangle of `m` into its lower triangle.
+pub(crate) fn symmetrize(m: &mut DMatrix<f64>) {
+    let n = m.nrows();
+    for c in 0..n {
+        for r in c + 1..n {
+            m[(r, c)] = m[(c, r)];
+        }
+    }
+}

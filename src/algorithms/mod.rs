@@ -1,0 +1,22 @@
+//! Crate-private passes over the tree, one algorithm per file, behind the
+//! single `impl Model` facade in [`crate::model::evaluate`]. Each pass reads
+//! the model and the results of the passes before it, and writes its own
+//! workspace buffers:
+//!
+//! - [`kinematics`]: the forward pass (poses, twists, partial twists, bias
+//!   accelerations);
+//! - [`qdot`]: the kinematic differential equations dq/dt;
+//! - [`applied_forces`]: the force elements' wrenches and joint forces;
+//! - [`kane`]: Kane's equations (composite inertias, F_r, C_r, the mass
+//!   matrix) and the solve for du/dt;
+//! - [`accelerations`]: body accelerations at the solved du/dt;
+//! - [`drive_forces`]: inverse dynamics of the prescribed joints.
+//!
+//! The O(n) articulated-body path belongs beside them (`aba.rs`).
+
+pub(crate) mod accelerations;
+pub(crate) mod applied_forces;
+pub(crate) mod drive_forces;
+pub(crate) mod kane;
+pub(crate) mod kinematics;
+pub(crate) mod qdot;

@@ -1,0 +1,144 @@
+//! The evaluation entry points of a [`Model`], in one place: each runs the
+//! passes of [`crate::algorithms`] it needs on a [`Workspace`] and returns a
+//! result or a read-only view ([`Kinematics`], [`Dynamics`]).
+
+use nalgebra::DMatrix;
+
+use crate::algorithms::{accelerations, kane, kinematics, qdot};
+use crate::equations::Dynamics;
+use crate::error::Error;
+use crate::kinematics::{Kinematics, check_finite};
+use crate::model::{Model, check_len};
+use crate::workspace::Workspace;
+
+impl Model {
+    /// Runs the kinematics pass at `(t, q, u)` and returns a view of its
+    /// results: poses, velocities, the partial velocity tables.
+    ///
+    /// Quaternions in `q` are normalized on use. Errors: wrong lengths
+    /// ([`Error::StateLength`]), non-finite entries
+    /// ([`Error::NonFiniteState`]), a zero quaternion
+    /// ([`Error::DegenerateQuaternion`]), a prescribed motion returning NaN
+    /// ([`Error::NonFiniteInput`]), a workspace of another model.
+    pub fn kinematics<'a>(
+        &'a self,
+        ws: &'a mut Workspace,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+    ) -> Result<Kinematics<'a>, Error> {
+        ws.check(self)?;
+        kinematics::forward_pass(self, &mut ws.kin, t, q, u)?;
+        Ok(Kinematics {
+            model: self,
+            buf: &ws.kin,
+        })
+    }
+
+    /// Writes the kinematic differential equations `dq/dt = f(q, u)` into
+    /// `qdot` (length [`nq`](Self::nq)): free translations `dp/dt = v`,
+    /// quaternions `dq/dt = ½ q̂ ⊗ (0, ω)` with `q̂ = q/|q|` (ω in the
+    /// child-side joint frame; the rates keep |q| constant and do not change
+    /// when q is rescaled),
+    /// revolute and prismatic coordinates `dq/dt = u`.
+    pub fn qdot(&self, q: &[f64], u: &[f64], qdot: &mut [f64]) -> Result<(), Error> {
+        check_len("q", self.nq, q.len())?;
+        check_len("u", self.nu, u.len())?;
+        check_len("dq/dt", self.nq, qdot.len())?;
+        check_finite("q", q)?;
+        check_finite("u", u)?;
+        for &(at, body) in &self.quaternion_offsets {
+            let n = q[at..at + 4].iter().map(|x| x * x).sum::<f64>().sqrt();
+            if n <= f64::MIN_POSITIVE.sqrt() {
+                return Err(Error::DegenerateQuaternion {
+                    joint: self.joints[body].joint.name.clone(),
+                    index: at,
+                    norm: n,
+                });
+            }
+        }
+        qdot::kinematic_equations(self, q, u, qdot);
+        Ok(())
+    }
+
+    /// Evaluates the equations of motion at `(t, q, u)` and writes the
+    /// generalized accelerations du/dt into `udot` (length [`nu`](Self::nu)).
+    /// This is the allocation-free hot path.
+    ///
+    /// Errors: those of [`Model::kinematics`], a force element's error, and
+    /// [`Error::MassMatrixNotPositiveDefinite`] naming the speed.
+    pub fn udot(
+        &self,
+        ws: &mut Workspace,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        udot: &mut [f64],
+    ) -> Result<(), Error> {
+        check_len("du/dt", self.nu, udot.len())?;
+        ws.check(self)?;
+        kinematics::forward_pass(self, &mut ws.kin, t, q, u)?;
+        kane::dynamics_pass(self, &ws.kin, &mut ws.dynamics)?;
+        udot.copy_from_slice(&ws.dynamics.udot);
+        Ok(())
+    }
+
+    /// The state derivative `(dq/dt, du/dt)` at `(t, q, u)`: the kinematic
+    /// differential equations and Kane's dynamical equations in one call.
+    pub fn state_derivative(
+        &self,
+        ws: &mut Workspace,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        qdot: &mut [f64],
+        udot: &mut [f64],
+    ) -> Result<(), Error> {
+        check_len("dq/dt", self.nq, qdot.len())?;
+        self.udot(ws, t, q, u, udot)?;
+        qdot::kinematic_equations(self, q, u, qdot);
+        Ok(())
+    }
+
+    /// The mass matrix `M(q, t)` (nu x nu, symmetric positive definite) alone,
+    /// without forces or the solve. Prescribed rates do not enter M.
+    pub fn mass_matrix<'a>(
+        &self,
+        ws: &'a mut Workspace,
+        t: f64,
+        q: &[f64],
+    ) -> Result<&'a DMatrix<f64>, Error> {
+        ws.check(self)?;
+        // Speeds do not enter M: evaluate the kinematics at u = 0 (the du/dt
+        // buffer serves as the zero vector).
+        ws.dynamics.udot.iter_mut().for_each(|x| *x = 0.0);
+        kinematics::forward_pass(self, &mut ws.kin, t, q, &ws.dynamics.udot)?;
+        kane::mass_matrix_pass(self, &ws.kin, &mut ws.dynamics);
+        kane::symmetrize(&mut ws.dynamics.mass_matrix);
+        Ok(&ws.dynamics.mass_matrix)
+    }
+
+    /// Evaluates the equations of motion at `(t, q, u)` and returns a view of
+    /// every intermediate result: the kinematics, the mass matrix, the
+    /// generalized active and inertia forces, du/dt and the body accelerations.
+    pub fn dynamics<'a>(
+        &'a self,
+        ws: &'a mut Workspace,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+    ) -> Result<Dynamics<'a>, Error> {
+        ws.check(self)?;
+        kinematics::forward_pass(self, &mut ws.kin, t, q, u)?;
+        kane::dynamics_pass(self, &ws.kin, &mut ws.dynamics)?;
+        kane::symmetrize(&mut ws.dynamics.mass_matrix);
+        accelerations::body_accelerations(self, &ws.kin, &mut ws.dynamics);
+        Ok(Dynamics {
+            kin: Kinematics {
+                model: self,
+                buf: &ws.kin,
+            },
+            dynamics: &ws.dynamics,
+        })
+    }
+}
