@@ -130,22 +130,13 @@ impl<'a> Dynamics<'a> {
     /// `τ = S · Σ_subtree (I a + v ×* I v − F_ext) − τ_elements`, where
     /// `τ_elements` are the joint force elements acting on the coordinate
     /// (springs, motors), so that `d(T + V)/dt` equals the drive power.
-    /// Written into `out`, one
-    /// `(body, force)` entry per prescribed joint in body order.
+    /// Written into `out` (length [`Model::num_prescribed`](crate::Model::num_prescribed)), one
+    /// `(body, force)` entry per prescribed joint in body order. O(n) for
+    /// all of them together.
     pub fn drive_forces(&self, out: &mut [(BodyId, f64)]) -> Result<(), Error> {
-        let model = self.kin.model;
-        let n = model
-            .joints
-            .iter()
-            .filter(|j| j.joint.is_prescribed())
-            .count();
-        check_len("out", n, out.len())?;
-        let prescribed = model
-            .joints
-            .iter()
-            .enumerate()
-            .filter(|(_, j)| j.joint.is_prescribed());
-        for (slot, (k, _)) in out.iter_mut().zip(prescribed) {
+        let prescribed = &self.kin.model.topology.prescribed;
+        check_len("out", prescribed.len(), out.len())?;
+        for (slot, &k) in out.iter_mut().zip(prescribed) {
             *slot = (BodyId(k), self.drive_force(k));
         }
         Ok(())
@@ -156,13 +147,15 @@ impl<'a> Dynamics<'a> {
     /// none, the rate of the kinetic energy.
     pub fn drive_power(&self) -> f64 {
         let model = self.kin.model;
-        (0..model.bodies.len())
-            .filter(|&k| model.joints[k].joint.is_prescribed())
-            .map(|k| self.drive_force(k) * self.kin.buf.joint_sample[k].velocity)
+        model
+            .topology
+            .prescribed
+            .iter()
+            .map(|&k| self.drive_force(k) * self.kin.buf.joint_sample[k].velocity)
             .sum()
     }
 
     fn drive_force(&self, k: usize) -> f64 {
-        drive_forces::drive_force(self.kin.model, self.kin.buf, self.dynamics, k)
+        drive_forces::drive_force(self.kin.buf, self.dynamics, k)
     }
 }

@@ -82,6 +82,9 @@ pub(crate) struct DynamicsBuffers {
     pub udot: Vec<f64>,
     /// Spatial acceleration of each body at the solved du/dt.
     pub acceleration: Vec<Motion>,
+    /// Subtree sums of the inertial wrench `I a + v ×* I v` at the solved
+    /// du/dt (for the drive forces; filled only when a joint is prescribed).
+    pub drive_wrench: Vec<Force>,
 }
 
 impl Workspace {
@@ -118,6 +121,7 @@ impl Workspace {
                 factor: DMatrix::zeros(nu, nu),
                 udot: vec![0.0; nu],
                 acceleration: vec![Motion::ZERO; nb],
+                drive_wrench: vec![Force::ZERO; nb],
             },
         }
     }

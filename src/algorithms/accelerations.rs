@@ -7,7 +7,7 @@ use crate::workspace::{DynamicsBuffers, KinematicsBuffers};
 /// Spatial accelerations of the bodies at the solved du/dt.
 pub(crate) fn body_accelerations(model: &Model, kin: &KinematicsBuffers, d: &mut DynamicsBuffers) {
     for (k, j) in model.joints.iter().enumerate() {
-        let (a_par, a0_par) = match j.parent {
+        let (a_par, a0_par) = match model.topology.parent[k] {
             Some(p) => (d.acceleration[p], kin.bias_acceleration[p]),
             None => (Motion::ZERO, Motion::ZERO),
         };

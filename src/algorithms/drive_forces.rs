@@ -1,27 +1,43 @@
 //! Inverse dynamics of the prescribed joints: the generalized force each
-//! drive exerts to hold its coordinate on the prescribed motion.
+//! drive exerts to hold its coordinate on the prescribed motion,
+//! `τ_k = S_k · Σ_{b in subtree(k)} (I_b a_b + v_b ×* I_b v_b − F_b) − τ_elements`.
+//!
+//! One backward sweep forms the subtree sums for every body at once, so all
+//! the drive forces cost O(n) together, however many joints are prescribed.
 
 use crate::Model;
-use crate::spatial::{Force, Inertia};
+use crate::spatial::Inertia;
 use crate::workspace::{DynamicsBuffers, KinematicsBuffers};
 
-/// The drive force of body `k`'s prescribed joint (see
-/// [`Dynamics::drive_forces`](crate::Dynamics::drive_forces)). Needs the
-/// kinematics, the dynamics pass (subtree sums of the external wrenches) and
-/// the body accelerations.
-pub(crate) fn drive_force(
-    model: &Model,
-    kin: &KinematicsBuffers,
-    d: &DynamicsBuffers,
-    k: usize,
-) -> f64 {
-    let mut total = Force::ZERO - d.external[k]; // subtree sum
-    for b in (k..model.bodies.len()).filter(|&b| model.supports(k, b)) {
-        let inertia =
-            Inertia::from_body(model.bodies[b].mass(), &kin.com[b], &kin.inertia_world[b]);
-        let tw = &kin.twist[b];
-        total += inertia.mul(&d.acceleration[b]) + tw.cross_force(&inertia.mul(tw));
+/// Fills `d.drive_wrench` with each subtree's inertial wrench
+/// `Σ (I a + v ×* I v)`. Needs the body accelerations. Skipped (the buffer is
+/// left as it is) when no joint is prescribed.
+pub(crate) fn subtree_wrenches(model: &Model, kin: &KinematicsBuffers, d: &mut DynamicsBuffers) {
+    if model.topology.prescribed.is_empty() {
+        return;
     }
+    for k in 0..model.bodies.len() {
+        let inertia =
+            Inertia::from_body(model.bodies[k].mass(), &kin.com[k], &kin.inertia_world[k]);
+        let tw = &kin.twist[k];
+        d.drive_wrench[k] = inertia.mul(&d.acceleration[k]) + tw.cross_force(&inertia.mul(tw));
+    }
+    // Children have larger indices than their parents: a reverse sweep adds
+    // every subtree into its parent after the subtree is complete.
+    for k in (0..model.bodies.len()).rev() {
+        if let Some(p) = model.topology.parent[k] {
+            let w = d.drive_wrench[k];
+            d.drive_wrench[p] += w;
+        }
+    }
+}
+
+/// The drive force of body `k`'s prescribed joint (see
+/// [`Dynamics::drive_forces`](crate::Dynamics::drive_forces)), O(1) after
+/// [`subtree_wrenches`] (`d.external` holds the subtree sums of the applied
+/// wrenches after the dynamics pass).
+pub(crate) fn drive_force(kin: &KinematicsBuffers, d: &DynamicsBuffers, k: usize) -> f64 {
+    let net = d.drive_wrench[k] - d.external[k];
     // Joint force elements on the coordinate share the load with the drive.
-    kin.joint_axis[k].dot(&total) - d.prescribed_joint_forces[k]
+    kin.joint_axis[k].dot(&net) - d.prescribed_joint_forces[k]
 }

@@ -4,7 +4,7 @@
 
 use nalgebra::DMatrix;
 
-use crate::algorithms::{accelerations, kane, kinematics, qdot};
+use crate::algorithms::{accelerations, drive_forces, kane, kinematics, qdot};
 use crate::equations::Dynamics;
 use crate::error::Error;
 use crate::kinematics::{Kinematics, check_finite};
@@ -133,6 +133,7 @@ impl Model {
         kane::dynamics_pass(self, &ws.kin, &mut ws.dynamics)?;
         kane::symmetrize(&mut ws.dynamics.mass_matrix);
         accelerations::body_accelerations(self, &ws.kin, &mut ws.dynamics);
+        drive_forces::subtree_wrenches(self, &ws.kin, &mut ws.dynamics);
         Ok(Dynamics {
             kin: Kinematics {
                 model: self,

@@ -8,7 +8,9 @@ pub mod body;
 mod evaluate;
 pub mod force;
 pub mod joint;
+pub(crate) mod topology;
 
+use std::collections::HashSet;
 use std::sync::Arc;
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
@@ -17,6 +19,7 @@ use crate::error::Error;
 pub use body::{Body, parallel_axis};
 pub use force::ForceElement;
 pub use joint::{BodyId, Drive, Joint, JointKind, Parent};
+use topology::Topology;
 
 /// A joint with everything the evaluation needs precomputed.
 #[derive(Debug, Clone)]
@@ -67,6 +70,8 @@ pub struct Model {
     /// Identifies the model for its workspaces (clones share it: they are the
     /// same system).
     pub(crate) id: u64,
+    /// Parent array, depth-first order, subtree ranges, prescribed joints.
+    pub(crate) topology: Topology,
 }
 
 /// Source of [`Model`] ids.
@@ -201,19 +206,24 @@ impl Model {
         Ok(())
     }
 
-    /// True if body `ancestor` is `body` or on its path to the ground.
+    /// The bodies of body `id`'s subtree: `id` first, then its descendants
+    /// depth first (children in the order they were added).
+    pub fn subtree(&self, id: BodyId) -> Result<impl Iterator<Item = BodyId> + '_, Error> {
+        let k = self.check_body(id)?;
+        let t = &self.topology;
+        Ok(t.dfs_order[t.subtree_range(k)].iter().map(|&b| BodyId(b)))
+    }
+
+    /// The number of prescribed joints (the length of
+    /// [`Dynamics::drive_forces`](crate::Dynamics::drive_forces)'s output).
+    pub fn num_prescribed(&self) -> usize {
+        self.topology.prescribed.len()
+    }
+
+    /// True if body `ancestor` is `body` or on its path to the ground. O(1).
+    #[inline]
     pub(crate) fn supports(&self, ancestor: usize, body: usize) -> bool {
-        let mut k = Some(body);
-        while let Some(i) = k {
-            if i == ancestor {
-                return true;
-            }
-            if i < ancestor {
-                return false; // parents have smaller indices
-            }
-            k = self.joints[i].parent;
-        }
-        false
+        self.topology.supports(ancestor, body)
     }
 
     pub(crate) fn joint_data(&self, id: BodyId) -> Result<&JointData, Error> {
@@ -279,6 +289,9 @@ pub struct ModelBuilder {
     forces: Vec<Arc<dyn ForceElement>>,
     nq: usize,
     nu: usize,
+    /// Names taken so far, for O(1) duplicate checks.
+    body_names: HashSet<String>,
+    joint_names: HashSet<String>,
 }
 
 impl ModelBuilder {
@@ -309,12 +322,12 @@ impl ModelBuilder {
                 });
             }
         };
-        if self.bodies.iter().any(|b| b.name() == body.name()) {
+        if self.body_names.contains(body.name()) {
             return Err(Error::DuplicateName {
                 name: body.name().to_owned(),
             });
         }
-        if self.joints.iter().any(|j| j.joint.name == joint.name) {
+        if self.joint_names.contains(&joint.name) {
             return Err(Error::DuplicateName { name: joint.name });
         }
         let axis = match joint.kind {
@@ -398,6 +411,10 @@ impl ModelBuilder {
         };
         self.nq += nq;
         self.nu += nu;
+        // Recorded only once every check has passed: a refused body leaves
+        // the builder as it was.
+        self.body_names.insert(body.name().to_owned());
+        self.joint_names.insert(data.joint.name.clone());
         self.bodies.push(body);
         self.joints.push(data);
         Ok(BodyId(self.bodies.len() - 1))
@@ -430,7 +447,12 @@ impl ModelBuilder {
                 }
             }
         }
+        let topology = Topology::new(
+            self.joints.iter().map(|j| j.parent).collect(),
+            self.joints.iter().map(|j| j.joint.is_prescribed()),
+        );
         Ok(Model {
+            topology,
             bodies: self.bodies,
             joints: self.joints,
             forces: self.forces,
