@@ -136,7 +136,7 @@ mod tests {
                     .wrapping_add(1442695040888963407);
                 // About one body in eight hangs from the ground.
                 let r = (s >> 33) as usize;
-                (k > 0 && r % 8 != 0).then(|| r % k)
+                (k > 0 && !r.is_multiple_of(8)).then(|| r % k)
             })
             .collect()
     }
