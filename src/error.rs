@@ -171,6 +171,19 @@ pub enum Error {
         /// Speeds of the model.
         nu: usize,
     },
+    /// A buffer of a [`Workspace`](crate::Workspace) cannot be allocated
+    /// (its size overflows, or the allocator refused it): typically the
+    /// dense nu x nu storage of the mass-matrix path on a model with very
+    /// many speeds.
+    #[error("cannot allocate the workspace's {what}: {bytes} bytes (the model has {nu} speeds)")]
+    WorkspaceTooLarge {
+        /// Which buffer.
+        what: &'static str,
+        /// Its size, bytes.
+        bytes: u128,
+        /// Speeds of the model.
+        nu: usize,
+    },
     /// A body index is out of range.
     #[error("body index {index} is out of range (the model has {bodies} bodies)")]
     UnknownBody {

@@ -1,4 +1,14 @@
 //! The reusable workspace: every buffer one evaluation needs, allocated once.
+//!
+//! The buffers are grouped by the stage that writes them, so that each path
+//! sizes only what it uses:
+//!
+//! - [`KinematicsBuffers`]: the kinematics pass (O(n) in the bodies);
+//! - [`DynamicsBuffers`]: the per-body and per-speed results of the dynamics
+//!   pass (O(n)), and, as a group of its own, the dense nu x nu storage of
+//!   the mass-matrix path (`mass_matrix`, `factor`: O(nu²)), sized by
+//!   [`DynamicsBuffers::try_alloc_dense`]. A path that needs no dense matrix
+//!   (the O(n) articulated-body path) adds its own group and skips this one.
 
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
@@ -8,18 +18,61 @@ use crate::motion::MotionSample;
 use crate::spatial::{Force, Inertia, Motion};
 
 /// Buffers for one evaluation of a [`Model`], sized once by
-/// [`Workspace::new`] so that evaluating the equations of motion allocates
-/// nothing.
+/// [`Workspace::new`] or [`Workspace::try_new`] so that evaluating the
+/// equations of motion allocates nothing.
 ///
 /// A workspace belongs to the model it was created from (or a clone of it);
 /// using it with any other model returns [`Error::WorkspaceMismatch`]. It is
 /// cheap to create one per thread.
+///
+/// Its size is O(n) in the bodies plus, for the mass-matrix path (du/dt, the
+/// mass matrix, [`Model::dynamics`]), two dense nu x nu matrices: 16 nu²
+/// bytes, 160 GB for a chain of 100,000 links. [`Workspace::try_new`]
+/// reports a size the allocator refuses as [`Error::WorkspaceTooLarge`];
+/// [`Workspace::new`] builds the workspace without the dense storage then,
+/// and only the evaluations that need it return that error.
 #[derive(Debug, Clone)]
 pub struct Workspace {
     /// The id of the model the buffers were sized (and structurally zeroed) for.
     pub(crate) model_id: u64,
     pub(crate) kin: KinematicsBuffers,
     pub(crate) dynamics: DynamicsBuffers,
+}
+
+/// A vector of `len` copies of `value`, or [`Error::WorkspaceTooLarge`] if
+/// the allocator refuses it (instead of an abort).
+fn buffer<T: Clone>(what: &'static str, value: T, len: usize, nu: usize) -> Result<Vec<T>, Error> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(len)
+        .map_err(|_| Error::WorkspaceTooLarge {
+            what,
+            bytes: len as u128 * std::mem::size_of::<T>() as u128,
+            nu,
+        })?;
+    v.resize(len, value);
+    Ok(v)
+}
+
+/// The layout a refused per-body buffer asked for, to hand to the
+/// allocator's error handler as an infallible allocation would.
+fn layout_of(e: &Error) -> std::alloc::Layout {
+    let bytes = match e {
+        Error::WorkspaceTooLarge { bytes, .. } => usize::try_from(*bytes).unwrap_or(usize::MAX),
+        _ => 0,
+    };
+    std::alloc::Layout::from_size_align(bytes.min(isize::MAX as usize - 7), 8)
+        .unwrap_or(std::alloc::Layout::new::<u64>())
+}
+
+/// A zero nu x nu matrix, or [`Error::WorkspaceTooLarge`].
+fn dense(what: &'static str, nu: usize) -> Result<DMatrix<f64>, Error> {
+    let too_large = || Error::WorkspaceTooLarge {
+        what,
+        bytes: nu as u128 * nu as u128 * 8,
+        nu,
+    };
+    let len = nu.checked_mul(nu).ok_or_else(too_large)?;
+    Ok(DMatrix::from_vec(nu, nu, buffer(what, 0.0, len, nu)?))
 }
 
 /// Results of the kinematics pass: poses, velocities, partial velocity tables.
@@ -75,9 +128,10 @@ pub(crate) struct DynamicsBuffers {
     pub active: Vec<f64>,
     /// Velocity-dependent part of −F*_r: F*_r = −(M du/dt)_r − bias_r.
     pub bias: Vec<f64>,
+    /// The mass matrix (dense group: nu x nu once allocated, 0 x 0 before).
     pub mass_matrix: DMatrix<f64>,
     /// Cholesky factor U (upper triangle, M = Uᵀ U) of the mass matrix; the
-    /// hot path fills only the upper triangle of `mass_matrix`.
+    /// hot path fills only the upper triangle of `mass_matrix` (dense group).
     pub factor: DMatrix<f64>,
     pub udot: Vec<f64>,
     /// Spatial acceleration of each body at the solved du/dt.
@@ -87,42 +141,132 @@ pub(crate) struct DynamicsBuffers {
     pub drive_wrench: Vec<Force>,
 }
 
+impl KinematicsBuffers {
+    /// The kinematics group for `nb` bodies, `nq` coordinates, `nu` speeds.
+    pub(crate) fn try_new(nb: usize, nq: usize, nu: usize) -> Result<KinematicsBuffers, Error> {
+        Ok(KinematicsBuffers {
+            t: 0.0,
+            q: buffer("coordinates", 0.0, nq, nu)?,
+            u: buffer("speeds", 0.0, nu, nu)?,
+            origin: Vector3::zeros(),
+            rotation: buffer("body rotations", Matrix3::identity(), nb, nu)?,
+            position: buffer("body positions", Vector3::zeros(), nb, nu)?,
+            com: buffer("mass centres", Vector3::zeros(), nb, nu)?,
+            inertia_world: buffer("inertia tensors", Matrix3::zeros(), nb, nu)?,
+            twist: buffer("twists", Motion::ZERO, nb, nu)?,
+            twist_remainder: buffer("twist remainders", Motion::ZERO, nb, nu)?,
+            bias_acceleration: buffer("bias accelerations", Motion::ZERO, nb, nu)?,
+            partial_twist: buffer("partial twists", Motion::ZERO, nu, nu)?,
+            joint_axis: buffer("joint axes", Motion::ZERO, nb, nu)?,
+            joint_sample: buffer("joint samples", MotionSample::default(), nb, nu)?,
+        })
+    }
+}
+
+impl DynamicsBuffers {
+    /// The per-body and per-speed group for `nb` bodies and `nu` speeds,
+    /// without the dense storage (0 x 0 until
+    /// [`try_alloc_dense`](Self::try_alloc_dense)).
+    pub(crate) fn try_new(nb: usize, nu: usize) -> Result<DynamicsBuffers, Error> {
+        Ok(DynamicsBuffers {
+            external: buffer("external wrenches", Force::ZERO, nb, nu)?,
+            joint_forces: buffer("joint forces", 0.0, nu, nu)?,
+            prescribed_joint_forces: buffer("prescribed joint forces", 0.0, nb, nu)?,
+            inertial_bias: buffer("inertial bias wrenches", Force::ZERO, nb, nu)?,
+            composite: buffer("composite inertias", Inertia::ZERO, nb, nu)?,
+            active: buffer("generalized active forces", 0.0, nu, nu)?,
+            bias: buffer("bias forces", 0.0, nu, nu)?,
+            mass_matrix: DMatrix::zeros(0, 0),
+            factor: DMatrix::zeros(0, 0),
+            udot: buffer("du/dt", 0.0, nu, nu)?,
+            acceleration: buffer("body accelerations", Motion::ZERO, nb, nu)?,
+            drive_wrench: buffer("drive wrenches", Force::ZERO, nb, nu)?,
+        })
+    }
+
+    /// Allocates the dense group (mass matrix and its factor, nu x nu, zero:
+    /// the structural zeros of M are never written afterwards).
+    pub(crate) fn try_alloc_dense(&mut self, nu: usize) -> Result<(), Error> {
+        self.mass_matrix = dense("dense mass matrix (nu x nu)", nu)?;
+        self.factor = dense("Cholesky factor (nu x nu)", nu)?;
+        Ok(())
+    }
+}
+
 impl Workspace {
-    /// A workspace sized for `model`.
+    /// A workspace sized for `model`; never fails.
+    ///
+    /// The per-body buffers are about the size of the model itself. The
+    /// dense nu x nu storage of the mass-matrix path is allocated if the
+    /// allocator grants it; if not (a 100,000-speed chain would need 160 GB),
+    /// the workspace is built without it: [`Model::kinematics`] and
+    /// [`Model::qdot`] evaluate, and [`Model::udot`],
+    /// [`Model::state_derivative`], [`Model::mass_matrix`] and
+    /// [`Model::dynamics`] return [`Error::WorkspaceTooLarge`]. Use
+    /// [`try_new`](Self::try_new) to learn that up front.
+    ///
+    /// ```
+    /// use kane::{Body, Joint, ModelBuilder, Parent, Workspace};
+    /// let mut b = ModelBuilder::new();
+    /// b.add_body(Body::sphere("ball", 1.0, 0.1)?, Parent::Ground, Joint::free("float"))?;
+    /// let model = b.build()?;
+    /// let mut ws = Workspace::new(&model);
+    /// let mut udot = [0.0; 6];
+    /// model.udot(&mut ws, 0.0, &model.neutral_q(), &[0.0; 6], &mut udot)?;
+    /// # Ok::<(), kane::Error>(())
+    /// ```
     pub fn new(model: &Model) -> Workspace {
         let (nb, nq, nu) = (model.num_bodies(), model.nq(), model.nu());
+        // The O(n) groups are no larger than the model already in memory; an
+        // allocator that refuses them fails as any allocation does.
+        let kin = KinematicsBuffers::try_new(nb, nq, nu)
+            .unwrap_or_else(|e| std::alloc::handle_alloc_error(layout_of(&e)));
+        let mut dynamics = DynamicsBuffers::try_new(nb, nu)
+            .unwrap_or_else(|e| std::alloc::handle_alloc_error(layout_of(&e)));
+        // Without the dense group the workspace still serves the O(n) paths;
+        // the dense ones report the error.
+        if dynamics.try_alloc_dense(nu).is_err() {
+            dynamics.mass_matrix = DMatrix::zeros(0, 0);
+            dynamics.factor = DMatrix::zeros(0, 0);
+        }
         Workspace {
             model_id: model.id,
-            kin: KinematicsBuffers {
-                t: 0.0,
-                q: vec![0.0; nq],
-                u: vec![0.0; nu],
-                origin: Vector3::zeros(),
-                rotation: vec![Matrix3::identity(); nb],
-                position: vec![Vector3::zeros(); nb],
-                com: vec![Vector3::zeros(); nb],
-                inertia_world: vec![Matrix3::zeros(); nb],
-                twist: vec![Motion::ZERO; nb],
-                twist_remainder: vec![Motion::ZERO; nb],
-                bias_acceleration: vec![Motion::ZERO; nb],
-                partial_twist: vec![Motion::ZERO; nu],
-                joint_axis: vec![Motion::ZERO; nb],
-                joint_sample: vec![MotionSample::default(); nb],
-            },
-            dynamics: DynamicsBuffers {
-                external: vec![Force::ZERO; nb],
-                joint_forces: vec![0.0; nu],
-                prescribed_joint_forces: vec![0.0; nb],
-                inertial_bias: vec![Force::ZERO; nb],
-                composite: vec![Inertia::ZERO; nb],
-                active: vec![0.0; nu],
-                bias: vec![0.0; nu],
-                mass_matrix: DMatrix::zeros(nu, nu),
-                factor: DMatrix::zeros(nu, nu),
-                udot: vec![0.0; nu],
-                acceleration: vec![Motion::ZERO; nb],
-                drive_wrench: vec![Force::ZERO; nb],
-            },
+            kin,
+            dynamics,
+        }
+    }
+
+    /// A workspace sized for `model`, or [`Error::WorkspaceTooLarge`] naming
+    /// the buffer and its size if the allocator refuses any of them (the
+    /// dense nu x nu storage of the mass-matrix path, on models with tens of
+    /// thousands of speeds).
+    ///
+    /// A refusal is what the allocator reports at once; on a system that
+    /// overcommits memory, a grant it cannot back later is beyond what the
+    /// process can see.
+    pub fn try_new(model: &Model) -> Result<Workspace, Error> {
+        let (nb, nq, nu) = (model.num_bodies(), model.nq(), model.nu());
+        let mut dynamics = DynamicsBuffers::try_new(nb, nu)?;
+        dynamics.try_alloc_dense(nu)?;
+        Ok(Workspace {
+            model_id: model.id,
+            kin: KinematicsBuffers::try_new(nb, nq, nu)?,
+            dynamics,
+        })
+    }
+
+    /// Checks that the dense group of the mass-matrix path is allocated
+    /// (see [`Workspace::new`]).
+    pub(crate) fn check_dense(&self, model: &Model) -> Result<(), Error> {
+        if self.dynamics.mass_matrix.nrows() == model.nu() {
+            Ok(())
+        } else {
+            let nu = model.nu();
+            Err(Error::WorkspaceTooLarge {
+                what: "dense mass matrix (nu x nu)",
+                bytes: nu as u128 * nu as u128 * 8,
+                nu,
+            })
         }
     }
 

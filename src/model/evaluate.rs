@@ -65,8 +65,10 @@ impl Model {
     /// generalized accelerations du/dt into `udot` (length [`nu`](Self::nu)).
     /// This is the allocation-free hot path.
     ///
-    /// Errors: those of [`Model::kinematics`], a force element's error, and
-    /// [`Error::MassMatrixNotPositiveDefinite`] naming the speed.
+    /// Errors: those of [`Model::kinematics`], a force element's error,
+    /// [`Error::MassMatrixNotPositiveDefinite`] naming the speed, and
+    /// [`Error::WorkspaceTooLarge`] for a workspace that has no dense storage
+    /// (see [`Workspace::new`]).
     pub fn udot(
         &self,
         ws: &mut Workspace,
@@ -77,6 +79,7 @@ impl Model {
     ) -> Result<(), Error> {
         check_len("du/dt", self.nu, udot.len())?;
         ws.check(self)?;
+        ws.check_dense(self)?;
         kinematics::forward_pass(self, &mut ws.kin, t, q, u)?;
         kane::dynamics_pass(self, &ws.kin, &mut ws.dynamics)?;
         udot.copy_from_slice(&ws.dynamics.udot);
@@ -102,6 +105,7 @@ impl Model {
 
     /// The mass matrix `M(q, t)` (nu x nu, symmetric positive definite) alone,
     /// without forces or the solve. Prescribed rates do not enter M.
+    /// Errors: as [`Model::udot`].
     pub fn mass_matrix<'a>(
         &self,
         ws: &'a mut Workspace,
@@ -109,6 +113,7 @@ impl Model {
         q: &[f64],
     ) -> Result<&'a DMatrix<f64>, Error> {
         ws.check(self)?;
+        ws.check_dense(self)?;
         // Speeds do not enter M: evaluate the kinematics at u = 0 (the du/dt
         // buffer serves as the zero vector).
         ws.dynamics.udot.iter_mut().for_each(|x| *x = 0.0);
@@ -121,6 +126,7 @@ impl Model {
     /// Evaluates the equations of motion at `(t, q, u)` and returns a view of
     /// every intermediate result: the kinematics, the mass matrix, the
     /// generalized active and inertia forces, du/dt and the body accelerations.
+    /// Errors: as [`Model::udot`].
     pub fn dynamics<'a>(
         &'a self,
         ws: &'a mut Workspace,
@@ -129,6 +135,7 @@ impl Model {
         u: &[f64],
     ) -> Result<Dynamics<'a>, Error> {
         ws.check(self)?;
+        ws.check_dense(self)?;
         kinematics::forward_pass(self, &mut ws.kin, t, q, u)?;
         kane::dynamics_pass(self, &ws.kin, &mut ws.dynamics)?;
         kane::symmetrize(&mut ws.dynamics.mass_matrix);

@@ -1,0 +1,85 @@
+//! Workspaces of very large models: no abort, a typed error naming the size
+//! (issue 15, point 5: `Workspace::new` on a 100,000-link chain used to abort
+//! the process on an 80 GB allocation).
+
+use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
+use kane::{Body, Error, Joint, Model, ModelBuilder, Parent, Workspace};
+use nalgebra::{Isometry3, Vector3};
+
+fn chain(n: usize) -> Model {
+    let mut b = ModelBuilder::new();
+    let mut parent = b
+        .add_body(
+            Body::cuboid("base", 10.0, Vector3::new(1.0, 0.8, 0.6)).unwrap(),
+            Parent::Ground,
+            Joint::free("base"),
+        )
+        .unwrap();
+    for i in 0..n {
+        let rod = Body::slender_rod(format!("link{i}"), 1.0, 0.5, Vector3::x())
+            .unwrap()
+            .with_center_of_mass(Vector3::new(0.25, 0.0, 0.0))
+            .unwrap();
+        let axis = if i % 2 == 0 {
+            Vector3::z()
+        } else {
+            Vector3::y()
+        };
+        let joint = Joint::revolute(format!("joint{i}"), axis)
+            .with_parent_placement(Isometry3::translation(0.5, 0.0, 0.0));
+        parent = b.add_body(rod, parent, joint).unwrap();
+    }
+    b.build().unwrap()
+}
+
+#[test]
+fn a_100_000_link_chain_builds_and_its_workspace_never_aborts() {
+    let model = chain(100_000);
+    assert_eq!(model.nu(), 100_006);
+    let dense_bytes = 100_006u128 * 100_006 * 8;
+    match Workspace::try_new(&model) {
+        // A machine with 160 GB to spare: nothing to refuse.
+        Ok(_) => {}
+        Err(e) => {
+            let Error::WorkspaceTooLarge { what, bytes, nu } = &e else {
+                panic!("not the typed error: {e}");
+            };
+            assert_eq!((*bytes, *nu), (dense_bytes, 100_006), "{what}");
+            assert!(e.to_string().contains(&dense_bytes.to_string()), "{e}");
+            // The infallible constructor builds the workspace without the
+            // dense storage: the O(n) kinematics evaluate, the dense path
+            // reports the same error instead of aborting.
+            let mut ws = Workspace::new(&model);
+            let (q, u) = (model.neutral_q(), vec![0.0; model.nu()]);
+            let kin = model.kinematics(&mut ws, 0.0, &q, &u).unwrap();
+            let tip = model.body_ids().last().unwrap();
+            let x = kin.origin(tip).unwrap().x;
+            assert!((x - 0.5 * 100_000.0).abs() < 1e-6, "tip at x = {x}");
+            let mut udot = vec![0.0; model.nu()];
+            let err = model.udot(&mut ws, 0.0, &q, &u, &mut udot).unwrap_err();
+            assert!(matches!(err, Error::WorkspaceTooLarge { .. }), "{err}");
+            let err = model.mass_matrix(&mut ws, 0.0, &q).unwrap_err();
+            assert!(matches!(err, Error::WorkspaceTooLarge { .. }), "{err}");
+            assert!(model.dynamics(&mut ws, 0.0, &q, &u).is_err());
+        }
+    }
+}
+
+#[test]
+fn try_new_and_new_give_the_same_du_dt_bit_for_bit() {
+    let robot = SpaceRobot::new(&SpaceRobotParams::default()).unwrap();
+    let model = robot.model();
+    let s = Scenario::seed();
+    let (q, u) = (s.initial_q(), s.initial_u());
+    let mut a = Workspace::new(model);
+    let mut b = Workspace::try_new(model).unwrap();
+    let (mut ua, mut ub) = (vec![0.0; model.nu()], vec![0.0; model.nu()]);
+    for t in [0.0, 1.3, 40.0] {
+        model.udot(&mut a, t, &q, &u, &mut ua).unwrap();
+        model.udot(&mut b, t, &q, &u, &mut ub).unwrap();
+        assert_eq!(
+            ua.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+            ub.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+        );
+    }
+}
