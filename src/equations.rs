@@ -34,7 +34,7 @@ use crate::workspace::DynamicsBuffers;
 pub(crate) use crate::algorithms::kane::{dynamics_pass, symmetrize};
 
 /// A read-only view of one evaluation of the equations of motion, returned by
-/// [`Model::dynamics`].
+/// [`Model::dynamics`](crate::Model::dynamics).
 #[derive(Debug, Clone, Copy)]
 pub struct Dynamics<'a> {
     pub(crate) kin: Kinematics<'a>,

@@ -3,11 +3,11 @@
 //! The buffers are grouped by the stage that writes them, so that each path
 //! sizes only what it uses:
 //!
-//! - [`KinematicsBuffers`]: the kinematics pass (O(n) in the bodies);
-//! - [`DynamicsBuffers`]: the per-body and per-speed results of the dynamics
+//! - `KinematicsBuffers`: the kinematics pass (O(n) in the bodies);
+//! - `DynamicsBuffers`: the per-body and per-speed results of the dynamics
 //!   pass (O(n)), and, as a group of its own, the dense nu x nu storage of
 //!   the mass-matrix path (`mass_matrix`, `factor`: O(nu²)), sized by
-//!   [`DynamicsBuffers::try_alloc_dense`]. A path that needs no dense matrix
+//!   `DynamicsBuffers::try_alloc_dense`. A path that needs no dense matrix
 //!   (the O(n) articulated-body path) adds its own group and skips this one.
 
 use nalgebra::{DMatrix, Matrix3, Vector3};
