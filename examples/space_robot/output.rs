@@ -1,23 +1,42 @@
 //! Output of the space robot example: the trajectory CSV, the run summary
 //! (JSON file and text for stdout) and the conservation diagnostics.
 
-use std::fmt::Write as _;
-use std::fs::File;
-use std::io::{self, BufWriter, Write};
+use std::io;
 use std::path::Path;
 
+use serde::Serialize;
+
 use crate::sim::{Method, Row, RunInfo, SimOptions};
+use crate::support::{csv, num};
 
-/// Header of `trajectory.csv`, in the order of [`row_values`].
-pub const CSV_HEADER: &str =
-    "t,x,y,z,qw,qx,qy,qz,phi,theta,psi,vx,vy,vz,wx,wy,wz,theta_y,theta_z,px,py,pz,hx,hy,hz,ke";
+/// The state and diagnostic columns of `trajectory.csv`, in the order of
+/// [`row_values`]; the drive torque columns ([`drive_column`]) follow.
+pub const STATE_COLUMNS: [&str; 26] = [
+    "t", "x", "y", "z", "qw", "qx", "qy", "qz", "phi", "theta", "psi", "vx", "vy", "vz", "wx",
+    "wy", "wz", "theta_y", "theta_z", "px", "py", "pz", "hx", "hy", "hz", "ke",
+];
 
-/// The values of one row, in the order of [`CSV_HEADER`].
-fn row_values(r: &Row) -> [f64; 26] {
-    [
+/// The CSV column of the drive torque of joint `joint`: `tau_` and the
+/// joint name (`yellow hinge` → `tau_yellow_hinge`).
+pub fn drive_column(joint: &str) -> String {
+    format!("tau_{}", csv::column_name(joint))
+}
+
+/// The header of `trajectory.csv` for drives on `joints`.
+pub fn csv_header(joints: &[String]) -> Vec<String> {
+    let mut header = csv::header(&STATE_COLUMNS);
+    header.extend(joints.iter().map(|j| drive_column(j)));
+    header
+}
+
+/// The values of one row, in the order of [`csv_header`].
+pub fn row_values(r: &Row) -> Vec<f64> {
+    let mut values = vec![
         r.t, r.x, r.y, r.z, r.qw, r.qx, r.qy, r.qz, r.phi, r.theta, r.psi, r.vx, r.vy, r.vz, r.wx,
         r.wy, r.wz, r.theta_y, r.theta_z, r.px, r.py, r.pz, r.hx, r.hy, r.hz, r.ke,
-    ]
+    ];
+    values.extend_from_slice(&r.tau);
+    values
 }
 
 /// Total linear momentum of a row, kg m/s.
@@ -30,25 +49,9 @@ pub fn angular_momentum(r: &Row) -> [f64; 3] {
     [r.hx, r.hy, r.hz]
 }
 
-/// Writes `rows` as CSV to `path`. Every value is written with 17
-/// significant digits (`{:.16e}`), enough for any `f64` to parse back to
-/// itself exactly.
-pub fn write_csv(path: &Path, rows: &[Row]) -> io::Result<()> {
-    let mut w = BufWriter::new(File::create(path)?);
-    writeln!(w, "{CSV_HEADER}")?;
-    for row in rows {
-        let mut line = String::with_capacity(26 * 24);
-        for (i, v) in row_values(row).iter().enumerate() {
-            if i > 0 {
-                line.push(',');
-            }
-            // Writing to a String cannot fail.
-            // `+ 0.0` turns -0 (e.g. sin of an angle of -0) into 0.
-            let _ = write!(line, "{:.16e}", v + 0.0);
-        }
-        writeln!(w, "{line}")?;
-    }
-    w.flush()
+/// Writes `rows` as CSV to `path`, every value with 17 significant digits.
+pub fn write_csv(path: &Path, joints: &[String], rows: &[Row]) -> io::Result<()> {
+    csv::write(path, &csv_header(joints), rows.iter().map(row_values))
 }
 
 /// `|X(t) - X(0)| / |X(0)|` for every row (Euclidean norm). If `|X(0)|` is
@@ -84,9 +87,46 @@ fn max_of(values: &[f64]) -> f64 {
     })
 }
 
+/// The largest drive torque of one joint over the output rows.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DriveTorqueMax {
+    /// Joint name.
+    pub joint: String,
+    /// Its CSV column.
+    pub column: String,
+    /// max over the rows of |τ|, N m (NaN if a value is NaN).
+    pub max_abs: f64,
+    /// The output time of the maximum, s.
+    pub t: f64,
+}
+
+/// The largest |τ| of drive `j` over `rows`.
+fn drive_torque_max(rows: &[Row], j: usize, joint: &str) -> DriveTorqueMax {
+    let mut max = DriveTorqueMax {
+        joint: joint.to_string(),
+        column: drive_column(joint),
+        max_abs: 0.0,
+        t: rows.first().map_or(0.0, |r| r.t),
+    };
+    for r in rows {
+        let tau = r.tau[j].abs();
+        if tau.is_nan() {
+            max.max_abs = f64::NAN;
+            max.t = r.t;
+            break;
+        }
+        if tau > max.max_abs {
+            max.max_abs = tau;
+            max.t = r.t;
+        }
+    }
+    max
+}
+
 /// The figures of one run, as written to `summary.json` and printed.
+#[derive(Debug, Clone, Serialize)]
 pub struct Summary {
-    pub method: &'static str,
+    pub method: Method,
     pub rtol: f64,
     pub atol: f64,
     pub dt: f64,
@@ -103,6 +143,8 @@ pub struct Summary {
     pub p_drift_max_rel: f64,
     pub ke_min: f64,
     pub ke_max: f64,
+    /// The largest torque of each drive over the output rows.
+    pub drive_torque_max: Vec<DriveTorqueMax>,
 }
 
 impl Summary {
@@ -110,7 +152,7 @@ impl Summary {
     pub fn new(opts: &SimOptions, info: &RunInfo, rows: &[Row]) -> Self {
         let ke = rows.iter().map(|r| r.ke);
         Self {
-            method: method_name(&opts.method),
+            method: opts.method,
             rtol: opts.rtol,
             atol: opts.atol,
             dt: opts.dt,
@@ -125,53 +167,27 @@ impl Summary {
             p_drift_max_rel: max_of(&relative_drift(rows, linear_momentum)),
             ke_min: ke.clone().fold(f64::INFINITY, f64::min),
             ke_max: ke.fold(f64::NEG_INFINITY, f64::max),
+            drive_torque_max: info
+                .drive_joints
+                .iter()
+                .enumerate()
+                .map(|(j, name)| drive_torque_max(rows, j, name))
+                .collect(),
         }
-    }
-
-    /// `(key, JSON value)` pairs in output order.
-    fn fields(&self) -> Vec<(&'static str, String)> {
-        vec![
-            ("method", format!("\"{}\"", self.method)),
-            ("rtol", json_number(self.rtol)),
-            ("atol", json_number(self.atol)),
-            ("dt", json_number(self.dt)),
-            ("t_end", json_number(self.t_end)),
-            ("output_dt", json_number(self.output_dt)),
-            ("output_rows", self.output_rows.to_string()),
-            ("steps_accepted", self.steps_accepted.to_string()),
-            ("steps_rejected", self.steps_rejected.to_string()),
-            ("rhs_evals", self.rhs_evals.to_string()),
-            ("wall_seconds", json_number(self.wall_seconds)),
-            ("h_drift_max_rel", json_number(self.h_drift_max_rel)),
-            ("p_drift_max_rel", json_number(self.p_drift_max_rel)),
-            ("ke_min", json_number(self.ke_min)),
-            ("ke_max", json_number(self.ke_max)),
-        ]
-    }
-
-    /// The summary as a JSON object (numbers in round-trip precision,
-    /// non-finite numbers as `null`).
-    pub fn to_json(&self) -> String {
-        let body: Vec<String> = self
-            .fields()
-            .iter()
-            .map(|(k, v)| format!("  \"{k}\": {v}"))
-            .collect();
-        format!("{{\n{}\n}}\n", body.join(",\n"))
     }
 
     /// The summary as text for stdout.
     pub fn to_text(&self) -> String {
         let tolerances = match self.method {
-            "rk4" => format!("dt {} s", num(self.dt)),
-            _ => format!("rtol {}, atol {}", num(self.rtol), num(self.atol)),
+            Method::Rk4 => format!("dt {} s", num(self.dt)),
+            Method::Rk45 => format!("rtol {}, atol {}", num(self.rtol), num(self.atol)),
         };
-        format!(
+        let mut text = format!(
             "space robot, {method} ({tolerances}), t_end {t_end} s, {rows} output rows every {odt} s\n\
              integrator: {acc} steps accepted, {rej} rejected, {rhs} rhs evaluations, {wall:.3} s wall\n\
              max relative drift: angular momentum {h:.3e}, linear momentum {p:.3e}\n\
              kinetic energy: min {kmin} J, max {kmax} J\n",
-            method = self.method,
+            method = self.method.name(),
             t_end = num(self.t_end),
             rows = self.output_rows,
             odt = num(self.output_dt),
@@ -183,53 +199,25 @@ impl Summary {
             p = self.p_drift_max_rel,
             kmin = num(self.ke_min),
             kmax = num(self.ke_max),
-        )
-    }
-}
-
-/// Name of a method as given on the command line.
-fn method_name(method: &Method) -> &'static str {
-    match method {
-        Method::Rk45 => "rk45",
-        Method::Rk4 => "rk4",
-    }
-}
-
-/// Writes the summary as JSON to `path`.
-pub fn write_json(path: &Path, summary: &Summary) -> io::Result<()> {
-    File::create(path)?.write_all(summary.to_json().as_bytes())
-}
-
-/// A round-trip exact JSON number, always with a fraction or exponent
-/// (`300.0`, not `300`); `null` if not finite.
-fn json_number(v: f64) -> String {
-    if !v.is_finite() {
-        return "null".to_string();
-    }
-    let text = num(v);
-    if text.contains(['.', 'e']) {
+        );
+        for d in &self.drive_torque_max {
+            text += &format!(
+                "drive torque, {}: max |tau| {:.6} N m at t = {} s\n",
+                d.joint,
+                d.max_abs,
+                num(d.t)
+            );
+        }
         text
-    } else {
-        text + ".0"
-    }
-}
-
-/// Shortest round-trip text of `v`: plain decimals for moderate magnitudes,
-/// exponent notation otherwise (both valid JSON when finite).
-pub fn num(v: f64) -> String {
-    let a = v.abs();
-    if a == 0.0 || (1e-4..1e15).contains(&a) {
-        format!("{v}")
-    } else {
-        format!("{v:e}")
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::support::json;
 
-    fn row(t: f64, h: [f64; 3], p: [f64; 3], ke: f64) -> Row {
+    fn row(t: f64, h: [f64; 3], p: [f64; 3], ke: f64, tau: [f64; 2]) -> Row {
         Row {
             t,
             x: 0.0,
@@ -257,16 +245,31 @@ mod tests {
             hy: h[1],
             hz: h[2],
             ke,
+            tau: tau.to_vec(),
+        }
+    }
+
+    fn rows() -> [Row; 3] {
+        [
+            row(0.0, [3.0, 4.0, 0.0], [0.0, 0.0, 2.0], 5.0, [0.5, -0.25]),
+            row(1.0, [3.0, 4.0, 0.5], [0.0, 0.0, 2.0], 4.0, [-1.5, 0.125]),
+            row(2.0, [3.0, 4.0, -0.1], [0.0, 0.2, 2.0], 6.0, [1.0, 0.0]),
+        ]
+    }
+
+    fn info() -> RunInfo {
+        RunInfo {
+            steps_accepted: 200,
+            steps_rejected: 0,
+            rhs_evals: 800,
+            wall_seconds: 0.5,
+            drive_joints: vec!["yellow hinge".into(), "green hinge".into()],
         }
     }
 
     #[test]
     fn drift_and_energy_range() {
-        let rows = [
-            row(0.0, [3.0, 4.0, 0.0], [0.0, 0.0, 2.0], 5.0),
-            row(1.0, [3.0, 4.0, 0.5], [0.0, 0.0, 2.0], 4.0),
-            row(2.0, [3.0, 4.0, -0.1], [0.0, 0.2, 2.0], 6.0),
-        ];
+        let rows = rows();
         let drift = relative_drift(&rows, angular_momentum);
         let expected = [0.0, 0.1, 0.02];
         assert!(
@@ -284,37 +287,64 @@ mod tests {
             t_end: 2.0,
             output_dt: 1.0,
         };
-        let info = RunInfo {
-            steps_accepted: 200,
-            steps_rejected: 0,
-            rhs_evals: 800,
-            wall_seconds: 0.5,
-        };
-        let s = Summary::new(&opts, &info, &rows);
+        let s = Summary::new(&opts, &info(), &rows);
         assert_eq!((s.h_drift_max_rel, s.p_drift_max_rel), (0.1, 0.1));
         assert_eq!((s.ke_min, s.ke_max), (4.0, 6.0));
-        let json = s.to_json();
-        assert!(json.contains("\"method\": \"rk4\""));
-        assert!(json.contains("\"rtol\": 1e-8"));
+        let json = json::to_string(&s).unwrap();
+        assert!(
+            json.starts_with("{\n  \"method\": \"rk4\",\n  \"rtol\": 1e-8,\n"),
+            "{json}"
+        );
         assert!(json.contains("\"t_end\": 2.0,"));
+        assert!(json.contains("\"output_rows\": 3,"));
+        assert!(json.ends_with("}\n"));
+        // The largest |tau| of each drive and when.
+        assert_eq!(
+            s.drive_torque_max,
+            [
+                DriveTorqueMax {
+                    joint: "yellow hinge".into(),
+                    column: "tau_yellow_hinge".into(),
+                    max_abs: 1.5,
+                    t: 1.0
+                },
+                DriveTorqueMax {
+                    joint: "green hinge".into(),
+                    column: "tau_green_hinge".into(),
+                    max_abs: 0.25,
+                    t: 0.0
+                },
+            ]
+        );
+        let back: serde_json::Value = serde_json::from_str(&json).unwrap();
+        assert_eq!(back["drive_torque_max"][0]["max_abs"], 1.5);
+        assert!(
+            s.to_text()
+                .contains("drive torque, yellow hinge: max |tau| 1.500000 N m at t = 1 s")
+        );
     }
 
     #[test]
-    fn numbers_round_trip() {
-        for v in [
-            0.1 + 0.2,
-            1e-300,
-            5.7e6 + 1.0 / 3.0,
-            -2.5e-17,
-            123456789012345678.0,
-        ] {
-            assert_eq!(num(v).parse::<f64>(), Ok(v));
-            assert_eq!(json_number(v).parse::<f64>(), Ok(v));
-            let csv = format!("{v:.16e}");
-            assert_eq!(csv.parse::<f64>(), Ok(v));
-            let mantissa = csv.split('e').next().unwrap().trim_start_matches('-');
-            assert_eq!(mantissa.chars().filter(char::is_ascii_digit).count(), 17);
-        }
-        assert_eq!(json_number(f64::NAN), "null");
+    fn csv_header_and_columns() {
+        let dir = std::env::temp_dir().join(format!("kane-space-robot-csv-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("trajectory.csv");
+        write_csv(&path, &info().drive_joints, &rows()).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(
+            lines.next().unwrap(),
+            "t,x,y,z,qw,qx,qy,qz,phi,theta,psi,vx,vy,vz,wx,wy,wz,theta_y,theta_z,px,py,pz,hx,hy,hz,ke,tau_yellow_hinge,tau_green_hinge"
+        );
+        let second: Vec<f64> = lines
+            .nth(1)
+            .unwrap()
+            .split(',')
+            .map(|v| v.parse().unwrap())
+            .collect();
+        assert_eq!(second, row_values(&rows()[1]));
+        assert_eq!(&second[26..], [-1.5, 0.125]);
+        assert_eq!(lines.count(), 1);
     }
 }

@@ -3,17 +3,36 @@
 
 use std::time::Instant;
 
-use kane::models::space_robot::{self, Scenario, SimulationOptions, SpaceRobot, SpaceRobotParams};
+use kane::models::space_robot::{
+    self, Sample, Scenario, SimulationOptions, SpaceRobot, SpaceRobotParams,
+};
+use kane::{BodyId, MultibodySystem};
+use serde::Serialize;
 
 /// Integration method.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Method {
     /// Adaptive Dormand-Prince 5(4).
+    #[value(name = "rk45")]
     Rk45,
     /// Classical fixed-step Runge-Kutta 4.
+    #[value(name = "rk4")]
     Rk4,
 }
 
+impl Method {
+    /// The name given on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Rk45 => "rk45",
+            Method::Rk4 => "rk4",
+        }
+    }
+}
+
 /// Options of one run.
+#[derive(Clone, Copy, Debug)]
 pub struct SimOptions {
     /// Integration method.
     pub method: Method,
@@ -30,7 +49,7 @@ pub struct SimOptions {
 }
 
 /// One output row; all SI units; names match the CSV header.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct Row {
     pub t: f64,
     pub x: f64,
@@ -58,22 +77,27 @@ pub struct Row {
     pub hy: f64,
     pub hz: f64,
     pub ke: f64,
+    /// Torque of each prescribed joint's drive, N m, in the order of
+    /// [`RunInfo::drive_joints`].
+    pub tau: Vec<f64>,
 }
 
-/// Integrator statistics of one run.
+/// Integrator statistics of one run and the names of the driven joints.
 pub struct RunInfo {
     pub steps_accepted: u64,
     pub steps_rejected: u64,
     pub rhs_evals: u64,
     pub wall_seconds: f64,
+    /// Names of the prescribed joints, in the order of [`Row::tau`].
+    pub drive_joints: Vec<String>,
 }
 
 /// Runs the scenario; `progress` is called now and then with the fraction done (0..=1).
 pub fn run(
     opts: &SimOptions,
     progress: &mut dyn FnMut(f64),
-) -> Result<(Vec<Row>, RunInfo), String> {
-    let robot = SpaceRobot::new(&SpaceRobotParams::default()).map_err(|e| e.to_string())?;
+) -> Result<(Vec<Row>, RunInfo), kane::Error> {
+    let robot = SpaceRobot::new(&SpaceRobotParams::default())?;
     let method = match opts.method {
         Method::Rk45 => space_robot::Method::Rk45 {
             rtol: opts.rtol,
@@ -87,50 +111,176 @@ pub fn run(
         output_dt: opts.output_dt,
     };
     let start = Instant::now();
-    let trajectory = robot
-        .simulate_with_progress(&Scenario::seed(), &options, progress)
-        .map_err(|e| e.to_string())?;
+    let trajectory = robot.simulate_with_progress(&Scenario::seed(), &options, progress)?;
     let wall_seconds = start.elapsed().as_secs_f64();
-    let rows = trajectory
-        .samples
-        .iter()
-        .map(|s| {
-            let q = s.orientation.quaternion();
-            Row {
-                t: s.t,
-                x: s.position.x,
-                y: s.position.y,
-                z: s.position.z,
-                qw: q.w,
-                qx: q.i,
-                qy: q.j,
-                qz: q.k,
-                phi: s.euler_123.0,
-                theta: s.euler_123.1,
-                psi: s.euler_123.2,
-                vx: s.velocity.x,
-                vy: s.velocity.y,
-                vz: s.velocity.z,
-                wx: s.angular_velocity.x,
-                wy: s.angular_velocity.y,
-                wz: s.angular_velocity.z,
-                theta_y: s.theta_y,
-                theta_z: s.theta_z,
-                px: s.linear_momentum.x,
-                py: s.linear_momentum.y,
-                pz: s.linear_momentum.z,
-                hx: s.angular_momentum.x,
-                hy: s.angular_momentum.y,
-                hz: s.angular_momentum.z,
-                ke: s.kinetic_energy,
-            }
-        })
-        .collect();
+    let mut drives = Drives::new(&robot)?;
+    let mut rows = Vec::with_capacity(trajectory.samples.len());
+    for s in &trajectory.samples {
+        rows.push(row(s, drives.torques(s)?));
+    }
     let info = RunInfo {
         steps_accepted: trajectory.stats.accepted_steps as u64,
         steps_rejected: trajectory.stats.rejected_steps as u64,
         rhs_evals: trajectory.stats.rhs_evaluations as u64,
         wall_seconds,
+        drive_joints: drives.names,
     };
     Ok((rows, info))
+}
+
+/// The output row of sample `s` with drive torques `tau`.
+fn row(s: &Sample, tau: Vec<f64>) -> Row {
+    let q = s.orientation.quaternion();
+    Row {
+        t: s.t,
+        x: s.position.x,
+        y: s.position.y,
+        z: s.position.z,
+        qw: q.w,
+        qx: q.i,
+        qy: q.j,
+        qz: q.k,
+        phi: s.euler_123.0,
+        theta: s.euler_123.1,
+        psi: s.euler_123.2,
+        vx: s.velocity.x,
+        vy: s.velocity.y,
+        vz: s.velocity.z,
+        wx: s.angular_velocity.x,
+        wy: s.angular_velocity.y,
+        wz: s.angular_velocity.z,
+        theta_y: s.theta_y,
+        theta_z: s.theta_z,
+        px: s.linear_momentum.x,
+        py: s.linear_momentum.y,
+        pz: s.linear_momentum.z,
+        hx: s.angular_momentum.x,
+        hy: s.angular_momentum.y,
+        hz: s.angular_momentum.z,
+        ke: s.kinetic_energy,
+        tau,
+    }
+}
+
+/// The drive torques of the robot's prescribed joints at the samples of a
+/// trajectory (`Dynamics::drive_forces`: the inverse dynamics of the
+/// prescribed coordinates at the simulated state).
+pub struct Drives<'r> {
+    system: MultibodySystem<'r>,
+    /// `(joint, torque)` buffer, one entry per prescribed joint.
+    out: Vec<(BodyId, f64)>,
+    /// Joint names, in the order of `out`.
+    pub names: Vec<String>,
+}
+
+impl<'r> Drives<'r> {
+    /// The drives of `robot`: every prescribed joint, in body order (the
+    /// order of `drive_forces`).
+    pub fn new(robot: &'r SpaceRobot) -> Result<Self, kane::Error> {
+        let model = robot.model();
+        let mut names = Vec::new();
+        for id in model.body_ids() {
+            let joint = model.joint(id)?;
+            if joint.is_prescribed() {
+                names.push(joint.name().to_string());
+            }
+        }
+        Ok(Self {
+            system: MultibodySystem::new(model),
+            out: vec![(robot.satellite(), 0.0); names.len()],
+            names,
+        })
+    }
+
+    /// The drive torques at sample `s`, N m. The state is the sample's: the
+    /// satellite's frame sits at its centre of mass, so `q` is its position
+    /// and its (normalized) quaternion, and `u` its velocity and body angular
+    /// velocity.
+    pub fn torques(&mut self, s: &Sample) -> Result<Vec<f64>, kane::Error> {
+        let y = state(s);
+        self.system.dynamics(s.t, &y)?.drive_forces(&mut self.out)?;
+        Ok(self.out.iter().map(|&(_, tau)| tau).collect())
+    }
+}
+
+/// The state `y = (q, u)` of the space robot at sample `s`.
+pub fn state(s: &Sample) -> [f64; 13] {
+    let (p, q) = (&s.position, s.orientation.quaternion());
+    let (v, w) = (&s.velocity, &s.angular_velocity);
+    [
+        p.x, p.y, p.z, q.w, q.i, q.j, q.k, v.x, v.y, v.z, w.x, w.y, w.z,
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Options of a short run sampled every `output_dt`.
+    fn short(t_end: f64, output_dt: f64) -> SimOptions {
+        SimOptions {
+            method: Method::Rk45,
+            rtol: 1e-11,
+            atol: 1e-13,
+            dt: 0.01,
+            t_end,
+            output_dt,
+        }
+    }
+
+    #[test]
+    fn the_state_is_rebuilt_from_the_first_sample() {
+        let robot = SpaceRobot::new(&SpaceRobotParams::default()).unwrap();
+        let scenario = Scenario::seed();
+        let options = SimulationOptions {
+            t_end: 1.0,
+            ..SimulationOptions::default()
+        };
+        let trajectory = robot.simulate(&scenario, &options).unwrap();
+        let y = state(&trajectory.samples[0]);
+        let y0 = scenario.initial_state();
+        for (i, (a, b)) in y.iter().zip(&y0).enumerate() {
+            // The quaternion is normalized on output: equal to round-off.
+            assert!(
+                (a - b).abs() <= 4.0 * f64::EPSILON * b.abs().max(1.0),
+                "y[{i}]: {a} vs {b}"
+            );
+        }
+    }
+
+    /// The drive columns against the physics: with no external forces the
+    /// drives' power `Σ τ_j dθ_j/dt` is the rate of the kinetic energy,
+    /// here differentiated by central differences of the simulated `ke`
+    /// column, with `dθ_j/dt` from the seed's motion laws (yellow
+    /// `θy0 sin Ωy t`, green `θz0 (1 − cos Ωz t)`). Swapped columns, a wrong
+    /// sign or a torque evaluated at another sample all fail.
+    #[test]
+    fn drive_power_is_the_rate_of_kinetic_energy() {
+        let h = 1e-3;
+        let (rows, info) = run(&short(3.0, h), &mut |_| {}).unwrap();
+        assert_eq!(info.drive_joints, ["yellow hinge", "green hinge"]);
+        let p = SpaceRobotParams::default();
+        let rate_y =
+            |t: f64| p.yellow_amplitude * p.yellow_frequency * (p.yellow_frequency * t).cos();
+        let rate_z = |t: f64| p.green_amplitude * p.green_frequency * (p.green_frequency * t).sin();
+        let (mut largest, mut worst): (f64, f64) = (0.0, 0.0);
+        for k in (100..rows.len() - 1).step_by(97) {
+            let r = &rows[k];
+            let power = r.tau[0] * rate_y(r.t) + r.tau[1] * rate_z(r.t);
+            let ke_rate = (rows[k + 1].ke - rows[k - 1].ke) / (2.0 * h);
+            largest = largest.max(power.abs());
+            worst = worst.max((power - ke_rate).abs());
+            // Central difference error ~ h² T'''/6 ~ 1e-6 W here, plus the
+            // integration error of ke (rtol 1e-11) amplified by 1/h.
+            assert!(
+                (power - ke_rate).abs() < 1e-5 * (1.0 + power.abs()),
+                "t = {}: drive power {power} W, dT/dt {ke_rate} W",
+                r.t
+            );
+        }
+        eprintln!("largest drive power {largest} W, largest mismatch {worst} W");
+        // The check is not vacuous: the drive power reaches 0.076 W on
+        // these samples, far above the tolerance.
+        assert!(largest > 0.05, "{largest}");
+    }
 }
