@@ -49,6 +49,18 @@
 //! 8. Units: SI throughout (the seed labels positions in km). No gravity, as
 //!    in the seed.
 //!
+//! # Serialization
+//! With the cargo feature `serde`, [`SpaceRobotParams`], [`Scenario`],
+//! [`Method`], [`SimulationOptions`] and [`Sample`] implement `Serialize` and
+//! `Deserialize`: structs as maps of their field names (unknown fields are
+//! refused), vectors as `[x, y, z]`, the Euler angles as `[φ, θ, ψ]`, the
+//! method as `{"rk45": {"rtol": .., "atol": ..}}` or `{"rk4": {"dt": ..}}`,
+//! and quaternions scalar-first as `[w, x, y, z]`, the crate's convention
+//! (not nalgebra's own `[x, y, z, w]`). A quaternion read back must be unit to
+//! 1e-9 (`| |q| − 1 | ≤ 1e-9`, which ten significant digits of text keep) and
+//! is then renormalized, unless it is unit to round-off already, so that a
+//! written quaternion reads back bit for bit; any other is refused.
+//!
 //! ```
 //! use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
 //! use kane::Workspace;
@@ -70,6 +82,11 @@ use crate::motion::{OneMinusCos, Sinusoid};
 
 /// Physical parameters of the space robot. `Default` gives the seed's values.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct SpaceRobotParams {
     /// Satellite mass `M`, kg (each arm has `M/4`). Default 5.
     pub satellite_mass: f64,
@@ -213,10 +230,16 @@ impl SpaceRobot {
 
 /// The seed's simulation scenario (SI units).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct Scenario {
     /// Satellite centre of mass at t = 0, m, E components.
     pub initial_position: Vector3<f64>,
     /// Satellite orientation at t = 0 (maps B components to E components).
+    #[cfg_attr(feature = "serde", serde(with = "quaternion_wxyz"))]
     pub initial_orientation: UnitQuaternion<f64>,
     /// Satellite centre-of-mass velocity at t = 0, m/s, E components (u1..u3).
     pub initial_velocity: Vector3<f64>,
@@ -280,6 +303,11 @@ impl Scenario {
 
 /// The integration method of a [`SpaceRobot::simulate`] run.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "lowercase", deny_unknown_fields)
+)]
 pub enum Method {
     /// Adaptive Dormand–Prince 5(4) with these tolerances and SciPy's `RK45`
     /// step-size control (an I controller: safety 0.9, growth at most 10x,
@@ -301,6 +329,11 @@ pub enum Method {
 
 /// Options of a [`SpaceRobot::simulate`] run.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct SimulationOptions {
     /// Integration method. Default: RK45 at the seed's tolerances (1e-8, 1e-10).
     pub method: Method,
@@ -327,12 +360,18 @@ impl Default for SimulationOptions {
 
 /// The state and diagnostics at one output time.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct Sample {
     /// Time, s.
     pub t: f64,
     /// Satellite centre of mass, m, E components.
     pub position: Vector3<f64>,
     /// Satellite orientation (B to E), unit quaternion.
+    #[cfg_attr(feature = "serde", serde(with = "quaternion_wxyz"))]
     pub orientation: UnitQuaternion<f64>,
     /// Body-fixed 1-2-3 Euler angles (φ, θ, ψ) of the orientation, rad.
     pub euler_123: (f64, f64, f64),
@@ -498,5 +537,38 @@ impl SpaceRobot {
             kinetic_energy: kin.kinetic_energy(),
             system_center_of_mass: kin.system_center_of_mass(),
         })
+    }
+}
+
+/// Serde form of a unit quaternion: `[w, x, y, z]`, scalar first (see the
+/// module docs, "Serialization").
+#[cfg(feature = "serde")]
+mod quaternion_wxyz {
+    use nalgebra::{Quaternion, UnitQuaternion};
+    use serde::{Deserialize, Deserializer, Serialize, Serializer, de::Error as _};
+
+    /// Largest `| |q| − 1 |` accepted on reading.
+    const UNIT_TOLERANCE: f64 = 1e-9;
+
+    pub fn serialize<S: Serializer>(q: &UnitQuaternion<f64>, s: S) -> Result<S::Ok, S::Error> {
+        [q.w, q.i, q.j, q.k].serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<UnitQuaternion<f64>, D::Error> {
+        let [w, x, y, z] = <[f64; 4]>::deserialize(d)?;
+        let q = Quaternion::new(w, x, y, z);
+        let norm = q.norm();
+        let unit = norm.is_finite() && (norm - 1.0).abs() <= UNIT_TOLERANCE;
+        if !unit {
+            return Err(D::Error::custom(format!(
+                "quaternion [w, x, y, z] = [{w}, {x}, {y}, {z}] has norm {norm}, not 1 (to {UNIT_TOLERANCE:e})"
+            )));
+        }
+        // Unit to round-off (as written by `serialize`): kept bit for bit.
+        if (norm - 1.0).abs() <= 4.0 * f64::EPSILON {
+            Ok(UnitQuaternion::new_unchecked(q))
+        } else {
+            Ok(UnitQuaternion::new_normalize(q))
+        }
     }
 }
