@@ -18,9 +18,7 @@ pub const STATE_COLUMNS: [&str; 26] = [
 
 /// The CSV column of the drive torque of joint `joint`: `tau_` and the
 /// joint name (`yellow hinge` → `tau_yellow_hinge`).
-pub fn drive_column(joint: &str) -> String {
-    format!("tau_{}", csv::column_name(joint))
-}
+pub use crate::support::drives::column as drive_column;
 
 /// The header of `trajectory.csv` for drives on `joints`.
 pub fn csv_header(joints: &[String]) -> Vec<String> {

@@ -6,8 +6,9 @@ use std::time::Instant;
 use kane::models::space_robot::{
     self, Sample, Scenario, SimulationOptions, SpaceRobot, SpaceRobotParams,
 };
-use kane::{BodyId, MultibodySystem};
 use serde::Serialize;
+
+use crate::support::drives::Drives;
 
 /// Integration method.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize)]
@@ -113,17 +114,17 @@ pub fn run(
     let start = Instant::now();
     let trajectory = robot.simulate_with_progress(&Scenario::seed(), &options, progress)?;
     let wall_seconds = start.elapsed().as_secs_f64();
-    let mut drives = Drives::new(&robot)?;
+    let mut drives = Drives::new(robot.model())?;
     let mut rows = Vec::with_capacity(trajectory.samples.len());
     for s in &trajectory.samples {
-        rows.push(row(s, drives.torques(s)?));
+        rows.push(row(s, drives.at(s.t, &state(s))?));
     }
     let info = RunInfo {
         steps_accepted: trajectory.stats.accepted_steps as u64,
         steps_rejected: trajectory.stats.rejected_steps as u64,
         rhs_evals: trajectory.stats.rhs_evaluations as u64,
         wall_seconds,
-        drive_joints: drives.names,
+        drive_joints: drives.names().to_vec(),
     };
     Ok((rows, info))
 }
@@ -162,48 +163,10 @@ fn row(s: &Sample, tau: Vec<f64>) -> Row {
     }
 }
 
-/// The drive torques of the robot's prescribed joints at the samples of a
-/// trajectory (`Dynamics::drive_forces`: the inverse dynamics of the
-/// prescribed coordinates at the simulated state).
-pub struct Drives<'r> {
-    system: MultibodySystem<'r>,
-    /// `(joint, torque)` buffer, one entry per prescribed joint.
-    out: Vec<(BodyId, f64)>,
-    /// Joint names, in the order of `out`.
-    pub names: Vec<String>,
-}
-
-impl<'r> Drives<'r> {
-    /// The drives of `robot`: every prescribed joint, in body order (the
-    /// order of `drive_forces`).
-    pub fn new(robot: &'r SpaceRobot) -> Result<Self, kane::Error> {
-        let model = robot.model();
-        let mut names = Vec::new();
-        for id in model.body_ids() {
-            let joint = model.joint(id)?;
-            if joint.is_prescribed() {
-                names.push(joint.name().to_string());
-            }
-        }
-        Ok(Self {
-            system: MultibodySystem::new(model),
-            out: vec![(robot.satellite(), 0.0); names.len()],
-            names,
-        })
-    }
-
-    /// The drive torques at sample `s`, N m. The state is the sample's: the
-    /// satellite's frame sits at its centre of mass, so `q` is its position
-    /// and its (normalized) quaternion, and `u` its velocity and body angular
-    /// velocity.
-    pub fn torques(&mut self, s: &Sample) -> Result<Vec<f64>, kane::Error> {
-        let y = state(s);
-        self.system.dynamics(s.t, &y)?.drive_forces(&mut self.out)?;
-        Ok(self.out.iter().map(|&(_, tau)| tau).collect())
-    }
-}
-
-/// The state `y = (q, u)` of the space robot at sample `s`.
+/// The state `y = (q, u)` of the space robot at sample `s`: the
+/// satellite's frame sits at its centre of mass, so `q` is its position and
+/// its (normalized) quaternion, and `u` its velocity and body angular
+/// velocity.
 pub fn state(s: &Sample) -> [f64; 13] {
     let (p, q) = (&s.position, s.orientation.quaternion());
     let (v, w) = (&s.velocity, &s.angular_velocity);

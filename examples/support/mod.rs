@@ -13,6 +13,7 @@
 //! - [`create_output_dir`] and [`write_error`]: the output directory and the
 //!   messages of failed writes;
 //! - [`csv`]: CSV files with every value in 17 significant digits;
+//! - [`drives`]: the drive torques of prescribed joints along a trajectory;
 //! - [`json`]: pretty JSON files through `serde_json`;
 //! - [`plot`]: PNG figures with `plotters` and a bundled font;
 //! - [`num`]: the shortest round-trip text of a number, for messages.
@@ -21,6 +22,7 @@
 #![allow(dead_code)]
 
 pub mod csv;
+pub mod drives;
 pub mod json;
 pub mod plot;
 

@@ -3,6 +3,10 @@
 //! No system font is needed: the text is drawn with a TTF font bundled by the
 //! `epaint_default_fonts` crate and registered with plotters' `ab_glyph`
 //! support ([`register_fonts`], called by every drawing function here).
+//!
+//! - [`write_figures`] / [`stacked`]: panels stacked against time;
+//! - [`log_series`]: positive series against time on a log scale (drifts);
+//! - [`xy`]: curves in a plane, same scale on both axes (orbits).
 
 use std::path::Path;
 
@@ -218,6 +222,87 @@ fn draw_log_series(
     Ok(())
 }
 
+/// Draws curves `series` (legend label, points `(x, y)`) in the plane into
+/// the square PNG file `path`, with the same scale on both axes (an orbit
+/// shows as the ellipse it is).
+pub fn xy(
+    path: &Path,
+    title: &str,
+    (x_desc, y_desc): (&str, &str),
+    series: &[(String, Vec<(f64, f64)>)],
+) -> Result<(), Error> {
+    register_fonts()?;
+    draw_xy(path, title, (x_desc, y_desc), series).map_err(|e| draw_error(path, e.as_ref()))
+}
+
+fn draw_xy(
+    path: &Path,
+    title: &str,
+    (x_desc, y_desc): (&str, &str),
+    series: &[(String, Vec<(f64, f64)>)],
+) -> Result<(), Box<dyn std::error::Error>> {
+    let points = || series.iter().flat_map(|(_, p)| p.iter().copied());
+    let ((x0, x1), (y0, y1)) = square_ranges(
+        &points().map(|p| p.0).collect::<Vec<_>>(),
+        &points().map(|p| p.1).collect::<Vec<_>>(),
+    );
+    let root = BitMapBackend::new(path, (SIZE.1, SIZE.1)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let root = root.titled(title, (FONT, 26))?;
+    // Equal label areas on both axes keep the plotting area square.
+    let mut chart = ChartBuilder::on(&root)
+        .margin(15)
+        .x_label_area_size(70)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    let (xs, ys) = ((x1 - x0) / 5.0, (y1 - y0) / 5.0);
+    let magnitude = |a: f64, b: f64| a.abs().max(b.abs());
+    chart
+        .configure_mesh()
+        .x_labels(6)
+        .y_labels(6)
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .x_label_formatter(&|v: &f64| tick_label(*v, xs, magnitude(x0, x1)))
+        .y_label_formatter(&|v: &f64| tick_label(*v, ys, magnitude(y0, y1)))
+        .label_style((FONT, 17))
+        .axis_desc_style((FONT, 19))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    for (i, (label, values)) in series.iter().enumerate() {
+        let color = COLORS[i % COLORS.len()];
+        let finite = values
+            .iter()
+            .copied()
+            .filter(|(x, y)| x.is_finite() && y.is_finite());
+        chart
+            .draw_series(LineSeries::new(finite, color.stroke_width(2)))?
+            .label(label.as_str())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x - 5, y), (x + 15, y)], color.stroke_width(3))
+            });
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .label_font((FONT, 18))
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
+
+/// x and y ranges of equal length holding the finite values of `x` and `y`,
+/// each centred on its data, with a small margin.
+pub fn square_ranges(x: &[f64], y: &[f64]) -> ((f64, f64), (f64, f64)) {
+    let (xl, xh) = value_range(x);
+    let (yl, yh) = value_range(y);
+    let half = 0.5 * (xh - xl).max(yh - yl);
+    let (xc, yc) = (0.5 * (xl + xh), 0.5 * (yl + yh));
+    ((xc - half, xc + half), (yc - half, yc + half))
+}
+
 /// Label `1e<k>` of a log10 axis tick at `v` if `v` is the whole number `k`,
 /// empty otherwise.
 pub fn decade_label(v: f64) -> String {
@@ -302,6 +387,10 @@ mod tests {
         assert_eq!(decade_range([0.0].into_iter()), (-17.0, -15.0));
         assert_eq!(decade_label(-12.0), "1e-12");
         assert_eq!(decade_label(-12.5), "");
+        // Equal spans, each centred on its data.
+        let ((x0, x1), (y0, y1)) = square_ranges(&[0.0, 10.0], &[4.0, 6.0]);
+        assert!((x1 - x0 - (y1 - y0)).abs() < 1e-12 && x1 - x0 > 10.0);
+        assert!(((x0 + x1) / 2.0 - 5.0).abs() < 1e-12 && ((y0 + y1) / 2.0 - 5.0).abs() < 1e-12);
     }
 
     #[test]
@@ -326,7 +415,18 @@ mod tests {
         assert_eq!(write_figures(&dir, &times, &figures).unwrap(), ["a.png"]);
         let drift = vec![("d".to_string(), vec![0.0, 1e-12, 1e-10])];
         log_series(&dir.join("b.png"), "B", "drift", &times, &drift).unwrap();
-        for f in ["a.png", "b.png"] {
+        let circle: Vec<(f64, f64)> = (0..=64)
+            .map(|k| f64::from(k) * std::f64::consts::TAU / 64.0)
+            .map(|a| (7e6 * a.cos(), 7e6 * a.sin()))
+            .collect();
+        xy(
+            &dir.join("c.png"),
+            "C",
+            ("x (m)", "y (m)"),
+            &[("orbit".to_string(), circle)],
+        )
+        .unwrap();
+        for f in ["a.png", "b.png", "c.png"] {
             let bytes = std::fs::read(dir.join(f)).unwrap();
             assert_eq!(&bytes[1..4], b"PNG", "{f}");
         }
