@@ -187,6 +187,11 @@ pub enum Error {
         /// Number of generalized speeds.
         nu: usize,
     },
+    /// A URDF robot description cannot be loaded (the element at fault is
+    /// named in the [`UrdfError`](crate::urdf::UrdfError)).
+    #[cfg(feature = "urdf")]
+    #[error(transparent)]
+    Urdf(#[from] crate::urdf::UrdfError),
     // ----- ODE layer (src/ode) ---------------------------------------------------
     /// A tolerance (`rtol`, or `atol` of one component) is not a finite
     /// positive number.

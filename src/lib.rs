@@ -9,9 +9,12 @@ pub mod kinematics;
 pub mod model;
 pub mod models;
 pub mod motion;
+mod names;
 pub mod ode;
 mod spatial;
 pub mod system;
+#[cfg(feature = "urdf")]
+pub mod urdf;
 pub mod workspace;
 
 pub use equations::Dynamics;
