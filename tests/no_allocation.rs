@@ -181,3 +181,37 @@ impl<S: Stepper> StepperObject for S {
         self.dense_output(t, out).unwrap();
     }
 }
+
+#[cfg(feature = "urdf")]
+#[test]
+fn urdf_robot_udot_allocates_nothing() {
+    use kane::urdf::{self, JointDynamics, MimicJoints, UrdfOptions};
+    // The Panda on a floating base with gravity and its joint damping as
+    // JointForce elements (ViscousDamping): the loaded model's hot path.
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/urdf/panda/panda.urdf"
+    );
+    let options = UrdfOptions::floating_base()
+        .with_mimic(MimicJoints::Independent)
+        .with_joint_dynamics(JointDynamics::ViscousDamping);
+    let mut b = urdf::load_file(path, &options)
+        .unwrap()
+        .into_builder()
+        .unwrap();
+    b.add_force(UniformGravity {
+        acceleration: Vector3::new(0.0, 0.0, -9.81),
+    });
+    let model = b.build().unwrap();
+    let mut ws = Workspace::new(&model);
+    let mut q = vec![0.3; model.nq()];
+    q[3..7].copy_from_slice(&[0.5, 0.5, -0.5, 0.5]);
+    let u = vec![0.2; model.nu()];
+    let mut udot = vec![0.0; model.nu()];
+    let n = allocations_in(|| {
+        for _ in 0..100 {
+            model.udot(&mut ws, 0.0, &q, &u, &mut udot).unwrap();
+        }
+    });
+    assert_eq!(n, 0, "du/dt of a URDF robot allocated {n} times");
+}
