@@ -424,6 +424,7 @@ pub struct UrdfRobot {
 /// [`Error::InvalidMass`], [`Error::InvalidInertia`] naming the link;
 /// [`Error::InvalidAxis`] naming the joint.
 pub fn load_str(urdf: &str, options: &UrdfOptions) -> Result<UrdfRobot, Error> {
+    check_nesting(urdf)?;
     let robot = urdf_rs::read_from_string(urdf).map_err(|e| UrdfError::Parse {
         message: e.to_string(),
     })?;
@@ -553,6 +554,67 @@ impl UrdfRobot {
 }
 
 // ----- the import ------------------------------------------------------------
+
+/// Deepest element nesting accepted. URDF needs about 5 levels
+/// (robot/link/visual/geometry/mesh); the XML layers below recurse once per
+/// level, so a pathological depth would overflow the stack and abort.
+const MAX_NESTING: usize = 64;
+
+/// Refuses elements nested deeper than [`MAX_NESTING`], by one linear scan
+/// of the tags (comments, CDATA, processing instructions and quoted
+/// attribute values skipped). Malformed markup is left to the parser.
+fn check_nesting(text: &str) -> Result<(), UrdfError> {
+    let b = text.as_bytes();
+    let skip_to = |from: usize, end: &[u8]| -> usize {
+        b[from..]
+            .windows(end.len())
+            .position(|w| w == end)
+            .map_or(b.len(), |p| from + p + end.len())
+    };
+    let (mut i, mut depth) = (0, 0usize);
+    while i < b.len() {
+        if b[i] != b'<' {
+            i += 1;
+            continue;
+        }
+        let rest = &b[i..];
+        if rest.starts_with(b"<!--") {
+            i = skip_to(i + 4, b"-->");
+        } else if rest.starts_with(b"<![CDATA[") {
+            i = skip_to(i + 9, b"]]>");
+        } else if rest.starts_with(b"<?") {
+            i = skip_to(i + 2, b"?>");
+        } else if rest.starts_with(b"<!") {
+            i = skip_to(i + 2, b">");
+        } else if rest.starts_with(b"</") {
+            depth = depth.saturating_sub(1);
+            i = skip_to(i + 2, b">");
+        } else {
+            // A start tag: find its end outside quoted attribute values.
+            let mut j = i + 1;
+            let mut quote = None;
+            while j < b.len() {
+                match (quote, b[j]) {
+                    (None, b'"' | b'\'') => quote = Some(b[j]),
+                    (Some(q), c) if c == q => quote = None,
+                    (None, b'>') => break,
+                    _ => {}
+                }
+                j += 1;
+            }
+            if j < b.len() && b[j - 1] != b'/' {
+                depth += 1;
+                if depth > MAX_NESTING {
+                    return Err(UrdfError::Parse {
+                        message: format!("elements are nested deeper than {MAX_NESTING} levels"),
+                    });
+                }
+            }
+            i = j + 1;
+        }
+    }
+    Ok(())
+}
 
 fn finite3(
     element: &'static str,

@@ -543,3 +543,34 @@ fn only_moving_joints_can_be_prescribed() {
         Err(Error::Urdf(UrdfError::UnknownJoint { .. }))
     ));
 }
+
+#[test]
+fn malformed_text_is_an_error_never_a_crash() {
+    // Every 97th prefix of a real file, and a pathological nesting depth
+    // (which would overflow the XML layers' recursion).
+    let cut_points = (0..PANDA.len())
+        .step_by(97)
+        .filter(|&k| PANDA.is_char_boundary(k));
+    for k in cut_points {
+        assert!(
+            urdf::load_str(&PANDA[..k], &panda_options()).is_err(),
+            "prefix {k}"
+        );
+    }
+    let n = 200_000;
+    let deep = format!(
+        r#"<robot name="r"><link name="a">{}{}</link></robot>"#,
+        "<x>".repeat(n),
+        "</x>".repeat(n)
+    );
+    assert!(matches!(
+        urdf_error(&deep, &UrdfOptions::default()),
+        UrdfError::Parse { .. }
+    ));
+    // Nesting inside comments and attribute values does not count.
+    let text = format!(
+        r#"<robot name="r"><!-- {} --><link name="a&gt;" >{LINK}</link></robot>"#,
+        "<x>".repeat(100)
+    );
+    assert!(urdf::load_str(&text, &UrdfOptions::floating_base()).is_ok());
+}
