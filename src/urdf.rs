@@ -1,4 +1,4 @@
-//! URDF import: a robot description file as a [`Model`].
+//! URDF import: a robot description file as a [`Model`](crate::Model).
 //!
 //! ```
 //! use kane::urdf::{self, UrdfOptions};
@@ -973,7 +973,8 @@ fn import(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<UrdfRobot, Er
             let pl = link_index[j.parent.link.as_str()];
             let placement = compose(&pose_in_host[pl], &pose("joint", &j.name, &j.origin)?);
             let axis = finite3("joint", &j.name, "axis xyz", &j.axis.xyz)?;
-            if !(axis.norm() > f64::MIN_POSITIVE.sqrt()) {
+            // Finite (checked above), so only a too-short axis is left.
+            if axis.norm() <= f64::MIN_POSITIVE.sqrt() {
                 return Err(Error::InvalidAxis {
                     joint: j.name.clone(),
                     axis: j.axis.xyz.0,

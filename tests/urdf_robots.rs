@@ -471,11 +471,9 @@ fn massless_moving_links_are_refused_and_massless_frames_merge() {
         }
     );
     // Zero mass with inertia.
-    let text = format!(
-        r#"<robot name="r"><link name="a"><inertial><mass value="0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link></robot>"#
-    );
+    let text = r#"<robot name="r"><link name="a"><inertial><mass value="0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link></robot>"#;
     assert_eq!(
-        urdf_error(&text, &UrdfOptions::floating_base()),
+        urdf_error(text, &UrdfOptions::floating_base()),
         UrdfError::InertiaWithoutMass { link: "a".into() }
     );
 }
