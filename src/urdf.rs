@@ -416,6 +416,8 @@ pub struct UrdfRobot {
     joint_index: HashMap<String, usize>,
     links: HashMap<String, LinkFrame>,
     viscous_damping: bool,
+    /// Body 0 is the root on a free joint.
+    floating: bool,
 }
 
 /// Loads a robot from URDF text.
@@ -466,10 +468,10 @@ impl UrdfRobot {
     /// The body a URDF joint moves (`None` for a fixed or unknown joint; on
     /// a floating base [`ROOT_JOINT`] names the root's body).
     pub fn joint_body(&self, name: &str) -> Option<BodyId> {
-        self.staged
-            .iter()
-            .position(|s| s.joint.name() == name)
-            .map(BodyId)
+        match self.joint_index.get(name) {
+            Some(&i) => self.joints[i].body,
+            None => (self.floating && name == ROOT_JOINT).then_some(BodyId(0)),
+        }
     }
 
     /// Where link `name` sits: its body (or the ground) and its pose there.
@@ -478,8 +480,8 @@ impl UrdfRobot {
     }
 
     /// Range in q of joint `name`'s coordinates in the model this robot
-    /// builds (empty for a fixed or prescribed joint), or `None` if the
-    /// robot has no such moving joint.
+    /// builds (empty for a prescribed joint), or `None` if the robot has no
+    /// such moving joint. O(n) in the number of bodies.
     pub fn q_range(&self, name: &str) -> Option<std::ops::Range<usize>> {
         let k = self.joint_body(name)?.0;
         let start: usize = self.staged[..k].iter().map(|s| s.joint.nq()).sum();
@@ -504,6 +506,12 @@ impl UrdfRobot {
         name: &str,
         motion: impl PrescribedMotion + 'static,
     ) -> Result<&mut UrdfRobot, Error> {
+        if self.floating && name == ROOT_JOINT {
+            return Err(UrdfError::NotPrescribable {
+                joint: name.to_owned(),
+            }
+            .into());
+        }
         let Some(info) = self.joint(name) else {
             return Err(UrdfError::UnknownJoint {
                 joint: name.to_owned(),
@@ -1032,5 +1040,6 @@ fn import(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<UrdfRobot, Er
         joint_index,
         links,
         viscous_damping: options.joint_dynamics == JointDynamics::ViscousDamping,
+        floating: options.base == Base::Floating,
     })
 }

@@ -538,7 +538,7 @@ fn only_moving_joints_can_be_prescribed() {
     ));
     assert!(matches!(
         robot.prescribe(ROOT_JOINT, Sinusoid::new(1.0, 1.0)),
-        Err(Error::Urdf(UrdfError::UnknownJoint { .. }))
+        Err(Error::Urdf(UrdfError::NotPrescribable { ref joint })) if joint == ROOT_JOINT
     ));
 }
 
