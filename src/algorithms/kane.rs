@@ -46,7 +46,7 @@ pub(crate) fn dynamics_pass(
         }
         // Entries between speeds of bodies on different branches are
         // structurally zero and never written.
-        if let Some(p) = model.topology.parent[k] {
+        if let Some(p) = j.parent {
             let (c, b, e) = (d.composite[k], d.inertial_bias[k], d.external[k]);
             d.composite[p] += c;
             d.inertial_bias[p] += b;
@@ -103,7 +103,7 @@ pub(crate) fn mass_matrix_pass(model: &Model, kin: &KinematicsBuffers, d: &mut D
                 &ic.mul(&kin.partial_twist[r]),
             );
         }
-        if let Some(p) = model.topology.parent[k] {
+        if let Some(p) = j.parent {
             d.composite[p] += ic;
         }
     }
@@ -134,12 +134,11 @@ fn fill_mass_matrix_column(
         }
     };
     fill(j.u_offset..r + 1);
-    let parent = &model.topology.parent;
-    let mut anc = parent[k];
+    let mut anc = j.parent;
     while let Some(a) = anc {
         let ja = &model.joints[a];
         fill(ja.u_offset..ja.u_offset + ja.nu);
-        anc = parent[a];
+        anc = ja.parent;
     }
 }
 

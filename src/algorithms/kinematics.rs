@@ -63,7 +63,7 @@ pub(crate) fn forward_pass(
     for (k, j) in model.joints.iter().enumerate() {
         // Parent frame, relative to O'. The ground sits at -O'; O' is found
         // from body 0 below, so body 0 is placed in absolute terms first.
-        let (r_par, p_par, tw_par, tw_rem_par, a0_par) = match model.topology.parent[k] {
+        let (r_par, p_par, tw_par, tw_rem_par, a0_par) = match j.parent {
             Some(p) => (
                 buf.rotation[p],
                 buf.position[p],

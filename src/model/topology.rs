@@ -18,7 +18,10 @@ use std::ops::Range;
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Topology {
     /// Parent of each body, `None` for a joint to the ground; every parent
-    /// index is smaller than its child's.
+    /// index is smaller than its child's. The same links as `JointData::parent`:
+    /// the du/dt sweeps follow that copy, as the joint record is loaded there
+    /// anyway (indexing this array cost the space robot's du/dt 2.8 % more
+    /// instructions, measured with callgrind).
     pub parent: Vec<Option<usize>>,
     /// The bodies in depth-first preorder: roots in index order, each
     /// followed by its subtree, children in index order.
