@@ -12,6 +12,7 @@ pub mod motion;
 pub mod ode;
 mod spatial;
 pub mod system;
+pub mod visual;
 pub mod workspace;
 
 pub use equations::Dynamics;

@@ -29,6 +29,45 @@ pub struct Body {
     mass: f64,
     center_of_mass: Vector3<f64>,
     inertia: Matrix3<f64>,
+    shape: Option<Shape>,
+}
+
+/// The homogeneous solid a body's mass properties were computed from, as
+/// recorded by the shape constructors ([`Body::cuboid`],
+/// [`Body::slender_rod`], [`Body::solid_cylinder`], [`Body::sphere`]).
+///
+/// The solid is centred at the body's mass centre (moved with it by
+/// [`Body::with_center_of_mass`]), its axes given in body-frame components.
+/// It describes the body, it takes no part in the dynamics; the viewer
+/// (`kane::visual`) draws it by default.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Shape {
+    /// A box with these edge lengths along the body axes, m.
+    Cuboid {
+        /// Edge lengths along body x, y, z, m.
+        dims: Vector3<f64>,
+    },
+    /// A slender rod (no thickness).
+    SlenderRod {
+        /// Length, m.
+        length: f64,
+        /// Unit axis, body-frame components.
+        axis: Vector3<f64>,
+    },
+    /// A solid cylinder.
+    SolidCylinder {
+        /// Radius, m.
+        radius: f64,
+        /// Length, m.
+        length: f64,
+        /// Unit axis, body-frame components.
+        axis: Vector3<f64>,
+    },
+    /// A solid sphere.
+    Sphere {
+        /// Radius, m.
+        radius: f64,
+    },
 }
 
 /// Relative tolerance for the symmetry, positivity and triangle checks of an
@@ -68,6 +107,7 @@ impl Body {
             mass,
             center_of_mass,
             inertia,
+            shape: None,
         })
     }
 
@@ -85,7 +125,7 @@ impl Body {
         }
         let (x2, y2, z2) = (dims.x * dims.x, dims.y * dims.y, dims.z * dims.z);
         let i = Matrix3::from_diagonal(&Vector3::new(y2 + z2, x2 + z2, x2 + y2)) * (mass / 12.0);
-        Body::new(name, mass, Vector3::zeros(), i)
+        Body::new(name, mass, Vector3::zeros(), i).map(|b| b.shaped(Shape::Cuboid { dims }))
     }
 
     /// A slender rod (no thickness) of length `length` (m) along `axis`,
@@ -103,6 +143,7 @@ impl Body {
         let a = unit_axis(&name, axis)?;
         let i = (Matrix3::identity() - a * a.transpose()) * (mass * length * length / 12.0);
         Body::new(name, mass, Vector3::zeros(), i)
+            .map(|b| b.shaped(Shape::SlenderRod { length, axis: a }))
     }
 
     /// A homogeneous solid cylinder of radius `radius` and length `length`
@@ -123,7 +164,13 @@ impl Body {
         let transverse = mass * (3.0 * radius * radius + length * length) / 12.0;
         let aat = a * a.transpose();
         let i = aat * axial + (Matrix3::identity() - aat) * transverse;
-        Body::new(name, mass, Vector3::zeros(), i)
+        Body::new(name, mass, Vector3::zeros(), i).map(|b| {
+            b.shaped(Shape::SolidCylinder {
+                radius,
+                length,
+                axis: a,
+            })
+        })
     }
 
     /// A homogeneous solid sphere of radius `radius` (m) centred at the origin:
@@ -132,18 +179,28 @@ impl Body {
         let name = name.into();
         check_length(&name, "radius", radius)?;
         let i = Matrix3::identity() * (0.4 * mass * radius * radius);
-        Body::new(name, mass, Vector3::zeros(), i)
+        Body::new(name, mass, Vector3::zeros(), i).map(|b| b.shaped(Shape::Sphere { radius }))
     }
 
     /// The same body with its mass centre moved to `center_of_mass` (body
-    /// frame, m); the inertia about the mass centre is unchanged.
+    /// frame, m); the inertia about the mass centre is unchanged, and so is
+    /// the recorded [`shape`](Self::shape), which moves with the mass centre.
     pub fn with_center_of_mass(self, center_of_mass: Vector3<f64>) -> Result<Body, Error> {
-        Body::new(self.name, self.mass, center_of_mass, self.inertia)
+        let shape = self.shape;
+        Body::new(self.name, self.mass, center_of_mass, self.inertia).map(|b| Body { shape, ..b })
+    }
+
+    fn shaped(self, shape: Shape) -> Body {
+        Body {
+            shape: Some(shape),
+            ..self
+        }
     }
 
     /// The body as one rigid composite with `other`, whose frame sits at
     /// `pose_of_other` in this body's frame (the parallel-axis theorem in
-    /// tensor form). The name is kept.
+    /// tensor form). The name is kept; the composite has no recorded
+    /// [`shape`](Self::shape).
     pub fn merged_with(&self, other: &Body, pose_of_other: &Isometry3<f64>) -> Result<Body, Error> {
         let m = self.mass + other.mass;
         let c_other = pose_of_other * nalgebra::Point3::from(other.center_of_mass);
@@ -173,6 +230,13 @@ impl Body {
     /// Inertia tensor about the centre of mass, body-frame components, kg m².
     pub fn inertia(&self) -> &Matrix3<f64> {
         &self.inertia
+    }
+
+    /// The solid the shape constructor computed the mass properties from,
+    /// centred at the mass centre; `None` for [`Body::new`],
+    /// [`Body::point_mass`] and [`Body::merged_with`].
+    pub fn shape(&self) -> Option<&Shape> {
+        self.shape.as_ref()
     }
 
     /// Inertia tensor about the body-frame point `point` (m), body-frame
@@ -289,6 +353,31 @@ mod tests {
         );
         let s = Body::sphere("s", 2.0, 0.5).unwrap();
         assert_relative_eq!(s.inertia()[(1, 1)], 0.4 * 2.0 * 0.25, max_relative = 1e-14);
+    }
+
+    #[test]
+    fn shape_constructors_record_their_solid() {
+        let rod = Body::slender_rod("rod", 1.0, 2.0, Vector3::new(0.0, 3.0, 0.0))
+            .unwrap()
+            .with_center_of_mass(Vector3::new(0.0, 1.0, 0.0))
+            .unwrap();
+        assert_eq!(
+            rod.shape(),
+            Some(&Shape::SlenderRod {
+                length: 2.0,
+                axis: Vector3::y()
+            })
+        );
+        let c = Body::cuboid("c", 1.0, Vector3::new(1.0, 2.0, 3.0)).unwrap();
+        assert_eq!(
+            c.shape(),
+            Some(&Shape::Cuboid {
+                dims: Vector3::new(1.0, 2.0, 3.0)
+            })
+        );
+        assert_eq!(Body::point_mass("p", 1.0).unwrap().shape(), None);
+        let merged = c.merged_with(&rod, &Isometry3::identity()).unwrap();
+        assert_eq!(merged.shape(), None);
     }
 
     #[test]
