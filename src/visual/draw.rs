@@ -270,8 +270,10 @@ fn visual(view: &View, out: &mut Vec<(f64, Primitive)>, t: &Isometry3<f64>, v: &
             let Some((x, y, depth)) = view.project(&t.translation.vector) else {
                 return;
             };
+            // Sorted by its nearest point, so that a rod ending at its centre
+            // is drawn under it.
             out.push((
-                depth,
+                depth - radius,
                 Primitive::Disc {
                     center: (x, y),
                     radius: view.focal * radius / depth,

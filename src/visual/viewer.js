@@ -136,7 +136,8 @@
   function spherePrims(B, out, T, v) {
     const c = project(B, T.p);
     if (!c) return;
-    out.push({ d: c[2], kind: "disc", xy: [c], radius: B.focal * v.r / c[2], fill: shade(v.c, 0.9), stroke: shade(v.c, 0.6) });
+    // Sorted by its nearest point, so that a rod ending at its centre is drawn under it.
+    out.push({ d: c[2] - v.r, kind: "disc", xy: [c], radius: B.focal * v.r / c[2], fill: shade(v.c, 0.9), stroke: shade(v.c, 0.6) });
   }
   const builders = { box: boxPrims, cyl: cylinderPrims, rod: rodPrims, sph: spherePrims };
 
