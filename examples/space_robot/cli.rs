@@ -36,7 +36,9 @@ Output (in DIR):
   summary.json    options, integrator statistics, momentum drifts, energy
                   range, largest drive torques
   *.png           position, velocity, euler_angles, angular_velocity,
-                  arm_angles, drive_torques, angular_momentum, momentum_drift";
+                  arm_angles, drive_torques, angular_momentum, momentum_drift
+  with --animate: animation.gif (first 60 s at 2x), animation.png (t = 3 s),
+                  viewer.html (interactive 3D viewer: open it in a browser)";
 
 /// The options as `clap` parses them; [`parse_args`] checks them together.
 #[derive(Parser, Debug)]
@@ -78,6 +80,9 @@ struct Cli {
     /// write trajectory.csv and summary.json only
     #[arg(long)]
     no_plots: bool,
+    /// also write animation.gif, animation.png and viewer.html (independent of --no-plots)
+    #[arg(long)]
+    animate: bool,
 }
 
 /// A validated run configuration.
@@ -88,6 +93,8 @@ pub struct Config {
     pub out: PathBuf,
     /// Whether to draw the PNG plots.
     pub plots: bool,
+    /// Whether to write the animation and the viewer.
+    pub animate: bool,
     /// Options given that the chosen method ignores, one message each (for
     /// stderr, without the program name).
     pub warnings: Vec<String>,
@@ -119,6 +126,7 @@ pub fn parse_args<T: Into<OsString> + Clone>(
         sim,
         out: cli.out,
         plots: !cli.no_plots,
+        animate: cli.animate,
     })
 }
 
@@ -248,6 +256,16 @@ mod tests {
         assert_eq!((c.sim.t_end, c.sim.output_dt), (10.0, 0.1));
         assert_eq!(c.out, PathBuf::from("x/y"));
         assert!(!c.plots);
+    }
+
+    #[test]
+    fn animate_is_independent_of_no_plots() {
+        assert!(!config(&[]).animate);
+        let c = config(&["--animate", "--no-plots"]);
+        assert!(c.animate && !c.plots);
+        let c = config(&["--animate"]);
+        assert!(c.animate && c.plots);
+        assert!(parse(&["--animate=yes"]).is_err());
     }
 
     #[test]

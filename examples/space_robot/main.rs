@@ -22,6 +22,7 @@
 //! * `--output-dt X`      spacing of the output rows, s [0.5]
 //! * `--out DIR`          output directory [space_robot_out]
 //! * `--no-plots`         write the CSV and JSON only, no PNG plots
+//! * `--animate`          also write the animation and the 3D viewer (see below)
 //! * `--help`, `-h`       print the help and exit
 //!
 //! Values may also be given as `--option=value`. The command line is parsed
@@ -46,11 +47,19 @@
 //!   printed on stdout);
 //! * PNG plots (unless `--no-plots`): `position.png`, `velocity.png`,
 //!   `euler_angles.png`, `angular_velocity.png`, `arm_angles.png`,
-//!   `drive_torques.png`, `angular_momentum.png` and `momentum_drift.png`.
+//!   `drive_torques.png`, `angular_momentum.png` and `momentum_drift.png`;
+//! * with `--animate` (whether or not `--no-plots` is given):
+//!   `animation.gif` (the first 60 s at twice real time, 400 x 300, 10
+//!   frames per second), `animation.png` (the frame at t = 3 s) and
+//!   `viewer.html`, an interactive 3D viewer of the whole run (one
+//!   self-contained file: open it in a browser; drag to orbit, wheel to
+//!   zoom), all drawn about the system centre of mass.
 //!
 //! Exit status: 0 on success, 1 if the simulation or writing the output fails,
 //! 2 for invalid options.
 
+#[cfg(feature = "gif")]
+mod animate;
 mod cli;
 mod output;
 mod plots;
@@ -107,7 +116,32 @@ fn run(config: &Config) -> Result<(), Error> {
         eprintln!("{PROGRAM}: {warning}");
     }
     print_written(&config.out, &pngs);
+    if config.animate {
+        animation(config)?;
+    }
     Ok(())
+}
+
+/// `--animate`: the GIF, the still and the viewer.
+#[cfg(feature = "gif")]
+fn animation(config: &Config) -> Result<(), Error> {
+    let written = animate::write(&config.out, &config.sim).map_err(Error::Run)?;
+    for (path, bytes) in &written.files {
+        println!("wrote {} ({} kB)", path.display(), bytes.div_ceil(1000));
+    }
+    println!(
+        "animation: {} recorded frames, simulated and drawn in {:.2} s",
+        written.frames, written.seconds
+    );
+    Ok(())
+}
+
+/// `--animate` needs `kane::visual`'s GIF output.
+#[cfg(not(feature = "gif"))]
+fn animation(_: &Config) -> Result<(), Error> {
+    Err(Error::Usage(
+        "--animate needs the `gif` feature of kane (on by default)".to_string(),
+    ))
 }
 
 /// Prints the list of files written.
