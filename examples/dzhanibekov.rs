@@ -127,10 +127,10 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let (mut de, mut dh) = (0.0f64, 0.0f64);
     for (t, y) in solution.iter() {
         let w_int = Vector3::new(y[10], y[11], y[12]).dot(&axis(1));
-        if let Some((tp, wp)) = previous {
-            if wp.signum() != w_int.signum() {
-                flips.push(tp + (t - tp) * wp / (wp - w_int));
-            }
+        if let Some((tp, wp)) = previous
+            && wp.signum() != w_int.signum()
+        {
+            flips.push(tp + (t - tp) * wp / (wp - w_int));
         }
         previous = Some((t, w_int));
         let kin = system.kinematics(t, y)?;

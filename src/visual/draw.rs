@@ -93,10 +93,12 @@ pub(crate) fn frame(
     let mut trail = Vec::new();
     if let Some((points, _)) = &scene.trail {
         let current = points[i] * (1.0 - s) + points[j] * s;
-        for m in 0..=i + 1 {
-            let p = if m <= i { points[m] } else { current };
-            trail.push(view.project(&p).map(|(x, y, _)| (x, y)));
-        }
+        trail.extend(
+            points[..=i]
+                .iter()
+                .chain(std::iter::once(&current))
+                .map(|p| view.project(p).map(|(x, y, _)| (x, y))),
+        );
     }
     let mut prims: Vec<(f64, Primitive)> = Vec::new();
     if scene.axes_length > 0.0 {

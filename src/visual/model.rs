@@ -206,8 +206,8 @@ impl VisualModel {
     ///   along the principal axes, at the mass centre: edge
     ///   `a_i = sqrt(6 (I_j + I_k − I_i) / m)`);
     /// * a point mass gets a sphere of radius 5 % of the model's size `L`
-    ///   (the largest joint offset, mass-centre offset or shape size; 1 m if
-    ///   all are zero);
+    ///   (the largest joint offset, mass-centre offset or shape diameter; 1 m
+    ///   if all are zero);
     /// * a body without a recorded shape whose mass centre is away from its
     ///   frame origin also gets a rod (radius 1 % of `L`) from the origin to
     ///   the mass centre, so that a pendulum shows its arm.
@@ -302,7 +302,7 @@ fn model_size(model: &Model) -> f64 {
         if let Ok(body) = model.body(id) {
             size = size.max(body.center_of_mass().norm());
             if let Some(shape) = body.shape() {
-                size = size.max(2.0 * shape_geometry(shape).0.bounding_radius());
+                size = size.max(shape_size(shape));
             }
         }
     }
@@ -310,6 +310,17 @@ fn model_size(model: &Model) -> f64 {
         size
     } else {
         1.0
+    }
+}
+
+/// The largest extent of a recorded solid, m: its diameter (a box's
+/// diagonal, a rod's length).
+fn shape_size(shape: &Shape) -> f64 {
+    match *shape {
+        Shape::Cuboid { dims } => dims.norm(),
+        Shape::SlenderRod { length, .. } => length,
+        Shape::SolidCylinder { radius, length, .. } => (2.0 * radius).hypot(length),
+        Shape::Sphere { radius } => 2.0 * radius,
     }
 }
 

@@ -91,13 +91,14 @@ impl GifOptions {
         if !(t1 >= first && t1 <= last) {
             return bad("span.1", t1, "must lie in the recorded span");
         }
-        if !(t1 > t0) && self.span.is_some() {
+        // Both are in the recorded span here, so neither is NaN.
+        if self.span.is_some() && t1 <= t0 {
             return bad("span.1", t1, "must exceed span.0");
         }
         let delay = (100.0 / self.fps).round().clamp(2.0, f64::from(u16::MAX)) as u16;
         let dt = self.speed * f64::from(delay) / 100.0;
         let steps = ((t1 - t0) / dt + 1e-9).floor();
-        if !(steps < MAX_FRAMES as f64) {
+        if steps.is_nan() || steps >= MAX_FRAMES as f64 {
             return Err(VisualError::TooLarge {
                 what: "GIF frames",
                 len: if steps.is_finite() {

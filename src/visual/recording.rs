@@ -183,15 +183,14 @@ impl<'m> Recorder<'m> {
     /// the kinematics check them). `t` must exceed the last recorded time.
     pub fn record(&mut self, t: f64, q: &[f64], u: &[f64]) -> Result<(), VisualError> {
         let rec = &mut self.recording;
-        if let Some(&previous) = rec.times.last() {
-            // `!(t > previous)` also refuses NaN.
-            if !(t > previous) {
-                return Err(VisualError::NonIncreasingTime {
-                    index: rec.times.len(),
-                    t,
-                    previous,
-                });
-            }
+        if let Some(&previous) = rec.times.last()
+            && (t.is_nan() || t <= previous)
+        {
+            return Err(VisualError::NonIncreasingTime {
+                index: rec.times.len(),
+                t,
+                previous,
+            });
         }
         let nb = rec.names.len();
         rec.poses

@@ -79,7 +79,7 @@ impl Camera {
         let [eye, r, u, f] = self.basis();
         let rel = p - eye;
         let depth = rel.dot(&f);
-        if !(depth > NEAR * self.distance) {
+        if depth.is_nan() || depth <= NEAR * self.distance {
             return None;
         }
         let focal = 0.5 * height / (0.5 * self.fov_y).tan();
@@ -102,7 +102,7 @@ impl Camera {
         if !self.azimuth.is_finite() {
             return bad("azimuth", self.azimuth, "must be finite");
         }
-        if !(self.elevation.abs() < 0.5 * std::f64::consts::PI) {
+        if self.elevation.is_nan() || self.elevation.abs() >= 0.5 * std::f64::consts::PI {
             return bad("elevation", self.elevation, "must lie in (-π/2, π/2)");
         }
         if !(self.distance.is_finite() && self.distance > 0.0) {
@@ -209,15 +209,15 @@ impl Scene {
                 });
             }
         }
-        if let ViewCenter::Fixed(p) = view.center {
-            if !p.iter().all(|v| v.is_finite()) {
-                return Err(VisualError::InvalidParameter {
-                    context: "view centre".into(),
-                    name: "point",
-                    value: f64::NAN,
-                    reason: "must be finite",
-                });
-            }
+        if let ViewCenter::Fixed(p) = view.center
+            && !p.iter().all(|v| v.is_finite())
+        {
+            return Err(VisualError::InvalidParameter {
+                context: "view centre".into(),
+                name: "point",
+                value: f64::NAN,
+                reason: "must be finite",
+            });
         }
         if let Some(camera) = &view.camera {
             camera.check()?;
