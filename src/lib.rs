@@ -45,6 +45,7 @@ mod spatial;
 pub mod system;
 #[cfg(feature = "urdf")]
 pub mod urdf;
+pub mod visual;
 pub mod workspace;
 
 pub use equations::Dynamics;
