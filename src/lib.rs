@@ -1,11 +1,14 @@
 #![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
 
+mod aba;
+mod articulated_inertia;
 pub mod attitude;
 pub mod diagnostics;
 pub mod equations;
 pub mod error;
 pub mod kinematics;
+mod ltdl;
 pub mod model;
 pub mod models;
 pub mod motion;

@@ -1,0 +1,179 @@
+// Pinocchio timing of forward dynamics on the scaling models of issue 11:
+// a free-floating base carrying serial chains of N = 1, 2, 4, ..., 64 links,
+// and the same base carrying 4 limbs of 6 links. The models are the ones of
+// `kane::models::floating_tree` (see README.md beside this file):
+//   base   5 kg cuboid 0.4 x 0.4 x 0.4 m on a free-flyer joint;
+//   link   1 kg solid cylinder, radius 0.02 m, length 0.3 m along its x axis,
+//          centre of mass at (0.15, 0, 0);
+//   joints revolute, axes cycling z, y, x along each limb; the first joint of
+//          limb l sits at Rz(l pi/2) (0.2, 0, 0) rotated by Rz(l pi/2), the
+//          next ones at (0.3, 0, 0) of the previous link; zero gravity.
+//
+// Variants timed per model:
+//   (a) aba(model, data, q, v, tau)
+//   (b) crba + nonLinearEffects + cholesky::decompose + cholesky::solve
+//       (Pinocchio's tree-sparse LDLt of the mass matrix)
+// Both are checked against each other before timing.
+
+#include <pinocchio/multibody.hpp>
+#include <pinocchio/algorithm/aba.hpp>
+#include <pinocchio/algorithm/cholesky.hpp>
+#include <pinocchio/algorithm/crba.hpp>
+#include <pinocchio/algorithm/rnea.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+namespace pin = pinocchio;
+using Eigen::VectorXd;
+
+template<class T>
+inline void do_not_optimize(T const & value)
+{
+  asm volatile("" : : "r,m"(value) : "memory");
+}
+inline void clobber() { asm volatile("" : : : "memory"); }
+
+static volatile double g_sink = 0.0;
+
+#ifdef PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION
+static const char * kMode = "linked libpinocchio_default (explicit instantiations)";
+#else
+static const char * kMode = "header-only (all algorithms compiled in this TU)";
+#endif
+
+static pin::Model build_model(int limbs, int links)
+{
+  pin::Model model;
+  const double mb = 5.0, side = 0.4;
+  const pin::JointIndex base =
+    model.addJoint(0, pin::JointModelFreeFlyer(), pin::SE3::Identity(), "base");
+  const double ib = mb * (side * side + side * side) / 12.0;
+  model.appendBodyToJoint(
+    base, pin::Inertia(mb, Eigen::Vector3d::Zero(), Eigen::Vector3d(ib, ib, ib).asDiagonal()),
+    pin::SE3::Identity());
+  const double m = 1.0, r = 0.02, len = 0.3;
+  const double axial = m * r * r / 2.0, transverse = m * (3.0 * r * r + len * len) / 12.0;
+  const pin::Inertia link(m, Eigen::Vector3d(len / 2.0, 0.0, 0.0),
+                          Eigen::Vector3d(axial, transverse, transverse).asDiagonal());
+  for (int l = 0; l < limbs; ++l)
+  {
+    pin::JointIndex parent = base;
+    for (int i = 0; i < links; ++i)
+    {
+      pin::SE3 placement = pin::SE3::Identity();
+      if (i == 0)
+      {
+        const Eigen::Matrix3d rz =
+          Eigen::AngleAxisd(l * M_PI / 2.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        placement.rotation() = rz;
+        placement.translation() = rz * Eigen::Vector3d(side / 2.0, 0.0, 0.0);
+      }
+      else
+        placement.translation() << len, 0.0, 0.0;
+      const std::string name = "j" + std::to_string(l) + "_" + std::to_string(i);
+      pin::JointIndex j;
+      switch (i % 3)
+      {
+      case 0: j = model.addJoint(parent, pin::JointModelRZ(), placement, name); break;
+      case 1: j = model.addJoint(parent, pin::JointModelRY(), placement, name); break;
+      default: j = model.addJoint(parent, pin::JointModelRX(), placement, name); break;
+      }
+      model.appendBodyToJoint(j, link, pin::SE3::Identity());
+      parent = j;
+    }
+  }
+  model.gravity.setZero();
+  return model;
+}
+
+struct Stats
+{
+  double min_ns, median_ns;
+  long iters;
+};
+
+// Calls per repetition chosen so that one repetition takes about `budget_s`.
+template<class F>
+static Stats time_it(F && f, double budget_s, int reps)
+{
+  auto run = [&](long n) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long i = 0; i < n; ++i) f();
+    const auto t1 = std::chrono::steady_clock::now();
+    return std::chrono::duration<double, std::nano>(t1 - t0).count() / double(n);
+  };
+  const double est = run(200);
+  const long iters = std::max(200L, long(budget_s * 1e9 / est));
+  run(iters / 10);  // warm-up
+  std::vector<double> ns;
+  for (int k = 0; k < reps; ++k) ns.push_back(run(iters));
+  std::sort(ns.begin(), ns.end());
+  return Stats{ns.front(), ns[ns.size() / 2], iters};
+}
+
+int main(int argc, char ** argv)
+{
+  const double budget = argc > 1 ? std::atof(argv[1]) : 0.1;
+  const int reps = argc > 2 ? std::atoi(argv[2]) : 7;
+  std::printf("Pinocchio %s, mode: %s; %d repetitions of ~%.2f s each\n", PINOCCHIO_VERSION,
+              kMode, reps, budget);
+  std::printf("%-10s %4s %14s %14s %14s %14s\n", "model", "nv", "aba min", "aba median",
+              "crba+chol min", "crba+chol med");
+  struct Case { const char * name; int limbs, links; };
+  const Case cases[] = {{"chain/1", 1, 1},   {"chain/2", 1, 2},   {"chain/4", 1, 4},
+                        {"chain/8", 1, 8},   {"chain/16", 1, 16}, {"chain/32", 1, 32},
+                        {"chain/64", 1, 64}, {"tree/4x6", 4, 6}};
+  for (const Case & c : cases)
+  {
+    const pin::Model model = build_model(c.limbs, c.links);
+    pin::Data data(model);
+    VectorXd q(model.nq), v(model.nv), tau = VectorXd::Zero(model.nv);
+    Eigen::Vector4d quat(0.1, -0.2, 0.3, 0.9);  // x y z w
+    quat.normalize();
+    q.head<3>() << 0.1, -0.2, 0.3;
+    q.segment<4>(3) = quat;
+    for (int i = 7; i < model.nq; ++i) q[i] = 0.1 * std::sin(double(i - 6));
+    for (int i = 0; i < model.nv; ++i) v[i] = 0.2 * std::cos(double(i));
+
+    auto crba_chol = [&]() -> const VectorXd & {
+      pin::crba(model, data, q);
+      pin::nonLinearEffects(model, data, q, v);
+      data.ddq = tau - data.nle;
+      pin::cholesky::decompose(model, data);
+      pin::cholesky::solve(model, data, data.ddq);
+      return data.ddq;
+    };
+    const VectorXd a = pin::aba(model, data, q, v, tau);
+    const VectorXd b = crba_chol();
+    const double diff = (a - b).norm() / std::max(1.0, a.norm());
+    if (!(diff < 1e-9))
+    {
+      std::printf("%s: CONSISTENCY CHECK FAILED (|aba - crba| / |aba| = %.3g)\n", c.name, diff);
+      return 1;
+    }
+    const Stats sa = time_it(
+      [&] {
+        do_not_optimize(q.data()); do_not_optimize(v.data()); do_not_optimize(tau.data());
+        const VectorXd & r = pin::aba(model, data, q, v, tau);
+        g_sink = r[model.nv - 1];
+        clobber();
+      }, budget, reps);
+    const Stats sb = time_it(
+      [&] {
+        do_not_optimize(q.data()); do_not_optimize(v.data()); do_not_optimize(tau.data());
+        const VectorXd & r = crba_chol();
+        g_sink = r[model.nv - 1];
+        clobber();
+      }, budget, reps);
+    std::printf("%-10s %4d %11.1f ns %11.1f ns %11.1f ns %11.1f ns   (check %.1e)\n", c.name,
+                model.nv, sa.min_ns, sa.median_ns, sb.min_ns, sb.median_ns, diff);
+    std::fflush(stdout);
+  }
+  return 0;
+}

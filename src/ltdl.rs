@@ -1,0 +1,201 @@
+//! Tree-sparse `LᵀDL` factorization of a mass matrix (Featherstone, *Rigid
+//! Body Dynamics Algorithms*, 2008, §6.5; the factorization Pinocchio's
+//! `cholesky::decompose` uses).
+//!
+//! With the speeds numbered parents first and `λ(i) < i` the parent of speed
+//! `i` (the previous speed of the same joint, or the last speed of the nearest
+//! ancestor joint that has speeds), `M_ij` is structurally zero unless one of
+//! `i`, `j` is an ancestor of the other. Factoring `M = Lᵀ D L` from the
+//! leaves up (L unit lower triangular) produces no fill-in outside that
+//! pattern, so the work is O(Σ_i d_i²) for speed depths `d_i` (O(n d²) for a
+//! tree of depth d) instead of O(n³/6), and branches never touch each other.
+
+/// The per-speed parent array `λ` of a model: `None` for a speed with no
+/// ancestor speed.
+pub(crate) fn speed_parents(model: &crate::Model) -> Vec<Option<usize>> {
+    let mut lambda = Vec::with_capacity(model.nu);
+    for (k, j) in model.joints.iter().enumerate() {
+        for i in 0..j.nu {
+            lambda.push(if i > 0 {
+                Some(j.u_offset + i - 1)
+            } else {
+                last_speed_above(model, k)
+            });
+        }
+    }
+    lambda
+}
+
+/// The last speed of the nearest proper ancestor joint of body `k` that has
+/// speeds.
+fn last_speed_above(model: &crate::Model, k: usize) -> Option<usize> {
+    let mut a = model.joints[k].parent;
+    while let Some(p) = a {
+        let j = &model.joints[p];
+        if j.nu > 0 {
+            return Some(j.u_offset + j.nu - 1);
+        }
+        a = j.parent;
+    }
+    None
+}
+
+/// Factors in place the upper triangle of the column-major `n x n` matrix `m`
+/// (entry `(i, j)`, `i <= j`, at `m[j n + i]`): on return the strict upper
+/// triangle holds `Lᵀ` (`L_ji` at `(i, j)`) and the diagonal holds `D`. Only
+/// entries on the sparsity pattern of `lambda` are read or written.
+///
+/// A pivot that is NaN or not above `rtol` times the original diagonal entry
+/// is returned as `Err((index, pivot))`, the speed being numerically
+/// dependent on the others.
+pub(crate) fn factor_in_place(
+    m: &mut [f64],
+    n: usize,
+    lambda: &[Option<usize>],
+    rtol: f64,
+    diagonal: &mut [f64],
+) -> Result<(), (usize, f64)> {
+    debug_assert!(m.len() == n * n && lambda.len() == n && diagonal.len() == n);
+    for (k, d) in diagonal.iter_mut().enumerate() {
+        *d = m[k * n + k];
+    }
+    for k in (0..n).rev() {
+        let d = m[k * n + k];
+        if d.is_nan() || d <= rtol * diagonal[k].abs() {
+            return Err((k, d));
+        }
+        let d_inv = 1.0 / d;
+        // Column k holds M_ik for the ancestors i of k: eliminate k from
+        // every pair (i, j) of its ancestors, j <= i.
+        let mut i = lambda[k];
+        while let Some(ii) = i {
+            let a = m[k * n + ii] * d_inv;
+            let mut j = Some(ii);
+            while let Some(jj) = j {
+                m[ii * n + jj] -= a * m[k * n + jj];
+                j = lambda[jj];
+            }
+            m[k * n + ii] = a;
+            i = lambda[ii];
+        }
+    }
+    Ok(())
+}
+
+/// Solves `Lᵀ D L x = b` in place (`x` holds `b` on entry) with the factor
+/// written by [`factor_in_place`].
+pub(crate) fn solve_in_place(m: &[f64], n: usize, lambda: &[Option<usize>], x: &mut [f64]) {
+    // Lᵀ y = b, from the leaves up: y_i = b_i − Σ_{k: i ancestor of k} L_ki y_k.
+    for k in (0..n).rev() {
+        let xk = x[k];
+        let mut i = lambda[k];
+        while let Some(ii) = i {
+            x[ii] -= m[k * n + ii] * xk;
+            i = lambda[ii];
+        }
+    }
+    // D z = y, then L x = z from the root down.
+    for k in 0..n {
+        x[k] /= m[k * n + k];
+        let mut s = 0.0;
+        let mut i = lambda[k];
+        while let Some(ii) = i {
+            s += m[k * n + ii] * x[ii];
+            i = lambda[ii];
+        }
+        x[k] -= s;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A random symmetric positive definite matrix with the sparsity of the
+    /// tree `lambda`: `M = Σ_leaf-paths` of rank-one terms plus a diagonal.
+    fn tree_matrix(lambda: &[Option<usize>], seed: u64) -> Vec<f64> {
+        let n = lambda.len();
+        let mut rng = seed;
+        let mut next = || {
+            rng = rng
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((rng >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        let mut m = vec![0.0; n * n];
+        // For each speed k, a random vector on its ancestor path: its outer
+        // product keeps the tree pattern (like a body's inertia seen by the
+        // speeds that move it).
+        for k in 0..n {
+            let mut path = vec![k];
+            let mut a = lambda[k];
+            while let Some(i) = a {
+                path.push(i);
+                a = lambda[i];
+            }
+            let v: Vec<f64> = path.iter().map(|_| next()).collect();
+            for (pi, &i) in path.iter().enumerate() {
+                for (pj, &j) in path.iter().enumerate() {
+                    m[j * n + i] += v[pi] * v[pj];
+                }
+            }
+            m[k * n + k] += 0.5;
+        }
+        m
+    }
+
+    #[test]
+    fn solves_like_a_dense_cholesky_on_a_branched_tree() {
+        // Two branches of three speeds on a root of two speeds.
+        let lambda = [
+            None,
+            Some(0),
+            Some(1),
+            Some(2),
+            Some(3),
+            Some(1),
+            Some(5),
+            Some(6),
+        ];
+        let n = lambda.len();
+        let m = tree_matrix(&lambda, 7);
+        // Entries across branches are zero by construction.
+        assert_eq!(m[5 * n + 3], 0.0);
+        let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
+        let dense = nalgebra::DMatrix::from_column_slice(n, n, &m);
+        let expected = dense
+            .clone()
+            .cholesky()
+            .unwrap()
+            .solve(&nalgebra::DVector::from_column_slice(&b));
+        let mut f = m.clone();
+        let mut diag = vec![0.0; n];
+        factor_in_place(&mut f, n, &lambda, 1e-13, &mut diag).unwrap();
+        let mut x = b.clone();
+        solve_in_place(&f, n, &lambda, &mut x);
+        for i in 0..n {
+            assert!(
+                (x[i] - expected[i]).abs() < 1e-12 * expected.amax(),
+                "{i}: {} {}",
+                x[i],
+                expected[i]
+            );
+        }
+        // The residual of the original system, independent of nalgebra.
+        for i in 0..n {
+            let r: f64 = (0..n).map(|j| dense[(i, j)] * x[j]).sum::<f64>() - b[i];
+            assert!(r.abs() < 1e-12, "row {i}: residual {r}");
+        }
+    }
+
+    #[test]
+    fn reports_a_dependent_speed() {
+        // [[1, 1], [1, 1]]: the second speed duplicates the first.
+        let lambda = [None, Some(0)];
+        let mut m = vec![1.0, 1.0, 1.0, 1.0];
+        let mut diag = vec![0.0; 2];
+        let err = factor_in_place(&mut m, 2, &lambda, 1e-13, &mut diag).unwrap_err();
+        assert_eq!(err.0, 0);
+        assert!(err.1.abs() < 1e-15);
+    }
+}
