@@ -9,7 +9,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::spatial::{Force, Inertia, Motion, mat_vec};
+use crate::math::spatial::{Force, Inertia, Motion, mat_vec};
 
 /// A symmetric spatial inertia `[A B; Bᵀ C]` (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]

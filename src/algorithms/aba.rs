@@ -20,9 +20,9 @@
 //! Memory and time are O(n): no mass matrix is formed.
 
 use crate::Model;
-use crate::articulated_inertia::ArticulatedInertia;
+use crate::math::articulated_inertia::ArticulatedInertia;
 use crate::error::Error;
-use crate::spatial::{Force, Inertia, Motion};
+use crate::math::spatial::{Force, Inertia, Motion};
 use crate::workspace::KinematicsBuffers;
 
 /// Relative pivot threshold, the same rule as the mass-matrix path's
