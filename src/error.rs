@@ -157,6 +157,16 @@ pub enum Error {
         /// The pivot found (<= 0 or NaN).
         pivot: f64,
     },
+    /// A buffer of the workspace cannot be allocated (the size overflows, or
+    /// the allocator refused): e.g. the mass matrix of a model with very many
+    /// speeds, requested on a path that does not need it.
+    #[error("cannot allocate the workspace's {what} ({elements} numbers)")]
+    WorkspaceTooLarge {
+        /// The buffer.
+        what: &'static str,
+        /// Number of f64 entries asked for.
+        elements: usize,
+    },
     /// A workspace was used with a model it was not created for.
     #[error(
         "the workspace was created for a different model ({ws_bodies} bodies, {ws_nu} speeds; this model has {bodies} bodies, {nu} speeds)"

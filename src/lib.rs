@@ -6,6 +6,7 @@ pub mod attitude;
 pub mod diagnostics;
 pub mod equations;
 pub mod error;
+pub mod forward_dynamics;
 pub mod kinematics;
 mod math;
 pub mod model;
@@ -18,6 +19,7 @@ pub mod workspace;
 
 pub use equations::Dynamics;
 pub use error::{Error, InertiaDefect};
+pub use forward_dynamics::ForwardDynamics;
 pub use kinematics::Kinematics;
 pub use model::force::{BodyLoad, ForceAccumulator, JointForce, SpringDamper, UniformGravity};
 pub use model::{Body, BodyId, Drive, ForceElement, Joint, JointKind, Model, ModelBuilder, Parent};

@@ -2,7 +2,9 @@
 
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
+use crate::ForwardDynamics;
 use crate::Model;
+use crate::algorithms::aba::ArticulatedBuffers;
 use crate::error::Error;
 use crate::motion::MotionSample;
 use crate::spatial::{Force, Inertia, Motion};
@@ -20,6 +22,8 @@ pub struct Workspace {
     pub(crate) model_id: u64,
     pub(crate) kin: KinematicsBuffers,
     pub(crate) dynamics: DynamicsBuffers,
+    /// The articulated-body pass's buffers (O(n)).
+    pub(crate) articulated: ArticulatedBuffers,
 }
 
 /// Results of the kinematics pass: poses, velocities, partial velocity tables.
@@ -75,9 +79,12 @@ pub(crate) struct DynamicsBuffers {
     pub active: Vec<f64>,
     /// Velocity-dependent part of −F*_r: F*_r = −(M du/dt)_r − bias_r.
     pub bias: Vec<f64>,
+    /// The mass matrix (nu x nu). Empty (0 x 0) until first needed when the
+    /// model's du/dt runs the articulated-body path: see [`Workspace::new`].
     pub mass_matrix: DMatrix<f64>,
-    /// Cholesky factor U (upper triangle, M = Uᵀ U) of the mass matrix; the
-    /// hot path fills only the upper triangle of `mass_matrix`.
+    /// Cholesky factor U (upper triangle, M = Uᵀ U) of the mass matrix, or
+    /// its tree-sparse `LᵀDL` factor; the hot path fills only the upper
+    /// triangle of `mass_matrix`. Allocated with `mass_matrix`.
     pub factor: DMatrix<f64>,
     pub udot: Vec<f64>,
     /// Spatial acceleration of each body at the solved du/dt.
@@ -85,10 +92,16 @@ pub(crate) struct DynamicsBuffers {
 }
 
 impl Workspace {
-    /// A workspace sized for `model`.
+    /// A workspace sized for `model`: O(n) buffers for the kinematics, the
+    /// forces and the articulated-body path, and, when the model's du/dt
+    /// uses the mass matrix ([`Model::forward_dynamics`]), the two nu x nu
+    /// buffers of the mass matrix and its factor. For a model on the
+    /// articulated-body path these are allocated by the first call that
+    /// needs them ([`Model::mass_matrix`], [`Model::dynamics`]), so that a
+    /// chain of 100,000 links needs no 80 GB matrix to run.
     pub fn new(model: &Model) -> Workspace {
         let (nb, nq, nu) = (model.num_bodies(), model.nq(), model.nu());
-        Workspace {
+        let mut ws = Workspace {
             model_id: model.id,
             kin: KinematicsBuffers {
                 t: 0.0,
@@ -114,12 +127,45 @@ impl Workspace {
                 composite: vec![Inertia::ZERO; nb],
                 active: vec![0.0; nu],
                 bias: vec![0.0; nu],
-                mass_matrix: DMatrix::zeros(nu, nu),
-                factor: DMatrix::zeros(nu, nu),
+                mass_matrix: DMatrix::zeros(0, 0),
+                factor: DMatrix::zeros(0, 0),
                 udot: vec![0.0; nu],
                 acceleration: vec![Motion::ZERO; nb],
             },
+            // Left empty if the allocator refuses; du/dt then reports it.
+            articulated: ArticulatedBuffers::try_new(nb, nu).unwrap_or_default(),
+        };
+        if model.forward_dynamics() == ForwardDynamics::MassMatrix {
+            // The hot path must not allocate: size the dense buffers now
+            // (if this fails, du/dt retries and reports the failure).
+            let _ = ws.ensure_mass_matrix(nu);
         }
+        ws
+    }
+
+    /// Allocates the dense mass matrix and factor buffers (nu x nu) if they
+    /// are not yet: done by [`Workspace::new`] for models whose du/dt uses the
+    /// mass matrix, and on the first request of the mass matrix otherwise.
+    pub(crate) fn ensure_mass_matrix(&mut self, nu: usize) -> Result<(), Error> {
+        let d = &mut self.dynamics;
+        if d.mass_matrix.nrows() == nu && d.factor.nrows() == nu {
+            return Ok(());
+        }
+        let too_large = Error::WorkspaceTooLarge {
+            what: "mass matrix",
+            elements: nu.saturating_mul(nu),
+        };
+        let n2 = nu.checked_mul(nu).ok_or(too_large.clone())?;
+        let zeros = || {
+            let mut v: Vec<f64> = Vec::new();
+            v.try_reserve_exact(n2).ok()?;
+            v.resize(n2, 0.0);
+            Some(DMatrix::from_vec(nu, nu, v))
+        };
+        let (m, f) = (zeros().ok_or(too_large.clone())?, zeros().ok_or(too_large)?);
+        d.mass_matrix = m;
+        d.factor = f;
+        Ok(())
     }
 
     /// Checks that this workspace was sized for `model`.

@@ -117,6 +117,67 @@ fn udot_with_force_elements_allocates_nothing() {
 }
 
 #[test]
+fn articulated_body_udot_allocates_nothing() {
+    // The O(n) path, automatic (the 4x6 tree is above the crossover) and
+    // forced on a small model, with gravity and a joint spring; and the
+    // mass-matrix path forced on the tree (the tree-sparse factorization).
+    use kane::ForwardDynamics;
+    use kane::models::floating_tree::{floating_tree, sample_state};
+    let mut b = ModelBuilder::new();
+    let base = b
+        .add_body(
+            Body::cuboid("base", 5.0, Vector3::repeat(0.4)).unwrap(),
+            Parent::Ground,
+            Joint::free("base"),
+        )
+        .unwrap();
+    let arm = b
+        .add_body(
+            Body::solid_cylinder("arm", 1.0, 0.02, 0.3, Vector3::x()).unwrap(),
+            base,
+            Joint::revolute("shoulder", Vector3::z())
+                .with_parent_placement(Isometry3::translation(0.2, 0.0, 0.0)),
+        )
+        .unwrap();
+    b.add_force(UniformGravity {
+        acceleration: Vector3::new(0.0, 0.0, -9.81),
+    });
+    b.add_force(SpringDamper {
+        joint: arm,
+        stiffness: 3.0,
+        damping: 0.1,
+        rest: 0.2,
+    });
+    let small = b
+        .build()
+        .unwrap()
+        .with_forward_dynamics(ForwardDynamics::ArticulatedBody);
+    let tree = floating_tree(4, 6).unwrap();
+    assert_eq!(tree.forward_dynamics(), ForwardDynamics::ArticulatedBody);
+    let tree_mm = tree
+        .clone()
+        .with_forward_dynamics(ForwardDynamics::MassMatrix);
+    for model in [&small, &tree, &tree_mm] {
+        let (q, u) = sample_state(model);
+        let mut ws = Workspace::new(model);
+        let mut udot = vec![0.0; model.nu()];
+        let n = allocations_in(|| {
+            for i in 0..100 {
+                model
+                    .udot(&mut ws, i as f64 * 0.1, &q, &u, &mut udot)
+                    .unwrap();
+            }
+        });
+        assert_eq!(
+            n,
+            0,
+            "du/dt ({:?}) allocated {n} times",
+            model.forward_dynamics()
+        );
+    }
+}
+
+#[test]
 fn integrator_steps_allocate_nothing() {
     let robot = SpaceRobot::new(&SpaceRobotParams::default()).unwrap();
     let y0 = Scenario::seed().initial_state();

@@ -3,7 +3,7 @@
 //! recursion as Pinocchio's `aba`).
 //!
 //! Every vector is in world components about the computation origin O'
-//! ([`crate::spatial`]), so no coordinate transform runs between bodies. With
+//! ([`crate::math::spatial`]), so no coordinate transform runs between bodies. With
 //! `S` the joint's motion subspace (its speeds' partial twists), `c` the
 //! joint's velocity-product acceleration (`a0_k − a0_parent` of the kinematics
 //! pass, which also carries a prescribed joint's known acceleration) and `τ`
@@ -20,26 +20,23 @@
 //! Memory and time are O(n): no mass matrix is formed.
 
 use crate::Model;
-use crate::math::articulated_inertia::ArticulatedInertia;
 use crate::error::Error;
+use crate::math::PIVOT_RTOL;
+use crate::math::articulated_inertia::ArticulatedInertia;
 use crate::math::spatial::{Force, Inertia, Motion};
 use crate::workspace::KinematicsBuffers;
 
-/// Relative pivot threshold, the same rule as the mass-matrix path's
-/// Cholesky: a pivot of `D` below 1e-13 of the diagonal entry `M_rr` of the
-/// mass matrix it came from means the speed is numerically dependent on the
-/// others.
-const PIVOT_RTOL: f64 = 1e-13;
-
 /// Buffers of the articulated-body pass, O(n) in size.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub(crate) struct ArticulatedBuffers {
     /// Articulated inertia `I^A` of each body's subtree.
     pub inertia: Vec<ArticulatedInertia>,
     /// Articulated bias force `p^A` of each body's subtree.
     pub bias: Vec<Force>,
-    /// Composite (rigid) inertia of each subtree: the scale of the pivots.
-    pub composite: Vec<Inertia>,
+    /// The body's own inertia plus its children's articulated inertias
+    /// before they shed their joint freedoms: the size of the terms that
+    /// cancel in each pivot of `D`, its scale for the pivot test.
+    pub magnitude: Vec<ArticulatedInertia>,
     /// Per speed: the column of `W = U L⁻ᵀ` (`D = L Lᵀ`); for a 1-DOF joint `U`.
     pub w: Vec<Force>,
     /// Per speed: `L⁻¹ y`; for a 1-DOF joint `y`.
@@ -57,7 +54,7 @@ impl ArticulatedBuffers {
         Some(ArticulatedBuffers {
             inertia: try_filled(nb, ArticulatedInertia::from_rigid(&Inertia::ZERO))?,
             bias: try_filled(nb, Force::ZERO)?,
-            composite: try_filled(nb, Inertia::ZERO)?,
+            magnitude: try_filled(nb, ArticulatedInertia::from_rigid(&Inertia::ZERO))?,
             w: try_filled(nu, Force::ZERO)?,
             y: try_filled(nu, 0.0)?,
             factor: try_filled(nu, [0.0; 6])?,
@@ -87,12 +84,19 @@ pub(crate) fn articulated_body_pass(
 ) -> Result<(), Error> {
     let nb = model.bodies.len();
     debug_assert!(external.len() == nb && joint_forces.len() == model.nu);
+    if ab.inertia.len() != nb || ab.w.len() != model.nu {
+        // Workspace::new could not allocate them.
+        return Err(Error::WorkspaceTooLarge {
+            what: "articulated-body buffers",
+            elements: nb.saturating_mul(36),
+        });
+    }
     for k in 0..nb {
         let inertia =
             Inertia::from_body(model.bodies[k].mass(), &kin.com[k], &kin.inertia_world[k]);
         let tw = &kin.twist[k];
-        ab.composite[k] = inertia;
         ab.inertia[k] = ArticulatedInertia::from_rigid(&inertia);
+        ab.magnitude[k] = ab.inertia[k];
         ab.bias[k] = tw.cross_force(&inertia.mul(tw)) - external[k];
     }
     for k in (0..nb).rev() {
@@ -107,7 +111,7 @@ pub(crate) fn articulated_body_pass(
                 let s = &kin.partial_twist[uo];
                 let u = ia.mul(s);
                 let d = s.dot(&u);
-                check_pivot(model, uo, d, s.dot(&ab.composite[k].mul(s)))?;
+                check_pivot(model, uo, d, s.dot(&ab.magnitude[k].mul(s)))?;
                 let d_inv = 1.0 / d;
                 let y = joint_forces[uo] - s.dot(&pa);
                 ia.sub_outer(&u, d_inv);
@@ -131,7 +135,7 @@ pub(crate) fn articulated_body_pass(
                             x -= l[i][m] * l[jj][m];
                         }
                         if i == jj {
-                            check_pivot(model, uo + i, x, s[i].dot(&ab.composite[k].mul(&s[i])))?;
+                            check_pivot(model, uo + i, x, s[i].dot(&ab.magnitude[k].mul(&s[i])))?;
                             l[i][i] = x.sqrt();
                         } else {
                             l[i][jj] = x / l[jj][jj];
@@ -165,8 +169,8 @@ pub(crate) fn articulated_body_pass(
         if let Some(p) = j.parent {
             ab.inertia[p] += ia;
             ab.bias[p] += pa;
-            let ck = ab.composite[k];
-            ab.composite[p] += ck;
+            let own = ab.inertia[k];
+            ab.magnitude[p] += own;
         }
     }
     for k in 0..nb {
@@ -260,7 +264,7 @@ mod tests {
         let mut got = vec![0.0; model.nu()];
         let zeros_f = vec![Force::ZERO; model.num_bodies()];
         let zeros_t = vec![0.0; model.nu()];
-        crate::kinematics::forward_pass(model, &mut ws.kin, t, q, u).unwrap();
+        crate::algorithms::kinematics::forward_pass(model, &mut ws.kin, t, q, u).unwrap();
         articulated_body_pass(model, &ws.kin, &zeros_f, &zeros_t, &mut ab, &mut got).unwrap();
         let scale = expected.iter().fold(1.0f64, |m, x| m.max(x.abs()));
         expected

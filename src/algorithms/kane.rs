@@ -2,7 +2,7 @@
 //! formulation): one backward sweep (children before parents) forms the
 //! composite inertias and the subtree sums of applied and inertial wrenches,
 //! and from them `F_r`, `C_r` and the columns of the mass matrix; the dense
-//! Cholesky solve gives du/dt.
+//! Cholesky (or tree-sparse `LᵀDL`) solve gives du/dt.
 
 use nalgebra::DMatrix;
 
@@ -11,6 +11,7 @@ use crate::Model;
 use crate::error::Error;
 use crate::math::cholesky::{cholesky_in_place, solve_in_place};
 use crate::math::cholesky_fixed::solve_fixed;
+use crate::math::{PIVOT_RTOL, ltdl};
 use crate::spatial::{Force, Inertia};
 use crate::workspace::{DynamicsBuffers, KinematicsBuffers};
 
@@ -62,12 +63,18 @@ pub(crate) fn dynamics_pass(
 /// Solves `M du/dt = F − C` (right-hand side in `d.udot`) by Cholesky. Small
 /// systems (the common case: a free base and a few joints) use a kernel whose
 /// size is a compile-time constant, so that every loop unrolls; larger ones
-/// factor in the workspace.
+/// factor in the workspace, by the tree-sparse `LᵀDL` when the tree's
+/// branches make it cheaper than the dense Cholesky (`Model::sparse_factor`).
 fn solve_mass_matrix(model: &Model, d: &mut DynamicsBuffers) -> Result<(), Error> {
     macro_rules! fixed {
         ($($n:literal)*) => {
             match model.nu {
                 $($n => solve_fixed::<$n>(d.mass_matrix.as_slice(), &mut d.udot),)*
+                n if model.sparse_factor => {
+                    let lambda = &model.speed_parent;
+                    ltdl::factor(d.mass_matrix.as_slice(), d.factor.as_mut_slice(), n, lambda, PIVOT_RTOL)
+                        .map(|()| ltdl::solve_in_place(d.factor.as_slice(), n, lambda, &mut d.udot))
+                }
                 _ => {
                     cholesky_in_place(&d.mass_matrix, &mut d.factor)
                         .map(|()| solve_in_place(&d.factor, &mut d.udot))

@@ -12,7 +12,8 @@
 //! - [`accelerations`]: body accelerations at the solved du/dt;
 //! - [`drive_forces`]: inverse dynamics of the prescribed joints.
 //!
-//! The O(n) articulated-body path belongs beside them (`aba.rs`).
+//! - [`aba`]: the articulated-body recursion, du/dt in O(n) without a mass
+//!   matrix.
 
 pub(crate) mod aba;
 pub(crate) mod accelerations;

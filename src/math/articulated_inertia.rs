@@ -1,7 +1,7 @@
 //! Articulated-body inertia: a symmetric 6x6 spatial inertia that is no
 //! longer the inertia of one rigid body (Featherstone, *Rigid Body Dynamics
 //! Algorithms*, 2008, §7.1), in the world-aligned components about O' of
-//! [`crate::spatial`].
+//! [`crate::math::spatial`].
 //!
 //! Stored as three 3x3 blocks, `f = [A B; Bᵀ C] v`: `n = A ω + B v_O'`,
 //! `f = Bᵀ ω + C v_O'`, with `A` and `C` symmetric. A rigid body's

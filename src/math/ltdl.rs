@@ -10,58 +10,34 @@
 //! pattern, so the work is O(Σ_i d_i²) for speed depths `d_i` (O(n d²) for a
 //! tree of depth d) instead of O(n³/6), and branches never touch each other.
 
-/// The per-speed parent array `λ` of a model: `None` for a speed with no
-/// ancestor speed.
-pub(crate) fn speed_parents(model: &crate::Model) -> Vec<Option<usize>> {
-    let mut lambda = Vec::with_capacity(model.nu);
-    for (k, j) in model.joints.iter().enumerate() {
-        for i in 0..j.nu {
-            lambda.push(if i > 0 {
-                Some(j.u_offset + i - 1)
-            } else {
-                last_speed_above(model, k)
-            });
-        }
-    }
-    lambda
-}
-
-/// The last speed of the nearest proper ancestor joint of body `k` that has
-/// speeds.
-fn last_speed_above(model: &crate::Model, k: usize) -> Option<usize> {
-    let mut a = model.joints[k].parent;
-    while let Some(p) = a {
-        let j = &model.joints[p];
-        if j.nu > 0 {
-            return Some(j.u_offset + j.nu - 1);
-        }
-        a = j.parent;
-    }
-    None
-}
-
-/// Factors in place the upper triangle of the column-major `n x n` matrix `m`
-/// (entry `(i, j)`, `i <= j`, at `m[j n + i]`): on return the strict upper
-/// triangle holds `Lᵀ` (`L_ji` at `(i, j)`) and the diagonal holds `D`. Only
-/// entries on the sparsity pattern of `lambda` are read or written.
+/// Factors the upper triangle of the column-major `n x n` matrix `a` (entry
+/// `(i, j)`, `i <= j`, at `a[j n + i]`) into `m`, same layout: on return the
+/// strict upper triangle of `m` holds `Lᵀ` (`L_ji` at `(i, j)`) and its
+/// diagonal holds `D`. Only entries on the sparsity pattern of `lambda` are
+/// read or written.
 ///
-/// A pivot that is NaN or not above `rtol` times the original diagonal entry
-/// is returned as `Err((index, pivot))`, the speed being numerically
+/// A pivot that is NaN or not above `rtol` times the diagonal entry of `a` it
+/// came from is returned as `Err((index, pivot))`: the speed is numerically
 /// dependent on the others.
-pub(crate) fn factor_in_place(
+pub(crate) fn factor(
+    a: &[f64],
     m: &mut [f64],
     n: usize,
     lambda: &[Option<usize>],
     rtol: f64,
-    diagonal: &mut [f64],
 ) -> Result<(), (usize, f64)> {
-    debug_assert!(m.len() == n * n && lambda.len() == n && diagonal.len() == n);
-    for (k, d) in diagonal.iter_mut().enumerate() {
-        *d = m[k * n + k];
+    debug_assert!(a.len() == n * n && m.len() == n * n && lambda.len() == n);
+    for k in 0..n {
+        m[k * n + k] = a[k * n + k];
+        let mut i = lambda[k];
+        while let Some(ii) = i {
+            m[k * n + ii] = a[k * n + ii];
+            i = lambda[ii];
+        }
     }
     for k in (0..n).rev() {
         let d = m[k * n + k];
-        if d.is_nan() || d <= rtol * diagonal[k].abs() {
+        if d.is_nan() || d <= rtol * a[k * n + k].abs() {
             return Err((k, d));
         }
         let d_inv = 1.0 / d;
@@ -83,7 +59,7 @@ pub(crate) fn factor_in_place(
 }
 
 /// Solves `Lᵀ D L x = b` in place (`x` holds `b` on entry) with the factor
-/// written by [`factor_in_place`].
+/// written by [`factor`].
 pub(crate) fn solve_in_place(m: &[f64], n: usize, lambda: &[Option<usize>], x: &mut [f64]) {
     // Lᵀ y = b, from the leaves up: y_i = b_i − Σ_{k: i ancestor of k} L_ki y_k.
     for k in (0..n).rev() {
@@ -168,9 +144,8 @@ mod tests {
             .cholesky()
             .unwrap()
             .solve(&nalgebra::DVector::from_column_slice(&b));
-        let mut f = m.clone();
-        let mut diag = vec![0.0; n];
-        factor_in_place(&mut f, n, &lambda, 1e-13, &mut diag).unwrap();
+        let mut f = vec![f64::NAN; n * n];
+        factor(&m, &mut f, n, &lambda, 1e-13).unwrap();
         let mut x = b.clone();
         solve_in_place(&f, n, &lambda, &mut x);
         for i in 0..n {
@@ -192,9 +167,8 @@ mod tests {
     fn reports_a_dependent_speed() {
         // [[1, 1], [1, 1]]: the second speed duplicates the first.
         let lambda = [None, Some(0)];
-        let mut m = vec![1.0, 1.0, 1.0, 1.0];
-        let mut diag = vec![0.0; 2];
-        let err = factor_in_place(&mut m, 2, &lambda, 1e-13, &mut diag).unwrap_err();
+        let m = vec![1.0, 1.0, 1.0, 1.0];
+        let err = factor(&m, &mut [0.0; 4], 2, &lambda, 1e-13).unwrap_err();
         assert_eq!(err.0, 0);
         assert!(err.1.abs() < 1e-15);
     }

@@ -4,7 +4,8 @@
 
 use nalgebra::DMatrix;
 
-use crate::algorithms::{accelerations, kane, kinematics, qdot};
+use crate::ForwardDynamics;
+use crate::algorithms::{aba, accelerations, applied_forces, kane, kinematics, qdot};
 use crate::equations::Dynamics;
 use crate::error::Error;
 use crate::kinematics::{Kinematics, check_finite};
@@ -65,8 +66,16 @@ impl Model {
     /// generalized accelerations du/dt into `udot` (length [`nu`](Self::nu)).
     /// This is the allocation-free hot path.
     ///
-    /// Errors: those of [`Model::kinematics`], a force element's error, and
-    /// [`Error::MassMatrixNotPositiveDefinite`] naming the speed.
+    /// It runs the method of [`Model::forward_dynamics`]: the mass matrix and
+    /// its Cholesky factorization for small models, the O(n) articulated-body
+    /// recursion for large ones (or the one the user set); both give the same
+    /// du/dt to round-off.
+    ///
+    /// Errors: those of [`Model::kinematics`], a force element's error,
+    /// [`Error::MassMatrixNotPositiveDefinite`] naming the speed (a speed
+    /// without inertia of its own, on either method), and
+    /// [`Error::WorkspaceTooLarge`] if the workspace's buffers could not be
+    /// allocated.
     pub fn udot(
         &self,
         ws: &mut Workspace,
@@ -78,6 +87,19 @@ impl Model {
         check_len("du/dt", self.nu, udot.len())?;
         ws.check(self)?;
         kinematics::forward_pass(self, &mut ws.kin, t, q, u)?;
+        if self.forward_dynamics() == ForwardDynamics::ArticulatedBody {
+            applied_forces::accumulate(self, &ws.kin, &mut ws.dynamics)?;
+            let d = &ws.dynamics;
+            return aba::articulated_body_pass(
+                self,
+                &ws.kin,
+                &d.external,
+                &d.joint_forces,
+                &mut ws.articulated,
+                udot,
+            );
+        }
+        ws.ensure_mass_matrix(self.nu)?;
         kane::dynamics_pass(self, &ws.kin, &mut ws.dynamics)?;
         udot.copy_from_slice(&ws.dynamics.udot);
         Ok(())
@@ -102,6 +124,10 @@ impl Model {
 
     /// The mass matrix `M(q, t)` (nu x nu, symmetric positive definite) alone,
     /// without forces or the solve. Prescribed rates do not enter M.
+    ///
+    /// On a model whose du/dt runs the articulated-body path, the first call
+    /// allocates the nu x nu buffers ([`Error::WorkspaceTooLarge`] if that
+    /// fails).
     pub fn mass_matrix<'a>(
         &self,
         ws: &'a mut Workspace,
@@ -109,6 +135,7 @@ impl Model {
         q: &[f64],
     ) -> Result<&'a DMatrix<f64>, Error> {
         ws.check(self)?;
+        ws.ensure_mass_matrix(self.nu)?;
         // Speeds do not enter M: evaluate the kinematics at u = 0 (the du/dt
         // buffer serves as the zero vector).
         ws.dynamics.udot.iter_mut().for_each(|x| *x = 0.0);
@@ -121,6 +148,11 @@ impl Model {
     /// Evaluates the equations of motion at `(t, q, u)` and returns a view of
     /// every intermediate result: the kinematics, the mass matrix, the
     /// generalized active and inertia forces, du/dt and the body accelerations.
+    ///
+    /// This view always runs the mass-matrix path (whatever
+    /// [`Model::forward_dynamics`] says), since it reports M: on a model whose
+    /// du/dt runs the articulated-body path, the first call allocates the
+    /// nu x nu buffers ([`Error::WorkspaceTooLarge`] if that fails).
     pub fn dynamics<'a>(
         &'a self,
         ws: &'a mut Workspace,
@@ -129,6 +161,7 @@ impl Model {
         u: &[f64],
     ) -> Result<Dynamics<'a>, Error> {
         ws.check(self)?;
+        ws.ensure_mass_matrix(self.nu)?;
         kinematics::forward_pass(self, &mut ws.kin, t, q, u)?;
         kane::dynamics_pass(self, &ws.kin, &mut ws.dynamics)?;
         kane::symmetrize(&mut ws.dynamics.mass_matrix);

@@ -67,12 +67,35 @@ pub struct Model {
     /// Identifies the model for its workspaces (clones share it: they are the
     /// same system).
     pub(crate) id: u64,
+    /// The method set by the user (see [`ForwardDynamics`](crate::ForwardDynamics)).
+    pub(crate) forward_dynamics: crate::ForwardDynamics,
+    /// For each speed, its parent speed λ(r) < r in the tree of speeds (the
+    /// previous speed of its joint, else the last speed of the nearest
+    /// ancestor joint with speeds): the sparsity of the mass matrix.
+    pub(crate) speed_parent: Vec<Option<usize>>,
+    /// Whether the mass-matrix path factors M by the tree-sparse `LᵀDL`
+    /// rather than the dense Cholesky (see `ModelBuilder::build`).
+    pub(crate) sparse_factor: bool,
 }
 
 /// Source of [`Model`] ids.
 static NEXT_MODEL_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
 
 impl Model {
+    /// The model with `method` as its way of solving for du/dt. It is the
+    /// same system: workspaces of `self` stay valid for it.
+    pub fn with_forward_dynamics(mut self, method: crate::ForwardDynamics) -> Model {
+        self.forward_dynamics = method;
+        self
+    }
+
+    /// The method [`Model::udot`] runs: the one set, or for
+    /// [`ForwardDynamics::Auto`](crate::ForwardDynamics::Auto) the choice by
+    /// size. Never `Auto`.
+    pub fn forward_dynamics(&self) -> crate::ForwardDynamics {
+        self.forward_dynamics.resolve(self.nu)
+    }
+
     /// Number of bodies.
     pub fn num_bodies(&self) -> usize {
         self.bodies.len()
@@ -246,6 +269,31 @@ impl Model {
     }
 }
 
+fn body_key(name: &str) -> String {
+    format!("body/{name}")
+}
+
+fn joint_key(name: &str) -> String {
+    format!("joint/{name}")
+}
+
+/// The tree-sparse `LᵀDL` takes `Σ_r d_r²/2` multiply-adds for speed depths
+/// `d_r` (the length of r's chain of λ), the dense Cholesky `nu³/6`; the
+/// sparse kernel's index chasing costs about twice the dense kernel's
+/// contiguous loops per operation, so it is used when it saves at least half
+/// (measured on `benches/scaling.rs`: on a chain, where both do the same
+/// work, the dense kernel is faster).
+fn use_sparse_factor(speed_parent: &[Option<usize>]) -> bool {
+    let mut depth = vec![0usize; speed_parent.len()];
+    let mut sparse = 0.0;
+    for (r, p) in speed_parent.iter().enumerate() {
+        depth[r] = p.map_or(1, |p| depth[p] + 1);
+        sparse += (depth[r] * depth[r]) as f64 / 2.0;
+    }
+    let n = speed_parent.len() as f64;
+    sparse <= 0.5 * n * n * n / 6.0
+}
+
 pub(crate) fn check_len(what: &'static str, expected: usize, found: usize) -> Result<(), Error> {
     if expected == found {
         Ok(())
@@ -279,6 +327,9 @@ pub struct ModelBuilder {
     forces: Vec<Arc<dyn ForceElement>>,
     nq: usize,
     nu: usize,
+    forward_dynamics: crate::ForwardDynamics,
+    /// Body and joint names so far: duplicates found in O(1).
+    names: std::collections::HashSet<String>,
 }
 
 impl ModelBuilder {
@@ -309,12 +360,13 @@ impl ModelBuilder {
                 });
             }
         };
-        if self.bodies.iter().any(|b| b.name() == body.name()) {
+        // Bodies and joints have separate name spaces.
+        if self.names.contains(&body_key(body.name())) {
             return Err(Error::DuplicateName {
                 name: body.name().to_owned(),
             });
         }
-        if self.joints.iter().any(|j| j.joint.name == joint.name) {
+        if self.names.contains(&joint_key(&joint.name)) {
             return Err(Error::DuplicateName { name: joint.name });
         }
         let axis = match joint.kind {
@@ -398,9 +450,18 @@ impl ModelBuilder {
         };
         self.nq += nq;
         self.nu += nu;
+        self.names.insert(body_key(body.name()));
+        self.names.insert(joint_key(&data.joint.name));
         self.bodies.push(body);
         self.joints.push(data);
         Ok(BodyId(self.bodies.len() - 1))
+    }
+
+    /// Sets how [`Model::udot`] solves for du/dt (default
+    /// [`ForwardDynamics::Auto`](crate::ForwardDynamics::Auto)).
+    pub fn forward_dynamics(&mut self, method: crate::ForwardDynamics) -> &mut ModelBuilder {
+        self.forward_dynamics = method;
+        self
     }
 
     /// Adds a force element (gravity, a spring, a user's own).
@@ -417,7 +478,23 @@ impl ModelBuilder {
         let mut speed_body = Vec::with_capacity(self.nu);
         let mut speed_names = Vec::with_capacity(self.nu);
         let mut quaternion_offsets = Vec::new();
+        let mut speed_parent = Vec::with_capacity(self.nu);
+        // The last speed on the path from each body to the ground.
+        let mut last_speed: Vec<Option<usize>> = Vec::with_capacity(self.joints.len());
         for (k, j) in self.joints.iter().enumerate() {
+            let above = j.parent.and_then(|p| last_speed[p]);
+            speed_parent.extend((0..j.nu).map(|i| {
+                if i == 0 {
+                    above
+                } else {
+                    Some(j.u_offset + i - 1)
+                }
+            }));
+            last_speed.push(if j.nu > 0 {
+                Some(j.u_offset + j.nu - 1)
+            } else {
+                above
+            });
             for label in j.joint.speed_labels() {
                 speed_body.push(k);
                 speed_names.push(format!("{}/{}", j.joint.name, label));
@@ -440,6 +517,9 @@ impl ModelBuilder {
             speed_names,
             quaternion_offsets,
             id: NEXT_MODEL_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+            forward_dynamics: self.forward_dynamics,
+            sparse_factor: use_sparse_factor(&speed_parent),
+            speed_parent,
         })
     }
 }

@@ -1,0 +1,53 @@
+//! The choice between the two ways of solving for du/dt.
+//!
+//! - [`ForwardDynamics::MassMatrix`]: Kane's equations as `M du/dt = F − C`,
+//!   the mass matrix by composite inertias (O(n d) for n bodies at depth d)
+//!   and a Cholesky factorization (a fixed-size kernel up to 12 speeds, the
+//!   tree-sparse `LᵀDL` above, O(n d²)). Memory O(nu²).
+//! - [`ForwardDynamics::ArticulatedBody`]: the articulated-body recursion,
+//!   O(n) in time and memory, no mass matrix formed.
+//!
+//! Both give the same du/dt to round-off. [`ForwardDynamics::Auto`] (the
+//! default) picks the mass matrix up to [`AUTO_MASS_MATRIX_MAX_NU`] speeds
+//! and the articulated body above: the crossover measured on the
+//! `benches/scaling.rs` chains and tree (see `benches/README.md`).
+
+/// How [`Model::udot`](crate::Model::udot) solves for du/dt. Set it with
+/// [`ModelBuilder::forward_dynamics`](crate::ModelBuilder::forward_dynamics)
+/// or [`Model::with_forward_dynamics`](crate::Model::with_forward_dynamics).
+///
+/// The mass matrix, the generalized forces and the partial velocity tables
+/// stay available whatever the choice, through
+/// [`Model::dynamics`](crate::Model::dynamics),
+/// [`Model::mass_matrix`](crate::Model::mass_matrix) and
+/// [`Model::kinematics`](crate::Model::kinematics).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[non_exhaustive]
+pub enum ForwardDynamics {
+    /// The faster of the two for the model's size (the default): the mass
+    /// matrix up to [`AUTO_MASS_MATRIX_MAX_NU`] speeds, the articulated body
+    /// above.
+    #[default]
+    Auto,
+    /// The mass matrix and its Cholesky factorization.
+    MassMatrix,
+    /// The articulated-body recursion (Featherstone), O(n).
+    #[doc(alias = "aba")]
+    ArticulatedBody,
+}
+
+/// The largest number of generalized speeds for which
+/// [`ForwardDynamics::Auto`] uses the mass matrix.
+pub const AUTO_MASS_MATRIX_MAX_NU: usize = 12;
+
+impl ForwardDynamics {
+    /// The method that runs for a model with `nu` speeds: `self`, or for
+    /// `Auto` the choice by size. Never returns `Auto`.
+    pub fn resolve(self, nu: usize) -> ForwardDynamics {
+        match self {
+            ForwardDynamics::Auto if nu <= AUTO_MASS_MATRIX_MAX_NU => ForwardDynamics::MassMatrix,
+            ForwardDynamics::Auto => ForwardDynamics::ArticulatedBody,
+            other => other,
+        }
+    }
+}
