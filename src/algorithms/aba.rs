@@ -24,6 +24,7 @@ use crate::error::Error;
 use crate::math::PIVOT_RTOL;
 use crate::math::articulated_inertia::ArticulatedInertia;
 use crate::math::spatial::{Force, Inertia, Motion};
+use crate::model::JointData;
 use crate::workspace::KinematicsBuffers;
 
 /// Buffers of the articulated-body pass, O(n) in size.
@@ -33,10 +34,10 @@ pub(crate) struct ArticulatedBuffers {
     pub inertia: Vec<ArticulatedInertia>,
     /// Articulated bias force `p^A` of each body's subtree.
     pub bias: Vec<Force>,
-    /// The body's own inertia plus its children's articulated inertias
-    /// before they shed their joint freedoms: the size of the terms that
-    /// cancel in each pivot of `D`, its scale for the pivot test.
-    pub magnitude: Vec<ArticulatedInertia>,
+    /// Per speed: the size of the terms that cancel in its pivot of `D`
+    /// (`S_r · I^A S_r` plus the parts `(S_r · U_c)² / D_c` its child joints
+    /// removed from it), the scale of the pivot test.
+    pub pivot_scale: Vec<f64>,
     /// Per speed: the column of `W = U L⁻ᵀ` (`D = L Lᵀ`); for a 1-DOF joint `U`.
     pub w: Vec<Force>,
     /// Per speed: `L⁻¹ y`; for a 1-DOF joint `y`.
@@ -52,9 +53,9 @@ impl ArticulatedBuffers {
     /// available.
     pub fn try_new(nb: usize, nu: usize) -> Option<ArticulatedBuffers> {
         Some(ArticulatedBuffers {
-            inertia: try_filled(nb, ArticulatedInertia::from_rigid(&Inertia::ZERO))?,
+            inertia: try_filled(nb, ArticulatedInertia::default())?,
             bias: try_filled(nb, Force::ZERO)?,
-            magnitude: try_filled(nb, ArticulatedInertia::from_rigid(&Inertia::ZERO))?,
+            pivot_scale: try_filled(nu, 0.0)?,
             w: try_filled(nu, Force::ZERO)?,
             y: try_filled(nu, 0.0)?,
             factor: try_filled(nu, [0.0; 6])?,
@@ -82,60 +83,87 @@ pub(crate) fn articulated_body_pass(
     ab: &mut ArticulatedBuffers,
     udot: &mut [f64],
 ) -> Result<(), Error> {
-    let nb = model.bodies.len();
-    debug_assert!(external.len() == nb && joint_forces.len() == model.nu);
-    if ab.inertia.len() != nb || ab.w.len() != model.nu {
+    let (nb, nu) = (model.bodies.len(), model.nu);
+    if ab.inertia.len() != nb || ab.w.len() != nu {
         // Workspace::new could not allocate them.
         return Err(Error::WorkspaceTooLarge {
             what: "articulated-body buffers",
             elements: nb.saturating_mul(36),
         });
     }
+    // Equal lengths up front let the compiler drop most bounds checks below.
+    let joints = &model.joints[..nb];
+    let s_all = &kin.partial_twist[..nu];
+    let (external, joint_forces, udot) = (&external[..nb], &joint_forces[..nu], &mut udot[..nu]);
+    let (inertia, bias, accel) = (
+        &mut ab.inertia[..nb],
+        &mut ab.bias[..nb],
+        &mut ab.acceleration[..nb],
+    );
+    let (pivot_scale, w_all, y_all, factor) = (
+        &mut ab.pivot_scale[..nu],
+        &mut ab.w[..nu],
+        &mut ab.y[..nu],
+        &mut ab.factor[..nu],
+    );
+    let (bodies, com, inertia_world, twist) = (
+        &model.bodies[..nb],
+        &kin.com[..nb],
+        &kin.inertia_world[..nb],
+        &kin.twist[..nb],
+    );
     for k in 0..nb {
-        let inertia =
-            Inertia::from_body(model.bodies[k].mass(), &kin.com[k], &kin.inertia_world[k]);
-        let tw = &kin.twist[k];
-        ab.inertia[k] = ArticulatedInertia::from_rigid(&inertia);
-        ab.magnitude[k] = ab.inertia[k];
-        ab.bias[k] = tw.cross_force(&inertia.mul(tw)) - external[k];
+        let rigid = Inertia::from_body(bodies[k].mass(), &com[k], &inertia_world[k]);
+        inertia[k] = ArticulatedInertia::from_rigid(&rigid);
+        bias[k] = twist[k].cross_force(&rigid.mul(&twist[k])) - external[k];
     }
+    pivot_scale.iter_mut().for_each(|x| *x = 0.0);
     for k in (0..nb).rev() {
-        let j = &model.joints[k];
-        let c = velocity_product(model, kin, k);
-        let mut ia = ab.inertia[k];
-        let mut pa = ab.bias[k];
+        let j = &joints[k];
+        let c = velocity_product(joints, kin, k);
+        let mut ia = inertia[k];
+        let mut pa = bias[k];
         let uo = j.u_offset;
         match j.nu {
             0 => pa += ia.mul(&c),
             1 => {
-                let s = &kin.partial_twist[uo];
+                let s = &s_all[uo];
                 let u = ia.mul(s);
                 let d = s.dot(&u);
-                check_pivot(model, uo, d, s.dot(&ab.magnitude[k].mul(s)))?;
+                check_pivot(model, uo, d, d + pivot_scale[uo])?;
                 let d_inv = 1.0 / d;
                 let y = joint_forces[uo] - s.dot(&pa);
                 ia.sub_outer(&u, d_inv);
                 pa += ia.mul(&c);
                 pa += scaled(&u, y * d_inv);
-                ab.w[uo] = u;
-                ab.y[uo] = y;
-                ab.factor[uo][0] = d_inv;
+                // What this joint removed from its parent joint's pivots.
+                if let Some(last) = model.speed_parent[uo] {
+                    let a = &joints[model.speed_body[last]];
+                    for r in a.u_offset..=last {
+                        let x = s_all[r].dot(&u);
+                        pivot_scale[r] += x * x * d_inv;
+                    }
+                }
+                w_all[uo] = u;
+                y_all[uo] = y;
+                factor[uo][0] = d_inv;
             }
             n => {
                 let (mut l, mut w) = ([[0.0f64; 6]; 6], [Force::ZERO; 6]);
-                let s = &kin.partial_twist[uo..uo + n];
+                let s = &s_all[uo..uo + n];
                 for i in 0..n {
                     w[i] = ia.mul(&s[i]);
                 }
                 // D = Sᵀ U = L Lᵀ, row by row.
                 for i in 0..n {
                     for jj in 0..=i {
-                        let mut x = s[i].dot(&w[jj]);
+                        let d_ij = s[i].dot(&w[jj]);
+                        let mut x = d_ij;
                         for m in 0..jj {
                             x -= l[i][m] * l[jj][m];
                         }
                         if i == jj {
-                            check_pivot(model, uo + i, x, s[i].dot(&ab.magnitude[k].mul(&s[i])))?;
+                            check_pivot(model, uo + i, x, d_ij + pivot_scale[uo + i])?;
                             l[i][i] = x.sqrt();
                         } else {
                             l[i][jj] = x / l[jj][jj];
@@ -154,69 +182,75 @@ pub(crate) fn articulated_body_pass(
                     w[i] = scaled(&wi, 1.0 / l[i][i]);
                     y[i] = yi / l[i][i];
                 }
-                for i in 0..n {
-                    ia.sub_outer(&w[i], 1.0);
+                for wi in &w[..n] {
+                    ia.sub_outer(wi, 1.0);
                 }
                 pa += ia.mul(&c);
+                if let Some(last) = model.speed_parent[uo] {
+                    let a = &joints[model.speed_body[last]];
+                    for r in a.u_offset..=last {
+                        pivot_scale[r] += w[..n]
+                            .iter()
+                            .map(|wi| s_all[r].dot(wi).powi(2))
+                            .sum::<f64>();
+                    }
+                }
                 for i in 0..n {
                     pa += scaled(&w[i], y[i]);
-                    ab.w[uo + i] = w[i];
-                    ab.y[uo + i] = y[i];
-                    ab.factor[uo + i] = l[i];
+                    w_all[uo + i] = w[i];
+                    y_all[uo + i] = y[i];
+                    factor[uo + i] = l[i];
                 }
             }
         }
         if let Some(p) = j.parent {
-            ab.inertia[p] += ia;
-            ab.bias[p] += pa;
-            let own = ab.inertia[k];
-            ab.magnitude[p] += own;
+            inertia[p] += ia;
+            bias[p] += pa;
         }
     }
     for k in 0..nb {
-        let j = &model.joints[k];
-        let mut a = velocity_product(model, kin, k);
+        let j = &joints[k];
+        let mut a = velocity_product(joints, kin, k);
         if let Some(p) = j.parent {
-            a += ab.acceleration[p];
+            a += accel[p];
         }
         let uo = j.u_offset;
         match j.nu {
             0 => {}
             1 => {
-                let r = uo;
-                let x = (ab.y[r] - a.dot(&ab.w[r])) * ab.factor[r][0];
-                udot[r] = x;
-                a += kin.partial_twist[r].scaled(x);
+                let x = (y_all[uo] - a.dot(&w_all[uo])) * factor[uo][0];
+                udot[uo] = x;
+                a += s_all[uo].scaled(x);
             }
             n => {
                 let mut z = [0.0f64; 6];
                 for i in 0..n {
-                    z[i] = ab.y[uo + i] - a.dot(&ab.w[uo + i]);
+                    z[i] = y_all[uo + i] - a.dot(&w_all[uo + i]);
                 }
                 // du/dt = L⁻ᵀ z.
                 for i in (0..n).rev() {
                     let mut x = z[i];
                     for m in i + 1..n {
-                        x -= ab.factor[uo + m][i] * z[m];
+                        x -= factor[uo + m][i] * z[m];
                     }
-                    z[i] = x / ab.factor[uo + i][i];
+                    z[i] = x / factor[uo + i][i];
                 }
                 for i in 0..n {
                     udot[uo + i] = z[i];
-                    a += kin.partial_twist[uo + i].scaled(z[i]);
+                    a += s_all[uo + i].scaled(z[i]);
                 }
             }
         }
-        ab.acceleration[k] = a;
+        accel[k] = a;
     }
     Ok(())
 }
 
 /// The joint's velocity-product acceleration `c_k = a0_k − a0_parent`.
 #[inline(always)]
-fn velocity_product(model: &Model, kin: &KinematicsBuffers, k: usize) -> Motion {
+fn velocity_product(joints: &[JointData], kin: &KinematicsBuffers, k: usize) -> Motion {
     let a0 = kin.bias_acceleration[k];
-    match model.joints[k].parent {
+    match joints[k].parent {
         Some(p) => {
             let ap = &kin.bias_acceleration[p];
             Motion {
@@ -236,9 +270,12 @@ fn scaled(f: &Force, s: f64) -> Force {
     }
 }
 
+/// A pivot that is NaN or not above `PIVOT_RTOL` times the size of the
+/// terms that cancel in it is round-off: the speed is numerically dependent
+/// on the others (the same rule as the mass-matrix path's Cholesky).
 #[inline(always)]
-fn check_pivot(model: &Model, r: usize, pivot: f64, diagonal: f64) -> Result<(), Error> {
-    if pivot.is_nan() || pivot <= PIVOT_RTOL * diagonal.abs() {
+fn check_pivot(model: &Model, r: usize, pivot: f64, scale: f64) -> Result<(), Error> {
+    if pivot.is_nan() || pivot <= PIVOT_RTOL * scale.abs() {
         return Err(Error::MassMatrixNotPositiveDefinite {
             index: r,
             speed: model.speed_names[r].clone(),

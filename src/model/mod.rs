@@ -281,8 +281,10 @@ fn joint_key(name: &str) -> String {
 /// `d_r` (the length of r's chain of λ), the dense Cholesky `nu³/6`; the
 /// sparse kernel's index chasing costs about twice the dense kernel's
 /// contiguous loops per operation, so it is used when it saves at least half
-/// (measured on `benches/scaling.rs`: on a chain, where both do the same
-/// work, the dense kernel is faster).
+/// the operations. Measured (callgrind instructions per du/dt of the
+/// `floating_tree` models, each kernel forced): 4x6 tree 82 k sparse against
+/// 92 k dense (chosen: sparse); 2x8 tree 62 k against 56 k, chain of 16
+/// links 85 k against 60 k, of 64 links 1.37 M against 0.58 M (dense).
 fn use_sparse_factor(speed_parent: &[Option<usize>]) -> bool {
     let mut depth = vec![0usize; speed_parent.len()];
     let mut sparse = 0.0;
