@@ -2,7 +2,8 @@
 //! `kane::models::floating_tree` (a free base carrying a chain of N links,
 //! N = 1 ... 1024, and a base with 4 limbs of 6 links), on the automatic
 //! path and on each of the two paths (for the crossover, up to N = 64). The
-//! same models are timed in Pinocchio by `scripts/pinocchio/chains_aba.cpp`.
+//! same models are timed in Pinocchio by `scripts/pinocchio/chains_aba.cpp`;
+//! `scaling/long_chain` times one du/dt of chains of 2,000 and 100,000 links.
 
 use std::hint::black_box;
 
@@ -56,5 +57,16 @@ fn scaling(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, scaling);
+/// One du/dt of very long chains (the articulated-body path; the mass matrix
+/// of the 100,000-link chain would not fit in memory).
+fn long_chains(c: &mut Criterion) {
+    let mut group = c.benchmark_group("scaling/long_chain");
+    group.sample_size(10);
+    for n in [2_000usize, 100_000] {
+        bench_udot(&mut group, &n.to_string(), &floating_tree(1, n).unwrap());
+    }
+    group.finish();
+}
+
+criterion_group!(benches, scaling, long_chains);
 criterion_main!(benches);

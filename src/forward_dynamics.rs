@@ -8,9 +8,15 @@
 //!   O(n) in time and memory, no mass matrix formed.
 //!
 //! Both give the same du/dt to round-off. [`ForwardDynamics::Auto`] (the
-//! default) picks the mass matrix up to [`AUTO_MASS_MATRIX_MAX_NU`] speeds
-//! and the articulated body above: the crossover measured on the
-//! `benches/scaling.rs` chains and tree (see `benches/README.md`).
+//! default) picks the mass matrix up to [`AUTO_MASS_MATRIX_MAX_NU`] = 8
+//! speeds and the articulated body above. The crossover, measured on the
+//! free-floating chains and trees of
+//! [`floating_tree`](crate::models::floating_tree::floating_tree): the two
+//! paths cost the same within 3 % at 8 to 10 speeds (a free base with 2 to 4
+//! links: callgrind instructions per du/dt 8.4 k / 8.9 k at 8 speeds, 10.4 k
+//! / 10.5 k at 9, 12.9 k / 12.1 k at 10, mass matrix / articulated body;
+//! interleaved timings agree); at 14 speeds the articulated body takes 0.63
+//! of the time, at 22 about half (see `benches/README.md`).
 
 /// How [`Model::udot`](crate::Model::udot) solves for du/dt. Set it with
 /// [`ModelBuilder::forward_dynamics`](crate::ModelBuilder::forward_dynamics)
@@ -38,7 +44,7 @@ pub enum ForwardDynamics {
 
 /// The largest number of generalized speeds for which
 /// [`ForwardDynamics::Auto`] uses the mass matrix.
-pub const AUTO_MASS_MATRIX_MAX_NU: usize = 12;
+pub const AUTO_MASS_MATRIX_MAX_NU: usize = 8;
 
 impl ForwardDynamics {
     /// The method that runs for a model with `nu` speeds: `self`, or for
