@@ -146,11 +146,17 @@ impl Workspace {
     /// Allocates the dense mass matrix and factor buffers (nu x nu) if they
     /// are not yet: done by [`Workspace::new`] for models whose du/dt uses the
     /// mass matrix, and on the first request of the mass matrix otherwise.
+    #[inline]
     pub(crate) fn ensure_mass_matrix(&mut self, nu: usize) -> Result<(), Error> {
-        let d = &mut self.dynamics;
-        if d.mass_matrix.nrows() == nu && d.factor.nrows() == nu {
+        if self.dynamics.mass_matrix.nrows() == nu && self.dynamics.factor.nrows() == nu {
             return Ok(());
         }
+        self.allocate_mass_matrix(nu)
+    }
+
+    #[cold]
+    fn allocate_mass_matrix(&mut self, nu: usize) -> Result<(), Error> {
+        let d = &mut self.dynamics;
         let too_large = Error::WorkspaceTooLarge {
             what: "mass matrix",
             elements: nu.saturating_mul(nu),

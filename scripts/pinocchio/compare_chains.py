@@ -1,96 +1,90 @@
 #!/usr/bin/env python3
 """Same-machine, interleaved comparison of kane and Pinocchio on the issue-11
 scaling models (a free base carrying a chain of N links, N = 1 ... 64, and
-the 4x6 tree): rounds of (Pinocchio header-only -march=native, Pinocchio
-linked, kane `cargo bench --bench scaling`), then per-round ratios of the
-kane median to Pinocchio's best (the faster of ABA and CRBA + Cholesky, in
-either build), and the fitted growth exponent of kane's cost.
+the 4x6 tree).
 
-Usage (from the crate root, after scripts/pinocchio/build_chains.sh):
-    python3 scripts/pinocchio/compare_chains.py [ROUNDS] [PIN_DIR]
-Prints the raw outputs and the tables (Markdown) to stdout.
+Each round runs, back to back, Pinocchio header-only -march=native,
+Pinocchio linked (scripts/pinocchio/chains_aba.cpp, both variants: ABA and
+CRBA + Cholesky) and kane's `floating_tree_loop` example on every model,
+each with REPS repetitions of BUDGET seconds; a round takes a few seconds,
+so the load of a shared machine is about the same for all of it.
+Pinocchio's best on a model is the variant (ABA or CRBA + Cholesky, native
+or linked build) with the lowest median over the rounds; the ratio of a
+round is kane's time over that variant's time in the same round. The table
+gives the medians of the times and the median and range of the ratios.
+
+Usage (from the crate root, after scripts/pinocchio/build_chains.sh and
+`cargo build --release --example floating_tree_loop`):
+    python3 scripts/pinocchio/compare_chains.py [ROUNDS] [BUDGET] [REPS] [PIN_DIR]
 """
-import json, math, os, re, statistics, subprocess, sys
+import re, statistics, subprocess, sys
 
-rounds = int(sys.argv[1]) if len(sys.argv) > 1 else 2
-pin_dir = sys.argv[2] if len(sys.argv) > 2 else "/tmp"
-BINS = [("native", f"{pin_dir}/pin_chains_header_native"), ("linked", f"{pin_dir}/pin_chains_linked")]
-BENCH = ["cargo", "bench", "--bench", "scaling", "--", "--warm-up-time", "1", "--measurement-time", "3"]
+rounds = int(sys.argv[1]) if len(sys.argv) > 1 else 9
+budget = sys.argv[2] if len(sys.argv) > 2 else "0.02"
+reps = sys.argv[3] if len(sys.argv) > 3 else "5"
+pin_dir = sys.argv[4] if len(sys.argv) > 4 else "/tmp"
+PIN = {"native": f"{pin_dir}/pin_chains_header_native", "linked": f"{pin_dir}/pin_chains_linked"}
+KANE = "target/release/examples/floating_tree_loop"
+MODELS = [f"chain/{n}" for n in (1, 2, 4, 8, 16, 32, 64)] + ["tree/4x6"]
 
 
-def sh(cmd):
-    print("#####", " ".join(cmd), flush=True)
-    out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
-    return out
+def run(cmd):
+    return subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
+
+
+def uptime():
+    return run(["uptime"]).strip()
 
 
 def pinocchio(path):
-    out = sh([path, "0.1", "7"])
-    print(out, flush=True)
     rows = {}
-    for line in out.splitlines():
-        m = re.match(r"(chain/\d+|tree/4x6)\s+\d+\s+([\d.]+) ns\s+([\d.]+) ns\s+([\d.]+) ns\s+([\d.]+) ns", line)
+    for line in run([path, budget, reps]).splitlines():
+        m = re.match(r"(\S+)\s+\d+\s+([\d.]+) ns\s+([\d.]+) ns\s+([\d.]+) ns\s+([\d.]+) ns", line)
         if m:
-            rows[m.group(1)] = {"aba": float(m.group(3)), "crba": float(m.group(5))}
+            rows[m.group(1)] = {"aba": float(m.group(3)), "crba+chol": float(m.group(5))}
     return rows
 
 
-def kane():
-    sh(BENCH)
+def kane(method):
     rows = {}
-    for group in ["udot", "mass_matrix", "articulated_body"]:
-        base = f"target/criterion/scaling_{group}"
-        if not os.path.isdir(base):
-            continue
-        for ident in os.listdir(base):
-            est = f"{base}/{ident}/new/estimates.json"
-            if os.path.exists(est):
-                rows[(group, ident)] = json.load(open(est))["median"]["point_estimate"]
-    for k in sorted(rows):
-        print(f"kane scaling/{k[0]}/{k[1]}: {rows[k]:.1f} ns")
+    for line in run([KANE, budget, reps, method]).splitlines():
+        f = line.split()
+        if f and f[0] in MODELS:
+            rows[f[0]] = float(f[4])
     return rows
 
 
-print("##### uptime:", subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip())
+print("uptime before:", uptime())
 results = []
 for r in range(rounds):
-    pin = {name: pinocchio(path) for name, path in BINS}
-    results.append((pin, kane()))
-    print("##### uptime:", subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip())
+    pin = {b: pinocchio(p) for b, p in PIN.items()}
+    kn = {m: kane(m) for m in ("auto", "mass_matrix", "articulated_body")}
+    results.append((pin, kn))
+    print(f"round {r + 1}: {uptime()}", flush=True)
+print("uptime after:", uptime())
 
-models = [f"chain/{n}" for n in (1, 2, 4, 8, 16, 32, 64)] + ["tree/4x6"]
-print("\n| N | kane ns | Pinocchio best ns (which) | ratio |")
+print("\n| N | kane ns | Pinocchio best ns (variant) | kane / Pinocchio |")
 print("|---|---:|---:|---:|")
-for m in models:
-    ident = m.split("/")[1] if m.startswith("chain") else "tree4x6"
-    ks, ps, ratios, which = [], [], [], []
-    for pin, kn in results:
-        k = kn[("udot", ident)]
-        best = min((pin[b][m][a], f"{a} {b}") for b in pin for a in ("aba", "crba"))
-        ks.append(k); ps.append(best[0]); which.append(best[1]); ratios.append(k / best[0])
+for m in MODELS:
+    variants = [(b, a) for b in PIN for a in ("aba", "crba+chol")]
+    b, a = min(variants, key=lambda v: statistics.median(p[v[0]][m][v[1]] for p, _ in results))
+    common = f"{a} {b}"
+    ks = [kn["auto"][m] for _, kn in results]
+    ps = [p[b][m][a] for p, _ in results]
+    ratios = [k / x for k, x in zip(ks, ps)]
     label = m.split("/")[1] if m.startswith("chain") else "4x6 tree"
-    print(f"| {label} | {statistics.median(ks):.0f} | {statistics.median(ps):.0f} ({', '.join(sorted(set(which)))}) | "
+    print(f"| {label} | {statistics.median(ks):.0f} | {statistics.median(ps):.0f} ({common}) | "
           f"{statistics.median(ratios):.2f} ({min(ratios):.2f}-{max(ratios):.2f}) |")
 
+print("\nPinocchio medians per variant (median over rounds), ns:")
+for m in MODELS:
+    cells = [f"{a} {b} {statistics.median(p[b][m][a] for p, _ in results):.0f}"
+             for b in PIN for a in ("aba", "crba+chol")]
+    print(f"  {m}: " + ", ".join(cells))
 
-def slope(ns, ts):
-    xs, ys = [math.log(n) for n in ns], [math.log(t) for t in ts]
-    mx, my = statistics.mean(xs), statistics.mean(ys)
-    return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
-
-
-long = [n for n in (64, 128, 256, 512, 1024)]
-mid = [8, 16, 32, 64]
-for label, ns in [("N = 64 ... 1024", long), ("N = 8 ... 64", mid)]:
-    ex = [slope(ns, [kn[("udot", str(n))] for n in ns]) for _, kn in results if all(("udot", str(n)) in kn for n in ns)]
-    print(f"kane exponent {label}: " + ", ".join(f"{e:.3f}" for e in ex))
-for label, ns in [("N = 8 ... 64", mid)]:
-    for b in ("native", "linked"):
-        ex = [slope(ns, [pin[b][f"chain/{n}"]["aba"] for n in ns]) for pin, _ in results]
-        print(f"Pinocchio aba {b} exponent {label}: " + ", ".join(f"{e:.3f}" for e in ex))
-print("\ncrossover (kane, both paths, medians over rounds):")
-for m in models:
-    ident = m.split("/")[1] if m.startswith("chain") else "tree4x6"
-    mm = statistics.median(kn[("mass_matrix", ident)] for _, kn in results)
-    ab = statistics.median(kn[("articulated_body", ident)] for _, kn in results)
-    print(f"  {m}: mass matrix {mm:.0f} ns, articulated body {ab:.0f} ns, ratio {ab / mm:.2f}")
+print("\nkane, both paths forced (median over rounds; ratio per round, median):")
+for m in MODELS:
+    mm = statistics.median(kn["mass_matrix"][m] for _, kn in results)
+    ab = statistics.median(kn["articulated_body"][m] for _, kn in results)
+    rr = statistics.median(kn["articulated_body"][m] / kn["mass_matrix"][m] for _, kn in results)
+    print(f"  {m}: mass matrix {mm:.0f} ns, articulated body {ab:.0f} ns, articulated / mass matrix {rr:.2f}")

@@ -67,7 +67,8 @@ pub struct Model {
     /// Identifies the model for its workspaces (clones share it: they are the
     /// same system).
     pub(crate) id: u64,
-    /// The method set by the user (see [`ForwardDynamics`](crate::ForwardDynamics)).
+    /// The method du/dt runs: the user's, with `Auto` resolved by size once
+    /// (see [`ForwardDynamics`](crate::ForwardDynamics)).
     pub(crate) forward_dynamics: crate::ForwardDynamics,
     /// For each speed, its parent speed λ(r) < r in the tree of speeds (the
     /// previous speed of its joint, else the last speed of the nearest
@@ -85,7 +86,7 @@ impl Model {
     /// The model with `method` as its way of solving for du/dt. It is the
     /// same system: workspaces of `self` stay valid for it.
     pub fn with_forward_dynamics(mut self, method: crate::ForwardDynamics) -> Model {
-        self.forward_dynamics = method;
+        self.forward_dynamics = method.resolve(self.nu);
         self
     }
 
@@ -93,7 +94,7 @@ impl Model {
     /// [`ForwardDynamics::Auto`](crate::ForwardDynamics::Auto) the choice by
     /// size. Never `Auto`.
     pub fn forward_dynamics(&self) -> crate::ForwardDynamics {
-        self.forward_dynamics.resolve(self.nu)
+        self.forward_dynamics
     }
 
     /// Number of bodies.
@@ -519,7 +520,7 @@ impl ModelBuilder {
             speed_names,
             quaternion_offsets,
             id: NEXT_MODEL_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
-            forward_dynamics: self.forward_dynamics,
+            forward_dynamics: self.forward_dynamics.resolve(self.nu),
             sparse_factor: use_sparse_factor(&speed_parent),
             speed_parent,
         })
