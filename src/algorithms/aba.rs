@@ -158,10 +158,12 @@ pub(crate) fn articulated_body_pass(
                 for i in 0..n {
                     for jj in 0..=i {
                         let d_ij = s[i].dot(&w[jj]);
-                        let mut x = d_ij;
-                        for m in 0..jj {
-                            x -= l[i][m] * l[jj][m];
-                        }
+                        let x = d_ij
+                            - l[i][..jj]
+                                .iter()
+                                .zip(&l[jj][..jj])
+                                .map(|(a, b)| a * b)
+                                .sum::<f64>();
                         if i == jj {
                             check_pivot(model, uo + i, x, d_ij + pivot_scale[uo + i])?;
                             l[i][i] = x.sqrt();
