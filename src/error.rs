@@ -157,16 +157,6 @@ pub enum Error {
         /// The pivot found (<= 0 or NaN).
         pivot: f64,
     },
-    /// A buffer of the workspace cannot be allocated (the size overflows, or
-    /// the allocator refused): e.g. the mass matrix of a model with very many
-    /// speeds, requested on a path that does not need it.
-    #[error("cannot allocate the workspace's {what} ({elements} numbers)")]
-    WorkspaceTooLarge {
-        /// The buffer.
-        what: &'static str,
-        /// Number of f64 entries asked for.
-        elements: usize,
-    },
     /// A workspace was used with a model it was not created for.
     #[error(
         "the workspace was created for a different model ({ws_bodies} bodies, {ws_nu} speeds; this model has {bodies} bodies, {nu} speeds)"
@@ -178,6 +168,19 @@ pub enum Error {
         ws_nu: usize,
         /// Bodies of the model.
         bodies: usize,
+        /// Speeds of the model.
+        nu: usize,
+    },
+    /// A buffer of a [`Workspace`](crate::Workspace) cannot be allocated
+    /// (its size overflows, or the allocator refused it): typically the
+    /// dense nu x nu storage of the mass-matrix path on a model with very
+    /// many speeds.
+    #[error("cannot allocate the workspace's {what}: {bytes} bytes (the model has {nu} speeds)")]
+    WorkspaceTooLarge {
+        /// Which buffer.
+        what: &'static str,
+        /// Its size, bytes.
+        bytes: u128,
         /// Speeds of the model.
         nu: usize,
     },

@@ -25,10 +25,10 @@ use crate::math::PIVOT_RTOL;
 use crate::math::articulated_inertia::ArticulatedInertia;
 use crate::math::spatial::{Force, Inertia, Motion};
 use crate::model::JointData;
-use crate::workspace::KinematicsBuffers;
+use crate::workspace::{KinematicsBuffers, buffer};
 
 /// Buffers of the articulated-body pass, O(n) in size.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub(crate) struct ArticulatedBuffers {
     /// Articulated inertia `I^A` of each body's subtree.
     pub inertia: Vec<ArticulatedInertia>,
@@ -49,27 +49,24 @@ pub(crate) struct ArticulatedBuffers {
 }
 
 impl ArticulatedBuffers {
-    /// Buffers for `nb` bodies and `nu` speeds; `None` if the memory is not
-    /// available.
-    pub fn try_new(nb: usize, nu: usize) -> Option<ArticulatedBuffers> {
-        Some(ArticulatedBuffers {
-            inertia: try_filled(nb, ArticulatedInertia::default())?,
-            bias: try_filled(nb, Force::ZERO)?,
-            pivot_scale: try_filled(nu, 0.0)?,
-            w: try_filled(nu, Force::ZERO)?,
-            y: try_filled(nu, 0.0)?,
-            factor: try_filled(nu, [0.0; 6])?,
-            acceleration: try_filled(nb, Motion::ZERO)?,
+    /// Buffers for `nb` bodies and `nu` speeds, or
+    /// [`Error::WorkspaceTooLarge`] if the allocator refuses them.
+    pub fn try_new(nb: usize, nu: usize) -> Result<ArticulatedBuffers, Error> {
+        Ok(ArticulatedBuffers {
+            inertia: buffer(
+                "articulated inertias",
+                ArticulatedInertia::default(),
+                nb,
+                nu,
+            )?,
+            bias: buffer("articulated bias forces", Force::ZERO, nb, nu)?,
+            pivot_scale: buffer("pivot scales", 0.0, nu, nu)?,
+            w: buffer("articulated joint inertias", Force::ZERO, nu, nu)?,
+            y: buffer("articulated joint forces", 0.0, nu, nu)?,
+            factor: buffer("joint factors", [0.0; 6], nu, nu)?,
+            acceleration: buffer("articulated accelerations", Motion::ZERO, nb, nu)?,
         })
     }
-}
-
-/// `vec![x; n]` that reports an allocation failure instead of aborting.
-pub(crate) fn try_filled<T: Clone>(n: usize, x: T) -> Option<Vec<T>> {
-    let mut v = Vec::new();
-    v.try_reserve_exact(n).ok()?;
-    v.resize(n, x);
-    Some(v)
 }
 
 /// Runs the articulated-body recursion on the kinematics in `kin` with the
@@ -84,13 +81,6 @@ pub(crate) fn articulated_body_pass(
     udot: &mut [f64],
 ) -> Result<(), Error> {
     let (nb, nu) = (model.bodies.len(), model.nu);
-    if ab.inertia.len() != nb || ab.w.len() != nu {
-        // Workspace::new could not allocate them.
-        return Err(Error::WorkspaceTooLarge {
-            what: "articulated-body buffers",
-            elements: nb.saturating_mul(36),
-        });
-    }
     // Equal lengths up front let the compiler drop most bounds checks below.
     let joints = &model.joints[..nb];
     let s_all = &kin.partial_twist[..nu];

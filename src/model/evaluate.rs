@@ -5,7 +5,7 @@
 use nalgebra::DMatrix;
 
 use crate::ForwardDynamics;
-use crate::algorithms::{aba, accelerations, applied_forces, kane, kinematics, qdot};
+use crate::algorithms::{aba, accelerations, applied_forces, drive_forces, kane, kinematics, qdot};
 use crate::equations::Dynamics;
 use crate::error::Error;
 use crate::kinematics::{Kinematics, check_finite};
@@ -99,7 +99,7 @@ impl Model {
                 udot,
             );
         }
-        ws.ensure_mass_matrix(self.nu)?;
+        ws.ensure_dense(self)?;
         kane::dynamics_pass(self, &ws.kin, &mut ws.dynamics)?;
         udot.copy_from_slice(&ws.dynamics.udot);
         Ok(())
@@ -128,6 +128,7 @@ impl Model {
     /// On a model whose du/dt runs the articulated-body path, the first call
     /// allocates the nu x nu buffers ([`Error::WorkspaceTooLarge`] if that
     /// fails).
+    /// Other errors: as [`Model::udot`].
     pub fn mass_matrix<'a>(
         &self,
         ws: &'a mut Workspace,
@@ -135,7 +136,7 @@ impl Model {
         q: &[f64],
     ) -> Result<&'a DMatrix<f64>, Error> {
         ws.check(self)?;
-        ws.ensure_mass_matrix(self.nu)?;
+        ws.ensure_dense(self)?;
         // Speeds do not enter M: evaluate the kinematics at u = 0 (the du/dt
         // buffer serves as the zero vector).
         ws.dynamics.udot.iter_mut().for_each(|x| *x = 0.0);
@@ -153,6 +154,7 @@ impl Model {
     /// [`Model::forward_dynamics`] says), since it reports M: on a model whose
     /// du/dt runs the articulated-body path, the first call allocates the
     /// nu x nu buffers ([`Error::WorkspaceTooLarge`] if that fails).
+    /// Other errors: as [`Model::udot`].
     pub fn dynamics<'a>(
         &'a self,
         ws: &'a mut Workspace,
@@ -161,11 +163,12 @@ impl Model {
         u: &[f64],
     ) -> Result<Dynamics<'a>, Error> {
         ws.check(self)?;
-        ws.ensure_mass_matrix(self.nu)?;
+        ws.ensure_dense(self)?;
         kinematics::forward_pass(self, &mut ws.kin, t, q, u)?;
         kane::dynamics_pass(self, &ws.kin, &mut ws.dynamics)?;
         kane::symmetrize(&mut ws.dynamics.mass_matrix);
         accelerations::body_accelerations(self, &ws.kin, &mut ws.dynamics);
+        drive_forces::subtree_wrenches(self, &ws.kin, &mut ws.dynamics);
         Ok(Dynamics {
             kin: Kinematics {
                 model: self,

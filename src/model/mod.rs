@@ -8,7 +8,9 @@ pub mod body;
 mod evaluate;
 pub mod force;
 pub mod joint;
+pub(crate) mod topology;
 
+use std::collections::HashSet;
 use std::sync::Arc;
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
@@ -17,6 +19,7 @@ use crate::error::Error;
 pub use body::{Body, parallel_axis};
 pub use force::ForceElement;
 pub use joint::{BodyId, Drive, Joint, JointKind, Parent};
+use topology::Topology;
 
 /// A joint with everything the evaluation needs precomputed.
 #[derive(Debug, Clone)]
@@ -77,6 +80,8 @@ pub struct Model {
     /// Whether the mass-matrix path factors M by the tree-sparse `LᵀDL`
     /// rather than the dense Cholesky (see `ModelBuilder::build`).
     pub(crate) sparse_factor: bool,
+    /// Parent array, depth-first order, subtree ranges, prescribed joints.
+    pub(crate) topology: Topology,
 }
 
 /// Source of [`Model`] ids.
@@ -225,19 +230,24 @@ impl Model {
         Ok(())
     }
 
-    /// True if body `ancestor` is `body` or on its path to the ground.
+    /// The bodies of body `id`'s subtree: `id` first, then its descendants
+    /// depth first (children in the order they were added).
+    pub fn subtree(&self, id: BodyId) -> Result<impl Iterator<Item = BodyId> + '_, Error> {
+        let k = self.check_body(id)?;
+        let t = &self.topology;
+        Ok(t.dfs_order[t.subtree_range(k)].iter().map(|&b| BodyId(b)))
+    }
+
+    /// The number of prescribed joints (the length of
+    /// [`Dynamics::drive_forces`](crate::Dynamics::drive_forces)'s output).
+    pub fn num_prescribed(&self) -> usize {
+        self.topology.prescribed.len()
+    }
+
+    /// True if body `ancestor` is `body` or on its path to the ground. O(1).
+    #[inline]
     pub(crate) fn supports(&self, ancestor: usize, body: usize) -> bool {
-        let mut k = Some(body);
-        while let Some(i) = k {
-            if i == ancestor {
-                return true;
-            }
-            if i < ancestor {
-                return false; // parents have smaller indices
-            }
-            k = self.joints[i].parent;
-        }
-        false
+        self.topology.supports(ancestor, body)
     }
 
     pub(crate) fn joint_data(&self, id: BodyId) -> Result<&JointData, Error> {
@@ -268,14 +278,6 @@ impl Model {
             })
         }
     }
-}
-
-fn body_key(name: &str) -> String {
-    format!("body/{name}")
-}
-
-fn joint_key(name: &str) -> String {
-    format!("joint/{name}")
 }
 
 /// The tree-sparse `LᵀDL` takes `Σ_r d_r²/2` multiply-adds for speed depths
@@ -331,8 +333,9 @@ pub struct ModelBuilder {
     nq: usize,
     nu: usize,
     forward_dynamics: crate::ForwardDynamics,
-    /// Body and joint names so far: duplicates found in O(1).
-    names: std::collections::HashSet<String>,
+    /// Names taken so far, for O(1) duplicate checks.
+    body_names: HashSet<String>,
+    joint_names: HashSet<String>,
 }
 
 impl ModelBuilder {
@@ -363,13 +366,12 @@ impl ModelBuilder {
                 });
             }
         };
-        // Bodies and joints have separate name spaces.
-        if self.names.contains(&body_key(body.name())) {
+        if self.body_names.contains(body.name()) {
             return Err(Error::DuplicateName {
                 name: body.name().to_owned(),
             });
         }
-        if self.names.contains(&joint_key(&joint.name)) {
+        if self.joint_names.contains(&joint.name) {
             return Err(Error::DuplicateName { name: joint.name });
         }
         let axis = match joint.kind {
@@ -453,8 +455,10 @@ impl ModelBuilder {
         };
         self.nq += nq;
         self.nu += nu;
-        self.names.insert(body_key(body.name()));
-        self.names.insert(joint_key(&data.joint.name));
+        // Recorded only once every check has passed: a refused body leaves
+        // the builder as it was.
+        self.body_names.insert(body.name().to_owned());
+        self.joint_names.insert(data.joint.name.clone());
         self.bodies.push(body);
         self.joints.push(data);
         Ok(BodyId(self.bodies.len() - 1))
@@ -510,7 +514,12 @@ impl ModelBuilder {
                 }
             }
         }
+        let topology = Topology::new(
+            self.joints.iter().map(|j| j.parent).collect(),
+            self.joints.iter().map(|j| j.joint.is_prescribed()),
+        );
         Ok(Model {
+            topology,
             bodies: self.bodies,
             joints: self.joints,
             forces: self.forces,
