@@ -11,16 +11,17 @@
 //!   `model/evaluate.rs` is the single `impl Model` facade of the evaluation
 //!   entry points ([`Model::kinematics`], [`Model::udot`], [`Model::dynamics`], ...).
 //! - `algorithms/`: the passes, one per file (kinematics, dq/dt, applied
-//!   forces, Kane's equations with the mass matrix, body accelerations,
-//!   drive forces), each writing its own [`Workspace`] group.
-//! - `math/`: spatial algebra and the dense Cholesky kernels; no bodies.
+//!   forces, Kane's equations with the mass matrix, the O(n) articulated-body
+//!   recursion `aba.rs`, body accelerations, drive forces), each writing its
+//!   own [`Workspace`] group; [`ForwardDynamics`] chooses between the two
+//!   du/dt paths.
+//! - `math/`: spatial algebra, the articulated-body inertia, the dense
+//!   Cholesky kernels and the tree-sparse `LᵀDL` (`ltdl.rs`); no bodies.
 //!
 //! Places for what comes next (none of these exists yet):
 //!
 //! | capability | place |
 //! |---|---|
-//! | O(n) articulated-body forward dynamics | `algorithms/aba.rs`, with its own workspace group (no dense nu x nu storage) |
-//! | tree-sparse LTDL factorization of M | a file of its own in `math/`, walking the topology table |
 //! | constraints (loop closures, rolling) | `constraints/`: a constraint trait and a set bound to a model |
 //! | linearization (A, B about an operating point) | `linearize.rs`, a consumer of the equations |
 //! | gravity models (central, J2, gravity gradient) | force elements beside today's `model/force.rs`, in `forces/gravity.rs` |
