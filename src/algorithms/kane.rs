@@ -71,9 +71,9 @@ fn solve_mass_matrix(model: &Model, d: &mut DynamicsBuffers) -> Result<(), Error
             match model.nu {
                 $($n => solve_fixed::<$n>(d.mass_matrix.as_slice(), &mut d.udot),)*
                 n if model.sparse_factor => {
-                    let lambda = &model.speed_parent;
-                    ltdl::factor(d.mass_matrix.as_slice(), d.factor.as_mut_slice(), n, lambda, PIVOT_RTOL)
-                        .map(|()| ltdl::solve_in_place(d.factor.as_slice(), n, lambda, &mut d.udot))
+                    let tree = &model.speed_tree;
+                    ltdl::factor(d.mass_matrix.as_slice(), d.factor.as_mut_slice(), n, tree, PIVOT_RTOL)
+                        .map(|()| ltdl::solve_in_place(d.factor.as_slice(), n, tree, &mut d.udot))
                 }
                 _ => {
                     cholesky_in_place(&d.mass_matrix, &mut d.factor)

@@ -77,6 +77,9 @@ pub struct Model {
     /// previous speed of its joint, else the last speed of the nearest
     /// ancestor joint with speeds): the sparsity of the mass matrix.
     pub(crate) speed_parent: Vec<Option<usize>>,
+    /// The same as a tree with its runs of consecutive speeds, for the
+    /// tree-sparse factorization.
+    pub(crate) speed_tree: crate::math::ltdl::SpeedTree,
     /// Whether the mass-matrix path factors M by the tree-sparse `LᵀDL`
     /// rather than the dense Cholesky (see `ModelBuilder::build`).
     pub(crate) sparse_factor: bool,
@@ -281,13 +284,14 @@ impl Model {
 }
 
 /// The tree-sparse `LᵀDL` takes `Σ_r d_r²/2` multiply-adds for speed depths
-/// `d_r` (the length of r's chain of λ), the dense Cholesky `nu³/6`; the
-/// sparse kernel's index chasing costs about twice the dense kernel's
-/// contiguous loops per operation, so it is used when it saves at least half
-/// the operations. Measured (callgrind instructions per du/dt of the
-/// `floating_tree` models, each kernel forced): 4x6 tree 82 k sparse against
-/// 92 k dense (chosen: sparse); 2x8 tree 62 k against 56 k, chain of 16
-/// links 85 k against 60 k, of 64 links 1.37 M against 0.58 M (dense).
+/// `d_r` (the length of r's chain of λ), the dense Cholesky `nu³/6`; with
+/// its loops over runs of consecutive speeds the sparse kernel costs only a
+/// little more per operation, and is used when it needs at most 0.4 of the
+/// dense kernel's operations. Measured (callgrind instructions per du/dt of
+/// the `floating_tree` models, each kernel forced, sparse / dense): 4x6 tree
+/// (operation ratio 0.26) 78.8 k / 91.0 k, chosen sparse; 2x8 tree (0.55)
+/// 57.8 k / 55.7 k, chain of 16 links (1.0) 68.3 k / 59.5 k, of 64 links
+/// 643 k / 578 k, dense.
 fn use_sparse_factor(speed_parent: &[Option<usize>]) -> bool {
     let mut depth = vec![0usize; speed_parent.len()];
     let mut sparse = 0.0;
@@ -296,7 +300,7 @@ fn use_sparse_factor(speed_parent: &[Option<usize>]) -> bool {
         sparse += (depth[r] * depth[r]) as f64 / 2.0;
     }
     let n = speed_parent.len() as f64;
-    sparse <= 0.5 * n * n * n / 6.0
+    sparse <= 0.4 * n * n * n / 6.0
 }
 
 pub(crate) fn check_len(what: &'static str, expected: usize, found: usize) -> Result<(), Error> {
@@ -531,6 +535,7 @@ impl ModelBuilder {
             id: NEXT_MODEL_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             forward_dynamics: self.forward_dynamics.resolve(self.nu),
             sparse_factor: use_sparse_factor(&speed_parent),
+            speed_tree: crate::math::ltdl::SpeedTree::new(speed_parent.clone()),
             speed_parent,
         })
     }
