@@ -7,15 +7,19 @@
 //! - `DynamicsBuffers`: the per-body and per-speed results of the dynamics
 //!   pass (O(n)), and, as a group of its own, the dense nu x nu storage of
 //!   the mass-matrix path (`mass_matrix`, `factor`: O(nu²)), sized by
-//!   `DynamicsBuffers::try_alloc_dense`. A path that needs no dense matrix
-//!   (the O(n) articulated-body path) adds its own group and skips this one.
+//!   `DynamicsBuffers::try_alloc_dense`;
+//! - `ArticulatedBuffers` (in `algorithms::aba`): the O(n) articulated-body
+//!   path, which needs no dense matrix: on models whose du/dt runs it
+//!   ([`Model::forward_dynamics`]), the dense group is allocated only when
+//!   the mass matrix is requested.
 
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
-use crate::Model;
+use crate::algorithms::aba::ArticulatedBuffers;
 use crate::error::Error;
 use crate::motion::MotionSample;
 use crate::spatial::{Force, Inertia, Motion};
+use crate::{ForwardDynamics, Model};
 
 /// Buffers for one evaluation of a [`Model`], sized once by
 /// [`Workspace::new`] or [`Workspace::try_new`] so that evaluating the
@@ -25,23 +29,31 @@ use crate::spatial::{Force, Inertia, Motion};
 /// using it with any other model returns [`Error::WorkspaceMismatch`]. It is
 /// cheap to create one per thread.
 ///
-/// Its size is O(n) in the bodies plus, for the mass-matrix path (du/dt, the
-/// mass matrix, [`Model::dynamics`]), two dense nu x nu matrices: 16 nu²
-/// bytes, 160 GB for a chain of 100,000 links. [`Workspace::try_new`]
-/// reports a size the allocator refuses as [`Error::WorkspaceTooLarge`];
-/// [`Workspace::new`] builds the workspace without the dense storage then,
-/// and only the evaluations that need it return that error.
+/// Its size is O(n) in the bodies plus, for the mass-matrix path, two dense
+/// nu x nu matrices: 16 nu² bytes, 160 GB for a chain of 100,000 links. A
+/// model whose du/dt runs the articulated-body path (the default above 8
+/// speeds, see [`ForwardDynamics`]) gets the dense storage only when
+/// [`Model::mass_matrix`] or [`Model::dynamics`] first asks for it. A size
+/// the allocator refuses is reported as [`Error::WorkspaceTooLarge`]: by
+/// [`Workspace::try_new`] up front, or by the evaluation that needs it.
 #[derive(Debug, Clone)]
 pub struct Workspace {
     /// The id of the model the buffers were sized (and structurally zeroed) for.
     pub(crate) model_id: u64,
     pub(crate) kin: KinematicsBuffers,
     pub(crate) dynamics: DynamicsBuffers,
+    /// The articulated-body path's group (O(n)).
+    pub(crate) articulated: ArticulatedBuffers,
 }
 
 /// A vector of `len` copies of `value`, or [`Error::WorkspaceTooLarge`] if
 /// the allocator refuses it (instead of an abort).
-fn buffer<T: Clone>(what: &'static str, value: T, len: usize, nu: usize) -> Result<Vec<T>, Error> {
+pub(crate) fn buffer<T: Clone>(
+    what: &'static str,
+    value: T,
+    len: usize,
+    nu: usize,
+) -> Result<Vec<T>, Error> {
     let mut v = Vec::new();
     v.try_reserve_exact(len)
         .map_err(|_| Error::WorkspaceTooLarge {
@@ -196,14 +208,14 @@ impl DynamicsBuffers {
 impl Workspace {
     /// A workspace sized for `model`; never fails.
     ///
-    /// The per-body buffers are about the size of the model itself. The
-    /// dense nu x nu storage of the mass-matrix path is allocated if the
-    /// allocator grants it; if not (a 100,000-speed chain would need 160 GB),
-    /// the workspace is built without it: [`Model::kinematics`] and
-    /// [`Model::qdot`] evaluate, and [`Model::udot`],
-    /// [`Model::state_derivative`], [`Model::mass_matrix`] and
-    /// [`Model::dynamics`] return [`Error::WorkspaceTooLarge`]. Use
-    /// [`try_new`](Self::try_new) to learn that up front.
+    /// The per-body buffers are about the size of the model itself. When the
+    /// model's du/dt uses the mass matrix ([`Model::forward_dynamics`]), the
+    /// dense nu x nu storage is allocated now if the allocator grants it
+    /// (the hot path must not allocate); on the articulated-body path it is
+    /// allocated by the first [`Model::mass_matrix`] or [`Model::dynamics`]
+    /// call. An evaluation that needs dense storage the allocator refuses
+    /// returns [`Error::WorkspaceTooLarge`]. Use [`try_new`](Self::try_new)
+    /// to learn that up front.
     ///
     /// ```
     /// use kane::{Body, Joint, ModelBuilder, Parent, Workspace};
@@ -223,9 +235,13 @@ impl Workspace {
             .unwrap_or_else(|e| std::alloc::handle_alloc_error(layout_of(&e)));
         let mut dynamics = DynamicsBuffers::try_new(nb, nu)
             .unwrap_or_else(|e| std::alloc::handle_alloc_error(layout_of(&e)));
+        let articulated = ArticulatedBuffers::try_new(nb, nu)
+            .unwrap_or_else(|e| std::alloc::handle_alloc_error(layout_of(&e)));
         // Without the dense group the workspace still serves the O(n) paths;
-        // the dense ones report the error.
-        if dynamics.try_alloc_dense(nu).is_err() {
+        // the dense ones retry and report the error.
+        if model.forward_dynamics() == ForwardDynamics::MassMatrix
+            && dynamics.try_alloc_dense(nu).is_err()
+        {
             dynamics.mass_matrix = DMatrix::zeros(0, 0);
             dynamics.factor = DMatrix::zeros(0, 0);
         }
@@ -233,13 +249,15 @@ impl Workspace {
             model_id: model.id,
             kin,
             dynamics,
+            articulated,
         }
     }
 
     /// A workspace sized for `model`, or [`Error::WorkspaceTooLarge`] naming
     /// the buffer and its size if the allocator refuses any of them (the
     /// dense nu x nu storage of the mass-matrix path, on models with tens of
-    /// thousands of speeds).
+    /// thousands of speeds forced onto that path). On the articulated-body
+    /// path the dense storage is not allocated here (see [`Workspace::new`]).
     ///
     /// A refusal is what the allocator reports at once; on a system that
     /// overcommits memory, a grant it cannot back later is beyond what the
@@ -247,27 +265,36 @@ impl Workspace {
     pub fn try_new(model: &Model) -> Result<Workspace, Error> {
         let (nb, nq, nu) = (model.num_bodies(), model.nq(), model.nu());
         let mut dynamics = DynamicsBuffers::try_new(nb, nu)?;
-        dynamics.try_alloc_dense(nu)?;
+        if model.forward_dynamics() == ForwardDynamics::MassMatrix {
+            dynamics.try_alloc_dense(nu)?;
+        }
         Ok(Workspace {
             model_id: model.id,
             kin: KinematicsBuffers::try_new(nb, nq, nu)?,
             dynamics,
+            articulated: ArticulatedBuffers::try_new(nb, nu)?,
         })
     }
 
-    /// Checks that the dense group of the mass-matrix path is allocated
-    /// (see [`Workspace::new`]).
-    pub(crate) fn check_dense(&self, model: &Model) -> Result<(), Error> {
-        if self.dynamics.mass_matrix.nrows() == model.nu() {
-            Ok(())
-        } else {
-            let nu = model.nu();
-            Err(Error::WorkspaceTooLarge {
-                what: "dense mass matrix (nu x nu)",
-                bytes: nu as u128 * nu as u128 * 8,
-                nu,
-            })
+    /// Makes sure the dense group of the mass-matrix path is allocated
+    /// (see [`Workspace::new`]): a check on every call, an allocation on the
+    /// first call that needs it, [`Error::WorkspaceTooLarge`] if refused.
+    #[inline]
+    pub(crate) fn ensure_dense(&mut self, model: &Model) -> Result<(), Error> {
+        let nu = model.nu();
+        if self.dynamics.mass_matrix.nrows() == nu && self.dynamics.factor.nrows() == nu {
+            return Ok(());
         }
+        self.allocate_dense(nu)
+    }
+
+    #[cold]
+    fn allocate_dense(&mut self, nu: usize) -> Result<(), Error> {
+        let d = &mut self.dynamics;
+        d.try_alloc_dense(nu).inspect_err(|_| {
+            d.mass_matrix = DMatrix::zeros(0, 0);
+            d.factor = DMatrix::zeros(0, 0);
+        })
     }
 
     /// Checks that this workspace was sized for `model`.

@@ -4,8 +4,10 @@
 //! mass matrix's branch-induced sparsity) belongs here too, one file of its
 //! own.
 
+pub(crate) mod articulated_inertia;
 pub(crate) mod cholesky;
 pub(crate) mod cholesky_fixed;
+pub(crate) mod ltdl;
 pub(crate) mod spatial;
 
 /// Relative pivot threshold of the Cholesky factorizations: below ~450 ulps

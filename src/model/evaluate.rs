@@ -4,7 +4,8 @@
 
 use nalgebra::DMatrix;
 
-use crate::algorithms::{accelerations, drive_forces, kane, kinematics, qdot};
+use crate::ForwardDynamics;
+use crate::algorithms::{aba, accelerations, applied_forces, drive_forces, kane, kinematics, qdot};
 use crate::equations::Dynamics;
 use crate::error::Error;
 use crate::kinematics::{Kinematics, check_finite};
@@ -65,10 +66,16 @@ impl Model {
     /// generalized accelerations du/dt into `udot` (length [`nu`](Self::nu)).
     /// This is the allocation-free hot path.
     ///
+    /// It runs the method of [`Model::forward_dynamics`]: the mass matrix and
+    /// its Cholesky factorization for small models, the O(n) articulated-body
+    /// recursion for large ones (or the one the user set); both give the same
+    /// du/dt to round-off.
+    ///
     /// Errors: those of [`Model::kinematics`], a force element's error,
-    /// [`Error::MassMatrixNotPositiveDefinite`] naming the speed, and
-    /// [`Error::WorkspaceTooLarge`] for a workspace that has no dense storage
-    /// (see [`Workspace::new`]).
+    /// [`Error::MassMatrixNotPositiveDefinite`] naming the speed (a speed
+    /// without inertia of its own, on either method), and
+    /// [`Error::WorkspaceTooLarge`] if the workspace's buffers could not be
+    /// allocated.
     pub fn udot(
         &self,
         ws: &mut Workspace,
@@ -79,8 +86,20 @@ impl Model {
     ) -> Result<(), Error> {
         check_len("du/dt", self.nu, udot.len())?;
         ws.check(self)?;
-        ws.check_dense(self)?;
         kinematics::forward_pass(self, &mut ws.kin, t, q, u)?;
+        if self.forward_dynamics() == ForwardDynamics::ArticulatedBody {
+            applied_forces::accumulate(self, &ws.kin, &mut ws.dynamics)?;
+            let d = &ws.dynamics;
+            return aba::articulated_body_pass(
+                self,
+                &ws.kin,
+                &d.external,
+                &d.joint_forces,
+                &mut ws.articulated,
+                udot,
+            );
+        }
+        ws.ensure_dense(self)?;
         kane::dynamics_pass(self, &ws.kin, &mut ws.dynamics)?;
         udot.copy_from_slice(&ws.dynamics.udot);
         Ok(())
@@ -105,7 +124,11 @@ impl Model {
 
     /// The mass matrix `M(q, t)` (nu x nu, symmetric positive definite) alone,
     /// without forces or the solve. Prescribed rates do not enter M.
-    /// Errors: as [`Model::udot`].
+    ///
+    /// On a model whose du/dt runs the articulated-body path, the first call
+    /// allocates the nu x nu buffers ([`Error::WorkspaceTooLarge`] if that
+    /// fails).
+    /// Other errors: as [`Model::udot`].
     pub fn mass_matrix<'a>(
         &self,
         ws: &'a mut Workspace,
@@ -113,7 +136,7 @@ impl Model {
         q: &[f64],
     ) -> Result<&'a DMatrix<f64>, Error> {
         ws.check(self)?;
-        ws.check_dense(self)?;
+        ws.ensure_dense(self)?;
         // Speeds do not enter M: evaluate the kinematics at u = 0 (the du/dt
         // buffer serves as the zero vector).
         ws.dynamics.udot.iter_mut().for_each(|x| *x = 0.0);
@@ -126,7 +149,12 @@ impl Model {
     /// Evaluates the equations of motion at `(t, q, u)` and returns a view of
     /// every intermediate result: the kinematics, the mass matrix, the
     /// generalized active and inertia forces, du/dt and the body accelerations.
-    /// Errors: as [`Model::udot`].
+    ///
+    /// This view always runs the mass-matrix path (whatever
+    /// [`Model::forward_dynamics`] says), since it reports M: on a model whose
+    /// du/dt runs the articulated-body path, the first call allocates the
+    /// nu x nu buffers ([`Error::WorkspaceTooLarge`] if that fails).
+    /// Other errors: as [`Model::udot`].
     pub fn dynamics<'a>(
         &'a self,
         ws: &'a mut Workspace,
@@ -135,7 +163,7 @@ impl Model {
         u: &[f64],
     ) -> Result<Dynamics<'a>, Error> {
         ws.check(self)?;
-        ws.check_dense(self)?;
+        ws.ensure_dense(self)?;
         kinematics::forward_pass(self, &mut ws.kin, t, q, u)?;
         kane::dynamics_pass(self, &ws.kin, &mut ws.dynamics)?;
         kane::symmetrize(&mut ws.dynamics.mass_matrix);

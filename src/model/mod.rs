@@ -70,6 +70,19 @@ pub struct Model {
     /// Identifies the model for its workspaces (clones share it: they are the
     /// same system).
     pub(crate) id: u64,
+    /// The method du/dt runs: the user's, with `Auto` resolved by size once
+    /// (see [`ForwardDynamics`](crate::ForwardDynamics)).
+    pub(crate) forward_dynamics: crate::ForwardDynamics,
+    /// For each speed, its parent speed λ(r) < r in the tree of speeds (the
+    /// previous speed of its joint, else the last speed of the nearest
+    /// ancestor joint with speeds): the sparsity of the mass matrix.
+    pub(crate) speed_parent: Vec<Option<usize>>,
+    /// The same as a tree with its runs of consecutive speeds, for the
+    /// tree-sparse factorization.
+    pub(crate) speed_tree: crate::math::ltdl::SpeedTree,
+    /// Whether the mass-matrix path factors M by the tree-sparse `LᵀDL`
+    /// rather than the dense Cholesky (see `ModelBuilder::build`).
+    pub(crate) sparse_factor: bool,
     /// Parent array, depth-first order, subtree ranges, prescribed joints.
     pub(crate) topology: Topology,
 }
@@ -78,6 +91,20 @@ pub struct Model {
 static NEXT_MODEL_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
 
 impl Model {
+    /// The model with `method` as its way of solving for du/dt. It is the
+    /// same system: workspaces of `self` stay valid for it.
+    pub fn with_forward_dynamics(mut self, method: crate::ForwardDynamics) -> Model {
+        self.forward_dynamics = method.resolve(self.nu);
+        self
+    }
+
+    /// The method [`Model::udot`] runs: the one set, or for
+    /// [`ForwardDynamics::Auto`](crate::ForwardDynamics::Auto) the choice by
+    /// size. Never `Auto`.
+    pub fn forward_dynamics(&self) -> crate::ForwardDynamics {
+        self.forward_dynamics
+    }
+
     /// Number of bodies.
     pub fn num_bodies(&self) -> usize {
         self.bodies.len()
@@ -256,6 +283,26 @@ impl Model {
     }
 }
 
+/// The tree-sparse `LᵀDL` takes `Σ_r d_r²/2` multiply-adds for speed depths
+/// `d_r` (the length of r's chain of λ), the dense Cholesky `nu³/6`; with
+/// its loops over runs of consecutive speeds the sparse kernel costs only a
+/// little more per operation, and is used when it needs at most 0.4 of the
+/// dense kernel's operations. Measured (callgrind instructions per du/dt of
+/// the `floating_tree` models, each kernel forced, sparse / dense): 4x6 tree
+/// (operation ratio 0.26) 78.8 k / 91.0 k, chosen sparse; 2x8 tree (0.55)
+/// 57.8 k / 55.7 k, chain of 16 links (1.0) 68.3 k / 59.5 k, of 64 links
+/// 643 k / 578 k, dense.
+fn use_sparse_factor(speed_parent: &[Option<usize>]) -> bool {
+    let mut depth = vec![0usize; speed_parent.len()];
+    let mut sparse = 0.0;
+    for (r, p) in speed_parent.iter().enumerate() {
+        depth[r] = p.map_or(1, |p| depth[p] + 1);
+        sparse += (depth[r] * depth[r]) as f64 / 2.0;
+    }
+    let n = speed_parent.len() as f64;
+    sparse <= 0.4 * n * n * n / 6.0
+}
+
 pub(crate) fn check_len(what: &'static str, expected: usize, found: usize) -> Result<(), Error> {
     if expected == found {
         Ok(())
@@ -289,6 +336,7 @@ pub struct ModelBuilder {
     forces: Vec<Arc<dyn ForceElement>>,
     nq: usize,
     nu: usize,
+    forward_dynamics: crate::ForwardDynamics,
     /// Names taken so far, for O(1) duplicate checks.
     body_names: HashSet<String>,
     joint_names: HashSet<String>,
@@ -420,6 +468,13 @@ impl ModelBuilder {
         Ok(BodyId(self.bodies.len() - 1))
     }
 
+    /// Sets how [`Model::udot`] solves for du/dt (default
+    /// [`ForwardDynamics::Auto`](crate::ForwardDynamics::Auto)).
+    pub fn forward_dynamics(&mut self, method: crate::ForwardDynamics) -> &mut ModelBuilder {
+        self.forward_dynamics = method;
+        self
+    }
+
     /// Adds a force element (gravity, a spring, a user's own).
     pub fn add_force(&mut self, element: impl ForceElement + 'static) -> &mut ModelBuilder {
         self.forces.push(Arc::new(element));
@@ -434,7 +489,23 @@ impl ModelBuilder {
         let mut speed_body = Vec::with_capacity(self.nu);
         let mut speed_names = Vec::with_capacity(self.nu);
         let mut quaternion_offsets = Vec::new();
+        let mut speed_parent = Vec::with_capacity(self.nu);
+        // The last speed on the path from each body to the ground.
+        let mut last_speed: Vec<Option<usize>> = Vec::with_capacity(self.joints.len());
         for (k, j) in self.joints.iter().enumerate() {
+            let above = j.parent.and_then(|p| last_speed[p]);
+            speed_parent.extend((0..j.nu).map(|i| {
+                if i == 0 {
+                    above
+                } else {
+                    Some(j.u_offset + i - 1)
+                }
+            }));
+            last_speed.push(if j.nu > 0 {
+                Some(j.u_offset + j.nu - 1)
+            } else {
+                above
+            });
             for label in j.joint.speed_labels() {
                 speed_body.push(k);
                 speed_names.push(format!("{}/{}", j.joint.name, label));
@@ -462,6 +533,10 @@ impl ModelBuilder {
             speed_names,
             quaternion_offsets,
             id: NEXT_MODEL_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+            forward_dynamics: self.forward_dynamics.resolve(self.nu),
+            sparse_factor: use_sparse_factor(&speed_parent),
+            speed_tree: crate::math::ltdl::SpeedTree::new(speed_parent.clone()),
+            speed_parent,
         })
     }
 }
