@@ -5,6 +5,8 @@ pub mod attitude;
 pub mod diagnostics;
 pub mod equations;
 pub mod error;
+pub mod free_floating;
+pub mod gravity;
 pub mod kinematics;
 pub mod model;
 pub mod models;
