@@ -49,6 +49,11 @@
 //! 8. Units: SI throughout (the seed labels positions in km). No gravity, as
 //!    in the seed.
 //!
+//! Central gravity (point mass, gravity-gradient torques, J2) is an option:
+//! [`SpaceRobot::with_force_elements`] adds
+//! [`CentralGravity`](crate::gravity::CentralGravity), and
+//! [`Scenario::orbit`] puts the robot on a circular orbit.
+//!
 //! ```
 //! use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
 //! use kane::Workspace;
@@ -98,6 +103,18 @@ impl Default for SpaceRobotParams {
     }
 }
 
+/// The ids of the space robot's three bodies, handed to the `add` callback
+/// of [`SpaceRobot::with_force_elements`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SpaceRobotBodies {
+    /// The satellite (B).
+    pub satellite: BodyId,
+    /// The yellow arm (hinge about b2).
+    pub yellow_arm: BodyId,
+    /// The green arm (hinge about b3).
+    pub green_arm: BodyId,
+}
+
 /// The built space robot: the model and the ids of its three bodies.
 #[derive(Debug, Clone)]
 pub struct SpaceRobot {
@@ -112,6 +129,28 @@ impl SpaceRobot {
     /// Builds the model. Errors name the parameter if a mass or length is not
     /// positive and finite.
     pub fn new(params: &SpaceRobotParams) -> Result<SpaceRobot, Error> {
+        SpaceRobot::with_force_elements(params, |_, _| Ok(()))
+    }
+
+    /// Builds the model with extra force elements: once the three bodies are
+    /// in, `add` is called with the builder and their ids and may add any
+    /// force elements (central gravity, joint motors, ...). With an `add`
+    /// that adds nothing this is [`SpaceRobot::new`].
+    ///
+    /// ```
+    /// use kane::gravity::CentralGravity;
+    /// use kane::models::space_robot::{SpaceRobot, SpaceRobotParams};
+    /// let robot = SpaceRobot::with_force_elements(&SpaceRobotParams::default(), |b, _| {
+    ///     b.add_force(CentralGravity::earth());
+    ///     Ok(())
+    /// })?;
+    /// assert_eq!(robot.model().force_elements().len(), 1);
+    /// # Ok::<(), kane::Error>(())
+    /// ```
+    pub fn with_force_elements(
+        params: &SpaceRobotParams,
+        add: impl FnOnce(&mut ModelBuilder, &SpaceRobotBodies) -> Result<(), Error>,
+    ) -> Result<SpaceRobot, Error> {
         let (m, l) = (params.satellite_mass, params.length);
         if !(m.is_finite() && m > 0.0) {
             return Err(Error::InvalidParameter {
@@ -175,6 +214,14 @@ impl SpaceRobot {
                     amplitude: params.green_amplitude,
                     angular_frequency: params.green_frequency,
                 }),
+        )?;
+        add(
+            &mut b,
+            &SpaceRobotBodies {
+                satellite,
+                yellow_arm,
+                green_arm,
+            },
         )?;
         Ok(SpaceRobot {
             model: b.build()?,
@@ -254,6 +301,42 @@ impl Scenario {
             rtol: 1e-8,
             atol: 1e-10,
         }
+    }
+
+    /// The seed's robot in a circular orbit about a central body with
+    /// gravitational parameter `mu` (m³/s², e.g.
+    /// [`EARTH_MU`](crate::gravity::EARTH_MU)) centred at the inertial origin:
+    /// the seed's position r0, attitude, body rates, arm motions and
+    /// tolerances, and the satellite's velocity `sqrt(μ/|r0|)` along the
+    /// direction of the seed's velocity with its component along r0 removed
+    /// (so in the plane of r0 and the seed's velocity, perpendicular to r0).
+    /// `t_end` is one Kepler period `2π sqrt(|r0|³/μ)` (6949.5 s for the
+    /// Earth). The *satellite's* centre of mass is on the circular orbit: the
+    /// system's centre of mass differs from it by the arms' offsets and
+    /// rates (~0.1 m and ~0.1 m/s), so the system's orbit has an
+    /// eccentricity of order 1e-5.
+    ///
+    /// Errors: `mu` not finite and positive.
+    pub fn orbit(mu: f64) -> Result<Scenario, Error> {
+        if !(mu.is_finite() && mu > 0.0) {
+            return Err(Error::InvalidParameter {
+                context: "space robot orbit scenario".into(),
+                name: "mu",
+                value: mu,
+                reason: "must be finite and positive",
+            });
+        }
+        let seed = Scenario::seed();
+        let r0 = seed.initial_position;
+        let r_hat = r0.normalize();
+        let v = seed.initial_velocity;
+        let along = (v - r_hat * v.dot(&r_hat)).normalize();
+        let r = r0.norm();
+        Ok(Scenario {
+            initial_velocity: along * (mu / r).sqrt(),
+            t_end: 2.0 * std::f64::consts::PI * (r * r * r / mu).sqrt(),
+            ..seed
+        })
     }
 
     /// `q` at t = 0: position then quaternion (w, x, y, z).
