@@ -10,6 +10,7 @@ mod spec;
 use std::f64::consts::PI;
 
 use kane::gravity::{CentralGravity, EARTH_MU, GravityGradient, J2};
+use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
 use kane::ode::{
     Direction, Event, Integrator, Output, PostStep, Rk45, Rk45Options, Solution, Tolerances,
 };
@@ -437,7 +438,13 @@ const UNDRIVEN: spec::Options = spec::Options {
 const K_FIELD: f64 = 20.0;
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig {
+        cases: 12,
+        failure_persistence: Some(Box::new(proptest::test_runner::FileFailurePersistence::Direct(
+            concat!(env!("CARGO_MANIFEST_DIR"), "/proptest-regressions/gravity.txt"),
+        ))),
+        ..ProptestConfig::default()
+    })]
 
     /// Point mass + gravity gradient: T + V and the angular momentum about
     /// the centre are constants of the model; the integration keeps them to
@@ -473,4 +480,114 @@ proptest! {
         prop_assert!(de <= K_FIELD * FIELD_TOL * es, "T + V drift {de:e}, scale {es:e}");
         prop_assert!(dhz <= K_FIELD * FIELD_TOL * hs, "H_c·e3 drift {dhz:e}, scale {hs:e}");
     }
+}
+
+/// `Scenario::orbit`: the seed's position and attitude, the circular speed
+/// perpendicular to r0 in the plane of r0 and the seed's velocity, one
+/// Kepler period; invalid μ refused.
+#[test]
+fn orbit_scenario_is_the_seed_on_a_circular_orbit() {
+    let seed = Scenario::seed();
+    let orbit = Scenario::orbit(EARTH_MU).unwrap();
+    let r0 = seed.initial_position;
+    let v = orbit.initial_velocity;
+    assert_eq!(orbit.initial_position, r0);
+    assert_eq!(orbit.initial_orientation, seed.initial_orientation);
+    assert_eq!(
+        orbit.initial_angular_velocity,
+        seed.initial_angular_velocity
+    );
+    assert!((v.norm() - (EARTH_MU / r0.norm()).sqrt()).abs() < 1e-9);
+    assert!(v.dot(&r0).abs() < 1e-9 * v.norm() * r0.norm());
+    // In the plane of r0 and the seed's velocity, on the seed's side.
+    let normal = r0.cross(&seed.initial_velocity);
+    assert!(v.dot(&normal).abs() < 1e-9 * v.norm() * normal.norm());
+    assert!(v.dot(&seed.initial_velocity) > 0.0);
+    let period = 2.0 * PI * (r0.norm().powi(3) / EARTH_MU).sqrt();
+    assert!((orbit.t_end - period).abs() < 1e-9 * period);
+    assert!((6949.0..6950.0).contains(&orbit.t_end));
+    for mu in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        assert!(Scenario::orbit(mu).is_err());
+    }
+}
+
+/// The robot in orbit for 300 s (prescribed arms, gradient torques): the
+/// angular momentum about the Earth's centre is conserved, and
+/// `with_force_elements` adding nothing is `SpaceRobot::new`.
+#[test]
+fn space_robot_in_orbit_conserves_angular_momentum_about_the_centre() {
+    let params = SpaceRobotParams::default();
+    let none = SpaceRobot::with_force_elements(&params, |_, _| Ok(())).unwrap();
+    let plain = SpaceRobot::new(&params).unwrap();
+    let s = Scenario::seed();
+    let (mut a, mut b) = ([0.0; 6], [0.0; 6]);
+    let (mut wa, mut wb) = (Workspace::new(none.model()), Workspace::new(plain.model()));
+    none.model()
+        .udot(&mut wa, 2.0, &s.initial_q(), &s.initial_u(), &mut a)
+        .unwrap();
+    plain
+        .model()
+        .udot(&mut wb, 2.0, &s.initial_q(), &s.initial_u(), &mut b)
+        .unwrap();
+    assert_eq!(a, b);
+
+    let robot = SpaceRobot::with_force_elements(&params, |b, _| {
+        b.add_force(CentralGravity::earth());
+        Ok(())
+    })
+    .unwrap();
+    let model = robot.model();
+    let orbit = Scenario::orbit(EARTH_MU).unwrap();
+    let sol = integrate(
+        model,
+        &orbit.initial_state(),
+        300.0,
+        1e-10,
+        1e-10,
+        Output::Interval(10.0),
+        vec![],
+    );
+    let mut ws = Workspace::new(model);
+    let nq = model.nq();
+    let mut h0 = None;
+    let mut drift = 0.0f64;
+    for (t, y) in sol.iter() {
+        let kin = model.kinematics(&mut ws, t, &y[..nq], &y[nq..]).unwrap();
+        let h = kin.angular_momentum_about(&Vector3::zeros());
+        let h0 = *h0.get_or_insert(h);
+        drift = drift.max((h - h0).norm() / h0.norm());
+    }
+    println!("robot in orbit, 300 s: H about the centre drifts by {drift:e} relative");
+    // Measured 6e-15.
+    assert!(drift < 1e-13, "H about the centre drifted by {drift:e}");
+}
+
+/// Invalid parameters and a body at the centre are errors naming the cause.
+#[test]
+fn invalid_gravity_inputs_are_refused() {
+    assert!(CentralGravity::new(0.0).is_err());
+    assert!(CentralGravity::new(f64::NAN).is_err());
+    assert!(
+        CentralGravity::earth()
+            .with_center(Vector3::new(0.0, f64::INFINITY, 0.0))
+            .is_err()
+    );
+    assert!(J2::new(f64::NAN, 1.0).is_err());
+    assert!(J2::new(1e-3, 0.0).is_err());
+    let model = single_body(
+        Body::sphere("ball", 1.0, 0.1).unwrap(),
+        CentralGravity::earth(),
+    );
+    let mut ws = Workspace::new(&model);
+    let mut udot = [0.0; 6];
+    let err = model
+        .udot(
+            &mut ws,
+            0.0,
+            &[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+            &[0.0; 6],
+            &mut udot,
+        )
+        .unwrap_err();
+    assert!(err.to_string().contains("ball"), "{err}");
 }

@@ -117,6 +117,52 @@ fn udot_with_force_elements_allocates_nothing() {
 }
 
 #[test]
+fn udot_in_central_gravity_allocates_nothing() {
+    use kane::gravity::{CentralGravity, J2};
+    let robot = SpaceRobot::with_force_elements(&SpaceRobotParams::default(), |b, _| {
+        b.add_force(CentralGravity::earth().with_j2(J2::earth())?);
+        Ok(())
+    })
+    .unwrap();
+    let model = robot.model();
+    let s = Scenario::orbit(kane::gravity::EARTH_MU).unwrap();
+    let (q, u) = (s.initial_q(), s.initial_u());
+    let mut ws = Workspace::new(model);
+    let mut udot = vec![0.0; model.nu()];
+    let n = allocations_in(|| {
+        for i in 0..100 {
+            model
+                .udot(&mut ws, i as f64 * 0.37, &q, &u, &mut udot)
+                .unwrap();
+        }
+    });
+    assert_eq!(n, 0, "du/dt in central gravity allocated {n} times");
+}
+
+#[test]
+fn generalized_jacobian_allocates_nothing_once_set_up() {
+    use kane::free_floating::{FreeFloating, GeneralizedJacobian};
+    let robot = SpaceRobot::new(&SpaceRobotParams::default()).unwrap();
+    let model = robot.model();
+    let ff = FreeFloating::new(model).unwrap();
+    let mut jac = GeneralizedJacobian::new(&ff);
+    let s = Scenario::seed();
+    let (q, u) = (s.initial_q(), s.initial_u());
+    let mut ws = Workspace::new(model);
+    let tip = Vector3::new(-1.0, 0.0, 0.0);
+    let mut rates = [0.0; 2];
+    let n = allocations_in(|| {
+        for i in 0..100 {
+            let kin = model.kinematics(&mut ws, i as f64 * 0.37, &q, &u).unwrap();
+            ff.evaluate(&kin, robot.yellow_arm(), &tip, &mut jac)
+                .unwrap();
+            ff.joint_rates(&kin, &mut rates).unwrap();
+        }
+    });
+    assert_eq!(n, 0, "the generalized Jacobian allocated {n} times");
+}
+
+#[test]
 fn integrator_steps_allocate_nothing() {
     let robot = SpaceRobot::new(&SpaceRobotParams::default()).unwrap();
     let y0 = Scenario::seed().initial_state();
