@@ -40,7 +40,7 @@ fn gravity(c: &mut Criterion) {
     })
     .unwrap();
     let j2 = SpaceRobot::with_force_elements(&params, |b, _| {
-        b.add_force(CentralGravity::earth().with_j2(J2::earth())?);
+        b.add_force(CentralGravity::earth().with_j2(J2::earth()));
         Ok(())
     })
     .unwrap();

@@ -66,7 +66,7 @@
 //!     Parent::Ground,
 //!     Joint::free("float"),
 //! )?;
-//! b.add_force(CentralGravity::default().with_j2(J2::earth())?);
+//! b.add_force(CentralGravity::default().with_j2(J2::earth()));
 //! let model = b.build()?;
 //! let mut ws = Workspace::new(&model);
 //! let q = [7.0e6, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0];
@@ -223,13 +223,13 @@ impl CentralGravity {
         CentralGravity { gradient, ..self }
     }
 
-    /// Adds the J2 term `j2` (pole along inertial e3). `Result` for symmetry
-    /// with the other setters; a [`J2`] is valid by construction.
-    pub fn with_j2(self, j2: J2) -> Result<CentralGravity, Error> {
-        Ok(CentralGravity {
+    /// Adds the J2 term `j2` (pole along inertial e3; a [`J2`] is valid by
+    /// construction).
+    pub fn with_j2(self, j2: J2) -> CentralGravity {
+        CentralGravity {
             j2: Some(j2),
             ..self
-        })
+        }
     }
 
     /// Drops the J2 term.

@@ -232,8 +232,7 @@ fn force_and_torque_are_minus_the_gradient_of_the_potential() {
         .unwrap()
         .with_center(Vector3::new(-3.0, 1.0, 2.0))
         .unwrap()
-        .with_j2(J2::new(0.05, 1.5).unwrap())
-        .unwrap();
+        .with_j2(J2::new(0.05, 1.5).unwrap());
     let inertia = Matrix3::new(0.5, 0.05, -0.03, 0.05, 0.4, 0.02, -0.03, 0.02, 0.3);
     let body = Body::new("b", 2.0, Vector3::new(0.1, -0.2, 0.05), inertia).unwrap();
     let model = single_body(body, gravity);
@@ -472,7 +471,7 @@ proptest! {
     ) {
         let c = Vector3::new(-10.0, 0.0, 3.0);
         let gravity = CentralGravity::new(100.0).unwrap().with_center(c).unwrap()
-            .with_j2(J2::new(0.05, 6.0).unwrap()).unwrap();
+            .with_j2(J2::new(0.05, 6.0).unwrap());
         let (model, y0) = tree_in_field(&spec, gravity);
         let sol = integrate(&model, &y0, 1.5, FIELD_TOL, FIELD_TOL, Output::Interval(0.1), vec![]);
         let [de, _, dhz, es, hs] = field_drifts(&model, &sol, c);

@@ -120,7 +120,7 @@ fn udot_with_force_elements_allocates_nothing() {
 fn udot_in_central_gravity_allocates_nothing() {
     use kane::gravity::{CentralGravity, J2};
     let robot = SpaceRobot::with_force_elements(&SpaceRobotParams::default(), |b, _| {
-        b.add_force(CentralGravity::earth().with_j2(J2::earth())?);
+        b.add_force(CentralGravity::earth().with_j2(J2::earth()));
         Ok(())
     })
     .unwrap();

@@ -127,7 +127,7 @@ fn validate(cli: &Cli) -> Result<(), String> {
 fn gravity(cli: &Cli, gradient: GravityGradient) -> Result<CentralGravity, String> {
     let g = CentralGravity::earth().with_gradient(gradient);
     if cli.j2 {
-        g.with_j2(J2::earth()).map_err(|e| e.to_string())
+        Ok(g.with_j2(J2::earth()))
     } else {
         Ok(g)
     }
