@@ -36,6 +36,8 @@ pub mod diagnostics;
 pub mod equations;
 pub mod error;
 pub mod forward_dynamics;
+pub mod free_floating;
+pub mod gravity;
 pub mod kinematics;
 mod math;
 pub mod model;
