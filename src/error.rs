@@ -187,6 +187,9 @@ pub enum Error {
         /// Number of generalized speeds.
         nu: usize,
     },
+    /// A motion constraint failed (see [`ConstraintError`](crate::constraints::ConstraintError)).
+    #[error(transparent)]
+    Constraint(#[from] crate::constraints::ConstraintError),
     // ----- ODE layer (src/ode) ---------------------------------------------------
     /// A tolerance (`rtol`, or `atol` of one component) is not a finite
     /// positive number.

@@ -2,6 +2,7 @@
 #![warn(missing_docs)]
 
 pub mod attitude;
+pub mod constraints;
 pub mod diagnostics;
 pub mod equations;
 pub mod error;

@@ -181,3 +181,134 @@ impl<S: Stepper> StepperObject for S {
         self.dense_output(t, out).unwrap();
     }
 }
+
+/// A planar four-bar (crank, coupler, rocker; ball closure in the plane)
+/// and a rolling disk: the constrained hot paths.
+fn constrained_models() -> Vec<(kane::Model, kane::constraints::ConstraintSet, Vec<f64>)> {
+    use kane::constraints::{BallClosure, ConstraintSet, RollingDisk};
+    let rod = |name: &str, len: f64| {
+        Body::slender_rod(name, len, len, Vector3::x())
+            .unwrap()
+            .with_center_of_mass(Vector3::new(len / 2.0, 0.0, 0.0))
+            .unwrap()
+    };
+    let mut b = ModelBuilder::new();
+    let crank = b
+        .add_body(
+            rod("crank", 0.3),
+            Parent::Ground,
+            Joint::revolute("O", Vector3::z()),
+        )
+        .unwrap();
+    let coupler = b
+        .add_body(
+            rod("coupler", 1.0),
+            crank,
+            Joint::revolute("A", Vector3::z())
+                .with_parent_placement(Isometry3::translation(0.3, 0.0, 0.0)),
+        )
+        .unwrap();
+    let rocker = b
+        .add_body(
+            rod("rocker", 0.8),
+            Parent::Ground,
+            Joint::revolute("D", Vector3::z())
+                .with_parent_placement(Isometry3::translation(1.0, 0.0, 0.0)),
+        )
+        .unwrap();
+    b.add_force(UniformGravity {
+        acceleration: Vector3::new(0.0, -9.81, 0.0),
+    });
+    let four_bar = b.build().unwrap();
+    let closure = BallClosure::new(
+        "B",
+        coupler,
+        Vector3::new(1.0, 0.0, 0.0),
+        rocker,
+        Vector3::new(0.8, 0.0, 0.0),
+    )
+    .in_plane(Vector3::z());
+    let four_bar_set = ConstraintSet::new(&four_bar, vec![Box::new(closure)]).unwrap();
+
+    let mut b = ModelBuilder::new();
+    let disk = b
+        .add_body(
+            Body::solid_cylinder("disk", 1.0, 0.3, 0.01, Vector3::y()).unwrap(),
+            Parent::Ground,
+            Joint::free("free"),
+        )
+        .unwrap();
+    b.add_force(UniformGravity {
+        acceleration: Vector3::new(0.0, 0.0, -9.81),
+    });
+    let disk_model = b.build().unwrap();
+    let wheel = RollingDisk::new("wheel", disk, Vector3::zeros(), Vector3::y(), 0.3);
+    let disk_set = ConstraintSet::new(&disk_model, vec![Box::new(wheel)]).unwrap();
+    let c = 0.1f64.cos();
+    let s = 0.1f64.sin();
+    // Leaning 0.2 rad about x, rolling along x; assembled below.
+    let disk_y = vec![0.0, 0.0, 0.3, c, s, 0.0, 0.0, 1.0, 0.0, 0.0, 0.2, -3.0, 0.4];
+    vec![
+        (four_bar, four_bar_set, vec![1.0, -1.4, 1.6, 2.0, 0.0, 0.0]),
+        (disk_model, disk_set, disk_y),
+    ]
+}
+
+#[test]
+fn constrained_udot_and_projection_allocate_nothing() {
+    use kane::constraints::ConstrainedSystem;
+    for (model, set, mut y) in constrained_models() {
+        let mut system = ConstrainedSystem::new(&model, &set).unwrap();
+        system.assemble(0.0, &mut y, 1e-13).unwrap();
+        let mut projector = system.projector().unwrap();
+        let mut dydt = vec![0.0; system.dim()];
+        let mut y1 = y.clone();
+        let mut reactions = 0.0;
+        let n = allocations_in(|| {
+            for i in 0..100 {
+                let t = 0.01 * i as f64;
+                system.rhs(t, &y, &mut dydt).unwrap();
+                let eval = system.evaluate(t, &y).unwrap();
+                reactions += eval.reaction(0).unwrap().unwrap().force.norm();
+                // A perturbed state put back on the constraints.
+                y1.copy_from_slice(&y);
+                y1[0] += 1e-6;
+                projector.project(t, &mut y1).unwrap();
+            }
+        });
+        assert_eq!(n, 0, "constrained evaluations allocated {n} times");
+        assert!(reactions > 0.0);
+    }
+}
+
+#[test]
+fn constrained_integrator_steps_allocate_nothing() {
+    use kane::constraints::ConstrainedSystem;
+    for (model, set, mut y) in constrained_models() {
+        let mut system = ConstrainedSystem::new(&model, &set).unwrap();
+        system.assemble(0.0, &mut y, 1e-13).unwrap();
+        let mut projector = system.projector().unwrap();
+        let options = Rk45Options {
+            tol: Tolerances {
+                rtol: 1e-8,
+                atol: 1e-10.into(),
+            },
+            ..Rk45Options::default()
+        };
+        let mut rk45 = Rk45::new(y.len(), options).unwrap();
+        let mut stats = Stats::default();
+        rk45.init(&mut system, 0.0, &y, 100.0).unwrap();
+        let mut t = 0.0;
+        let n = allocations_in(|| {
+            for _ in 0..100 {
+                t = rk45
+                    .step(&mut system, t, &mut y, 100.0, &mut stats)
+                    .unwrap();
+                projector.project(t, &mut y).unwrap();
+                rk45.state_modified(&mut system, t, &y).unwrap();
+            }
+        });
+        assert_eq!(n, 0, "100 constrained steps allocated {n} times");
+        assert!(t > 0.0);
+    }
+}

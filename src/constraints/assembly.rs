@@ -1,0 +1,563 @@
+//! Projection of a state onto the constraints: Newton's method on the
+//! position constraints `f(q, t) = 0`, then the speeds onto `A u + b = 0`.
+//!
+//! Newton step (minimum norm in the speed metric):
+//!
+//! ```text
+//! δu = −A_hᵀ (A_h A_hᵀ)⁻¹ f,      q ← q ⊕ δu
+//! ```
+//!
+//! where `A_h` are the holonomic rows of `A` (`df/dt = A_h u` exactly, so
+//! `A_h δu` is the first-order change of `f` when q moves along `δu`) and
+//! `q ⊕ δu` integrates the kinematic equations exactly over a unit time at
+//! constant `δu`: joint angles and displacements add, free translations add,
+//! quaternions turn by `q ← q ⊗ exp(δω / 2)`. Convergence is quadratic; a
+//! rank-deficient `A_h` (redundant closures) is reported, not papered over.
+//!
+//! Speeds: `u ← u − Aᵀ (A Aᵀ)⁻¹ (A u + b)`, the nearest speeds (in the
+//! Euclidean norm of u) that satisfy the velocity constraints exactly.
+
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+
+use super::kane::{Buffers, cholesky_solve, eliminate, fill_rows};
+use super::{ConstraintError, ConstraintSet, ConstraintWorkspace};
+use crate::error::Error;
+use crate::kinematics::Kinematics;
+use crate::model::{JointKind, Model, check_len};
+
+/// Iterations of Newton's method before [`ConstraintError::AssemblyFailed`].
+pub const MAX_NEWTON_ITERATIONS: usize = 50;
+
+/// `q ← q ⊕ δu`: moves q along the speeds `du` (see the module docs).
+pub(crate) fn retract(model: &Model, q: &mut [f64], du: &[f64]) {
+    for j in &model.joints {
+        if j.nq == 0 {
+            continue;
+        }
+        let (qo, uo) = (j.q_offset, j.u_offset);
+        match j.joint.kind {
+            JointKind::Free => {
+                for i in 0..3 {
+                    q[qo + i] += du[uo + i];
+                }
+                turn_quaternion(q, qo + 3, &Vector3::new(du[uo + 3], du[uo + 4], du[uo + 5]));
+            }
+            JointKind::Spherical => {
+                turn_quaternion(q, qo, &Vector3::new(du[uo], du[uo + 1], du[uo + 2]));
+            }
+            _ => q[qo] += du[uo],
+        }
+    }
+}
+
+/// `q ← q ⊗ exp(θ / 2)` for the quaternion at `q[at..at + 4]` (θ in the
+/// child-side frame, as the angular velocity of the speeds), renormalized.
+pub(crate) fn turn_quaternion(q: &mut [f64], at: usize, theta: &Vector3<f64>) {
+    let base = Quaternion::new(q[at], q[at + 1], q[at + 2], q[at + 3]);
+    let turned = UnitQuaternion::new_normalize(base) * UnitQuaternion::from_scaled_axis(*theta);
+    let c = turned.into_inner().coords; // (x, y, z, w)
+    q[at] = c.w;
+    q[at + 1] = c.x;
+    q[at + 2] = c.y;
+    q[at + 3] = c.z;
+}
+
+/// The position errors of every holonomic row into `buf.f`.
+pub(crate) fn position_errors_into(
+    set: &ConstraintSet,
+    kin: &Kinematics<'_>,
+    buf: &mut Buffers,
+) -> Result<(), Error> {
+    let mut at = 0;
+    for con in &set.constraints {
+        let h = con.holonomic_rows();
+        if h == 0 {
+            continue;
+        }
+        con.position_error(kin, &mut buf.f[at..at + h])?;
+        if buf.f[at..at + h].iter().any(|x| !x.is_finite()) {
+            return Err(ConstraintError::NonFinite {
+                constraint: con.name().to_owned(),
+                what: "position error",
+                t: kin.time(),
+            }
+            .into());
+        }
+        at += h;
+    }
+    Ok(())
+}
+
+/// True when the Newton correction `du` is below the resolution of the
+/// coordinates (4 ulp of the largest |q|, at least of 1): the errors left
+/// are the round-off of q itself (a joint angle of 500 rad is resolved only
+/// to 1e-13 rad) and no step can reduce them.
+fn below_resolution(du: &[f64], q: &[f64]) -> bool {
+    let q_max = q.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+    du.iter().all(|d| d.abs() <= 4.0 * f64::EPSILON * q_max)
+}
+
+/// Largest entry of `v` in absolute value and its index.
+fn max_abs(v: &[f64]) -> (usize, f64) {
+    v.iter().enumerate().fold(
+        (0, 0.0f64),
+        |(i, s), (j, x)| if x.abs() > s { (j, x.abs()) } else { (i, s) },
+    )
+}
+
+/// Solves `(A_S A_Sᵀ) y = r` for the rows `S` of `A` (`rows`: global row
+/// indices, or all rows for `None`) and writes `−A_Sᵀ y` into `buf.du`.
+/// `r` is in `buf.tmp[..|S|]`.
+fn min_norm_correction(
+    set: &ConstraintSet,
+    buf: &mut Buffers,
+    rows: Option<&[usize]>,
+    t: f64,
+) -> Result<(), Error> {
+    let n = buf.n;
+    let s = rows.map_or(buf.m, <[usize]>::len);
+    let row = |i: usize| rows.map_or(i, |r| r[i]);
+    for i in 0..s {
+        for j in 0..=i {
+            let (ri, rj) = (row(i), row(j));
+            let a_i = &buf.a[ri * n..(ri + 1) * n];
+            let a_j = &buf.a[rj * n..(rj + 1) * n];
+            let v: f64 = a_i.iter().zip(a_j).map(|(x, y)| x * y).sum();
+            buf.gram[i * s + j] = v;
+            buf.gram[j * s + i] = v;
+        }
+    }
+    let gram = &mut buf.gram[..s * s];
+    cholesky_in_place(gram, s).map_err(|(index, pivot)| {
+        let (constraint, local) = set.owner(row(index));
+        Error::from(ConstraintError::Redundant {
+            constraint,
+            row: local,
+            pivot,
+            t,
+        })
+    })?;
+    cholesky_solve(gram, s, &mut buf.tmp[..s]);
+    buf.du.iter_mut().for_each(|x| *x = 0.0);
+    for i in 0..s {
+        let (y, ri) = (buf.tmp[i], row(i));
+        for (d, a) in buf.du.iter_mut().zip(&buf.a[ri * n..(ri + 1) * n]) {
+            *d -= a * y;
+        }
+    }
+    Ok(())
+}
+
+/// Solves the s x s row-major system `a x = b` in place (`b` becomes `x`) by
+/// Gaussian elimination with partial pivoting; a relative pivot below
+/// [`RANK_TOLERANCE`](super::RANK_TOLERANCE) gives the row and pivot.
+pub(crate) fn solve_square(a: &mut [f64], b: &mut [f64], s: usize) -> Result<(), (usize, f64)> {
+    let scale = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    for k in 0..s {
+        let p = (k..s)
+            .max_by(|&i, &j| a[i * s + k].abs().total_cmp(&a[j * s + k].abs()))
+            .unwrap_or(k);
+        let pivot = a[p * s + k];
+        if pivot.is_nan() || pivot.abs() <= super::RANK_TOLERANCE * scale {
+            return Err((k, if scale > 0.0 { pivot / scale } else { pivot }));
+        }
+        if p != k {
+            for j in 0..s {
+                a.swap(k * s + j, p * s + j);
+            }
+            b.swap(k, p);
+        }
+        for i in k + 1..s {
+            let f = a[i * s + k] / pivot;
+            for j in k..s {
+                a[i * s + j] -= f * a[k * s + j];
+            }
+            b[i] -= f * b[k];
+        }
+    }
+    for k in (0..s).rev() {
+        let mut v = b[k];
+        for j in k + 1..s {
+            v -= a[k * s + j] * b[j];
+        }
+        b[k] = v / a[k * s + k];
+    }
+    Ok(())
+}
+
+/// Cholesky of the s x s row-major `a` in place (lower triangle).
+fn cholesky_in_place(a: &mut [f64], s: usize) -> Result<(), (usize, f64)> {
+    // The factor of a Gram matrix: copy-free variant of `kane::cholesky`.
+    for j in 0..s {
+        let diag = a[j * s + j];
+        for i in j..s {
+            let mut v = a[i * s + j];
+            for k in 0..j {
+                v -= a[i * s + k] * a[j * s + k];
+            }
+            if i == j {
+                // Relative to the row's own squared norm: a row that is a
+                // combination of earlier ones leaves only round-off.
+                if v.is_nan() || v <= 1e-20 * diag.abs() || diag == 0.0 {
+                    return Err((j, if diag > 0.0 { v / diag } else { v }));
+                }
+                a[j * s + j] = v.sqrt();
+            } else {
+                a[i * s + j] = v / a[j * s + j];
+            }
+        }
+    }
+    Ok(())
+}
+
+impl ConstraintSet {
+    /// The position errors `f(q, t)` of the holonomic rows (in the order of
+    /// the constraints) into `out` (length [`holonomic_rows`](Self::holonomic_rows)).
+    pub fn position_errors(
+        &self,
+        model: &Model,
+        ws: &mut ConstraintWorkspace,
+        t: f64,
+        q: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), Error> {
+        check_len("position errors", self.holonomic_rows(), out.len())?;
+        self.check_model(model)?;
+        ws.check(self)?;
+        let ConstraintWorkspace { ws: tree, buf, .. } = ws;
+        let kin = model.kinematics(tree, t, q, &buf.zeros)?;
+        position_errors_into(self, &kin, buf)?;
+        out.copy_from_slice(&buf.f);
+        Ok(())
+    }
+
+    /// Largest position error `|f_i(q, t)|` (m or rad) and the constraint
+    /// it belongs to (`None` without holonomic rows).
+    pub fn position_residual(
+        &self,
+        model: &Model,
+        ws: &mut ConstraintWorkspace,
+        t: f64,
+        q: &[f64],
+    ) -> Result<(f64, Option<usize>), Error> {
+        self.check_model(model)?;
+        ws.check(self)?;
+        let ConstraintWorkspace { ws: tree, buf, .. } = ws;
+        let kin = model.kinematics(tree, t, q, &buf.zeros)?;
+        position_errors_into(self, &kin, buf)?;
+        let (i, v) = max_abs(&buf.f);
+        Ok((
+            v,
+            (!buf.f.is_empty()).then(|| self.row_owner[self.holonomic[i]]),
+        ))
+    }
+
+    /// Largest velocity-constraint residual `|A u + b|` and its constraint
+    /// (`None` without rows).
+    pub fn velocity_residual(
+        &self,
+        model: &Model,
+        ws: &mut ConstraintWorkspace,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+    ) -> Result<(f64, Option<usize>), Error> {
+        self.check_model(model)?;
+        ws.check(self)?;
+        let ConstraintWorkspace { ws: tree, buf, .. } = ws;
+        let kin = model.kinematics(tree, t, q, u)?;
+        fill_rows(self, &kin, buf)?;
+        let n = buf.n;
+        for i in 0..buf.m {
+            let row = &buf.a[i * n..(i + 1) * n];
+            buf.tmp[i] = row.iter().zip(u).map(|(a, x)| a * x).sum::<f64>() + buf.b[i];
+        }
+        let (i, v) = max_abs(&buf.tmp);
+        Ok((v, (buf.m > 0).then(|| self.row_owner[i])))
+    }
+
+    /// Newton's method on the position constraints: moves `q` (in place)
+    /// until every position error is at most `tol` (m or rad; 1e-12 suits
+    /// metre-scale models) or the correction falls below the resolution of
+    /// q (4 ulp of its largest entry: the errors left are then round-off),
+    /// and returns the iterations taken. Quaternions stay unit.
+    ///
+    /// Errors: [`ConstraintError::Redundant`] if the holonomic rows are
+    /// rank deficient at an iterate, [`ConstraintError::AssemblyFailed`]
+    /// (naming the constraint with the largest error) if the errors stop
+    /// decreasing or [`MAX_NEWTON_ITERATIONS`] pass, and the errors of the
+    /// kinematics.
+    pub fn project_positions(
+        &self,
+        model: &Model,
+        ws: &mut ConstraintWorkspace,
+        t: f64,
+        q: &mut [f64],
+        tol: f64,
+    ) -> Result<usize, Error> {
+        self.check_model(model)?;
+        ws.check(self)?;
+        check_len("q", model.nq(), q.len())?;
+        if !(tol.is_finite() && tol > 0.0) {
+            return Err(Error::InvalidParameter {
+                context: "project_positions".into(),
+                name: "tol",
+                value: tol,
+                reason: "the tolerance must be finite and positive",
+            });
+        }
+        let h = self.holonomic_rows();
+        if h == 0 {
+            return Ok(0);
+        }
+        let ConstraintWorkspace { ws: tree, buf, .. } = ws;
+        let (mut previous, mut stalled) = (f64::INFINITY, 0);
+        let mut residual = 0.0;
+        let mut worst = 0;
+        for it in 0..=MAX_NEWTON_ITERATIONS {
+            let kin = model.kinematics(tree, t, q, &buf.zeros)?;
+            position_errors_into(self, &kin, buf)?;
+            (worst, residual) = max_abs(&buf.f);
+            if residual <= tol {
+                return Ok(it);
+            }
+            stalled = if residual >= 0.5 * previous {
+                stalled + 1
+            } else {
+                0
+            };
+            if stalled >= 3 || it == MAX_NEWTON_ITERATIONS {
+                return Err(ConstraintError::AssemblyFailed {
+                    constraint: self.owner(self.holonomic[worst]).0,
+                    residual,
+                    iterations: it,
+                }
+                .into());
+            }
+            previous = previous.min(residual);
+            fill_rows(self, &kin, buf)?;
+            buf.tmp[..h].copy_from_slice(&buf.f);
+            min_norm_correction(self, buf, Some(&self.holonomic), t)?;
+            if below_resolution(&buf.du, q) {
+                return Ok(it);
+            }
+            retract(model, q, &buf.du);
+        }
+        Err(ConstraintError::AssemblyFailed {
+            constraint: self.owner(self.holonomic[worst]).0,
+            residual,
+            iterations: MAX_NEWTON_ITERATIONS,
+        }
+        .into())
+    }
+
+    /// Projects `u` (in place) onto `A(q, t) u + b(q, t) = 0`:
+    /// `u ← u − Aᵀ (A Aᵀ)⁻¹ (A u + b)`, exact to round-off in one step.
+    /// Errors: [`ConstraintError::Redundant`] for rank-deficient rows.
+    pub fn project_speeds(
+        &self,
+        model: &Model,
+        ws: &mut ConstraintWorkspace,
+        t: f64,
+        q: &[f64],
+        u: &mut [f64],
+    ) -> Result<(), Error> {
+        self.check_model(model)?;
+        ws.check(self)?;
+        check_len("u", model.nu(), u.len())?;
+        let m = self.rows();
+        if m == 0 {
+            return Ok(());
+        }
+        let ConstraintWorkspace { ws: tree, buf, .. } = ws;
+        let kin = model.kinematics(tree, t, q, u)?;
+        fill_rows(self, &kin, buf)?;
+        let n = buf.n;
+        for i in 0..m {
+            let row = &buf.a[i * n..(i + 1) * n];
+            buf.tmp[i] = row.iter().zip(u.iter()).map(|(a, x)| a * x).sum::<f64>() + buf.b[i];
+        }
+        min_norm_correction(self, buf, None, t)?;
+        for (x, d) in u.iter_mut().zip(&buf.du) {
+            *x += d;
+        }
+        Ok(())
+    }
+
+    /// Solves the velocity constraints for the dependent speeds, keeping the
+    /// independent ones: `u_d = A_dr u_i + e` in place, with the split of
+    /// the workspace (named by
+    /// [`ConstraintWorkspace::set_dependent_speeds`], or automatic). Use it
+    /// to set a state from chosen independent speeds.
+    pub fn complete_speeds(
+        &self,
+        model: &Model,
+        ws: &mut ConstraintWorkspace,
+        t: f64,
+        q: &[f64],
+        u: &mut [f64],
+    ) -> Result<(), Error> {
+        self.check_model(model)?;
+        ws.check(self)?;
+        check_len("u", model.nu(), u.len())?;
+        let ConstraintWorkspace {
+            ws: tree,
+            buf,
+            allowed,
+            ..
+        } = ws;
+        let kin = model.kinematics(tree, t, q, u)?;
+        fill_rows(self, &kin, buf)?;
+        eliminate(self, buf, allowed.as_deref(), t)?;
+        let w = buf.n + 2;
+        for k in 0..buf.m {
+            // Row k of E: u_dep[k] + Σ_j E[k][i_j] u_i_j + E[k][n] = 0.
+            let mut v = -buf.e[k * w + buf.n];
+            for &j in &buf.indep {
+                v -= buf.e[k * w + j] * u[j];
+            }
+            u[buf.dep[k]] = v;
+        }
+        Ok(())
+    }
+
+    /// Newton's method on the position constraints moving only the named
+    /// `dependent` directions (speed indices, one per holonomic row: a
+    /// joint coordinate, or a free joint's translation or rotation
+    /// component), so that the other coordinates keep their values (a
+    /// bicycle's lean and steer stay as set while its pitch and height
+    /// adjust). Returns the iterations. Errors: as
+    /// [`project_positions`](Self::project_positions), plus
+    /// [`ConstraintError::SingularJacobian`] if the named directions cannot
+    /// change the errors, [`ConstraintError::InvalidSplit`] for a wrong list.
+    pub fn complete_positions(
+        &self,
+        model: &Model,
+        ws: &mut ConstraintWorkspace,
+        t: f64,
+        q: &mut [f64],
+        dependent: &[usize],
+        tol: f64,
+    ) -> Result<usize, Error> {
+        self.check_model(model)?;
+        ws.check(self)?;
+        check_len("q", model.nq(), q.len())?;
+        let h = self.holonomic_rows();
+        if dependent.len() != h || dependent.iter().any(|&d| d >= model.nu()) {
+            return Err(ConstraintError::InvalidSplit {
+                what: "dependent coordinates",
+                reason: format!(
+                    "{} directions named for {h} holonomic rows, each below nu = {}",
+                    dependent.len(),
+                    model.nu()
+                ),
+            }
+            .into());
+        }
+        let ConstraintWorkspace { ws: tree, buf, .. } = ws;
+        let (mut previous, mut stalled) = (f64::INFINITY, 0);
+        for it in 0..=MAX_NEWTON_ITERATIONS {
+            let kin = model.kinematics(tree, t, q, &buf.zeros)?;
+            position_errors_into(self, &kin, buf)?;
+            let (worst, residual) = max_abs(&buf.f);
+            if residual <= tol {
+                return Ok(it);
+            }
+            stalled = if residual >= 0.5 * previous {
+                stalled + 1
+            } else {
+                0
+            };
+            if stalled >= 3 || it == MAX_NEWTON_ITERATIONS {
+                return Err(ConstraintError::AssemblyFailed {
+                    constraint: self.owner(self.holonomic[worst]).0,
+                    residual,
+                    iterations: it,
+                }
+                .into());
+            }
+            previous = previous.min(residual);
+            fill_rows(self, &kin, buf)?;
+            let n = buf.n;
+            for (i, &ri) in self.holonomic.iter().enumerate() {
+                for (j, &d) in dependent.iter().enumerate() {
+                    buf.gram[i * h + j] = buf.a[ri * n + d];
+                }
+                buf.tmp[i] = -buf.f[i];
+            }
+            solve_square(&mut buf.gram[..h * h], &mut buf.tmp[..h], h).map_err(|(i, pivot)| {
+                Error::from(ConstraintError::SingularJacobian {
+                    constraint: self.owner(self.holonomic[i]).0,
+                    pivot,
+                    t,
+                })
+            })?;
+            buf.du.iter_mut().for_each(|x| *x = 0.0);
+            for (j, &d) in dependent.iter().enumerate() {
+                buf.du[d] = buf.tmp[j];
+            }
+            if below_resolution(&buf.du, q) {
+                return Ok(it);
+            }
+            retract(model, q, &buf.du);
+        }
+        unreachable!("the loop returns at its last iteration")
+    }
+
+    /// Checks that `(q, u)` satisfies the constraints: every position error
+    /// at most `position_tol` and every velocity residual at most
+    /// `velocity_tol`. Errors: [`ConstraintError::Violated`] naming the
+    /// constraint with the largest residual.
+    #[allow(clippy::too_many_arguments)]
+    pub fn check_state(
+        &self,
+        model: &Model,
+        ws: &mut ConstraintWorkspace,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        position_tol: f64,
+        velocity_tol: f64,
+    ) -> Result<(), Error> {
+        let (res, owner) = self.position_residual(model, ws, t, q)?;
+        if let Some(k) = owner.filter(|_| res.is_nan() || res > position_tol) {
+            return Err(ConstraintError::Violated {
+                constraint: self.constraints[k].name().to_owned(),
+                level: "position",
+                residual: res,
+                tolerance: position_tol,
+            }
+            .into());
+        }
+        let (res, owner) = self.velocity_residual(model, ws, t, q, u)?;
+        if let Some(k) = owner.filter(|_| res.is_nan() || res > velocity_tol) {
+            return Err(ConstraintError::Violated {
+                constraint: self.constraints[k].name().to_owned(),
+                level: "velocity",
+                residual: res,
+                tolerance: velocity_tol,
+            }
+            .into());
+        }
+        Ok(())
+    }
+
+    /// The assembly helper: projects a user's guess `(q, u)` onto the
+    /// constraints (Newton on the positions to `tol`, then the speeds), in
+    /// place, and returns the Newton iterations taken.
+    #[allow(clippy::too_many_arguments)]
+    pub fn assemble(
+        &self,
+        model: &Model,
+        ws: &mut ConstraintWorkspace,
+        t: f64,
+        q: &mut [f64],
+        u: &mut [f64],
+        tol: f64,
+    ) -> Result<usize, Error> {
+        model.normalize_quaternions(q)?;
+        let it = self.project_positions(model, ws, t, q, tol)?;
+        self.project_speeds(model, ws, t, q, u)?;
+        Ok(it)
+    }
+}

@@ -1,0 +1,240 @@
+//! A thin disk (a knife-edge wheel) rolling without slip on a flat ground
+//! plane.
+//!
+//! The wheel has centre `c`, unit axle `a` and radius `r`; the plane has the
+//! upward unit normal `n` and lies at `n · p = h`. The contact point is the
+//! lowest point of the rim,
+//!
+//! ```text
+//! C = c − r d,    d = (n − (n·a) a) / |n − (n·a) a|        (d: the rim's "up" in the wheel plane)
+//! ```
+//!
+//! and rolling without slip means that the wheel's material point at `C`
+//! has zero velocity, `v^C = v^c + ω × (C − c) = 0`, three rows:
+//!
+//! * `n · v^C = 0`, the derivative of the holonomic contact-height
+//!   constraint `f = n · c − r |n − (n·a) a| − h = 0` (the contact point is
+//!   the minimum of the height over the rim, so the height's rate is that of
+//!   the material point there);
+//! * `t_1 · v^C = 0`, `t_2 · v^C = 0` for two fixed directions in the
+//!   plane: the nonholonomic no-slip conditions.
+//!
+//! Because `C` moves over the rim, the acceleration bias is not the material
+//! point's: with `ρ = C − c = −r d`,
+//!
+//! ```text
+//! d/dt v^C = a^c + ω̇ × ρ + ω × ρ̇,   ρ̇ = −r ḋ,   ḋ = (ṅ⊥ − d (d · ṅ⊥)) / |n⊥|,
+//! ṅ⊥ = −(n · ȧ) a − (n · a) ȧ,   ȧ = ω × a
+//! ```
+//!
+//! so `c_i = e_i · (a_0^C − ω × (ω × ρ) + ω × ρ̇)`, with `a_0^C` the
+//! material point's acceleration at du/dt = 0. The multipliers are the
+//! components of the ground's contact force on the wheel along `n`, `t_1`,
+//! `t_2` (normal force and the two friction components): rolling without
+//! slip does no work.
+
+use nalgebra::Vector3;
+
+use super::loop_closure::perpendiculars;
+use super::reactions::Reaction;
+use super::{Constraint, ConstraintError, ConstraintRows};
+use crate::error::Error;
+use crate::kinematics::Kinematics;
+use crate::model::{BodyId, Model};
+
+/// A thin disk rolling without slip on a flat ground plane: 1 holonomic row
+/// (contact height) and 2 nonholonomic rows (no slip). See the module docs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RollingDisk {
+    name: String,
+    wheel: BodyId,
+    center: Vector3<f64>,
+    axis: Vector3<f64>,
+    raw_axis: Vector3<f64>,
+    radius: f64,
+    normal: Vector3<f64>,
+    raw_normal: Vector3<f64>,
+    height: f64,
+    t1: Vector3<f64>,
+    t2: Vector3<f64>,
+}
+
+/// Geometry of the contact at one state, relative to O'.
+struct Contact {
+    point: Vector3<f64>,
+    rho: Vector3<f64>,
+    d: Vector3<f64>,
+    a: Vector3<f64>,
+    sin_tilt: f64,
+}
+
+impl RollingDisk {
+    /// The disk of `radius` (m) with centre `center` and axle `axis` (both
+    /// in `wheel`'s body frame) on the ground plane `z = 0` of E, whose
+    /// upward normal is +z.
+    pub fn new(
+        name: impl Into<String>,
+        wheel: BodyId,
+        center: Vector3<f64>,
+        axis: Vector3<f64>,
+        radius: f64,
+    ) -> RollingDisk {
+        let n = axis.norm();
+        RollingDisk {
+            name: name.into(),
+            wheel,
+            center,
+            axis: if n > 0.0 { axis / n } else { axis },
+            raw_axis: axis,
+            radius,
+            normal: Vector3::z(),
+            raw_normal: Vector3::z(),
+            height: 0.0,
+            t1: Vector3::x(),
+            t2: Vector3::y(),
+        }
+    }
+
+    /// Puts the ground plane at `normal · p = height` (m), `normal` the
+    /// upward normal (E components; normalized).
+    pub fn on_plane(mut self, normal: Vector3<f64>, height: f64) -> RollingDisk {
+        let n = normal.norm();
+        self.raw_normal = normal;
+        self.height = height;
+        if n.is_finite() && n > 1e-12 {
+            self.normal = normal / n;
+            let (t1, t2) = perpendiculars(&self.normal);
+            (self.t1, self.t2) = (t1, t2);
+        }
+        self
+    }
+
+    /// The wheel body.
+    pub fn wheel(&self) -> BodyId {
+        self.wheel
+    }
+
+    /// The upward normal of the plane and the two in-plane row directions
+    /// (E components): the directions of the multipliers.
+    pub fn directions(&self) -> [Vector3<f64>; 3] {
+        [self.normal, self.t1, self.t2]
+    }
+
+    /// Absolute position of the contact point at the state of `kin`, m.
+    pub fn contact_point(&self, kin: &Kinematics<'_>) -> Result<Vector3<f64>, Error> {
+        Ok(kin.buf.origin + self.contact(kin)?.point)
+    }
+
+    fn contact(&self, kin: &Kinematics<'_>) -> Result<Contact, Error> {
+        let k = self.wheel.0;
+        let r = &kin.buf.rotation[k];
+        let c = kin.buf.position[k] + r * self.center;
+        let a = r * self.axis;
+        let n_perp = self.normal - a * self.normal.dot(&a);
+        let s = n_perp.norm();
+        // Below ~1e-8 the wheel lies flat and the contact point is undefined.
+        if s.is_nan() || s <= 1e-8 {
+            return Err(ConstraintError::Degenerate {
+                constraint: self.name.clone(),
+                reason: "the wheel's axle is normal to the ground (the wheel lies flat): no contact point",
+            }
+            .into());
+        }
+        let d = n_perp / s;
+        let rho = -d * self.radius;
+        Ok(Contact {
+            point: c + rho,
+            rho,
+            d,
+            a,
+            sin_tilt: s,
+        })
+    }
+}
+
+impl Constraint for RollingDisk {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn rows(&self) -> usize {
+        3
+    }
+
+    fn holonomic_rows(&self) -> usize {
+        1
+    }
+
+    fn check(&self, model: &Model) -> Result<(), ConstraintError> {
+        let invalid = |reason: String| ConstraintError::InvalidDefinition {
+            constraint: self.name.clone(),
+            reason,
+        };
+        if model.check_body(self.wheel).is_err() {
+            return Err(invalid(format!(
+                "body index {} is not in the model",
+                self.wheel.0
+            )));
+        }
+        if !(self.radius.is_finite() && self.radius > 0.0) {
+            return Err(invalid(format!(
+                "radius {} must be finite and positive",
+                self.radius
+            )));
+        }
+        if !self.center.iter().all(|x| x.is_finite()) {
+            return Err(invalid(format!("center {:?} must be finite", self.center)));
+        }
+        for (what, v) in [("axis", self.raw_axis), ("plane normal", self.raw_normal)] {
+            let n = v.norm();
+            if !(n.is_finite() && n > 1e-12) {
+                return Err(invalid(format!("{what} {v:?} must be finite and non-zero")));
+            }
+        }
+        if !self.height.is_finite() {
+            return Err(invalid(format!(
+                "plane height {} must be finite",
+                self.height
+            )));
+        }
+        Ok(())
+    }
+
+    fn velocity_rows(
+        &self,
+        kin: &Kinematics<'_>,
+        rows: &mut ConstraintRows<'_>,
+    ) -> Result<(), Error> {
+        let k = self.wheel.0;
+        let c = self.contact(kin)?;
+        let w = kin.buf.twist[k].ang;
+        let a_dot = w.cross(&c.a);
+        let n_perp_dot = -c.a * self.normal.dot(&a_dot) - a_dot * self.normal.dot(&c.a);
+        let d_dot = (n_perp_dot - c.d * c.d.dot(&n_perp_dot)) / c.sin_tilt;
+        let rho_dot = -d_dot * self.radius;
+        // From the material point's bias to the moving contact point's.
+        let correction = w.cross(&rho_dot) - w.cross(&w.cross(&c.rho));
+        for (i, e) in [self.normal, self.t1, self.t2].iter().enumerate() {
+            rows.add_point_velocity_rel(i, kin, k, &c.point, e, 1.0);
+            *rows.bias_mut(i) += e.dot(&correction);
+        }
+        Ok(())
+    }
+
+    fn position_error(&self, kin: &Kinematics<'_>, out: &mut [f64]) -> Result<(), Error> {
+        let c = self.contact(kin)?;
+        // n · (O' + C) − h, with O' added last to keep the relative digits.
+        out[0] = self.normal.dot(&c.point) + (self.normal.dot(&kin.buf.origin) - self.height);
+        Ok(())
+    }
+
+    fn reaction(&self, kin: &Kinematics<'_>, lambda: &[f64]) -> Result<Option<Reaction>, Error> {
+        let c = self.contact(kin)?;
+        Ok(Some(Reaction {
+            body: self.wheel,
+            point: kin.buf.origin + c.point,
+            force: self.normal * lambda[0] + self.t1 * lambda[1] + self.t2 * lambda[2],
+            torque: Vector3::zeros(),
+        }))
+    }
+}
