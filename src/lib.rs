@@ -7,6 +7,7 @@ pub mod diagnostics;
 pub mod equations;
 pub mod error;
 pub mod kinematics;
+pub mod linearize;
 pub mod model;
 pub mod models;
 pub mod motion;

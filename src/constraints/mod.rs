@@ -170,6 +170,8 @@ use crate::error::Error;
 use crate::kinematics::Kinematics;
 use crate::model::{BodyId, Model};
 
+pub use assembly::MAX_NEWTON_ITERATIONS;
+pub(crate) use assembly::{retract as retract_from, solve_square};
 pub use error::ConstraintError;
 pub use kane::{ConstrainedDynamics, ConstraintWorkspace, RANK_TOLERANCE};
 pub use loop_closure::{BallClosure, HingeClosure};
