@@ -1,3 +1,4 @@
 //! Built-in models, built through the public API like any user model.
 
+pub mod bicycle;
 pub mod space_robot;
