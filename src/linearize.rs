@@ -26,6 +26,41 @@
 //! bicycle's lean, steer and rear-wheel rate), or let the pivoted
 //! factorization of the constraint Jacobian choose them.
 //!
+//! # Example
+//!
+//! A compound pendulum closed to the ground by a hinge, as a free body: six
+//! tangent directions and six speeds, five holonomic rows; one coordinate
+//! and one speed remain, with `ω² = m g d / I_O` about the hanging
+//! equilibrium (a sphere of radius r on an arm d: `I_O = 2/5 m r² + m d²`).
+//!
+//! ```
+//! use kane::constraints::{ConstraintSet, HingeClosure};
+//! use kane::linearize::Linearizer;
+//! use kane::{Body, Joint, ModelBuilder, Parent, UniformGravity};
+//! use nalgebra::{UnitQuaternion, Vector3};
+//!
+//! let (m, d, r) = (2.0, 0.4, 0.1);
+//! let body = Body::sphere("bob", m, r)?.with_center_of_mass(Vector3::new(d, 0.0, 0.0))?;
+//! let i_o = 0.4 * m * r * r + m * d * d;
+//! let mut mb = ModelBuilder::new();
+//! let b = mb.add_body(body, Parent::Ground, Joint::free("free"))?;
+//! mb.add_force(UniformGravity { acceleration: Vector3::new(0.0, -9.81, 0.0) });
+//! let model = mb.build()?;
+//! let hinge = HingeClosure::to_ground("pivot", b, Vector3::zeros(), Vector3::z(), Vector3::zeros(), Vector3::z());
+//! let set = ConstraintSet::new(&model, vec![Box::new(hinge)])?;
+//!
+//! // Hanging: the body's x axis points down.
+//! let r = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), -std::f64::consts::FRAC_PI_2);
+//! let q = [0.0, 0.0, 0.0, r.w, r.i, r.j, r.k];
+//! let lm = Linearizer::new(&model, &set)?.inputs(&[5]).linearize(0.0, &q, &[0.0; 6])?;
+//! let omega = (m * 9.81 * d / i_o).sqrt();
+//! let ev = lm.eigenvalues();
+//! assert!((ev[1].im - omega).abs() < 1e-10 * omega && ev[1].re.abs() < 1e-10);
+//! // B: a unit torque about z accelerates the rotation by 1 / I_O.
+//! assert!((lm.b[(1, 0)] - 1.0 / i_o).abs() < 1e-12);
+//! # Ok::<(), kane::Error>(())
+//! ```
+//!
 //! # Accuracy
 //!
 //! `A = ∂g/∂x` by central differences, Richardson-extrapolated twice

@@ -302,9 +302,9 @@ proptest! {
         }
         // F + F* + Aᵀ λ = 0 (the multipliers are the constraint forces).
         let lambda = eval.multipliers();
-        for r in 0..n {
+        for (r, t) in total.iter().enumerate() {
             let at_l: f64 = (0..set.rows()).map(|i| eval.jacobian_row(i).unwrap()[r] * lambda[i]).sum();
-            prop_assert!((total[r] + at_l).abs() < 1e-11 * scale, "speed {r}: {:e}", total[r] + at_l);
+            prop_assert!((t + at_l).abs() < 1e-11 * scale, "speed {r}: {:e}", t + at_l);
         }
         let c_scale = eval.acceleration_bias().iter().fold(1.0f64, |m, x| m.max(x.abs()));
         prop_assert!(eval.acceleration_residual() < 1e-12 * (c_scale + scale));

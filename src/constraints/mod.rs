@@ -91,6 +91,18 @@
 //! remove it; [`Projector`] packages both for an
 //! [`Integrator::post_step`](crate::ode::Integrator::post_step) hook.
 //!
+//! ## Limitations
+//!
+//! * The tree alone must have a positive definite mass matrix (its
+//!   evaluation is reused): a free or spherical joint's subtree needs
+//!   rotational inertia even if a constraint would take up that freedom.
+//! * A configuration where the constraints lose rank (a linkage at a
+//!   singular position, a wheel lying flat) is refused with a typed error,
+//!   not continued through.
+//! * Constraint rows are linear in the speeds; an explicit time dependence
+//!   goes into `b` and its rate into the bias `c` (the user's
+//!   [`Constraint`] supplies both).
+//!
 //! # Example: a four-bar linkage held still under gravity
 //!
 //! Ground pivots O = (0, 0, 0) and D = (1, 0, 0); a crank OA of 0.3 m whose

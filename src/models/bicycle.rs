@@ -29,6 +29,19 @@
 //! [`WhippleBicycle::benchmark_matrices`] reads M, C1, K0 and K2 off the
 //! linearization (see /work/shared/WHIPPLE.md and
 //! `tests/whipple_bicycle.rs`).
+//!
+//! ```
+//! use kane::models::bicycle::{WhippleBicycle, WhippleParams};
+//! let bike = WhippleBicycle::new(&WhippleParams::default())?;
+//! let bm = bike.benchmark_matrices()?;
+//! // The paper's M11 = 80.81722 and C1_12 = 33.86641391492494.
+//! assert!((bm.m[(0, 0)] - 80.81722).abs() < 1e-9);
+//! assert!((bm.c1[(0, 1)] - 33.86641391492494).abs() < 1e-9);
+//! // Self-stable at 5 m/s: every eigenvalue in the left half-plane.
+//! let (a, _) = bike.lean_steer_model(5.0)?;
+//! assert!(a.complex_eigenvalues().iter().all(|e| e.re < 0.0));
+//! # Ok::<(), kane::Error>(())
+//! ```
 
 use nalgebra::{Isometry3, Matrix2, Matrix3, Vector3};
 
