@@ -83,6 +83,11 @@ fn run() -> Result<(), String> {
             .nth(1)
             .unwrap_or_else(|| "bicycle_out".into()),
     );
+    run_into(&dir)
+}
+
+/// Computes everything and writes the three files into `dir`.
+fn run_into(dir: &Path) -> Result<(), String> {
     std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create '{}': {e}", dir.display()))?;
     let bike = WhippleBicycle::new(&WhippleParams::default()).map_err(|e| e.to_string())?;
 
@@ -206,4 +211,46 @@ fn plot(
         .draw()?;
     root.present()?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn writes_the_csv_json_and_plot_with_the_documented_layout() {
+        let dir = std::env::temp_dir().join(format!("kane_bicycle_{}", std::process::id()));
+        let (csv, json) = {
+            run_into(&dir).unwrap();
+            (
+                std::fs::read_to_string(dir.join("eigenvalues.csv")).unwrap(),
+                std::fs::read_to_string(dir.join("summary.json")).unwrap(),
+            )
+        };
+        let png = std::fs::metadata(dir.join("eigenvalues.png"))
+            .unwrap()
+            .len();
+        std::fs::remove_dir_all(&dir).unwrap();
+        let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(lines[0], "v,re1,im1,re2,im2,re3,im3,re4,im4");
+        assert_eq!(lines.len(), 1002, "header + v = 0, 0.01, ..., 10");
+        assert!(lines[1].starts_with("0.00,") && lines[1001].starts_with("10.00,"));
+        // At 5 m/s the eigenvalues sorted by real part, as WHIPPLE.md lists them.
+        let row: Vec<f64> = lines[501].split(',').map(|x| x.parse().unwrap()).collect();
+        assert_eq!(row[0], 5.0);
+        assert!((row[1] + 14.0783896928).abs() < 1e-8 && (row[7] + 0.322866429004).abs() < 1e-8);
+        assert!(row[2..9].iter().all(|x| x.is_finite()));
+        for key in [
+            "\"M\"",
+            "\"C1\"",
+            "\"K0\"",
+            "\"K2\"",
+            "\"weave_speed\"",
+            "\"capsize_speed\"",
+        ] {
+            assert!(json.contains(key), "summary.json lacks {key}");
+        }
+        assert!(json.contains("\"weave_speed\": 4.2923825363"));
+        assert!(png > 10_000);
+    }
 }
