@@ -88,7 +88,7 @@ fn run() -> Result<(), String> {
 
 /// Computes everything and writes the three files into `dir`.
 fn run_into(dir: &Path) -> Result<(), String> {
-    std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create '{}': {e}", dir.display()))?;
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create '{}': {e}", dir.display()))?;
     let bike = WhippleBicycle::new(&WhippleParams::default()).map_err(|e| e.to_string())?;
 
     let bm = bike.benchmark_matrices().map_err(|e| e.to_string())?;

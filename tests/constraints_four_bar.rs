@@ -218,6 +218,7 @@ fn loop_residual_stays_at_round_off_over_1000_s_with_projection() {
     set.complete_speeds(&model, system.workspace_mut(), 0.0, q, u)
         .unwrap();
     system.workspace_mut().set_dependent_speeds(None).unwrap();
+    system.check_state(0.0, &y, 1e-14, 1e-14).unwrap();
     let e0 = system.energy(0.0, &y).unwrap();
     let mut projector = system.projector().unwrap();
     let mut stepper = Rk45::new(6, options(1e-9, 1e-12)).unwrap();

@@ -109,6 +109,31 @@ impl<'m> ConstrainedSystem<'m> {
         self.set.assemble(self.model, &mut self.ws, t, q, u, tol)
     }
 
+    /// Checks that the state `y` satisfies the constraints (position errors
+    /// at most `position_tol`, velocity residuals at most `velocity_tol`):
+    /// call it on an initial state, or project it with
+    /// [`assemble`](Self::assemble). Errors:
+    /// [`ConstraintError::Violated`](super::ConstraintError::Violated)
+    /// naming the constraint.
+    pub fn check_state(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        position_tol: f64,
+        velocity_tol: f64,
+    ) -> Result<(), Error> {
+        let (q, u) = self.split(y)?;
+        self.set.check_state(
+            self.model,
+            &mut self.ws,
+            t,
+            q,
+            u,
+            position_tol,
+            velocity_tol,
+        )
+    }
+
     /// A [`Projector`] for this system, with Newton tolerance 1e-12.
     pub fn projector(&self) -> Result<Projector<'m>, Error> {
         Ok(Projector {
