@@ -197,3 +197,33 @@ fn nonlinear_bicycle_weaves_unstably_at_3_m_s() {
     assert!(last > 20.0 * first, "{first} -> {last}");
     assert!(drift < 1e-7 * e0.abs(), "energy drift {drift:e}");
 }
+
+#[test]
+fn eigenvalues_over_the_speed_range_match_those_of_the_paper_matrices() {
+    // The paper's matrices give the exact linearized A(v); ours comes from
+    // differentiating the nonlinear model. Away from v ~ 0.7 m/s (where two
+    // real eigenvalues meet and eigenvalues are ill-conditioned) they must
+    // agree to 1e-8 relative (the target); measured ~1e-12.
+    let bike = WhippleBicycle::new(&WhippleParams::default()).unwrap();
+    let [m, c1, k0, k2] = paper();
+    let minv = m.try_inverse().unwrap();
+    let mut worst = 0.0f64;
+    for i in 2..=20 {
+        let v = 0.5 * i as f64;
+        let (a, _) = bike.lean_steer_model(v).unwrap();
+        let k = -minv * (k0 * 9.81 + k2 * (v * v));
+        let c = -minv * c1 * v;
+        let mut ap = Matrix4::zeros();
+        ap[(0, 2)] = 1.0;
+        ap[(1, 3)] = 1.0;
+        ap.fixed_view_mut::<2, 2>(2, 0).copy_from(&k);
+        ap.fixed_view_mut::<2, 2>(2, 2).copy_from(&c);
+        for (e, p) in eigenvalues(&a).iter().zip(eigenvalues(&ap)) {
+            worst = worst.max((e - p).norm() / p.norm());
+        }
+    }
+    println!(
+        "eigenvalues for v in [1, 10]: largest relative difference to the paper's matrices {worst:e}"
+    );
+    assert!(worst < 1e-10, "{worst:e}");
+}
