@@ -202,6 +202,8 @@ impl<'m> Linearizer<'m> {
         }
         let mut q0 = q0.to_vec();
         model.normalize_quaternions(&mut q0)?;
+        // An earlier call that failed may have left its split named.
+        self.ws.set_dependent_speeds(None)?;
         set.check_state(model, &mut self.ws, t, &q0, u0, 1e-9, 1e-9)?;
         let n = model.nu();
         let coordinates = match &self.coordinates {

@@ -501,7 +501,13 @@ impl ConstraintSet {
             }
             retract(model, q, &buf.du);
         }
-        unreachable!("the loop returns at its last iteration")
+        // The loop returns at its last iteration at the latest.
+        Err(ConstraintError::AssemblyFailed {
+            constraint: self.owner(self.holonomic[0]).0,
+            residual: f64::NAN,
+            iterations: MAX_NEWTON_ITERATIONS,
+        }
+        .into())
     }
 
     /// Checks that `(q, u)` satisfies the constraints: every position error
