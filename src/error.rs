@@ -200,6 +200,9 @@ pub enum Error {
         /// Number of generalized speeds.
         nu: usize,
     },
+    /// A motion constraint failed (see [`ConstraintError`](crate::constraints::ConstraintError)).
+    #[error(transparent)]
+    Constraint(#[from] crate::constraints::ConstraintError),
     /// A URDF robot description cannot be loaded (the element at fault is
     /// named in the [`UrdfError`](crate::urdf::UrdfError)).
     #[cfg(feature = "urdf")]

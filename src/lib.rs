@@ -18,12 +18,15 @@
 //! - `math/`: spatial algebra, the articulated-body inertia, the dense
 //!   Cholesky kernels and the tree-sparse `LᵀDL` (`ltdl.rs`); no bodies.
 //!
-//! Places for what comes next (none of these exists yet):
+//! Places for what comes next (constraints and linearization are in place,
+//! the others do not exist yet):
 //!
 //! | capability | place |
 //! |---|---|
-//! | constraints (loop closures, rolling) | `constraints/`: a constraint trait and a set bound to a model |
-//! | linearization (A, B about an operating point) | `linearize.rs`, a consumer of the equations |
+//! | O(n) articulated-body forward dynamics | `algorithms/aba.rs`, with its own workspace group (no dense nu x nu storage) |
+//! | tree-sparse LTDL factorization of M | a file of its own in `math/`, walking the topology table |
+//! | constraints (loop closures, rolling) | [`constraints`]: the [`Constraint`](constraints::Constraint) trait and a [`ConstraintSet`](constraints::ConstraintSet) bound to a model, one file per constraint kind, Kane's dependent speeds, assembly, the ODE adapter |
+//! | linearization (A, B about an operating point) | [`linearize`], a consumer of the equations |
 //! | gravity models (central, J2, gravity gradient) | force elements beside today's `model/force.rs`, in `forces/gravity.rs` |
 //! | URDF import | `urdf.rs`, behind a cargo feature |
 //! | new steppers (DOP853, Radau) | `ode/`, sharing the step control; the ODE layer is to depend on nothing multibody |
@@ -32,6 +35,7 @@
 
 mod algorithms;
 pub mod attitude;
+pub mod constraints;
 pub mod diagnostics;
 pub mod equations;
 pub mod error;
@@ -39,6 +43,7 @@ pub mod forward_dynamics;
 pub mod free_floating;
 pub mod gravity;
 pub mod kinematics;
+pub mod linearize;
 mod math;
 pub mod model;
 pub mod models;
