@@ -384,7 +384,10 @@ def rhs(t, y):
     u = y[7:13]
     qn = qnormalize(q)
     du = udot_newton_euler(t, qn, u)
-    return np.concatenate([u[0:3], qdot(qn, u[3:6]), du])
+    # The rate of q as given (not of q/|q|): it keeps |q| and turns q/|q| at
+    # omega whatever |q| is; with q/|q| here the attitude would turn at
+    # omega/|q| (kane issue 15).
+    return np.concatenate([u[0:3], qdot(q, u[3:6]), du])
 
 
 def y0_scenario():

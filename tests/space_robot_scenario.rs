@@ -110,10 +110,27 @@ fn seed_tolerances_take_scipys_steps_and_are_as_accurate() {
         scipy.nfev, scipy.h_drift, scipy.p_drift
     );
     // The same method, error norm and controller as SciPy's RK45: the same
-    // accepted steps and evaluations (so no more evaluations).
-    assert_eq!(tr.stats.accepted_steps, scipy.n_steps);
-    assert_eq!(tr.stats.rhs_evaluations, scipy.nfev);
-    // SciPy's drift on the same grid is 1.14e-7 (H) and 1.03e-9 (P); the
+    // steps, to one. Not bitwise: the error estimate is a difference of
+    // O(1) stage derivatives that cancels to ~1e-10, so the 1e-14 relative
+    // round-off difference between the two right-hand sides shows as ~1e-5
+    // in the error norm; measured, the step times differ by 5e-6 relative
+    // from the second step on (with the normalized quaternion rate of
+    // before issue 15 as well, when the counts happened to coincide), and
+    // an accept/reject decision near the threshold may flip once in the
+    // 4046 attempts. One attempt is 6 evaluations.
+    assert!(
+        tr.stats.accepted_steps.abs_diff(scipy.n_steps) <= 1,
+        "{} accepted steps, SciPy {}",
+        tr.stats.accepted_steps,
+        scipy.n_steps
+    );
+    assert!(
+        tr.stats.rhs_evaluations <= scipy.nfev + 6,
+        "{} evaluations, SciPy {}",
+        tr.stats.rhs_evaluations,
+        scipy.nfev
+    );
+    // SciPy's drift on the same grid is 1.12e-7 (H) and 9.4e-10 (P); the
     // integration error is what drifts, so ours must be no larger than
     // SciPy's with a 10 % allowance for round-off in the step sequence.
     assert!(h <= 1.1 * scipy.h_drift, "H drift {h:e}");
@@ -254,3 +271,4 @@ fn rk4_with_a_small_step_agrees_with_tight_rk45_at_fourth_order() {
     // ~ 2e-7 m, which dominates RK4's position error at this step size.
     assert!(fine.1 < 1e-6, "position {:e} m", fine.1);
 }
+

@@ -22,14 +22,10 @@ pub(crate) fn kinematic_equations(model: &Model, q: &[f64], u: &[f64], qdot: &mu
             }
         };
         if let Some((qi, ui)) = quat_at {
-            // The normalized quaternion: the rates then do not change when a
-            // projection rescales q, so a cached derivative stays exact.
-            let n = (q[qi] * q[qi]
-                + q[qi + 1] * q[qi + 1]
-                + q[qi + 2] * q[qi + 2]
-                + q[qi + 3] * q[qi + 3])
-                .sqrt();
-            let (w, x, y, z) = (q[qi] / n, q[qi + 1] / n, q[qi + 2] / n, q[qi + 3] / n);
+            // The quaternion as given, not q/|q|: ½ q ⊗ (0, ω) is orthogonal
+            // to q, so |q| stays constant and q/|q| turns at ω whatever |q|
+            // is (with q/|q| here, q/|q| would turn at ω/|q|).
+            let (w, x, y, z) = (q[qi], q[qi + 1], q[qi + 2], q[qi + 3]);
             let (p, r, s) = (u[ui], u[ui + 1], u[ui + 2]);
             // ½ q ⊗ (0, ω), written out.
             qdot[qi] = 0.5 * (-x * p - y * r - z * s);

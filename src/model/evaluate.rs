@@ -37,10 +37,18 @@ impl Model {
 
     /// Writes the kinematic differential equations `dq/dt = f(q, u)` into
     /// `qdot` (length [`nq`](Self::nq)): free translations `dp/dt = v`,
-    /// quaternions `dq/dt = ½ q̂ ⊗ (0, ω)` with `q̂ = q/|q|` (ω in the
-    /// child-side joint frame; the rates keep |q| constant and do not change
-    /// when q is rescaled),
+    /// quaternions `dq/dt = ½ q ⊗ (0, ω)` (ω in the child-side joint frame),
     /// revolute and prismatic coordinates `dq/dt = u`.
+    ///
+    /// The quaternion rate uses `q` as given, of any non-zero norm: it is
+    /// orthogonal to `q`, so it keeps `|q|` constant, and the attitude
+    /// `q/|q|` (the one every evaluation uses) turns at exactly ω whatever
+    /// `|q|` is. A projection that rescales `q` to unit norm rescales these
+    /// rates by the same factor `1/|q|`: after a renormalization the rates
+    /// change by the relative amount `|q| − 1` (see
+    /// [`Model::normalize_quaternions`] for what that means for a cached
+    /// derivative). Errors: wrong lengths, non-finite entries, a quaternion
+    /// of (near) zero norm ([`Error::DegenerateQuaternion`]).
     pub fn qdot(&self, q: &[f64], u: &[f64], qdot: &mut [f64]) -> Result<(), Error> {
         check_len("q", self.nq, q.len())?;
         check_len("u", self.nu, u.len())?;

@@ -190,6 +190,28 @@ impl Model {
 
     /// Normalizes every quaternion in `q` in place (the projection to apply
     /// after an integration step).
+    ///
+    /// # Quaternions off unit norm
+    ///
+    /// Every evaluation uses the attitude `q/|q|`, for any finite norm above
+    /// `sqrt(f64::MIN_POSITIVE)` (below it: [`Error::DegenerateQuaternion`]),
+    /// and the kinematic equations ([`Model::qdot`]) make `q/|q|` turn at
+    /// exactly ω whatever `|q|` is, so a state such as `q = (2, 0, 0, 0)` is
+    /// integrated correctly as it is. Normalizing the initial state with this
+    /// function is still recommended (absolute tolerances then mean the same
+    /// for every quaternion component).
+    ///
+    /// # Cached derivatives after the projection
+    ///
+    /// The quaternion rates `½ q ⊗ (0, ω)` scale with `|q|`, and du/dt
+    /// depends on `q/|q|` only. After a step, `|q| − 1` is the step's drift
+    /// of the norm (round-off and the local error of the integrator, not a
+    /// property of the motion); renormalizing changes the quaternion rates by
+    /// that relative amount and nothing else. This is the size of the
+    /// projection itself, far below the step's error tolerance, so a
+    /// post-step hook that calls this function may return
+    /// [`PostStep::Projected`](crate::ode::PostStep::Projected) and keep the
+    /// cached (FSAL) derivative, as the space robot's simulation does.
     pub fn normalize_quaternions(&self, q: &mut [f64]) -> Result<(), Error> {
         check_len("q", self.nq, q.len())?;
         for &(w, body) in &self.quaternion_offsets {

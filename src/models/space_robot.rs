@@ -312,8 +312,9 @@ pub enum Method {
     /// Adaptive Dormand–Prince 5(4) with these tolerances and SciPy's `RK45`
     /// step-size control (an I controller: safety 0.9, growth at most 10x,
     /// shrink at most 5x; the error norm is the same scaled RMS norm). On the
-    /// seed scenario it takes the same steps as SciPy's `solve_ivp` (3640
-    /// accepted, 415 rejected); only the handling of the last step differs.
+    /// seed scenario it takes SciPy's `solve_ivp` steps to one (kane 3639
+    /// accepted and 406 rejected, SciPy 3640 and 406: round-off in the error
+    /// estimate flips one accept/reject decision).
     Rk45 {
         /// Relative tolerance.
         rtol: f64,
@@ -464,10 +465,14 @@ impl SpaceRobot {
             .max_steps(10_000_000)
             .post_step(|t, y: &mut [f64]| {
                 progress(((t - t0) / span).clamp(0.0, 1.0));
-                // Renormalize the quaternion after every step. The right-hand
-                // side depends on q only through q/|q|, so f at the projected
-                // state equals the cached FSAL derivative to round-off: no
-                // re-evaluation is needed (hence `Projected`, not `Modified`).
+                // Renormalize the quaternion after every step. du/dt depends
+                // on q only through q/|q|, and the quaternion rate ½ q ⊗ (0, ω)
+                // scales with |q|: f at the projected state differs from the
+                // cached FSAL derivative by the relative amount |q| − 1 in
+                // the quaternion rates alone, the size of the projection
+                // itself (the step's norm drift, far below its local error).
+                // No re-evaluation is needed (hence `Projected`, not
+                // `Modified`; Model::normalize_quaternions states the rule).
                 model.normalize_quaternions(&mut y[..nq])?;
                 Ok(PostStep::Projected)
             });
