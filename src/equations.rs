@@ -137,7 +137,7 @@ impl<'a> Dynamics<'a> {
         let prescribed = &self.kin.model.topology.prescribed;
         check_len("out", prescribed.len(), out.len())?;
         for (slot, &k) in out.iter_mut().zip(prescribed) {
-            *slot = (BodyId(k), self.drive_force(k));
+            *slot = (self.kin.model.body_id_of(k), self.drive_force(k));
         }
         Ok(())
     }

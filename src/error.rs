@@ -12,7 +12,9 @@ use thiserror::Error as ThisError;
 pub enum InertiaDefect {
     /// An entry is NaN or infinite.
     NonFinite,
-    /// `I[i][j] != I[j][i]` beyond round-off.
+    /// `|I[i][j] − I[j][i]|` exceeds
+    /// [`INERTIA_SYMMETRY_RTOL`](crate::model::body::INERTIA_SYMMETRY_RTOL)
+    /// of the largest entry.
     NotSymmetric,
     /// An eigenvalue (principal moment) is negative.
     NegativePrincipalMoment,
@@ -191,6 +193,21 @@ pub enum Error {
         index: usize,
         /// Number of bodies.
         bodies: usize,
+    },
+    /// A [`BodyId`](crate::BodyId) of another model (or of another
+    /// builder) was given: ids do not cross models, since the same index
+    /// names a different body there. Look the body up by name
+    /// ([`Model::body_id`](crate::Model::body_id)).
+    #[error(
+        "body id {index} belongs to model #{id_model}, not to this model (#{model}); look bodies up by name to carry them across models"
+    )]
+    ForeignBody {
+        /// The id's body index.
+        index: usize,
+        /// Tag of the model (or builder) that issued the id.
+        id_model: u64,
+        /// Tag of the model (or builder) it was given to.
+        model: u64,
     },
     /// A generalized speed index is out of range.
     #[error("speed index {index} is out of range (the model has {nu} speeds)")]

@@ -77,3 +77,86 @@ fn quaternion_rates_scale_with_the_norm() {
         assert!((d1[3 + i] - expected[i]).abs() < 1e-15, "{i}");
     }
 }
+
+// ----- 2. ids do not cross models -----------------------------------------
+
+fn chain(names: [&str; 3]) -> (kane::Model, Vec<kane::BodyId>) {
+    let mut b = ModelBuilder::new();
+    let mut ids = Vec::new();
+    let mut parent = Parent::Ground;
+    for name in names {
+        let id = b
+            .add_body(
+                Body::sphere(name, 1.0, 0.1).unwrap(),
+                parent,
+                Joint::revolute(format!("{name}_joint"), Vector3::z()),
+            )
+            .unwrap();
+        ids.push(id);
+        parent = Parent::Body(id);
+    }
+    (b.build().unwrap(), ids)
+}
+
+#[test]
+fn a_body_id_of_another_model_is_refused() {
+    // Before the fix an in-range id of model `a` silently named the body of
+    // the same index in model `b`.
+    let (a, ids_a) = chain(["a0", "a1", "a2"]);
+    let (b, ids_b) = chain(["b0", "b1", "b2"]);
+    assert_eq!(b.body(ids_b[1]).unwrap().name(), "b1");
+    assert_eq!(a.body(ids_a[1]).unwrap().name(), "a1");
+    let err = b.body(ids_a[1]).unwrap_err();
+    assert!(
+        matches!(err, kane::Error::ForeignBody { index: 1, .. }),
+        "{err}"
+    );
+    assert!(matches!(
+        b.parent(ids_a[2]),
+        Err(kane::Error::ForeignBody { index: 2, .. })
+    ));
+    let mut ws = kane::Workspace::new(&b);
+    let kin = b.kinematics(&mut ws, 0.0, &[0.0; 3], &[0.0; 3]).unwrap();
+    assert!(matches!(
+        kin.origin(ids_a[0]),
+        Err(kane::Error::ForeignBody { .. })
+    ));
+    // By name, the same body carries over.
+    assert_eq!(b.body_id("b1"), Some(ids_b[1]));
+    assert_eq!(b.joint_id("b2_joint"), Some(ids_b[2]));
+    assert_eq!(b.joint_id("a2_joint"), None);
+    assert_eq!(b.joint_id("b1"), None, "a body name is not a joint name");
+}
+
+#[test]
+fn ids_of_the_builder_hold_in_the_model_and_its_clones() {
+    let (a, ids) = chain(["x", "y", "z"]);
+    let clone = a.clone();
+    for (k, id) in ids.iter().enumerate() {
+        assert_eq!(clone.body(*id).unwrap().name(), ["x", "y", "z"][k]);
+        assert_eq!(a.body_ids().nth(k), Some(*id));
+    }
+    assert_eq!(clone.parent(ids[2]).unwrap(), Some(ids[1]));
+    assert_eq!(a.speed_body(1).unwrap(), ids[1]);
+    assert_eq!(a.subtree(ids[1]).unwrap().collect::<Vec<_>>(), ids[1..]);
+}
+
+#[test]
+fn a_parent_from_another_builder_is_refused() {
+    let (_, ids) = chain(["p0", "p1", "p2"]);
+    let mut b = ModelBuilder::new();
+    b.add_body(
+        Body::sphere("root", 1.0, 0.1).unwrap(),
+        Parent::Ground,
+        Joint::free("float"),
+    )
+    .unwrap();
+    let err = b
+        .add_body(
+            Body::sphere("child", 1.0, 0.1).unwrap(),
+            ids[0],
+            Joint::spherical("ball"),
+        )
+        .unwrap_err();
+    assert!(matches!(err, kane::Error::ForeignBody { index: 0, .. }), "{err}");
+}

@@ -278,9 +278,9 @@ pub struct SpringDamper {
 fn joint_sample(kin: &Kinematics<'_>, joint: BodyId) -> Result<crate::motion::MotionSample, Error> {
     kin.joint_coordinate(joint)?
         .ok_or_else(|| Error::InvalidParameter {
-            context: format!("joint `{}`", kin.model.joints[joint.0].joint.name),
+            context: format!("joint `{}`", kin.model.joints[joint.index].joint.name),
             name: "joint",
-            value: joint.0 as f64,
+            value: joint.index as f64,
             reason: "joint force elements need a revolute or prismatic joint",
         })
 }

@@ -7,15 +7,28 @@ use nalgebra::{Isometry3, Vector3};
 
 use crate::motion::PrescribedMotion;
 
-/// Index of a body in a [`Model`](crate::Model). Each body has exactly one
-/// joint (to its parent or to the ground), so a `BodyId` names that joint too.
+/// A body of one [`Model`](crate::Model): its index, tagged with the model
+/// it belongs to. Each body has exactly one joint (to its parent or to the
+/// ground), so a `BodyId` names that joint too.
+///
+/// The ids a [`ModelBuilder`](crate::ModelBuilder) returns are valid in the
+/// model it builds and in every clone of that model (clones are the same
+/// system). Given to another model, an id is refused with
+/// [`Error::ForeignBody`](crate::Error::ForeignBody) instead of naming
+/// whatever body has the same index there; look bodies up by name with
+/// [`Model::body_id`](crate::Model::body_id) or
+/// [`Model::joint_id`](crate::Model::joint_id) to carry them across models.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct BodyId(pub(crate) usize);
+pub struct BodyId {
+    pub(crate) index: usize,
+    /// The tag of the builder, and so of the model, that issued the id.
+    pub(crate) model: u64,
+}
 
 impl BodyId {
     /// The body's index, in the order bodies were added (0-based).
     pub fn index(self) -> usize {
-        self.0
+        self.index
     }
 }
 

@@ -10,7 +10,7 @@ pub mod force;
 pub mod joint;
 pub(crate) mod topology;
 
-use std::collections::HashSet;
+use std::collections::HashMap;
 use std::sync::Arc;
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
@@ -67,14 +67,18 @@ pub struct Model {
     /// Offsets in q of every quaternion (free and spherical joints), with
     /// the body whose joint owns it.
     pub(crate) quaternion_offsets: Vec<(usize, usize)>,
-    /// Identifies the model for its workspaces (clones share it: they are the
-    /// same system).
+    /// Identifies the model for its workspaces and its [`BodyId`]s (clones
+    /// share it: they are the same system); the tag of the builder that built
+    /// it.
     pub(crate) id: u64,
+    /// Body index by body name, and by joint name.
+    pub(crate) body_by_name: HashMap<String, usize>,
+    pub(crate) body_by_joint_name: HashMap<String, usize>,
     /// Parent array, depth-first order, subtree ranges, prescribed joints.
     pub(crate) topology: Topology,
 }
 
-/// Source of [`Model`] ids.
+/// Source of [`Model`] ids (drawn by [`ModelBuilder::new`]).
 static NEXT_MODEL_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
 
 impl Model {
@@ -95,45 +99,35 @@ impl Model {
 
     /// The body with index `id`.
     pub fn body(&self, id: BodyId) -> Result<&Body, Error> {
-        self.bodies.get(id.0).ok_or(Error::UnknownBody {
-            index: id.0,
-            bodies: self.bodies.len(),
-        })
+        self.check_body(id).map(|k| &self.bodies[k])
     }
 
     /// The joint that connects body `id` to its parent.
     pub fn joint(&self, id: BodyId) -> Result<&Joint, Error> {
-        self.joints
-            .get(id.0)
-            .map(|j| &j.joint)
-            .ok_or(Error::UnknownBody {
-                index: id.0,
-                bodies: self.bodies.len(),
-            })
+        self.joint_data(id).map(|j| &j.joint)
     }
 
     /// The parent of body `id` (`None` for a joint to the ground).
     pub fn parent(&self, id: BodyId) -> Result<Option<BodyId>, Error> {
-        self.joints
-            .get(id.0)
-            .map(|j| j.parent.map(BodyId))
-            .ok_or(Error::UnknownBody {
-                index: id.0,
-                bodies: self.bodies.len(),
-            })
+        self.joint_data(id).map(|j| j.parent.map(|p| self.body_id_of(p)))
     }
 
     /// All body ids, in order.
     pub fn body_ids(&self) -> impl Iterator<Item = BodyId> + '_ {
-        (0..self.bodies.len()).map(BodyId)
+        (0..self.bodies.len()).map(|k| self.body_id_of(k))
     }
 
-    /// The body named `name`, if any.
+    /// The body named `name`, if any. O(1).
     pub fn body_id(&self, name: &str) -> Option<BodyId> {
-        self.bodies
-            .iter()
-            .position(|b| b.name() == name)
-            .map(BodyId)
+        self.body_by_name.get(name).map(|&k| self.body_id_of(k))
+    }
+
+    /// The body whose joint (to its parent or the ground) is named `name`, if
+    /// any: the id that names the joint. O(1).
+    pub fn joint_id(&self, name: &str) -> Option<BodyId> {
+        self.body_by_joint_name
+            .get(name)
+            .map(|&k| self.body_id_of(k))
     }
 
     /// Range of body `id`'s joint coordinates in q (empty when prescribed or fixed).
@@ -161,7 +155,7 @@ impl Model {
     pub fn speed_body(&self, r: usize) -> Result<BodyId, Error> {
         self.speed_body
             .get(r)
-            .map(|&b| BodyId(b))
+            .map(|&b| self.body_id_of(b))
             .ok_or(Error::UnknownSpeed {
                 index: r,
                 nu: self.nu,
@@ -233,7 +227,9 @@ impl Model {
     pub fn subtree(&self, id: BodyId) -> Result<impl Iterator<Item = BodyId> + '_, Error> {
         let k = self.check_body(id)?;
         let t = &self.topology;
-        Ok(t.dfs_order[t.subtree_range(k)].iter().map(|&b| BodyId(b)))
+        Ok(t.dfs_order[t.subtree_range(k)]
+            .iter()
+            .map(|&b| self.body_id_of(b)))
     }
 
     /// The number of prescribed joints (the length of
@@ -249,18 +245,32 @@ impl Model {
     }
 
     pub(crate) fn joint_data(&self, id: BodyId) -> Result<&JointData, Error> {
-        self.joints.get(id.0).ok_or(Error::UnknownBody {
-            index: id.0,
-            bodies: self.bodies.len(),
-        })
+        self.check_body(id).map(|k| &self.joints[k])
     }
 
+    /// The id of body index `k` (< the number of bodies) in this model.
+    #[inline]
+    pub(crate) fn body_id_of(&self, k: usize) -> BodyId {
+        BodyId {
+            index: k,
+            model: self.id,
+        }
+    }
+
+    /// The index of body `id`: refuses an id of another model
+    /// ([`Error::ForeignBody`]) and an index out of range.
     pub(crate) fn check_body(&self, id: BodyId) -> Result<usize, Error> {
-        if id.0 < self.bodies.len() {
-            Ok(id.0)
+        if id.model != self.id {
+            Err(Error::ForeignBody {
+                index: id.index,
+                id_model: id.model,
+                model: self.id,
+            })
+        } else if id.index < self.bodies.len() {
+            Ok(id.index)
         } else {
             Err(Error::UnknownBody {
-                index: id.0,
+                index: id.index,
                 bodies: self.bodies.len(),
             })
         }
@@ -304,27 +314,47 @@ pub(crate) fn check_len(what: &'static str, expected: usize, found: usize) -> Re
 /// assert_eq!((model.nq(), model.nu()), (8, 7));
 /// # Ok::<(), kane::Error>(())
 /// ```
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub struct ModelBuilder {
+    /// Tag of the ids this builder returns, and of the model it builds.
+    id: u64,
     bodies: Vec<Body>,
     joints: Vec<JointData>,
     forces: Vec<Arc<dyn ForceElement>>,
     nq: usize,
     nu: usize,
-    /// Names taken so far, for O(1) duplicate checks.
-    body_names: HashSet<String>,
-    joint_names: HashSet<String>,
+    /// Names taken so far, with their body index, for O(1) duplicate checks
+    /// and the model's lookups by name.
+    body_names: HashMap<String, usize>,
+    joint_names: HashMap<String, usize>,
+}
+
+impl Default for ModelBuilder {
+    fn default() -> ModelBuilder {
+        ModelBuilder::new()
+    }
 }
 
 impl ModelBuilder {
-    /// An empty builder.
+    /// An empty builder, with a tag of its own for the [`BodyId`]s it returns
+    /// (the built model keeps it).
     pub fn new() -> ModelBuilder {
-        ModelBuilder::default()
+        ModelBuilder {
+            id: NEXT_MODEL_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+            bodies: Vec::new(),
+            joints: Vec::new(),
+            forces: Vec::new(),
+            nq: 0,
+            nu: 0,
+            body_names: HashMap::new(),
+            joint_names: HashMap::new(),
+        }
     }
 
     /// Adds `body`, connected to `parent` by `joint`; returns its id.
     ///
-    /// Errors: [`Error::UnknownParent`], [`Error::DuplicateName`],
+    /// Errors: [`Error::UnknownParent`], [`Error::ForeignBody`] for a parent
+    /// id returned by another builder, [`Error::DuplicateName`],
     /// [`Error::InvalidAxis`], [`Error::PrescribedMultiDof`],
     /// [`Error::InvalidParameter`] for a non-finite placement.
     pub fn add_body(
@@ -335,8 +365,15 @@ impl ModelBuilder {
     ) -> Result<BodyId, Error> {
         let parent = match parent.into() {
             Parent::Ground => None,
-            Parent::Body(BodyId(p)) if p < self.bodies.len() => Some(p),
-            Parent::Body(BodyId(p)) => {
+            Parent::Body(id) if id.model != self.id => {
+                return Err(Error::ForeignBody {
+                    index: id.index,
+                    id_model: id.model,
+                    model: self.id,
+                });
+            }
+            Parent::Body(BodyId { index: p, .. }) if p < self.bodies.len() => Some(p),
+            Parent::Body(BodyId { index: p, .. }) => {
                 return Err(Error::UnknownParent {
                     joint: joint.name,
                     parent: p,
@@ -344,12 +381,12 @@ impl ModelBuilder {
                 });
             }
         };
-        if self.body_names.contains(body.name()) {
+        if self.body_names.contains_key(body.name()) {
             return Err(Error::DuplicateName {
                 name: body.name().to_owned(),
             });
         }
-        if self.joint_names.contains(&joint.name) {
+        if self.joint_names.contains_key(&joint.name) {
             return Err(Error::DuplicateName { name: joint.name });
         }
         let axis = match joint.kind {
@@ -435,11 +472,15 @@ impl ModelBuilder {
         self.nu += nu;
         // Recorded only once every check has passed: a refused body leaves
         // the builder as it was.
-        self.body_names.insert(body.name().to_owned());
-        self.joint_names.insert(data.joint.name.clone());
+        let k = self.bodies.len();
+        self.body_names.insert(body.name().to_owned(), k);
+        self.joint_names.insert(data.joint.name.clone(), k);
         self.bodies.push(body);
         self.joints.push(data);
-        Ok(BodyId(self.bodies.len() - 1))
+        Ok(BodyId {
+            index: k,
+            model: self.id,
+        })
     }
 
     /// Adds a force element (gravity, a spring, a user's own).
@@ -483,7 +524,9 @@ impl ModelBuilder {
             speed_body,
             speed_names,
             quaternion_offsets,
-            id: NEXT_MODEL_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+            id: self.id,
+            body_by_name: self.body_names,
+            body_by_joint_name: self.joint_names,
         })
     }
 }
