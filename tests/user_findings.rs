@@ -160,3 +160,32 @@ fn a_parent_from_another_builder_is_refused() {
         .unwrap_err();
     assert!(matches!(err, kane::Error::ForeignBody { index: 0, .. }), "{err}");
 }
+
+// ----- 9. inertia tensors from CAD exports ---------------------------------
+
+#[test]
+fn a_tensor_asymmetric_at_seven_digits_is_symmetrized() {
+    use kane::{Error, InertiaDefect};
+    use nalgebra::Matrix3;
+    // Before the fix a 1e-7 relative asymmetry was refused as NotSymmetric.
+    let i = |eps: f64| Matrix3::new(2.0, 0.1 + 2.0 * eps, 0.0, 0.1, 3.0, 0.0, 0.0, 0.0, 4.0);
+    let body = Body::new("cad", 1.0, Vector3::zeros(), i(1e-7 * 4.0 / 2.0)).unwrap();
+    let stored = body.inertia();
+    assert_eq!(*stored, stored.transpose(), "stored symmetric");
+    // The symmetric part: the mean of the two entries.
+    assert!((stored[(0, 1)] - (0.1 + 2e-7)).abs() < 1e-15);
+    assert_eq!(stored[(0, 0)], 2.0);
+    // Asymmetric at 1e-4 of the largest entry: refused.
+    let err = Body::new("cad", 1.0, Vector3::zeros(), i(1e-4 * 4.0 / 2.0)).unwrap_err();
+    assert_eq!(
+        err,
+        Error::InvalidInertia {
+            body: "cad".into(),
+            defect: InertiaDefect::NotSymmetric
+        }
+    );
+    // The limit is relative to the largest entry: 1e-6 of it is accepted,
+    // 2e-6 is not.
+    assert!(Body::new("cad", 1.0, Vector3::zeros(), i(0.99e-6 * 4.0 / 2.0)).is_ok());
+    assert!(Body::new("cad", 1.0, Vector3::zeros(), i(2e-6 * 4.0 / 2.0)).is_err());
+}

@@ -10,7 +10,10 @@ use crate::error::{Error, InertiaDefect};
 /// - `center_of_mass`: position of the mass centre in body-frame components, m;
 /// - `inertia`: inertia tensor about the mass centre, body-frame components,
 ///   kg m². It must be symmetric positive semi-definite and its principal
-///   moments must satisfy the triangle inequality `I1 + I2 >= I3`.
+///   moments must satisfy the triangle inequality `I1 + I2 >= I3`. An
+///   asymmetry up to [`INERTIA_SYMMETRY_RTOL`] of the largest entry (CAD
+///   exports print six or seven significant digits) is accepted and the
+///   tensor symmetrized, `(I + Iᵀ)/2`; a larger one is refused.
 ///
 /// The constructors validate these and return [`Error::InvalidMass`],
 /// [`Error::InvalidInertia`] or [`Error::InvalidParameter`] naming the body.
@@ -37,6 +40,14 @@ pub struct Body {
 /// defect (which is of the order of the entries) fails.
 const INERTIA_RTOL: f64 = 1e-12;
 
+/// Largest asymmetry `max |I[i][j] − I[j][i]|` accepted in an inertia tensor,
+/// relative to its largest entry: tensors exported by CAD tools with seven
+/// significant digits are asymmetric at about 1e-7. Within it the tensor is
+/// replaced by its symmetric part `(I + Iᵀ)/2` (the change is below the
+/// printed precision); beyond it the tensor is refused with
+/// [`InertiaDefect::NotSymmetric`].
+pub const INERTIA_SYMMETRY_RTOL: f64 = 1e-6;
+
 impl Body {
     /// A body from its mass, centre of mass (body frame, m) and inertia tensor
     /// about the centre of mass (body frame, kg m²).
@@ -60,9 +71,10 @@ impl Body {
                 });
             }
         }
-        if let Err(defect) = check_inertia(&inertia) {
-            return Err(Error::InvalidInertia { body: name, defect });
-        }
+        let inertia = match check_inertia(&inertia) {
+            Ok(symmetric) => symmetric,
+            Err(defect) => return Err(Error::InvalidInertia { body: name, defect }),
+        };
         Ok(Body {
             name,
             mass,
@@ -216,17 +228,18 @@ fn unit_axis(body: &str, axis: Vector3<f64>) -> Result<Vector3<f64>, Error> {
     }
 }
 
-/// Checks that `i` is a physical inertia tensor.
-fn check_inertia(i: &Matrix3<f64>) -> Result<(), InertiaDefect> {
+/// Checks that `i` is a physical inertia tensor; returns its symmetric part
+/// (see [`INERTIA_SYMMETRY_RTOL`]).
+fn check_inertia(i: &Matrix3<f64>) -> Result<Matrix3<f64>, InertiaDefect> {
     if i.iter().any(|v| !v.is_finite()) {
         return Err(InertiaDefect::NonFinite);
     }
     let scale = i.amax();
     if scale == 0.0 {
-        return Ok(()); // a point mass
+        return Ok(*i); // a point mass
     }
     let tol = INERTIA_RTOL * scale;
-    if (i - i.transpose()).amax() > tol {
+    if (i - i.transpose()).amax() > INERTIA_SYMMETRY_RTOL * scale {
         return Err(InertiaDefect::NotSymmetric);
     }
     let sym = (i + i.transpose()) * 0.5;
@@ -238,7 +251,7 @@ fn check_inertia(i: &Matrix3<f64>) -> Result<(), InertiaDefect> {
     if ev[0] + ev[1] < ev[2] - tol {
         return Err(InertiaDefect::TriangleInequality);
     }
-    Ok(())
+    Ok(sym)
 }
 
 #[cfg(test)]
