@@ -105,6 +105,23 @@ pub enum Error {
         /// Name of the joint.
         joint: String,
     },
+    /// A body has no inertia about an axis its joint rotates it about (a
+    /// point mass or a slender rod on a free joint, a point mass on a
+    /// spherical joint at its own position, a hinge along a rod): the mass
+    /// matrix would be singular in every state. Found by
+    /// [`ModelBuilder::build`](crate::ModelBuilder::build), which documents
+    /// what it can decide.
+    #[error(
+        "body `{body}` on joint `{joint}`: no rotational inertia about the body-frame axis {axis:?}, which the joint rotates it about (the mass matrix would be singular)"
+    )]
+    SingularJointInertia {
+        /// Name of the body.
+        body: String,
+        /// Name of its joint.
+        joint: String,
+        /// The axis, body-frame components (unit).
+        axis: [f64; 3],
+    },
     /// A model with no bodies was built.
     #[error("the model has no bodies")]
     EmptyModel,
@@ -150,12 +167,18 @@ pub enum Error {
     },
     /// The mass matrix is not positive definite: the generalized speed named
     /// has no inertia left once the earlier speeds are accounted for.
-    #[error("mass matrix is not positive definite at speed u[{index}] (`{speed}`): pivot {pivot}")]
+    #[error(
+        "mass matrix is not positive definite at speed u[{index}] (`{speed}`, of body `{body}` on joint `{joint}`): pivot {pivot}"
+    )]
     MassMatrixNotPositiveDefinite {
         /// Index of the generalized speed whose Cholesky pivot failed.
         index: usize,
         /// Its name, `joint/speed` (e.g. `satellite/wx`).
         speed: String,
+        /// The body whose joint owns the speed.
+        body: String,
+        /// That joint.
+        joint: String,
         /// The pivot found (<= 0 or NaN).
         pivot: f64,
     },

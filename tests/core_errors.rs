@@ -180,8 +180,9 @@ fn zero_or_nan_joint_axis_is_rejected() {
 }
 
 #[test]
-fn parent_from_a_bigger_model_is_unknown() {
-    // Body 2 of a 3-body model does not exist in a builder holding one body.
+fn parent_from_a_bigger_model_is_foreign() {
+    // Body 2 of a 3-body model: an id of another model, refused as such (it
+    // was reported as an unknown index before ids were tagged).
     let big = test_model();
     let foreign = big.body_id("hand").unwrap();
     assert_eq!(foreign.index(), 2);
@@ -199,13 +200,9 @@ fn parent_from_a_bigger_model_is_unknown() {
             Joint::revolute("j1", Vector3::x()),
         )
         .unwrap_err();
-    assert_eq!(
-        err,
-        Error::UnknownParent {
-            joint: "j1".into(),
-            parent: 2,
-            bodies: 1
-        }
+    assert!(
+        matches!(err, Error::ForeignBody { index: 2, .. }),
+        "{err:?}"
     );
 }
 
@@ -453,14 +450,23 @@ fn prescribed_motion_returning_nan_is_a_non_finite_input() {
 }
 
 #[test]
-fn singular_mass_matrix_names_the_speed() {
-    // A point mass on a spherical joint at its own position has zero
-    // rotational inertia about the joint: the first speed has no inertia.
+fn singular_mass_matrix_names_the_speed_body_and_joint() {
+    // A point mass on a spherical joint at its own position, carrying a
+    // prescribed point mass at the same point: the ball's speeds move no
+    // inertia. The subtree is not rigid (the child's joint moves), so
+    // build() cannot decide it; the first evaluation does.
     let mut b = ModelBuilder::new();
+    let bob = b
+        .add_body(
+            Body::point_mass("bob", 1.0).unwrap(),
+            Parent::Ground,
+            Joint::spherical("ball"),
+        )
+        .unwrap();
     b.add_body(
-        Body::point_mass("bob", 1.0).unwrap(),
-        Parent::Ground,
-        Joint::spherical("ball"),
+        Body::point_mass("bead", 0.5).unwrap(),
+        bob,
+        Joint::revolute("spin", Vector3::z()).prescribed(Sinusoid::new(0.1, 1.0)),
     )
     .unwrap();
     let model = b.build().unwrap();
@@ -475,51 +481,139 @@ fn singular_mass_matrix_names_the_speed() {
         )
         .unwrap_err();
     assert!(
-        matches!(err, Error::MassMatrixNotPositiveDefinite { index: 0, ref speed, pivot } if speed == "ball/wx" && pivot <= 0.0),
+        matches!(err, Error::MassMatrixNotPositiveDefinite { index: 0, ref speed, ref body, ref joint, pivot }
+            if speed == "ball/wx" && body == "bob" && joint == "ball" && pivot <= 0.0),
         "{err:?}"
     );
-    // The same after a healthy free base: it is speed 6, the ball's first.
+}
+
+/// Builds `body` on `joint` (to the ground, or behind a healthy free base).
+fn build_one(body: Body, joint: Joint, behind_a_base: bool) -> Result<Model, Error> {
     let mut b = ModelBuilder::new();
-    let base = b
-        .add_body(
-            Body::sphere("base", 2.0, 0.3).unwrap(),
+    let parent = if behind_a_base {
+        Parent::Body(b.add_body(
+            Body::sphere("base", 2.0, 0.3)?,
             Parent::Ground,
             Joint::free("float"),
+        )?)
+    } else {
+        Parent::Ground
+    };
+    b.add_body(body, parent, joint)?;
+    b.build()
+}
+
+#[test]
+fn zero_rotational_inertia_on_a_rotating_joint_is_refused_at_build() {
+    let rod = || Body::slender_rod("rod", 1.0, 1.0, Vector3::x()).unwrap();
+    let end_rod = || rod().with_center_of_mass(Vector3::new(0.5, 0.0, 0.0)).unwrap();
+    let off = |b: Body| b.with_center_of_mass(Vector3::new(0.0, 0.4, 0.0)).unwrap();
+    let refused = [
+        // (body, joint, the body-frame axis with no inertia)
+        (Body::sphere("rod", 1.0, 0.0).unwrap(), Joint::free("j"), None),
+        (rod(), Joint::free("j"), Some(Vector3::x())),
+        // A point mass is singular on a free joint even off its origin: a
+        // rotation with the opposite translation leaves it still.
+        (off(Body::point_mass("rod", 1.0).unwrap()), Joint::free("j"), None),
+        (Body::point_mass("rod", 1.0).unwrap(), Joint::spherical("j"), None),
+        // Off the ball's centre, only the line through both is singular.
+        (
+            off(Body::point_mass("rod", 1.0).unwrap()),
+            Joint::spherical("j"),
+            Some(Vector3::y()),
+        ),
+        (end_rod(), Joint::spherical("j"), Some(Vector3::x())),
+        (end_rod(), Joint::revolute("j", Vector3::x()), Some(Vector3::x())),
+        (
+            Body::point_mass("rod", 1.0).unwrap(),
+            Joint::revolute("j", Vector3::z()),
+            Some(Vector3::z()),
+        ),
+        // The axis of a child placement turned by 90 degrees about z: the
+        // joint's y axis is the body's x axis, the rod's own.
+        (
+            end_rod(),
+            Joint::revolute("j", Vector3::y()).with_child_placement(Isometry3::rotation(
+                Vector3::z() * std::f64::consts::FRAC_PI_2,
+            )),
+            Some(Vector3::x()),
+        ),
+    ];
+    for (i, (body, joint, axis)) in refused.into_iter().enumerate() {
+        for behind in [false, true] {
+            let err = build_one(body.clone(), joint.clone(), behind).unwrap_err();
+            let Error::SingularJointInertia {
+                body: ref b,
+                joint: ref j,
+                axis: a,
+            } = err
+            else {
+                panic!("case {i}: {err:?}");
+            };
+            assert_eq!((b.as_str(), j.as_str()), ("rod", "j"), "case {i}");
+            if let Some(expected) = axis {
+                let a = Vector3::from(a);
+                assert!(a.cross(&expected).norm() < 1e-9, "case {i}: {a:?}");
+            }
+        }
+    }
+    let accepted = [
+        (off(Body::point_mass("rod", 1.0).unwrap()), Joint::revolute("j", Vector3::z())),
+        (end_rod(), Joint::revolute("j", Vector3::z())),
+        (end_rod(), Joint::prismatic("j", Vector3::x())),
+        (Body::point_mass("rod", 1.0).unwrap(), Joint::prismatic("j", Vector3::x())),
+        (Body::point_mass("rod", 1.0).unwrap(), Joint::fixed("j")),
+        (
+            Body::point_mass("rod", 1.0).unwrap(),
+            Joint::revolute("j", Vector3::z()).prescribed(Sinusoid::new(0.1, 1.0)),
+        ),
+        (Body::sphere("rod", 1.0, 0.1).unwrap(), Joint::free("j")),
+    ];
+    for (i, (body, joint)) in accepted.into_iter().enumerate() {
+        assert!(build_one(body, joint, true).is_ok(), "accepted case {i}");
+    }
+}
+
+#[test]
+fn welded_children_count_and_moving_children_defer_the_check() {
+    // A free rod is singular about its axis, but not once a point mass is
+    // welded off that axis.
+    let rod = Body::slender_rod("rod", 1.0, 1.0, Vector3::x()).unwrap();
+    let weld = |b: &mut ModelBuilder, parent, at: Vector3<f64>| {
+        b.add_body(
+            Body::point_mass("tip", 0.1).unwrap(),
+            parent,
+            Joint::fixed("weld").with_parent_placement(Isometry3::translation(at.x, at.y, at.z)),
         )
         .unwrap();
-    b.add_body(
-        Body::point_mass("bob", 1e-3).unwrap(),
-        base,
-        Joint::spherical("ball").with_parent_placement(Isometry3::translation(0.5, 0.0, 0.0)),
-    )
-    .unwrap();
-    let model = b.build().unwrap();
-    let mut ws = Workspace::new(&model);
-    let err = model
-        .udot(&mut ws, 0.0, &model.neutral_q(), &[0.0; 9], &mut [0.0; 9])
-        .unwrap_err();
-    assert!(
-        matches!(err, Error::MassMatrixNotPositiveDefinite { index: 6, ref speed, .. } if speed == "ball/wx"),
-        "{err:?}"
-    );
-    // A tiny point mass alone on a free joint: translation is fine, rotation
-    // (speed 3, `float/wx`) has no inertia.
+    };
     let mut b = ModelBuilder::new();
+    let r = b.add_body(rod.clone(), Parent::Ground, Joint::free("float")).unwrap();
+    weld(&mut b, r, Vector3::new(0.5, 0.2, 0.0));
+    b.build().unwrap();
+    // Welded on the axis: still singular, and refused naming the rod.
+    let mut b = ModelBuilder::new();
+    let r = b.add_body(rod.clone(), Parent::Ground, Joint::free("float")).unwrap();
+    weld(&mut b, r, Vector3::new(0.5, 0.0, 0.0));
+    assert!(matches!(
+        b.build(),
+        Err(Error::SingularJointInertia { ref body, ref joint, .. }) if body == "rod" && joint == "float"
+    ));
+    // A moving child: not decided at build time (the child may supply the
+    // inertia), so build() accepts and the evaluation decides.
+    let mut b = ModelBuilder::new();
+    let r = b.add_body(rod, Parent::Ground, Joint::free("float")).unwrap();
     b.add_body(
-        Body::point_mass("dust", 1e-9).unwrap(),
-        Parent::Ground,
-        Joint::free("float"),
+        Body::sphere("ball", 0.1, 0.05).unwrap(),
+        r,
+        Joint::revolute("hinge", Vector3::z())
+            .with_parent_placement(Isometry3::translation(0.5, 0.0, 0.0)),
     )
     .unwrap();
     let model = b.build().unwrap();
     let mut ws = Workspace::new(&model);
-    let err = model
-        .dynamics(&mut ws, 0.0, &model.neutral_q(), &[0.0; 6])
-        .unwrap_err();
-    assert!(
-        matches!(err, Error::MassMatrixNotPositiveDefinite { index: 3, ref speed, .. } if speed == "float/wx"),
-        "{err:?}"
-    );
+    let u = [0.0; 7];
+    assert!(model.udot(&mut ws, 0.0, &model.neutral_q(), &u, &mut [0.0; 7]).is_ok());
 }
 
 #[test]
@@ -540,7 +634,7 @@ fn out_of_range_speed_and_body_indices() {
     for k in 0..5 {
         let id = b
             .add_body(
-                Body::point_mass(format!("p{k}"), 1.0).unwrap(),
+                Body::sphere(format!("p{k}"), 1.0, 0.1).unwrap(),
                 parent,
                 Joint::revolute(format!("j{k}"), Vector3::z()),
             )
@@ -549,20 +643,14 @@ fn out_of_range_speed_and_body_indices() {
     }
     let big = b.build().unwrap();
     let foreign = big.body_id("p4").unwrap();
-    assert_eq!(
+    assert!(matches!(
         kin.partial_velocity(foreign, 0).unwrap_err(),
-        Error::UnknownBody {
-            index: 4,
-            bodies: 3
-        }
-    );
-    assert_eq!(
+        Error::ForeignBody { index: 4, .. }
+    ));
+    assert!(matches!(
         kin.velocity(foreign).unwrap_err(),
-        Error::UnknownBody {
-            index: 4,
-            bodies: 3
-        }
-    );
+        Error::ForeignBody { index: 4, .. }
+    ));
 }
 
 #[test]

@@ -244,12 +244,14 @@ fn a_tiny_but_valid_axis_is_accepted_and_normalized() {
         .add_body(
             rod("a"),
             Parent::Ground,
-            Joint::revolute("hinge", Vector3::new(1e-13, 0.0, 0.0)),
+            // Across the rod (along x): a hinge along it would have no
+            // inertia about its axis and is refused at build().
+            Joint::revolute("hinge", Vector3::new(0.0, 0.0, 1e-13)),
         )
         .unwrap();
     let model = b.build().unwrap();
     match model.joint(id).unwrap().kind() {
-        kane::JointKind::Revolute { axis } => assert_eq!(*axis, Vector3::x()),
+        kane::JointKind::Revolute { axis } => assert_eq!(*axis, Vector3::z()),
         other => panic!("unexpected {other:?}"),
     }
 }

@@ -76,9 +76,12 @@ fn solve_mass_matrix(model: &Model, d: &mut DynamicsBuffers) -> Result<(), Error
         };
     }
     fixed!(1 2 3 4 5 6 7 8 9 10 11 12).map_err(|(index, pivot)| {
+        let k = model.speed_body[index];
         Error::MassMatrixNotPositiveDefinite {
             index,
             speed: model.speed_names[index].clone(),
+            body: model.bodies[k].name().to_owned(),
+            joint: model.joints[k].joint.name.clone(),
             pivot,
         }
     })

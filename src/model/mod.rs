@@ -8,6 +8,7 @@ pub mod body;
 mod evaluate;
 pub mod force;
 pub mod joint;
+mod joint_inertia;
 pub(crate) mod topology;
 
 use std::collections::HashMap;
@@ -489,11 +490,20 @@ impl ModelBuilder {
         self
     }
 
-    /// Finishes the model. Errors: [`Error::EmptyModel`].
+    /// Finishes the model. Errors: [`Error::EmptyModel`];
+    /// [`Error::SingularJointInertia`] for a body that its joint rotates
+    /// about an axis with no inertia (a point mass or a slender rod on a free
+    /// joint, a point mass on a spherical joint at its position, a hinge
+    /// along a rod). Decided exactly for every body whose subtree is rigid
+    /// (the body and what is welded to it by fixed joints); a singularity
+    /// that depends on moving descendants shows at the first evaluation as
+    /// [`Error::MassMatrixNotPositiveDefinite`], naming the body and joint.
     pub fn build(self) -> Result<Model, Error> {
         if self.bodies.is_empty() {
             return Err(Error::EmptyModel);
         }
+        let parents: Vec<Option<usize>> = self.joints.iter().map(|j| j.parent).collect();
+        joint_inertia::check(&self.bodies, &self.joints, &parents)?;
         let mut speed_body = Vec::with_capacity(self.nu);
         let mut speed_names = Vec::with_capacity(self.nu);
         let mut quaternion_offsets = Vec::new();
@@ -511,7 +521,7 @@ impl ModelBuilder {
             }
         }
         let topology = Topology::new(
-            self.joints.iter().map(|j| j.parent).collect(),
+            parents,
             self.joints.iter().map(|j| j.joint.is_prescribed()),
         );
         Ok(Model {

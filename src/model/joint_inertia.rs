@@ -1,0 +1,112 @@
+//! The build-time check that every joint speed moves some inertia: a body
+//! with zero rotational inertia about an axis its joint rotates it about
+//! (a point mass on a free or spherical joint at its mass centre, a free
+//! slender rod, a hinge along a rod) gives a singular mass matrix whatever
+//! the state.
+//!
+//! What can be decided from the model alone: a speed moves exactly its
+//! joint's subtree, so the check is exact when that subtree is rigid (the
+//! body and the descendants welded to it by fixed joints, merged into one
+//! composite). A subtree with a moving descendant (a free, revolute,
+//! prismatic, spherical or prescribed joint below) is not checked here: the
+//! descendants may supply the missing inertia in some configurations and not
+//! in others. Such a singularity is reported by the first evaluation, as
+//! [`Error::MassMatrixNotPositiveDefinite`] naming the body and joint.
+//!
+//! For the rigid composite of mass `m`, central inertia `I_c` and inertia
+//! `I_O` about the joint origin (the axis of a revolute joint passes through
+//! it), the speeds' block of the mass matrix is singular exactly when
+//!
+//! - free joint: `I_c` is singular (rotation about a line through the mass
+//!   centre with no inertia about it; the translation speeds cannot
+//!   compensate, they already span every translation);
+//! - spherical joint: `I_O` is singular (all the mass on one line through
+//!   the joint origin, with no inertia about it);
+//! - revolute joint: `a · I_O a = 0` for the axis `a`;
+//!
+//! and never for prismatic and fixed joints (the mass is positive).
+//! "Singular" is taken as at most [`SINGULAR_RTOL`] of the largest principal
+//! moment of `I_O`: the exact zero of a rod's axial inertia comes out of
+//! floating point at about 1e-16 of it.
+
+use nalgebra::{Matrix3, Point3, SymmetricEigen, Vector3};
+
+use crate::error::Error;
+use crate::model::{Body, JointData, JointKind};
+
+/// Relative size below which a principal moment counts as zero.
+pub(crate) const SINGULAR_RTOL: f64 = 1e-12;
+
+/// Checks every body whose subtree is rigid (see the module docs); `parent`
+/// is the parent array (parents before children).
+pub(crate) fn check(
+    bodies: &[Body],
+    joints: &[JointData],
+    parent: &[Option<usize>],
+) -> Result<(), Error> {
+    let n = bodies.len();
+    // The rigid composite of each subtree in its root's body frame, `None`
+    // once a moving joint is found below. Children have larger indices: a
+    // reverse sweep completes every subtree before merging it into its
+    // parent.
+    let mut composite: Vec<Option<Body>> = bodies.iter().cloned().map(Some).collect();
+    for c in (0..n).rev() {
+        let Some(p) = parent[c] else { continue };
+        let welded = matches!(joints[c].joint.kind, JointKind::Fixed);
+        match (welded, &composite[c], &composite[p]) {
+            (true, Some(child), Some(body)) => {
+                let pose = joints[c].joint.parent_placement * joints[c].joint.child_placement;
+                composite[p] = Some(body.merged_with(child, &pose)?);
+            }
+            (true, _, None) => {}
+            _ => composite[p] = None,
+        }
+    }
+    for (k, j) in joints.iter().enumerate() {
+        let Some(body) = &composite[k] else { continue };
+        if j.nu == 0 {
+            continue; // fixed or prescribed: no speed
+        }
+        if let Some(axis) = singular_axis(body, j) {
+            return Err(Error::SingularJointInertia {
+                body: bodies[k].name().to_owned(),
+                joint: j.joint.name.clone(),
+                axis: [axis.x, axis.y, axis.z],
+            });
+        }
+    }
+    Ok(())
+}
+
+/// A body-frame unit axis about which joint `j` rotates `body` with no
+/// inertia, if any.
+fn singular_axis(body: &Body, j: &JointData) -> Option<Vector3<f64>> {
+    let placement = &j.joint.child_placement;
+    // The joint origin and the joint-frame axis in body-frame components
+    // (the child placement maps body-frame to joint-frame components).
+    let origin = placement.inverse_transform_point(&Point3::origin()).coords;
+    let i_o = body.inertia_about(&origin);
+    let scale = largest_eigenvalue(&i_o);
+    let tol = SINGULAR_RTOL * scale;
+    match j.joint.kind {
+        JointKind::Free => smallest_eigenpair(body.inertia()).filter(|(ev, _)| *ev <= tol),
+        JointKind::Spherical => smallest_eigenpair(&i_o).filter(|(ev, _)| *ev <= tol),
+        JointKind::Revolute { .. } => {
+            let a = placement.inverse_transform_vector(&j.axis);
+            (a.dot(&(i_o * a)) <= tol).then_some((0.0, a))
+        }
+        _ => None,
+    }
+    .map(|(_, axis)| axis)
+}
+
+fn largest_eigenvalue(m: &Matrix3<f64>) -> f64 {
+    SymmetricEigen::new(*m).eigenvalues.max()
+}
+
+/// The smallest eigenvalue of a symmetric matrix and a unit eigenvector.
+fn smallest_eigenpair(m: &Matrix3<f64>) -> Option<(f64, Vector3<f64>)> {
+    let e = SymmetricEigen::new(*m);
+    let i = e.eigenvalues.imin();
+    Some((e.eigenvalues[i], e.eigenvectors.column(i).into_owned()))
+}
