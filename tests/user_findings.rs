@@ -189,3 +189,109 @@ fn a_tensor_asymmetric_at_seven_digits_is_symmetrized() {
     assert!(Body::new("cad", 1.0, Vector3::zeros(), i(0.99e-6 * 4.0 / 2.0)).is_ok());
     assert!(Body::new("cad", 1.0, Vector3::zeros(), i(2e-6 * 4.0 / 2.0)).is_err());
 }
+
+// ----- 15. tests that kill the surviving mutants ----------------------------
+
+fn end_rod(name: &str, mass: f64, length: f64) -> Body {
+    Body::slender_rod(name, mass, length, Vector3::x())
+        .unwrap()
+        .with_center_of_mass(Vector3::new(0.5 * length, 0.0, 0.0))
+        .unwrap()
+}
+
+#[test]
+fn point_acceleration_off_the_root_matches_finite_differences() {
+    // A planar double pendulum under gravity: the second link's origin is
+    // 1 m from the root's, so a sign slip in the body position offset shows.
+    let mut b = ModelBuilder::new();
+    let first = b
+        .add_body(
+            end_rod("upper", 1.0, 1.0),
+            Parent::Ground,
+            Joint::revolute("shoulder", Vector3::z()),
+        )
+        .unwrap();
+    let second = b
+        .add_body(
+            end_rod("lower", 0.7, 0.8),
+            first,
+            Joint::revolute("elbow", Vector3::z())
+                .with_parent_placement(nalgebra::Isometry3::translation(1.0, 0.0, 0.0)),
+        )
+        .unwrap();
+    b.add_force(kane::UniformGravity {
+        acceleration: Vector3::new(0.0, -9.81, 0.0),
+    });
+    let model = b.build().unwrap();
+    let mut ws = kane::Workspace::new(&model);
+    let (q, u) = ([0.3, 0.7], [0.4, -0.9]);
+    let point = Vector3::new(0.6, 0.1, 0.05);
+    let d = model.dynamics(&mut ws, 0.0, &q, &u).unwrap();
+    let udot = [d.udot()[0], d.udot()[1]];
+    let a = d.point_acceleration(second, &point).unwrap();
+    // Central differences of the point's velocity along (dq, du) = (u, du/dt)
+    // h: O(h²) accurate.
+    let h = 1e-5;
+    let mut v = [Vector3::zeros(); 2];
+    for (slot, s) in v.iter_mut().zip([1.0, -1.0]) {
+        let qs = [q[0] + s * h * u[0], q[1] + s * h * u[1]];
+        let us = [u[0] + s * h * udot[0], u[1] + s * h * udot[1]];
+        let kin = model.kinematics(&mut ws, 0.0, &qs, &us).unwrap();
+        *slot = kin.point_velocity(second, &point).unwrap();
+    }
+    let fd = (v[0] - v[1]) / (2.0 * h);
+    assert!((a - fd).norm() < 1e-7 * fd.norm(), "{a:?} vs {fd:?}");
+    assert!(fd.norm() > 1.0, "a non-trivial case");
+}
+
+#[test]
+fn a_joint_force_on_a_prescribed_hinge_is_netted_from_the_drive_force() {
+    // A rod hung from its end on a prescribed hinge θ = A sin(ω t), no
+    // gravity, with a motor torque τ0 on the same hinge: the drive supplies
+    // the rest of I θ'', τ = (m L²/3) θ'' − τ0 (a fixed axis through a
+    // principal axis of the rod: no gyroscopic torque about it).
+    let (m, l, amp, w, tau0, t) = (1.5, 1.2, 0.4, 2.0, 0.7, 0.4);
+    let mut b = ModelBuilder::new();
+    // A free body elsewhere, so that the model has speeds.
+    b.add_body(
+        Body::sphere("probe", 1.0, 0.1).unwrap(),
+        Parent::Ground,
+        Joint::free("float"),
+    )
+    .unwrap();
+    let rod = b
+        .add_body(
+            end_rod("rod", m, l),
+            Parent::Ground,
+            Joint::revolute("hinge", Vector3::z()).prescribed(kane::motion::Sinusoid::new(amp, w)),
+        )
+        .unwrap();
+    b.add_force(kane::JointForce::new(rod, move |_, _, _| tau0));
+    let model = b.build().unwrap();
+    let mut ws = kane::Workspace::new(&model);
+    let d = model
+        .dynamics(&mut ws, t, &model.neutral_q(), &[0.0; 6])
+        .unwrap();
+    let mut out = vec![(rod, 0.0); 1];
+    d.drive_forces(&mut out).unwrap();
+    let theta_dd = -amp * w * w * (w * t).sin();
+    let expected = m * l * l / 3.0 * theta_dd - tau0;
+    assert_eq!(out[0].0, rod);
+    assert!((out[0].1 - expected).abs() < 1e-12, "{} vs {expected}", out[0].1);
+}
+
+#[test]
+fn a_quaternion_whose_squares_underflow_is_degenerate() {
+    // |q|² = 1e-400 underflows to 0 while the plain sum of the entries does
+    // not: the check must square the entries.
+    let model = free_sphere();
+    let q = [0.0, 0.0, 0.0, 1e-200, 0.0, 0.0, 0.0];
+    let err = model.qdot(&q, &[0.0; 6], &mut [0.0; 7]).unwrap_err();
+    assert!(
+        matches!(err, kane::Error::DegenerateQuaternion { index: 3, .. }),
+        "{err:?}"
+    );
+    // A small but representable norm is fine.
+    let q = [0.0, 0.0, 0.0, 1e-100, 0.0, 0.0, 0.0];
+    assert!(model.qdot(&q, &[0.0; 6], &mut [0.0; 7]).is_ok());
+}
