@@ -65,7 +65,7 @@ fn drive_forces(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
             b.iter(|| {
                 let d = model.dynamics(&mut ws, black_box(0.3), &q, &u).unwrap();
-                d.drive_forces(&mut out).unwrap();
+                d.drive_forces_into(&mut out).unwrap();
                 black_box(out[0].1)
             })
         });

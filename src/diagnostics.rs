@@ -15,11 +15,12 @@
 //! Angular momentum about a far-away point is dominated by `r_C × P` and hides
 //! errors in the relative motion: prefer [`Kinematics::angular_momentum_about_center_of_mass`].
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use crate::equations::Dynamics;
 use crate::error::Error;
 use crate::kinematics::Kinematics;
+use crate::model::BodyId;
 
 impl Kinematics<'_> {
     /// Relative (to O') system centre of mass and its velocity.
@@ -89,6 +90,45 @@ impl Kinematics<'_> {
             v += element.potential_energy(self)?.unwrap_or(0.0);
         }
         Ok(v)
+    }
+
+    /// Total mechanical energy `T + V` (kinetic plus the potential energy of
+    /// the conservative force elements), J. Conserved when every force
+    /// element is conservative and no joint is prescribed.
+    pub fn total_energy(&self) -> Result<f64, Error> {
+        Ok(self.kinetic_energy() + self.potential_energy()?)
+    }
+
+    /// Linear momentum of body `body` alone, `m v_c` (v_c the velocity of
+    /// its mass centre), kg m/s, E components.
+    pub fn body_linear_momentum(&self, body: BodyId) -> Result<Vector3<f64>, Error> {
+        let k = self.model.check_body(body)?;
+        Ok(self.buf.twist[k].velocity_at(&self.buf.com[k]) * self.model.bodies[k].mass())
+    }
+
+    /// Angular momentum of body `body` alone about the fixed point `point`
+    /// (absolute position, m, E components):
+    /// `H_P = I_c ω + (r_c − P) × m v_c`, kg m²/s, E components. The bodies'
+    /// values sum to [`angular_momentum_about`](Self::angular_momentum_about).
+    pub fn body_angular_momentum_about(
+        &self,
+        body: BodyId,
+        point: &Vector3<f64>,
+    ) -> Result<Vector3<f64>, Error> {
+        let k = self.model.check_body(body)?;
+        let tw = &self.buf.twist[k];
+        let c = &self.buf.com[k];
+        // The arm from relative positions first: O' cancels between r_c and P.
+        let arm = c + (self.buf.origin - point);
+        Ok(self.buf.inertia_world[k] * tw.ang
+            + arm.cross(&(tw.velocity_at(c) * self.model.bodies[k].mass())))
+    }
+
+    /// Inertia tensor of body `body` about its mass centre, in E (world-axis)
+    /// components: `R I_c Rᵀ` with R the body's orientation, kg m².
+    pub fn body_inertia_in_world(&self, body: BodyId) -> Result<Matrix3<f64>, Error> {
+        let k = self.model.check_body(body)?;
+        Ok(self.buf.inertia_world[k])
     }
 }
 

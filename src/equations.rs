@@ -33,6 +33,19 @@ use crate::workspace::DynamicsBuffers;
 #[allow(unused_imports)]
 pub(crate) use crate::algorithms::kane::{dynamics_pass, symmetrize};
 
+/// The generalized force of one prescribed joint's drive, an owned value
+/// (it outlives the workspace borrow of the [`Dynamics`] it came from).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DriveForce {
+    /// The body whose joint is prescribed.
+    pub body: BodyId,
+    /// The joint's name.
+    pub joint: String,
+    /// The drive's torque (N m, revolute) or force (N, prismatic), net of the
+    /// joint force elements on the coordinate.
+    pub force: f64,
+}
+
 /// A read-only view of one evaluation of the equations of motion, returned by
 /// [`Model::dynamics`](crate::Model::dynamics).
 #[derive(Debug, Clone, Copy)]
@@ -130,10 +143,45 @@ impl<'a> Dynamics<'a> {
     /// `τ = S · Σ_subtree (I a + v ×* I v − F_ext) − τ_elements`, where
     /// `τ_elements` are the joint force elements acting on the coordinate
     /// (springs, motors), so that `d(T + V)/dt` equals the drive power.
-    /// Written into `out` (length [`Model::num_prescribed`](crate::Model::num_prescribed)), one
-    /// `(body, force)` entry per prescribed joint in body order. O(n) for
-    /// all of them together.
-    pub fn drive_forces(&self, out: &mut [(BodyId, f64)]) -> Result<(), Error> {
+    /// One entry per prescribed joint, in body order
+    /// ([`Model::num_prescribed`](crate::Model::num_prescribed) of them).
+    /// O(n) for all of them together; allocates the result (see
+    /// [`drive_forces_into`](Self::drive_forces_into) for the
+    /// allocation-free form).
+    ///
+    /// ```
+    /// use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
+    /// use kane::Workspace;
+    /// let robot = SpaceRobot::new(&SpaceRobotParams::default())?;
+    /// let model = robot.model();
+    /// let s = Scenario::seed();
+    /// let drives = {
+    ///     let mut ws = Workspace::new(model);
+    ///     model.dynamics(&mut ws, 1.0, &s.initial_q(), &s.initial_u())?.drive_forces()
+    /// }; // the workspace is gone, the values stay
+    /// assert_eq!(drives.len(), model.num_prescribed());
+    /// assert_eq!(model.joint(drives[0].body)?.name(), drives[0].joint);
+    /// # Ok::<(), kane::Error>(())
+    /// ```
+    pub fn drive_forces(&self) -> Vec<DriveForce> {
+        let model = self.kin.model;
+        model
+            .topology
+            .prescribed
+            .iter()
+            .map(|&k| DriveForce {
+                body: model.body_id_of(k),
+                joint: model.joints[k].joint.name.clone(),
+                force: self.drive_force(k),
+            })
+            .collect()
+    }
+
+    /// The drive forces of [`drive_forces`](Self::drive_forces) written into
+    /// `out` (length [`Model::num_prescribed`](crate::Model::num_prescribed)),
+    /// one `(body, force)` entry per prescribed joint in body order, without
+    /// allocating (the entries' previous contents are ignored).
+    pub fn drive_forces_into(&self, out: &mut [(BodyId, f64)]) -> Result<(), Error> {
         let prescribed = &self.kin.model.topology.prescribed;
         check_len("out", prescribed.len(), out.len())?;
         for (slot, &k) in out.iter_mut().zip(prescribed) {

@@ -44,7 +44,7 @@ mod spatial;
 pub mod system;
 pub mod workspace;
 
-pub use equations::Dynamics;
+pub use equations::{Dynamics, DriveForce};
 pub use error::{Error, InertiaDefect};
 pub use kinematics::Kinematics;
 pub use model::force::{BodyLoad, ForceAccumulator, JointForce, SpringDamper, UniformGravity};

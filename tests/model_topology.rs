@@ -122,7 +122,7 @@ fn drive_forces_applied_as_joint_forces_reproduce_the_prescribed_motion() {
     let mut ws = Workspace::new(&a);
     let d = a.dynamics(&mut ws, t, &q_a, &u_a).unwrap();
     let mut out = vec![(a.body_ids().next().unwrap(), 0.0); a.num_prescribed()];
-    d.drive_forces(&mut out).unwrap();
+    d.drive_forces_into(&mut out).unwrap();
     assert_eq!(
         out.iter().map(|(b, _)| b.index()).collect::<Vec<_>>(),
         PRESCRIBED

@@ -273,7 +273,7 @@ fn a_joint_force_on_a_prescribed_hinge_is_netted_from_the_drive_force() {
         .dynamics(&mut ws, t, &model.neutral_q(), &[0.0; 6])
         .unwrap();
     let mut out = vec![(rod, 0.0); 1];
-    d.drive_forces(&mut out).unwrap();
+    d.drive_forces_into(&mut out).unwrap();
     let theta_dd = -amp * w * w * (w * t).sin();
     let expected = m * l * l / 3.0 * theta_dd - tau0;
     assert_eq!(out[0].0, rod);
@@ -294,4 +294,78 @@ fn a_quaternion_whose_squares_underflow_is_degenerate() {
     // A small but representable norm is fine.
     let q = [0.0, 0.0, 0.0, 1e-100, 0.0, 0.0, 0.0];
     assert!(model.qdot(&q, &[0.0; 6], &mut [0.0; 7]).is_ok());
+}
+
+// ----- 8. results that outlive the workspace --------------------------------
+
+#[test]
+fn drive_forces_momenta_energy_and_world_inertia_by_body() {
+    use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
+    let robot = SpaceRobot::new(&SpaceRobotParams::default()).unwrap();
+    let model = robot.model();
+    let s = Scenario::seed();
+    let (q, u) = (s.initial_q(), s.initial_u());
+    let (drives, into) = {
+        let mut ws = kane::Workspace::new(model);
+        let d = model.dynamics(&mut ws, 2.0, &q, &u).unwrap();
+        let mut into = vec![(model.body_ids().next().unwrap(), f64::NAN); model.num_prescribed()];
+        d.drive_forces_into(&mut into).unwrap();
+        (d.drive_forces(), into)
+    };
+    assert_eq!(model.num_prescribed(), 2);
+    assert_eq!(drives.len(), 2);
+    for (d, (body, force)) in drives.iter().zip(&into) {
+        assert_eq!(d.body, *body);
+        assert_eq!(d.force, *force);
+        assert_eq!(model.joint(d.body).unwrap().name(), d.joint);
+        assert!(model.joint(d.body).unwrap().is_prescribed());
+    }
+    let mut ws = kane::Workspace::new(model);
+    let kin = model.kinematics(&mut ws, 2.0, &q, &u).unwrap();
+    // No force elements: the total energy is the kinetic energy.
+    assert_eq!(kin.total_energy().unwrap(), kin.kinetic_energy());
+    // The bodies' momenta sum to the system's.
+    let point = Vector3::new(5.0e6, 3.0e6, 4.0e6);
+    let (mut p, mut h) = (Vector3::zeros(), Vector3::zeros());
+    for id in model.body_ids() {
+        p += kin.body_linear_momentum(id).unwrap();
+        h += kin.body_angular_momentum_about(id, &point).unwrap();
+        // World-axis inertia: R I_c Rᵀ.
+        let r = kin.rotation(id).unwrap();
+        let expected = r.matrix() * model.body(id).unwrap().inertia() * r.matrix().transpose();
+        let got = kin.body_inertia_in_world(id).unwrap();
+        assert!((got - expected).amax() < 1e-15, "{}", model.body(id).unwrap().name());
+    }
+    let p_sys = kin.linear_momentum();
+    let h_sys = kin.angular_momentum_about(&point);
+    assert!((p - p_sys).norm() < 1e-14 * p_sys.norm());
+    assert!((h - h_sys).norm() < 1e-12 * h_sys.norm(), "{h:?} vs {h_sys:?}");
+    // One body alone, by hand: the satellite's m v_c.
+    let sat = model.body_id("satellite").unwrap();
+    let m = model.body(sat).unwrap().mass();
+    let v_c = kin.velocity(sat).unwrap();
+    assert!((kin.body_linear_momentum(sat).unwrap() - v_c * m).norm() < 1e-15 * m * v_c.norm());
+    // A gravity model adds the potential energy.
+    let mut b = ModelBuilder::new();
+    b.add_body(
+        Body::sphere("ball", 2.0, 0.1).unwrap(),
+        Parent::Ground,
+        Joint::free("float"),
+    )
+    .unwrap();
+    b.add_force(kane::UniformGravity {
+        acceleration: Vector3::new(0.0, 0.0, -9.81),
+    });
+    let ball = b.build().unwrap();
+    let mut ws = kane::Workspace::new(&ball);
+    let kin = ball
+        .kinematics(
+            &mut ws,
+            0.0,
+            &[0.0, 0.0, 3.0, 1.0, 0.0, 0.0, 0.0],
+            &[1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        )
+        .unwrap();
+    // T = ½ 2 1² = 1 J, V = m g h = 2 · 9.81 · 3 J.
+    assert!((kin.total_energy().unwrap() - (1.0 + 2.0 * 9.81 * 3.0)).abs() < 1e-12);
 }
