@@ -232,6 +232,23 @@ pub enum Error {
         /// Tag of the model (or builder) it was given to.
         model: u64,
     },
+    /// No joint has this name.
+    #[error("no joint is named `{name}`")]
+    UnknownName {
+        /// The name given.
+        name: String,
+    },
+    /// A state accessor for one kind of joint was given a joint of another
+    /// kind (or a prescribed one, which has no entry in q or u).
+    #[error("joint `{joint}` is {kind}, not {expected}")]
+    JointKindMismatch {
+        /// Name of the joint.
+        joint: String,
+        /// The kind the accessor needs (`"free"`, `"spherical"`, `"revolute or prismatic"`).
+        expected: &'static str,
+        /// The joint's kind (`"prescribed revolute"` for a prescribed one).
+        kind: &'static str,
+    },
     /// A generalized speed index is out of range.
     #[error("speed index {index} is out of range (the model has {nu} speeds)")]
     UnknownSpeed {

@@ -41,13 +41,15 @@ pub mod models;
 pub mod motion;
 pub mod ode;
 mod spatial;
+pub mod state;
 pub mod system;
 pub mod workspace;
 
-pub use equations::{Dynamics, DriveForce};
+pub use equations::{DriveForce, Dynamics};
 pub use error::{Error, InertiaDefect};
 pub use kinematics::Kinematics;
 pub use model::force::{BodyLoad, ForceAccumulator, JointForce, SpringDamper, UniformGravity};
 pub use model::{Body, BodyId, Drive, ForceElement, Joint, JointKind, Model, ModelBuilder, Parent};
+pub use state::{JointOffsets, JointRef, State};
 pub use system::MultibodySystem;
 pub use workspace::Workspace;

@@ -24,7 +24,9 @@ fn free_sphere() -> kane::Model {
 fn a_quaternion_of_norm_two_turns_the_body_at_omega() {
     // Before the fix the attitude q/|q| turned at ω/|q|: 0.150 rad here.
     let model = free_sphere();
-    let y0 = [0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.3];
+    let y0 = [
+        0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.3,
+    ];
     let mut system = MultibodySystem::new(&model);
     let options = Rk45Options {
         tol: Tolerances {
@@ -158,7 +160,10 @@ fn a_parent_from_another_builder_is_refused() {
             Joint::spherical("ball"),
         )
         .unwrap_err();
-    assert!(matches!(err, kane::Error::ForeignBody { index: 0, .. }), "{err}");
+    assert!(
+        matches!(err, kane::Error::ForeignBody { index: 0, .. }),
+        "{err}"
+    );
 }
 
 // ----- 9. inertia tensors from CAD exports ---------------------------------
@@ -277,7 +282,11 @@ fn a_joint_force_on_a_prescribed_hinge_is_netted_from_the_drive_force() {
     let theta_dd = -amp * w * w * (w * t).sin();
     let expected = m * l * l / 3.0 * theta_dd - tau0;
     assert_eq!(out[0].0, rod);
-    assert!((out[0].1 - expected).abs() < 1e-12, "{} vs {expected}", out[0].1);
+    assert!(
+        (out[0].1 - expected).abs() < 1e-12,
+        "{} vs {expected}",
+        out[0].1
+    );
 }
 
 #[test]
@@ -334,12 +343,19 @@ fn drive_forces_momenta_energy_and_world_inertia_by_body() {
         let r = kin.rotation(id).unwrap();
         let expected = r.matrix() * model.body(id).unwrap().inertia() * r.matrix().transpose();
         let got = kin.body_inertia_in_world(id).unwrap();
-        assert!((got - expected).amax() < 1e-15, "{}", model.body(id).unwrap().name());
+        assert!(
+            (got - expected).amax() < 1e-15,
+            "{}",
+            model.body(id).unwrap().name()
+        );
     }
     let p_sys = kin.linear_momentum();
     let h_sys = kin.angular_momentum_about(&point);
     assert!((p - p_sys).norm() < 1e-14 * p_sys.norm());
-    assert!((h - h_sys).norm() < 1e-12 * h_sys.norm(), "{h:?} vs {h_sys:?}");
+    assert!(
+        (h - h_sys).norm() < 1e-12 * h_sys.norm(),
+        "{h:?} vs {h_sys:?}"
+    );
     // One body alone, by hand: the satellite's m v_c.
     let sat = model.body_id("satellite").unwrap();
     let m = model.body(sat).unwrap().mass();
@@ -368,4 +384,183 @@ fn drive_forces_momenta_energy_and_world_inertia_by_body() {
         .unwrap();
     // T = ½ 2 1² = 1 J, V = m g h = 2 · 9.81 · 3 J.
     assert!((kin.total_energy().unwrap() - (1.0 + 2.0 * 9.81 * 3.0)).abs() < 1e-12);
+}
+
+// ----- 7. states by name -------------------------------------------------------
+
+#[test]
+fn states_are_built_and_read_by_joint_name_or_id() {
+    use kane::{Error, State};
+    let mut b = ModelBuilder::new();
+    let base = b
+        .add_body(
+            Body::cuboid("base", 4.0, Vector3::new(1.0, 0.6, 0.4)).unwrap(),
+            Parent::Ground,
+            Joint::free("float"),
+        )
+        .unwrap();
+    let arm = b
+        .add_body(
+            end_rod("arm", 1.0, 1.0),
+            base,
+            Joint::revolute("hinge", Vector3::z()),
+        )
+        .unwrap();
+    b.add_body(
+        Body::sphere("head", 0.5, 0.1).unwrap(),
+        arm,
+        Joint::spherical("ball")
+            .with_parent_placement(nalgebra::Isometry3::translation(1.0, 0.0, 0.0))
+            .with_child_placement(nalgebra::Isometry3::translation(0.0, 0.2, 0.0)),
+    )
+    .unwrap();
+    b.add_body(
+        Body::sphere("slide", 0.3, 0.1).unwrap(),
+        base,
+        Joint::prismatic("rail", Vector3::y()),
+    )
+    .unwrap();
+    b.add_body(
+        end_rod("driven", 0.2, 0.5),
+        base,
+        Joint::revolute("motor", Vector3::x()).prescribed(kane::motion::Sinusoid::new(0.1, 1.0)),
+    )
+    .unwrap();
+    let model = b.build().unwrap();
+    // q = float 7, hinge 1, ball 4, rail 1 = 13; u = 6 + 1 + 3 + 1 = 11.
+    assert_eq!((model.nq(), model.nu()), (13, 11));
+
+    let attitude = UnitQuaternion::from_euler_angles(0.1, -0.2, 0.3);
+    let ball_attitude = UnitQuaternion::from_euler_angles(-0.4, 0.5, 0.6);
+    let mut s = State::new(&model);
+    s.set_free_pose("float", Vector3::new(1.0, 2.0, 3.0), attitude)
+        .unwrap()
+        .set_free_velocity(
+            base,
+            Vector3::new(0.1, 0.2, 0.3),
+            Vector3::new(0.4, 0.5, 0.6),
+        )
+        .unwrap()
+        .set_coordinate("hinge", 0.7)
+        .unwrap()
+        .set_rate(arm, -0.8)
+        .unwrap()
+        .set_spherical_orientation("ball", ball_attitude)
+        .unwrap()
+        .set_spherical_angular_velocity("ball", Vector3::new(0.9, 1.0, 1.1))
+        .unwrap()
+        .set_coordinate(String::from("rail"), 0.25)
+        .unwrap()
+        .set_rate("rail", 1.2)
+        .unwrap();
+    // The layout by hand: q = (p, quat, hinge, ball quat, rail),
+    // u = (v, ω, hinge rate, ball ω, rail rate).
+    let a = attitude.quaternion();
+    let c = ball_attitude.quaternion();
+    let expected = [
+        1.0, 2.0, 3.0, a.w, a.i, a.j, a.k, 0.7, c.w, c.i, c.j, c.k, 0.25, // q
+        0.1, 0.2, 0.3, 0.4, 0.5, 0.6, -0.8, 0.9, 1.0, 1.1, 1.2, // u
+    ];
+    assert_eq!(s.y(), expected);
+    assert_eq!(s.q(), &expected[..13]);
+    assert_eq!(s.u(), &expected[13..]);
+    // Offsets in q, u and y.
+    let ball = model.joint_id("ball").unwrap();
+    let o = model.state_offsets(ball).unwrap();
+    assert_eq!((o.q, o.u, o.y_q, o.y_u), (8..12, 7..10, 8..12, 20..23));
+    let motor = model.joint_id("motor").unwrap();
+    let o = model.state_offsets(motor).unwrap();
+    assert!(o.q.is_empty() && o.u.is_empty() && o.y_u.is_empty());
+    // Read back.
+    let (p, r) = s.free_pose(base).unwrap();
+    assert_eq!(p, Vector3::new(1.0, 2.0, 3.0));
+    assert!(r.angle_to(&attitude) < 1e-15);
+    assert_eq!(
+        s.free_velocity("float").unwrap(),
+        (Vector3::new(0.1, 0.2, 0.3), Vector3::new(0.4, 0.5, 0.6))
+    );
+    assert_eq!(s.coordinate(arm).unwrap(), 0.7);
+    assert_eq!(s.rate("hinge").unwrap(), -0.8);
+    assert!(
+        s.spherical_orientation("ball")
+            .unwrap()
+            .angle_to(&ball_attitude)
+            < 1e-15
+    );
+    assert_eq!(
+        s.spherical_angular_velocity(ball).unwrap(),
+        Vector3::new(0.9, 1.0, 1.1)
+    );
+    assert_eq!(
+        (s.coordinate("rail").unwrap(), s.rate("rail").unwrap()),
+        (0.25, 1.2)
+    );
+    // The kinematics agree: the base origin and attitude are the pose set.
+    let mut ws = kane::Workspace::new(&model);
+    let kin = model.kinematics(&mut ws, 0.0, s.q(), s.u()).unwrap();
+    assert!((kin.origin(base).unwrap() - Vector3::new(1.0, 2.0, 3.0)).norm() < 1e-15);
+    assert!(kin.orientation(base).unwrap().angle_to(&attitude) < 1e-15);
+    // A quaternion read back is q/|q|.
+    let mut y = s.clone().into_y();
+    y[8..12].iter_mut().for_each(|x| *x *= 3.0);
+    let scaled = State::from_y(&model, &y).unwrap();
+    assert!(
+        scaled
+            .spherical_orientation("ball")
+            .unwrap()
+            .angle_to(&ball_attitude)
+            < 1e-15
+    );
+    // Errors: wrong kind, prescribed, unknown name, wrong length, foreign id.
+    let err = s.set_coordinate("float", 1.0).unwrap_err();
+    assert_eq!(
+        err,
+        Error::JointKindMismatch {
+            joint: "float".into(),
+            expected: "revolute or prismatic",
+            kind: "free"
+        }
+    );
+    assert!(matches!(
+        s.free_pose("ball"),
+        Err(Error::JointKindMismatch {
+            kind: "spherical",
+            expected: "free",
+            ..
+        })
+    ));
+    assert!(matches!(
+        s.spherical_orientation("rail"),
+        Err(Error::JointKindMismatch {
+            kind: "prismatic",
+            ..
+        })
+    ));
+    assert!(matches!(
+        s.coordinate("motor"),
+        Err(Error::JointKindMismatch {
+            kind: "prescribed revolute",
+            ..
+        })
+    ));
+    assert_eq!(
+        s.rate("elbow").unwrap_err(),
+        Error::UnknownName {
+            name: "elbow".into()
+        }
+    );
+    assert!(
+        matches!(s.rate("head"), Err(Error::UnknownName { .. })),
+        "a body name is not a joint name"
+    );
+    assert!(matches!(
+        State::from_y(&model, &[0.0; 3]),
+        Err(Error::StateLength { expected: 24, .. })
+    ));
+    let other = free_sphere();
+    let foreign = other.body_ids().next().unwrap();
+    assert!(matches!(
+        s.free_pose(foreign),
+        Err(Error::ForeignBody { .. })
+    ));
 }
