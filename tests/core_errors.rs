@@ -506,16 +506,32 @@ fn build_one(body: Body, joint: Joint, behind_a_base: bool) -> Result<Model, Err
 #[test]
 fn zero_rotational_inertia_on_a_rotating_joint_is_refused_at_build() {
     let rod = || Body::slender_rod("rod", 1.0, 1.0, Vector3::x()).unwrap();
-    let end_rod = || rod().with_center_of_mass(Vector3::new(0.5, 0.0, 0.0)).unwrap();
+    let end_rod = || {
+        rod()
+            .with_center_of_mass(Vector3::new(0.5, 0.0, 0.0))
+            .unwrap()
+    };
     let off = |b: Body| b.with_center_of_mass(Vector3::new(0.0, 0.4, 0.0)).unwrap();
     let refused = [
         // (body, joint, the body-frame axis with no inertia)
-        (Body::sphere("rod", 1.0, 0.0).unwrap(), Joint::free("j"), None),
+        (
+            Body::sphere("rod", 1.0, 0.0).unwrap(),
+            Joint::free("j"),
+            None,
+        ),
         (rod(), Joint::free("j"), Some(Vector3::x())),
         // A point mass is singular on a free joint even off its origin: a
         // rotation with the opposite translation leaves it still.
-        (off(Body::point_mass("rod", 1.0).unwrap()), Joint::free("j"), None),
-        (Body::point_mass("rod", 1.0).unwrap(), Joint::spherical("j"), None),
+        (
+            off(Body::point_mass("rod", 1.0).unwrap()),
+            Joint::free("j"),
+            None,
+        ),
+        (
+            Body::point_mass("rod", 1.0).unwrap(),
+            Joint::spherical("j"),
+            None,
+        ),
         // Off the ball's centre, only the line through both is singular.
         (
             off(Body::point_mass("rod", 1.0).unwrap()),
@@ -523,7 +539,11 @@ fn zero_rotational_inertia_on_a_rotating_joint_is_refused_at_build() {
             Some(Vector3::y()),
         ),
         (end_rod(), Joint::spherical("j"), Some(Vector3::x())),
-        (end_rod(), Joint::revolute("j", Vector3::x()), Some(Vector3::x())),
+        (
+            end_rod(),
+            Joint::revolute("j", Vector3::x()),
+            Some(Vector3::x()),
+        ),
         (
             Body::point_mass("rod", 1.0).unwrap(),
             Joint::revolute("j", Vector3::z()),
@@ -558,10 +578,16 @@ fn zero_rotational_inertia_on_a_rotating_joint_is_refused_at_build() {
         }
     }
     let accepted = [
-        (off(Body::point_mass("rod", 1.0).unwrap()), Joint::revolute("j", Vector3::z())),
+        (
+            off(Body::point_mass("rod", 1.0).unwrap()),
+            Joint::revolute("j", Vector3::z()),
+        ),
         (end_rod(), Joint::revolute("j", Vector3::z())),
         (end_rod(), Joint::prismatic("j", Vector3::x())),
-        (Body::point_mass("rod", 1.0).unwrap(), Joint::prismatic("j", Vector3::x())),
+        (
+            Body::point_mass("rod", 1.0).unwrap(),
+            Joint::prismatic("j", Vector3::x()),
+        ),
         (Body::point_mass("rod", 1.0).unwrap(), Joint::fixed("j")),
         (
             Body::point_mass("rod", 1.0).unwrap(),
@@ -588,12 +614,16 @@ fn welded_children_count_and_moving_children_defer_the_check() {
         .unwrap();
     };
     let mut b = ModelBuilder::new();
-    let r = b.add_body(rod.clone(), Parent::Ground, Joint::free("float")).unwrap();
+    let r = b
+        .add_body(rod.clone(), Parent::Ground, Joint::free("float"))
+        .unwrap();
     weld(&mut b, r, Vector3::new(0.5, 0.2, 0.0));
     b.build().unwrap();
     // Welded on the axis: still singular, and refused naming the rod.
     let mut b = ModelBuilder::new();
-    let r = b.add_body(rod.clone(), Parent::Ground, Joint::free("float")).unwrap();
+    let r = b
+        .add_body(rod.clone(), Parent::Ground, Joint::free("float"))
+        .unwrap();
     weld(&mut b, r, Vector3::new(0.5, 0.0, 0.0));
     assert!(matches!(
         b.build(),
@@ -602,7 +632,9 @@ fn welded_children_count_and_moving_children_defer_the_check() {
     // A moving child: not decided at build time (the child may supply the
     // inertia), so build() accepts and the evaluation decides.
     let mut b = ModelBuilder::new();
-    let r = b.add_body(rod, Parent::Ground, Joint::free("float")).unwrap();
+    let r = b
+        .add_body(rod, Parent::Ground, Joint::free("float"))
+        .unwrap();
     b.add_body(
         Body::sphere("ball", 0.1, 0.05).unwrap(),
         r,
@@ -613,7 +645,11 @@ fn welded_children_count_and_moving_children_defer_the_check() {
     let model = b.build().unwrap();
     let mut ws = Workspace::new(&model);
     let u = [0.0; 7];
-    assert!(model.udot(&mut ws, 0.0, &model.neutral_q(), &u, &mut [0.0; 7]).is_ok());
+    assert!(
+        model
+            .udot(&mut ws, 0.0, &model.neutral_q(), &u, &mut [0.0; 7])
+            .is_ok()
+    );
 }
 
 #[test]

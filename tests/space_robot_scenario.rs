@@ -271,4 +271,3 @@ fn rk4_with_a_small_step_agrees_with_tight_rk45_at_fourth_order() {
     // ~ 2e-7 m, which dominates RK4's position error at this step size.
     assert!(fine.1 < 1e-6, "position {:e} m", fine.1);
 }
-

@@ -49,7 +49,9 @@ impl<'m> Drives<'m> {
     /// The drive of each prescribed joint at time `t` and state
     /// `y = (q, u)`: N m for a revolute joint, N for a prismatic one.
     pub fn at(&mut self, t: f64, y: &[f64]) -> Result<Vec<f64>, Error> {
-        self.system.dynamics(t, y)?.drive_forces_into(&mut self.out)?;
+        self.system
+            .dynamics(t, y)?
+            .drive_forces_into(&mut self.out)?;
         Ok(self.out.iter().map(|&(_, tau)| tau).collect())
     }
 }

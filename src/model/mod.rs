@@ -110,7 +110,8 @@ impl Model {
 
     /// The parent of body `id` (`None` for a joint to the ground).
     pub fn parent(&self, id: BodyId) -> Result<Option<BodyId>, Error> {
-        self.joint_data(id).map(|j| j.parent.map(|p| self.body_id_of(p)))
+        self.joint_data(id)
+            .map(|j| j.parent.map(|p| self.body_id_of(p)))
     }
 
     /// All body ids, in order.
@@ -520,10 +521,7 @@ impl ModelBuilder {
                 }
             }
         }
-        let topology = Topology::new(
-            parents,
-            self.joints.iter().map(|j| j.joint.is_prescribed()),
-        );
+        let topology = Topology::new(parents, self.joints.iter().map(|j| j.joint.is_prescribed()));
         Ok(Model {
             topology,
             bodies: self.bodies,
