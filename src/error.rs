@@ -12,7 +12,9 @@ use thiserror::Error as ThisError;
 pub enum InertiaDefect {
     /// An entry is NaN or infinite.
     NonFinite,
-    /// `I[i][j] != I[j][i]` beyond round-off.
+    /// `|I[i][j] − I[j][i]|` exceeds
+    /// [`INERTIA_SYMMETRY_RTOL`](crate::model::body::INERTIA_SYMMETRY_RTOL)
+    /// of the largest entry.
     NotSymmetric,
     /// An eigenvalue (principal moment) is negative.
     NegativePrincipalMoment,
@@ -103,6 +105,23 @@ pub enum Error {
         /// Name of the joint.
         joint: String,
     },
+    /// A body has no inertia about an axis its joint rotates it about (a
+    /// point mass or a slender rod on a free joint, a point mass on a
+    /// spherical joint at its own position, a hinge along a rod): the mass
+    /// matrix would be singular in every state. Found by
+    /// [`ModelBuilder::build`](crate::ModelBuilder::build), which documents
+    /// what it can decide.
+    #[error(
+        "body `{body}` on joint `{joint}`: no rotational inertia about the body-frame axis {axis:?}, which the joint rotates it about (the mass matrix would be singular)"
+    )]
+    SingularJointInertia {
+        /// Name of the body.
+        body: String,
+        /// Name of its joint.
+        joint: String,
+        /// The axis, body-frame components (unit).
+        axis: [f64; 3],
+    },
     /// A model with no bodies was built.
     #[error("the model has no bodies")]
     EmptyModel,
@@ -148,12 +167,18 @@ pub enum Error {
     },
     /// The mass matrix is not positive definite: the generalized speed named
     /// has no inertia left once the earlier speeds are accounted for.
-    #[error("mass matrix is not positive definite at speed u[{index}] (`{speed}`): pivot {pivot}")]
+    #[error(
+        "mass matrix is not positive definite at speed u[{index}] (`{speed}`, of body `{body}` on joint `{joint}`): pivot {pivot}"
+    )]
     MassMatrixNotPositiveDefinite {
         /// Index of the generalized speed whose Cholesky pivot failed.
         index: usize,
         /// Its name, `joint/speed` (e.g. `satellite/wx`).
         speed: String,
+        /// The body whose joint owns the speed.
+        body: String,
+        /// That joint.
+        joint: String,
         /// The pivot found (<= 0 or NaN).
         pivot: f64,
     },
@@ -191,6 +216,38 @@ pub enum Error {
         index: usize,
         /// Number of bodies.
         bodies: usize,
+    },
+    /// A [`BodyId`](crate::BodyId) of another model (or of another
+    /// builder) was given: ids do not cross models, since the same index
+    /// names a different body there. Look the body up by name
+    /// ([`Model::body_id`](crate::Model::body_id)).
+    #[error(
+        "body id {index} belongs to model #{id_model}, not to this model (#{model}); look bodies up by name to carry them across models"
+    )]
+    ForeignBody {
+        /// The id's body index.
+        index: usize,
+        /// Tag of the model (or builder) that issued the id.
+        id_model: u64,
+        /// Tag of the model (or builder) it was given to.
+        model: u64,
+    },
+    /// No joint has this name.
+    #[error("no joint is named `{name}`")]
+    UnknownName {
+        /// The name given.
+        name: String,
+    },
+    /// A state accessor for one kind of joint was given a joint of another
+    /// kind (or a prescribed one, which has no entry in q or u).
+    #[error("joint `{joint}` is {kind}, not {expected}")]
+    JointKindMismatch {
+        /// Name of the joint.
+        joint: String,
+        /// The kind the accessor needs (`"free"`, `"spherical"`, `"revolute or prismatic"`).
+        expected: &'static str,
+        /// The joint's kind (`"prescribed revolute"` for a prescribed one).
+        kind: &'static str,
     },
     /// A generalized speed index is out of range.
     #[error("speed index {index} is out of range (the model has {nu} speeds)")]

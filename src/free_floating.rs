@@ -133,7 +133,10 @@ fn structure_error(model: &Model, k: usize, reason: &'static str) -> Error {
     Error::InvalidParameter {
         context: format!(
             "free-floating system, joint `{}`",
-            model.joint(BodyId(k)).map(|j| j.name()).unwrap_or("?")
+            model
+                .joint(model.body_id_of(k))
+                .map(|j| j.name())
+                .unwrap_or("?")
         ),
         name: "joint kind",
         value: k as f64,

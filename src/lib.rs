@@ -48,20 +48,21 @@ mod math;
 pub mod model;
 pub mod models;
 pub mod motion;
-mod names;
 pub mod ode;
 mod spatial;
+pub mod state;
 pub mod system;
 #[cfg(feature = "urdf")]
 pub mod urdf;
 pub mod visual;
 pub mod workspace;
 
-pub use equations::Dynamics;
+pub use equations::{DriveForce, Dynamics};
 pub use error::{Error, InertiaDefect};
 pub use forward_dynamics::ForwardDynamics;
 pub use kinematics::Kinematics;
 pub use model::force::{BodyLoad, ForceAccumulator, JointForce, SpringDamper, UniformGravity};
 pub use model::{Body, BodyId, Drive, ForceElement, Joint, JointKind, Model, ModelBuilder, Parent};
+pub use state::{JointOffsets, JointRef, State};
 pub use system::MultibodySystem;
 pub use workspace::Workspace;

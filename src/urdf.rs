@@ -418,6 +418,9 @@ pub struct UrdfRobot {
     viscous_damping: bool,
     /// Body 0 is the root on a free joint.
     floating: bool,
+    /// The tag of the builder the robot's bodies will be added to, so that the
+    /// ids handed out before building are valid in the built model.
+    tag: u64,
 }
 
 /// Loads a robot from URDF text.
@@ -470,7 +473,10 @@ impl UrdfRobot {
     pub fn joint_body(&self, name: &str) -> Option<BodyId> {
         match self.joint_index.get(name) {
             Some(&i) => self.joints[i].body,
-            None => (self.floating && name == ROOT_JOINT).then_some(BodyId(0)),
+            None => (self.floating && name == ROOT_JOINT).then_some(BodyId {
+                index: 0,
+                model: self.tag,
+            }),
         }
     }
 
@@ -483,14 +489,14 @@ impl UrdfRobot {
     /// builds (empty for a prescribed joint), or `None` if the robot has no
     /// such moving joint. O(n) in the number of bodies.
     pub fn q_range(&self, name: &str) -> Option<std::ops::Range<usize>> {
-        let k = self.joint_body(name)?.0;
+        let k = self.joint_body(name)?.index;
         let start: usize = self.staged[..k].iter().map(|s| s.joint.nq()).sum();
         Some(start..start + self.staged[k].joint.nq())
     }
 
     /// Range in u of joint `name`'s speeds (see [`q_range`](Self::q_range)).
     pub fn u_range(&self, name: &str) -> Option<std::ops::Range<usize>> {
-        let k = self.joint_body(name)?.0;
+        let k = self.joint_body(name)?.index;
         let start: usize = self.staged[..k].iter().map(|s| s.joint.nu()).sum();
         Some(start..start + self.staged[k].joint.nu())
     }
@@ -518,7 +524,7 @@ impl UrdfRobot {
             }
             .into());
         };
-        let Some(BodyId(k)) = info.body else {
+        let Some(BodyId { index: k, .. }) = info.body else {
             return Err(UrdfError::NotPrescribable {
                 joint: name.to_owned(),
             }
@@ -532,7 +538,7 @@ impl UrdfRobot {
     /// A [`ModelBuilder`] holding the robot's bodies (ids as documented), to
     /// add force elements and further bodies to.
     pub fn into_builder(self) -> Result<ModelBuilder, Error> {
-        let mut builder = ModelBuilder::new();
+        let mut builder = ModelBuilder::with_tag(self.tag);
         let mut ids = Vec::new();
         ids.try_reserve(self.staged.len())
             .map_err(|_| Error::DimensionTooLarge {
@@ -790,6 +796,7 @@ fn joint_type_name(t: &urdf_rs::JointType) -> &'static str {
 }
 
 fn import(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<UrdfRobot, Error> {
+    let tag = crate::model::new_builder_tag();
     let n = robot.links.len();
     if n == 0 {
         return Err(UrdfError::NoLinks.into());
@@ -1007,7 +1014,10 @@ fn import(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<UrdfRobot, Er
         };
         body_of_host[l] = Some(staged.len());
         if let Some(ji) = parent_joint[l] {
-            joints[ji].body = Some(BodyId(staged.len()));
+            joints[ji].body = Some(BodyId {
+                index: staged.len(),
+                model: tag,
+            });
         }
         staged.push(Staged {
             body,
@@ -1020,7 +1030,10 @@ fn import(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<UrdfRobot, Er
     let links = (0..n)
         .map(|l| {
             let parent = match body_of_host[host[l]] {
-                Some(k) => Parent::Body(BodyId(k)),
+                Some(k) => Parent::Body(BodyId {
+                    index: k,
+                    model: tag,
+                }),
                 None => Parent::Ground,
             };
             (
@@ -1034,6 +1047,7 @@ fn import(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<UrdfRobot, Er
         .collect();
 
     Ok(UrdfRobot {
+        tag,
         name: robot.name.clone(),
         staged,
         joints,

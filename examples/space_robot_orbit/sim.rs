@@ -151,7 +151,7 @@ pub fn simulate(
     for (t, y) in solution.iter() {
         let (q, u) = (&y[..nq], &y[nq..nq + nu]);
         let d = model.dynamics(&mut ws, t, q, u)?;
-        d.drive_forces(&mut drives)?;
+        d.drive_forces_into(&mut drives)?;
         let kin = d.kinematics();
         let torque_of = |body: BodyId| {
             drives

@@ -268,9 +268,12 @@ fn scaled(f: &Force, s: f64) -> Force {
 #[inline(always)]
 fn check_pivot(model: &Model, r: usize, pivot: f64, scale: f64) -> Result<(), Error> {
     if pivot.is_nan() || pivot <= PIVOT_RTOL * scale.abs() {
+        let k = model.speed_body[r];
         return Err(Error::MassMatrixNotPositiveDefinite {
             index: r,
             speed: model.speed_names[r].clone(),
+            body: model.bodies[k].name().to_owned(),
+            joint: model.joints[k].joint.name.clone(),
             pivot,
         });
     }

@@ -44,7 +44,7 @@ impl End {
     /// Position relative to O'.
     fn position_rel(&self, kin: &Kinematics<'_>) -> Vector3<f64> {
         match self {
-            End::Body(b, p) => kin.buf.position[b.0] + kin.buf.rotation[b.0] * p,
+            End::Body(b, p) => kin.buf.position[b.index] + kin.buf.rotation[b.index] * p,
             End::Ground(p) => p - kin.buf.origin,
         }
     }
@@ -90,7 +90,7 @@ fn check_body(name: &str, model: &Model, b: BodyId) -> Result<(), ConstraintErro
         .map(|_| ())
         .map_err(|_| ConstraintError::InvalidDefinition {
             constraint: name.to_owned(),
-            reason: format!("body index {} is not in the model", b.0),
+            reason: format!("body index {} is not in the model", b.index),
         })
 }
 
@@ -206,20 +206,20 @@ impl Constraint for BallClosure {
         kin: &Kinematics<'_>,
         rows: &mut ConstraintRows<'_>,
     ) -> Result<(), Error> {
-        let ka = self.body_a.0;
+        let ka = self.body_a.index;
         let pa = kin.buf.position[ka] + kin.buf.rotation[ka] * self.point_a;
         for (i, e) in self.dirs[..self.rows].iter().enumerate() {
             rows.add_point_velocity_rel(i, kin, ka, &pa, e, 1.0);
             if let End::Body(b, p) = self.other {
-                let pb = kin.buf.position[b.0] + kin.buf.rotation[b.0] * p;
-                rows.add_point_velocity_rel(i, kin, b.0, &pb, e, -1.0);
+                let pb = kin.buf.position[b.index] + kin.buf.rotation[b.index] * p;
+                rows.add_point_velocity_rel(i, kin, b.index, &pb, e, -1.0);
             }
         }
         Ok(())
     }
 
     fn position_error(&self, kin: &Kinematics<'_>, out: &mut [f64]) -> Result<(), Error> {
-        let ka = self.body_a.0;
+        let ka = self.body_a.index;
         let d = kin.buf.position[ka] + kin.buf.rotation[ka] * self.point_a
             - self.other.position_rel(kin);
         for (o, e) in out.iter_mut().zip(&self.dirs[..self.rows]) {
@@ -316,14 +316,14 @@ impl HingeClosure {
         &self,
         kin: &Kinematics<'_>,
     ) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>, Vector3<f64>) {
-        let ka = self.ball.body_a.0;
+        let ka = self.ball.body_a.index;
         let alpha = kin.buf.rotation[ka] * self.axis_a;
         match self.ball.other {
             End::Body(b, _) => (
                 alpha,
-                kin.buf.rotation[b.0] * self.beta,
-                kin.buf.rotation[b.0] * self.gamma,
-                kin.buf.twist[b.0].ang,
+                kin.buf.rotation[b.index] * self.beta,
+                kin.buf.rotation[b.index] * self.gamma,
+                kin.buf.twist[b.index].ang,
             ),
             End::Ground(_) => (alpha, self.beta, self.gamma, Vector3::zeros()),
         }
@@ -356,7 +356,7 @@ impl Constraint for HingeClosure {
         rows: &mut ConstraintRows<'_>,
     ) -> Result<(), Error> {
         self.ball.velocity_rows(kin, rows)?;
-        let ka = self.ball.body_a.0;
+        let ka = self.ball.body_a.index;
         let (alpha, beta, gamma, w_b) = self.frames(kin);
         let w_a = kin.buf.twist[ka].ang;
         let w_rel = w_a - w_b;

@@ -126,7 +126,7 @@ impl RollingDisk {
     }
 
     fn contact(&self, kin: &Kinematics<'_>) -> Result<Contact, Error> {
-        let k = self.wheel.0;
+        let k = self.wheel.index;
         let r = &kin.buf.rotation[k];
         let c = kin.buf.position[k] + r * self.center;
         let a = r * self.axis;
@@ -173,7 +173,7 @@ impl Constraint for RollingDisk {
         if model.check_body(self.wheel).is_err() {
             return Err(invalid(format!(
                 "body index {} is not in the model",
-                self.wheel.0
+                self.wheel.index
             )));
         }
         if !(self.radius.is_finite() && self.radius > 0.0) {
@@ -205,7 +205,7 @@ impl Constraint for RollingDisk {
         kin: &Kinematics<'_>,
         rows: &mut ConstraintRows<'_>,
     ) -> Result<(), Error> {
-        let k = self.wheel.0;
+        let k = self.wheel.index;
         let c = self.contact(kin)?;
         let w = kin.buf.twist[k].ang;
         let a_dot = w.cross(&c.a);

@@ -8,9 +8,10 @@ pub mod body;
 mod evaluate;
 pub mod force;
 pub mod joint;
+mod joint_inertia;
 pub(crate) mod topology;
 
-use std::collections::HashSet;
+use std::collections::HashMap;
 use std::sync::Arc;
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
@@ -67,8 +68,9 @@ pub struct Model {
     /// Offsets in q of every quaternion (free and spherical joints), with
     /// the body whose joint owns it.
     pub(crate) quaternion_offsets: Vec<(usize, usize)>,
-    /// Identifies the model for its workspaces (clones share it: they are the
-    /// same system).
+    /// Identifies the model for its workspaces and its [`BodyId`]s (clones
+    /// share it: they are the same system); the tag of the builder that built
+    /// it.
     pub(crate) id: u64,
     /// The method du/dt runs: the user's, with `Auto` resolved by size once
     /// (see [`ForwardDynamics`](crate::ForwardDynamics)).
@@ -83,12 +85,20 @@ pub struct Model {
     /// Whether the mass-matrix path factors M by the tree-sparse `LᵀDL`
     /// rather than the dense Cholesky (see `ModelBuilder::build`).
     pub(crate) sparse_factor: bool,
+    /// Body index by body name, and by joint name.
+    pub(crate) body_by_name: HashMap<String, usize>,
+    pub(crate) body_by_joint_name: HashMap<String, usize>,
     /// Parent array, depth-first order, subtree ranges, prescribed joints.
     pub(crate) topology: Topology,
 }
 
-/// Source of [`Model`] ids.
+/// Source of [`Model`] ids (drawn by [`ModelBuilder::new`]).
 static NEXT_MODEL_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+
+/// A fresh builder (and so model) tag.
+pub(crate) fn new_builder_tag() -> u64 {
+    NEXT_MODEL_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+}
 
 impl Model {
     /// The model with `method` as its way of solving for du/dt. It is the
@@ -122,45 +132,51 @@ impl Model {
 
     /// The body with index `id`.
     pub fn body(&self, id: BodyId) -> Result<&Body, Error> {
-        self.bodies.get(id.0).ok_or(Error::UnknownBody {
-            index: id.0,
-            bodies: self.bodies.len(),
-        })
+        self.check_body(id).map(|k| &self.bodies[k])
     }
 
     /// The joint that connects body `id` to its parent.
     pub fn joint(&self, id: BodyId) -> Result<&Joint, Error> {
-        self.joints
-            .get(id.0)
-            .map(|j| &j.joint)
-            .ok_or(Error::UnknownBody {
-                index: id.0,
-                bodies: self.bodies.len(),
-            })
+        self.joint_data(id).map(|j| &j.joint)
     }
 
     /// The parent of body `id` (`None` for a joint to the ground).
     pub fn parent(&self, id: BodyId) -> Result<Option<BodyId>, Error> {
-        self.joints
-            .get(id.0)
-            .map(|j| j.parent.map(BodyId))
-            .ok_or(Error::UnknownBody {
-                index: id.0,
-                bodies: self.bodies.len(),
-            })
+        self.joint_data(id)
+            .map(|j| j.parent.map(|p| self.body_id_of(p)))
     }
 
     /// All body ids, in order.
     pub fn body_ids(&self) -> impl Iterator<Item = BodyId> + '_ {
-        (0..self.bodies.len()).map(BodyId)
+        (0..self.bodies.len()).map(|k| self.body_id_of(k))
     }
 
-    /// The body named `name`, if any.
+    /// The body named `name`, if any. O(1).
     pub fn body_id(&self, name: &str) -> Option<BodyId> {
-        self.bodies
-            .iter()
-            .position(|b| b.name() == name)
-            .map(BodyId)
+        self.body_by_name.get(name).map(|&k| self.body_id_of(k))
+    }
+
+    /// The body whose joint (to its parent or the ground) is named `name`, if
+    /// any: the id that names the joint. O(1). With [`Model::q_range`] and
+    /// [`Model::u_range`] this maps a joint name (a URDF joint, say) to its
+    /// coordinates and speeds.
+    ///
+    /// ```
+    /// use kane::{Body, Joint, ModelBuilder, Parent};
+    /// use nalgebra::Vector3;
+    /// let mut b = ModelBuilder::new();
+    /// let base = b.add_body(Body::sphere("base", 10.0, 0.5)?, Parent::Ground, Joint::free("float"))?;
+    /// b.add_body(Body::point_mass("tip", 1.0)?, base, Joint::revolute("shoulder", Vector3::z()))?;
+    /// let model = b.build()?;
+    /// let shoulder = model.joint_id("shoulder").unwrap();
+    /// assert_eq!((model.q_range(shoulder)?, model.u_range(shoulder)?), (7..8, 6..7));
+    /// assert!(model.joint_id("elbow").is_none());
+    /// # Ok::<(), kane::Error>(())
+    /// ```
+    pub fn joint_id(&self, name: &str) -> Option<BodyId> {
+        self.body_by_joint_name
+            .get(name)
+            .map(|&k| self.body_id_of(k))
     }
 
     /// Range of body `id`'s joint coordinates in q (empty when prescribed or fixed).
@@ -188,7 +204,7 @@ impl Model {
     pub fn speed_body(&self, r: usize) -> Result<BodyId, Error> {
         self.speed_body
             .get(r)
-            .map(|&b| BodyId(b))
+            .map(|&b| self.body_id_of(b))
             .ok_or(Error::UnknownSpeed {
                 index: r,
                 nu: self.nu,
@@ -217,6 +233,28 @@ impl Model {
 
     /// Normalizes every quaternion in `q` in place (the projection to apply
     /// after an integration step).
+    ///
+    /// # Quaternions off unit norm
+    ///
+    /// Every evaluation uses the attitude `q/|q|`, for any finite norm above
+    /// `sqrt(f64::MIN_POSITIVE)` (below it: [`Error::DegenerateQuaternion`]),
+    /// and the kinematic equations ([`Model::qdot`]) make `q/|q|` turn at
+    /// exactly ω whatever `|q|` is, so a state such as `q = (2, 0, 0, 0)` is
+    /// integrated correctly as it is. Normalizing the initial state with this
+    /// function is still recommended (absolute tolerances then mean the same
+    /// for every quaternion component).
+    ///
+    /// # Cached derivatives after the projection
+    ///
+    /// The quaternion rates `½ q ⊗ (0, ω)` scale with `|q|`, and du/dt
+    /// depends on `q/|q|` only. After a step, `|q| − 1` is the step's drift
+    /// of the norm (round-off and the local error of the integrator, not a
+    /// property of the motion); renormalizing changes the quaternion rates by
+    /// that relative amount and nothing else. This is the size of the
+    /// projection itself, far below the step's error tolerance, so a
+    /// post-step hook that calls this function may return
+    /// [`PostStep::Projected`](crate::ode::PostStep::Projected) and keep the
+    /// cached (FSAL) derivative, as the space robot's simulation does.
     pub fn normalize_quaternions(&self, q: &mut [f64]) -> Result<(), Error> {
         check_len("q", self.nq, q.len())?;
         for &(w, body) in &self.quaternion_offsets {
@@ -238,7 +276,9 @@ impl Model {
     pub fn subtree(&self, id: BodyId) -> Result<impl Iterator<Item = BodyId> + '_, Error> {
         let k = self.check_body(id)?;
         let t = &self.topology;
-        Ok(t.dfs_order[t.subtree_range(k)].iter().map(|&b| BodyId(b)))
+        Ok(t.dfs_order[t.subtree_range(k)]
+            .iter()
+            .map(|&b| self.body_id_of(b)))
     }
 
     /// The number of prescribed joints (the length of
@@ -254,18 +294,32 @@ impl Model {
     }
 
     pub(crate) fn joint_data(&self, id: BodyId) -> Result<&JointData, Error> {
-        self.joints.get(id.0).ok_or(Error::UnknownBody {
-            index: id.0,
-            bodies: self.bodies.len(),
-        })
+        self.check_body(id).map(|k| &self.joints[k])
     }
 
+    /// The id of body index `k` (< the number of bodies) in this model.
+    #[inline]
+    pub(crate) fn body_id_of(&self, k: usize) -> BodyId {
+        BodyId {
+            index: k,
+            model: self.id,
+        }
+    }
+
+    /// The index of body `id`: refuses an id of another model
+    /// ([`Error::ForeignBody`]) and an index out of range.
     pub(crate) fn check_body(&self, id: BodyId) -> Result<usize, Error> {
-        if id.0 < self.bodies.len() {
-            Ok(id.0)
+        if id.model != self.id {
+            Err(Error::ForeignBody {
+                index: id.index,
+                id_model: id.model,
+                model: self.id,
+            })
+        } else if id.index < self.bodies.len() {
+            Ok(id.index)
         } else {
             Err(Error::UnknownBody {
-                index: id.0,
+                index: id.index,
                 bodies: self.bodies.len(),
             })
         }
@@ -329,28 +383,55 @@ pub(crate) fn check_len(what: &'static str, expected: usize, found: usize) -> Re
 /// assert_eq!((model.nq(), model.nu()), (8, 7));
 /// # Ok::<(), kane::Error>(())
 /// ```
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub struct ModelBuilder {
+    /// Tag of the ids this builder returns, and of the model it builds.
+    id: u64,
     bodies: Vec<Body>,
     joints: Vec<JointData>,
     forces: Vec<Arc<dyn ForceElement>>,
     nq: usize,
     nu: usize,
     forward_dynamics: crate::ForwardDynamics,
-    /// Names taken so far, for O(1) duplicate checks.
-    body_names: HashSet<String>,
-    joint_names: HashSet<String>,
+    /// Names taken so far, with their body index, for O(1) duplicate checks
+    /// and the model's lookups by name.
+    body_names: HashMap<String, usize>,
+    joint_names: HashMap<String, usize>,
+}
+
+impl Default for ModelBuilder {
+    fn default() -> ModelBuilder {
+        ModelBuilder::new()
+    }
 }
 
 impl ModelBuilder {
-    /// An empty builder.
+    /// An empty builder, with a tag of its own for the [`BodyId`]s it returns
+    /// (the built model keeps it).
     pub fn new() -> ModelBuilder {
-        ModelBuilder::default()
+        ModelBuilder::with_tag(new_builder_tag())
+    }
+
+    /// An empty builder whose ids carry `tag` (from [`new_builder_tag`]), for
+    /// importers that hand out ids before the builder exists.
+    pub(crate) fn with_tag(tag: u64) -> ModelBuilder {
+        ModelBuilder {
+            id: tag,
+            bodies: Vec::new(),
+            joints: Vec::new(),
+            forces: Vec::new(),
+            nq: 0,
+            nu: 0,
+            forward_dynamics: crate::ForwardDynamics::default(),
+            body_names: HashMap::new(),
+            joint_names: HashMap::new(),
+        }
     }
 
     /// Adds `body`, connected to `parent` by `joint`; returns its id.
     ///
-    /// Errors: [`Error::UnknownParent`], [`Error::DuplicateName`],
+    /// Errors: [`Error::UnknownParent`], [`Error::ForeignBody`] for a parent
+    /// id returned by another builder, [`Error::DuplicateName`],
     /// [`Error::InvalidAxis`], [`Error::PrescribedMultiDof`],
     /// [`Error::InvalidParameter`] for a non-finite placement.
     pub fn add_body(
@@ -361,8 +442,15 @@ impl ModelBuilder {
     ) -> Result<BodyId, Error> {
         let parent = match parent.into() {
             Parent::Ground => None,
-            Parent::Body(BodyId(p)) if p < self.bodies.len() => Some(p),
-            Parent::Body(BodyId(p)) => {
+            Parent::Body(id) if id.model != self.id => {
+                return Err(Error::ForeignBody {
+                    index: id.index,
+                    id_model: id.model,
+                    model: self.id,
+                });
+            }
+            Parent::Body(BodyId { index: p, .. }) if p < self.bodies.len() => Some(p),
+            Parent::Body(BodyId { index: p, .. }) => {
                 return Err(Error::UnknownParent {
                     joint: joint.name,
                     parent: p,
@@ -370,12 +458,12 @@ impl ModelBuilder {
                 });
             }
         };
-        if self.body_names.contains(body.name()) {
+        if self.body_names.contains_key(body.name()) {
             return Err(Error::DuplicateName {
                 name: body.name().to_owned(),
             });
         }
-        if self.joint_names.contains(&joint.name) {
+        if self.joint_names.contains_key(&joint.name) {
             return Err(Error::DuplicateName { name: joint.name });
         }
         let axis = match joint.kind {
@@ -461,11 +549,15 @@ impl ModelBuilder {
         self.nu += nu;
         // Recorded only once every check has passed: a refused body leaves
         // the builder as it was.
-        self.body_names.insert(body.name().to_owned());
-        self.joint_names.insert(data.joint.name.clone());
+        let k = self.bodies.len();
+        self.body_names.insert(body.name().to_owned(), k);
+        self.joint_names.insert(data.joint.name.clone(), k);
         self.bodies.push(body);
         self.joints.push(data);
-        Ok(BodyId(self.bodies.len() - 1))
+        Ok(BodyId {
+            index: k,
+            model: self.id,
+        })
     }
 
     /// Sets how [`Model::udot`] solves for du/dt (default
@@ -481,11 +573,20 @@ impl ModelBuilder {
         self
     }
 
-    /// Finishes the model. Errors: [`Error::EmptyModel`].
+    /// Finishes the model. Errors: [`Error::EmptyModel`];
+    /// [`Error::SingularJointInertia`] for a body that its joint rotates
+    /// about an axis with no inertia (a point mass or a slender rod on a free
+    /// joint, a point mass on a spherical joint at its position, a hinge
+    /// along a rod). Decided exactly for every body whose subtree is rigid
+    /// (the body and what is welded to it by fixed joints); a singularity
+    /// that depends on moving descendants shows at the first evaluation as
+    /// [`Error::MassMatrixNotPositiveDefinite`], naming the body and joint.
     pub fn build(self) -> Result<Model, Error> {
         if self.bodies.is_empty() {
             return Err(Error::EmptyModel);
         }
+        let parents: Vec<Option<usize>> = self.joints.iter().map(|j| j.parent).collect();
+        joint_inertia::check(&self.bodies, &self.joints, &parents)?;
         let mut speed_body = Vec::with_capacity(self.nu);
         let mut speed_names = Vec::with_capacity(self.nu);
         let mut quaternion_offsets = Vec::new();
@@ -518,10 +619,7 @@ impl ModelBuilder {
                 }
             }
         }
-        let topology = Topology::new(
-            self.joints.iter().map(|j| j.parent).collect(),
-            self.joints.iter().map(|j| j.joint.is_prescribed()),
-        );
+        let topology = Topology::new(parents, self.joints.iter().map(|j| j.joint.is_prescribed()));
         Ok(Model {
             topology,
             bodies: self.bodies,
@@ -532,7 +630,9 @@ impl ModelBuilder {
             speed_body,
             speed_names,
             quaternion_offsets,
-            id: NEXT_MODEL_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+            id: self.id,
+            body_by_name: self.body_names,
+            body_by_joint_name: self.joint_names,
             forward_dynamics: self.forward_dynamics.resolve(self.nu),
             sparse_factor: use_sparse_factor(&speed_parent),
             speed_tree: crate::math::ltdl::SpeedTree::new(speed_parent.clone()),

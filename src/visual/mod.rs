@@ -92,6 +92,12 @@ pub enum VisualError {
         /// What it must satisfy.
         reason: &'static str,
     },
+    /// A body id issued by another model than the visual model's.
+    #[error("body id {index} belongs to another model than the visual model's")]
+    ForeignBody {
+        /// The index the id carries.
+        index: usize,
+    },
     /// A body index outside the model.
     #[error("unknown body index {index} (the model has {bodies} bodies)")]
     UnknownBody {

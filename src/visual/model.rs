@@ -178,6 +178,8 @@ impl Visual {
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct VisualModel {
+    /// The tag of the model the visuals were made for (its ids only).
+    model: u64,
     names: Vec<String>,
     visuals: Vec<Vec<Visual>>,
 }
@@ -187,6 +189,7 @@ impl VisualModel {
     /// drawn).
     pub fn empty(model: &Model) -> VisualModel {
         VisualModel {
+            model: model.id,
             names: model
                 .body_ids()
                 .filter_map(|id| model.body(id).ok())
@@ -271,7 +274,9 @@ impl VisualModel {
 
     fn check(&self, id: BodyId) -> Result<usize, VisualError> {
         let k = id.index();
-        if k < self.visuals.len() {
+        if id.model != self.model {
+            Err(VisualError::ForeignBody { index: k })
+        } else if k < self.visuals.len() {
             Ok(k)
         } else {
             Err(VisualError::UnknownBody {
@@ -496,7 +501,10 @@ mod tests {
             Vector3::new(0.0, 0.0, -0.5)
         );
         assert!(matches!(
-            visuals.visuals(BodyId(5)),
+            visuals.visuals(BodyId {
+                index: 5,
+                model: bob.model,
+            }),
             Err(VisualError::UnknownBody {
                 index: 5,
                 bodies: 2
