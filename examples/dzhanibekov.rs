@@ -204,9 +204,9 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let start = Instant::now();
     let gif = out.join("animation.gif");
     let gif_options = GifOptions {
-        width: 360,
-        height: 300,
-        fps: 25.0,
+        width: 320,
+        height: 260,
+        fps: 20.0,
         speed: 0.5,
         span: Some((0.0, 4.0)),
     };

@@ -28,9 +28,11 @@ const STILL_T: f64 = 3.0;
 
 /// What was written, for the summary line.
 pub struct Written {
-    pub files: Vec<(PathBuf, u64)>,
+    /// Each file, its size in bytes and the seconds it took to write.
+    pub files: Vec<(PathBuf, u64, f64)>,
     pub frames: usize,
-    pub seconds: f64,
+    /// Seconds to integrate and record.
+    pub simulate_seconds: f64,
 }
 
 /// Writes `animation.gif`, `animation.png` and `viewer.html` into `out` for
@@ -76,6 +78,7 @@ pub fn write(out: &Path, opts: &SimOptions) -> Result<Written, String> {
     }
     let recording = recorder.finish();
     let frames = recording.num_frames();
+    let simulate_seconds = start.elapsed().as_secs_f64();
 
     let mut visuals = VisualModel::from_model(model);
     for (body, color) in [
@@ -96,7 +99,9 @@ pub fn write(out: &Path, opts: &SimOptions) -> Result<Written, String> {
         speed: 5.0,
         ..HtmlOptions::default()
     };
+    let timed = Instant::now();
     write_html(&html, &scene, &html_options).map_err(|e| e.to_string())?;
+    let html_seconds = timed.elapsed().as_secs_f64();
     let gif = out.join("animation.gif");
     let gif_options = GifOptions {
         width: GIF_SIZE.0,
@@ -105,19 +110,23 @@ pub fn write(out: &Path, opts: &SimOptions) -> Result<Written, String> {
         speed: GIF_SPEED,
         span: Some((0.0, GIF_SPAN.min(t_end))),
     };
+    let timed = Instant::now();
     write_gif(&gif, &scene, &gif_options).map_err(|e| e.to_string())?;
+    let gif_seconds = timed.elapsed().as_secs_f64();
     let png = out.join("animation.png");
+    let timed = Instant::now();
     write_png(&png, &scene, STILL_T.min(t_end), GIF_SIZE.0, GIF_SIZE.1)
         .map_err(|e| e.to_string())?;
+    let png_seconds = timed.elapsed().as_secs_f64();
 
     let mut files = Vec::new();
-    for path in [gif, png, html] {
+    for (path, seconds) in [(gif, gif_seconds), (png, png_seconds), (html, html_seconds)] {
         let size = std::fs::metadata(&path).map_err(|e| e.to_string())?.len();
-        files.push((path, size));
+        files.push((path, size, seconds));
     }
     Ok(Written {
         files,
         frames,
-        seconds: start.elapsed().as_secs_f64(),
+        simulate_seconds,
     })
 }

@@ -126,13 +126,17 @@ fn run(config: &Config) -> Result<(), Error> {
 #[cfg(feature = "gif")]
 fn animation(config: &Config) -> Result<(), Error> {
     let written = animate::write(&config.out, &config.sim).map_err(Error::Run)?;
-    for (path, bytes) in &written.files {
-        println!("wrote {} ({} kB)", path.display(), bytes.div_ceil(1000));
-    }
     println!(
-        "animation: {} recorded frames, simulated and drawn in {:.2} s",
-        written.frames, written.seconds
+        "animation: {} frames recorded in {:.2} s",
+        written.frames, written.simulate_seconds
     );
+    for (path, bytes, seconds) in &written.files {
+        println!(
+            "wrote {} ({} kB in {seconds:.2} s)",
+            path.display(),
+            bytes.div_ceil(1000)
+        );
+    }
     Ok(())
 }
 
