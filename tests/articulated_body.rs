@@ -228,8 +228,9 @@ fn issue_models_agree_on_both_paths() {
 
 #[test]
 fn dependent_speed_is_reported_by_both_paths() {
-    // A rod hinged about its own axis at the tip of the chain: no inertia
-    // about that hinge, a singular mass matrix.
+    // A rod hinged about its own axis, carrying a bead that slides along that
+    // axis: no inertia about the hinge, a singular mass matrix. The bead's
+    // joint moves, so `build()` leaves the check to the evaluation.
     let mut b = ModelBuilder::new();
     let base = b
         .add_body(
@@ -239,8 +240,15 @@ fn dependent_speed_is_reported_by_both_paths() {
         )
         .unwrap();
     let rod = kane::Body::slender_rod("rod", 1.0, 0.5, Vector3::x()).unwrap();
-    b.add_body(rod, base, Joint::revolute("spin", Vector3::x()))
+    let rod = b
+        .add_body(rod, base, Joint::revolute("spin", Vector3::x()))
         .unwrap();
+    b.add_body(
+        kane::Body::point_mass("bead", 0.5).unwrap(),
+        rod,
+        Joint::prismatic("slide", Vector3::x()),
+    )
+    .unwrap();
     let model = b.build().unwrap();
     let (q, u) = (model.neutral_q(), vec![0.1; model.nu()]);
     for method in [
