@@ -2,9 +2,13 @@
 //!
 //! Every fallible function of the crate returns [`Error`]. Each variant carries
 //! the data a user needs to find what is wrong: the body or joint by name, the
-//! index of the offending value, the value itself.
+//! index of the offending value, the value itself. The ODE layer has its own
+//! error type, [`OdeError`], joined here as [`Error::Ode`] (and converted with
+//! `?` both ways).
 
 use thiserror::Error as ThisError;
+
+use crate::ode::OdeError;
 
 /// What is wrong with an inertia tensor given for a body.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -188,172 +192,39 @@ pub enum Error {
         nu: usize,
     },
     // ----- ODE layer (src/ode) ---------------------------------------------------
-    /// A tolerance (`rtol`, or `atol` of one component) is not a finite
-    /// positive number.
-    #[error("tolerance `{name}`[{index}] = {value} must be finite and positive")]
-    InvalidTolerance {
-        /// `"rtol"` or `"atol"`.
-        name: &'static str,
-        /// Component index (0 for a scalar tolerance).
-        index: usize,
-        /// The value given.
-        value: f64,
-    },
-    /// A step size, step bound, step count or output interval is not a finite
-    /// positive number (`h_min` may be zero, `h_max` may be infinite).
-    #[error("`{name}` = {value} is invalid: it must be finite and positive")]
-    InvalidStepSize {
-        /// Which setting (`"h_init"`, `"h_min"`, `"h_max"`, `"h"`, `"steps"`,
-        /// `"output interval"`).
-        name: &'static str,
-        /// The value given.
-        value: f64,
-    },
-    /// The minimum step size exceeds the maximum one.
-    #[error("minimum step size {h_min} exceeds the maximum step size {h_max}")]
-    StepBounds {
-        /// The minimum step size given.
-        h_min: f64,
-        /// The maximum step size given.
-        h_max: f64,
-    },
-    /// The start or end time of an integration is not finite.
-    #[error("integration span [{t0}, {t_end}] is not finite")]
-    InvalidSpan {
-        /// Start time.
-        t0: f64,
-        /// End time.
-        t_end: f64,
-    },
-    /// The right-hand side f(t, y) returned NaN or an infinity (at the initial
-    /// state, or in every retry of a step with a smaller step size).
-    #[error("the derivative is not finite at t = {t}: dy/dt[{index}] = {value}")]
-    NonFiniteDerivative {
-        /// Time of the evaluation that failed.
-        t: f64,
-        /// Index of the first non-finite component.
-        index: usize,
-        /// The value found there.
-        value: f64,
-    },
-    /// The step-size controller asked for a step smaller than the minimum
-    /// (`h_min`, or the round-off floor `10 eps |t|`).
-    #[error("step size {h} at t = {t} is below the minimum {h_min}")]
-    StepSizeTooSmall {
-        /// Time at which the step was attempted.
-        t: f64,
-        /// The step size asked for (signed).
-        h: f64,
-        /// The minimum in force there.
-        h_min: f64,
-    },
-    /// The integration needed more accepted steps than allowed.
-    #[error("maximum number of steps ({max_steps}) reached at t = {t}")]
-    TooManySteps {
-        /// Time reached.
-        t: f64,
-        /// The limit.
-        max_steps: usize,
-    },
-    /// A requested output time lies outside the integration span.
-    #[error("output time [{index}] = {time} is outside the span [{t0}, {t_end}]")]
-    OutputTimeOutsideSpan {
-        /// Index in the list of output times.
-        index: usize,
-        /// The time given.
-        time: f64,
-        /// Start of the span.
-        t0: f64,
-        /// End of the span.
-        t_end: f64,
-    },
-    /// Requested output times are not strictly monotonic in the direction of
-    /// integration.
-    #[error(
-        "output times must be strictly monotonic in the direction of integration: [{index}] = {time} follows {previous}"
-    )]
-    OutputTimesNotMonotonic {
-        /// Index of the offending time.
-        index: usize,
-        /// The time given there.
-        time: f64,
-        /// The time before it.
-        previous: f64,
-    },
-    /// An event function returned NaN or an infinity.
-    #[error("event function {index} returned {value} at t = {t}")]
-    NonFiniteEvent {
-        /// Index of the event (order of registration).
-        index: usize,
-        /// Time of the evaluation.
-        t: f64,
-        /// The value returned.
-        value: f64,
-    },
-    /// Output at requested times or event location was asked of a stepper
-    /// that has no dense output.
-    #[error("the stepper has no dense output, which output at requested times and events need")]
-    DenseOutputUnavailable,
-    /// A fixed step (of [`Rk4`](crate::ode::Rk4)) is too small to resolve on
-    /// the span: the step count is not finite, or the step is below
-    /// 4·eps·max(|t0|, |t_end|), where consecutive times t0 + k·h are no
-    /// longer distinct and increasing in floating point.
-    #[error(
-        "`{name}` = {value} cuts the span [{t0}, {t_end}] into {steps} steps of {h}, too small to resolve (the step must be at least {h_min})"
-    )]
-    FixedStepTooSmall {
-        /// Which setting (`"h"` or `"steps"`).
-        name: &'static str,
-        /// The value given.
-        value: f64,
-        /// Start of the span.
-        t0: f64,
-        /// End of the span.
-        t_end: f64,
-        /// The step count it implies (may be infinite).
-        steps: f64,
-        /// The signed step size it implies.
-        h: f64,
-        /// The smallest step resolvable on the span.
-        h_min: f64,
-    },
-    /// Uniform output ([`Output::Interval`](crate::ode::Output::Interval))
-    /// would record more points than the limit.
-    #[error(
-        "output interval {dt} on [{t0}, {t_end}] asks for {count} output points, more than the limit {max}"
-    )]
-    TooManyOutputs {
-        /// The output interval given.
-        dt: f64,
-        /// Start of the span.
-        t0: f64,
-        /// End of the span.
-        t_end: f64,
-        /// Number of output points it implies (may be infinite).
-        count: f64,
-        /// The limit.
-        max: usize,
-    },
-    /// The buffers of a stepper for this state dimension cannot be
-    /// allocated (the size overflows, or the allocator refused).
-    #[error("cannot allocate the buffers of {what} for a state of dimension {dim}")]
-    DimensionTooLarge {
-        /// Which stepper.
-        what: &'static str,
-        /// The dimension given.
-        dim: usize,
-    },
-    /// A stepper returned a time that does not advance towards `t_end` or
-    /// passes it.
-    #[error(
-        "the stepper went from t = {t} to t = {t_new}, which does not advance towards t_end = {t_end} without passing it"
-    )]
-    StepperNoProgress {
-        /// Time before the step.
-        t: f64,
-        /// Time the stepper returned.
-        t_new: f64,
-        /// End of the span.
-        t_end: f64,
-    },
+    /// An error of the ODE layer (tolerances, step sizes, output requests,
+    /// non-finite derivatives, ...): see [`OdeError`].
+    ///
+    /// A multibody evaluation error raised inside an integration is not
+    /// wrapped here: it comes back as its own variant.
+    #[error(transparent)]
+    Ode(OdeError),
+}
+
+/// Converts back from the ODE layer: an evaluation error of the crate that
+/// travelled through it as [`OdeError::System`] is unwrapped to itself, so
+/// users of [`MultibodySystem`](crate::MultibodySystem) see the original
+/// error; every other ODE error becomes [`Error::Ode`].
+impl From<OdeError> for Error {
+    fn from(err: OdeError) -> Self {
+        if let OdeError::System(inner) = &err
+            && let Some(e) = inner.downcast_ref::<Error>()
+        {
+            return e.clone();
+        }
+        Error::Ode(err)
+    }
+}
+
+/// Carries a crate error through the ODE layer (from a right-hand side or a
+/// post-step hook, with `?`): [`Error::Ode`] is unwrapped, anything else
+/// travels as [`OdeError::System`] and is unwrapped again by
+/// `From<OdeError> for Error`.
+impl From<Error> for OdeError {
+    fn from(err: Error) -> Self {
+        match err {
+            Error::Ode(e) => e,
+            other => OdeError::system(other),
+        }
+    }
 }

@@ -8,7 +8,7 @@ use crate::equations::Dynamics;
 use crate::error::Error;
 use crate::kinematics::Kinematics;
 use crate::model::{Model, check_len};
-use crate::ode::OdeSystem;
+use crate::ode::{OdeError, OdeSystem};
 use crate::workspace::Workspace;
 
 /// A [`Model`] with its own [`Workspace`], as a first-order system
@@ -66,6 +66,37 @@ impl<'m> MultibodySystem<'m> {
         self.model.kinematics(&mut self.ws, t, q, u)
     }
 
+    /// Only the kinematic differential equations: writes dq/dt at the state
+    /// `y = (q, u)` into `qdot` (length `nq`), without evaluating the
+    /// dynamics (for split and symplectic schemes that advance q and u in
+    /// turn). The same values as the first `nq` components of
+    /// [`rhs`](OdeSystem::rhs); dq/dt does not depend on t.
+    ///
+    /// ```
+    /// use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
+    /// use kane::MultibodySystem;
+    /// let robot = SpaceRobot::new(&SpaceRobotParams::default())?;
+    /// let mut system = MultibodySystem::new(robot.model());
+    /// let y = Scenario::seed().initial_state();
+    /// let mut qdot = vec![0.0; robot.model().nq()];
+    /// system.qdot(&y, &mut qdot)?;
+    /// assert_eq!(qdot[0], 2.0); // dx/dt = u1
+    /// # Ok::<(), kane::Error>(())
+    /// ```
+    pub fn qdot(&self, y: &[f64], qdot: &mut [f64]) -> Result<(), Error> {
+        let (q, u) = self.split(y)?;
+        self.model.qdot(q, u, qdot)
+    }
+
+    /// Only the dynamical equations: writes du/dt at `(t, y)`, `y = (q, u)`,
+    /// into `udot` (length `nu`), without the kinematic differential
+    /// equations. The same values as the last `nu` components of
+    /// [`rhs`](OdeSystem::rhs).
+    pub fn udot(&mut self, t: f64, y: &[f64], udot: &mut [f64]) -> Result<(), Error> {
+        let (q, u) = self.split(y)?;
+        self.model.udot(&mut self.ws, t, q, u, udot)
+    }
+
     /// The full dynamics at `(t, y)`: mass matrix, generalized forces,
     /// accelerations.
     pub fn dynamics(&mut self, t: f64, y: &[f64]) -> Result<Dynamics<'_>, Error> {
@@ -74,16 +105,24 @@ impl<'m> MultibodySystem<'m> {
     }
 }
 
-impl OdeSystem for MultibodySystem<'_> {
-    fn dim(&self) -> usize {
-        self.model.nq() + self.model.nu()
-    }
-
-    fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), Error> {
+impl MultibodySystem<'_> {
+    fn state_derivative(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), Error> {
         let (q, u) = self.split(y)?;
         check_len("dy/dt", y.len(), dydt.len())?;
         let (qdot, udot) = dydt.split_at_mut(self.model.nq());
         self.model
             .state_derivative(&mut self.ws, t, q, u, qdot, udot)
+    }
+}
+
+impl OdeSystem for MultibodySystem<'_> {
+    fn dim(&self) -> usize {
+        self.model.nq() + self.model.nu()
+    }
+
+    /// A model evaluation error travels as [`OdeError::System`] and comes
+    /// back as itself through `From<OdeError> for kane::Error`.
+    fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), OdeError> {
+        self.state_derivative(t, y, dydt).map_err(OdeError::from)
     }
 }

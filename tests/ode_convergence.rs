@@ -139,9 +139,10 @@ fn rk45_global_error_falls_in_proportion_to_the_tolerance() {
 /// error of the dense output against e^{-t} over interior points.
 fn dense_error_one_step(h: f64) -> f64 {
     let opts = Rk45Options {
-        // Loose tolerances so that the step of size h is accepted as given.
+        // Loose tolerances so that the step of size h is accepted as given
+        // (rtol must stay below 1).
         tol: Tolerances {
-            rtol: 1.0,
+            rtol: 0.5,
             atol: 1.0.into(),
         },
         h_init: Some(h),
@@ -188,14 +189,14 @@ struct Euler {
 }
 
 impl Stepper for Euler {
-    fn step<S: OdeSystem + ?Sized>(
+    fn step(
         &mut self,
-        sys: &mut S,
+        sys: &mut dyn OdeSystem,
         t: f64,
         y: &mut [f64],
         t_end: f64,
         _stats: &mut Stats,
-    ) -> Result<f64, kane::Error> {
+    ) -> Result<f64, kane::ode::OdeError> {
         let r = t_end - t;
         let h = if r.abs() <= self.h * 1.000001 {
             r

@@ -471,7 +471,7 @@ fn fixed_and_runtime_sized_nalgebra_states() {
         fn dim(&self) -> usize {
             2
         }
-        fn rhs(&mut self, _t: f64, y: &[f64], d: &mut [f64]) -> Result<(), kane::Error> {
+        fn rhs(&mut self, _t: f64, y: &[f64], d: &mut [f64]) -> Result<(), kane::ode::OdeError> {
             // Fixed-size arithmetic on the slice, no allocation.
             let y = Vector2::from_column_slice(y);
             let f = Vector2::new(y[1], -y[0]);

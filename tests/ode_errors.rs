@@ -3,15 +3,15 @@
 
 use kane::Error;
 use kane::ode::{
-    AbsTol, Event, FnSystem, Integrator, OdeSystem, Output, PiController, PostStep, Rk4, Rk4Step,
-    Rk45, Rk45Options, Stats, Stepper, Tolerances,
+    AbsTol, Event, FnSystem, Integrator, OdeError, OdeSystem, Output, PiController, PostStep, Rk4,
+    Rk4Step, Rk45, Rk45Options, Stats, Stepper, Tolerances,
 };
 
 fn decay() -> FnSystem<impl FnMut(f64, &[f64], &mut [f64])> {
     FnSystem::new(1, |_t: f64, y: &[f64], d: &mut [f64]| d[0] = -y[0])
 }
 
-fn with_tol(rtol: f64, atol: AbsTol) -> Result<Rk45, Error> {
+fn with_tol(rtol: f64, atol: AbsTol) -> Result<Rk45, OdeError> {
     Rk45::new(
         2,
         Rk45Options {
@@ -26,7 +26,7 @@ fn non_positive_or_non_finite_tolerances() {
     for rtol in [0.0, -1e-6, f64::NAN, f64::INFINITY] {
         let err = with_tol(rtol, 1e-6.into()).unwrap_err();
         assert!(
-            matches!(err, Error::InvalidTolerance { name: "rtol", index: 0, value } if value.to_bits() == rtol.to_bits()),
+            matches!(err, OdeError::InvalidTolerance { name: "rtol", index: 0, value, .. } if value.to_bits() == rtol.to_bits()),
             "{err:?}"
         );
     }
@@ -35,7 +35,7 @@ fn non_positive_or_non_finite_tolerances() {
         assert!(
             matches!(
                 err,
-                Error::InvalidTolerance {
+                OdeError::InvalidTolerance {
                     name: "atol",
                     index: 0,
                     ..
@@ -49,7 +49,7 @@ fn non_positive_or_non_finite_tolerances() {
     assert!(
         matches!(
             err,
-            Error::InvalidTolerance {
+            OdeError::InvalidTolerance {
                 name: "atol",
                 index: 1,
                 ..
@@ -60,7 +60,7 @@ fn non_positive_or_non_finite_tolerances() {
     let err = with_tol(1e-3, vec![1e-6; 3].into()).unwrap_err();
     assert_eq!(
         err,
-        Error::StateLength {
+        OdeError::StateLength {
             what: "atol",
             expected: 2,
             found: 3
@@ -78,7 +78,7 @@ fn bad_step_sizes_and_bounds() {
             ..Default::default()
         });
         assert!(
-            matches!(err, Error::InvalidStepSize { name: "h_init", .. }),
+            matches!(err, OdeError::InvalidStepSize { name: "h_init", .. }),
             "{err:?}"
         );
     }
@@ -88,7 +88,7 @@ fn bad_step_sizes_and_bounds() {
             ..Default::default()
         });
         assert!(
-            matches!(err, Error::InvalidStepSize { name: "h_max", .. }),
+            matches!(err, OdeError::InvalidStepSize { name: "h_max", .. }),
             "{err:?}"
         );
     }
@@ -98,7 +98,7 @@ fn bad_step_sizes_and_bounds() {
             ..Default::default()
         });
         assert!(
-            matches!(err, Error::InvalidStepSize { name: "h_min", .. }),
+            matches!(err, OdeError::InvalidStepSize { name: "h_min", .. }),
             "{err:?}"
         );
     }
@@ -109,7 +109,7 @@ fn bad_step_sizes_and_bounds() {
     });
     assert_eq!(
         err,
-        Error::StepBounds {
+        OdeError::StepBounds {
             h_min: 0.1,
             h_max: 0.01
         }
@@ -117,13 +117,13 @@ fn bad_step_sizes_and_bounds() {
     for h in [0.0, -0.1, f64::NAN] {
         let err = Rk4::new(1, Rk4Step::Size(h)).unwrap_err();
         assert!(
-            matches!(err, Error::InvalidStepSize { name: "h", .. }),
+            matches!(err, OdeError::InvalidStepSize { name: "h", .. }),
             "{err:?}"
         );
     }
     let err = Rk4::new(1, Rk4Step::Steps(0)).unwrap_err();
     assert!(
-        matches!(err, Error::InvalidStepSize { name: "steps", .. }),
+        matches!(err, OdeError::InvalidStepSize { name: "steps", .. }),
         "{err:?}"
     );
 }
@@ -157,7 +157,7 @@ fn controller_parameters_out_of_range() {
             },
         )
         .unwrap_err();
-        assert!(matches!(err, Error::InvalidParameter { .. }), "{err:?}");
+        assert!(matches!(err, OdeError::InvalidController { .. }), "{err:?}");
     }
 }
 
@@ -167,14 +167,17 @@ fn non_finite_span_or_initial_state() {
     let err = Integrator::new()
         .run(&mut decay(), &mut st, 0.0, &[1.0], f64::NAN)
         .unwrap_err();
-    assert!(matches!(err, Error::InvalidSpan { t0: 0.0, .. }), "{err:?}");
+    assert!(
+        matches!(err, OdeError::InvalidSpan { t0: 0.0, .. }),
+        "{err:?}"
+    );
     let err = Integrator::new()
         .run(&mut decay(), &mut st, 0.0, &[f64::INFINITY], 1.0)
         .unwrap_err();
     assert!(
         matches!(
             err,
-            Error::NonFiniteState {
+            OdeError::NonFiniteState {
                 what: "y0",
                 index: 0,
                 ..
@@ -192,7 +195,7 @@ fn wrong_state_length() {
         .unwrap_err();
     assert_eq!(
         err,
-        Error::StateLength {
+        OdeError::StateLength {
             what: "y0",
             expected: 1,
             found: 2
@@ -217,7 +220,7 @@ fn wrong_state_length() {
         assert!(
             matches!(
                 err,
-                Error::StateLength {
+                OdeError::StateLength {
                     expected: 1,
                     found: 2,
                     ..
@@ -238,7 +241,7 @@ fn nan_derivative_at_the_initial_state_reports_t0() {
     assert!(
         matches!(
             err,
-            Error::NonFiniteDerivative {
+            OdeError::NonFiniteDerivative {
                 t: 0.25,
                 index: 0,
                 ..
@@ -251,7 +254,7 @@ fn nan_derivative_at_the_initial_state_reports_t0() {
         .run(&mut sys, &mut st, 0.25, &[1.0], 1.0)
         .unwrap_err();
     assert!(
-        matches!(err, Error::NonFiniteDerivative { t: 0.25, .. }),
+        matches!(err, OdeError::NonFiniteDerivative { t: 0.25, .. }),
         "{err:?}"
     );
 }
@@ -266,7 +269,7 @@ fn derivative_that_stays_nan_errors_out_with_its_time() {
     let err = Integrator::new()
         .run(&mut sys, &mut st, 0.0, &[1.0], 2.0)
         .unwrap_err();
-    let Error::NonFiniteDerivative { t, index: 0, value } = err else {
+    let OdeError::NonFiniteDerivative { t, index: 0, value } = err else {
         panic!("{err:?}");
     };
     assert!(t > 1.0 && t <= 2.0, "t = {t}");
@@ -285,7 +288,7 @@ fn step_size_below_h_min() {
     let err = Integrator::new()
         .run(&mut sys, &mut Rk45::new(1, opts).unwrap(), 0.0, &[1.0], 2.0)
         .unwrap_err();
-    let Error::StepSizeTooSmall { t, h, h_min } = err else {
+    let OdeError::StepSizeTooSmall { t, h, h_min } = err else {
         panic!("{err:?}");
     };
     assert_eq!(h_min, 1e-6);
@@ -308,7 +311,7 @@ fn step_size_underflow_without_h_min() {
             2.0,
         )
         .unwrap_err();
-    let Error::StepSizeTooSmall { t, h, h_min } = err else {
+    let OdeError::StepSizeTooSmall { t, h, h_min } = err else {
         panic!("{err:?}");
     };
     assert_eq!(h_min, 10.0 * f64::EPSILON * t);
@@ -325,7 +328,7 @@ fn too_many_steps() {
         .max_steps(10)
         .run(&mut decay(), &mut st, 0.0, &[1.0], 1e4)
         .unwrap_err();
-    let Error::TooManySteps { t, max_steps: 10 } = err else {
+    let OdeError::TooManySteps { t, max_steps: 10 } = err else {
         panic!("{err:?}");
     };
     assert!(t > 0.0 && t < 1e4);
@@ -342,7 +345,7 @@ fn output_times_outside_the_span() {
     };
     assert_eq!(
         run(vec![-0.1, 0.5], 1.0),
-        Error::OutputTimeOutsideSpan {
+        OdeError::OutputTimeOutsideSpan {
             index: 0,
             time: -0.1,
             t0: 0.0,
@@ -351,16 +354,16 @@ fn output_times_outside_the_span() {
     );
     assert!(matches!(
         run(vec![0.5, 1.5], 1.0),
-        Error::OutputTimeOutsideSpan { index: 1, .. }
+        OdeError::OutputTimeOutsideSpan { index: 1, .. }
     ));
     // Backwards: the span is [-1, 0].
     assert!(matches!(
         run(vec![-0.5, 0.5], -1.0),
-        Error::OutputTimeOutsideSpan { index: 1, .. }
+        OdeError::OutputTimeOutsideSpan { index: 1, .. }
     ));
     assert!(matches!(
         run(vec![f64::NAN], 1.0),
-        Error::OutputTimeOutsideSpan { index: 0, .. }
+        OdeError::OutputTimeOutsideSpan { index: 0, .. }
     ));
 }
 
@@ -375,7 +378,7 @@ fn output_times_not_monotonic() {
     };
     assert_eq!(
         run(vec![0.2, 0.6, 0.4], 1.0),
-        Error::OutputTimesNotMonotonic {
+        OdeError::OutputTimesNotMonotonic {
             index: 2,
             time: 0.4,
             previous: 0.6
@@ -384,12 +387,12 @@ fn output_times_not_monotonic() {
     // A repeated time is not strictly monotonic.
     assert!(matches!(
         run(vec![0.2, 0.2], 1.0),
-        Error::OutputTimesNotMonotonic { index: 1, .. }
+        OdeError::OutputTimesNotMonotonic { index: 1, .. }
     ));
     // Increasing times for a backward integration.
     assert!(matches!(
         run(vec![-0.8, -0.2], -1.0),
-        Error::OutputTimesNotMonotonic { index: 1, .. }
+        OdeError::OutputTimesNotMonotonic { index: 1, .. }
     ));
 }
 
@@ -409,7 +412,7 @@ fn bad_output_interval() {
         assert!(
             matches!(
                 err,
-                Error::InvalidStepSize {
+                OdeError::InvalidStepSize {
                     name: "output interval",
                     ..
                 }
@@ -431,7 +434,7 @@ fn non_finite_event_function() {
             1.0,
         )
         .unwrap_err();
-    let Error::NonFiniteEvent { index: 0, t, .. } = err else {
+    let OdeError::NonFiniteEvent { index: 0, t, .. } = err else {
         panic!("{err:?}");
     };
     assert!(t > 0.5);
@@ -441,14 +444,14 @@ fn non_finite_event_function() {
 struct Euler(Vec<f64>);
 
 impl Stepper for Euler {
-    fn step<S: OdeSystem + ?Sized>(
+    fn step(
         &mut self,
-        sys: &mut S,
+        sys: &mut dyn OdeSystem,
         t: f64,
         y: &mut [f64],
         t_end: f64,
         _stats: &mut Stats,
-    ) -> Result<f64, Error> {
+    ) -> Result<f64, OdeError> {
         sys.rhs(t, y, &mut self.0)?;
         let h = (t_end - t).clamp(-0.1, 0.1);
         y.iter_mut().zip(&self.0).for_each(|(y, f)| *y += h * f);
@@ -466,26 +469,26 @@ fn dense_output_requested_of_a_stepper_without_it() {
         .output(Output::Times(vec![0.55]))
         .run(&mut decay(), &mut Euler(vec![0.0]), 0.0, &[1.0], 1.0)
         .unwrap_err();
-    assert_eq!(err, Error::DenseOutputUnavailable);
+    assert_eq!(err, OdeError::DenseOutputUnavailable);
     let err = Integrator::new()
         .event(Event::new(|_t, y| y[0] - 0.5))
         .run(&mut decay(), &mut Euler(vec![0.0]), 0.0, &[1.0], 1.0)
         .unwrap_err();
-    assert_eq!(err, Error::DenseOutputUnavailable);
+    assert_eq!(err, OdeError::DenseOutputUnavailable);
 }
 
 /// A broken user stepper that never advances.
 struct Stuck;
 
 impl Stepper for Stuck {
-    fn step<S: OdeSystem + ?Sized>(
+    fn step(
         &mut self,
-        _sys: &mut S,
+        _sys: &mut dyn OdeSystem,
         t: f64,
         _y: &mut [f64],
         _t_end: f64,
         _stats: &mut Stats,
-    ) -> Result<f64, Error> {
+    ) -> Result<f64, OdeError> {
         Ok(t)
     }
 }
@@ -497,7 +500,7 @@ fn a_stepper_that_does_not_advance_is_caught() {
         .unwrap_err();
     assert_eq!(
         err,
-        Error::StepperNoProgress {
+        OdeError::StepperNoProgress {
             t: 0.0,
             t_new: 0.0,
             t_end: 1.0
@@ -512,12 +515,13 @@ fn errors_from_the_system_and_the_hook_are_passed_through() {
         fn dim(&self) -> usize {
             1
         }
-        fn rhs(&mut self, t: f64, y: &[f64], d: &mut [f64]) -> Result<(), Error> {
+        fn rhs(&mut self, t: f64, y: &[f64], d: &mut [f64]) -> Result<(), OdeError> {
             if t > 0.5 {
                 return Err(Error::NonFiniteInput {
                     source_name: "test force".into(),
                     t,
-                });
+                }
+                .into());
             }
             d[0] = -y[0];
             Ok(())
@@ -533,7 +537,7 @@ fn errors_from_the_system_and_the_hook_are_passed_through() {
         )
         .unwrap_err();
     assert!(
-        matches!(err, Error::NonFiniteInput { t, .. } if t > 0.5),
+        matches!(Error::from(err.clone()), Error::NonFiniteInput { t, .. } if t > 0.5),
         "{err:?}"
     );
 
@@ -551,11 +555,11 @@ fn errors_from_the_system_and_the_hook_are_passed_through() {
         )
         .unwrap_err();
     assert!(
-        matches!(err, Error::NonFiniteState { index: 0, .. }),
+        matches!(err, OdeError::NonFiniteAfterHook { index: 0, .. }),
         "{err:?}"
     );
     let err = Integrator::new()
-        .post_step(|_t, _y| Err(Error::EmptyModel))
+        .post_step(|_t, _y| Err(Error::EmptyModel.into()))
         .run(
             &mut decay(),
             &mut Rk45::new(1, Rk45Options::default()).unwrap(),
@@ -564,7 +568,7 @@ fn errors_from_the_system_and_the_hook_are_passed_through() {
             1.0,
         )
         .unwrap_err();
-    assert_eq!(err, Error::EmptyModel);
+    assert_eq!(Error::from(err), Error::EmptyModel);
 }
 
 #[test]
@@ -583,7 +587,7 @@ fn rk4_step_too_small_to_resolve_is_an_error_not_one_giant_step() {
     };
     let err = run(Rk4Step::Size(1e-320), 0.0, 10.0).unwrap_err();
     assert!(
-        matches!(err, Error::FixedStepTooSmall { name: "h", value, steps, .. }
+        matches!(err, OdeError::FixedStepTooSmall { name: "h", value, steps, .. }
             if value == 1e-320 && steps.is_infinite()),
         "{err:?}"
     );
@@ -591,22 +595,22 @@ fn rk4_step_too_small_to_resolve_is_an_error_not_one_giant_step() {
     // below 4·eps·10).
     let err = run(Rk4Step::Steps(usize::MAX), 0.0, 10.0).unwrap_err();
     assert!(
-        matches!(err, Error::FixedStepTooSmall { name: "steps", .. }),
+        matches!(err, OdeError::FixedStepTooSmall { name: "steps", .. }),
         "{err:?}"
     );
     // 1e-8 is a tenth of the spacing of doubles near 1e9: t + h == t.
     let err = run(Rk4Step::Size(1e-8), 1e9, 1e9 + 1.0).unwrap_err();
     assert!(
-        matches!(err, Error::FixedStepTooSmall { name: "h", h_min, .. } if h_min > 1e-8),
+        matches!(err, OdeError::FixedStepTooSmall { name: "h", h_min, .. } if h_min > 1e-8),
         "{err:?}"
     );
     // Backwards too.
     let err = run(Rk4Step::Size(1e-320), 10.0, 0.0).unwrap_err();
-    assert!(matches!(err, Error::FixedStepTooSmall { .. }), "{err:?}");
+    assert!(matches!(err, OdeError::FixedStepTooSmall { .. }), "{err:?}");
     // The stepper alone, without the driver, fails the same way in `init`.
     let mut st = Rk4::new(1, Rk4Step::Size(1e-320)).unwrap();
     let err = st.init(&mut decay(), 0.0, &[1.0], 10.0).unwrap_err();
-    assert!(matches!(err, Error::FixedStepTooSmall { .. }), "{err:?}");
+    assert!(matches!(err, OdeError::FixedStepTooSmall { .. }), "{err:?}");
     // A step just above the bound is accepted.
     let sol = run(Rk4Step::Size(0.5), 0.0, 10.0).unwrap();
     assert_eq!(sol.stats.accepted_steps, 20);
@@ -628,7 +632,7 @@ fn interval_output_with_an_absurd_count_is_an_error_not_a_panic() {
             )
             .unwrap_err();
         assert!(
-            matches!(err, Error::TooManyOutputs { max, count, .. }
+            matches!(err, OdeError::TooManyOutputs { max, count, .. }
                 if max == Output::MAX_INTERVAL_OUTPUTS && count > max as f64),
             "{dt}: {err:?}"
         );
@@ -650,7 +654,7 @@ fn span_too_long_for_f64_is_invalid() {
                 1e308,
             )
             .unwrap_err();
-        assert!(matches!(err, Error::InvalidSpan { .. }), "{err:?}");
+        assert!(matches!(err, OdeError::InvalidSpan { .. }), "{err:?}");
     }
 }
 
@@ -661,12 +665,12 @@ fn stepper_dimension_too_large_to_allocate_is_an_error_not_a_panic() {
     for dim in [usize::MAX, usize::MAX / 7 + 1, 1 << 61] {
         let err = Rk45::new(dim, Rk45Options::default()).unwrap_err();
         assert!(
-            matches!(err, Error::DimensionTooLarge { what: "Rk45", dim: d } if d == dim),
+            matches!(err, OdeError::DimensionTooLarge { what: "Rk45", dim: d } if d == dim),
             "{err:?}"
         );
         let err = Rk4::new(dim, Rk4Step::Steps(10)).unwrap_err();
         assert!(
-            matches!(err, Error::DimensionTooLarge { what: "Rk4", dim: d } if d == dim),
+            matches!(err, OdeError::DimensionTooLarge { what: "Rk4", dim: d } if d == dim),
             "{err:?}"
         );
     }
@@ -692,11 +696,7 @@ fn projected_hook_that_leaves_nan_is_caught() {
     assert!(
         matches!(
             err,
-            Error::NonFiniteState {
-                what: "y (after the post-step hook)",
-                index: 0,
-                ..
-            }
+            OdeError::NonFiniteAfterHook { t, index: 0, .. } if t > 0.5
         ),
         "{err:?}"
     );

@@ -1,7 +1,8 @@
 //! The classical fixed-step fourth-order Runge–Kutta method.
 
-use super::{OdeSystem, Stats, Stepper, eval_checked, zeros};
-use crate::Error;
+use super::buffer::{check_len, eval_checked, zeros};
+use super::interpolant::{Interpolant, InterpolantKind, eval_into};
+use super::{OdeError, OdeSystem, Stats, Stepper};
 
 /// How [`Rk4`] chooses its fixed step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -14,7 +15,7 @@ pub enum Rk4Step {
     /// was rounded down, larger than h by a relative 1e-9 at most (a factor
     /// 1/(1 − 1e-9)).
     ///
-    /// [`Stepper::init`] fails with [`Error::FixedStepTooSmall`] if n is not
+    /// [`Stepper::init`] fails with [`OdeError::FixedStepTooSmall`] if n is not
     /// finite or the step is below 4·eps·max(|t0|, |t_end|) (about 2^−50
     /// of the largest time), where the times t0 + k·h no longer advance
     /// reliably in floating point.
@@ -35,7 +36,7 @@ pub enum Rk4Step {
 /// next k₁, so a step costs 4 evaluations; it also gives the dense output, the
 /// cubic Hermite interpolant through (y, f) at both ends of the step (third
 /// order). There is no error control: a non-finite stage is an
-/// [`Error::NonFiniteDerivative`] at once.
+/// [`OdeError::NonFiniteDerivative`] at once.
 #[derive(Debug, Clone)]
 pub struct Rk4 {
     dim: usize,
@@ -55,11 +56,9 @@ pub struct Rk4 {
     k3: Vec<f64>,
     k4: Vec<f64>,
     y_stage: Vec<f64>,
-    /// Hermite data of the last step: states and derivatives at both ends.
-    y_old: Vec<f64>,
-    f_old: Vec<f64>,
-    y_end: Vec<f64>,
-    f_end: Vec<f64>,
+    /// Hermite data of the last step, contiguous: the state and the
+    /// derivative at its start, the state and the derivative at its end.
+    herm: Vec<f64>,
     t_old: f64,
     h_last: f64,
     f_valid: bool,
@@ -70,19 +69,19 @@ impl Rk4 {
     /// Creates a stepper for states of `dim` components.
     ///
     /// # Errors
-    /// [`Error::InvalidStepSize`] for a step size that is not finite and
-    /// positive, or zero steps; [`Error::DimensionTooLarge`] if the buffers
+    /// [`OdeError::InvalidStepSize`] for a step size that is not finite and
+    /// positive, or zero steps; [`OdeError::DimensionTooLarge`] if the buffers
     /// for `dim` components cannot be allocated.
-    pub fn new(dim: usize, step: Rk4Step) -> Result<Self, Error> {
+    pub fn new(dim: usize, step: Rk4Step) -> Result<Self, OdeError> {
         match step {
             Rk4Step::Size(h) if !(h.is_finite() && h > 0.0) => {
-                return Err(Error::InvalidStepSize {
+                return Err(OdeError::InvalidStepSize {
                     name: "h",
                     value: h,
                 });
             }
             Rk4Step::Steps(0) => {
-                return Err(Error::InvalidStepSize {
+                return Err(OdeError::InvalidStepSize {
                     name: "steps",
                     value: 0.0,
                 });
@@ -104,10 +103,7 @@ impl Rk4 {
             k3: z()?,
             k4: z()?,
             y_stage: z()?,
-            y_old: z()?,
-            f_old: z()?,
-            y_end: z()?,
-            f_end: z()?,
+            herm: zeros("Rk4", dim, 4)?,
             t_old: 0.0,
             h_last: 0.0,
             f_valid: false,
@@ -121,38 +117,26 @@ impl Rk4 {
         self.h
     }
 
-    fn check_len(&self, what: &'static str, len: usize) -> Result<(), Error> {
-        if len != self.dim {
-            return Err(Error::StateLength {
-                what,
-                expected: self.dim,
-                found: len,
-            });
-        }
-        Ok(())
+    fn check_len(&self, what: &'static str, len: usize) -> Result<(), OdeError> {
+        check_len(what, self.dim, len)
     }
 
-    fn eval<S: OdeSystem + ?Sized>(
-        sys: &mut S,
-        t: f64,
-        y: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), Error> {
+    fn eval(sys: &mut dyn OdeSystem, t: f64, y: &[f64], out: &mut [f64]) -> Result<(), OdeError> {
         match eval_checked(sys, t, y, out)? {
             None => Ok(()),
-            Some((index, value)) => Err(Error::NonFiniteDerivative { t, index, value }),
+            Some((index, value)) => Err(OdeError::NonFiniteDerivative { t, index, value }),
         }
     }
 }
 
 impl Stepper for Rk4 {
-    fn init<S: OdeSystem + ?Sized>(
+    fn init(
         &mut self,
-        sys: &mut S,
+        sys: &mut dyn OdeSystem,
         t0: f64,
         y0: &[f64],
         t_end: f64,
-    ) -> Result<(), Error> {
+    ) -> Result<(), OdeError> {
         self.check_len("y0", y0.len())?;
         let span = t_end - t0;
         let (name, value, n) = match self.spec {
@@ -173,7 +157,7 @@ impl Stepper for Rk4 {
         // zero needs no step.)
         let h_min = 4.0 * f64::EPSILON * t0.abs().max(t_end.abs());
         if span != 0.0 && !(n.is_finite() && h.abs() >= h_min) {
-            return Err(Error::FixedStepTooSmall {
+            return Err(OdeError::FixedStepTooSmall {
                 name,
                 value,
                 t0,
@@ -191,22 +175,23 @@ impl Stepper for Rk4 {
         self.grid_t = t0;
         Self::eval(sys, t0, y0, &mut self.f)?;
         self.f_valid = true;
-        self.y_old.copy_from_slice(y0);
-        self.y_end.copy_from_slice(y0);
+        let n = self.dim;
+        self.herm[..n].copy_from_slice(y0);
+        self.herm[2 * n..3 * n].copy_from_slice(y0);
         self.t_old = t0;
         self.h_last = 0.0;
         self.initialized = true;
         Ok(())
     }
 
-    fn step<S: OdeSystem + ?Sized>(
+    fn step(
         &mut self,
-        sys: &mut S,
+        sys: &mut dyn OdeSystem,
         t: f64,
         y: &mut [f64],
         t_end: f64,
         _stats: &mut Stats,
-    ) -> Result<f64, Error> {
+    ) -> Result<f64, OdeError> {
         self.check_len("y", y.len())?;
         if t == t_end {
             return Ok(t);
@@ -242,14 +227,15 @@ impl Stepper for Rk4 {
         Self::eval(sys, th, &self.y_stage, &mut self.k3)?;
         axpy(&mut self.y_stage, y, h, &self.k3);
         Self::eval(sys, t_new, &self.y_stage, &mut self.k4)?;
-        self.y_old.copy_from_slice(y);
-        self.f_old.copy_from_slice(&self.f);
+        let n = self.dim;
+        self.herm[..n].copy_from_slice(y);
+        self.herm[n..2 * n].copy_from_slice(&self.f);
         for (i, yi) in y.iter_mut().enumerate() {
             *yi += h / 6.0 * (self.f[i] + 2.0 * self.k2[i] + 2.0 * self.k3[i] + self.k4[i]);
         }
         Self::eval(sys, t_new, y, &mut self.f)?;
-        self.y_end.copy_from_slice(y);
-        self.f_end.copy_from_slice(&self.f);
+        self.herm[2 * n..3 * n].copy_from_slice(y);
+        self.herm[3 * n..].copy_from_slice(&self.f);
         self.t_old = t;
         self.h_last = h;
         self.grid_k = k;
@@ -257,35 +243,39 @@ impl Stepper for Rk4 {
         Ok(t_new)
     }
 
-    fn dense_output(&self, t: f64, out: &mut [f64]) -> Result<(), Error> {
+    fn dense_output(&self, t: f64, out: &mut [f64]) -> Result<(), OdeError> {
         self.check_len("dense output", out.len())?;
         if self.h_last == 0.0 {
-            out.copy_from_slice(&self.y_end);
+            let n = self.dim;
+            out.copy_from_slice(&self.herm[2 * n..3 * n]);
             return Ok(());
         }
-        let h = self.h_last;
-        let s = (t - self.t_old) / h;
-        let s1 = s - 1.0;
-        // Cubic Hermite basis functions.
-        let h00 = (1.0 + 2.0 * s) * s1 * s1;
-        let h10 = s * s1 * s1;
-        let h01 = s * s * (3.0 - 2.0 * s);
-        let h11 = s * s * s1;
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = h00 * self.y_old[i]
-                + h10 * h * self.f_old[i]
-                + h01 * self.y_end[i]
-                + h11 * h * self.f_end[i];
-        }
+        eval_into(
+            InterpolantKind::Hermite,
+            self.t_old,
+            self.h_last,
+            &self.herm,
+            t,
+            out,
+        );
         Ok(())
     }
 
-    fn state_modified<S: OdeSystem + ?Sized>(
+    fn interpolant(&self) -> Option<Interpolant<'_>> {
+        (self.h_last != 0.0).then_some(Interpolant {
+            t_start: self.t_old,
+            h: self.h_last,
+            kind: InterpolantKind::Hermite,
+            coefficients: &self.herm,
+        })
+    }
+
+    fn state_modified(
         &mut self,
-        sys: &mut S,
+        sys: &mut dyn OdeSystem,
         t: f64,
         y: &[f64],
-    ) -> Result<(), Error> {
+    ) -> Result<(), OdeError> {
         self.check_len("y", y.len())?;
         Self::eval(sys, t, y, &mut self.f)?;
         self.f_valid = true;

@@ -1,0 +1,144 @@
+//! The one-step method interface and its work counters.
+
+use super::{OdeError, OdeSystem, interpolant::Interpolant};
+
+/// Work counters of one integration.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Accepted steps.
+    pub accepted_steps: usize,
+    /// Rejected step attempts (error estimate too large, or a non-finite
+    /// stage).
+    pub rejected_steps: usize,
+    /// Evaluations of the right-hand side f(t, y), including those of the
+    /// initial-step heuristic, of dense-output stages and of recomputations
+    /// after a state change.
+    pub rhs_evaluations: usize,
+}
+
+/// A one-step method, pluggable into [`Integrator`](super::Integrator).
+///
+/// The driver owns the time `t` and the state `y`; the stepper owns its stage
+/// buffers (sized once, at construction) and whatever it caches between
+/// steps (the FSAL derivative, the dense-output coefficients). Only
+/// [`step`](Self::step) is required.
+///
+/// The trait is object safe: a `Box<dyn Stepper>` chosen at run time works
+/// with the driver like a concrete stepper. The system comes in as
+/// `&mut dyn OdeSystem` (one indirect call per evaluation, nothing next to a
+/// multibody evaluation).
+///
+/// Contract, as the driver calls it: [`set_dense_output`](Self::set_dense_output)
+/// and [`init`](Self::init) once, then [`step`](Self::step) repeatedly, each
+/// time with the `t` it returned last and the `y` it left; if the state is
+/// changed between two steps in a way that changes f (the post-step hook
+/// returned [`PostStep::Modified`](super::PostStep::Modified)),
+/// [`state_modified`](Self::state_modified) is called first. After
+/// [`PostStep::Projected`](super::PostStep::Projected) the state changed but
+/// f(t, y) did not, and `step` is called without it: a cached derivative
+/// stays in use.
+pub trait Stepper {
+    /// Prepares an integration from `(t0, y0)` towards `t_end` (either side of
+    /// `t0`): checks the state length, evaluates and caches f(t0, y0) if the
+    /// method uses it, picks the first step size. The default does nothing.
+    fn init(
+        &mut self,
+        sys: &mut dyn OdeSystem,
+        t0: f64,
+        y0: &[f64],
+        t_end: f64,
+    ) -> Result<(), OdeError> {
+        let _ = (sys, t0, y0, t_end);
+        Ok(())
+    }
+
+    /// Advances `y` from `t` by one accepted step towards `t_end`, and returns
+    /// the new time, which must lie in `(t, t_end]` (or `[t_end, t)` backwards).
+    /// Rejected attempts are counted in `stats.rejected_steps`; the driver
+    /// counts accepted steps and right-hand side evaluations itself.
+    fn step(
+        &mut self,
+        sys: &mut dyn OdeSystem,
+        t: f64,
+        y: &mut [f64],
+        t_end: f64,
+        stats: &mut Stats,
+    ) -> Result<f64, OdeError>;
+
+    /// Writes the dense-output (continuous extension) value at time `t` of the
+    /// last accepted step into `out`. `t` is meant to lie within that step.
+    /// The default reports [`OdeError::DenseOutputUnavailable`].
+    fn dense_output(&self, t: f64, out: &mut [f64]) -> Result<(), OdeError> {
+        let _ = (t, out);
+        Err(OdeError::DenseOutputUnavailable)
+    }
+
+    /// The continuous extension of the last accepted step in a form that can
+    /// be stored (for [`Integrator::keep_dense_output`](super::Integrator::keep_dense_output)),
+    /// or `None` before the first step or if the stepper cannot give one
+    /// (the default).
+    fn interpolant(&self) -> Option<Interpolant<'_>> {
+        None
+    }
+
+    /// Tells the stepper whether dense output will be asked of it. A method
+    /// whose continuous extension costs extra evaluations
+    /// (DOP853) skips them when it is not needed. The
+    /// driver calls it before [`init`](Self::init); the default ignores it.
+    fn set_dense_output(&mut self, needed: bool) {
+        let _ = needed;
+    }
+
+    /// Tells the stepper that the state at `t` was changed to `y` after the
+    /// last step, so that anything it cached from the old state (such as an
+    /// FSAL derivative) must be recomputed. The default does nothing, which
+    /// is right for a stepper that caches nothing.
+    fn state_modified(
+        &mut self,
+        sys: &mut dyn OdeSystem,
+        t: f64,
+        y: &[f64],
+    ) -> Result<(), OdeError> {
+        let _ = (sys, t, y);
+        Ok(())
+    }
+}
+
+impl<M: Stepper + ?Sized> Stepper for Box<M> {
+    fn init(
+        &mut self,
+        sys: &mut dyn OdeSystem,
+        t0: f64,
+        y0: &[f64],
+        t_end: f64,
+    ) -> Result<(), OdeError> {
+        (**self).init(sys, t0, y0, t_end)
+    }
+    fn step(
+        &mut self,
+        sys: &mut dyn OdeSystem,
+        t: f64,
+        y: &mut [f64],
+        t_end: f64,
+        stats: &mut Stats,
+    ) -> Result<f64, OdeError> {
+        (**self).step(sys, t, y, t_end, stats)
+    }
+    fn dense_output(&self, t: f64, out: &mut [f64]) -> Result<(), OdeError> {
+        (**self).dense_output(t, out)
+    }
+    fn interpolant(&self) -> Option<Interpolant<'_>> {
+        (**self).interpolant()
+    }
+    fn set_dense_output(&mut self, needed: bool) {
+        (**self).set_dense_output(needed)
+    }
+    fn state_modified(
+        &mut self,
+        sys: &mut dyn OdeSystem,
+        t: f64,
+        y: &[f64],
+    ) -> Result<(), OdeError> {
+        (**self).state_modified(sys, t, y)
+    }
+}
