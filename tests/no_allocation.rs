@@ -6,7 +6,9 @@ use std::cell::Cell;
 
 use kane::MultibodySystem;
 use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
-use kane::ode::{OdeSystem, Rk4, Rk4Step, Rk45, Rk45Options, Stats, Stepper, Tolerances};
+use kane::ode::{
+    Dop853, Dop853Options, OdeSystem, Rk4, Rk4Step, Rk45, Rk45Options, Stats, Stepper, Tolerances,
+};
 use kane::{Body, Joint, ModelBuilder, Parent, SpringDamper, UniformGravity, Workspace};
 use nalgebra::{Isometry3, Vector3};
 
@@ -131,8 +133,27 @@ fn integrator_steps_allocate_nothing() {
     };
     let mut rk45 = Rk45::new(dim, options).unwrap();
     let mut rk4 = Rk4::new(dim, Rk4Step::Size(0.01)).unwrap();
+    // DOP853 with its dense output on (three more stages per step).
+    let mut dop853 = Dop853::new(
+        dim,
+        Dop853Options {
+            tol: Tolerances {
+                rtol: 1e-10,
+                atol: 1e-12.into(),
+            },
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    // A stepper behind a box, as chosen at run time.
+    let mut boxed: Box<dyn Stepper> = Box::new(Rk45::new(dim, Rk45Options::default()).unwrap());
     let mut out = vec![0.0; dim];
-    for stepper in [&mut rk45 as &mut dyn StepperObject, &mut rk4] {
+    for stepper in [
+        &mut rk45 as &mut dyn StepperObject,
+        &mut rk4,
+        &mut dop853,
+        &mut boxed,
+    ] {
         let mut y = y0.clone();
         let mut stats = Stats::default();
         stepper.init_dyn(&mut system, 0.0, &y, 300.0);
@@ -163,7 +184,7 @@ trait StepperObject {
     fn dense_dyn(&self, t: f64, out: &mut [f64]);
 }
 
-impl<S: Stepper> StepperObject for S {
+impl<S: Stepper + ?Sized> StepperObject for S {
     fn init_dyn(&mut self, sys: &mut MultibodySystem<'_>, t0: f64, y0: &[f64], t_end: f64) {
         self.init(sys, t0, y0, t_end).unwrap();
     }
@@ -180,4 +201,21 @@ impl<S: Stepper> StepperObject for S {
     fn dense_dyn(&self, t: f64, out: &mut [f64]) {
         self.dense_output(t, out).unwrap();
     }
+}
+
+#[test]
+fn multibody_qdot_and_udot_alone_allocate_nothing() {
+    let robot = SpaceRobot::new(&SpaceRobotParams::default()).unwrap();
+    let y = Scenario::seed().initial_state();
+    let mut system = MultibodySystem::new(robot.model());
+    let (nq, nu) = (robot.model().nq(), robot.model().nu());
+    let (mut qdot, mut udot) = (vec![0.0; nq], vec![0.0; nu]);
+    system.udot(0.0, &y, &mut udot).unwrap();
+    let n = allocations_in(|| {
+        for k in 0..100 {
+            system.qdot(&y, &mut qdot).unwrap();
+            system.udot(0.01 * k as f64, &y, &mut udot).unwrap();
+        }
+    });
+    assert_eq!(n, 0, "dq/dt and du/dt allocated {n} times");
 }

@@ -11,7 +11,7 @@
 // iterators would hide the tableau structure.
 #![allow(clippy::needless_range_loop)]
 
-use super::control::{PiController, Tolerances};
+use super::control::{Landing, PiController, Tolerances};
 use super::erk::{CoreOptions, ErkCore, ErkMethod};
 use super::interpolant::{Interpolant, InterpolantKind, eval_into};
 use super::tableau::{Tableau, pad_rows};
@@ -149,6 +149,9 @@ pub struct Dopri5Options {
     pub h_max: f64,
     /// Step-size controller.
     pub controller: PiController,
+    /// How the last step lands on `t_end` (default
+    /// [`Landing::StretchOrSplit`]).
+    pub landing: Landing,
 }
 
 /// The options' historical name, kept for existing code and the seed's users.
@@ -162,6 +165,7 @@ impl Default for Dopri5Options {
             h_min: 0.0,
             h_max: f64::INFINITY,
             controller: PiController::default(),
+            landing: Landing::StretchOrSplit,
         }
     }
 }
@@ -230,6 +234,7 @@ impl Dopri5 {
             h_min,
             h_max,
             controller,
+            landing,
         } = options;
         let core = ErkCore::new(
             "Rk45",
@@ -240,6 +245,7 @@ impl Dopri5 {
                 h_min,
                 h_max,
                 controller,
+                landing,
             },
             ERROR_EXPONENT,
             BETA_WEIGHT,

@@ -9,9 +9,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::buffer::{check_len, eval_checked, first_non_finite, zeros};
-use super::control::{
-    PiController, PiState, Tolerances, Weights, hairer_initial_step, land_on_end,
-};
+use super::control::{Landing, PiController, PiState, Tolerances, Weights, hairer_initial_step};
 use super::tableau::Tableau;
 use super::{OdeError, OdeSystem, Stats};
 
@@ -34,6 +32,7 @@ pub(crate) struct CoreOptions {
     pub(crate) h_min: f64,
     pub(crate) h_max: f64,
     pub(crate) controller: PiController,
+    pub(crate) landing: Landing,
 }
 
 /// State and buffers of an adaptive explicit Runge–Kutta stepper with `S`
@@ -46,6 +45,7 @@ pub(crate) struct ErkCore<const S: usize> {
     h_min: f64,
     pub(crate) h_max: f64,
     ctrl: PiState,
+    landing: Landing,
     /// Step-size exponent 1/(q+1) of the error estimate (initial step).
     error_exponent: f64,
     /// Stages k_1..k_S, contiguous, `dim` each.
@@ -75,6 +75,7 @@ impl<const S: usize> ErkCore<S> {
             h_min,
             h_max,
             controller,
+            landing,
         } = options;
         let weights = Weights::new(tol, dim, name)?;
         if let Some(h) = h_init
@@ -101,6 +102,13 @@ impl<const S: usize> ErkCore<S> {
             return Err(OdeError::StepBounds { h_min, h_max });
         }
         controller.validate()?;
+        if let Some(factor) = landing.invalid_factor() {
+            return Err(OdeError::InvalidController {
+                name: "landing factor",
+                value: factor,
+                reason: "must be finite and at least 1",
+            });
+        }
         Ok(Self {
             dim,
             weights,
@@ -108,6 +116,7 @@ impl<const S: usize> ErkCore<S> {
             h_min,
             h_max,
             ctrl: PiState::new(controller, error_exponent, beta_weight),
+            landing,
             error_exponent,
             k: zeros(name, dim, S)?,
             y_stage: zeros(name, dim, 1)?,
@@ -303,7 +312,7 @@ impl<const S: usize> ErkCore<S> {
                     h_min: floor,
                 });
             }
-            let (h, t_new) = land_on_end(t, t_end, r, self.h);
+            let (h, t_new) = self.landing.apply(t, t_end, r, self.h);
             let bad = match self.trial::<M>(sys, t, y, h, t_new)? {
                 Some(bad) => Some(bad),
                 None => {

@@ -17,7 +17,8 @@
 //!   the adaptive explicit Runge–Kutta loop (`erk.rs`): a new embedded pair
 //!   is its tableau plus its error estimate and dense output.
 //! * The steppers: [`Dopri5`] (Dormand–Prince 5(4), FSAL, PI control,
-//!   DOPRI5 dense output; also known as [`Rk45`]) and [`Rk4`] (classical
+//!   DOPRI5 dense output; also known as [`Rk45`]), [`Dop853`] (Hairer's
+//!   8(5,3) pair with its seventh-order dense output) and [`Rk4`] (classical
 //!   fourth order, fixed step).
 //! * [`Integrator`] (`integrator.rs`): the driver used with every stepper.
 //!   It validates the input, runs the step loop and a post-step hook
@@ -75,6 +76,7 @@
 
 mod buffer;
 pub mod control;
+pub mod dop853;
 pub mod dopri5;
 mod erk;
 mod error;
@@ -96,7 +98,8 @@ pub mod rk45 {
     pub use super::dopri5::*;
 }
 
-pub use control::{AbsTol, PiController, Tolerances};
+pub use control::{AbsTol, Landing, PiController, Tolerances};
+pub use dop853::{Dop853, Dop853Options};
 pub use dopri5::{Dopri5, Dopri5Options, Rk45, Rk45Options};
 pub use error::{OdeError, SystemError};
 pub use events::{Direction, Event, EventHit};

@@ -122,7 +122,7 @@ struct Segment {
 /// A terminal event cuts the last step at the root.
 ///
 /// Memory: one interpolant per accepted step (5·dim values for
-/// [`Dopri5`](super::Dopri5), 8·dim for DOP853, 4·dim for
+/// [`Dopri5`](super::Dopri5), 8·dim for [`Dop853`](super::Dop853), 4·dim for
 /// [`Rk4`](super::Rk4)), plus 5 values per step.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DenseOutput {

@@ -83,7 +83,7 @@ pub trait Stepper {
 
     /// Tells the stepper whether dense output will be asked of it. A method
     /// whose continuous extension costs extra evaluations
-    /// (DOP853) skips them when it is not needed. The
+    /// ([`Dop853`](super::Dop853)) skips them when it is not needed. The
     /// driver calls it before [`init`](Self::init); the default ignores it.
     fn set_dense_output(&mut self, needed: bool) {
         let _ = needed;

@@ -9,9 +9,9 @@ mod landing;
 mod tolerances;
 
 pub use controller::PiController;
+pub use landing::Landing;
 pub use tolerances::{AbsTol, Tolerances};
 
 pub(crate) use controller::PiState;
 pub(crate) use initial_step::hairer_initial_step;
-pub(crate) use landing::land_on_end;
 pub(crate) use tolerances::Weights;
