@@ -189,6 +189,19 @@ impl<const S: usize> ErkCore<S> {
         Ok(())
     }
 
+    /// Evaluates k_1 = f(t, y) unless the cached one (FSAL) is valid.
+    pub(crate) fn ensure_k1(
+        &mut self,
+        sys: &mut dyn OdeSystem,
+        t: f64,
+        y: &[f64],
+    ) -> Result<(), OdeError> {
+        if !self.f_valid {
+            self.eval_k1(sys, t, y)?;
+        }
+        Ok(())
+    }
+
     /// The state changed after the last step: the cached FSAL derivative
     /// belongs to the old one.
     pub(crate) fn state_modified(
@@ -218,7 +231,7 @@ impl<const S: usize> ErkCore<S> {
     /// One trial step of signed size `h` from (t, y) to `t_new`; leaves the
     /// stages in `k` and the new solution in `y_new`.
     #[inline(always)]
-    fn trial<M: ErkMethod<S>>(
+    pub(crate) fn trial<M: ErkMethod<S>>(
         &mut self,
         sys: &mut dyn OdeSystem,
         t: f64,

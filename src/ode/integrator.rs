@@ -3,7 +3,7 @@
 
 use super::buffer::first_non_finite;
 use super::events::EventSet;
-use super::output::{RESERVE_OUTPUTS, Recorder, output_times};
+use super::output::{RESERVE_OUTPUTS, Recorder, output_times, record_refined};
 use super::{
     DenseOutput, Event, OdeError, OdeSystem, Output, PostStep, Solution, Stats, Stepper,
     Termination,
@@ -239,8 +239,12 @@ impl<'a> Integrator<'a> {
             keep_dense,
         } = self;
         let mut recorder = Recorder::new(output_times(output, t0, t_end, dir)?, dir);
-        let record_steps = matches!(output, Output::Steps);
-        let needs_dense = recorder.has_times() || !events.is_empty();
+        let record_steps = matches!(output, Output::Steps | Output::Refine(_));
+        let refine = match *output {
+            Output::Refine(n) => n,
+            _ => 1,
+        };
+        let needs_dense = recorder.has_times() || !events.is_empty() || refine > 1;
 
         let mut sys = Counted { sys, count: 0 };
         let mut stats = Stats::default();
@@ -320,6 +324,7 @@ impl<'a> Integrator<'a> {
                         dense.truncate_last(tr);
                     }
                     recorder.record_through(&mut sol, &*stepper, tr, &y, &mut tmp)?;
+                    record_refined(&mut sol, &*stepper, refine, t_old, t_new, tr, &mut tmp)?;
                     t = tr;
                     if record_steps {
                         sol.push(t, &y);
@@ -353,6 +358,7 @@ impl<'a> Integrator<'a> {
 
                 // 3. Output.
                 recorder.record_through(&mut sol, &*stepper, t_new, &y, &mut tmp)?;
+                record_refined(&mut sol, &*stepper, refine, t_old, t_new, t_new, &mut tmp)?;
                 if record_steps {
                     sol.push(t_new, &y);
                 }

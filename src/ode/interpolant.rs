@@ -21,6 +21,10 @@ pub enum InterpolantKind {
     /// `contd8`): y(θ) = r₀ + θ (r₁ + (1−θ) (r₂ + θ (r₃ + (1−θ) p))),
     /// p = r₄ + θ (r₅ + (1−θ) (r₆ + θ r₇)).
     Dop853,
+    /// MATLAB's `ntrp45` for `ode45`, 5 vectors y₀, r₁..r₄:
+    /// y(θ) = y₀ + θ (r₁ + θ (r₂ + θ (r₃ + θ r₄))), r_m = h Σ_j BI_jm k_j
+    /// ([`Ode45`](super::Ode45)).
+    Ntrp45,
     /// Cubic Hermite interpolation through (y, f) at both ends, 4 vectors
     /// y₀, f₀, y₁, f₁ (third order; [`Rk4`](super::Rk4)).
     Hermite,
@@ -30,7 +34,7 @@ impl InterpolantKind {
     /// Number of coefficient vectors of `dim` values.
     pub fn vectors(self) -> usize {
         match self {
-            InterpolantKind::Dopri5 => 5,
+            InterpolantKind::Dopri5 | InterpolantKind::Ntrp45 => 5,
             InterpolantKind::Dop853 => 8,
             InterpolantKind::Hermite => 4,
         }
@@ -89,6 +93,13 @@ pub(crate) fn eval_into(
                         * (c[n + i]
                             + theta1
                                 * (c[2 * n + i] + theta * (c[3 * n + i] + theta1 * c[4 * n + i])));
+            }
+        }
+        InterpolantKind::Ntrp45 => {
+            let s = (t - t_start) / h;
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = c[i]
+                    + s * (c[n + i] + s * (c[2 * n + i] + s * (c[3 * n + i] + s * c[4 * n + i])));
             }
         }
         InterpolantKind::Dop853 => {

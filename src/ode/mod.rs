@@ -18,8 +18,9 @@
 //!   is its tableau plus its error estimate and dense output.
 //! * The steppers: [`Dopri5`] (Dormand–Prince 5(4), FSAL, PI control,
 //!   DOPRI5 dense output; also known as [`Rk45`]), [`Dop853`] (Hairer's
-//!   8(5,3) pair with its seventh-order dense output) and [`Rk4`] (classical
-//!   fourth order, fixed step).
+//!   8(5,3) pair with its seventh-order dense output), [`Ode45`] (the same
+//!   pair as Dopri5 with MATLAB's `ode45` step control and `ntrp45` output)
+//!   and [`Rk4`] (classical fourth order, fixed step).
 //! * [`Integrator`] (`integrator.rs`): the driver used with every stepper.
 //!   It validates the input, runs the step loop and a post-step hook
 //!   ([`PostStep`]), and hands each step to the output recorder
@@ -83,6 +84,7 @@ mod error;
 mod events;
 mod integrator;
 mod interpolant;
+pub mod ode45;
 mod output;
 mod post_step;
 mod rk4;
@@ -105,6 +107,7 @@ pub use error::{OdeError, SystemError};
 pub use events::{Direction, Event, EventHit};
 pub use integrator::Integrator;
 pub use interpolant::{Interpolant, InterpolantKind};
+pub use ode45::{Ode45, Ode45Options};
 pub use output::Output;
 pub use post_step::PostStep;
 pub use rk4::{Rk4, Rk4Step};

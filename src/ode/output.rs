@@ -23,6 +23,13 @@ pub enum Output {
     Interval(f64),
     /// Only the final state (at `t_end`, or where the integration stopped).
     Final,
+    /// MATLAB's `Refine` (`ode45`'s default output is `Refine(4)`): the
+    /// initial state, then for every accepted step from t to t_new the
+    /// `n − 1` interior points t + (k/n)(t_new − t), k = 1..n−1, from the
+    /// dense output, and the state at t_new (after the post-step hook); a
+    /// terminal event ends the rows with the interior points before it and
+    /// the event point. `Refine(1)` is [`Output::Steps`]; `n ≥ 1`.
+    Refine(usize),
 }
 
 impl Output {
@@ -97,6 +104,15 @@ pub(crate) fn output_times(
 ) -> Result<OutputTimes<'_>, OdeError> {
     match output {
         Output::Steps | Output::Final => Ok(OutputTimes::None),
+        &Output::Refine(n) => {
+            if n == 0 {
+                return Err(OdeError::InvalidStepSize {
+                    name: "refine",
+                    value: 0.0,
+                });
+            }
+            Ok(OutputTimes::None)
+        }
         Output::Times(times) => {
             for (index, &time) in times.iter().enumerate() {
                 if !(time.is_finite() && (time - t0) * dir >= 0.0 && (time - t_end) * dir <= 0.0) {
@@ -155,6 +171,29 @@ pub(crate) fn output_times(
             })
         }
     }
+}
+
+/// Records MATLAB's `Refine − 1` interior points of the step from `t_old` to
+/// `t_new` strictly before `t_stop` (in the direction of integration).
+pub(crate) fn record_refined<M: Stepper + ?Sized>(
+    sol: &mut Solution,
+    stepper: &M,
+    refine: usize,
+    t_old: f64,
+    t_new: f64,
+    t_stop: f64,
+    tmp: &mut [f64],
+) -> Result<(), OdeError> {
+    let dir = if t_new >= t_old { 1.0 } else { -1.0 };
+    for k in 1..refine {
+        let tr = t_old + (t_new - t_old) * (k as f64 / refine as f64);
+        if (tr - t_stop) * dir >= 0.0 {
+            break;
+        }
+        stepper.dense_output(tr, tmp)?;
+        sol.push(tr, tmp);
+    }
+    Ok(())
 }
 
 /// Records the requested output times as the integration passes them.
