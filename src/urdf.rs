@@ -540,11 +540,14 @@ impl UrdfRobot {
     pub fn into_builder(self) -> Result<ModelBuilder, Error> {
         let mut builder = ModelBuilder::with_tag(self.tag);
         let mut ids = Vec::new();
-        ids.try_reserve(self.staged.len())
-            .map_err(|_| Error::DimensionTooLarge {
+        ids.try_reserve(self.staged.len()).map_err(|_| {
+            // Merge of the ODE error split: the allocation variant moved
+            // to OdeError; a URDF-layer variant would fit better.
+            Error::Ode(crate::ode::OdeError::DimensionTooLarge {
                 what: "the URDF robot's bodies",
                 dim: self.staged.len(),
-            })?;
+            })
+        })?;
         for s in self.staged {
             let parent = match s.parent {
                 None => Parent::Ground,
@@ -964,12 +967,12 @@ fn import(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<UrdfRobot, Er
 
     // Pass 2: stage the bodies in depth-first order.
     let mut staged: Vec<Staged> = Vec::new();
-    staged
-        .try_reserve(n)
-        .map_err(|_| Error::DimensionTooLarge {
+    staged.try_reserve(n).map_err(|_| {
+        Error::Ode(crate::ode::OdeError::DimensionTooLarge {
             what: "the URDF robot's bodies",
             dim: n,
-        })?;
+        })
+    })?;
     let mut body_of_host: Vec<Option<usize>> = vec![None; n];
     for &l in &order {
         if host[l] != l {

@@ -177,7 +177,10 @@ fn failure_message(opts: &SimOptions, error: &kane::Error) -> String {
     let diverged = matches!(
         error,
         kane::Error::NonFiniteState { .. }
-            | kane::Error::NonFiniteDerivative { .. }
+            | kane::Error::Ode(
+                kane::ode::OdeError::NonFiniteDerivative { .. }
+                    | kane::ode::OdeError::NonFiniteAfterHook { .. }
+            )
             | kane::Error::NonFiniteInput { .. }
             | kane::Error::DegenerateQuaternion { .. }
             | kane::Error::MassMatrixNotPositiveDefinite { .. }
@@ -325,21 +328,21 @@ mod tests {
 
     #[test]
     fn only_divergence_of_rk4_gets_the_hint() {
-        let diverged = kane::Error::NonFiniteDerivative {
+        let diverged = kane::Error::Ode(kane::ode::OdeError::NonFiniteDerivative {
             t: 1.0,
             index: 7,
             value: f64::NAN,
-        };
+        });
         assert!(failure_message(&rk4(2.0, 10.0), &diverged).contains("hint"));
         let rk45 = SimOptions {
             method: Method::Rk45,
             ..rk4(2.0, 10.0)
         };
         assert!(!failure_message(&rk45, &diverged).contains("hint"));
-        let limit = kane::Error::TooManySteps {
+        let limit = kane::Error::Ode(kane::ode::OdeError::TooManySteps {
             t: 1.0,
             max_steps: 10,
-        };
+        });
         assert!(!failure_message(&rk4(2.0, 10.0), &limit).contains("hint"));
     }
 

@@ -5,7 +5,8 @@
 use kane::gravity::CentralGravity;
 use kane::models::space_robot::{Scenario, SpaceRobot};
 use kane::ode::{
-    Direction, Event, Integrator, OdeSystem, Output, PostStep, Rk45, Rk45Options, Stats, Tolerances,
+    Direction, Event, Integrator, OdeError, OdeSystem, Output, PostStep, Rk45, Rk45Options, Stats,
+    Tolerances,
 };
 use kane::{BodyId, Error, Model, Workspace};
 use nalgebra::{UnitQuaternion, Vector3};
@@ -24,13 +25,13 @@ impl OdeSystem for WithDriveWork<'_> {
         self.model.nq() + self.model.nu() + 1
     }
 
-    fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), Error> {
+    fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), OdeError> {
         let (nq, nu) = (self.model.nq(), self.model.nu());
         let (q, u) = (&y[..nq], &y[nq..nq + nu]);
         let d = self.model.dynamics(&mut self.ws, t, q, u)?;
         dydt[nq..nq + nu].copy_from_slice(d.udot());
         dydt[nq + nu] = d.drive_power();
-        self.model.qdot(q, u, &mut dydt[..nq])
+        Ok(self.model.qdot(q, u, &mut dydt[..nq])?)
     }
 }
 

@@ -46,7 +46,7 @@ use super::{ConstrainedDynamics, ConstraintSet, ConstraintWorkspace};
 use crate::error::Error;
 use crate::kinematics::Kinematics;
 use crate::model::{Model, check_len};
-use crate::ode::OdeSystem;
+use crate::ode::{OdeError, OdeSystem};
 
 /// A constrained model with its own workspace, as a first-order system
 /// `dy/dt = f(t, y)`, `y = (q, u)`. Evaluating it allocates nothing.
@@ -196,11 +196,12 @@ impl OdeSystem for ConstrainedSystem<'_> {
         self.model.nq() + self.model.nu()
     }
 
-    fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), Error> {
+    fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), OdeError> {
         let (q, u) = self.split(y)?;
         check_len("dy/dt", y.len(), dydt.len())?;
         let (qdot, udot) = dydt.split_at_mut(self.model.nq());
         self.set
             .state_derivative(self.model, &mut self.ws, t, q, u, qdot, udot)
+            .map_err(OdeError::from)
     }
 }
