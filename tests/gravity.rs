@@ -193,12 +193,15 @@ fn pitch_libration_has_the_classic_frequency() {
     assert!((pitch(&y0) - theta0).abs() < 1e-15);
     let libration_period = 2.0 * PI / omega_p;
     let crossings = Event::new(|_t, y: &[f64]| pitch(y));
+    // rtol 1e-13: at 1e-12 the zero crossings carry an integration error of
+    // ~5e-8 of the period (measured: 4451.60400 s at 1e-12, 4451.60427 s at
+    // 1e-13), as large as the bound on the amplitude-corrected period below.
     let sol = integrate(
         &model,
         &y0,
         3.2 * libration_period,
-        1e-12,
-        1e-14,
+        1e-13,
+        1e-16,
         Output::Final,
         vec![crossings],
     );

@@ -269,7 +269,20 @@ fn a_file_and_its_text_load_the_same_robot() {
     let a = urdf::load_file(data_path("panda/panda.urdf"), &panda_options()).unwrap();
     let b = urdf::load_str(PANDA, &panda_options()).unwrap();
     assert_eq!(a.name(), "panda");
-    assert_eq!(a.joints(), b.joints());
+    // The same joints, bodies by index (each load tags its ids with the
+    // builder they will be added to, so the ids themselves differ).
+    let strip = |r: &urdf::UrdfRobot| -> Vec<_> {
+        r.joints()
+            .iter()
+            .map(|j| {
+                let mut j = j.clone();
+                let index = j.body.map(|b| b.index());
+                j.body = None;
+                (j, index)
+            })
+            .collect()
+    };
+    assert_eq!(strip(&a), strip(&b));
     let (ma, mb) = (a.build().unwrap(), b.build().unwrap());
     assert_eq!((ma.nq(), ma.nu(), ma.num_bodies()), (9, 9, 9));
     for id in ma.body_ids() {

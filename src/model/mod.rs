@@ -166,7 +166,8 @@ impl Model {
     /// use nalgebra::Vector3;
     /// let mut b = ModelBuilder::new();
     /// let base = b.add_body(Body::sphere("base", 10.0, 0.5)?, Parent::Ground, Joint::free("float"))?;
-    /// b.add_body(Body::point_mass("tip", 1.0)?, base, Joint::revolute("shoulder", Vector3::z()))?;
+    /// let tip = Body::point_mass("tip", 1.0)?.with_center_of_mass(Vector3::x())?;
+    /// b.add_body(tip, base, Joint::revolute("shoulder", Vector3::z()))?;
     /// let model = b.build()?;
     /// let shoulder = model.joint_id("shoulder").unwrap();
     /// assert_eq!((model.q_range(shoulder)?, model.u_range(shoulder)?), (7..8, 6..7));
