@@ -285,8 +285,8 @@ fn a_file_and_its_text_load_the_same_robot() {
     assert_eq!(strip(&a), strip(&b));
     let (ma, mb) = (a.build().unwrap(), b.build().unwrap());
     assert_eq!((ma.nq(), ma.nu(), ma.num_bodies()), (9, 9, 9));
-    for id in ma.body_ids() {
-        assert_eq!(ma.body(id).unwrap(), mb.body(id).unwrap());
+    for (ia, ib) in ma.body_ids().zip(mb.body_ids()) {
+        assert_eq!(ma.body(ia).unwrap(), mb.body(ib).unwrap());
     }
 }
 
