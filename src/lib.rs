@@ -23,7 +23,7 @@
 //! | tree-sparse LTDL factorization of M | a file of its own in `math/`, walking the topology table |
 //! | constraints (loop closures, rolling) | `constraints/`: a constraint trait and a set bound to a model |
 //! | linearization (A, B about an operating point) | `linearize.rs`, a consumer of the equations |
-//! | gravity models (central, J2, gravity gradient) | force elements beside today's `model/force.rs`, in `forces/gravity.rs` |
+//! | more gravity models (higher zonal harmonics, third bodies) | force elements beside [`gravity`] (central gravity, gravity gradient and J2 are there), which can move to `forces/gravity.rs` with `model/force.rs` |
 //! | URDF import | `urdf.rs`, behind a cargo feature |
 //! | new steppers (DOP853, Radau) | `ode/`, sharing the step control; the ODE layer is to depend on nothing multibody |
 //! | viewer | apart from the dynamics: a visual model keyed by [`BodyId`] (as Pinocchio keeps `GeometryModel` beside `Model`), in a feature or a crate of its own; [`Model`] holds no geometry |
