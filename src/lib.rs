@@ -18,19 +18,19 @@
 //! - `math/`: spatial algebra, the articulated-body inertia, the dense
 //!   Cholesky kernels and the tree-sparse `LᵀDL` (`ltdl.rs`); no bodies.
 //!
-//! Places for what comes next (constraints and linearization are in place,
-//! the others do not exist yet):
+//! Where each capability lives, and where its next steps go:
 //!
 //! | capability | place |
 //! |---|---|
 //! | O(n) articulated-body forward dynamics | `algorithms/aba.rs`, with its own workspace group (no dense nu x nu storage) |
-//! | tree-sparse LTDL factorization of M | a file of its own in `math/`, walking the topology table |
+//! | tree-sparse `LᵀDL` of M | `math/ltdl.rs`, walking the speeds' parent array |
 //! | constraints (loop closures, rolling) | [`constraints`]: the [`Constraint`](constraints::Constraint) trait and a [`ConstraintSet`](constraints::ConstraintSet) bound to a model, one file per constraint kind, Kane's dependent speeds, assembly, the ODE adapter |
 //! | linearization (A, B about an operating point) | [`linearize`], a consumer of the equations |
-//! | gravity models (central, J2, gravity gradient) | force elements beside today's `model/force.rs`, in `forces/gravity.rs` |
-//! | URDF import | `urdf.rs`, behind a cargo feature |
-//! | new steppers (DOP853, Radau) | `ode/`, sharing the step control; the ODE layer is to depend on nothing multibody |
-//! | viewer | apart from the dynamics: a visual model keyed by [`BodyId`] (as Pinocchio keeps `GeometryModel` beside `Model`), in a feature or a crate of its own; [`Model`] holds no geometry |
+//! | gravity models | [`gravity`] (central gravity, gravity gradient, J2); higher zonal harmonics and third bodies go beside it, and it can move to `forces/` with `model/force.rs` |
+//! | free-floating tools | [`free_floating`] (generalized Jacobian) |
+//! | URDF import | `urdf.rs` (`kane::urdf`), behind the default cargo feature `urdf` |
+//! | steppers | [`ode`]: `Rk4`, `Dopri5` (alias `Rk45`), `Dop853`, `Ode45` (MATLAB's steps) on shared step control and typed tableaux; implicit methods (Radau IIA) go beside them; the ODE layer depends on nothing multibody |
+//! | viewer | [`visual`], apart from the dynamics: a visual model keyed by [`BodyId`] (as Pinocchio keeps `GeometryModel` beside `Model`); [`Model`] holds no geometry |
 #![warn(missing_docs)]
 
 mod algorithms;
