@@ -82,8 +82,15 @@
 //! published robots weld links whose own tensors are not physical (ANYmal
 //! C's camera and hatch links) into bodies that are.
 //!
+//! Visual geometry does not enter the equations of motion but is kept for
+//! drawing: [`UrdfRobot::visual_model`] turns each link's `<visual>` boxes,
+//! cylinders and spheres (with their origins and material colours) into a
+//! [`VisualModel`](crate::visual::VisualModel) of the built model. Meshes and
+//! capsules are skipped and listed by [`UrdfRobot::skipped_visuals`]; so
+//! are visuals of links welded to a fixed base (the ground has no visuals).
+//!
 //! Ignored, because they do not enter the rigid-body equations of motion:
-//! `<visual>` and `<collision>` geometry and materials, joint `<limit>`s
+//! `<collision>` geometry, joint `<limit>`s
 //! (kept in [`UrdfJoint`] for the user; kane does not enforce position,
 //! velocity or effort limits), `<calibration>`, `<safety_controller>`,
 //! `<transmission>` (actuator to joint mapping) and `<gazebo>` extensions.
@@ -421,6 +428,19 @@ pub struct UrdfRobot {
     /// The tag of the builder the robot's bodies will be added to, so that the
     /// ids handed out before building are valid in the built model.
     tag: u64,
+    /// Each link's drawable `<visual>` elements, in file order.
+    visuals: Vec<LinkVisual>,
+    /// `link: what` for each visual element that cannot be drawn.
+    skipped_visuals: Vec<String>,
+}
+
+/// A drawable `<visual>` element of a link, in the link frame.
+#[derive(Debug, Clone)]
+struct LinkVisual {
+    link: String,
+    geometry: crate::visual::Geometry,
+    origin: Isometry3<f64>,
+    color: Option<crate::visual::Color>,
 }
 
 /// Loads a robot from URDF text.
@@ -563,6 +583,79 @@ impl UrdfRobot {
         Ok(builder)
     }
 
+    /// The links' `<visual>` boxes, cylinders and spheres as a visual model
+    /// of `model`, the model built from this robot (call it on a clone kept
+    /// before [`build`](Self::build)): each shape on the body carrying its
+    /// link, placed by the link frame and the visual `origin`, in its material
+    /// colour (the robot-level `<material>` of that name if the visual names
+    /// one without a colour; grey if none). Bodies without visuals are not
+    /// drawn. Errors: [`VisualError::Model`](crate::visual::VisualError::Model)
+    /// with [`Error::ForeignBody`] when `model` was not built from this robot;
+    /// a visual geometry with a negative or non-finite size.
+    ///
+    /// ```
+    /// use kane::urdf::{self, UrdfOptions};
+    /// let text = r#"<robot name="p">
+    ///   <link name="base"/>
+    ///   <link name="bob">
+    ///     <inertial><mass value="2"/>
+    ///       <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
+    ///     <visual><origin xyz="0 0 -1"/><geometry><sphere radius="0.1"/></geometry></visual>
+    ///     <visual><geometry><mesh filename="bob.stl"/></geometry></visual>
+    ///   </link>
+    ///   <joint name="hinge" type="continuous">
+    ///     <parent link="base"/><child link="bob"/><axis xyz="0 1 0"/>
+    ///   </joint>
+    /// </robot>"#;
+    /// let robot = urdf::load_str(text, &UrdfOptions::fixed_base())?;
+    /// let model = robot.clone().build()?;
+    /// let visuals = robot.visual_model(&model)?;
+    /// let bob = model.body_id("bob").unwrap();
+    /// let sphere = &visuals.visuals(bob)?[0];
+    /// assert_eq!(sphere.geometry, kane::visual::Geometry::Sphere { radius: 0.1 });
+    /// assert_eq!(sphere.placement.translation.vector, nalgebra::Vector3::new(0.0, 0.0, -1.0));
+    /// assert_eq!(visuals.visuals(bob)?.len(), 1);
+    /// assert_eq!(robot.skipped_visuals(), ["bob: mesh `bob.stl`"]);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn visual_model(
+        &self,
+        model: &crate::Model,
+    ) -> Result<crate::visual::VisualModel, crate::visual::VisualError> {
+        use crate::visual::{Color, Visual, VisualModel};
+        let mut out = VisualModel::empty(model);
+        for v in &self.visuals {
+            let Some(frame) = self.links.get(&v.link) else {
+                continue;
+            };
+            if let Parent::Body(body) = frame.parent {
+                model.check_body(body)?;
+                let color = v.color.unwrap_or(Color::rgb(160, 160, 160));
+                out.push(
+                    body,
+                    Visual::new(v.geometry.clone(), frame.pose * v.origin, color)?,
+                )?;
+            }
+        }
+        Ok(out)
+    }
+
+    /// The `<visual>` elements [`visual_model`](Self::visual_model) cannot
+    /// draw, as `link: what` (meshes, capsules, visuals of links welded to a
+    /// fixed base).
+    pub fn skipped_visuals(&self) -> Vec<String> {
+        let on_ground = self.visuals.iter().filter(|v| {
+            self.links
+                .get(&v.link)
+                .is_none_or(|f| f.parent == Parent::Ground)
+        });
+        self.skipped_visuals
+            .iter()
+            .cloned()
+            .chain(on_ground.map(|v| format!("{}: on the ground (fixed base)", v.link)))
+            .collect()
+    }
+
     /// The model of the robot alone (no force elements, unless viscous joint
     /// damping was asked for).
     pub fn build(self) -> Result<crate::Model, Error> {
@@ -658,6 +751,60 @@ fn pose(element: &'static str, name: &str, p: &urdf_rs::Pose) -> Result<Isometry
         * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), rpy.y)
         * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), rpy.x);
     Ok(Isometry3::from_parts(Translation3::from(xyz), rotation))
+}
+
+/// Each link's drawable visuals in the link frame, and the skipped ones.
+fn link_visuals(robot: &urdf_rs::Robot) -> Result<(Vec<LinkVisual>, Vec<String>), Error> {
+    use crate::visual::{Color, Geometry};
+    let channel = |x: f64| (x.clamp(0.0, 1.0) * 255.0).round() as u8;
+    let rgba = |c: &urdf_rs::Color| {
+        Color::rgb(
+            channel(c.rgba.0[0]),
+            channel(c.rgba.0[1]),
+            channel(c.rgba.0[2]),
+        )
+    };
+    let named: HashMap<&str, Color> = robot
+        .materials
+        .iter()
+        .filter_map(|m| m.color.as_ref().map(|c| (m.name.as_str(), rgba(c))))
+        .collect();
+    let (mut visuals, mut skipped) = (Vec::new(), Vec::new());
+    for link in &robot.links {
+        for v in &link.visual {
+            let geometry = match &v.geometry {
+                urdf_rs::Geometry::Box { size } => Geometry::Box {
+                    size: Vector3::from(size.0),
+                },
+                urdf_rs::Geometry::Cylinder { radius, length } => Geometry::Cylinder {
+                    radius: *radius,
+                    length: *length,
+                },
+                urdf_rs::Geometry::Sphere { radius } => Geometry::Sphere { radius: *radius },
+                urdf_rs::Geometry::Mesh { filename, .. } => {
+                    skipped.push(format!("{}: mesh `{filename}`", link.name));
+                    continue;
+                }
+                urdf_rs::Geometry::Capsule { .. } => {
+                    skipped.push(format!("{}: capsule", link.name));
+                    continue;
+                }
+            };
+            let color = v.material.as_ref().and_then(|m| {
+                m.color
+                    .as_ref()
+                    .map(rgba)
+                    .or_else(|| named.get(m.name.as_str()).copied())
+            });
+            visuals.push(LinkVisual {
+                link: link.name.clone(),
+                geometry,
+                origin: pose("visual", &link.name, &v.origin)?,
+                color,
+            });
+        }
+    }
+    Ok((visuals, skipped))
 }
 
 /// Composes two placements, renormalizing the quaternion so that long
@@ -1049,8 +1196,11 @@ fn import(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<UrdfRobot, Er
         })
         .collect();
 
+    let (visuals, skipped_visuals) = link_visuals(robot)?;
     Ok(UrdfRobot {
         tag,
+        visuals,
+        skipped_visuals,
         name: robot.name.clone(),
         staged,
         joints,
