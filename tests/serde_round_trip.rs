@@ -118,3 +118,59 @@ fn unknown_fields_are_refused() {
     let e = serde_json::from_str::<Method>(r#"{"rk4": {"dt": 0.1, "rtol": 1e-6}}"#).unwrap_err();
     assert!(e.to_string().contains("rtol"), "{e}");
 }
+
+#[test]
+fn ode_options_and_solutions_round_trip_exactly() {
+    use kane::ode::{
+        AbsTol, Dop853Options, Dopri5Options, FnSystem, Integrator, Output, PiController, Rk4Step,
+        Rk45, Tolerances,
+    };
+    let tol = Tolerances {
+        rtol: 1e-9,
+        atol: AbsTol::PerComponent(vec![1e-12, 1.0 / 3.0]),
+    };
+    assert_eq!(round_trip(&tol), tol);
+    let controller = PiController {
+        beta: 0.0,
+        ..PiController::default()
+    };
+    assert_eq!(round_trip(&controller), controller);
+    let dopri = Dopri5Options {
+        tol: tol.clone(),
+        ..Dopri5Options::default()
+    };
+    assert_eq!(round_trip(&dopri), dopri);
+    let ode45 = kane::ode::Ode45Options {
+        max_step: Some(0.25),
+        ..kane::ode::Ode45Options::default()
+    };
+    assert_eq!(round_trip(&ode45), ode45);
+    let dop853 = Dop853Options::default();
+    assert_eq!(round_trip(&dop853), dop853);
+    for step in [Rk4Step::Size(0.01), Rk4Step::Steps(100)] {
+        assert_eq!(round_trip(&step), step);
+    }
+    let output = Output::Times(vec![0.5, 1.0 / 3.0 + 1.0]);
+    assert_eq!(round_trip(&output), output);
+
+    // A solution of y' = -y: every recorded value, the statistics and the
+    // termination survive; the dense output is not serialized.
+    let mut sys = FnSystem::new(1, |_t: f64, y: &[f64], d: &mut [f64]| d[0] = -y[0]);
+    let mut stepper = Rk45::new(1, Dopri5Options::default()).unwrap();
+    let solution = Integrator::new()
+        .output(Output::Steps)
+        .keep_dense_output()
+        .run(&mut sys, &mut stepper, 0.0, &[1.0], 2.0)
+        .unwrap();
+    assert!(solution.dense.is_some());
+    let back = round_trip(&solution);
+    assert!(back.dense.is_none());
+    assert_eq!(
+        kane::ode::Solution {
+            dense: None,
+            ..solution.clone()
+        },
+        back
+    );
+    assert_eq!(round_trip(&solution.stats), solution.stats);
+}

@@ -480,6 +480,11 @@ pub struct Sample {
 
 /// The result of [`SpaceRobot::simulate`].
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct Trajectory {
     /// Samples at `t_start + k output_dt` for k = 0, 1, ... and at `t_end`.
     pub samples: Vec<Sample>,

@@ -454,6 +454,7 @@ const BETA_WEIGHT: f64 = 0.2;
 /// β = 0. SciPy's `DOP853` uses fac_min 0.2 and fac_max 10 with β = 0
 /// ([`Dop853Options::scipy`]); with those its steps are SciPy's.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Dop853Options {
     /// Error tolerances.
     pub tol: Tolerances,
@@ -463,6 +464,10 @@ pub struct Dop853Options {
     /// Smallest step size the controller may ask for (≥ 0).
     pub h_min: f64,
     /// Largest step size (> 0, may be infinite).
+    #[cfg_attr(
+        feature = "serde",
+        serde(with = "crate::ode::control::serde_unbounded")
+    )]
     pub h_max: f64,
     /// Step-size controller.
     pub controller: PiController,

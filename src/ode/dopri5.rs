@@ -135,6 +135,7 @@ const BETA_WEIGHT: f64 = 0.75;
 /// controller of [`PiController::default`]. The maximum number of steps is
 /// a setting of the driver, [`Integrator::max_steps`](super::Integrator::max_steps).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Dopri5Options {
     /// Error tolerances.
     pub tol: Tolerances,
@@ -146,6 +147,10 @@ pub struct Dopri5Options {
     /// on `t_end`, is exempt.
     pub h_min: f64,
     /// Largest step size (> 0, may be infinite).
+    #[cfg_attr(
+        feature = "serde",
+        serde(with = "crate::ode::control::serde_unbounded")
+    )]
     pub h_max: f64,
     /// Step-size controller.
     pub controller: PiController,

@@ -87,6 +87,7 @@ impl<'a> Event<'a> {
 
 /// An event that occurred.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct EventHit {
     /// Index of the event, in the order of [`Integrator::event`](super::Integrator::event) calls.
     pub index: usize,

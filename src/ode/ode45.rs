@@ -28,6 +28,7 @@ const PW: f64 = 0.2;
 
 /// Options of [`Ode45`], named as MATLAB's `odeset` names them.
 #[derive(Debug, Clone, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Ode45Options {
     /// `RelTol` and `AbsTol` (MATLAB's defaults are those of
     /// [`Tolerances::default`]: 1e-3 and 1e-6). The same rules as for

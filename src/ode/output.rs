@@ -5,6 +5,7 @@ use super::{OdeError, Solution, Stepper};
 
 /// Which states an integration records in [`Solution::t`] / [`Solution::y`].
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Output {
     /// The initial state and the state after every accepted step (after the
     /// post-step hook), plus the terminal event point if one stops the run.

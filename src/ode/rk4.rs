@@ -6,6 +6,7 @@ use super::{OdeError, OdeSystem, Stats, Stepper};
 
 /// How [`Rk4`] chooses its fixed step.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Rk4Step {
     /// This step size (> 0), adjusted so that equal steps land on `t_end`:
     /// with q = |t_end − t0| / h, the span is cut into n = max(1, ⌈q⌉) steps,

@@ -5,6 +5,7 @@ use super::{Interpolant, OdeError, Stats, buffer::check_len};
 
 /// Why an integration ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Termination {
     /// `t_end` was reached.
     Completed,
@@ -24,6 +25,7 @@ pub enum Termination {
 
 /// The result of an integration.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Solution {
     /// State dimension.
     pub dim: usize,
@@ -44,6 +46,8 @@ pub struct Solution {
     pub termination: Termination,
     /// The continuous solution over the span integrated, if it was asked for
     /// with [`Integrator::keep_dense_output`](super::Integrator::keep_dense_output).
+    /// Not serialized (feature `serde`): a deserialized solution has none.
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub dense: Option<DenseOutput>,
 }
 

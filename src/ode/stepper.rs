@@ -4,6 +4,7 @@ use super::{OdeError, OdeSystem, interpolant::Interpolant};
 
 /// Work counters of one integration.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Stats {
     /// Accepted steps.
     pub accepted_steps: usize,

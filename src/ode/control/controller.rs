@@ -17,6 +17,7 @@ use crate::ode::OdeError;
 /// fac_min 0.2, fac_max 10, β = 0.04; β = 0 gives the classical I
 /// controller (SciPy's `RK45` and `DOP853`).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PiController {
     /// Safety factor in (0, 1] (default 0.9).
     pub safety: f64,

@@ -4,6 +4,7 @@
 /// that the last one ends exactly there. With `h` the controller's step and
 /// `r = t_end − t` what remains:
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Landing {
     /// `|r| ≤ 1.1 |h|`: one step to `t_end`; `|r| < 2 |h|`: two halves of
     /// `r`, so that no sliver step is taken; otherwise `h` (the default).

@@ -15,3 +15,18 @@ pub use tolerances::{AbsTol, Tolerances};
 pub(crate) use controller::PiState;
 pub(crate) use initial_step::hairer_initial_step;
 pub(crate) use tolerances::Weights;
+
+/// Serde form of a step-size bound whose "no bound" is `+∞`: written as
+/// `null` (JSON has no infinities), read back as `+∞`.
+#[cfg(feature = "serde")]
+pub(crate) mod serde_unbounded {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub(crate) fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        (*v != f64::INFINITY).then_some(*v).serialize(s)
+    }
+
+    pub(crate) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::INFINITY))
+    }
+}

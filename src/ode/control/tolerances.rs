@@ -4,6 +4,7 @@ use crate::ode::{OdeError, buffer::zeros};
 
 /// Absolute tolerance: one value for all components, or one per component.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum AbsTol {
     /// The same absolute tolerance for every component.
     Scalar(f64),
@@ -47,6 +48,7 @@ impl From<&[f64]> for AbsTol {
 /// force, e.g. [`Dopri5::rtol`](crate::ode::Dopri5::rtol)). Every `atol`
 /// entry must be finite and positive.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Tolerances {
     /// Relative tolerance (default 1e-3), in (0, 1); below `100·eps` it is
     /// raised to `100·eps`.
