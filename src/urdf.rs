@@ -633,7 +633,7 @@ impl UrdfRobot {
                 let color = v.color.unwrap_or(Color::rgb(160, 160, 160));
                 out.push(
                     body,
-                    Visual::new(v.geometry.clone(), frame.pose * v.origin, color)?,
+                    Visual::new(v.geometry, frame.pose * v.origin, color)?,
                 )?;
             }
         }
