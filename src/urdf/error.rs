@@ -1,0 +1,158 @@
+//! The URDF layer's error type.
+
+use thiserror::Error as ThisError;
+
+/// Why a URDF description cannot be loaded. Joined into [`Error`](crate::Error) as
+/// [`Error::Urdf`](crate::Error::Urdf).
+#[derive(Debug, Clone, PartialEq, ThisError)]
+#[non_exhaustive]
+pub enum UrdfError {
+    /// The file cannot be read.
+    #[error("cannot read URDF file `{path}`: {message}")]
+    Io {
+        /// The path given.
+        path: String,
+        /// The operating system's message.
+        message: String,
+    },
+    /// The text is not well-formed URDF (XML syntax, a missing required
+    /// attribute, an unknown joint type, a malformed number).
+    #[error("URDF parse error: {message}")]
+    Parse {
+        /// The parser's message.
+        message: String,
+    },
+    /// The description has no `<link>`.
+    #[error("the URDF has no links")]
+    NoLinks,
+    /// Two links have the same name.
+    #[error("link name `{link}` is used twice")]
+    DuplicateLink {
+        /// The repeated name.
+        link: String,
+    },
+    /// Two joints have the same name (or a joint is named [`ROOT_JOINT`](super::ROOT_JOINT)
+    /// on a floating base).
+    #[error("joint name `{joint}` is used twice")]
+    DuplicateJoint {
+        /// The repeated name.
+        joint: String,
+    },
+    /// A joint names a parent or child link that is not defined.
+    #[error("joint `{joint}` names link `{link}`, which is not defined")]
+    UnknownLink {
+        /// The joint.
+        joint: String,
+        /// The undefined link.
+        link: String,
+    },
+    /// A joint type kane does not import (`planar`, `floating`, `spherical`).
+    #[error(
+        "joint `{joint}`: type `{joint_type}` is not supported (revolute, continuous, prismatic and fixed are)"
+    )]
+    UnsupportedJointType {
+        /// The joint.
+        joint: String,
+        /// Its URDF type.
+        joint_type: &'static str,
+    },
+    /// A `<mimic>` element: a joint coupled to another is a kinematic
+    /// constraint, which a tree of independent coordinates cannot honour.
+    #[error(
+        "joint `{joint}`: <mimic joint=\"{mimicked}\"> is not supported (MimicJoints::Independent loads it as an independent joint)"
+    )]
+    Mimic {
+        /// The mimicking joint.
+        joint: String,
+        /// The joint it mimics.
+        mimicked: String,
+    },
+    /// A link is the child of two joints: a closed kinematic loop.
+    #[error("link `{link}` is the child of two joints, `{first}` and `{second}` (a closed loop)")]
+    MultipleParents {
+        /// The link.
+        link: String,
+        /// The first joint naming it as child.
+        first: String,
+        /// The second one.
+        second: String,
+    },
+    /// Some links form a cycle of joints not connected to the root.
+    #[error(
+        "the joints through link `{link}` form a closed loop (it cannot be reached from the root)"
+    )]
+    ClosedLoop {
+        /// A link on the cycle.
+        link: String,
+    },
+    /// No link, or more than one, is free of a parent joint: the
+    /// description is not one tree.
+    #[error(
+        "the URDF has {count} root links (links that are no joint's child){}, it must have exactly one",
+        if .links.is_empty() { String::new() } else { format!(": {}", .links.join(", ")) }
+    )]
+    RootCount {
+        /// Number of root links.
+        count: usize,
+        /// The first few of them.
+        links: Vec<String>,
+    },
+    /// A group of links welded together carries no mass but moves (on a
+    /// moving joint, or as a floating base).
+    #[error(
+        "link `{link}` on joint `{joint}` has no mass (nor any massive link welded to it), so it cannot move as a rigid body"
+    )]
+    MasslessLink {
+        /// The link.
+        link: String,
+        /// The joint it moves on.
+        joint: String,
+    },
+    /// A link has zero mass but a non-zero inertia tensor.
+    #[error("link `{link}`: mass is zero but the inertia tensor is not")]
+    InertiaWithoutMass {
+        /// The link.
+        link: String,
+    },
+    /// A joint has non-zero damping or friction, which
+    /// [`JointDynamics::Reject`](super::JointDynamics::Reject) refuses (and
+    /// [`JointDynamics::ViscousDamping`](super::JointDynamics::ViscousDamping) for friction).
+    #[error(
+        "joint `{joint}`: <dynamics damping=\"{damping}\" friction=\"{friction}\"> is not modelled (choose JointDynamics::Ignore or JointDynamics::ViscousDamping)"
+    )]
+    JointDynamics {
+        /// The joint.
+        joint: String,
+        /// Its viscous damping, N m s/rad or N s/m.
+        damping: f64,
+        /// Its Coulomb friction, N m or N.
+        friction: f64,
+    },
+    /// A number in the description is NaN or infinite.
+    #[error("{element} `{name}`: {attribute} has a non-finite value {value}")]
+    NonFinite {
+        /// `"link"` or `"joint"`.
+        element: &'static str,
+        /// Its name.
+        name: String,
+        /// Which attribute (`"origin xyz"`, `"mass"`, ...).
+        attribute: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// [`UrdfRobot::prescribe`](super::UrdfRobot::prescribe) was given a joint the robot does not have.
+    #[error("the robot has no joint named `{joint}`")]
+    UnknownJoint {
+        /// The name given.
+        joint: String,
+    },
+    /// [`UrdfRobot::prescribe`](super::UrdfRobot::prescribe) was given a fixed joint (welded links have
+    /// no coordinate) or the floating base's free joint.
+    #[error(
+        "joint `{joint}` has no single coordinate to prescribe (only revolute, continuous and prismatic joints can be)"
+    )]
+    NotPrescribable {
+        /// The joint.
+        joint: String,
+    },
+}
