@@ -8,8 +8,8 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use crate::sim::{Method, SimOptions};
-use kane::models::space_robot::{self, Scenario, SimulationOptions, SpaceRobot, SpaceRobotParams};
+use crate::sim::SimOptions;
+use kane::models::space_robot::{Scenario, SimulationOptions, SpaceRobot, SpaceRobotParams};
 use kane::visual::{
     Color, GifOptions, HtmlOptions, Recorder, Scene, View, ViewCenter, VisualModel, write_gif,
     write_html, write_png,
@@ -40,13 +40,7 @@ pub struct Written {
 pub fn write(out: &Path, opts: &SimOptions) -> Result<Written, String> {
     let start = Instant::now();
     let t_end = opts.t_end;
-    let method = match opts.method {
-        Method::Rk45 => space_robot::Method::Rk45 {
-            rtol: opts.rtol,
-            atol: opts.atol,
-        },
-        Method::Rk4 => space_robot::Method::Rk4 { dt: opts.dt },
-    };
+    let method = opts.library_method();
     let robot = SpaceRobot::new(&SpaceRobotParams::default()).map_err(|e| e.to_string())?;
     let model = robot.model();
     let options = SimulationOptions {

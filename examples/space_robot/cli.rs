@@ -49,20 +49,20 @@ Output (in DIR):
     after_help = AFTER_HELP
 )]
 struct Cli {
-    /// integrator: adaptive Dormand-Prince 5(4) or fixed-step RK4
+    /// integrator: adaptive Dormand-Prince 5(4) or 8(5,3), or fixed-step RK4
     #[arg(
         long,
         value_enum,
         ignore_case = true,
         default_value = "rk45",
-        value_name = "rk45|rk4",
+        value_name = "rk45|dop853|rk4",
         hide_possible_values = true
     )]
     method: Method,
-    /// relative tolerance (rk45)
+    /// relative tolerance (rk45, dop853)
     #[arg(long, value_name = "X", default_value = "1e-8", value_parser = positive, allow_negative_numbers = true)]
     rtol: f64,
-    /// absolute tolerance (rk45)
+    /// absolute tolerance (rk45, dop853)
     #[arg(long, value_name = "X", default_value = "1e-10", value_parser = positive, allow_negative_numbers = true)]
     atol: f64,
     /// fixed step (rk4), s
@@ -195,8 +195,8 @@ fn check_step_count(sim: &SimOptions) -> Result<(), String> {
 /// The options given on the command line that `method` does not use.
 fn ignored_options(matches: &ArgMatches, method: Method) -> Vec<String> {
     let (ignored, other, hint): (&[&str], _, _) = match method {
-        Method::Rk45 => (&["dt"], "rk4", "; add --method rk4 to use it"),
-        Method::Rk4 => (&["rtol", "atol"], "rk45", ""),
+        Method::Rk45 | Method::Dop853 => (&["dt"], "rk4", "; add --method rk4 to use it"),
+        Method::Rk4 => (&["rtol", "atol"], "rk45 or dop853", ""),
     };
     let this = method.name();
     ignored
@@ -278,7 +278,7 @@ mod tests {
             assert_eq!(e.exit_code(), 0);
             let text = e.render().to_string();
             for needle in [
-                "--method <rk45|rk4>",
+                "--method <rk45|dop853|rk4>",
                 "[default: 1e-8]",
                 "trajectory.csv",
                 "--no-plots",
@@ -309,7 +309,7 @@ mod tests {
             (&["--output-dt", "NaN"], &["--output-dt", "'NaN'"]),
             (
                 &["--method", "euler"],
-                &["--method", "'euler'", "rk45", "rk4"],
+                &["--method", "'euler'", "rk45", "dop853", "rk4"],
             ),
             (&["--no-plots=yes"], &["--no-plots"]),
             (&["--out", ""], &["--out", "empty"]),
@@ -381,8 +381,8 @@ mod tests {
         assert_eq!(
             c.warnings,
             [
-                "warning: --rtol applies to --method rk45 only and is ignored with --method rk4",
-                "warning: --atol applies to --method rk45 only and is ignored with --method rk4"
+                "warning: --rtol applies to --method rk45 or dop853 only and is ignored with --method rk4",
+                "warning: --atol applies to --method rk45 or dop853 only and is ignored with --method rk4"
             ]
         );
         // Options of the chosen method, and defaults, give no warning.
@@ -397,5 +397,38 @@ mod tests {
                 .is_empty()
         );
         assert!(config(&["--method", "rk4"]).warnings.is_empty());
+        // dop853 uses the tolerances and not the step.
+        assert!(
+            config(&["--method", "dop853", "--rtol", "1e-6", "--atol", "1e-9"])
+                .warnings
+                .is_empty()
+        );
+        assert_eq!(
+            config(&["--method", "dop853", "--dt", "0.1"]).warnings,
+            [
+                "warning: --dt applies to --method rk4 only and is ignored with --method dop853; add --method rk4 to use it"
+            ]
+        );
+    }
+
+    #[test]
+    fn dop853_with_its_tolerances() {
+        for name in ["dop853", "DOP853"] {
+            let c = config(&["--method", name, "--rtol=1e-12", "--atol", "1e-14"]);
+            assert_eq!(c.sim.method, Method::Dop853, "{name}");
+            assert_eq!((c.sim.rtol, c.sim.atol), (1e-12, 1e-14));
+            assert_eq!(
+                c.sim.library_method(),
+                kane::models::space_robot::Method::Dop853 {
+                    rtol: 1e-12,
+                    atol: 1e-14
+                }
+            );
+        }
+        // The step limit is RK4's alone: a tiny --dt does not refuse dop853.
+        assert!(parse(&["--method", "dop853", "--dt", "1e-9"]).is_ok());
+        // Its tolerances are checked as rk45's.
+        let e = parse(&["--method", "dop853", "--rtol", "0"]).err().unwrap();
+        assert!(e.to_string().contains("--rtol"), "{e}");
     }
 }

@@ -178,7 +178,9 @@ impl Summary {
     pub fn to_text(&self) -> String {
         let tolerances = match self.method {
             Method::Rk4 => format!("dt {} s", num(self.dt)),
-            Method::Rk45 => format!("rtol {}, atol {}", num(self.rtol), num(self.atol)),
+            Method::Rk45 | Method::Dop853 => {
+                format!("rtol {}, atol {}", num(self.rtol), num(self.atol))
+            }
         };
         let mut text = format!(
             "space robot, {method} ({tolerances}), t_end {t_end} s, {rows} output rows every {odt} s\n\
@@ -320,6 +322,41 @@ mod tests {
             s.to_text()
                 .contains("drive torque, yellow hinge: max |tau| 1.500000 N m at t = 1 s")
         );
+    }
+
+    /// dop853's figures are reported as rk45's: its name, its tolerances,
+    /// the integrator statistics.
+    #[test]
+    fn dop853_summary_reports_its_tolerances_and_statistics() {
+        let opts = SimOptions {
+            method: Method::Dop853,
+            rtol: 1e-12,
+            atol: 1e-14,
+            dt: 0.01,
+            t_end: 2.0,
+            output_dt: 1.0,
+        };
+        let s = Summary::new(&opts, &info(), &rows());
+        let json = json::to_string(&s).unwrap();
+        assert!(
+            json.starts_with(
+                "{\n  \"method\": \"dop853\",\n  \"rtol\": 1e-12,\n  \"atol\": 1e-14,\n"
+            ),
+            "{json}"
+        );
+        for key in [
+            "\"steps_accepted\": 200,",
+            "\"steps_rejected\": 0,",
+            "\"rhs_evals\": 800,",
+        ] {
+            assert!(json.contains(key), "summary.json lacks {key}: {json}");
+        }
+        let text = s.to_text();
+        assert!(
+            text.starts_with("space robot, dop853 (rtol 1e-12, atol 1e-14), t_end 2 s"),
+            "{text}"
+        );
+        assert!(text.contains("200 steps accepted, 0 rejected, 800 rhs evaluations"));
     }
 
     #[test]

@@ -17,6 +17,9 @@ pub enum Method {
     /// Adaptive Dormand-Prince 5(4).
     #[value(name = "rk45")]
     Rk45,
+    /// Adaptive Dormand-Prince 8(5,3).
+    #[value(name = "dop853")]
+    Dop853,
     /// Classical fixed-step Runge-Kutta 4.
     #[value(name = "rk4")]
     Rk4,
@@ -27,7 +30,25 @@ impl Method {
     pub fn name(self) -> &'static str {
         match self {
             Method::Rk45 => "rk45",
+            Method::Dop853 => "dop853",
             Method::Rk4 => "rk4",
+        }
+    }
+}
+
+impl SimOptions {
+    /// The library's method for these options.
+    pub fn library_method(&self) -> space_robot::Method {
+        match self.method {
+            Method::Rk45 => space_robot::Method::Rk45 {
+                rtol: self.rtol,
+                atol: self.atol,
+            },
+            Method::Dop853 => space_robot::Method::Dop853 {
+                rtol: self.rtol,
+                atol: self.atol,
+            },
+            Method::Rk4 => space_robot::Method::Rk4 { dt: self.dt },
         }
     }
 }
@@ -37,9 +58,9 @@ impl Method {
 pub struct SimOptions {
     /// Integration method.
     pub method: Method,
-    /// Relative tolerance (rk45).
+    /// Relative tolerance (rk45, dop853).
     pub rtol: f64,
-    /// Absolute tolerance (rk45).
+    /// Absolute tolerance (rk45, dop853).
     pub atol: f64,
     /// Fixed step (rk4), s.
     pub dt: f64,
@@ -99,15 +120,8 @@ pub fn run(
     progress: &mut dyn FnMut(f64),
 ) -> Result<(Vec<Row>, RunInfo), kane::Error> {
     let robot = SpaceRobot::new(&SpaceRobotParams::default())?;
-    let method = match opts.method {
-        Method::Rk45 => space_robot::Method::Rk45 {
-            rtol: opts.rtol,
-            atol: opts.atol,
-        },
-        Method::Rk4 => space_robot::Method::Rk4 { dt: opts.dt },
-    };
     let options = SimulationOptions {
-        method,
+        method: opts.library_method(),
         t_end: opts.t_end,
         output_dt: opts.output_dt,
     };
@@ -188,6 +202,42 @@ mod tests {
             dt: 0.01,
             t_end,
             output_dt,
+        }
+    }
+
+    /// A dop853 run: the statistics are its own (12 evaluations per step
+    /// plus 3 for each dense output, FSAL), it conserves H and P, and it
+    /// agrees with rk45 at tight tolerances.
+    #[test]
+    fn dop853_runs_with_its_statistics() {
+        let opts = SimOptions {
+            method: Method::Dop853,
+            ..short(20.0, 0.5)
+        };
+        let (rows, info) = run(&opts, &mut |_| {}).unwrap();
+        let (rk45_rows, rk45_info) = run(&short(20.0, 0.5), &mut |_| {}).unwrap();
+        assert_eq!(rows.len(), 41);
+        assert!(info.steps_accepted > 0);
+        // 8th order takes far fewer steps than 5th order at rtol 1e-11.
+        assert!(
+            info.rhs_evals < rk45_info.rhs_evals,
+            "dop853 {} vs rk45 {} evaluations",
+            info.rhs_evals,
+            rk45_info.rhs_evals
+        );
+        let h0 = [rows[0].hx, rows[0].hy, rows[0].hz];
+        let n0 = (h0[0].powi(2) + h0[1].powi(2) + h0[2].powi(2)).sqrt();
+        for (r, s) in rows.iter().zip(&rk45_rows) {
+            let dh =
+                ((r.hx - h0[0]).powi(2) + (r.hy - h0[1]).powi(2) + (r.hz - h0[2]).powi(2)).sqrt();
+            assert!(dh / n0 < 1e-8, "t = {}: H drift {}", r.t, dh / n0);
+            // Attitude quaternions of the two methods agree (same sign:
+            // both start from the same quaternion and move continuously).
+            let dq = (r.qw - s.qw).abs()
+                + (r.qx - s.qx).abs()
+                + (r.qy - s.qy).abs()
+                + (r.qz - s.qz).abs();
+            assert!(dq < 1e-7, "t = {}: quaternions differ by {dq}", r.t);
         }
     }
 

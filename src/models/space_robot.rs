@@ -404,6 +404,17 @@ pub enum Method {
         /// Absolute tolerance (every component).
         atol: f64,
     },
+    /// Adaptive Dormand–Prince 8(5,3) ([`Dop853`](crate::ode::Dop853)) with
+    /// these tolerances and SciPy's `DOP853` settings
+    /// ([`Dop853Options::scipy`](crate::ode::Dop853Options::scipy)): the
+    /// high-order choice for tight tolerances. Its dense output (three more
+    /// evaluations per step, counted in the statistics) gives the samples.
+    Dop853 {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance (every component).
+        atol: f64,
+    },
     /// Classical fixed-step RK4 with at most this step, s.
     Rk4 {
         /// Step size, s.
@@ -539,7 +550,8 @@ impl SpaceRobot {
         progress: &mut dyn FnMut(f64),
     ) -> Result<Trajectory, Error> {
         use crate::ode::{
-            Integrator, Output, PiController, PostStep, Rk4, Rk4Step, Rk45, Rk45Options, Tolerances,
+            Dop853, Dop853Options, Integrator, Output, PiController, PostStep, Rk4, Rk4Step, Rk45,
+            Rk45Options, Tolerances,
         };
         use crate::system::MultibodySystem;
 
@@ -579,6 +591,13 @@ impl SpaceRobot {
                     ..Rk45Options::default()
                 };
                 integrator.run(&mut system, &mut Rk45::new(dim, opts)?, t0, &y0, t_end)?
+            }
+            Method::Dop853 { rtol, atol } => {
+                let opts = Dop853Options::scipy(Tolerances {
+                    rtol,
+                    atol: atol.into(),
+                });
+                integrator.run(&mut system, &mut Dop853::new(dim, opts)?, t0, &y0, t_end)?
             }
             Method::Rk4 { dt } => integrator.run(
                 &mut system,
