@@ -631,10 +631,7 @@ impl UrdfRobot {
             if let Parent::Body(body) = frame.parent {
                 model.check_body(body)?;
                 let color = v.color.unwrap_or(Color::rgb(160, 160, 160));
-                out.push(
-                    body,
-                    Visual::new(v.geometry, frame.pose * v.origin, color)?,
-                )?;
+                out.push(body, Visual::new(v.geometry, frame.pose * v.origin, color)?)?;
             }
         }
         Ok(out)
