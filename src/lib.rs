@@ -29,7 +29,7 @@
 //! | gravity models | [`gravity`] (central gravity, gravity gradient, J2); higher zonal harmonics and third bodies go beside it, and it can move to `forces/` with `model/force.rs` |
 //! | free-floating tools | [`free_floating`] (generalized Jacobian) |
 //! | URDF import | `urdf.rs` (`kane::urdf`), behind the default cargo feature `urdf` |
-//! | steppers | [`ode`]: `Rk4`, `Dopri5` (alias `Rk45`), `Dop853`, `Ode45` (MATLAB's steps) on shared step control and typed tableaux; implicit methods (Radau IIA) go beside them; the ODE layer depends on nothing multibody |
+//! | steppers | [`ode`]: `Rk4`, `Dopri5` (alias `Rk45`), `Dop853`, `Ode45` (MATLAB's steps) on shared step control and typed tableaux; the implicit `Radau5` (Radau IIA, stiff systems, `OdeSystem::jacobian`); the ODE layer depends on nothing multibody |
 //! | viewer | [`visual`], apart from the dynamics: a visual model keyed by [`BodyId`] (as Pinocchio keeps `GeometryModel` beside `Model`); [`Model`] holds no geometry |
 #![warn(missing_docs)]
 

@@ -7,7 +7,8 @@ use std::cell::Cell;
 use kane::MultibodySystem;
 use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
 use kane::ode::{
-    Dop853, Dop853Options, OdeSystem, Rk4, Rk4Step, Rk45, Rk45Options, Stats, Stepper, Tolerances,
+    Dop853, Dop853Options, OdeSystem, Radau5, Radau5Options, Rk4, Rk4Step, Rk45, Rk45Options,
+    Stats, Stepper, Tolerances,
 };
 use kane::{Body, Joint, ModelBuilder, Parent, SpringDamper, UniformGravity, Workspace};
 use nalgebra::{Isometry3, Vector3};
@@ -252,13 +253,28 @@ fn integrator_steps_allocate_nothing() {
         },
     )
     .unwrap();
+    // Radau IIA with the default finite-difference Jacobian of the
+    // multibody system: Jacobians, LU decompositions and Newton iterations.
+    let mut radau5 = Radau5::new(
+        dim,
+        Radau5Options {
+            tol: Tolerances {
+                rtol: 1e-8,
+                atol: 1e-10.into(),
+            },
+            ..Default::default()
+        },
+    )
+    .unwrap();
     // A stepper behind a box, as chosen at run time.
     let mut boxed: Box<dyn Stepper> = Box::new(Rk45::new(dim, Rk45Options::default()).unwrap());
     let mut out = vec![0.0; dim];
+    let mut stats_seen = Vec::new();
     for stepper in [
         &mut rk45 as &mut dyn StepperObject,
         &mut rk4,
         &mut dop853,
+        &mut radau5,
         &mut boxed,
     ] {
         let mut y = y0.clone();
@@ -274,10 +290,17 @@ fn integrator_steps_allocate_nothing() {
         });
         assert_eq!(n, 0, "200 steps allocated {n} times");
         assert!(t > 0.0);
+        stats_seen.push(stats);
     }
+    // The measured Radau steps did evaluate Jacobians and factor matrices.
+    let radau = stats_seen[3];
+    assert!(
+        radau.jacobian_evaluations >= 1 && radau.lu_decompositions >= 2,
+        "{radau:?}"
+    );
 }
 
-/// Object-safe wrapper so one loop covers both steppers.
+/// Object-safe wrapper so one loop covers all the steppers.
 trait StepperObject {
     fn init_dyn(&mut self, sys: &mut MultibodySystem<'_>, t0: f64, y0: &[f64], t_end: f64);
     fn step_dyn(

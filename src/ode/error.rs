@@ -275,6 +275,36 @@ pub enum OdeError {
         /// The dimension given.
         dim: usize,
     },
+    /// The simplified Newton iteration of an implicit stepper
+    /// ([`Radau5`](super::Radau5)) did not converge, even with a fresh
+    /// Jacobian, while the step size was halved down to the minimum.
+    #[error(
+        "the Newton iteration did not converge at t = {t}: step size {h} reached the minimum {h_min}"
+    )]
+    NewtonFailure {
+        /// Time at which the step was attempted.
+        t: f64,
+        /// The last step size tried (signed).
+        h: f64,
+        /// The minimum in force there.
+        h_min: f64,
+    },
+    /// The iteration matrix of an implicit stepper (γ/h·I − J, real or
+    /// complex) was singular to working precision (a zero or non-finite
+    /// pivot) in several consecutive attempts with halved step sizes.
+    #[error(
+        "the {which} iteration matrix is singular at t = {t} with step size {h} (after {attempts} attempts)"
+    )]
+    SingularIterationMatrix {
+        /// `"real"` or `"complex"`.
+        which: &'static str,
+        /// Time at which the step was attempted.
+        t: f64,
+        /// The last step size tried (signed).
+        h: f64,
+        /// Consecutive singular attempts.
+        attempts: usize,
+    },
     /// A stepper returned a time that does not advance towards `t_end` or
     /// passes it.
     #[error(

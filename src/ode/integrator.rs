@@ -28,6 +28,18 @@ impl<S: OdeSystem + ?Sized> OdeSystem for Counted<'_, S> {
         self.count += 1;
         self.sys.rhs(t, y, dydt)
     }
+    // Forwarded, so that a system's own Jacobian is used (the evaluations of
+    // a finite-difference one are then the system's, not counted here).
+    fn jacobian(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        f: &[f64],
+        jac: &mut [f64],
+        work: &mut [f64],
+    ) -> Result<(), OdeError> {
+        self.sys.jacobian(t, y, f, jac, work)
+    }
 }
 
 /// The integration driver, used with every [`Stepper`].

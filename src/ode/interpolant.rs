@@ -28,6 +28,9 @@ pub enum InterpolantKind {
     /// Cubic Hermite interpolation through (y, f) at both ends, 4 vectors
     /// y₀, f₀, y₁, f₁ (third order; [`Rk4`](super::Rk4)).
     Hermite,
+    /// The collocation polynomial of a Radau IIA step ([`Radau5`](super::Radau5)),
+    /// 4 vectors y₀, q₁, q₂, q₃: y(θ) = y₀ + θ (q₁ + θ (q₂ + θ q₃)).
+    Radau5,
 }
 
 impl InterpolantKind {
@@ -36,7 +39,7 @@ impl InterpolantKind {
         match self {
             InterpolantKind::Dopri5 | InterpolantKind::Ntrp45 => 5,
             InterpolantKind::Dop853 => 8,
-            InterpolantKind::Hermite => 4,
+            InterpolantKind::Hermite | InterpolantKind::Radau5 => 4,
         }
     }
 }
@@ -108,6 +111,12 @@ pub(crate) fn eval_into(
             for (i, o) in out.iter_mut().enumerate() {
                 let p = c[4 * n + i] + s * (c[5 * n + i] + s1 * (c[6 * n + i] + s * c[7 * n + i]));
                 *o = c[i] + s * (c[n + i] + s1 * (c[2 * n + i] + s * (c[3 * n + i] + s1 * p)));
+            }
+        }
+        InterpolantKind::Radau5 => {
+            let s = (t - t_start) / h;
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = c[i] + s * (c[n + i] + s * (c[2 * n + i] + s * c[3 * n + i]));
             }
         }
         InterpolantKind::Hermite => {

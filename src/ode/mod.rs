@@ -20,7 +20,9 @@
 //!   DOPRI5 dense output; also known as [`Rk45`]), [`Dop853`] (Hairer's
 //!   8(5,3) pair with its seventh-order dense output), [`Ode45`] (the same
 //!   pair as Dopri5 with MATLAB's `ode45` step control and `ntrp45` output)
-//!   and [`Rk4`] (classical fourth order, fixed step).
+//!   and [`Rk4`] (classical fourth order, fixed step), all explicit; and
+//!   the implicit [`Radau5`] (Radau IIA of order 5, for stiff systems,
+//!   with the Jacobian of [`OdeSystem::jacobian`]).
 //! * [`Integrator`] (`integrator.rs`): the driver used with every stepper.
 //!   It validates the input, runs the step loop and a post-step hook
 //!   ([`PostStep`]), and hands each step to the output recorder
@@ -77,6 +79,7 @@
 
 mod buffer;
 pub mod control;
+mod dense_lu;
 pub mod dop853;
 pub mod dopri5;
 mod erk;
@@ -87,6 +90,7 @@ mod interpolant;
 pub mod ode45;
 mod output;
 mod post_step;
+pub mod radau5;
 mod rk4;
 mod solution;
 mod stepper;
@@ -110,8 +114,9 @@ pub use interpolant::{Interpolant, InterpolantKind};
 pub use ode45::{Ode45, Ode45Options};
 pub use output::Output;
 pub use post_step::PostStep;
+pub use radau5::{Radau5, Radau5Options};
 pub use rk4::{Rk4, Rk4Step};
 pub use solution::{DenseOutput, Solution, Termination};
 pub use stepper::{Stats, Stepper};
-pub use system::{FnSystem, OdeSystem};
+pub use system::{FnSystem, OdeSystem, finite_difference_jacobian};
 pub use tableau::Tableau;

@@ -15,6 +15,17 @@ pub struct Stats {
     /// initial-step heuristic, of dense-output stages and of recomputations
     /// after a state change.
     pub rhs_evaluations: usize,
+    /// Jacobian evaluations ∂f/∂y (implicit steppers; 0 for the explicit
+    /// ones). The n evaluations of f inside a finite-difference Jacobian
+    /// ([`OdeSystem::jacobian`]'s default) are made by the system itself and
+    /// are not included in `rhs_evaluations`.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub jacobian_evaluations: usize,
+    /// LU decompositions of iteration matrices (implicit steppers; a
+    /// [`Radau5`](super::Radau5) step with a new matrix counts two, the real
+    /// and the complex one).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub lu_decompositions: usize,
 }
 
 /// A one-step method, pluggable into [`Integrator`](super::Integrator).
