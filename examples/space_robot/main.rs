@@ -112,7 +112,7 @@ fn run(config: &Config) -> Result<(), Error> {
     } else {
         Vec::new()
     };
-    print!("{}", summary.to_text());
+    support::say(format_args!("{}", summary.to_text()));
     if let Some(warning) = drift_warning(&config.sim, summary.h_drift_max_rel) {
         eprintln!("{PROGRAM}: {warning}");
     }
@@ -127,16 +127,16 @@ fn run(config: &Config) -> Result<(), Error> {
 #[cfg(feature = "gif")]
 fn animation(config: &Config) -> Result<(), Error> {
     let written = animate::write(&config.out, &config.sim).map_err(Error::Run)?;
-    println!(
-        "animation: {} frames recorded in {:.2} s",
+    support::say(format_args!(
+        "animation: {} frames recorded in {:.2} s\n",
         written.frames, written.simulate_seconds
-    );
+    ));
     for (path, bytes, seconds) in &written.files {
-        println!(
-            "wrote {} ({} kB in {seconds:.2} s)",
+        support::say(format_args!(
+            "wrote {} ({} kB in {seconds:.2} s)\n",
             path.display(),
             bytes.div_ceil(1000)
-        );
+        ));
     }
     Ok(())
 }
@@ -151,15 +151,15 @@ fn animation(_: &Config) -> Result<(), Error> {
 
 /// Prints the list of files written.
 fn print_written(out: &Path, pngs: &[String]) {
-    println!("wrote {}/trajectory.csv", out.display());
-    println!("wrote {}/summary.json", out.display());
+    support::say(format_args!("wrote {}/trajectory.csv\n", out.display()));
+    support::say(format_args!("wrote {}/summary.json\n", out.display()));
     if !pngs.is_empty() {
-        println!(
-            "wrote {} plots in {}: {}",
+        support::say(format_args!(
+            "wrote {} plots in {}: {}\n",
             pngs.len(),
             out.display(),
             pngs.join(", ")
-        );
+        ));
     }
 }
 

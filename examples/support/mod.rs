@@ -64,6 +64,14 @@ impl fmt::Display for Error {
 
 impl std::error::Error for Error {}
 
+/// Writes `args` to standard output. A closed pipe (`space_robot | head`)
+/// drops the text instead of panicking as `print!` does; the run goes on and
+/// still writes its files.
+pub fn say(args: fmt::Arguments<'_>) {
+    use std::io::Write;
+    let _ = std::io::stdout().lock().write_fmt(args);
+}
+
 /// Prints `program: message` on stderr for a failure and returns the exit
 /// status of `result`.
 pub fn exit(program: &str, result: Result<(), Error>) -> ExitCode {
