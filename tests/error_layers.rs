@@ -70,16 +70,19 @@ fn each_layer_error_converts_into_error_with_the_question_mark() {
         constraint().unwrap_err(),
         Error::Constraint(ConstraintError::Mismatch)
     );
-    // URDF.
-    let urdf = || -> Result<(), Error> {
-        kane::urdf::load_str("<robot name=\"r\"></robot>", &Default::default())?;
-        Ok(())
-    };
-    assert!(
-        matches!(urdf(), Err(Error::Urdf(kane::urdf::UrdfError::NoLinks))),
-        "{:?}",
-        urdf()
-    );
+    // URDF (the layer exists with the default feature `urdf`).
+    #[cfg(feature = "urdf")]
+    {
+        let urdf = || -> Result<(), Error> {
+            kane::urdf::load_str("<robot name=\"r\"></robot>", &Default::default())?;
+            Ok(())
+        };
+        assert!(
+            matches!(urdf(), Err(Error::Urdf(kane::urdf::UrdfError::NoLinks))),
+            "{:?}",
+            urdf()
+        );
+    }
     // ODE.
     let ode = || -> Result<Rk45, Error> {
         Ok(Rk45::new(
