@@ -49,7 +49,10 @@ mod math;
 pub mod model;
 pub mod models;
 pub mod motion;
-pub mod ode;
+/// The ODE layer: the crate `kane-ode` (no multibody dependency), re-exported
+/// so that every path `kane::ode::...` names its item.
+#[doc(inline)]
+pub use kane_ode as ode;
 mod spatial;
 pub mod state;
 pub mod system;

@@ -147,10 +147,7 @@ pub struct Dopri5Options {
     /// on `t_end`, is exempt.
     pub h_min: f64,
     /// Largest step size (> 0, may be infinite).
-    #[cfg_attr(
-        feature = "serde",
-        serde(with = "crate::ode::control::serde_unbounded")
-    )]
+    #[cfg_attr(feature = "serde", serde(with = "crate::control::serde_unbounded"))]
     pub h_max: f64,
     /// Step-size controller.
     pub controller: PiController,

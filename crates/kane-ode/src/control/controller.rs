@@ -1,6 +1,6 @@
 //! The PI step-size controller of Hairer's DOPRI5 and DOP853.
 
-use crate::ode::OdeError;
+use crate::OdeError;
 
 /// Parameters of the PI step-size controller (Hairer, Nørsett & Wanner,
 /// *Solving ODEs I*, §II.4, and the codes `dopri5.f`, `dop853.f`).

@@ -65,7 +65,7 @@ impl<S: OdeSystem + ?Sized> OdeSystem for Counted<'_, S> {
 /// DOPRI5), no hook, no events, no kept dense output.
 ///
 /// ```
-/// use kane::ode::{Event, FnSystem, Integrator, Output, PostStep, Rk45, Rk45Options, Tolerances};
+/// use kane_ode::{Event, FnSystem, Integrator, Output, PostStep, Rk45, Rk45Options, Tolerances};
 ///
 /// // Rotation on the unit circle, projected back onto it after every step.
 /// let mut sys = FnSystem::new(2, |_t: f64, y: &[f64], d: &mut [f64]| {
@@ -87,12 +87,12 @@ impl<S: OdeSystem + ?Sized> OdeSystem for Counted<'_, S> {
 ///         Ok(PostStep::Modified)
 ///     })
 ///     // y[1] = sin t falls through zero at t = pi.
-///     .event(Event::new(|_t, y| y[1]).direction(kane::ode::Direction::Falling))
+///     .event(Event::new(|_t, y| y[1]).direction(kane_ode::Direction::Falling))
 ///     .run(&mut sys, &mut stepper, 0.0, &[1.0, 0.0], 10.0)?;
 /// assert_eq!(sol.len(), 101);
 /// assert!((sol.events[0].t - std::f64::consts::PI).abs() < 1e-6);
 /// assert!((sol.y_final[0] - 10f64.cos()).abs() < 1e-6);
-/// # Ok::<(), kane::Error>(())
+/// # Ok::<(), kane_ode::OdeError>(())
 /// ```
 pub struct Integrator<'a> {
     output: Output,
@@ -157,7 +157,7 @@ impl<'a> Integrator<'a> {
     /// [`OdeError::DenseOutputUnavailable`].
     ///
     /// ```
-    /// use kane::ode::{FnSystem, Integrator, Output, Rk45, Rk45Options};
+    /// use kane_ode::{FnSystem, Integrator, Output, Rk45, Rk45Options};
     ///
     /// let mut sys = FnSystem::new(1, |_t: f64, y: &[f64], d: &mut [f64]| d[0] = -y[0]);
     /// let sol = Integrator::new()
@@ -168,7 +168,7 @@ impl<'a> Integrator<'a> {
     /// sol.eval(0.7, &mut y)?;
     /// assert!((y[0] - (-0.7f64).exp()).abs() < 1e-3);
     /// assert!(sol.eval(2.5, &mut y).is_err()); // outside the span
-    /// # Ok::<(), kane::Error>(())
+    /// # Ok::<(), kane_ode::OdeError>(())
     /// ```
     pub fn keep_dense_output(mut self) -> Self {
         self.keep_dense = true;

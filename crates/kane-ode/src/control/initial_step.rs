@@ -1,7 +1,7 @@
 //! Hairer's initial step size.
 
 use super::Weights;
-use crate::ode::{OdeError, OdeSystem, buffer::eval_checked};
+use crate::{OdeError, OdeSystem, buffer::eval_checked};
 
 /// Consecutive trial probes with a non-finite derivative tolerated before
 /// giving up.

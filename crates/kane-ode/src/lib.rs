@@ -41,7 +41,7 @@
 //! (rtol = 1e-3, atol = 1e-6) and compare with the exact solution e^{-t}:
 //!
 //! ```
-//! use kane::ode::{FnSystem, Integrator, Output, Rk45, Rk45Options};
+//! use kane_ode::{FnSystem, Integrator, Output, Rk45, Rk45Options};
 //!
 //! let mut sys = FnSystem::new(1, |_t: f64, y: &[f64], dydt: &mut [f64]| dydt[0] = -y[0]);
 //! let mut stepper = Rk45::new(1, Rk45Options::default())?;
@@ -55,13 +55,13 @@
 //!     assert!((y[0] - (-t).exp()).abs() < 1e-3 * (-t).exp());
 //! }
 //! assert_eq!(sol.t_final, 2.0);
-//! # Ok::<(), kane::Error>(())
+//! # Ok::<(), kane_ode::OdeError>(())
 //! ```
 //!
 //! A stepper chosen at run time, as a trait object:
 //!
 //! ```
-//! use kane::ode::{Dopri5, Dopri5Options, FnSystem, Integrator, Output, Rk4, Rk4Step, Stepper};
+//! use kane_ode::{Dopri5, Dopri5Options, FnSystem, Integrator, Output, Rk4, Rk4Step, Stepper};
 //!
 //! let mut sys = FnSystem::new(1, |_t: f64, y: &[f64], dydt: &mut [f64]| dydt[0] = -y[0]);
 //! let fixed = true;
@@ -74,8 +74,15 @@
 //!     .output(Output::Final)
 //!     .run(&mut sys, &mut stepper, 0.0, &[1.0], 1.0)?;
 //! assert!((sol.y_final[0] - (-1f64).exp()).abs() < 1e-8);
-//! # Ok::<(), kane::Error>(())
+//! # Ok::<(), kane_ode::OdeError>(())
 //! ```
+
+#![warn(missing_docs)]
+
+/// The README's example, compiled and run as a doc test.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
 
 mod buffer;
 pub mod control;
@@ -98,7 +105,7 @@ mod system;
 mod tableau;
 
 /// The historical module of the Dormand–Prince stepper, kept as an alias of
-/// [`dopri5`] (`kane::ode::rk45::{A, B, C, ...}` still name the tableau).
+/// [`dopri5`] (`kane_ode::rk45::{A, B, C, ...}` still name the tableau).
 pub mod rk45 {
     pub use super::control::{AbsTol, PiController, Tolerances};
     pub use super::dopri5::*;

@@ -125,10 +125,7 @@ pub struct Radau5Options {
     /// The last step, cut to land on `t_end`, is exempt.
     pub h_min: f64,
     /// Largest step size (> 0, may be infinite).
-    #[cfg_attr(
-        feature = "serde",
-        serde(with = "crate::ode::control::serde_unbounded")
-    )]
+    #[cfg_attr(feature = "serde", serde(with = "crate::control::serde_unbounded"))]
     pub h_max: f64,
 }
 
@@ -172,7 +169,7 @@ impl Default for Radau5Options {
 /// [`Radau5::new`]; steps do not allocate.
 ///
 /// ```
-/// use kane::ode::{FnSystem, Integrator, Output, Radau5, Radau5Options, Tolerances};
+/// use kane_ode::{FnSystem, Integrator, Output, Radau5, Radau5Options, Tolerances};
 ///
 /// // A stiff linear system: y' = -1000 (y - cos t), smooth solution ≈ cos t.
 /// let mut sys = FnSystem::new(1, |t: f64, y: &[f64], d: &mut [f64]| {
@@ -192,7 +189,7 @@ impl Default for Radau5Options {
 /// // Stiffness does not dictate the step: far fewer than the ~4000 steps
 /// // an explicit method needs for stability alone.
 /// assert!(sol.stats.accepted_steps < 200);
-/// # Ok::<(), kane::Error>(())
+/// # Ok::<(), kane_ode::OdeError>(())
 /// ```
 #[derive(Debug, Clone)]
 pub struct Radau5 {

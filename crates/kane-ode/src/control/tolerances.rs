@@ -1,6 +1,6 @@
 //! Error tolerances and the scaled norms they define.
 
-use crate::ode::{OdeError, buffer::zeros};
+use crate::{OdeError, buffer::zeros};
 
 /// Absolute tolerance: one value for all components, or one per component.
 #[derive(Debug, Clone, PartialEq)]
@@ -45,7 +45,7 @@ impl From<&[f64]> for AbsTol {
 /// an `rtol` below `100·eps` (about 2.2e-14) is raised to `100·eps`, as
 /// SciPy's `solve_ivp` and MATLAB's `ode45` do, because the local error of a
 /// step cannot be estimated below round-off (the steppers report the value in
-/// force, e.g. [`Dopri5::rtol`](crate::ode::Dopri5::rtol)). Every `atol`
+/// force, e.g. [`Dopri5::rtol`](crate::Dopri5::rtol)). Every `atol`
 /// entry must be finite and positive.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
