@@ -27,13 +27,10 @@ fn arenstorf(_t: f64, y: &[f64], d: &mut [f64]) {
 
 fn bench(c: &mut Criterion) {
     let mut sys = FnSystem::new(4, arenstorf);
-    let opts = Rk45Options {
-        tol: Tolerances {
-            rtol: 1e-8,
-            atol: 1e-8.into(),
-        },
-        ..Default::default()
-    };
+    let opts = Rk45Options::with_tol(Tolerances {
+        rtol: 1e-8,
+        atol: 1e-8.into(),
+    });
     let mut stepper = Rk45::new(4, opts).unwrap();
     stepper.init(&mut sys, 0.0, &Y0, T).unwrap();
     // Settle the controller with a few steps, then time the next one, which

@@ -17,7 +17,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use kane::ode::{Integrator, Output, Rk45, Rk45Options, Tolerances};
+use kane::ode::{Integrator, Output, Rk45, Rk45Options, StepOptions, Tolerances};
 use kane::visual::{
     Color, Geometry, GifOptions, HtmlOptions, Recording, Scene, Trail, View, Visual, VisualModel,
 };
@@ -93,9 +93,12 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     ];
     let mut system = MultibodySystem::new(&model);
     let options = Rk45Options {
-        tol: Tolerances {
-            rtol: 1e-10,
-            atol: 1e-12.into(),
+        step: StepOptions {
+            tol: Tolerances {
+                rtol: 1e-10,
+                atol: 1e-12.into(),
+            },
+            ..Rk45Options::default().step
         },
         ..Rk45Options::default()
     };

@@ -17,6 +17,9 @@
 //!   du/dt paths.
 //! - `math/`: spatial algebra, the articulated-body inertia, the dense
 //!   Cholesky kernels and the tree-sparse `LᵀDL` (`ltdl.rs`); no bodies.
+//! - `crates/kane-ode/`: the ODE layer, its own crate of the cargo workspace
+//!   (re-exported as [`ode`]); it cannot import the multibody code, so the
+//!   dependency runs one way.
 //!
 //! Where each capability lives, and where its next steps go:
 //!
@@ -29,8 +32,8 @@
 //! | gravity models | [`gravity`] (central gravity, gravity gradient, J2); higher zonal harmonics and third bodies go beside it, and it can move to `forces/` with `model/force.rs` |
 //! | free-floating tools | [`free_floating`] (generalized Jacobian) |
 //! | URDF import | `urdf/` (`kane::urdf`, one file per concern), behind the default cargo feature `urdf` |
-//! | errors | [`error`], by layer: [`BuildError`] (describing a model) and [`EvalError`] (evaluating it) in `error/`, beside each layer's own ([`OdeError`](ode::OdeError) in `ode/`, [`ConstraintError`](constraints::ConstraintError), `UrdfError`), joined in [`Error`] with `From`; a new layer adds its enum and one variant |
-//! | steppers | [`ode`]: `Rk4`, `Dopri5` (alias `Rk45`), `Dop853`, `Ode45` (MATLAB's steps) on shared step control and typed tableaux; the implicit `Radau5` (Radau IIA, stiff systems, `OdeSystem::jacobian`); the ODE layer depends on nothing multibody |
+//! | errors | [`error`], by layer: [`BuildError`] (describing a model) and [`EvalError`] (evaluating it) in `error/`, beside each layer's own ([`OdeError`](ode::OdeError) in the crate `kane-ode`, [`ConstraintError`](constraints::ConstraintError), `UrdfError`), joined in [`Error`] with `From`; a new layer adds its enum and one variant |
+//! | steppers | [`ode`], the workspace crate `kane-ode` (`crates/kane-ode`, re-exported; it depends on nothing multibody, so the arrow runs one way): `Rk4`, `Dopri5` (alias `Rk45`), `Dop853`, `Ode45` (MATLAB's steps) on shared step control (`stepsize/`, one [`StepOptions`](ode::StepOptions) for every adaptive stepper) and typed tableaux (`tableaux/`, one file per method); the implicit `Radau5` (`steppers/radau5/`: Radau IIA, stiff systems, `OdeSystem::jacobian`) |
 //! | viewer | [`visual`], apart from the dynamics: a visual model keyed by [`BodyId`] (as Pinocchio keeps `GeometryModel` beside `Model`); [`Model`] holds no geometry |
 #![warn(missing_docs)]
 

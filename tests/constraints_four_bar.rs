@@ -85,13 +85,10 @@ fn wrap(x: f64) -> f64 {
 }
 
 fn options(rtol: f64, atol: f64) -> Rk45Options {
-    Rk45Options {
-        tol: Tolerances {
-            rtol,
-            atol: atol.into(),
-        },
-        ..Default::default()
-    }
+    Rk45Options::with_tol(Tolerances {
+        rtol,
+        atol: atol.into(),
+    })
 }
 
 #[test]

@@ -328,13 +328,10 @@ fn measure(what: &str, value: f64) {
 }
 
 fn options() -> Rk45Options {
-    Rk45Options {
-        tol: Tolerances {
-            rtol: TOL,
-            atol: TOL.into(),
-        },
-        ..Default::default()
-    }
+    Rk45Options::with_tol(Tolerances {
+        rtol: TOL,
+        atol: TOL.into(),
+    })
 }
 
 /// Kane's equations term by term at the initial state (see the module docs).

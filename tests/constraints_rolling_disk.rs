@@ -69,13 +69,10 @@ fn lean_and_contact(y: &[f64]) -> (f64, Vector3<f64>) {
 }
 
 fn options(rtol: f64) -> Rk45Options {
-    Rk45Options {
-        tol: Tolerances {
-            rtol,
-            atol: (rtol * 1e-2).into(),
-        },
-        ..Default::default()
-    }
+    Rk45Options::with_tol(Tolerances {
+        rtol,
+        atol: (rtol * 1e-2).into(),
+    })
 }
 
 #[test]

@@ -5,7 +5,7 @@
 
 use kane::constraints::ConstraintError;
 use kane::motion::{FnMotion, MotionSample};
-use kane::ode::{Integrator, OdeError, PostStep, Rk45, Rk45Options};
+use kane::ode::{Integrator, OdeError, PostStep, Rk45, Rk45Options, StepOptions};
 use kane::{
     Body, BuildError, Error, EvalError, InertiaDefect, Joint, Model, ModelBuilder, MultibodySystem,
     Parent,
@@ -88,7 +88,10 @@ fn each_layer_error_converts_into_error_with_the_question_mark() {
         Ok(Rk45::new(
             1,
             Rk45Options {
-                h_max: -1.0,
+                step: StepOptions {
+                    h_max: -1.0,
+                    ..Default::default()
+                },
                 ..Default::default()
             },
         )?)

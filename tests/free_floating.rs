@@ -61,13 +61,10 @@ fn zero_momentum_run_follows_the_generalized_jacobian() {
     let mut y0 = q0.clone();
     y0.extend(&u0);
     let mut sys = MultibodySystem::new(model);
-    let opts = Rk45Options {
-        tol: Tolerances {
-            rtol: 1e-10,
-            atol: 1e-12.into(),
-        },
-        ..Default::default()
-    };
+    let opts = Rk45Options::with_tol(Tolerances {
+        rtol: 1e-10,
+        atol: 1e-12.into(),
+    });
     let mut stepper = Rk45::new(y0.len(), opts).unwrap();
     let nq = model.nq();
     let sol = Integrator::new()

@@ -30,13 +30,10 @@ fn integrate<'a>(
     events: Vec<Event<'a>>,
 ) -> Solution {
     let mut sys = MultibodySystem::new(model);
-    let opts = Rk45Options {
-        tol: Tolerances {
-            rtol,
-            atol: atol.into(),
-        },
-        ..Default::default()
-    };
+    let opts = Rk45Options::with_tol(Tolerances {
+        rtol,
+        atol: atol.into(),
+    });
     let mut stepper = Rk45::new(y0.len(), opts).unwrap();
     let nq = model.nq();
     let mut integrator = Integrator::new()

@@ -8,7 +8,7 @@ use kane::MultibodySystem;
 use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
 use kane::ode::{
     Dop853, Dop853Options, OdeSystem, Radau5, Radau5Options, Rk4, Rk4Step, Rk45, Rk45Options,
-    Stats, Stepper, Tolerances,
+    Stats, StepOptions, Stepper, Tolerances,
 };
 use kane::{Body, Joint, ModelBuilder, Parent, SpringDamper, UniformGravity, Workspace};
 use nalgebra::{Isometry3, Vector3};
@@ -233,9 +233,12 @@ fn integrator_steps_allocate_nothing() {
     let mut system = MultibodySystem::new(robot.model());
     let dim = system.dim();
     let options = Rk45Options {
-        tol: Tolerances {
-            rtol: 1e-8,
-            atol: 1e-10.into(),
+        step: StepOptions {
+            tol: Tolerances {
+                rtol: 1e-8,
+                atol: 1e-10.into(),
+            },
+            ..Rk45Options::default().step
         },
         ..Rk45Options::default()
     };
@@ -244,26 +247,20 @@ fn integrator_steps_allocate_nothing() {
     // DOP853 with its dense output on (three more stages per step).
     let mut dop853 = Dop853::new(
         dim,
-        Dop853Options {
-            tol: Tolerances {
-                rtol: 1e-10,
-                atol: 1e-12.into(),
-            },
-            ..Default::default()
-        },
+        Dop853Options::with_tol(Tolerances {
+            rtol: 1e-10,
+            atol: 1e-12.into(),
+        }),
     )
     .unwrap();
     // Radau IIA with the default finite-difference Jacobian of the
     // multibody system: Jacobians, LU decompositions and Newton iterations.
     let mut radau5 = Radau5::new(
         dim,
-        Radau5Options {
-            tol: Tolerances {
-                rtol: 1e-8,
-                atol: 1e-10.into(),
-            },
-            ..Default::default()
-        },
+        Radau5Options::with_tol(Tolerances {
+            rtol: 1e-8,
+            atol: 1e-10.into(),
+        }),
     )
     .unwrap();
     // A stepper behind a box, as chosen at run time.
@@ -491,9 +488,12 @@ fn constrained_integrator_steps_allocate_nothing() {
         system.assemble(0.0, &mut y, 1e-13).unwrap();
         let mut projector = system.projector().unwrap();
         let options = Rk45Options {
-            tol: Tolerances {
-                rtol: 1e-8,
-                atol: 1e-10.into(),
+            step: StepOptions {
+                tol: Tolerances {
+                    rtol: 1e-8,
+                    atol: 1e-10.into(),
+                },
+                ..Rk45Options::default().step
             },
             ..Rk45Options::default()
         };

@@ -2,8 +2,8 @@
 //! the DOPRI5 interpolant's local order, and a user-written stepper.
 
 use kane::ode::{
-    FnSystem, Integrator, OdeSystem, Output, Rk4, Rk4Step, Rk45, Rk45Options, Stats, Stepper,
-    Tolerances,
+    FnSystem, Integrator, OdeSystem, Output, Rk4, Rk4Step, Rk45, Rk45Options, Stats, StepOptions,
+    Stepper, Tolerances,
 };
 
 fn decay() -> FnSystem<impl FnMut(f64, &[f64], &mut [f64])> {
@@ -110,13 +110,10 @@ fn rk45_global_error_falls_in_proportion_to_the_tolerance() {
     let t_end: f64 = 10.0;
     let mut errs = Vec::new();
     for &tol in &tols {
-        let opts = Rk45Options {
-            tol: Tolerances {
-                rtol: tol,
-                atol: tol.into(),
-            },
-            ..Default::default()
-        };
+        let opts = Rk45Options::with_tol(Tolerances {
+            rtol: tol,
+            atol: tol.into(),
+        });
         let mut st = Rk45::new(2, opts).unwrap();
         let sol = Integrator::new()
             .output(Output::Final)
@@ -139,13 +136,14 @@ fn rk45_global_error_falls_in_proportion_to_the_tolerance() {
 /// error of the dense output against e^{-t} over interior points.
 fn dense_error_one_step(h: f64) -> f64 {
     let opts = Rk45Options {
-        // Loose tolerances so that the step of size h is accepted as given
-        // (rtol must stay below 1).
-        tol: Tolerances {
-            rtol: 0.5,
-            atol: 1.0.into(),
+        step: StepOptions {
+            tol: Tolerances {
+                rtol: 0.5,
+                atol: 1.0.into(),
+            },
+            h_init: Some(h),
+            ..Default::default()
         },
-        h_init: Some(h),
         ..Default::default()
     };
     let mut st = Rk45::new(1, opts).unwrap();

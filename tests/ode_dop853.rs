@@ -6,7 +6,7 @@
 
 use kane::ode::{
     Dop853, Dop853Options, Dopri5, Dopri5Options, Event, FnSystem, Integrator, OdeError, Output,
-    PiController, Stats, Stepper, Tolerances,
+    PiController, Stats, StepOptions, Stepper, Tolerances,
 };
 
 /// Restricted three-body problem, Hairer, Nørsett & Wanner, *Solving ODEs I*,
@@ -223,14 +223,7 @@ fn arenstorf_orbit_closes_with_the_tolerance() {
             .output(Output::Final)
             .run(
                 &mut sys,
-                &mut Dop853::new(
-                    4,
-                    Dop853Options {
-                        tol: tol(t),
-                        ..Default::default()
-                    },
-                )
-                .unwrap(),
+                &mut Dop853::new(4, Dop853Options::with_tol(tol(t))).unwrap(),
                 0.0,
                 &Y0,
                 T,
@@ -251,16 +244,7 @@ fn fewer_evaluations_than_dopri5_at_tight_tolerance() {
         let mut st: Box<dyn Stepper> = if dop853 {
             Box::new(Dop853::new(4, Dop853Options::scipy(tol(1e-12))).unwrap())
         } else {
-            Box::new(
-                Dopri5::new(
-                    4,
-                    Dopri5Options {
-                        tol: tol(1e-12),
-                        ..Default::default()
-                    },
-                )
-                .unwrap(),
-            )
+            Box::new(Dopri5::new(4, Dopri5Options::with_tol(tol(1e-12))).unwrap())
         };
         Integrator::new()
             .output(Output::Final)
@@ -290,12 +274,15 @@ fn smooth() -> FnSystem<impl FnMut(f64, &[f64], &mut [f64])> {
 /// enough that every step is accepted, the step capped at h.
 fn fixed(h: f64) -> Dop853Options {
     Dop853Options {
-        tol: Tolerances {
-            rtol: 0.5,
-            atol: 1e3.into(),
+        step: StepOptions {
+            tol: Tolerances {
+                rtol: 0.5,
+                atol: 1e3.into(),
+            },
+            h_init: Some(h),
+            h_max: h,
+            ..Default::default()
         },
-        h_init: Some(h),
-        h_max: h,
         ..Default::default()
     }
 }
@@ -380,22 +367,16 @@ fn events_and_hooks_work_as_with_dopri5() {
     let roots = |dop853: bool| {
         let mut sys = FnSystem::new(4, arenstorf);
         let mut st: Box<dyn Stepper> = if dop853 {
-            Box::new(
-                Dop853::new(
-                    4,
-                    Dop853Options {
-                        tol: tol(1e-11),
-                        ..Default::default()
-                    },
-                )
-                .unwrap(),
-            )
+            Box::new(Dop853::new(4, Dop853Options::with_tol(tol(1e-11))).unwrap())
         } else {
             Box::new(
                 Dopri5::new(
                     4,
                     Dopri5Options {
-                        tol: tol(1e-11),
+                        step: StepOptions {
+                            tol: tol(1e-11),
+                            ..Default::default()
+                        },
                         controller: PiController::default(),
                         ..Default::default()
                     },

@@ -9,17 +9,14 @@ use std::cell::RefCell;
 
 use kane::ode::{
     Direction, Event, FnSystem, Integrator, Output, PostStep, Rk4, Rk4Step, Rk45, Rk45Options,
-    Termination, Tolerances,
+    StepOptions, Termination, Tolerances,
 };
 
 fn rk45(dim: usize, rtol: f64, atol: f64) -> Rk45 {
-    let opts = Rk45Options {
-        tol: Tolerances {
-            rtol,
-            atol: atol.into(),
-        },
-        ..Default::default()
-    };
+    let opts = Rk45Options::with_tol(Tolerances {
+        rtol,
+        atol: atol.into(),
+    });
     Rk45::new(dim, opts).unwrap()
 }
 
@@ -106,8 +103,11 @@ fn uniform_output_interval_includes_t_end() {
 fn constant_steps(t_end: f64) -> Vec<f64> {
     let mut sys = FnSystem::new(1, |_t: f64, _y: &[f64], d: &mut [f64]| d[0] = 0.0);
     let opts = Rk45Options {
-        h_init: Some(1.0),
-        h_max: 1.0,
+        step: StepOptions {
+            h_init: Some(1.0),
+            h_max: 1.0,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let mut st = Rk45::new(1, opts).unwrap();
@@ -213,7 +213,10 @@ fn initial_step_probe_and_steps_stay_under_h_max() {
     let log = RefCell::new(Vec::new());
     let mut sys = arenstorf_recording(&log);
     let opts = Rk45Options {
-        h_max,
+        step: StepOptions {
+            h_max,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let sol = Integrator::new()
@@ -240,11 +243,14 @@ fn nan_in_a_trial_stage_rejects_the_step_without_poisoning_the_solution() {
         d[0] = if y[0] < 0.0 { f64::NAN } else { -y[0] };
     });
     let opts = Rk45Options {
-        tol: Tolerances {
-            rtol: 1e-8,
-            atol: 1e-12.into(),
+        step: StepOptions {
+            tol: Tolerances {
+                rtol: 1e-8,
+                atol: 1e-12.into(),
+            },
+            h_init: Some(5.0),
+            ..Default::default()
         },
-        h_init: Some(5.0),
         ..Default::default()
     };
     let sol = Integrator::new()

@@ -4,7 +4,7 @@
 use kane::Error;
 use kane::ode::{
     AbsTol, Event, FnSystem, Integrator, OdeError, OdeSystem, Output, PiController, PostStep, Rk4,
-    Rk4Step, Rk45, Rk45Options, Stats, Stepper, Tolerances,
+    Rk4Step, Rk45, Rk45Options, Stats, StepOptions, Stepper, Tolerances,
 };
 
 fn decay() -> FnSystem<impl FnMut(f64, &[f64], &mut [f64])> {
@@ -12,13 +12,7 @@ fn decay() -> FnSystem<impl FnMut(f64, &[f64], &mut [f64])> {
 }
 
 fn with_tol(rtol: f64, atol: AbsTol) -> Result<Rk45, OdeError> {
-    Rk45::new(
-        2,
-        Rk45Options {
-            tol: Tolerances { rtol, atol },
-            ..Default::default()
-        },
-    )
+    Rk45::new(2, Rk45Options::with_tol(Tolerances { rtol, atol }))
 }
 
 #[test]
@@ -74,7 +68,10 @@ fn bad_step_sizes_and_bounds() {
     let make = |o: Rk45Options| Rk45::new(1, o).unwrap_err();
     for h in [0.0, -0.1, f64::NAN, f64::INFINITY] {
         let err = make(Rk45Options {
-            h_init: Some(h),
+            step: StepOptions {
+                h_init: Some(h),
+                ..Default::default()
+            },
             ..Default::default()
         });
         assert!(
@@ -84,7 +81,10 @@ fn bad_step_sizes_and_bounds() {
     }
     for h in [0.0, -1.0, f64::NAN] {
         let err = make(Rk45Options {
-            h_max: h,
+            step: StepOptions {
+                h_max: h,
+                ..Default::default()
+            },
             ..Default::default()
         });
         assert!(
@@ -94,7 +94,10 @@ fn bad_step_sizes_and_bounds() {
     }
     for h in [-1e-9, f64::NAN, f64::INFINITY] {
         let err = make(Rk45Options {
-            h_min: h,
+            step: StepOptions {
+                h_min: h,
+                ..Default::default()
+            },
             ..Default::default()
         });
         assert!(
@@ -103,8 +106,11 @@ fn bad_step_sizes_and_bounds() {
         );
     }
     let err = make(Rk45Options {
-        h_min: 0.1,
-        h_max: 0.01,
+        step: StepOptions {
+            h_min: 0.1,
+            h_max: 0.01,
+            ..Default::default()
+        },
         ..Default::default()
     });
     assert_eq!(
@@ -282,7 +288,10 @@ fn step_size_below_h_min() {
     // steps shrink like (1 - t) and soon fall under h_min = 1e-6.
     let mut sys = FnSystem::new(1, |_t: f64, y: &[f64], d: &mut [f64]| d[0] = y[0] * y[0]);
     let opts = Rk45Options {
-        h_min: 1e-6,
+        step: StepOptions {
+            h_min: 1e-6,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let err = Integrator::new()

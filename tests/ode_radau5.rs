@@ -9,19 +9,16 @@ use std::time::Instant;
 
 use kane::ode::{
     FnSystem, Integrator, OdeError, OdeSystem, Output, Radau5, Radau5Options, Rk45, Rk45Options,
-    Stepper, Tolerances,
+    StepOptions, Stepper, Tolerances,
 };
 use kane::{Body, Joint, ModelBuilder, MultibodySystem, Parent, SpringDamper, UniformGravity};
 use nalgebra::Vector3;
 
 fn tol(rtol: f64, atol: f64) -> Radau5Options {
-    Radau5Options {
-        tol: Tolerances {
-            rtol,
-            atol: atol.into(),
-        },
-        ..Default::default()
-    }
+    Radau5Options::with_tol(Tolerances {
+        rtol,
+        atol: atol.into(),
+    })
 }
 
 fn reference() -> serde_json::Value {
@@ -161,13 +158,10 @@ fn robertson_to_1e11_conserves_mass_and_matches_scipy() {
     let rob = &r["robertson"];
     let times = floats(&rob["t"]);
     let rows: Vec<Vec<f64>> = rob["y"].as_array().unwrap().iter().map(floats).collect();
-    let opts = Radau5Options {
-        tol: Tolerances {
-            rtol: 1e-8,
-            atol: vec![1e-12, 1e-16, 1e-12].into(),
-        },
-        ..Default::default()
-    };
+    let opts = Radau5Options::with_tol(Tolerances {
+        rtol: 1e-8,
+        atol: vec![1e-12, 1e-16, 1e-12].into(),
+    });
     let mut stepper = Radau5::new(3, opts).unwrap();
     let mut worst = 0.0f64;
     let sol = Integrator::new()
@@ -339,13 +333,10 @@ fn joint_spring_of_1e12_fails_with_rk45_and_runs_with_radau() {
     assert!(sol.y_final[1].abs() < 1e-6);
     // With atol scaled to the deflection, the transient is resolved and the
     // end state is the static one to that accuracy.
-    let opts = Radau5Options {
-        tol: Tolerances {
-            rtol: 1e-6,
-            atol: vec![1e-17, 1e-11].into(),
-        },
-        ..Default::default()
-    };
+    let opts = Radau5Options::with_tol(Tolerances {
+        rtol: 1e-6,
+        atol: vec![1e-17, 1e-11].into(),
+    });
     let mut stepper = Radau5::new(2, opts).unwrap();
     let start = Instant::now();
     let sol = Integrator::new()
@@ -470,9 +461,11 @@ fn newton_failure_is_a_typed_error() {
         }
     }
     let opts = Radau5Options {
-        h_min: 1e-3,
-        h_init: Some(0.1),
-        ..Default::default()
+        step: StepOptions {
+            h_min: 1e-3,
+            h_init: Some(0.1),
+            ..Default::default()
+        },
     };
     let mut stepper = Radau5::new(1, opts).unwrap();
     let err = Integrator::new()
@@ -486,16 +479,20 @@ fn options_are_validated() {
     let bad = |o: Radau5Options| Radau5::new(2, o).unwrap_err();
     assert!(matches!(
         bad(Radau5Options {
-            h_max: 0.0,
-            ..Default::default()
+            step: StepOptions {
+                h_max: 0.0,
+                ..Default::default()
+            }
         }),
         OdeError::InvalidStepSize { name: "h_max", .. }
     ));
     assert!(matches!(
         bad(Radau5Options {
-            h_min: 2.0,
-            h_max: 1.0,
-            ..Default::default()
+            step: StepOptions {
+                h_min: 2.0,
+                h_max: 1.0,
+                ..Default::default()
+            }
         }),
         OdeError::StepBounds { .. }
     ));

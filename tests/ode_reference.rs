@@ -23,13 +23,10 @@ fn arenstorf(_t: f64, y: &[f64], d: &mut [f64]) {
 }
 
 fn rk45(dim: usize, tol: f64) -> Rk45 {
-    let opts = Rk45Options {
-        tol: Tolerances {
-            rtol: tol,
-            atol: tol.into(),
-        },
-        ..Default::default()
-    };
+    let opts = Rk45Options::with_tol(Tolerances {
+        rtol: tol,
+        atol: tol.into(),
+    });
     Rk45::new(dim, opts).unwrap()
 }
 

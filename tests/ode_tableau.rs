@@ -1,7 +1,7 @@
 //! The Dormand–Prince 5(4) coefficients satisfy their order conditions, so a
 //! typo in any entry fails here.
 
-use kane::ode::rk45::{A, B, B_HAT, C, D, E};
+use kane::ode::tableaux::dopri5::{A, B, B_HAT, C, D, E};
 
 /// Rational coefficients up to ~1e1 in size, sums of at most 7 products:
 /// round-off stays below ~1e-14.
@@ -245,7 +245,7 @@ fn there_are_200_rooted_trees_up_to_order_8() {
 
 #[test]
 fn the_tree_check_agrees_with_the_hand_written_dopri5_conditions() {
-    let t = kane::ode::dopri5::TABLEAU;
+    let t = kane::ode::tableaux::dopri5::TABLEAU;
     let a: Vec<Vec<f64>> = t.a.iter().map(|r| r.to_vec()).collect();
     let ts = trees(6);
     let ph = phis(&ts, &a);
@@ -260,7 +260,7 @@ fn the_tree_check_agrees_with_the_hand_written_dopri5_conditions() {
 
 mod dop853 {
     use super::{phis, trees, worst};
-    use kane::ode::dop853::{A, A_EXTRA, B, C, C_EXTRA, D_DENSE, E3, E5, TABLEAU};
+    use kane::ode::tableaux::dop853::{A, A_EXTRA, B, C, C_EXTRA, D_DENSE, E3, E5, TABLEAU};
 
     /// The coefficients are doubles rounded from Hairer's rationals and
     /// reach ~60 in size; sums of up to 16 products: residuals ~1e-14.
@@ -379,4 +379,23 @@ mod dop853 {
         // Not of order 8 in between.
         assert!(worst(&ts, &ph, &dense_weights(0.5), 0.5, 8, 8) > 1e-9);
     }
+}
+
+/// The former public paths of the tableaux and stepper types (before each
+/// item had one path, issue 19) still compile and name the same values.
+#[test]
+#[allow(deprecated)]
+fn the_former_paths_still_name_the_same_items() {
+    use kane::ode::tableaux;
+    assert_eq!(kane::ode::rk45::TABLEAU, tableaux::dopri5::TABLEAU);
+    assert_eq!(kane::ode::dopri5::A, tableaux::dopri5::A);
+    assert_eq!(kane::ode::dopri5::D, tableaux::dopri5::D);
+    assert_eq!(kane::ode::dop853::TABLEAU, tableaux::dop853::TABLEAU);
+    assert_eq!(kane::ode::dop853::D_DENSE, tableaux::dop853::D_DENSE);
+    assert_eq!(kane::ode::ode45::BI, tableaux::ntrp45::BI);
+    assert_eq!(kane::ode::radau5::C, tableaux::radau5::C);
+    assert_eq!(kane::ode::radau5::E, tableaux::radau5::E);
+    let _: kane::ode::rk45::Rk45Options = kane::ode::Rk45Options::default();
+    let _: kane::ode::dop853::Dop853Options = kane::ode::Dop853Options::default();
+    let _: kane::ode::control::Tolerances = kane::ode::Tolerances::default();
 }

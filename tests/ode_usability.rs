@@ -7,7 +7,7 @@ use kane::MultibodySystem;
 use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
 use kane::ode::{
     Dopri5, Dopri5Options, Event, FnSystem, Integrator, OdeError, OdeSystem, Output, PostStep, Rk4,
-    Rk4Step, Rk45, Rk45Options, Solution, Stats, Stepper, Termination, Tolerances,
+    Rk4Step, Rk45, Rk45Options, Solution, Stats, StepOptions, Stepper, Termination, Tolerances,
 };
 
 fn decay() -> FnSystem<impl FnMut(f64, &[f64], &mut [f64])> {
@@ -22,13 +22,10 @@ fn oscillator() -> FnSystem<impl FnMut(f64, &[f64], &mut [f64])> {
 }
 
 fn dopri5(dim: usize, rtol: f64, atol: f64) -> Dopri5 {
-    let opts = Dopri5Options {
-        tol: Tolerances {
-            rtol,
-            atol: atol.into(),
-        },
-        ..Default::default()
-    };
+    let opts = Dopri5Options::with_tol(Tolerances {
+        rtol,
+        atol: atol.into(),
+    });
     Dopri5::new(dim, opts).unwrap()
 }
 
@@ -75,13 +72,10 @@ fn rtol_of_one_or_more_and_non_finite_or_negative_rtol_are_refused() {
     for rtol in [1.0, 10.0, f64::INFINITY, f64::NAN, -1e-6, 0.0] {
         let err = Dopri5::new(
             1,
-            Dopri5Options {
-                tol: Tolerances {
-                    rtol,
-                    atol: 1e-6.into(),
-                },
-                ..Default::default()
-            },
+            Dopri5Options::with_tol(Tolerances {
+                rtol,
+                atol: 1e-6.into(),
+            }),
         )
         .unwrap_err();
         assert!(
@@ -418,7 +412,10 @@ fn a_multibody_evaluation_error_comes_back_through_the_ode_layer_unchanged() {
     let bad = Rk45::new(
         dim,
         Rk45Options {
-            h_max: -1.0,
+            step: StepOptions {
+                h_max: -1.0,
+                ..Default::default()
+            },
             ..Default::default()
         },
     )

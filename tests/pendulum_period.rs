@@ -1,7 +1,7 @@
 //! A pendulum integrated through the whole stack (model, Kane core, RK45,
 //! events): its period against the exact one.
 
-use kane::ode::{Direction, Event, Integrator, Output, Rk45, Rk45Options, Tolerances};
+use kane::ode::{Direction, Event, Integrator, Output, Rk45, Rk45Options, StepOptions, Tolerances};
 use kane::{Body, Joint, ModelBuilder, MultibodySystem, Parent, UniformGravity};
 use nalgebra::Vector3;
 
@@ -31,9 +31,12 @@ fn measured_period(l: f64, g: f64, theta0: f64) -> f64 {
     let model = b.build().unwrap();
     let mut system = MultibodySystem::new(&model);
     let options = Rk45Options {
-        tol: Tolerances {
-            rtol: 1e-12,
-            atol: 1e-14.into(),
+        step: StepOptions {
+            tol: Tolerances {
+                rtol: 1e-12,
+                atol: 1e-14.into(),
+            },
+            ..Rk45Options::default().step
         },
         ..Rk45Options::default()
     };

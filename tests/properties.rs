@@ -147,13 +147,10 @@ fn integrate(model: &Model, y0: &[f64]) -> Result<Solution, TestCaseError> {
         .collect();
     let mut stepper = Rk45::new(
         dim,
-        Rk45Options {
-            tol: Tolerances {
-                rtol: TOL,
-                atol: TOL.into(),
-            },
-            ..Default::default()
-        },
+        Rk45Options::with_tol(Tolerances {
+            rtol: TOL,
+            atol: TOL.into(),
+        }),
     )
     .map_err(|e| TestCaseError::fail(format!("stepper: {e}")))?;
     let nq = model.nq();

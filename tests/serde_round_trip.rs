@@ -139,7 +139,7 @@ fn unknown_fields_are_refused() {
 fn ode_options_and_solutions_round_trip_exactly() {
     use kane::ode::{
         AbsTol, Dop853Options, Dopri5Options, FnSystem, Integrator, Output, PiController, Rk4Step,
-        Rk45, Tolerances,
+        Rk45, StepOptions, Tolerances,
     };
     let tol = Tolerances {
         rtol: 1e-9,
@@ -152,7 +152,10 @@ fn ode_options_and_solutions_round_trip_exactly() {
     };
     assert_eq!(round_trip(&controller), controller);
     let dopri = Dopri5Options {
-        tol: tol.clone(),
+        step: StepOptions {
+            tol: tol.clone(),
+            ..Dopri5Options::default().step
+        },
         ..Dopri5Options::default()
     };
     assert_eq!(round_trip(&dopri), dopri);

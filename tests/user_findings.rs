@@ -1,7 +1,7 @@
 //! Findings of a new user's first programs (issue 15), each with the test
 //! that failed on the code before its fix.
 
-use kane::ode::{Integrator, Output, Rk45, Rk45Options, Tolerances};
+use kane::ode::{Integrator, Output, Rk45, Rk45Options, StepOptions, Tolerances};
 use kane::{Body, Joint, ModelBuilder, MultibodySystem, Parent};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
@@ -29,9 +29,12 @@ fn a_quaternion_of_norm_two_turns_the_body_at_omega() {
     ];
     let mut system = MultibodySystem::new(&model);
     let options = Rk45Options {
-        tol: Tolerances {
-            rtol: 1e-11,
-            atol: 1e-12.into(),
+        step: StepOptions {
+            tol: Tolerances {
+                rtol: 1e-11,
+                atol: 1e-12.into(),
+            },
+            ..Rk45Options::default().step
         },
         ..Rk45Options::default()
     };

@@ -5,7 +5,7 @@ mod visual_scene;
 
 use approx::assert_relative_eq;
 use kane::motion::Sinusoid;
-use kane::ode::{Integrator, Output, PostStep, Rk45, Rk45Options, Tolerances};
+use kane::ode::{Integrator, Output, PostStep, Rk45, Rk45Options, StepOptions, Tolerances};
 use kane::visual::{Recorder, Recording, Scene, View, ViewCenter, VisualError, VisualModel};
 use kane::{Body, Joint, Model, ModelBuilder, MultibodySystem, Parent, Workspace};
 use nalgebra::{Isometry3, Rotation3, UnitQuaternion, Vector3};
@@ -59,9 +59,12 @@ fn y0() -> Vec<f64> {
 
 fn options() -> Rk45Options {
     Rk45Options {
-        tol: Tolerances {
-            rtol: 1e-9,
-            atol: 1e-11.into(),
+        step: StepOptions {
+            tol: Tolerances {
+                rtol: 1e-9,
+                atol: 1e-11.into(),
+            },
+            ..Rk45Options::default().step
         },
         ..Rk45Options::default()
     }

@@ -142,13 +142,10 @@ fn run(v: f64, lean_rate: f64, duration: f64) -> (f64, f64, f64, f64) {
     let mut system = ConstrainedSystem::new(bike.model(), bike.constraints()).unwrap();
     let e0 = system.energy(0.0, &y0).unwrap();
     let mut projector = system.projector().unwrap();
-    let opts = Rk45Options {
-        tol: Tolerances {
-            rtol: 1e-10,
-            atol: 1e-12.into(),
-        },
-        ..Default::default()
-    };
+    let opts = Rk45Options::with_tol(Tolerances {
+        rtol: 1e-10,
+        atol: 1e-12.into(),
+    });
     let mut stepper = Rk45::new(y0.len(), opts).unwrap();
     let times: Vec<f64> = (1..=(duration * 100.0) as usize)
         .map(|i| i as f64 * 0.01)

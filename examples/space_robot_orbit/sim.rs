@@ -6,7 +6,7 @@ use kane::gravity::CentralGravity;
 use kane::models::space_robot::{Scenario, SpaceRobot};
 use kane::ode::{
     Direction, Event, Integrator, OdeError, OdeSystem, Output, PostStep, Rk45, Rk45Options, Stats,
-    Tolerances,
+    StepOptions, Tolerances,
 };
 use kane::{BodyId, Error, Model, Workspace};
 use nalgebra::{UnitQuaternion, Vector3};
@@ -123,9 +123,12 @@ pub fn simulate(
     let mut stepper = Rk45::new(
         y0.len(),
         Rk45Options {
-            tol: Tolerances {
-                rtol: options.rtol,
-                atol: options.atol.into(),
+            step: StepOptions {
+                tol: Tolerances {
+                    rtol: options.rtol,
+                    atol: options.atol.into(),
+                },
+                ..Rk45Options::default().step
             },
             ..Rk45Options::default()
         },

@@ -8,7 +8,7 @@ use std::time::Instant;
 use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
 use kane::ode::{
     Dop853, Dop853Options, FnSystem, Integrator, OdeError, OdeSystem, Output, PiController,
-    PostStep, Radau5, Radau5Options, Rk45, Rk45Options, Stepper, Tolerances,
+    PostStep, Radau5, Radau5Options, Rk45, Rk45Options, StepOptions, Stepper, Tolerances,
 };
 use kane::system::MultibodySystem;
 use nalgebra::{Quaternion, UnitQuaternion};
@@ -59,7 +59,10 @@ impl Method {
             Method::Rk45 => Box::new(Rk45::new(
                 dim,
                 Rk45Options {
-                    tol,
+                    step: StepOptions {
+                        tol,
+                        ..Rk45Options::default().step
+                    },
                     controller: PiController {
                         beta: 0.0,
                         ..PiController::default()
@@ -71,8 +74,10 @@ impl Method {
             Method::Radau5 => Box::new(Radau5::new(
                 dim,
                 Radau5Options {
-                    tol,
-                    ..Radau5Options::default()
+                    step: StepOptions {
+                        tol,
+                        ..Radau5Options::default().step
+                    },
                 },
             )?),
         })

@@ -31,7 +31,7 @@
 //! system.assemble(0.0, &mut y, 1e-13)?;
 //!
 //! let mut projector = system.projector()?;
-//! let opts = Rk45Options { tol: Tolerances { rtol: 1e-9, atol: 1e-12.into() }, ..Default::default() };
+//! let opts = Rk45Options::with_tol(Tolerances { rtol: 1e-9, atol: 1e-12.into() });
 //! let mut stepper = Rk45::new(y.len(), opts)?;
 //! let sol = Integrator::new()
 //!     .output(Output::Final)

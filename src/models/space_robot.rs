@@ -567,7 +567,7 @@ impl SpaceRobot {
     ) -> Result<Trajectory, Error> {
         use crate::ode::{
             Dop853, Dop853Options, Integrator, Output, PiController, PostStep, Radau5,
-            Radau5Options, Rk4, Rk4Step, Rk45, Rk45Options, Tolerances,
+            Radau5Options, Rk4, Rk4Step, Rk45, Rk45Options, StepOptions, Tolerances,
         };
         use crate::system::MultibodySystem;
 
@@ -596,9 +596,12 @@ impl SpaceRobot {
         let solution = match options.method {
             Method::Rk45 { rtol, atol } => {
                 let opts = Rk45Options {
-                    tol: Tolerances {
-                        rtol,
-                        atol: atol.into(),
+                    step: StepOptions {
+                        tol: Tolerances {
+                            rtol,
+                            atol: atol.into(),
+                        },
+                        ..Rk45Options::default().step
                     },
                     controller: PiController {
                         beta: 0.0,
@@ -617,11 +620,13 @@ impl SpaceRobot {
             }
             Method::Radau { rtol, atol } => {
                 let opts = Radau5Options {
-                    tol: Tolerances {
-                        rtol,
-                        atol: atol.into(),
+                    step: StepOptions {
+                        tol: Tolerances {
+                            rtol,
+                            atol: atol.into(),
+                        },
+                        ..Radau5Options::default().step
                     },
-                    ..Radau5Options::default()
                 };
                 integrator.run(&mut system, &mut Radau5::new(dim, opts)?, t0, &y0, t_end)?
             }

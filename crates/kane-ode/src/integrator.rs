@@ -72,10 +72,7 @@ impl<S: OdeSystem + ?Sized> OdeSystem for Counted<'_, S> {
 ///     d[0] = -y[1];
 ///     d[1] = y[0];
 /// });
-/// let opts = Rk45Options {
-///     tol: Tolerances { rtol: 1e-8, atol: 1e-10.into() },
-///     ..Default::default()
-/// };
+/// let opts = Rk45Options::with_tol(Tolerances { rtol: 1e-8, atol: 1e-10.into() });
 /// let mut stepper = Rk45::new(2, opts)?;
 /// let times: Vec<f64> = (0..=100).map(|i| 0.1 * i as f64).collect();
 /// let sol = Integrator::new()

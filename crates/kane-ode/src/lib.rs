@@ -11,12 +11,15 @@
 //! * [`Stepper`] (`stepper.rs`): one method (`step`) advances the state by
 //!   one accepted step; optional methods give dense output and react to a
 //!   modified state. The trait is object safe (`Box<dyn Stepper>`).
-//! * Step-size control shared by the adaptive steppers ([`control`]:
-//!   tolerances and the error norm, the PI controller, the initial step,
-//!   landing on `t_end`), Butcher tableaux as typed data ([`Tableau`]), and
-//!   the adaptive explicit Runge–Kutta loop (`erk.rs`): a new embedded pair
-//!   is its tableau plus its error estimate and dense output.
-//! * The steppers: [`Dopri5`] (Dormand–Prince 5(4), FSAL, PI control,
+//! * Step-size control shared by the adaptive steppers (`stepsize/`:
+//!   [`Tolerances`] and the error norm, [`StepOptions`] (tolerances and step
+//!   bounds, the one options struct every adaptive stepper's options hold),
+//!   the [`PiController`], the initial step, the [`Landing`] on `t_end`),
+//!   Butcher tableaux as typed data ([`Tableau`]; the coefficients of each
+//!   method in its own file of [`tableaux`]), and the adaptive explicit
+//!   Runge–Kutta loop (`steppers/erk.rs`): a new embedded pair is its
+//!   tableau plus its error estimate and dense output.
+//! * The steppers (`steppers/`, one file or folder each): [`Dopri5`] (Dormand–Prince 5(4), FSAL, PI control,
 //!   DOPRI5 dense output; also known as [`Rk45`]), [`Dop853`] (Hairer's
 //!   8(5,3) pair with its seventh-order dense output), [`Ode45`] (the same
 //!   pair as Dopri5 with MATLAB's `ode45` step control and `ntrp45` output)
@@ -85,45 +88,41 @@
 pub struct ReadmeDoctests;
 
 mod buffer;
-pub mod control;
 mod dense_lu;
-pub mod dop853;
-pub mod dopri5;
-mod erk;
+mod deprecated;
 mod error;
 mod events;
 mod integrator;
 mod interpolant;
-pub mod ode45;
 mod output;
 mod post_step;
-pub mod radau5;
-mod rk4;
 mod solution;
 mod stepper;
+mod steppers;
+mod stepsize;
 mod system;
 mod tableau;
+pub mod tableaux;
 
-/// The historical module of the Dormand–Prince stepper, kept as an alias of
-/// [`dopri5`] (`kane_ode::rk45::{A, B, C, ...}` still name the tableau).
-pub mod rk45 {
-    pub use super::control::{AbsTol, PiController, Tolerances};
-    pub use super::dopri5::*;
-}
-
-pub use control::{AbsTol, Landing, PiController, Tolerances};
-pub use dop853::{Dop853, Dop853Options};
-pub use dopri5::{Dopri5, Dopri5Options, Rk45, Rk45Options};
 pub use error::{OdeError, SystemError};
 pub use events::{Direction, Event, EventHit};
 pub use integrator::Integrator;
 pub use interpolant::{Interpolant, InterpolantKind};
-pub use ode45::{Ode45, Ode45Options};
 pub use output::Output;
 pub use post_step::PostStep;
-pub use radau5::{Radau5, Radau5Options};
-pub use rk4::{Rk4, Rk4Step};
 pub use solution::{DenseOutput, Solution, Termination};
 pub use stepper::{Stats, Stepper};
+pub use steppers::dop853::{Dop853, Dop853Options};
+pub use steppers::dopri5::{Dopri5, Dopri5Options, Rk45, Rk45Options};
+pub use steppers::ode45::{Ode45, Ode45Options};
+pub use steppers::radau5::{Radau5, Radau5Options};
+pub use steppers::rk4::{Rk4, Rk4Step};
+pub use stepsize::{AbsTol, Landing, PiController, StepOptions, Tolerances};
 pub use system::{FnSystem, OdeSystem, finite_difference_jacobian};
 pub use tableau::Tableau;
+
+// The paths of the items before each had one (`kane::ode::dopri5::A`,
+// `kane::ode::rk45::Rk45`, `kane::ode::control::Tolerances`, ...), kept as
+// deprecated aliases.
+#[allow(deprecated)]
+pub use deprecated::{control, dop853, dopri5, ode45, radau5, rk45};

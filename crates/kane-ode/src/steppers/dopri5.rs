@@ -1,124 +1,18 @@
 //! Dormand–Prince 5(4) (DOPRI5) with FSAL, PI step-size control and its
-//! continuous extension: the tableau plus the dense output; the adaptive
-//! loop is shared with the other embedded pairs (`erk.rs`).
-//!
-//! The Butcher tableau (Dormand & Prince 1980; Hairer, Nørsett & Wanner,
-//! *Solving ODEs I*, Table II.5.2) is public as [`TABLEAU`] and as the
-//! arrays [`C`], [`A`], [`B`], [`B_HAT`], [`E`] and the dense-output
-//! coefficients [`D`], so that its order conditions can be checked.
+//! continuous extension: the options and the dense output; the adaptive
+//! loop is shared with the other embedded pairs (`erk.rs`), the
+//! coefficients are in [`tableaux::dopri5`](crate::tableaux::dopri5).
 
 // The stage loops index several buffers with one component index; zipped
 // iterators would hide the tableau structure.
 #![allow(clippy::needless_range_loop)]
 
-use super::control::{Landing, PiController, Tolerances};
-use super::erk::{CoreOptions, ErkCore, ErkMethod};
-use super::interpolant::{Interpolant, InterpolantKind, eval_into};
-use super::tableau::{Tableau, pad_rows};
-use super::{OdeError, OdeSystem, Stats, Stepper, buffer::zeros};
-
-/// Nodes c_i of the seven stages (c_6 = c_7 = 1).
-pub const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
-
-/// Runge–Kutta matrix a_ij (row i = stage, j < i). Row 7 equals [`B`]:
-/// the last stage is evaluated at the new solution (first same as last).
-pub const A: [[f64; 6]; 7] = [
-    [0.0; 6],
-    [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-    [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
-    [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
-    [
-        19372.0 / 6561.0,
-        -25360.0 / 2187.0,
-        64448.0 / 6561.0,
-        -212.0 / 729.0,
-        0.0,
-        0.0,
-    ],
-    [
-        9017.0 / 3168.0,
-        -355.0 / 33.0,
-        46732.0 / 5247.0,
-        49.0 / 176.0,
-        -5103.0 / 18656.0,
-        0.0,
-    ],
-    [
-        35.0 / 384.0,
-        0.0,
-        500.0 / 1113.0,
-        125.0 / 192.0,
-        -2187.0 / 6784.0,
-        11.0 / 84.0,
-    ],
-];
-
-/// Weights b_i of the fifth-order solution that is propagated (local
-/// extrapolation).
-pub const B: [f64; 7] = [
-    35.0 / 384.0,
-    0.0,
-    500.0 / 1113.0,
-    125.0 / 192.0,
-    -2187.0 / 6784.0,
-    11.0 / 84.0,
-    0.0,
-];
-
-/// Weights b̂_i of the embedded fourth-order solution.
-pub const B_HAT: [f64; 7] = [
-    5179.0 / 57600.0,
-    0.0,
-    7571.0 / 16695.0,
-    393.0 / 640.0,
-    -92097.0 / 339200.0,
-    187.0 / 2100.0,
-    1.0 / 40.0,
-];
-
-/// Error weights e_i = b_i − b̂_i, as in Hairer's DOPRI5 (kept separately
-/// rather than subtracted at run time, to avoid cancellation).
-pub const E: [f64; 7] = [
-    71.0 / 57600.0,
-    0.0,
-    -71.0 / 16695.0,
-    71.0 / 1920.0,
-    -17253.0 / 339200.0,
-    22.0 / 525.0,
-    -1.0 / 40.0,
-];
-
-/// Hairer's dense-output coefficients d_i of the DOPRI5 continuous extension.
-///
-/// With θ = (t − t_n)/h, the fourth-order interpolant is
-///
-/// y(t_n + θh) = y_n + θ Δ + θ(1−θ) (h k_1 − Δ)
-///   + θ²(1−θ) (Δ − h k_7 − (h k_1 − Δ)) + θ²(1−θ)² h Σ d_i k_i,
-///
-/// where Δ = y_{n+1} − y_n and k_1, k_7 are f at the *start* and the end of
-/// the step, which is why these terms are formed before the FSAL swap.
-pub const D: [f64; 7] = [
-    -12715105075.0 / 11282082432.0,
-    0.0,
-    87487479700.0 / 32700410799.0,
-    -10690763975.0 / 1880347072.0,
-    701980252875.0 / 199316789632.0,
-    -1453857185.0 / 822651844.0,
-    69997945.0 / 29380423.0,
-];
-
-/// The DOPRI5 tableau (7 stages, FSAL) with its dense-output weights [`D`].
-pub const TABLEAU: Tableau<7, [f64; 7]> = Tableau {
-    c: C,
-    a: pad_rows(A),
-    b: B,
-    b_hat: B_HAT,
-    e: E,
-    order: 5,
-    embedded_order: 4,
-    fsal: true,
-    dense: D,
-};
+use super::erk::{ErkCore, ErkMethod};
+use crate::interpolant::{Interpolant, InterpolantKind, eval_into};
+use crate::stepsize::{Landing, PiController, StepOptions, Tolerances};
+use crate::tableau::Tableau;
+use crate::tableaux::dopri5::{D, TABLEAU};
+use crate::{OdeError, OdeSystem, Stats, Stepper, buffer::zeros};
 
 /// Step-size exponent 1/(q+1) of the fourth-order error estimate.
 const ERROR_EXPONENT: f64 = 0.2;
@@ -126,29 +20,20 @@ const ERROR_EXPONENT: f64 = 0.2;
 /// Weight of β in the controller's α = 1/5 − 0.75 β (Hairer's DOPRI5).
 const BETA_WEIGHT: f64 = 0.75;
 
-/// Options of [`Dopri5`] (alias [`Rk45Options`]).
+/// Options of [`Dopri5`] (alias [`Rk45Options`]): the tolerances and step
+/// bounds every adaptive stepper shares, the step-size controller, and the
+/// landing on `t_end`.
 ///
-/// Defaults: tolerances of [`Tolerances::default`] (rtol 1e-3, atol 1e-6),
-/// automatic initial step (Hairer's heuristic), `h_min = 0` (only the
-/// round-off floor 10·eps·|t| applies), `h_max = ∞` (as SciPy; MATLAB's
-/// `ode45` uses a tenth of the span, set `h_max` for that), the DOPRI5
-/// controller of [`PiController::default`]. The maximum number of steps is
-/// a setting of the driver, [`Integrator::max_steps`](super::Integrator::max_steps).
-#[derive(Debug, Clone, PartialEq)]
+/// Defaults: those of [`StepOptions`] (rtol 1e-3, atol 1e-6, automatic
+/// initial step, `h_min = 0`, `h_max = ∞`), the DOPRI5 controller of
+/// [`PiController::default`], [`Landing::StretchOrSplit`]. The maximum
+/// number of steps is a setting of the driver,
+/// [`Integrator::max_steps`](crate::Integrator::max_steps).
+#[derive(Debug, Clone, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Dopri5Options {
-    /// Error tolerances.
-    pub tol: Tolerances,
-    /// First step size (positive; its sign follows the direction of
-    /// integration). `None` chooses it automatically.
-    pub h_init: Option<f64>,
-    /// Smallest step size the controller may ask for (≥ 0); asking for less
-    /// is an [`OdeError::StepSizeTooSmall`]. The last step, shortened to land
-    /// on `t_end`, is exempt.
-    pub h_min: f64,
-    /// Largest step size (> 0, may be infinite).
-    #[cfg_attr(feature = "serde", serde(with = "crate::control::serde_unbounded"))]
-    pub h_max: f64,
+    /// Tolerances and step-size bounds.
+    pub step: StepOptions,
     /// Step-size controller.
     pub controller: PiController,
     /// How the last step lands on `t_end` (default
@@ -159,15 +44,12 @@ pub struct Dopri5Options {
 /// The options' historical name, kept for existing code and the seed's users.
 pub type Rk45Options = Dopri5Options;
 
-impl Default for Dopri5Options {
-    fn default() -> Self {
+impl Dopri5Options {
+    /// The defaults with the tolerances `tol`.
+    pub fn with_tol(tol: Tolerances) -> Self {
         Self {
-            tol: Tolerances::default(),
-            h_init: None,
-            h_min: 0.0,
-            h_max: f64::INFINITY,
-            controller: PiController::default(),
-            landing: Landing::StretchOrSplit,
+            step: StepOptions::with_tol(tol),
+            ..Self::default()
         }
     }
 }
@@ -231,24 +113,16 @@ impl Dopri5 {
     /// components cannot be allocated.
     pub fn new(dim: usize, options: Dopri5Options) -> Result<Self, OdeError> {
         let Dopri5Options {
-            tol,
-            h_init,
-            h_min,
-            h_max,
+            step,
             controller,
             landing,
         } = options;
         let core = ErkCore::new(
             "Rk45",
             dim,
-            CoreOptions {
-                tol,
-                h_init,
-                h_min,
-                h_max,
-                controller,
-                landing,
-            },
+            step,
+            controller,
+            landing,
             ERROR_EXPONENT,
             BETA_WEIGHT,
         )?;

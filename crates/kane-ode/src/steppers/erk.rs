@@ -8,10 +8,12 @@
 // iterators would hide the tableau structure.
 #![allow(clippy::needless_range_loop)]
 
-use super::buffer::{check_len, eval_checked, first_non_finite, zeros};
-use super::control::{Landing, PiController, PiState, Tolerances, Weights, hairer_initial_step};
-use super::tableau::Tableau;
-use super::{OdeError, OdeSystem, Stats};
+use crate::buffer::{check_len, eval_checked, first_non_finite, zeros};
+use crate::stepsize::{
+    Landing, PiController, PiState, StepBounds, StepOptions, Weights, hairer_initial_step,
+};
+use crate::tableau::Tableau;
+use crate::{OdeError, OdeSystem, Stats};
 
 /// Consecutive trial steps with a non-finite stage tolerated before giving up.
 const MAX_NON_FINITE_RETRIES: usize = 12;
@@ -23,16 +25,6 @@ pub(crate) trait ErkMethod<const S: usize> {
     type Dense: 'static;
     /// The tableau.
     const TABLEAU: Tableau<S, Self::Dense>;
-}
-
-/// Options common to the adaptive steppers, validated.
-pub(crate) struct CoreOptions {
-    pub(crate) tol: Tolerances,
-    pub(crate) h_init: Option<f64>,
-    pub(crate) h_min: f64,
-    pub(crate) h_max: f64,
-    pub(crate) controller: PiController,
-    pub(crate) landing: Landing,
 }
 
 /// State and buffers of an adaptive explicit Runge–Kutta stepper with `S`
@@ -59,48 +51,24 @@ pub(crate) struct ErkCore<const S: usize> {
 }
 
 impl<const S: usize> ErkCore<S> {
-    /// Validates `options` and allocates the buffers; `name` names the
+    /// Validates the options and allocates the buffers; `name` names the
     /// stepper in errors. The controller's α is `error_exponent −
     /// beta_weight · β`.
     pub(crate) fn new(
         name: &'static str,
         dim: usize,
-        options: CoreOptions,
+        step: StepOptions,
+        controller: PiController,
+        landing: Landing,
         error_exponent: f64,
         beta_weight: f64,
     ) -> Result<Self, OdeError> {
-        let CoreOptions {
-            tol,
+        let StepBounds {
+            weights,
             h_init,
             h_min,
             h_max,
-            controller,
-            landing,
-        } = options;
-        let weights = Weights::new(tol, dim, name)?;
-        if let Some(h) = h_init
-            && !(h.is_finite() && h > 0.0)
-        {
-            return Err(OdeError::InvalidStepSize {
-                name: "h_init",
-                value: h,
-            });
-        }
-        if !(h_min.is_finite() && h_min >= 0.0) {
-            return Err(OdeError::InvalidStepSize {
-                name: "h_min",
-                value: h_min,
-            });
-        }
-        if h_max.is_nan() || h_max <= 0.0 {
-            return Err(OdeError::InvalidStepSize {
-                name: "h_max",
-                value: h_max,
-            });
-        }
-        if h_min > h_max {
-            return Err(OdeError::StepBounds { h_min, h_max });
-        }
+        } = step.validate(dim, name)?;
         controller.validate()?;
         if let Some(factor) = landing.invalid_factor() {
             return Err(OdeError::InvalidController {

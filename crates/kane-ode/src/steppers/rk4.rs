@@ -1,8 +1,8 @@
 //! The classical fixed-step fourth-order Runge–Kutta method.
 
-use super::buffer::{check_len, eval_checked, zeros};
-use super::interpolant::{Interpolant, InterpolantKind, eval_into};
-use super::{OdeError, OdeSystem, Stats, Stepper};
+use crate::buffer::{check_len, eval_checked, zeros};
+use crate::interpolant::{Interpolant, InterpolantKind, eval_into};
+use crate::{OdeError, OdeSystem, Stats, Stepper};
 
 /// How [`Rk4`] chooses its fixed step.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -4,24 +4,14 @@
 // The stage loops index several buffers with one component index.
 #![allow(clippy::needless_range_loop)]
 
-use super::buffer::zeros;
-use super::control::{PiController, Tolerances};
-use super::dopri5::{Dopri5, E};
-use super::erk::{CoreOptions, ErkCore};
-use super::interpolant::{Interpolant, InterpolantKind, eval_into};
-use super::{OdeError, OdeSystem, Stats, Stepper};
-
-/// MATLAB's `ntrp45` interpolation matrix BI (rows = the 7 stages, columns =
-/// the coefficients of σ, σ², σ³, σ⁴), as printed in MATLAB's `ntrp45.m`.
-pub const BI: [[f64; 4]; 7] = [
-    [1.0, -183.0 / 64.0, 37.0 / 12.0, -145.0 / 128.0],
-    [0.0, 0.0, 0.0, 0.0],
-    [0.0, 1500.0 / 371.0, -1000.0 / 159.0, 1000.0 / 371.0],
-    [0.0, -125.0 / 32.0, 125.0 / 12.0, -375.0 / 64.0],
-    [0.0, 9477.0 / 3392.0, -729.0 / 106.0, 25515.0 / 6784.0],
-    [0.0, -11.0 / 7.0, 11.0 / 3.0, -55.0 / 28.0],
-    [0.0, 3.0 / 2.0, -4.0, 5.0 / 2.0],
-];
+use super::dopri5::Dopri5;
+use super::erk::ErkCore;
+use crate::buffer::zeros;
+use crate::interpolant::{Interpolant, InterpolantKind, eval_into};
+use crate::stepsize::{Landing, PiController, StepOptions, Tolerances};
+use crate::tableaux::dopri5::E;
+use crate::tableaux::ntrp45::BI;
+use crate::{OdeError, OdeSystem, Stats, Stepper};
 
 /// MATLAB's error exponent 1/5.
 const PW: f64 = 0.2;
@@ -73,7 +63,7 @@ fn spacing(t: f64) -> f64 {
 ///   (err/rtol)^{1/5}`, `absh = absh/temp` if `temp > 0.2`, else
 ///   `5·absh`; after a step with a rejection `absh` is kept.
 ///
-/// Dense output is MATLAB's `ntrp45` ([`BI`]); [`Output::Refine`](super::Output::Refine)
+/// Dense output is MATLAB's `ntrp45` ([`BI`]); [`Output::Refine`](crate::Output::Refine)
 /// gives MATLAB's default output of `Refine = 4` points per step. MATLAB
 /// integrates through a NaN; here a non-finite stage is an
 /// [`OdeError::NonFiniteDerivative`] at once. Buffers are allocated once in
@@ -119,14 +109,9 @@ impl Ode45 {
         let core = ErkCore::new(
             "Ode45",
             dim,
-            CoreOptions {
-                tol,
-                h_init: None,
-                h_min: 0.0,
-                h_max: f64::INFINITY,
-                controller: PiController::default(),
-                landing: Default::default(),
-            },
+            StepOptions::with_tol(tol),
+            PiController::default(),
+            Landing::default(),
             PW,
             0.0,
         )?;

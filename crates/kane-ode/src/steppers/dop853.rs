@@ -1,443 +1,19 @@
 //! Dormand–Prince 8(5,3) (Hairer's DOP853) with FSAL, PI step-size control
-//! and its seventh-order continuous extension: the tableau, the combined
+//! and its seventh-order continuous extension: the options, the combined
 //! fifth/third-order error estimate and the dense output; the adaptive loop
-//! is shared with the other embedded pairs (`erk.rs`).
-//!
-//! Coefficients: Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.10 and the
-//! code `dop853.f` (Dormand & Prince 1981 with Hairer's error estimator and
-//! dense output); the values are the ones SciPy's `DOP853` uses, to the last
-//! bit. Row 13 of [`A`] is the FSAL stage f(t + h, y_new), and stages 14–16
-//! ([`A_EXTRA`], [`C_EXTRA`]) are evaluated only for dense output. The order
-//! conditions are checked in `tests/ode_tableau.rs`.
-
-// Published constants are quoted with all their digits, as printed.
-#![allow(clippy::excessive_precision, clippy::unreadable_literal)]
+//! is shared with the other embedded pairs (`erk.rs`), the coefficients are
+//! in [`tableaux::dop853`](crate::tableaux::dop853).
 // The stage loops index several buffers with one component index; zipped
 // iterators would hide the tableau structure.
 #![allow(clippy::needless_range_loop)]
 
-use super::buffer::{eval_checked, zeros};
-use super::control::{Landing, PiController, Tolerances};
-use super::erk::{CoreOptions, ErkCore, ErkMethod};
-use super::interpolant::{Interpolant, InterpolantKind, eval_into};
-use super::tableau::{Tableau, pad_rows};
-use super::{OdeError, OdeSystem, Stats, Stepper};
-
-/// Nodes c_i of the 12 stages and the FSAL stage (c_12 = c_13 = 1).
-pub const C: [f64; 13] = [
-    0.0,
-    0.05260015195876773,
-    0.0789002279381516,
-    0.1183503419072274,
-    0.2816496580927726,
-    0.3333333333333333,
-    0.25,
-    0.3076923076923077,
-    0.6512820512820513,
-    0.6,
-    0.8571428571428571,
-    1.0,
-    1.0,
-];
-/// Runge–Kutta matrix a_ij (row i = stage, j < i); row 13 equals [`B`] (FSAL).
-pub const A: [[f64; 12]; 13] = [
-    [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-    [
-        0.05260015195876773,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-    ],
-    [
-        0.0197250569845379,
-        0.0591751709536137,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-    ],
-    [
-        0.02958758547680685,
-        0.0,
-        0.08876275643042054,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-    ],
-    [
-        0.2413651341592667,
-        0.0,
-        -0.8845494793282861,
-        0.924834003261792,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-    ],
-    [
-        0.037037037037037035,
-        0.0,
-        0.0,
-        0.17082860872947386,
-        0.12546768756682242,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-    ],
-    [
-        0.037109375,
-        0.0,
-        0.0,
-        0.17025221101954405,
-        0.06021653898045596,
-        -0.017578125,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-    ],
-    [
-        0.03709200011850479,
-        0.0,
-        0.0,
-        0.17038392571223998,
-        0.10726203044637328,
-        -0.015319437748624402,
-        0.008273789163814023,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-    ],
-    [
-        0.6241109587160757,
-        0.0,
-        0.0,
-        -3.3608926294469414,
-        -0.868219346841726,
-        27.59209969944671,
-        20.154067550477894,
-        -43.48988418106996,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-    ],
-    [
-        0.47766253643826434,
-        0.0,
-        0.0,
-        -2.4881146199716677,
-        -0.590290826836843,
-        21.230051448181193,
-        15.279233632882423,
-        -33.28821096898486,
-        -0.020331201708508627,
-        0.0,
-        0.0,
-        0.0,
-    ],
-    [
-        -0.9371424300859873,
-        0.0,
-        0.0,
-        5.186372428844064,
-        1.0914373489967295,
-        -8.149787010746927,
-        -18.52006565999696,
-        22.739487099350505,
-        2.4936055526796523,
-        -3.0467644718982196,
-        0.0,
-        0.0,
-    ],
-    [
-        2.273310147516538,
-        0.0,
-        0.0,
-        -10.53449546673725,
-        -2.0008720582248625,
-        -17.9589318631188,
-        27.94888452941996,
-        -2.8589982771350235,
-        -8.87285693353063,
-        12.360567175794303,
-        0.6433927460157636,
-        0.0,
-    ],
-    [
-        0.054293734116568765,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        4.450312892752409,
-        1.8915178993145003,
-        -5.801203960010585,
-        0.3111643669578199,
-        -0.1521609496625161,
-        0.20136540080403034,
-        0.04471061572777259,
-    ],
-];
-/// Weights b_i of the eighth-order solution (b_13 = 0).
-pub const B: [f64; 13] = [
-    0.054293734116568765,
-    0.0,
-    0.0,
-    0.0,
-    0.0,
-    4.450312892752409,
-    1.8915178993145003,
-    -5.801203960010585,
-    0.3111643669578199,
-    -0.1521609496625161,
-    0.20136540080403034,
-    0.04471061572777259,
-    0.0,
-];
-/// Error weights of the fifth-order embedded solution, e5 = b − b̂₅.
-pub const E5: [f64; 13] = [
-    0.01312004499419488,
-    0.0,
-    0.0,
-    0.0,
-    0.0,
-    -1.2251564463762044,
-    -0.4957589496572502,
-    1.6643771824549864,
-    -0.35032884874997366,
-    0.3341791187130175,
-    0.08192320648511571,
-    -0.022355307863886294,
-    0.0,
-];
-/// Error weights of the third-order embedded solution, e3 = b − b̂₃.
-pub const E3: [f64; 13] = [
-    -0.18980075407240762,
-    0.0,
-    0.0,
-    0.0,
-    0.0,
-    4.450312892752409,
-    1.8915178993145003,
-    -5.801203960010585,
-    -0.4226823213237919,
-    -0.1521609496625161,
-    0.20136540080403034,
-    0.02265179219836082,
-    0.0,
-];
-/// Nodes of the three extra dense-output stages 14–16.
-pub const C_EXTRA: [f64; 3] = [0.1, 0.2, 0.7777777777777778];
-/// Coefficients a_ij of the extra dense-output stages (row = stage 14–16, j < i).
-pub const A_EXTRA: [[f64; 16]; 3] = [
-    [
-        0.056167502283047954,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.25350021021662483,
-        -0.2462390374708025,
-        -0.12419142326381637,
-        0.15329179827876568,
-        0.00820105229563469,
-        0.007567897660545699,
-        -0.008298,
-        0.0,
-        0.0,
-        0.0,
-    ],
-    [
-        0.03183464816350214,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.028300909672366776,
-        0.053541988307438566,
-        -0.05492374857139099,
-        0.0,
-        0.0,
-        -0.00010834732869724932,
-        0.0003825710908356584,
-        -0.00034046500868740456,
-        0.1413124436746325,
-        0.0,
-        0.0,
-    ],
-    [
-        -0.42889630158379194,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        -4.697621415361164,
-        7.683421196062599,
-        4.06898981839711,
-        0.3567271874552811,
-        0.0,
-        0.0,
-        0.0,
-        -0.0013990241651590145,
-        2.9475147891527724,
-        -9.15095847217987,
-        0.0,
-    ],
-];
-/// Dense-output weights d_ij (row j = the polynomial's coefficient 4–7, column i = stage).
-pub const D_DENSE: [[f64; 16]; 4] = [
-    [
-        -8.428938276109013,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.5667149535193777,
-        -3.0689499459498917,
-        2.38466765651207,
-        2.117034582445028,
-        -0.871391583777973,
-        2.2404374302607883,
-        0.6315787787694688,
-        -0.08899033645133331,
-        18.148505520854727,
-        -9.194632392478356,
-        -4.436036387594894,
-    ],
-    [
-        10.427508642579134,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        242.28349177525817,
-        165.20045171727028,
-        -374.5467547226902,
-        -22.113666853125306,
-        7.733432668472264,
-        -30.674084731089398,
-        -9.332130526430229,
-        15.697238121770845,
-        -31.139403219565178,
-        -9.35292435884448,
-        35.81684148639408,
-    ],
-    [
-        19.985053242002433,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        -387.0373087493518,
-        -189.17813819516758,
-        527.8081592054236,
-        -11.57390253995963,
-        6.8812326946963,
-        -1.0006050966910838,
-        0.7777137798053443,
-        -2.778205752353508,
-        -60.19669523126412,
-        84.32040550667716,
-        11.99229113618279,
-    ],
-    [
-        -25.69393346270375,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        -154.18974869023643,
-        -231.5293791760455,
-        357.6391179106141,
-        93.40532418362432,
-        -37.45832313645163,
-        104.0996495089623,
-        29.8402934266605,
-        -43.53345659001114,
-        96.32455395918828,
-        -39.17726167561544,
-        -149.72683625798564,
-    ],
-];
-
-/// The dense-output part of the DOP853 tableau: the three extra stages and
-/// the weights of the interpolant's coefficients 4–7, plus the third-order
-/// error weights of the combined estimator.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Dop853Dense {
-    /// Third-order error weights e3 = b − b̂₃.
-    pub e3: [f64; 13],
-    /// Nodes of stages 14–16.
-    pub c_extra: [f64; 3],
-    /// Coefficients of stages 14–16 on stages 1–16 (j < i).
-    pub a_extra: [[f64; 16]; 3],
-    /// Weights of the interpolant's coefficient vectors 4–7 on stages 1–16.
-    pub d: [[f64; 16]; 4],
-}
-
-const fn sub(b: [f64; 13], e: [f64; 13]) -> [f64; 13] {
-    let mut out = [0.0; 13];
-    let mut i = 0;
-    while i < 13 {
-        out[i] = b[i] - e[i];
-        i += 1;
-    }
-    out
-}
-
-/// The DOP853 tableau (12 stages plus the FSAL stage): `b` of order 8,
-/// `b_hat` = b − [`E5`] of order 5, `e` = [`E5`]; the third-order weights and
-/// the dense-output stages are in `dense`.
-pub const TABLEAU: Tableau<13, Dop853Dense> = Tableau {
-    c: C,
-    a: pad_rows(A),
-    b: B,
-    b_hat: sub(B, E5),
-    e: E5,
-    order: 8,
-    embedded_order: 5,
-    fsal: true,
-    dense: Dop853Dense {
-        e3: E3,
-        c_extra: C_EXTRA,
-        a_extra: A_EXTRA,
-        d: D_DENSE,
-    },
-};
+use super::erk::{ErkCore, ErkMethod};
+use crate::buffer::{eval_checked, zeros};
+use crate::interpolant::{Interpolant, InterpolantKind, eval_into};
+use crate::stepsize::{Landing, PiController, StepOptions, Tolerances};
+use crate::tableau::Tableau;
+use crate::tableaux::dop853::{A_EXTRA, C_EXTRA, D_DENSE, Dop853Dense, E3, E5, TABLEAU};
+use crate::{OdeError, OdeSystem, Stats, Stepper};
 
 /// Step-size exponent 1/8 of the seventh-order error estimate (Hairer's
 /// `expo1` with β = 0; SciPy's `error_estimator_order = 7`).
@@ -446,26 +22,20 @@ const ERROR_EXPONENT: f64 = 1.0 / 8.0;
 /// Weight of β in the controller's α = 1/8 − 0.2 β (Hairer's DOP853).
 const BETA_WEIGHT: f64 = 0.2;
 
-/// Options of [`Dop853`]: the fields of [`Dopri5Options`](super::Dopri5Options).
+/// Options of [`Dop853`]: the fields of [`Dopri5Options`](crate::Dopri5Options),
+/// with the controller of Hairer's code as default.
 ///
-/// Defaults: tolerances of [`Tolerances::default`] (rtol 1e-3, atol 1e-6),
-/// Hairer's initial step (exponent 1/8), `h_min = 0`, `h_max = ∞`, and the
+/// Defaults: those of [`StepOptions`] (rtol 1e-3, atol 1e-6, Hairer's
+/// initial step, here with exponent 1/8, `h_min = 0`, `h_max = ∞`), the
 /// controller of Hairer's `dop853.f`: safety 0.9, fac_min 1/3, fac_max 6,
-/// β = 0. SciPy's `DOP853` uses fac_min 0.2 and fac_max 10 with β = 0
-/// ([`Dop853Options::scipy`]); with those its steps are SciPy's.
+/// β = 0, and [`Landing::StretchOrSplit`]. SciPy's `DOP853` uses fac_min
+/// 0.2 and fac_max 10 with β = 0 ([`Dop853Options::scipy`]); with those its
+/// steps are SciPy's.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Dop853Options {
-    /// Error tolerances.
-    pub tol: Tolerances,
-    /// First step size (positive; its sign follows the direction of
-    /// integration). `None` chooses it automatically.
-    pub h_init: Option<f64>,
-    /// Smallest step size the controller may ask for (≥ 0).
-    pub h_min: f64,
-    /// Largest step size (> 0, may be infinite).
-    #[cfg_attr(feature = "serde", serde(with = "crate::control::serde_unbounded"))]
-    pub h_max: f64,
+    /// Tolerances and step-size bounds.
+    pub step: StepOptions,
     /// Step-size controller.
     pub controller: PiController,
     /// How the last step lands on `t_end` (default
@@ -476,10 +46,7 @@ pub struct Dop853Options {
 impl Default for Dop853Options {
     fn default() -> Self {
         Self {
-            tol: Tolerances::default(),
-            h_init: None,
-            h_min: 0.0,
-            h_max: f64::INFINITY,
+            step: StepOptions::default(),
             controller: PiController {
                 safety: 0.9,
                 fac_min: 1.0 / 3.0,
@@ -492,12 +59,20 @@ impl Default for Dop853Options {
 }
 
 impl Dop853Options {
+    /// The defaults (Hairer's controller) with the tolerances `tol`.
+    pub fn with_tol(tol: Tolerances) -> Self {
+        Self {
+            step: StepOptions::with_tol(tol),
+            ..Self::default()
+        }
+    }
+
     /// SciPy's `DOP853` settings (safety 0.9, fac_min 0.2, fac_max 10, β = 0,
     /// the last step clipped at `t_end`: [`Landing::Clip`]) with the
     /// tolerances `tol`.
     pub fn scipy(tol: Tolerances) -> Self {
         Self {
-            tol,
+            step: StepOptions::with_tol(tol),
             controller: PiController {
                 safety: 0.9,
                 fac_min: 0.2,
@@ -505,7 +80,6 @@ impl Dop853Options {
                 beta: 0.0,
             },
             landing: Landing::Clip,
-            ..Self::default()
         }
     }
 }
@@ -523,12 +97,12 @@ impl Dop853Options {
 /// |y_new,i|) ([`Tolerances`]); it behaves like an estimate of order 7,
 /// hence the controller exponent 1/8. Step sizes follow the
 /// [`PiController`]; non-finite stages, the initial step and the landing on
-/// `t_end` are handled as in [`Dopri5`](super::Dopri5).
+/// `t_end` are handled as in [`Dopri5`](crate::Dopri5).
 ///
 /// Dense output is the seventh-order continuous extension, which costs three
 /// more evaluations per step it is formed for. A stepper used directly forms
 /// it on every accepted step ([`Stepper::set_dense_output`] switches that
-/// off). The [`Integrator`](super::Integrator) defers it
+/// off). The [`Integrator`](crate::Integrator) defers it
 /// ([`Stepper::defer_dense_output`]) and forms it only on the steps whose
 /// dense output it uses (those containing an output time, every step with
 /// events, refined output or a kept dense output), as SciPy's `solve_ivp`
@@ -565,27 +139,19 @@ impl Dop853 {
     /// options.
     ///
     /// # Errors
-    /// As [`Dopri5::new`](super::Dopri5::new).
+    /// As [`Dopri5::new`](crate::Dopri5::new).
     pub fn new(dim: usize, options: Dop853Options) -> Result<Self, OdeError> {
         let Dop853Options {
-            tol,
-            h_init,
-            h_min,
-            h_max,
+            step,
             controller,
             landing,
         } = options;
         let core = ErkCore::new(
             "Dop853",
             dim,
-            CoreOptions {
-                tol,
-                h_init,
-                h_min,
-                h_max,
-                controller,
-                landing,
-            },
+            step,
+            controller,
+            landing,
             ERROR_EXPONENT,
             BETA_WEIGHT,
         )?;
