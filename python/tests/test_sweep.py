@@ -1,0 +1,272 @@
+"""kane.sweep on a 2-process LocalCluster: equality with the serial run, a killed
+worker, error rows, resume.
+
+The stand-in func integrates Van der Pol oscillators with fixed-step RK4 in
+numpy, vectorized over the chunk. It uses only +, -, * (correctly rounded per
+element whatever the array length or SIMD path), so a case's result does not
+depend on which chunk it is in, and the chunked run must equal the one-call
+serial run bit for bit.
+"""
+
+import os
+import signal
+import threading
+import time
+import uuid
+
+import pytest
+
+for _mod in ("numpy", "pandas", "pyarrow", "distributed", "tqdm"):
+    pytest.importorskip(
+        _mod, reason=f"kane.sweep tests need the [dask] extra ({_mod}): pip install './python[dask]'"
+    )
+
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+from distributed import Client, LocalCluster  # noqa: E402
+
+from kane.sweep import SweepMismatchError, _normalize, sweep  # noqa: E402
+
+N_CASES = 200
+CHUNK = 10
+N_CHUNKS = N_CASES // CHUNK
+
+
+class VanDerPol:
+    """x'' = mu (1 - x^2) x' - x, RK4 with `steps` steps of `dt`; one row per case.
+
+    Cases with mu < 0 are refused per case (status "error"). With
+    `counter_dir`, each call leaves a file `<first seed>-<pid>-<random>` there
+    on entry (so a call killed mid-chunk is counted); `sleep` makes a chunk
+    slow enough to be killed in flight. A chunk containing the seed `explode`
+    raises.
+    """
+
+    def __init__(self, steps=200, dt=0.01, sleep=0.0, counter_dir=None, explode=None):
+        self.steps, self.dt, self.sleep = steps, dt, sleep
+        self.counter_dir, self.explode = counter_dir, explode
+
+    def __call__(self, chunk):
+        seed = chunk["seed"]
+        if self.counter_dir is not None:
+            name = f"{int(seed[0])}-{os.getpid()}-{uuid.uuid4().hex}"
+            open(os.path.join(self.counter_dir, name), "w").close()
+        if self.explode is not None and self.explode in seed:
+            raise ValueError(f"chunk with seed {self.explode} exploded")
+        time.sleep(self.sleep)
+        mu, x, v = chunk["mu"], chunk["x0"].copy(), chunk["v0"].copy()
+        h = self.dt
+
+        def f(x, v):
+            return v, mu * (1.0 - x * x) * v - x
+
+        for _ in range(self.steps):
+            k1x, k1v = f(x, v)
+            k2x, k2v = f(x + 0.5 * h * k1x, v + 0.5 * h * k1v)
+            k3x, k3v = f(x + 0.5 * h * k2x, v + 0.5 * h * k2v)
+            k4x, k4v = f(x + h * k3x, v + h * k3v)
+            x = x + (h / 6.0) * (k1x + 2.0 * k2x + 2.0 * k3x + k4x)
+            v = v + (h / 6.0) * (k1v + 2.0 * k2v + 2.0 * k3v + k4v)
+        bad = mu < 0
+        x[bad], v[bad] = np.nan, np.nan
+        error = np.where(bad, "mu must be non-negative", "")
+        return {"x_end": x, "v_end": v, "energy_end": 0.5 * (x * x + v * v), "error": error}
+
+
+def make_table(n=N_CASES, seed=1):
+    rng = np.random.default_rng(seed)
+    return {
+        "seed": np.arange(n, dtype=np.int64),
+        "mu": rng.uniform(0.1, 2.0, n),
+        "x0": rng.uniform(-2.0, 2.0, n),
+        "v0": rng.uniform(-2.0, 2.0, n),
+    }
+
+
+def assert_equals_serial(res, table, func):
+    """Every case once, in order, equal bit for bit to one serial call on the whole table."""
+    serial = VanDerPol(steps=func.steps, dt=func.dt)  # not counted, not slowed
+    ref = serial({k: v.copy() for k, v in table.items()})
+    assert len(res) == len(table["seed"])
+    assert np.array_equal(res["seed"].to_numpy(), table["seed"])
+    for name in ("mu", "x0", "v0"):
+        assert np.array_equal(res[name].to_numpy(), table[name])
+    for name in ("x_end", "v_end", "energy_end"):
+        assert np.array_equal(res[name].to_numpy(), ref[name], equal_nan=True), name
+    expected_status = np.where(ref["error"] != "", "error", "ok")
+    assert list(res["status"]) == list(expected_status)
+
+
+def calls_per_chunk(counter_dir):
+    counts = {}
+    for f in os.listdir(counter_dir):
+        chunk = int(f.split("-")[0]) // CHUNK
+        counts[chunk] = counts.get(chunk, 0) + 1
+    return counts
+
+
+@pytest.fixture(scope="module")
+def client():
+    cluster = LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
+    )
+    c = Client(cluster)
+    yield c
+    c.close()
+    cluster.close()
+
+
+def test_200_cases_equal_serial(client, tmp_path):
+    func = VanDerPol()
+    table = make_table()
+    t0 = time.perf_counter()
+    res = sweep(func, table, client=client, chunk_size=CHUNK, out_dir=tmp_path, progress=False)
+    print(f"200-case sweep on 2 workers: {time.perf_counter() - t0:.2f} s")
+    assert_equals_serial(res, table, func)
+    assert (res["status"] == "ok").all() and (res["error"] == "").all()
+    assert sorted(p.name for p in tmp_path.glob("chunk-*.parquet")) == [
+        f"chunk-{i:05d}.parquet" for i in range(N_CHUNKS)
+    ]
+
+
+def test_dataframe_index_kept(client):
+    table = make_table(37)
+    df = pd.DataFrame(table, index=pd.Index([f"case{i}" for i in range(37)], name="id"))
+    res = sweep(VanDerPol(steps=10), df, client=client, chunk_size=8, progress=False)
+    assert res.index.equals(df.index)
+    assert_equals_serial(res.reset_index(drop=True), table, VanDerPol(steps=10))
+
+
+def test_worker_killed_mid_sweep(client, tmp_path):
+    calls, out = tmp_path / "calls", tmp_path / "out"
+    calls.mkdir()
+    func = VanDerPol(steps=100, sleep=0.25, counter_dir=str(calls))
+    table = make_table(seed=2)
+    pids_before = set(client.run(os.getpid).values())
+    killed = []
+
+    def killer():
+        # Kill the worker of a chunk that has started and not been saved, once
+        # another chunk has been saved: a worker killed with a task in flight.
+        deadline = time.monotonic() + 30.0
+        while time.monotonic() < deadline and not killed:
+            if any(out.glob("chunk-*.parquet")):
+                for f in os.listdir(calls):
+                    seed, pid = (int(s) for s in f.split("-")[:2])
+                    saved = (out / f"chunk-{seed // CHUNK:05d}.parquet").exists()
+                    if pid in pids_before and not saved:
+                        os.kill(pid, signal.SIGKILL)
+                        killed.append((seed // CHUNK, pid))
+                        break
+            time.sleep(0.002)
+
+    thread = threading.Thread(target=killer)
+    thread.start()
+    res = sweep(func, table, client=client, chunk_size=CHUNK, out_dir=out, progress=False)
+    thread.join()
+    assert killed, "the test did not manage to kill a worker during the sweep"
+    chunk, pid = killed[0]
+    assert pid not in set(client.run(os.getpid).values())
+    counts = calls_per_chunk(calls)
+    assert counts[chunk] >= 2, "the killed worker's chunk was not rerun"
+    assert set(counts) == set(range(N_CHUNKS))
+    assert_equals_serial(res, table, func)
+    assert res.index.is_unique and (res["status"] == "ok").all()
+
+
+def test_failing_case_is_an_error_row(client):
+    table = make_table(50)
+    table["mu"][[3, 17, 44]] = -1.0
+    func = VanDerPol(steps=20)
+    res = sweep(func, table, client=client, chunk_size=CHUNK, progress=False)
+    assert_equals_serial(res, table, func)
+    bad = res["status"] != "ok"
+    assert list(res.index[bad]) == [3, 17, 44]
+    assert (res.loc[bad, "error"] == "mu must be non-negative").all()
+    assert res.loc[bad, "x_end"].isna().all() and res.loc[~bad, "x_end"].notna().all()
+
+
+def test_chunk_exception_becomes_error_rows(client, tmp_path):
+    calls, out = tmp_path / "calls", tmp_path / "out"
+    calls.mkdir()
+    table = make_table(50)
+    func = VanDerPol(steps=20, counter_dir=str(calls), explode=23)
+    res = sweep(func, table, client=client, chunk_size=CHUNK, out_dir=out, retries=1, progress=False)
+    in_chunk = (res.index >= 20) & (res.index < 30)
+    assert (res.loc[in_chunk, "status"] == "error").all()
+    assert res.loc[in_chunk, "error"].str.contains("ValueError: chunk with seed 23 exploded").all()
+    assert res.loc[in_chunk, "x_end"].isna().all()
+    assert (res.loc[~in_chunk, "status"] == "ok").all()
+    ok = VanDerPol(steps=20)({k: v[~in_chunk] for k, v in table.items()})
+    assert np.array_equal(res.loc[~in_chunk, "x_end"].to_numpy(), ok["x_end"])
+    assert calls_per_chunk(calls)[2] == 2  # the first run and one retry
+    # The error rows are the chunk's saved result: a resume reruns nothing.
+    again = sweep(func, table, client=client, chunk_size=CHUNK, out_dir=out, progress=False)
+    assert len(os.listdir(calls)) == 4 + 2
+    pd.testing.assert_frame_equal(again, res)
+
+
+def test_resume_reruns_only_missing_chunks(client, tmp_path):
+    calls, out = tmp_path / "calls", tmp_path / "out"
+    calls.mkdir()
+    func = VanDerPol(steps=50, counter_dir=str(calls))
+    table = make_table(seed=3)
+    first = sweep(func, table, client=client, chunk_size=CHUNK, out_dir=out, progress=False)
+    assert calls_per_chunk(calls) == {i: 1 for i in range(N_CHUNKS)}
+    missing = [0, 7, 19]
+    for i in missing:
+        (out / f"chunk-{i:05d}.parquet").unlink()
+    (out / "chunk-00011.parquet").write_bytes(b"not parquet")  # a damaged file is rerun too
+    resumed = sweep(func, table, client=client, chunk_size=CHUNK, out_dir=out, progress=False)
+    rerun = {i: 2 for i in missing + [11]}
+    assert calls_per_chunk(calls) == {i: rerun.get(i, 1) for i in range(N_CHUNKS)}
+    pd.testing.assert_frame_equal(resumed, first)
+    assert_equals_serial(resumed, table, func)
+    # A finished sweep resumes without any cluster (client=None starts none).
+    done = sweep(func, table, chunk_size=CHUNK, out_dir=out, progress=False)
+    pd.testing.assert_frame_equal(done, first)
+    assert len(os.listdir(calls)) == N_CHUNKS + 4, calls_per_chunk(calls)
+
+
+def test_resume_with_another_table_refused(client, tmp_path):
+    func = VanDerPol(steps=5)
+    table = make_table(40)
+    sweep(func, table, client=client, chunk_size=CHUNK, out_dir=tmp_path, progress=False)
+    other = {k: v.copy() for k, v in table.items()}
+    other["mu"][5] += 1e-12
+    with pytest.raises(SweepMismatchError, match="table_sha256"):
+        sweep(func, other, client=client, chunk_size=CHUNK, out_dir=tmp_path, progress=False)
+    with pytest.raises(SweepMismatchError, match="chunk_size"):
+        sweep(func, table, client=client, chunk_size=8, out_dir=tmp_path, progress=False)
+    with pytest.raises(SweepMismatchError, match="meta"):
+        sweep(func, table, client=client, chunk_size=CHUNK, out_dir=tmp_path, meta={"v": 2},
+              progress=False)
+    fresh = sweep(func, other, client=client, chunk_size=CHUNK, out_dir=tmp_path, resume=False,
+                  progress=False)
+    assert_equals_serial(fresh, other, func)
+
+
+def test_table_validation():
+    with pytest.raises(ValueError, match="differ in length"):
+        sweep(VanDerPol(), {"a": np.zeros(3), "b": np.zeros(4)})
+    with pytest.raises(ValueError, match="reserved"):
+        sweep(VanDerPol(), {"status": np.zeros(3)})
+    with pytest.raises(ValueError, match="chunk_size"):
+        sweep(VanDerPol(), make_table(4), chunk_size=0)
+    with pytest.raises(TypeError, match="DataFrame or a dict"):
+        sweep(VanDerPol(), [1, 2, 3])
+
+
+def test_normalize_rules():
+    params = {"a": np.array([1.0, 2.0]), "b": np.array([3, 4])}
+    out = _normalize(
+        {"a": np.array([1.0, 2.0]), "b": np.array([3, 5]), "y": np.ones((2, 3)),
+         "error": ["", "bad"]},
+        params, 2, np,
+    )
+    assert list(out) == ["y_0", "y_1", "y_2", "b_out", "status", "error"]
+    assert list(out["status"]) == ["ok", "error"]
+    with pytest.raises(ValueError, match="expected \\(2,\\)"):
+        _normalize({"y": np.ones(3)}, params, 2, np)
+    with pytest.raises(TypeError, match="mapping"):
+        _normalize([1, 2], params, 2, np)
