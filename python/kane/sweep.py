@@ -443,31 +443,38 @@ def _run(client, func, columns, bounds, todo, done, out_dir, progress, retries, 
             ) from e
         if progress:
             print(f"kane.sweep: Dask dashboard at {client.dashboard_link}", file=sys.stderr)
-        futures = {}
-        for i in todo:
-            lo, hi = bounds[i]
-            chunk = {k: v[lo:hi].copy() for k, v in columns.items()}
-            f = client.submit(
-                _run_chunk, name, chunk, lo, hi, key=f"{name}-chunk-{i:05d}", retries=retries
-            )
-            futures[f.key] = (i, f)
+        # One map (one message) for all chunks; results are fetched in the
+        # client's event loop as they complete (as_completed with_results),
+        # not by one blocking round trip per chunk.
+        keys = [f"{name}-chunk-{i:05d}" for i in todo]
+        chunk_of = dict(zip(keys, todo))
+        futures = client.map(
+            _run_chunk,
+            [name] * len(todo),
+            [{k: v[slice(*bounds[i])].copy() for k, v in columns.items()} for i in todo],
+            [bounds[i][0] for i in todo],
+            [bounds[i][1] for i in todo],
+            key=keys,
+            retries=retries,
+        )
         cases_done = sum(bounds[i][1] - bounds[i][0] for i in done)
         bar = tqdm(
             total=n, initial=cases_done, unit="case", desc="kane sweep",
             disable=not progress, file=sys.stderr,
         )
         with bar:
-            for f in as_completed([f for _, f in futures.values()]):
-                i = futures[f.key][0]
+            for f, result in as_completed(futures, with_results=True, raise_errors=False):
+                i = chunk_of[f.key]
                 lo, hi = bounds[i]
+                status = f.status
+                f.release()
                 if i in done:  # a chunk id is accepted once, whatever Dask reports
-                    f.release()
                     continue
                 save = out_dir is not None
-                if f.status == "finished":
-                    t = f.result()
+                if status == "finished":
+                    t = result
                 else:
-                    exc = f.exception()
+                    exc = result[1] if isinstance(result, tuple) else result
                     lost = _lost_to_cluster(exc)
                     save = save and not lost
                     msg = "".join(traceback.format_exception_only(type(exc), exc)).strip()
@@ -478,7 +485,6 @@ def _run(client, func, columns, bounds, todo, done, out_dir, progress, retries, 
                         "status": ["error"] * (hi - lo),
                         "error": [msg] * (hi - lo),
                     })
-                f.release()
                 if save:
                     _write_atomic(_chunk_path(out_dir, i), lambda p: pq.write_table(t, p))
                 done[i] = t
