@@ -10,8 +10,8 @@ processes (one thread each), and writes into DIR (default ``monte_carlo_out``):
   state, the attitude change, the conservation drifts, the largest drive
   torques, the wall time, ``status`` and ``error``;
 * ``summary.json``: ``samples``, ``workers``, ``wall_s`` (the sweep, without
-  the cluster's start and the workers' import of ``kane``), ``cases_per_s``, ``failed``, and the attitude change's
-  statistics;
+  the cluster's start and the workers' import of ``kane``), ``cases_per_s``,
+  ``failed``, and the attitude change's statistics;
 * ``attitude_change.png``: the attitude change (the angle of the rotation
   from the initial to the final attitude) against each dispersed parameter.
 
@@ -96,7 +96,7 @@ def plot(results, path):
         r = np.corrcoef(x, change)[0, 1] if len(x) > 1 else float("nan")
         ax.set_title(f"{name}{unit} (r = {r:+.2f})", fontsize=9)
         ax.tick_params(labelsize=7)
-    for ax in axes.flat[len(names):]:
+    for ax in axes.flat[len(names) :]:
         ax.set_visible(False)
     for ax in axes[:, 0]:
         ax.set_ylabel("attitude change, deg")
@@ -125,25 +125,25 @@ def main(argv=None):
 
     args.out.mkdir(parents=True, exist_ok=True)
     table = draw(args.samples, args.seed)
-    with LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True) as cluster:
-        with Client(cluster) as client:
-            # Import the compiled module on every worker before the clock
-            # starts: wall_s measures the sweep, not the workers' start-up.
-            client.run(importlib.import_module, "kane.models")
-            t0 = time.perf_counter()
-            results = space_robot_sweep(
-                table,
-                t_end=args.t_end,
-                rtol=1e-8,
-                atol=1e-10,
-                method="rk45",
-                client=client,
-                chunk_size=args.chunk_size,
-                out_dir=args.out / "chunks",
-                progress=not args.no_progress,
-                meta={"seed": args.seed},
-            )
-            wall = time.perf_counter() - t0
+    cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True)
+    with cluster, Client(cluster) as client:
+        # Import the compiled module on every worker before the clock starts:
+        # wall_s measures the sweep, not the workers' start-up.
+        client.run(importlib.import_module, "kane.models")
+        t0 = time.perf_counter()
+        results = space_robot_sweep(
+            table,
+            t_end=args.t_end,
+            rtol=1e-8,
+            atol=1e-10,
+            method="rk45",
+            client=client,
+            chunk_size=args.chunk_size,
+            out_dir=args.out / "chunks",
+            progress=not args.no_progress,
+            meta={"seed": args.seed},
+        )
+        wall = time.perf_counter() - t0
     results.to_parquet(args.out / "results.parquet")
     failed = int((results["status"] != "ok").sum())
     ok = results.loc[results["status"] == "ok", "attitude_change"].to_numpy()

@@ -13,8 +13,6 @@ import os
 import sys
 import time
 
-import numpy as np
-
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests"))
 
 
@@ -33,20 +31,25 @@ def main():
 
     t0 = time.perf_counter()
     for lo in range(0, a.cases, a.chunk_size):
-        func({k: v[lo:lo + a.chunk_size].copy() for k, v in table.items()})
+        func({k: v[lo : lo + a.chunk_size].copy() for k, v in table.items()})
     serial = a.cases / (time.perf_counter() - t0)
     print(f"serial loop in-process: {serial:8.1f} cases/s")
     rates = {}
     for workers in (1, 2):
-        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                          dashboard_address=":0") as cluster, Client(cluster) as client:
+        with (
+            LocalCluster(
+                n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0"
+            ) as cluster,
+            Client(cluster) as client,
+        ):
             sweep(func, make_table(4 * workers), client=client, chunk_size=2, progress=False)
             t0 = time.perf_counter()
             res = sweep(func, table, client=client, chunk_size=a.chunk_size, progress=False)
             rates[workers] = a.cases / (time.perf_counter() - t0)
             assert (res["status"] == "ok").all()
         print(f"sweep on {workers} worker(s):   {rates[workers]:8.1f} cases/s")
-    print(f"2 workers / 1 worker:   {rates[2] / rates[1]:.2f}x   (load average {os.getloadavg()[0]:.1f})")
+    load = os.getloadavg()[0]
+    print(f"2 workers / 1 worker:   {rates[2] / rates[1]:.2f}x   (load average {load:.1f})")
 
 
 if __name__ == "__main__":

@@ -71,7 +71,7 @@ import traceback
 import uuid
 from pathlib import Path
 
-__all__ = ["sweep", "space_robot_sweep", "SweepMismatchError", "SpaceRobotCases"]
+__all__ = ["SpaceRobotCases", "SweepMismatchError", "space_robot_sweep", "sweep"]
 
 MANIFEST = "manifest.json"
 FORMAT = "kane.sweep/1"
@@ -85,11 +85,11 @@ class SweepMismatchError(ValueError):
 def _require():
     """Import the optional dependencies, or say which extra provides them."""
     try:
+        import distributed  # noqa: F401
         import numpy as np
         import pandas as pd
         import pyarrow as pa
         import pyarrow.parquet as pq
-        import distributed  # noqa: F401
     except ImportError as e:  # pragma: no cover - depends on the environment
         raise ImportError(
             f"kane.sweep needs the 'dask' extra ({e.name} is missing): "
@@ -300,13 +300,21 @@ def _read_chunk(path, lo, hi, pq, np):
     try:
         t = pq.read_table(path)
         case = t.column("case").to_numpy()
-        if np.array_equal(case, np.arange(lo, hi)):
+        if not {"status", "error"} <= set(t.column_names):
+            why = "it has no status or error column"
+        elif np.array_equal(case, np.arange(lo, hi)):
             return t
-        why = "its cases are not the chunk's"
+        else:
+            why = "its cases are not the chunk's"
     except Exception as e:  # a damaged file is rerun, never trusted
         why = f"{type(e).__name__}: {e}"
     print(f"kane.sweep: rerunning {path.name} ({why})", file=sys.stderr)
     return None
+
+
+def _describe(func):
+    named = func if hasattr(func, "__qualname__") else type(func)
+    return f"{getattr(named, '__module__', '?')}.{named.__qualname__}"
 
 
 def _lost_to_cluster(exc):
@@ -344,8 +352,12 @@ def sweep(
         One row per case; column names are ``str`` and not ``case``,
         ``status`` or ``error``.
     client : dask.distributed.Client, optional
-        Where to run. ``None``: a ``LocalCluster`` of ``n_workers`` processes
-        (default ``os.cpu_count()``), one thread each, closed afterwards.
+        Where to run. ``None``: a ``LocalCluster`` of ``n_workers`` processes,
+        one thread each, started only if some chunk has to run and closed
+        afterwards.
+    n_workers : int, optional
+        The size of that ``LocalCluster`` (default ``os.cpu_count()``); not
+        with ``client``.
     chunk_size : int
         Cases per task (default 100). Part of the manifest: a resume must use
         the same value.
@@ -385,6 +397,8 @@ def sweep(
         raise ValueError(f"chunk_size must be a positive int, got {chunk_size!r}")
     if not isinstance(retries, int) or retries < 0:
         raise ValueError(f"retries must be a non-negative int, got {retries!r}")
+    if client is not None and n_workers is not None:
+        raise ValueError("n_workers sizes the LocalCluster started without a client: not both")
     columns, index = _columns(table, np, pd)
     n = len(index)
     n_chunks = -(-n // chunk_size)
@@ -397,7 +411,7 @@ def sweep(
         "n_chunks": n_chunks,
         "columns": list(columns),
         "meta": json.loads(json.dumps(meta)),
-        "func": f"{getattr(func, '__module__', '?')}.{getattr(func, '__qualname__', type(func).__qualname__)}",
+        "func": _describe(func),  # informative: a func cannot be compared
     }
     done = {}  # chunk id -> pyarrow.Table
     if out_dir is not None:
@@ -418,7 +432,9 @@ def sweep(
             )
             client = Client(cluster)
         try:
-            _run(client, func, columns, bounds, todo, done, out_dir, progress, retries, n, np, pa, pq)
+            _run(
+                client, func, columns, bounds, todo, done, out_dir, progress, retries, n, np, pa, pq
+            )
         finally:
             if own:
                 client.close()
@@ -459,8 +475,12 @@ def _run(client, func, columns, bounds, todo, done, out_dir, progress, retries, 
         )
         cases_done = sum(bounds[i][1] - bounds[i][0] for i in done)
         bar = tqdm(
-            total=n, initial=cases_done, unit="case", desc="kane sweep",
-            disable=not progress, file=sys.stderr,
+            total=n,
+            initial=cases_done,
+            unit="case",
+            desc="kane sweep",
+            disable=not progress,
+            file=sys.stderr,
         )
         with bar:
             for f, result in as_completed(futures, with_results=True, raise_errors=False):
@@ -480,13 +500,15 @@ def _run(client, func, columns, bounds, todo, done, out_dir, progress, retries, 
                     msg = "".join(traceback.format_exception_only(type(exc), exc)).strip()
                     if lost:
                         msg += " (lost to the cluster, not saved: a resume reruns this chunk)"
-                    t = pa.table({
-                        "case": np.arange(lo, hi, dtype=np.int64),
-                        "status": ["error"] * (hi - lo),
-                        "error": [msg] * (hi - lo),
-                    })
+                    t = pa.table(
+                        {
+                            "case": np.arange(lo, hi, dtype=np.int64),
+                            "status": ["error"] * (hi - lo),
+                            "error": [msg] * (hi - lo),
+                        }
+                    )
                 if save:
-                    _write_atomic(_chunk_path(out_dir, i), lambda p: pq.write_table(t, p))
+                    _write_atomic(_chunk_path(out_dir, i), lambda p, t=t: pq.write_table(t, p))
                 done[i] = t
                 bar.update(hi - lo)
     finally:
@@ -508,7 +530,9 @@ def _assemble(columns, index, bounds, done, np, pd, pa):
     results = pa.concat_tables(tables, promote_options="permissive").to_pandas()
     case = results.pop("case").to_numpy()
     if not np.array_equal(case, np.arange(n)):
-        raise RuntimeError("internal error: the sweep's results do not hold every case exactly once")
+        raise RuntimeError(
+            "internal error: the sweep's results do not hold every case exactly once"
+        )
     tail = results[["status", "error"]]
     body = results.drop(columns=["status", "error"])
     out = pd.concat([params, body, tail], axis=1)
@@ -520,7 +544,7 @@ def _assemble(columns, index, bounds, done, np, pd, pa):
 
 
 class SpaceRobotCases:
-    """The func of :func:`space_robot_sweep`: one chunk through ``kane.models.run_space_robot_cases``.
+    """The func of :func:`space_robot_sweep`: a chunk through ``run_space_robot_cases``.
 
     A small picklable description (the options), not a model: each case builds
     its own model from its parameters inside the compiled call, which releases

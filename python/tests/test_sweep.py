@@ -18,7 +18,8 @@ import pytest
 
 for _mod in ("numpy", "pandas", "pyarrow", "distributed", "tqdm"):
     pytest.importorskip(
-        _mod, reason=f"kane.sweep tests need the [dask] extra ({_mod}): pip install './python[dask]'"
+        _mod,
+        reason=f"kane.sweep tests need the [dask] extra ({_mod}): pip install './python[dask]'",
     )
 
 import numpy as np  # noqa: E402
@@ -132,8 +133,10 @@ def test_200_cases_equal_serial(client, tmp_path):
 def test_dataframe_index_kept(client):
     table = make_table(37)
     df = pd.DataFrame(table, index=pd.Index([f"case{i}" for i in range(37)], name="id"))
+    df["label"] = [f"run {i % 3}" for i in range(37)]  # a string parameter is hashed and kept
     res = sweep(VanDerPol(steps=10), df, client=client, chunk_size=8, progress=False)
     assert res.index.equals(df.index)
+    assert list(res["label"]) == list(df["label"])
     assert_equals_serial(res.reset_index(drop=True), table, VanDerPol(steps=10))
 
 
@@ -146,15 +149,16 @@ def test_worker_killed_mid_sweep(client, tmp_path):
     killed = []
 
     def killer():
-        # Kill the worker of a chunk that has started and not been saved, once
-        # another chunk has been saved: a worker killed with a task in flight.
+        # Once a chunk has been saved, kill the worker of a chunk that started
+        # less than 0.1 s ago: it is inside its 0.25 s sleep, so the worker
+        # dies with that task in flight (and its result cannot have left).
         deadline = time.monotonic() + 30.0
         while time.monotonic() < deadline and not killed:
             if any(out.glob("chunk-*.parquet")):
                 for f in os.listdir(calls):
                     seed, pid = (int(s) for s in f.split("-")[:2])
-                    saved = (out / f"chunk-{seed // CHUNK:05d}.parquet").exists()
-                    if pid in pids_before and not saved:
+                    fresh = time.time() - os.stat(calls / f).st_mtime < 0.1
+                    if pid in pids_before and fresh:
                         os.kill(pid, signal.SIGKILL)
                         killed.append((seed // CHUNK, pid))
                         break
@@ -191,7 +195,9 @@ def test_chunk_exception_becomes_error_rows(client, tmp_path):
     calls.mkdir()
     table = make_table(50)
     func = VanDerPol(steps=20, counter_dir=str(calls), explode=23)
-    res = sweep(func, table, client=client, chunk_size=CHUNK, out_dir=out, retries=1, progress=False)
+    res = sweep(
+        func, table, client=client, chunk_size=CHUNK, out_dir=out, retries=1, progress=False
+    )
     in_chunk = (res.index >= 20) & (res.index < 30)
     assert (res.loc[in_chunk, "status"] == "error").all()
     assert res.loc[in_chunk, "error"].str.contains("ValueError: chunk with seed 23 exploded").all()
@@ -239,10 +245,18 @@ def test_resume_with_another_table_refused(client, tmp_path):
     with pytest.raises(SweepMismatchError, match="chunk_size"):
         sweep(func, table, client=client, chunk_size=8, out_dir=tmp_path, progress=False)
     with pytest.raises(SweepMismatchError, match="meta"):
-        sweep(func, table, client=client, chunk_size=CHUNK, out_dir=tmp_path, meta={"v": 2},
-              progress=False)
-    fresh = sweep(func, other, client=client, chunk_size=CHUNK, out_dir=tmp_path, resume=False,
-                  progress=False)
+        sweep(
+            func,
+            table,
+            client=client,
+            chunk_size=CHUNK,
+            out_dir=tmp_path,
+            meta={"v": 2},
+            progress=False,
+        )
+    fresh = sweep(
+        func, other, client=client, chunk_size=CHUNK, out_dir=tmp_path, resume=False, progress=False
+    )
     assert_equals_serial(fresh, other, func)
 
 
@@ -260,9 +274,15 @@ def test_table_validation():
 def test_normalize_rules():
     params = {"a": np.array([1.0, 2.0]), "b": np.array([3, 4])}
     out = _normalize(
-        {"a": np.array([1.0, 2.0]), "b": np.array([3, 5]), "y": np.ones((2, 3)),
-         "error": ["", "bad"]},
-        params, 2, np,
+        {
+            "a": np.array([1.0, 2.0]),
+            "b": np.array([3, 5]),
+            "y": np.ones((2, 3)),
+            "error": ["", "bad"],
+        },
+        params,
+        2,
+        np,
     )
     assert list(out) == ["y_0", "y_1", "y_2", "b_out", "status", "error"]
     assert list(out["status"]) == ["ok", "error"]
