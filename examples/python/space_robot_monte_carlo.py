@@ -10,7 +10,7 @@ processes (one thread each), and writes into DIR (default ``monte_carlo_out``):
   state, the attitude change, the conservation drifts, the largest drive
   torques, the wall time, ``status`` and ``error``;
 * ``summary.json``: ``samples``, ``workers``, ``wall_s`` (the sweep, without
-  the cluster's start and the workers' import of ``kane``), ``cases_per_s``,
+  the cluster's start and a warm-up), ``cases_per_s``,
   ``failed``, and the attitude change's statistics;
 * ``attitude_change.png``: the attitude change (the angle of the rotation
   from the initial to the final attitude) against each dispersed parameter.
@@ -29,7 +29,6 @@ and rates (1.5 and 0.8 rad/s, 5 %), the initial attitude (body 1-2-3 angles
 """
 
 import argparse
-import importlib
 import json
 import math
 import sys
@@ -127,9 +126,11 @@ def main(argv=None):
     table = draw(args.samples, args.seed)
     cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True)
     with cluster, Client(cluster) as client:
-        # Import the compiled module on every worker before the clock starts:
-        # wall_s measures the sweep, not the workers' start-up.
-        client.run(importlib.import_module, "kane.models")
+        # A warm-up sweep of a few short cases, not timed: it imports on every
+        # worker and here what a chunk needs (seconds on a busy machine), so
+        # that wall_s measures the sweep.
+        warm = {k: v[: 2 * args.workers] for k, v in table.items()}
+        space_robot_sweep(warm, t_end=1.0, client=client, chunk_size=1, progress=False)
         t0 = time.perf_counter()
         results = space_robot_sweep(
             table,
