@@ -40,12 +40,12 @@ class VanDerPol:
     `counter_dir`, each call leaves a file `<first seed>-<pid>-<random>` there
     on entry (so a call killed mid-chunk is counted); `sleep` makes a chunk
     slow enough to be killed in flight. A chunk containing the seed `explode`
-    raises.
+    raises; one containing the seed `suicide` kills its worker process.
     """
 
-    def __init__(self, steps=200, dt=0.01, sleep=0.0, counter_dir=None, explode=None):
+    def __init__(self, steps=200, dt=0.01, sleep=0.0, counter_dir=None, explode=None, suicide=None):
         self.steps, self.dt, self.sleep = steps, dt, sleep
-        self.counter_dir, self.explode = counter_dir, explode
+        self.counter_dir, self.explode, self.suicide = counter_dir, explode, suicide
 
     def __call__(self, chunk):
         seed = chunk["seed"]
@@ -54,6 +54,8 @@ class VanDerPol:
             open(os.path.join(self.counter_dir, name), "w").close()
         if self.explode is not None and self.explode in seed:
             raise ValueError(f"chunk with seed {self.explode} exploded")
+        if self.suicide is not None and self.suicide in seed:
+            os.kill(os.getpid(), signal.SIGKILL)  # as a segfault in compiled code would
         time.sleep(self.sleep)
         mu, x, v = chunk["mu"], chunk["x0"].copy(), chunk["v0"].copy()
         h = self.dt
@@ -210,6 +212,52 @@ def test_chunk_exception_becomes_error_rows(client, tmp_path):
     again = sweep(func, table, client=client, chunk_size=CHUNK, out_dir=out, progress=False)
     assert len(os.listdir(calls)) == 4 + 2
     pd.testing.assert_frame_equal(again, res)
+
+
+def test_chunk_lost_to_the_cluster_is_not_saved(client, tmp_path):
+    # A chunk that kills every worker it runs on ends as KilledWorker after
+    # the scheduler's allowed failures (set to 0 here to keep the test short):
+    # error rows, not saved, so that a resume reruns it.
+    calls, out = tmp_path / "calls", tmp_path / "out"
+    calls.mkdir()
+    table = make_table(60)
+    scheduler = client.cluster.scheduler
+    allowed = scheduler.allowed_failures
+    scheduler.allowed_failures = 0
+    try:
+        res = sweep(
+            VanDerPol(steps=20, counter_dir=str(calls), suicide=33),
+            table,
+            client=client,
+            chunk_size=CHUNK,
+            out_dir=out,
+            progress=False,
+        )
+    finally:
+        scheduler.allowed_failures = allowed
+    chunk = res.index // CHUNK
+    lost = set(chunk[res["status"] != "ok"])
+    # The suicidal chunk, and any other that the dying worker held.
+    assert 3 in lost and len(lost) <= 3
+    bad = chunk.isin(lost)
+    assert res.loc[bad, "error"].str.contains("KilledWorker").all()
+    assert res.loc[bad, "error"].str.contains("not saved").all()
+    saved = {int(p.stem.split("-")[1]) for p in out.glob("chunk-*.parquet")}
+    assert saved == set(range(6)) - lost
+    # Resumed with a func that survives: only the lost chunks run.
+    before = calls_per_chunk(calls)
+    resumed = sweep(
+        VanDerPol(steps=20, counter_dir=str(calls)),
+        table,
+        client=client,
+        chunk_size=CHUNK,
+        out_dir=out,
+        progress=False,
+    )
+    after = calls_per_chunk(calls)
+    assert {i for i in after if after[i] != before.get(i, 0)} == lost
+    assert_equals_serial(resumed, table, VanDerPol(steps=20))
+    assert (resumed["status"] == "ok").all()
 
 
 def test_resume_reruns_only_missing_chunks(client, tmp_path):
