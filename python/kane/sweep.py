@@ -573,13 +573,19 @@ def space_robot_sweep(
     """Sweep the space robot over ``table`` (see :func:`sweep` for ``options``).
 
     ``table`` holds the columns ``kane.models.run_space_robot_cases`` takes
-    (the robot's parameters and initial state per case); its options
-    ``t_end`` (s), ``rtol``, ``atol``, ``method`` and ``threads`` (per task;
-    keep 1 when every worker has one thread) go to every chunk and into the
+    (the robot's parameters and initial state per case). Its options
+    ``t_end`` (s), ``rtol``, ``atol``, ``method`` and ``threads`` (threads
+    per task: keep 1 when every worker has one thread) go to every chunk;
+    all but ``threads`` (the results do not depend on it) also go into the
     manifest, so a resume with other options is refused. The result has one
     row per case: the parameters, the final state, the conservation drifts,
-    the maximum drive torques, the wall time, ``status`` and ``error``.
+    the maximum drive torques, the wall time, ``status`` (``"ok"`` for a
+    good case) and ``error``, as that call returns them.
     """
+    # Fail here, not as a saved error row per chunk, if the compiled entry
+    # point is missing (a build of kane without it).
+    from kane.models import run_space_robot_cases  # noqa: F401
+
     func = SpaceRobotCases(t_end=t_end, rtol=rtol, atol=atol, method=method, threads=threads)
     # threads is left out: the compiled call is deterministic in it.
     meta = {"model": "space_robot", **{k: v for k, v in func.options.items() if k != "threads"}}
