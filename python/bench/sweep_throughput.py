@@ -5,7 +5,7 @@
 Informative, not a timed test: it prints cases/s for the serial loop over the
 same chunks in this process, and for sweeps on 1 and 2 worker processes
 (workers started and warmed up before the clock starts), and the 2-vs-1 ratio.
-The stand-in is the tests' Van der Pol RK4 (vectorized over a chunk).
+The stand-in is the tests' Van der Pol RK4 (tests/sweep_standin.py).
 """
 
 import argparse
@@ -18,7 +18,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 
 def main():
     from distributed import Client, LocalCluster
-    from test_sweep import VanDerPol, make_table
+    from sweep_standin import VanDerPol, make_table
 
     from kane.sweep import sweep
 
