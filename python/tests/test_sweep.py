@@ -285,3 +285,10 @@ def test_normalize_rules():
         _normalize({"y": np.ones(3)}, params, 2, np)
     with pytest.raises(TypeError, match="mapping"):
         _normalize([1, 2], params, 2, np)
+
+
+def test_progress_prints_dashboard_and_counts_cases(client, capsys):
+    sweep(VanDerPol(steps=5), make_table(30), client=client, chunk_size=CHUNK, progress=True)
+    err = capsys.readouterr().err
+    assert f"Dask dashboard at {client.dashboard_link}" in err
+    assert "30/30" in err  # the tqdm bar, in cases
