@@ -5,33 +5,29 @@ A sweep takes a parameter table (one row per case) and a function that maps a
 ``dask.distributed`` cluster, and returns one results table: the parameters,
 the result columns, and ``status`` / ``error`` per case, in the input order.
 
->>> from kane.sweep import sweep
 >>> def energy(chunk):                      # doctest: +SKIP
-...     m, v = chunk["mass"], chunk["speed"]
-...     return {"kinetic_energy": 0.5 * m * v * v}
->>> results = sweep(energy, {"mass": masses, "speed": speeds},
-...                 out_dir="study", chunk_size=100)          # doctest: +SKIP
+...     return {"kinetic_energy": 0.5 * chunk["mass"] * chunk["speed"] ** 2}
+>>> results = sweep(energy, {"mass": m, "speed": v}, out_dir="study")  # doctest: +SKIP
 
-The rules, in the order a sweep applies them:
+The rules:
 
 * **The func** receives ``dict[str, numpy.ndarray]``: the chunk's parameter
-  columns (1-D, all of one length ``n``, the table's dtypes; the caller's
-  arrays are not modified) and returns a mapping of result columns, each of
-  length ``n`` (a 2-D ``(n, k)`` array becomes the columns ``name_0 ..
-  name_{k-1}``). A dict of arrays, not a DataFrame, because that is what a
-  compiled batch entry point (``kane.models.run_space_robot_cases``) takes,
-  and it costs no pandas on the workers. The func decides per case: it may
-  return ``status`` (strings; ``"ok"`` for a good case) and ``error``
-  (strings, ``""`` for none). Without ``status``, a case is ``"error"`` where
-  ``error`` is non-empty and ``"ok"`` otherwise. A result column named like a
-  parameter is dropped if it equals it (a func that echoes its inputs) and
-  kept as ``name_out`` otherwise. ``case`` is reserved.
-* **Chunks**: cases ``[i*chunk_size, (i+1)*chunk_size)`` form chunk ``i``, one
-  Dask task. A chunk should take well over the scheduler's ~1 ms per task.
+  columns (1-D, of one length ``n``, the table's dtypes; copies) and returns
+  a mapping of result columns of length ``n`` (a 2-D ``(n, k)`` array becomes
+  the columns ``name_0 .. name_{k-1}``). A dict of arrays, not a DataFrame:
+  it is what a compiled batch entry point (``run_space_robot_cases``) takes,
+  and the workers need no pandas. The func decides per case: it may return
+  ``status`` (``"ok"`` for a good case) and ``error`` (``""`` for none);
+  without ``status`` a case is ``"error"`` where ``error`` is non-empty. A
+  result column named like a parameter is dropped if equal to it (a func
+  that echoes its inputs), else kept as ``name_out``. ``case`` is reserved.
+* **Chunks**: cases ``[i*chunk_size, (i+1)*chunk_size)`` are chunk ``i``,
+  one Dask task; it should run much longer than a task's overhead.
 * **A chunk that raises** (a bug in the func, a malformed return) is retried
   ``retries`` times by Dask, then becomes error rows for its cases
   (``status == "error"``, ``error`` the exception), saved like any result: a
-  resume does not rerun it. A chunk lost to the *cluster* (its workers died
+  resume does not rerun it; so does a chunk whose results Arrow cannot hold.
+  A chunk lost to the *cluster* (its workers died
   ``distributed.scheduler.allowed-failures`` times, the connection closed)
   also becomes error rows but is not saved, so a resume reruns it.
 * **A worker killed mid-sweep** loses nothing: the scheduler reruns its tasks
@@ -39,26 +35,24 @@ The rules, in the order a sweep applies them:
   the end that every case appears exactly once.
 * **Files** (``out_dir`` given): ``manifest.json`` (the table's SHA-256, the
   number of cases, ``chunk_size`` and ``meta``) and one
-  ``chunk-00042.parquet`` per chunk (``case`` plus the result columns),
-  written by the client as each chunk arrives, to a temporary name and then
-  renamed, so a file that exists is complete. ``resume=True`` reruns only the
-  chunks without a readable file and refuses (:class:`SweepMismatchError`) a
+  ``chunk-00042.parquet`` per chunk (``case`` and the results), written by
+  the client as each chunk arrives, to a temporary name then renamed, so a
+  file that exists is complete. ``resume=True`` reruns only the chunks
+  without a readable file and refuses (:class:`SweepMismatchError`) a
   directory whose manifest names another table, chunk size or ``meta``;
   ``resume=False`` deletes the manifest and chunk files there and starts anew.
 * **The cluster**: ``client=None`` starts a ``LocalCluster`` (``n_workers``
-  processes, one thread each) for the sweep and closes it afterwards; a
-  ``dask.distributed.Client`` runs the sweep wherever it points (dask-jobqueue
-  on Slurm or PBS, dask-kubernetes, a scheduler started by hand). Workers must
-  be able to import ``kane`` (and the func's module).
+  processes, one thread each) for the sweep; a ``dask.distributed.Client``
+  runs it wherever it points (dask-jobqueue, dask-kubernetes, ...). Workers
+  must be able to import ``kane`` and the func's module.
 * **The func is shipped once per worker**, as a worker plugin: the scheduler
-  keeps it and hands it to every worker that joins, including one that the
-  nanny restarts after a crash or one that a job queue adds later, so a task
-  carries only its chunk's parameters. (``client.scatter(func,
-  broadcast=True)`` would also ship it once, but scattered data lives only on
-  the workers present at scatter time: lose them all and the sweep's tasks
-  fail for a lost dependency.)
-* **Progress**: with ``progress=True`` the Dask dashboard link goes to stderr
-  and a tqdm bar counts cases as chunks complete.
+  keeps it and hands it to every worker that joins (one the nanny restarts
+  after a crash, one a job queue adds later), so a task carries only its
+  chunk. (``client.scatter(func, broadcast=True)`` would ship it once too,
+  but scattered data lives only on the workers present at scatter time: lose
+  them all and the tasks fail for a lost dependency.)
+* **Progress**: with ``progress=True`` the dashboard link goes to stderr and
+  a tqdm bar counts cases as chunks complete.
 """
 
 from __future__ import annotations
@@ -199,22 +193,27 @@ def _missing(x):
 def _run_chunk(plugin_name, columns, lo, hi):
     """The Dask task: look the func up in this worker's plugin and run cases ``lo..hi``.
 
-    Returns a pyarrow Table (``case``, results, ``status``, ``error``), built
-    here so that a column Arrow cannot hold fails this chunk, not the sweep.
+    Returns a dict of numpy arrays (``case``, results, ``status``, ``error``):
+    the workers need numpy and the func, not pandas or pyarrow.
     """
     import numpy as np
-    import pyarrow as pa
     from distributed import get_worker
 
     func = get_worker().plugins[plugin_name].func
     out = func({k: v.copy() for k, v in columns.items()})
     cols = _normalize(out, columns, hi - lo, np)
-    return pa.table({"case": np.arange(lo, hi, dtype=np.int64), **cols})
+    return {"case": np.arange(lo, hi, dtype=np.int64), **cols}
 
 
-def _check_worker(plugin_name, dask_worker):
-    """Run on every worker (``client.run``) before the sweep: can it see the plugin's func?"""
-    return type(dask_worker.plugins[plugin_name].func).__name__
+def _check_worker(plugin_name):
+    """One task before the sweep: can a worker import kane and see the plugin's func?
+
+    A task, not ``client.run`` on every worker: a broadcast that meets a
+    worker that has just died waits for its connection timeout.
+    """
+    from distributed import get_worker
+
+    return type(get_worker().plugins[plugin_name].func).__name__
 
 
 _PLUGIN_CLASS = None
@@ -451,7 +450,7 @@ def _run(client, func, columns, bounds, todo, done, out_dir, progress, retries, 
     client.register_plugin(_plugin_class()(func), name=name)
     try:
         try:
-            client.run(_check_worker, name)
+            client.submit(_check_worker, name, pure=False).result()
         except Exception as e:
             raise RuntimeError(
                 f"the workers cannot run the sweep's func ({type(e).__name__}: {e}); "
@@ -491,8 +490,12 @@ def _run(client, func, columns, bounds, todo, done, out_dir, progress, retries, 
                 if i in done:  # a chunk id is accepted once, whatever Dask reports
                     continue
                 save = out_dir is not None
+                msg = None
                 if status == "finished":
-                    t = result
+                    try:
+                        t = pa.table(result)
+                    except (pa.ArrowException, TypeError, ValueError) as e:
+                        msg = f"the func's results cannot be stored ({type(e).__name__}: {e})"
                 else:
                     exc = result[1] if isinstance(result, tuple) else result
                     lost = _lost_to_cluster(exc)
@@ -500,6 +503,7 @@ def _run(client, func, columns, bounds, todo, done, out_dir, progress, retries, 
                     msg = "".join(traceback.format_exception_only(type(exc), exc)).strip()
                     if lost:
                         msg += " (lost to the cluster, not saved: a resume reruns this chunk)"
+                if msg is not None:
                     t = pa.table(
                         {
                             "case": np.arange(lo, hi, dtype=np.int64),

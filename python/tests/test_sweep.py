@@ -292,3 +292,19 @@ def test_progress_prints_dashboard_and_counts_cases(client, capsys):
     err = capsys.readouterr().err
     assert f"Dask dashboard at {client.dashboard_link}" in err
     assert "30/30" in err  # the tqdm bar, in cases
+
+
+def mixed_objects(chunk):
+    n = len(chunk["seed"])
+    if chunk["seed"][0] == 10:
+        return {"y": np.array([object()] * n, dtype=object)}
+    return {"y": chunk["mu"] * 2.0}
+
+
+def test_results_arrow_cannot_hold_are_error_rows(client):
+    table = make_table(30)
+    res = sweep(mixed_objects, table, client=client, chunk_size=CHUNK, progress=False)
+    bad = (res.index >= 10) & (res.index < 20)
+    assert (res.loc[bad, "status"] == "error").all()
+    assert res.loc[bad, "error"].str.contains("cannot be stored").all()
+    assert np.array_equal(res.loc[~bad, "y"].to_numpy(), table["mu"][~bad] * 2.0)
