@@ -71,3 +71,11 @@ def make_table(n=N_CASES, seed=1):
         "x0": rng.uniform(-2.0, 2.0, n),
         "v0": rng.uniform(-2.0, 2.0, n),
     }
+
+
+def mixed_objects(chunk):
+    """Results Arrow cannot hold (bare Python objects) for the chunk starting at seed 10."""
+    n = len(chunk["seed"])
+    if chunk["seed"][0] == 10:
+        return {"y": np.array([object()] * n, dtype=object)}
+    return {"y": chunk["mu"] * 2.0}

@@ -27,7 +27,7 @@ from distributed import Client, LocalCluster  # noqa: E402
 from kane.sweep import SweepMismatchError, _normalize, sweep  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sweep_standin import N_CASES, VanDerPol, make_table  # noqa: E402
+from sweep_standin import N_CASES, VanDerPol, make_table, mixed_objects  # noqa: E402
 
 CHUNK = 10
 N_CHUNKS = N_CASES // CHUNK
@@ -161,52 +161,6 @@ def test_chunk_exception_becomes_error_rows(client, tmp_path):
     pd.testing.assert_frame_equal(again, res)
 
 
-def test_chunk_lost_to_the_cluster_is_not_saved(client, tmp_path):
-    # A chunk that kills every worker it runs on ends as KilledWorker after
-    # the scheduler's allowed failures (set to 0 here to keep the test short):
-    # error rows, not saved, so that a resume reruns it.
-    calls, out = tmp_path / "calls", tmp_path / "out"
-    calls.mkdir()
-    table = make_table(60)
-    scheduler = client.cluster.scheduler
-    allowed = scheduler.allowed_failures
-    scheduler.allowed_failures = 0
-    try:
-        res = sweep(
-            VanDerPol(steps=20, counter_dir=str(calls), suicide=33),
-            table,
-            client=client,
-            chunk_size=CHUNK,
-            out_dir=out,
-            progress=False,
-        )
-    finally:
-        scheduler.allowed_failures = allowed
-    chunk = res.index // CHUNK
-    lost = set(chunk[res["status"] != "ok"])
-    # The suicidal chunk, and any other that the dying worker held.
-    assert 3 in lost and len(lost) <= 3
-    bad = chunk.isin(lost)
-    assert res.loc[bad, "error"].str.contains("KilledWorker").all()
-    assert res.loc[bad, "error"].str.contains("not saved").all()
-    saved = {int(p.stem.split("-")[1]) for p in out.glob("chunk-*.parquet")}
-    assert saved == set(range(6)) - lost
-    # Resumed with a func that survives: only the lost chunks run.
-    before = calls_per_chunk(calls)
-    resumed = sweep(
-        VanDerPol(steps=20, counter_dir=str(calls)),
-        table,
-        client=client,
-        chunk_size=CHUNK,
-        out_dir=out,
-        progress=False,
-    )
-    after = calls_per_chunk(calls)
-    assert {i for i in after if after[i] != before.get(i, 0)} == lost
-    assert_equals_serial(resumed, table, VanDerPol(steps=20))
-    assert (resumed["status"] == "ok").all()
-
-
 def test_resume_reruns_only_missing_chunks(client, tmp_path):
     calls, out = tmp_path / "calls", tmp_path / "out"
     calls.mkdir()
@@ -294,13 +248,6 @@ def test_progress_prints_dashboard_and_counts_cases(client, capsys):
     assert "30/30" in err  # the tqdm bar, in cases
 
 
-def mixed_objects(chunk):
-    n = len(chunk["seed"])
-    if chunk["seed"][0] == 10:
-        return {"y": np.array([object()] * n, dtype=object)}
-    return {"y": chunk["mu"] * 2.0}
-
-
 def test_results_arrow_cannot_hold_are_error_rows(client):
     table = make_table(30)
     res = sweep(mixed_objects, table, client=client, chunk_size=CHUNK, progress=False)
@@ -308,3 +255,50 @@ def test_results_arrow_cannot_hold_are_error_rows(client):
     assert (res.loc[bad, "status"] == "error").all()
     assert res.loc[bad, "error"].str.contains("cannot be stored").all()
     assert np.array_equal(res.loc[~bad, "y"].to_numpy(), table["mu"][~bad] * 2.0)
+
+
+def test_chunk_lost_to_the_cluster_is_not_saved(client, tmp_path):
+    # Last in the module: the worker it kills restarts while the cluster closes.
+    # A chunk that kills every worker it runs on ends as KilledWorker after
+    # the scheduler's allowed failures (set to 0 here to keep the test short):
+    # error rows, not saved, so that a resume reruns it.
+    calls, out = tmp_path / "calls", tmp_path / "out"
+    calls.mkdir()
+    table = make_table(60)
+    scheduler = client.cluster.scheduler
+    allowed = scheduler.allowed_failures
+    scheduler.allowed_failures = 0
+    try:
+        res = sweep(
+            VanDerPol(steps=20, counter_dir=str(calls), suicide=33),
+            table,
+            client=client,
+            chunk_size=CHUNK,
+            out_dir=out,
+            progress=False,
+        )
+    finally:
+        scheduler.allowed_failures = allowed
+    chunk = res.index // CHUNK
+    lost = set(chunk[res["status"] != "ok"])
+    # The suicidal chunk, and any other that the dying worker held.
+    assert 3 in lost and len(lost) <= 3
+    bad = chunk.isin(lost)
+    assert res.loc[bad, "error"].str.contains("KilledWorker").all()
+    assert res.loc[bad, "error"].str.contains("not saved").all()
+    saved = {int(p.stem.split("-")[1]) for p in out.glob("chunk-*.parquet")}
+    assert saved == set(range(6)) - lost
+    # Resumed with a func that survives: only the lost chunks run.
+    before = calls_per_chunk(calls)
+    resumed = sweep(
+        VanDerPol(steps=20, counter_dir=str(calls)),
+        table,
+        client=client,
+        chunk_size=CHUNK,
+        out_dir=out,
+        progress=False,
+    )
+    after = calls_per_chunk(calls)
+    assert {i for i in after if after[i] != before.get(i, 0)} == lost
+    assert_equals_serial(resumed, table, VanDerPol(steps=20))
+    assert (resumed["status"] == "ok").all()
