@@ -29,10 +29,6 @@ use crate::kinematics::Kinematics;
 use crate::model::{BodyId, check_len};
 use crate::workspace::DynamicsBuffers;
 
-// The passes live in `algorithms/`; their old paths are kept for the crate.
-#[allow(unused_imports)]
-pub(crate) use crate::algorithms::kane::{dynamics_pass, symmetrize};
-
 /// The generalized force of one prescribed joint's drive, an owned value
 /// (it outlives the workspace borrow of the [`Dynamics`] it came from).
 #[derive(Debug, Clone, PartialEq)]

@@ -24,12 +24,6 @@ use crate::motion::MotionSample;
 use crate::spatial::Motion;
 use crate::workspace::KinematicsBuffers;
 
-// The pass itself lives in `algorithms/`; its old path is kept for the crate.
-#[allow(unused_imports)]
-pub(crate) use crate::algorithms::kinematics::forward_pass;
-#[allow(unused_imports)]
-pub(crate) use crate::algorithms::qdot::kinematic_equations;
-
 pub(crate) fn check_finite(what: &'static str, v: &[f64]) -> Result<(), EvalError> {
     match v.iter().position(|x| !x.is_finite()) {
         None => Ok(()),

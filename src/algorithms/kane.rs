@@ -15,8 +15,21 @@ use crate::math::{PIVOT_RTOL, ltdl};
 use crate::spatial::{Force, Inertia};
 use crate::workspace::{DynamicsBuffers, KinematicsBuffers};
 
-/// Forces, the mass matrix, Cholesky and the solve. Needs the kinematics pass.
-pub(crate) fn dynamics_pass(
+/// `M du/dt = F − C` into `d.udot`, from the terms of [`equations_pass`].
+pub(crate) fn solve(model: &Model, d: &mut DynamicsBuffers) -> Result<(), EvalError> {
+    for r in 0..model.nu {
+        d.udot[r] = d.active[r] - d.bias[r];
+    }
+    solve_mass_matrix(model, d)
+}
+
+/// The terms of Kane's equations `M du/dt = F − C` without the solve: the
+/// applied forces, then one backward sweep for the composite inertias, the
+/// generalized active forces `F` (`d.active`), the bias `C` (`d.bias`) and
+/// the upper triangle of `M` (`d.mass_matrix`, whose dense group the caller
+/// allocated). Needs the kinematics pass. After it `d.external` holds the
+/// subtree sums of the applied wrenches.
+pub(crate) fn equations_pass(
     model: &Model,
     kin: &KinematicsBuffers,
     d: &mut DynamicsBuffers,
@@ -53,10 +66,7 @@ pub(crate) fn dynamics_pass(
             d.external[p] += e;
         }
     }
-    for r in 0..model.nu {
-        d.udot[r] = d.active[r] - d.bias[r];
-    }
-    solve_mass_matrix(model, d)
+    Ok(())
 }
 
 /// Solves `M du/dt = F − C` (right-hand side in `d.udot`) by Cholesky. Small

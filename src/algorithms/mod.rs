@@ -1,5 +1,6 @@
-//! Crate-private passes over the tree, one algorithm per file, behind the
-//! single `impl Model` facade in [`crate::model::evaluate`]. Each pass reads
+//! The evaluation: crate-private passes over the tree, one algorithm per
+//! file, sequenced as stages of (model, workspace) in [`pipeline`], behind
+//! the single `impl Model` facade in [`facade`]. Each pass reads
 //! the model and the results of the passes before it, and writes its own
 //! workspace buffers:
 //!
@@ -19,6 +20,8 @@ pub(crate) mod aba;
 pub(crate) mod accelerations;
 pub(crate) mod applied_forces;
 pub(crate) mod drive_forces;
+mod facade;
 pub(crate) mod kane;
 pub(crate) mod kinematics;
+pub(crate) mod pipeline;
 pub(crate) mod qdot;

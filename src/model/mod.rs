@@ -5,7 +5,6 @@
 //! than its children's).
 
 pub mod body;
-mod evaluate;
 pub mod force;
 pub mod joint;
 mod joint_inertia;

@@ -1,11 +1,11 @@
 //! The evaluation entry points of a [`Model`], in one place: each runs the
-//! passes of [`crate::algorithms`] it needs on a [`Workspace`] and returns a
-//! result or a read-only view ([`Kinematics`], [`Dynamics`]).
+//! stages of [`pipeline`](super::pipeline) it needs on a [`Workspace`] and
+//! returns a result or a read-only view ([`Kinematics`], [`Dynamics`]).
 
 use nalgebra::DMatrix;
 
+use super::{pipeline, qdot};
 use crate::ForwardDynamics;
-use crate::algorithms::{aba, accelerations, applied_forces, drive_forces, kane, kinematics, qdot};
 use crate::equations::Dynamics;
 use crate::error::EvalError;
 use crate::kinematics::{Kinematics, check_finite};
@@ -28,8 +28,7 @@ impl Model {
         q: &[f64],
         u: &[f64],
     ) -> Result<Kinematics<'a>, EvalError> {
-        ws.check(self)?;
-        kinematics::forward_pass(self, &mut ws.kin, t, q, u)?;
+        pipeline::kinematics(self, ws, t, q, u)?;
         Ok(Kinematics {
             model: self,
             buf: &ws.kin,
@@ -93,22 +92,12 @@ impl Model {
         udot: &mut [f64],
     ) -> Result<(), EvalError> {
         check_len("du/dt", self.nu, udot.len())?;
-        ws.check(self)?;
-        kinematics::forward_pass(self, &mut ws.kin, t, q, u)?;
+        pipeline::kinematics(self, ws, t, q, u)?;
         if self.forward_dynamics() == ForwardDynamics::ArticulatedBody {
-            applied_forces::accumulate(self, &ws.kin, &mut ws.dynamics)?;
-            let d = &ws.dynamics;
-            return aba::articulated_body_pass(
-                self,
-                &ws.kin,
-                &d.external,
-                &d.joint_forces,
-                &mut ws.articulated,
-                udot,
-            );
+            return pipeline::articulated_body(self, ws, udot);
         }
-        ws.ensure_dense(self)?;
-        kane::dynamics_pass(self, &ws.kin, &mut ws.dynamics)?;
+        pipeline::equations(self, ws)?;
+        pipeline::solve(self, ws)?;
         udot.copy_from_slice(&ws.dynamics.udot);
         Ok(())
     }
@@ -148,9 +137,12 @@ impl Model {
         // Speeds do not enter M: evaluate the kinematics at u = 0 (the du/dt
         // buffer serves as the zero vector).
         ws.dynamics.udot.iter_mut().for_each(|x| *x = 0.0);
-        kinematics::forward_pass(self, &mut ws.kin, t, q, &ws.dynamics.udot)?;
-        kane::mass_matrix_pass(self, &ws.kin, &mut ws.dynamics);
-        kane::symmetrize(&mut ws.dynamics.mass_matrix);
+        let zeros = std::mem::take(&mut ws.dynamics.udot);
+        let result = pipeline::kinematics(self, ws, t, q, &zeros);
+        ws.dynamics.udot = zeros;
+        result?;
+        pipeline::mass_matrix(self, ws)?;
+        pipeline::symmetrize(ws);
         Ok(&ws.dynamics.mass_matrix)
     }
 
@@ -172,11 +164,12 @@ impl Model {
     ) -> Result<Dynamics<'a>, EvalError> {
         ws.check(self)?;
         ws.ensure_dense(self)?;
-        kinematics::forward_pass(self, &mut ws.kin, t, q, u)?;
-        kane::dynamics_pass(self, &ws.kin, &mut ws.dynamics)?;
-        kane::symmetrize(&mut ws.dynamics.mass_matrix);
-        accelerations::body_accelerations(self, &ws.kin, &mut ws.dynamics);
-        drive_forces::subtree_wrenches(self, &ws.kin, &mut ws.dynamics);
+        pipeline::kinematics(self, ws, t, q, u)?;
+        pipeline::equations(self, ws)?;
+        pipeline::solve(self, ws)?;
+        pipeline::symmetrize(ws);
+        pipeline::accelerations(self, ws);
+        pipeline::drive_forces(self, ws);
         Ok(Dynamics {
             kin: Kinematics {
                 model: self,

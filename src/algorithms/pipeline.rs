@@ -1,0 +1,93 @@
+//! The evaluation pipeline: each stage a function of (model, workspace),
+//! reading the outputs of the stages before it from the workspace and
+//! writing its own group. The `impl Model` facade
+//! ([`crate::model::evaluate`]) and the constrained equations
+//! ([`crate::constraints`]) are sequences of these calls:
+//!
+//! | stage | needs | writes |
+//! |---|---|---|
+//! | [`kinematics`] | (t, q, u) | `ws.kin`: poses, twists, partial twists, bias accelerations |
+//! | [`equations`] | kinematics | `ws.dynamics`: applied forces, composite inertias, `F`, `C`, the upper triangle of `M` |
+//! | [`mass_matrix`] | kinematics | `ws.dynamics`: composite inertias, the upper triangle of `M` |
+//! | [`symmetrize`] | `M`'s upper triangle | its lower triangle |
+//! | [`solve`] | equations | `ws.dynamics.udot`: `M du/dt = F − C` by Cholesky |
+//! | [`articulated_body`] | kinematics | applied forces, `ws.articulated`, du/dt in O(n) |
+//! | [`accelerations`] | a solved du/dt in `ws.dynamics.udot` | body accelerations |
+//! | [`drive_forces`] | accelerations | the subtree wrenches of the drive forces |
+//!
+//! The constrained equations run kinematics and equations only: they solve
+//! `Nᵀ M N` themselves, so the tree's own `M` need not be invertible.
+
+use super::{
+    aba, accelerations as acc, applied_forces, drive_forces as drives, kane, kinematics as kin,
+};
+use crate::error::EvalError;
+use crate::model::Model;
+use crate::workspace::Workspace;
+
+/// The kinematics stage at `(t, q, u)`, after checking that `ws` belongs to
+/// `model` (errors of [`Model::kinematics`]).
+pub(crate) fn kinematics(
+    model: &Model,
+    ws: &mut Workspace,
+    t: f64,
+    q: &[f64],
+    u: &[f64],
+) -> Result<(), EvalError> {
+    ws.check(model)?;
+    kin::forward_pass(model, &mut ws.kin, t, q, u)
+}
+
+/// Applied forces and the terms of `M du/dt = F − C` (no solve), allocating
+/// the dense group on first use. Needs [`kinematics`].
+pub(crate) fn equations(model: &Model, ws: &mut Workspace) -> Result<(), EvalError> {
+    ws.ensure_dense(model)?;
+    kane::equations_pass(model, &ws.kin, &mut ws.dynamics)
+}
+
+/// The mass matrix's upper triangle alone. Needs [`kinematics`].
+pub(crate) fn mass_matrix(model: &Model, ws: &mut Workspace) -> Result<(), EvalError> {
+    ws.ensure_dense(model)?;
+    kane::mass_matrix_pass(model, &ws.kin, &mut ws.dynamics);
+    Ok(())
+}
+
+/// Copies the mass matrix's upper triangle into its lower one.
+pub(crate) fn symmetrize(ws: &mut Workspace) {
+    kane::symmetrize(&mut ws.dynamics.mass_matrix);
+}
+
+/// `M du/dt = F − C` by Cholesky into `ws.dynamics.udot`. Needs [`equations`].
+pub(crate) fn solve(model: &Model, ws: &mut Workspace) -> Result<(), EvalError> {
+    kane::solve(model, &mut ws.dynamics)
+}
+
+/// Applied forces and the articulated-body recursion, du/dt into `udot`.
+/// Needs [`kinematics`].
+pub(crate) fn articulated_body(
+    model: &Model,
+    ws: &mut Workspace,
+    udot: &mut [f64],
+) -> Result<(), EvalError> {
+    applied_forces::accumulate(model, &ws.kin, &mut ws.dynamics)?;
+    let d = &ws.dynamics;
+    aba::articulated_body_pass(
+        model,
+        &ws.kin,
+        &d.external,
+        &d.joint_forces,
+        &mut ws.articulated,
+        udot,
+    )
+}
+
+/// Body accelerations at the du/dt in `ws.dynamics.udot`.
+pub(crate) fn accelerations(model: &Model, ws: &mut Workspace) {
+    acc::body_accelerations(model, &ws.kin, &mut ws.dynamics);
+}
+
+/// The subtree wrenches the drive forces are read from. Needs
+/// [`accelerations`].
+pub(crate) fn drive_forces(model: &Model, ws: &mut Workspace) {
+    drives::subtree_wrenches(model, &ws.kin, &mut ws.dynamics);
+}
