@@ -75,7 +75,7 @@
 
 use nalgebra::{Complex, DMatrix, Matrix3, Vector3};
 
-use crate::constraints::{ConstraintError, ConstraintSet, ConstraintWorkspace};
+use crate::constraints::{ConstraintError, ConstraintSet, ConstraintWorkspace, RANK_TOLERANCE};
 use crate::error::{Error, EvalError};
 use crate::model::{JointKind, Model, check_len};
 
@@ -327,7 +327,7 @@ impl<'m> Linearizer<'m> {
                     }
                 }
             }
-            if bv <= crate::constraints::RANK_TOLERANCE {
+            if bv <= RANK_TOLERANCE {
                 return Err(split_error(
                     "independent coordinates",
                     "the holonomic rows are rank deficient at the operating point".into(),
@@ -416,7 +416,7 @@ impl Rates<'_> {
                     }
                 }
                 let mut delta: Vec<f64> = f.iter().map(|x| -x).collect();
-                crate::constraints::solve_square(&mut jac, &mut delta, h).map_err(
+                crate::math::dense::lu_solve(&mut jac, &mut delta, h, RANK_TOLERANCE).map_err(
                     |(i, pivot)| {
                         Error::from(ConstraintError::SingularJacobian {
                             constraint: set.owner(set.holonomic[i]).0,

@@ -101,7 +101,7 @@ fn a_user_constraint_drives_a_speed() {
     );
     // The multiplier is the torque that keeps u_b constant: the generalized
     // inertia force on u_b at the solved accelerations.
-    let tree = eval.tree_dynamics();
+    let tree = eval;
     let mut fstar = [0.0; 2];
     tree.generalized_inertia_forces(eval.udot(), &mut fstar)
         .unwrap();

@@ -345,7 +345,7 @@ fn kanes_equations_hold(spec: &Spec) -> Result<(), TestCaseError> {
         eval.dependent_speeds().to_vec(),
         eval.independent_speeds().to_vec(),
     );
-    let tree = eval.tree_dynamics();
+    let tree = eval;
     let mut fstar = vec![0.0; n];
     tree.generalized_inertia_forces(eval.udot(), &mut fstar)
         .unwrap();

@@ -19,10 +19,12 @@
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
-use super::kane::{Buffers, cholesky_solve, eliminate, fill_rows};
-use super::{ConstraintError, ConstraintSet, ConstraintWorkspace};
+use super::elimination::{eliminate, fill_rows};
+use super::workspace::Buffers;
+use super::{ConstraintError, ConstraintSet, ConstraintWorkspace, RANK_TOLERANCE};
 use crate::error::{Error, EvalError};
 use crate::kinematics::Kinematics;
+use crate::math::dense::{cholesky_in_place, cholesky_solve, lu_solve};
 use crate::model::{JointKind, Model, check_len};
 
 /// Iterations of Newton's method before [`ConstraintError::AssemblyFailed`].
@@ -153,6 +155,11 @@ fn max_abs(v: &[f64]) -> (usize, f64) {
     )
 }
 
+/// Relative pivot of the Gram matrices' Cholesky factor, relative to the
+/// row's own squared norm: a row that is a combination of earlier ones to
+/// [`RANK_TOLERANCE`] (1e-10) leaves a pivot of its square.
+const GRAM_RTOL: f64 = 1e-20;
+
 /// Solves `(A_S A_Sᵀ) y = r` for the rows `S` of `A` (`rows`: global row
 /// indices, or all rows for `None`) and writes `−A_Sᵀ y` into `buf.du`.
 /// `r` is in `buf.tmp[..|S|]`.
@@ -189,12 +196,13 @@ fn factor_gram(
         }
     }
     let gram = &mut buf.gram[..s * s];
-    cholesky_in_place(gram, s).map_err(|(index, pivot)| {
+    cholesky_in_place(gram, s, GRAM_RTOL).map_err(|(index, v)| {
+        let diag = gram[index * s + index];
         let (constraint, local) = set.owner(row(index));
         Error::from(ConstraintError::Redundant {
             constraint,
             row: local,
-            pivot,
+            pivot: if diag > 0.0 { v / diag } else { v },
             t,
         })
     })?;
@@ -215,68 +223,6 @@ fn apply_min_norm_correction(buf: &mut Buffers, rows: Option<&[usize]>) {
             *d -= a * y;
         }
     }
-}
-
-/// Solves the s x s row-major system `a x = b` in place (`b` becomes `x`) by
-/// Gaussian elimination with partial pivoting; a relative pivot below
-/// [`RANK_TOLERANCE`](super::RANK_TOLERANCE) gives the row and pivot.
-pub(crate) fn solve_square(a: &mut [f64], b: &mut [f64], s: usize) -> Result<(), (usize, f64)> {
-    let scale = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    for k in 0..s {
-        let p = (k..s)
-            .max_by(|&i, &j| a[i * s + k].abs().total_cmp(&a[j * s + k].abs()))
-            .unwrap_or(k);
-        let pivot = a[p * s + k];
-        if pivot.is_nan() || pivot.abs() <= super::RANK_TOLERANCE * scale {
-            return Err((k, if scale > 0.0 { pivot / scale } else { pivot }));
-        }
-        if p != k {
-            for j in 0..s {
-                a.swap(k * s + j, p * s + j);
-            }
-            b.swap(k, p);
-        }
-        for i in k + 1..s {
-            let f = a[i * s + k] / pivot;
-            for j in k..s {
-                a[i * s + j] -= f * a[k * s + j];
-            }
-            b[i] -= f * b[k];
-        }
-    }
-    for k in (0..s).rev() {
-        let mut v = b[k];
-        for j in k + 1..s {
-            v -= a[k * s + j] * b[j];
-        }
-        b[k] = v / a[k * s + k];
-    }
-    Ok(())
-}
-
-/// Cholesky of the s x s row-major `a` in place (lower triangle).
-fn cholesky_in_place(a: &mut [f64], s: usize) -> Result<(), (usize, f64)> {
-    // The factor of a Gram matrix: copy-free variant of `kane::cholesky`.
-    for j in 0..s {
-        let diag = a[j * s + j];
-        for i in j..s {
-            let mut v = a[i * s + j];
-            for k in 0..j {
-                v -= a[i * s + k] * a[j * s + k];
-            }
-            if i == j {
-                // Relative to the row's own squared norm: a row that is a
-                // combination of earlier ones leaves only round-off.
-                if v.is_nan() || v <= 1e-20 * diag.abs() || diag == 0.0 {
-                    return Err((j, if diag > 0.0 { v / diag } else { v }));
-                }
-                a[j * s + j] = v.sqrt();
-            } else {
-                a[i * s + j] = v / a[j * s + j];
-            }
-        }
-    }
-    Ok(())
 }
 
 impl ConstraintSet {
@@ -537,13 +483,15 @@ impl ConstraintSet {
                 }
                 buf.tmp[i] = -buf.f[i];
             }
-            solve_square(&mut buf.gram[..h * h], &mut buf.tmp[..h], h).map_err(|(i, pivot)| {
-                Error::from(ConstraintError::SingularJacobian {
-                    constraint: self.owner(self.holonomic[i]).0,
-                    pivot,
-                    t,
-                })
-            })?;
+            lu_solve(&mut buf.gram[..h * h], &mut buf.tmp[..h], h, RANK_TOLERANCE).map_err(
+                |(i, pivot)| {
+                    Error::from(ConstraintError::SingularJacobian {
+                        constraint: self.owner(self.holonomic[i]).0,
+                        pivot,
+                        t,
+                    })
+                },
+            )?;
             buf.du.iter_mut().for_each(|x| *x = 0.0);
             for (j, &d) in dependent.iter().enumerate() {
                 buf.du[d] = buf.tmp[j];

@@ -93,9 +93,13 @@
 //!
 //! ## Limitations
 //!
-//! * The tree alone must have a positive definite mass matrix (its
-//!   evaluation is reused): a free or spherical joint's subtree needs
-//!   rotational inertia even if a constraint would take up that freedom.
+//! * The constrained mass matrix `Nᵀ M N` must be positive definite; the
+//!   tree's own `M` need not be (it is never factored): a body without
+//!   inertia of its own inside a loop (a coupler whose mass sits on its
+//!   pin) evaluates, since the loop moves it only with bodies that have
+//!   inertia. A model must still pass its build-time checks (every body
+//!   has a positive mass; a rigid subtree has inertia for its joint's
+//!   speeds).
 //! * A configuration where the constraints lose rank (a linkage at a
 //!   singular position, a wheel lying flat) is refused with a typed error,
 //!   not continued through.
@@ -167,12 +171,15 @@
 
 mod assembly;
 mod bias;
+mod elimination;
 mod error;
 mod kane;
 mod loop_closure;
 mod reactions;
 mod rolling;
 mod system;
+mod view;
+mod workspace;
 
 use std::fmt;
 
@@ -183,13 +190,15 @@ use crate::kinematics::Kinematics;
 use crate::model::{BodyId, Model};
 
 pub use assembly::MAX_NEWTON_ITERATIONS;
-pub(crate) use assembly::{retract as retract_from, solve_square};
+pub(crate) use assembly::retract as retract_from;
+pub use elimination::RANK_TOLERANCE;
 pub use error::ConstraintError;
-pub use kane::{ConstrainedDynamics, ConstraintWorkspace, RANK_TOLERANCE};
 pub use loop_closure::{BallClosure, HingeClosure};
 pub use reactions::Reaction;
 pub use rolling::RollingDisk;
 pub use system::{ConstrainedSystem, Projector};
+pub use view::ConstrainedDynamics;
+pub use workspace::ConstraintWorkspace;
 
 /// A motion constraint: `rows()` velocity constraints `A u + b = 0`, linear
 /// in the generalized speeds.

@@ -7,6 +7,7 @@
 pub(crate) mod articulated_inertia;
 pub(crate) mod cholesky;
 pub(crate) mod cholesky_fixed;
+pub(crate) mod dense;
 pub(crate) mod ltdl;
 pub(crate) mod spatial;
 
