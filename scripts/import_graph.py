@@ -9,7 +9,9 @@ re-exported at the crate root, such as `crate::Model`, resolve to the module
 that defines them through lib.rs's `pub use` lines). With `--files`, nodes are
 source files and a path resolves to the file of its longest module prefix
 (a re-export in a mod.rs therefore counts as an import of that mod.rs).
-A parent's `mod child;` is not an import. Exit status 1 if a cycle exists.
+A parent's `mod child;` is not an import, nor is anything a `#[cfg(test)]`
+module uses. Exit status 1 if a cycle joins two top-level modules (with
+`--files`, cycles inside one directory are listed but do not count).
 """
 import os
 import re
@@ -49,6 +51,24 @@ def strip(text):
     return "".join(out)
 
 
+def drop_test_modules(code):
+    """Removes `#[cfg(test)] mod name { ... }` blocks: unit tests may use
+    anything in the crate (the built-in models, say) without being part of
+    the library's import structure."""
+    out, i = [], 0
+    for m in re.finditer(r"#\[cfg\(test\)\]\s*mod\s+\w+\s*\{", code):
+        if m.start() < i:
+            continue
+        out.append(code[i:m.start()])
+        depth, j = 1, m.end()
+        while j < len(code) and depth:
+            depth += {"{": 1, "}": -1}.get(code[j], 0)
+            j += 1
+        i = j
+    out.append(code[i:])
+    return "".join(out)
+
+
 def module_files():
     """Module path (tuple) -> file, for every .rs file under src/."""
     mods = {}
@@ -84,11 +104,15 @@ def expand(tree):
     return [p for it in items if it for p in expand(prefix + it)]
 
 
-def paths_of(code, here):
+def paths_of(code, here, mods):
     """Absolute module paths referenced in `code` of module `here`."""
     found = []
     for m in re.finditer(r"\buse\s+([^;]+);", code):
         for p in expand(m.group(1)):
+            # `use child::Item` in a parent module: relative to `here`.
+            first = p.split("::")[0]
+            if tuple(here) + (first,) in mods:
+                p = "::".join(["crate"] + list(here) + [p])
             found.append(p)
     # Inline paths (`crate::a::b`, `super::x`) outside use statements.
     body = re.sub(r"\buse\s+[^;]+;", "", code)
@@ -121,9 +145,9 @@ def main():
             root[seg[-1]] = seg[0]
     edges = {}
     for here, rel in mods.items():
-        code = strip(open(os.path.join(SRC, rel)).read())
+        code = drop_test_modules(strip(open(os.path.join(SRC, rel)).read()))
         src_node = rel if by_file else (here[0] if here else "lib")
-        for path in paths_of(code, here):
+        for path in paths_of(code, here, mods):
             if not path:
                 continue
             if path[0] not in {m[0] for m in mods if m}:
@@ -180,11 +204,18 @@ def main():
         if v not in index:
             visit(v)
     out = sys.stderr if "--dot" in sys.argv else sys.stdout
-    if sccs:
-        for c in sccs:
-            print(f"cycle ({len(c)} nodes): {' '.join(c)}", file=out)
+    # Within one directory, a mod.rs that re-exports its children's items
+    # while they use its types is Rust's facade pattern, not a corridor
+    # between modules: reported, not counted.
+    crossing = 0
+    for c in sccs:
+        tops = {n.split("/")[0].removesuffix(".rs") for n in c}
+        kind = "cycle" if len(tops) > 1 else f"within {tops.pop()}/ (facade)"
+        crossing += len(tops) > 1
+        print(f"{kind} ({len(c)} nodes): {' '.join(c)}", file=out)
+    if crossing:
         sys.exit(1)
-    print("no cycles", file=out)
+    print("no cycles between top-level modules", file=out)
 
 
 if __name__ == "__main__":

@@ -18,9 +18,9 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::equations::Dynamics;
-use crate::error::EvalError;
 use crate::kinematics::Kinematics;
 use crate::model::BodyId;
+use crate::model::EvalError;
 
 impl Kinematics<'_> {
     /// Relative (to O') system centre of mass and its velocity.
@@ -150,9 +150,9 @@ impl Dynamics<'_> {
         let (r_c, _) = kin.com_relative();
         let mut h = Vector3::zeros();
         for (k, body) in kin.model.bodies.iter().enumerate() {
-            let w = kin.buf.twist[k].ang;
-            let iw = &kin.buf.inertia_world[k];
-            h += (kin.buf.com[k] - r_c).cross(&self.com_acceleration(k)) * body.mass()
+            let w = kin.stage().twist[k].ang;
+            let iw = &kin.stage().inertia_world[k];
+            h += (kin.stage().com[k] - r_c).cross(&self.com_acceleration(k)) * body.mass()
                 + iw * self.body_angular_acceleration(k)
                 + w.cross(&(iw * w));
         }
@@ -164,11 +164,11 @@ impl Dynamics<'_> {
         let kin = self.kinematics();
         let mut p = 0.0;
         for (k, body) in kin.model.bodies.iter().enumerate() {
-            let tw = &kin.buf.twist[k];
-            let v = tw.velocity_at(&kin.buf.com[k]);
+            let tw = &kin.stage().twist[k];
+            let v = tw.velocity_at(&kin.stage().com[k]);
             p += body.mass() * v.dot(&self.com_acceleration(k))
                 + tw.ang
-                    .dot(&(kin.buf.inertia_world[k] * self.body_angular_acceleration(k)));
+                    .dot(&(kin.stage().inertia_world[k] * self.body_angular_acceleration(k)));
         }
         p
     }

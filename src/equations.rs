@@ -23,9 +23,8 @@
 
 use nalgebra::DMatrix;
 
-use crate::algorithms::drive_forces;
-use crate::error::EvalError;
 use crate::kinematics::Kinematics;
+use crate::model::EvalError;
 use crate::model::{BodyId, check_len};
 use crate::workspace::DynamicsBuffers;
 
@@ -114,7 +113,7 @@ impl<'a> Dynamics<'a> {
         point: &nalgebra::Vector3<f64>,
     ) -> Result<nalgebra::Vector3<f64>, EvalError> {
         let k = self.kin.model.check_body(body)?;
-        let p = self.kin.buf.position[k] + self.kin.buf.rotation[k] * point;
+        let p = self.kin.stage().position[k] + self.kin.stage().rotation[k] * point;
         Ok(self.point_acceleration_rel(k, &p))
     }
 
@@ -123,7 +122,7 @@ impl<'a> Dynamics<'a> {
     }
 
     pub(crate) fn com_acceleration(&self, k: usize) -> nalgebra::Vector3<f64> {
-        self.point_acceleration_rel(k, &self.kin.buf.com[k])
+        self.point_acceleration_rel(k, &self.kin.stage().com[k])
     }
 
     /// Classical acceleration of the body-k point at `p` (relative to O'):
@@ -134,7 +133,7 @@ impl<'a> Dynamics<'a> {
         p: &nalgebra::Vector3<f64>,
     ) -> nalgebra::Vector3<f64> {
         let a = &self.dynamics.acceleration[k];
-        let tw = &self.kin.buf.twist[k];
+        let tw = &self.kin.stage().twist[k];
         a.lin + a.ang.cross(p) + tw.ang.cross(&tw.velocity_at(p))
     }
 
@@ -199,11 +198,17 @@ impl<'a> Dynamics<'a> {
             .topology
             .prescribed
             .iter()
-            .map(|&k| self.drive_force(k) * self.kin.buf.joint_sample[k].velocity)
+            .map(|&k| self.drive_force(k) * self.kin.stage().joint_sample[k].velocity)
             .sum()
     }
 
+    /// The drive force of body `k`'s prescribed joint, O(1) from the
+    /// subtree sums of the drive-forces stage (`external` holds the subtree
+    /// sums of the applied wrenches after the equations stage).
     fn drive_force(&self, k: usize) -> f64 {
-        drive_forces::drive_force(self.kin.buf, self.dynamics, k)
+        let d = self.dynamics;
+        let net = d.drive_wrench[k] - d.external[k];
+        // Joint force elements on the coordinate share the load with the drive.
+        self.kin.stage().joint_axis[k].dot(&net) - d.prescribed_joint_forces[k]
     }
 }

@@ -82,8 +82,8 @@
 
 use nalgebra::{DMatrix, Matrix3, Matrix6, Vector3, Vector6};
 
-use crate::error::EvalError;
 use crate::kinematics::Kinematics;
+use crate::model::EvalError;
 use crate::model::{BodyId, Drive, JointKind, Model};
 
 fn check_len(what: &'static str, expected: usize, found: usize) -> Result<(), EvalError> {

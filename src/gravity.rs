@@ -89,9 +89,9 @@
 
 use nalgebra::Vector3;
 
-use crate::error::{BuildError, EvalError};
 use crate::kinematics::Kinematics;
 use crate::model::force::{ForceAccumulator, ForceElement};
+use crate::model::{BuildError, EvalError};
 
 /// The Earth's gravitational parameter μ, m³/s² (EGM96 / WGS 84).
 pub const EARTH_MU: f64 = 3.986004418e14;

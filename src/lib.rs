@@ -7,16 +7,30 @@
 //!
 //! - `model/`: the immutable description; `model/topology.rs` holds the
 //!   tree's tables (parent array, depth-first order, subtree ranges, the
-//!   prescribed joints), built once by [`ModelBuilder::build`];
-//!   `model/evaluate.rs` is the single `impl Model` facade of the evaluation
-//!   entry points ([`Model::kinematics`], [`Model::udot`], [`Model::dynamics`], ...).
-//! - `algorithms/`: the passes, one per file (kinematics, dq/dt, applied
-//!   forces, Kane's equations with the mass matrix, the O(n) articulated-body
-//!   recursion `aba.rs`, body accelerations, drive forces), each writing its
-//!   own [`Workspace`] group; [`ForwardDynamics`] chooses between the two
-//!   du/dt paths.
+//!   prescribed joints), built once by [`ModelBuilder::build`]; the model
+//!   layer's errors ([`BuildError`], [`EvalError`]); `model/view.rs` the
+//!   [`Kinematics`] view that force elements take and the kinematics
+//!   stage's output it reads. The model imports nothing of the evaluation.
+//! - `algorithms/`: the evaluation. The passes, one per file (kinematics,
+//!   dq/dt, applied forces, Kane's equations with the mass matrix, the O(n)
+//!   articulated-body recursion `aba.rs`, body accelerations, drive forces),
+//!   each writing its own [`Workspace`] group; `pipeline.rs` the stages as
+//!   functions of (model, workspace), which `facade.rs`, the single
+//!   `impl Model` of the evaluation entry points ([`Model::kinematics`],
+//!   [`Model::udot`], [`Model::dynamics`], ...), and the constrained
+//!   equations sequence; [`ForwardDynamics`] chooses between the two du/dt
+//!   paths.
 //! - `math/`: spatial algebra, the articulated-body inertia, the dense
-//!   Cholesky kernels and the tree-sparse `LᵀDL` (`ltdl.rs`); no bodies.
+//!   Cholesky kernels, the tree-sparse `LᵀDL` (`ltdl.rs`) and the small
+//!   row-major Cholesky and LU kernels of the constraint equations
+//!   (`dense.rs`), one pivot rule per kind of kernel; no bodies.
+//!
+//! The imports run one way (`python3 scripts/import_graph.py` prints the
+//! graph of the top-level modules and finds no cycle): `math`, `motion`,
+//! `ode` (the crate `kane-ode`) at the bottom; `model`; the evaluation (`workspace`, `algorithms`)
+//! and the views (`kinematics`, `equations`, `diagnostics`); `error`, the
+//! join; then `constraints`, `linearize`, `urdf`, `visual` and `models`,
+//! which return the join.
 //! - `crates/kane-ode/`: the ODE layer, its own crate of the cargo workspace
 //!   (re-exported as [`ode`]); it cannot import the multibody code, so the
 //!   dependency runs one way.
@@ -32,7 +46,7 @@
 //! | gravity models | [`gravity`] (central gravity, gravity gradient, J2); higher zonal harmonics and third bodies go beside it, and it can move to `forces/` with `model/force.rs` |
 //! | free-floating tools | [`free_floating`] (generalized Jacobian) |
 //! | URDF import | `urdf/` (`kane::urdf`, one file per concern), behind the default cargo feature `urdf` |
-//! | errors | [`error`], by layer: [`BuildError`] (describing a model) and [`EvalError`] (evaluating it) in `error/`, beside each layer's own ([`OdeError`](ode::OdeError) in the crate `kane-ode`, [`ConstraintError`](constraints::ConstraintError), `UrdfError`), joined in [`Error`] with `From`; a new layer adds its enum and one variant |
+//! | errors | by layer: [`BuildError`] (describing a model) and [`EvalError`] (evaluating it) in `model/`, [`OdeError`](ode::OdeError) in the crate `kane-ode`; [`error`] joins them in [`Error`] with `From`, beside the errors of the layers that return the join ([`ConstraintError`](constraints::ConstraintError), `UrdfError`: `error/constraint.rs`, `error/urdf.rs`); a new layer adds its enum and one variant |
 //! | steppers | [`ode`], the workspace crate `kane-ode` (`crates/kane-ode`, re-exported; it depends on nothing multibody, so the arrow runs one way): `Rk4`, `Dopri5` (alias `Rk45`), `Dop853`, `Ode45` (MATLAB's steps) on shared step control (`stepsize/`, one [`StepOptions`](ode::StepOptions) for every adaptive stepper) and typed tableaux (`tableaux/`, one file per method); the implicit `Radau5` (`steppers/radau5/`: Radau IIA, stiff systems, `OdeSystem::jacobian`) |
 //! | viewer | [`visual`], apart from the dynamics: a visual model keyed by [`BodyId`] (as Pinocchio keeps `GeometryModel` beside `Model`); [`Model`] holds no geometry |
 #![warn(missing_docs)]
@@ -65,9 +79,11 @@ pub mod visual;
 pub mod workspace;
 
 pub use equations::{DriveForce, Dynamics};
-pub use error::{BuildError, Error, EvalError, InertiaDefect};
+pub use error::Error;
 pub use forward_dynamics::ForwardDynamics;
 pub use kinematics::Kinematics;
+pub use model::build_error::{BuildError, InertiaDefect};
+pub use model::eval_error::EvalError;
 pub use model::force::{BodyLoad, ForceAccumulator, JointForce, SpringDamper, UniformGravity};
 pub use model::{Body, BodyId, Drive, ForceElement, Joint, JointKind, Model, ModelBuilder, Parent};
 pub use state::{JointOffsets, JointRef, State};

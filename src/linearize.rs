@@ -76,7 +76,8 @@
 use nalgebra::{Complex, DMatrix, Matrix3, Vector3};
 
 use crate::constraints::{ConstraintError, ConstraintSet, ConstraintWorkspace, RANK_TOLERANCE};
-use crate::error::{Error, EvalError};
+use crate::error::Error;
+use crate::model::EvalError;
 use crate::model::{JointKind, Model, check_len};
 
 /// Linearizes a model under a constraint set (possibly empty) about an

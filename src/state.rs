@@ -32,7 +32,7 @@ use std::ops::Range;
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
-use crate::error::EvalError;
+use crate::model::EvalError;
 use crate::model::{BodyId, JointKind, Model};
 
 /// A joint named by its [`BodyId`] or by its name (`&str`, `String`).

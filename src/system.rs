@@ -5,8 +5,8 @@
 //! dynamical equations. The ODE layer knows nothing of bodies.
 
 use crate::equations::Dynamics;
-use crate::error::EvalError;
 use crate::kinematics::Kinematics;
+use crate::model::EvalError;
 use crate::model::{Model, check_len};
 use crate::ode::{OdeError, OdeSystem};
 use crate::workspace::Workspace;

@@ -3,21 +3,22 @@
 //! The buffers are grouped by the stage that writes them, so that each path
 //! sizes only what it uses:
 //!
-//! - `KinematicsBuffers`: the kinematics pass (O(n) in the bodies);
+//! - `KinematicsBuffers` (defined with the model's `Kinematics` view, which
+//!   reads it): the kinematics pass (O(n) in the bodies);
 //! - `DynamicsBuffers`: the per-body and per-speed results of the dynamics
 //!   pass (O(n)), and, as a group of its own, the dense nu x nu storage of
 //!   the mass-matrix path (`mass_matrix`, `factor`: O(nu²)), sized by
 //!   `DynamicsBuffers::try_alloc_dense`;
-//! - `ArticulatedBuffers` (in `algorithms::aba`): the O(n) articulated-body
+//! - `ArticulatedBuffers`: the O(n) articulated-body
 //!   path, which needs no dense matrix: on models whose du/dt runs it
 //!   ([`Model::forward_dynamics`]), the dense group is allocated only when
 //!   the mass matrix is requested.
 
-use nalgebra::{DMatrix, Matrix3, Vector3};
+use nalgebra::DMatrix;
 
-use crate::algorithms::aba::ArticulatedBuffers;
-use crate::error::EvalError;
-use crate::motion::MotionSample;
+use crate::math::articulated_inertia::ArticulatedInertia;
+use crate::model::EvalError;
+pub(crate) use crate::model::view::{KinematicsBuffers, buffer};
 use crate::spatial::{Force, Inertia, Motion};
 use crate::{ForwardDynamics, Model};
 
@@ -46,25 +47,6 @@ pub struct Workspace {
     pub(crate) articulated: ArticulatedBuffers,
 }
 
-/// A vector of `len` copies of `value`, or [`EvalError::WorkspaceTooLarge`] if
-/// the allocator refuses it (instead of an abort).
-pub(crate) fn buffer<T: Clone>(
-    what: &'static str,
-    value: T,
-    len: usize,
-    nu: usize,
-) -> Result<Vec<T>, EvalError> {
-    let mut v = Vec::new();
-    v.try_reserve_exact(len)
-        .map_err(|_| EvalError::WorkspaceTooLarge {
-            what,
-            bytes: len as u128 * std::mem::size_of::<T>() as u128,
-            nu,
-        })?;
-    v.resize(len, value);
-    Ok(v)
-}
-
 /// The layout a refused per-body buffer asked for, to hand to the
 /// allocator's error handler as an infallible allocation would.
 fn layout_of(e: &EvalError) -> std::alloc::Layout {
@@ -87,39 +69,46 @@ fn dense(what: &'static str, nu: usize) -> Result<DMatrix<f64>, EvalError> {
     Ok(DMatrix::from_vec(nu, nu, buffer(what, 0.0, len, nu)?))
 }
 
-/// Results of the kinematics pass: poses, velocities, partial velocity tables.
+/// Buffers of the articulated-body pass, O(n) in size.
 #[derive(Debug, Clone)]
-pub(crate) struct KinematicsBuffers {
-    pub t: f64,
-    /// The coordinates as used (quaternions normalized).
-    pub q: Vec<f64>,
-    pub u: Vec<f64>,
-    /// The computation origin O': absolute position of body 0's frame origin.
-    pub origin: Vector3<f64>,
-    /// Orientation of each body frame in E (maps body components to E).
-    pub rotation: Vec<Matrix3<f64>>,
-    /// Body frame origins relative to O', E components.
-    pub position: Vec<Vector3<f64>>,
-    /// Mass centres relative to O', E components.
-    pub com: Vec<Vector3<f64>>,
-    /// Inertia tensors about the mass centres in E components.
-    pub inertia_world: Vec<Matrix3<f64>>,
-    /// Twist of each body.
-    pub twist: Vec<Motion>,
-    /// The part of each twist that does not multiply a generalized speed
-    /// (from prescribed motion): the remainder terms `ω_t`, `v_t`.
-    pub twist_remainder: Vec<Motion>,
-    /// Spatial acceleration of each body with du/dt = 0.
-    pub bias_acceleration: Vec<Motion>,
-    /// Partial twist of every generalized speed (motion subspace columns):
-    /// the same for every body the speed moves.
-    pub partial_twist: Vec<Motion>,
-    /// Unit motion vector of each 1-DOF joint (free or prescribed); zero for
-    /// other joints.
-    pub joint_axis: Vec<Motion>,
-    /// Value, rate and second derivative of each 1-DOF joint coordinate
-    /// (the second derivative is known only when prescribed; zero otherwise).
-    pub joint_sample: Vec<MotionSample>,
+pub(crate) struct ArticulatedBuffers {
+    /// Articulated inertia `I^A` of each body's subtree.
+    pub inertia: Vec<ArticulatedInertia>,
+    /// Articulated bias force `p^A` of each body's subtree.
+    pub bias: Vec<Force>,
+    /// Per speed: the size of the terms that cancel in its pivot of `D`
+    /// (`S_r · I^A S_r` plus the parts `(S_r · U_c)² / D_c` its child joints
+    /// removed from it), the scale of the pivot test.
+    pub pivot_scale: Vec<f64>,
+    /// Per speed: the column of `W = U L⁻ᵀ` (`D = L Lᵀ`); for a 1-DOF joint `U`.
+    pub w: Vec<Force>,
+    /// Per speed: `L⁻¹ y`; for a 1-DOF joint `y`.
+    pub y: Vec<f64>,
+    /// Per speed: its row of `L`; for a 1-DOF joint `[1/D, ..]`.
+    pub factor: Vec<[f64; 6]>,
+    /// Spatial acceleration of each body at the solved du/dt.
+    pub acceleration: Vec<Motion>,
+}
+
+impl ArticulatedBuffers {
+    /// Buffers for `nb` bodies and `nu` speeds, or
+    /// [`EvalError::WorkspaceTooLarge`] if the allocator refuses them.
+    pub fn try_new(nb: usize, nu: usize) -> Result<ArticulatedBuffers, EvalError> {
+        Ok(ArticulatedBuffers {
+            inertia: buffer(
+                "articulated inertias",
+                ArticulatedInertia::default(),
+                nb,
+                nu,
+            )?,
+            bias: buffer("articulated bias forces", Force::ZERO, nb, nu)?,
+            pivot_scale: buffer("pivot scales", 0.0, nu, nu)?,
+            w: buffer("articulated joint inertias", Force::ZERO, nu, nu)?,
+            y: buffer("articulated joint forces", 0.0, nu, nu)?,
+            factor: buffer("joint factors", [0.0; 6], nu, nu)?,
+            acceleration: buffer("articulated accelerations", Motion::ZERO, nb, nu)?,
+        })
+    }
 }
 
 /// Results of the dynamics pass.
@@ -151,28 +140,6 @@ pub(crate) struct DynamicsBuffers {
     /// Subtree sums of the inertial wrench `I a + v ×* I v` at the solved
     /// du/dt (for the drive forces; filled only when a joint is prescribed).
     pub drive_wrench: Vec<Force>,
-}
-
-impl KinematicsBuffers {
-    /// The kinematics group for `nb` bodies, `nq` coordinates, `nu` speeds.
-    pub(crate) fn try_new(nb: usize, nq: usize, nu: usize) -> Result<KinematicsBuffers, EvalError> {
-        Ok(KinematicsBuffers {
-            t: 0.0,
-            q: buffer("coordinates", 0.0, nq, nu)?,
-            u: buffer("speeds", 0.0, nu, nu)?,
-            origin: Vector3::zeros(),
-            rotation: buffer("body rotations", Matrix3::identity(), nb, nu)?,
-            position: buffer("body positions", Vector3::zeros(), nb, nu)?,
-            com: buffer("mass centres", Vector3::zeros(), nb, nu)?,
-            inertia_world: buffer("inertia tensors", Matrix3::zeros(), nb, nu)?,
-            twist: buffer("twists", Motion::ZERO, nb, nu)?,
-            twist_remainder: buffer("twist remainders", Motion::ZERO, nb, nu)?,
-            bias_acceleration: buffer("bias accelerations", Motion::ZERO, nb, nu)?,
-            partial_twist: buffer("partial twists", Motion::ZERO, nu, nu)?,
-            joint_axis: buffer("joint axes", Motion::ZERO, nb, nu)?,
-            joint_sample: buffer("joint samples", MotionSample::default(), nb, nu)?,
-        })
-    }
 }
 
 impl DynamicsBuffers {

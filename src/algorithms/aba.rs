@@ -20,54 +20,12 @@
 //! Memory and time are O(n): no mass matrix is formed.
 
 use crate::Model;
-use crate::error::EvalError;
 use crate::math::PIVOT_RTOL;
 use crate::math::articulated_inertia::ArticulatedInertia;
 use crate::math::spatial::{Force, Inertia, Motion};
+use crate::model::EvalError;
 use crate::model::JointData;
-use crate::workspace::{KinematicsBuffers, buffer};
-
-/// Buffers of the articulated-body pass, O(n) in size.
-#[derive(Debug, Clone)]
-pub(crate) struct ArticulatedBuffers {
-    /// Articulated inertia `I^A` of each body's subtree.
-    pub inertia: Vec<ArticulatedInertia>,
-    /// Articulated bias force `p^A` of each body's subtree.
-    pub bias: Vec<Force>,
-    /// Per speed: the size of the terms that cancel in its pivot of `D`
-    /// (`S_r · I^A S_r` plus the parts `(S_r · U_c)² / D_c` its child joints
-    /// removed from it), the scale of the pivot test.
-    pub pivot_scale: Vec<f64>,
-    /// Per speed: the column of `W = U L⁻ᵀ` (`D = L Lᵀ`); for a 1-DOF joint `U`.
-    pub w: Vec<Force>,
-    /// Per speed: `L⁻¹ y`; for a 1-DOF joint `y`.
-    pub y: Vec<f64>,
-    /// Per speed: its row of `L`; for a 1-DOF joint `[1/D, ..]`.
-    pub factor: Vec<[f64; 6]>,
-    /// Spatial acceleration of each body at the solved du/dt.
-    pub acceleration: Vec<Motion>,
-}
-
-impl ArticulatedBuffers {
-    /// Buffers for `nb` bodies and `nu` speeds, or
-    /// [`EvalError::WorkspaceTooLarge`] if the allocator refuses them.
-    pub fn try_new(nb: usize, nu: usize) -> Result<ArticulatedBuffers, EvalError> {
-        Ok(ArticulatedBuffers {
-            inertia: buffer(
-                "articulated inertias",
-                ArticulatedInertia::default(),
-                nb,
-                nu,
-            )?,
-            bias: buffer("articulated bias forces", Force::ZERO, nb, nu)?,
-            pivot_scale: buffer("pivot scales", 0.0, nu, nu)?,
-            w: buffer("articulated joint inertias", Force::ZERO, nu, nu)?,
-            y: buffer("articulated joint forces", 0.0, nu, nu)?,
-            factor: buffer("joint factors", [0.0; 6], nu, nu)?,
-            acceleration: buffer("articulated accelerations", Motion::ZERO, nb, nu)?,
-        })
-    }
-}
+use crate::workspace::{ArticulatedBuffers, KinematicsBuffers};
 
 /// Runs the articulated-body recursion on the kinematics in `kin` with the
 /// per-body external wrenches `external` (about O') and the generalized joint

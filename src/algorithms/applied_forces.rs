@@ -2,8 +2,8 @@
 //! on joint coordinates, accumulated into the workspace, and checked finite.
 
 use crate::Model;
-use crate::error::EvalError;
 use crate::kinematics::Kinematics;
+use crate::model::EvalError;
 use crate::model::force::ForceAccumulator;
 use crate::spatial::Force;
 use crate::workspace::{DynamicsBuffers, KinematicsBuffers};

@@ -11,7 +11,8 @@ use crate::workspace::{DynamicsBuffers, KinematicsBuffers};
 
 /// Fills `d.drive_wrench` with each subtree's inertial wrench
 /// `Σ (I a + v ×* I v)`. Needs the body accelerations. Skipped (the buffer is
-/// left as it is) when no joint is prescribed.
+/// left as it is) when no joint is prescribed. The view
+/// [`Dynamics`](crate::Dynamics) reads each drive force from these sums in O(1).
 pub(crate) fn subtree_wrenches(model: &Model, kin: &KinematicsBuffers, d: &mut DynamicsBuffers) {
     if model.topology.prescribed.is_empty() {
         return;
@@ -30,14 +31,4 @@ pub(crate) fn subtree_wrenches(model: &Model, kin: &KinematicsBuffers, d: &mut D
             d.drive_wrench[p] += w;
         }
     }
-}
-
-/// The drive force of body `k`'s prescribed joint (see
-/// [`Dynamics::drive_forces`](crate::Dynamics::drive_forces)), O(1) after
-/// [`subtree_wrenches`] (`d.external` holds the subtree sums of the applied
-/// wrenches after the dynamics pass).
-pub(crate) fn drive_force(kin: &KinematicsBuffers, d: &DynamicsBuffers, k: usize) -> f64 {
-    let net = d.drive_wrench[k] - d.external[k];
-    // Joint force elements on the coordinate share the load with the drive.
-    kin.joint_axis[k].dot(&net) - d.prescribed_joint_forces[k]
 }

@@ -7,8 +7,9 @@ use nalgebra::DMatrix;
 use super::{pipeline, qdot};
 use crate::ForwardDynamics;
 use crate::equations::Dynamics;
-use crate::error::EvalError;
-use crate::kinematics::{Kinematics, check_finite};
+use crate::kinematics::Kinematics;
+use crate::model::EvalError;
+use crate::model::view::check_finite;
 use crate::model::{Model, check_len};
 use crate::workspace::Workspace;
 

@@ -8,10 +8,10 @@ use nalgebra::DMatrix;
 
 use super::applied_forces;
 use crate::Model;
-use crate::error::EvalError;
 use crate::math::cholesky::{cholesky_in_place, solve_in_place};
 use crate::math::cholesky_fixed::solve_fixed;
 use crate::math::{PIVOT_RTOL, ltdl};
+use crate::model::EvalError;
 use crate::spatial::{Force, Inertia};
 use crate::workspace::{DynamicsBuffers, KinematicsBuffers};
 

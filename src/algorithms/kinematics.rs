@@ -7,8 +7,8 @@
 use nalgebra::{Matrix3, Quaternion, Rotation3, Unit, UnitQuaternion, Vector3};
 
 use crate::Model;
-use crate::error::EvalError;
-use crate::kinematics::check_finite;
+use crate::model::EvalError;
+use crate::model::view::check_finite;
 use crate::model::{Drive, JointKind, check_len};
 use crate::motion::MotionSample;
 use crate::spatial::{Motion, mat_mat, mat_vec, rotate_inertia};

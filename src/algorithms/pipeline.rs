@@ -21,7 +21,7 @@
 use super::{
     aba, accelerations as acc, applied_forces, drive_forces as drives, kane, kinematics as kin,
 };
-use crate::error::EvalError;
+use crate::model::EvalError;
 use crate::model::Model;
 use crate::workspace::Workspace;
 

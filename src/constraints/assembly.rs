@@ -22,9 +22,10 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use super::elimination::{eliminate, fill_rows};
 use super::workspace::Buffers;
 use super::{ConstraintError, ConstraintSet, ConstraintWorkspace, RANK_TOLERANCE};
-use crate::error::{Error, EvalError};
+use crate::error::Error;
 use crate::kinematics::Kinematics;
 use crate::math::dense::{cholesky_in_place, cholesky_solve, lu_solve};
+use crate::model::EvalError;
 use crate::model::{JointKind, Model, check_len};
 
 /// Iterations of Newton's method before [`ConstraintError::AssemblyFailed`].

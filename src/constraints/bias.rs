@@ -59,8 +59,8 @@ impl Kinematics<'_> {
 
 /// Bias acceleration of body k's point at `p` (relative to O').
 pub(crate) fn point_bias_rel(kin: &Kinematics<'_>, k: usize, p: &Vector3<f64>) -> Vector3<f64> {
-    let a0 = &kin.buf.bias_acceleration[k];
-    let tw = &kin.buf.twist[k];
+    let a0 = &kin.stage().bias_acceleration[k];
+    let tw = &kin.stage().twist[k];
     a0.lin + a0.ang.cross(p) + tw.ang.cross(&tw.velocity_at(p))
 }
 

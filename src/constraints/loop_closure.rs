@@ -44,8 +44,8 @@ impl End {
     /// Position relative to O'.
     fn position_rel(&self, kin: &Kinematics<'_>) -> Vector3<f64> {
         match self {
-            End::Body(b, p) => kin.buf.position[b.index] + kin.buf.rotation[b.index] * p,
-            End::Ground(p) => p - kin.buf.origin,
+            End::Body(b, p) => kin.stage().position[b.index] + kin.stage().rotation[b.index] * p,
+            End::Ground(p) => p - kin.stage().origin,
         }
     }
 }
@@ -207,11 +207,11 @@ impl Constraint for BallClosure {
         rows: &mut ConstraintRows<'_>,
     ) -> Result<(), Error> {
         let ka = self.body_a.index;
-        let pa = kin.buf.position[ka] + kin.buf.rotation[ka] * self.point_a;
+        let pa = kin.stage().position[ka] + kin.stage().rotation[ka] * self.point_a;
         for (i, e) in self.dirs[..self.rows].iter().enumerate() {
             rows.add_point_velocity_rel(i, kin, ka, &pa, e, 1.0);
             if let End::Body(b, p) = self.other {
-                let pb = kin.buf.position[b.index] + kin.buf.rotation[b.index] * p;
+                let pb = kin.stage().position[b.index] + kin.stage().rotation[b.index] * p;
                 rows.add_point_velocity_rel(i, kin, b.index, &pb, e, -1.0);
             }
         }
@@ -220,7 +220,7 @@ impl Constraint for BallClosure {
 
     fn position_error(&self, kin: &Kinematics<'_>, out: &mut [f64]) -> Result<(), Error> {
         let ka = self.body_a.index;
-        let d = kin.buf.position[ka] + kin.buf.rotation[ka] * self.point_a
+        let d = kin.stage().position[ka] + kin.stage().rotation[ka] * self.point_a
             - self.other.position_rel(kin);
         for (o, e) in out.iter_mut().zip(&self.dirs[..self.rows]) {
             *o = e.dot(&d);
@@ -317,13 +317,13 @@ impl HingeClosure {
         kin: &Kinematics<'_>,
     ) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>, Vector3<f64>) {
         let ka = self.ball.body_a.index;
-        let alpha = kin.buf.rotation[ka] * self.axis_a;
+        let alpha = kin.stage().rotation[ka] * self.axis_a;
         match self.ball.other {
             End::Body(b, _) => (
                 alpha,
-                kin.buf.rotation[b.index] * self.beta,
-                kin.buf.rotation[b.index] * self.gamma,
-                kin.buf.twist[b.index].ang,
+                kin.stage().rotation[b.index] * self.beta,
+                kin.stage().rotation[b.index] * self.gamma,
+                kin.stage().twist[b.index].ang,
             ),
             End::Ground(_) => (alpha, self.beta, self.gamma, Vector3::zeros()),
         }
@@ -358,7 +358,7 @@ impl Constraint for HingeClosure {
         self.ball.velocity_rows(kin, rows)?;
         let ka = self.ball.body_a.index;
         let (alpha, beta, gamma, w_b) = self.frames(kin);
-        let w_a = kin.buf.twist[ka].ang;
+        let w_a = kin.stage().twist[ka].ang;
         let w_rel = w_a - w_b;
         for (i, perp) in [(3, beta), (4, gamma)] {
             let dir = alpha.cross(&perp);

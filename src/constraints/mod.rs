@@ -172,7 +172,6 @@
 mod assembly;
 mod bias;
 mod elimination;
-mod error;
 mod kane;
 mod loop_closure;
 mod reactions;
@@ -189,10 +188,10 @@ use crate::error::Error;
 use crate::kinematics::Kinematics;
 use crate::model::{BodyId, Model};
 
+pub use crate::error::constraint::ConstraintError;
 pub use assembly::MAX_NEWTON_ITERATIONS;
 pub(crate) use assembly::retract as retract_from;
 pub use elimination::RANK_TOLERANCE;
-pub use error::ConstraintError;
 pub use loop_closure::{BallClosure, HingeClosure};
 pub use reactions::Reaction;
 pub use rolling::RollingDisk;
@@ -313,7 +312,7 @@ impl<'a> ConstraintRows<'a> {
         scale: f64,
     ) -> Result<(), Error> {
         let k = kin.model.check_body(body)?;
-        let p = kin.buf.position[k] + kin.buf.rotation[k] * point;
+        let p = kin.stage().position[k] + kin.stage().rotation[k] * point;
         self.add_point_velocity_rel(i, kin, k, &p, dir, scale);
         Ok(())
     }
@@ -333,9 +332,9 @@ impl<'a> ConstraintRows<'a> {
         let nu = self.nu;
         let row = &mut self.a[i * nu..(i + 1) * nu];
         bias::for_each_speed_of(kin, k, |r| {
-            row[r] += d.dot(&kin.buf.partial_twist[r].velocity_at(p_rel));
+            row[r] += d.dot(&kin.stage().partial_twist[r].velocity_at(p_rel));
         });
-        self.b[i] += d.dot(&kin.buf.twist_remainder[k].velocity_at(p_rel));
+        self.b[i] += d.dot(&kin.stage().twist_remainder[k].velocity_at(p_rel));
         self.bias[i] += d.dot(&bias::point_bias_rel(kin, k, p_rel));
     }
 
@@ -356,10 +355,10 @@ impl<'a> ConstraintRows<'a> {
         let nu = self.nu;
         let row = &mut self.a[i * nu..(i + 1) * nu];
         bias::for_each_speed_of(kin, k, |r| {
-            row[r] += d.dot(&kin.buf.partial_twist[r].ang);
+            row[r] += d.dot(&kin.stage().partial_twist[r].ang);
         });
-        self.b[i] += d.dot(&kin.buf.twist_remainder[k].ang);
-        self.bias[i] += d.dot(&kin.buf.bias_acceleration[k].ang);
+        self.b[i] += d.dot(&kin.stage().twist_remainder[k].ang);
+        self.bias[i] += d.dot(&kin.stage().bias_acceleration[k].ang);
         Ok(())
     }
 }

@@ -128,13 +128,13 @@ impl RollingDisk {
 
     /// Absolute position of the contact point at the state of `kin`, m.
     pub fn contact_point(&self, kin: &Kinematics<'_>) -> Result<Vector3<f64>, Error> {
-        Ok(kin.buf.origin + self.contact(kin)?.point)
+        Ok(kin.stage().origin + self.contact(kin)?.point)
     }
 
     fn contact(&self, kin: &Kinematics<'_>) -> Result<Contact, Error> {
         let k = self.wheel.index;
-        let r = &kin.buf.rotation[k];
-        let c = kin.buf.position[k] + r * self.center;
+        let r = &kin.stage().rotation[k];
+        let c = kin.stage().position[k] + r * self.center;
         let a = r * self.axis;
         // n⊥ as a × (n × a), not n − (n·a) a: |a| = 1 only to round-off,
         // which the latter puts into n⊥'s normal component (of size |n⊥|²),
@@ -216,7 +216,7 @@ impl Constraint for RollingDisk {
     ) -> Result<(), Error> {
         let k = self.wheel.index;
         let c = self.contact(kin)?;
-        let w = kin.buf.twist[k].ang;
+        let w = kin.stage().twist[k].ang;
         let a_dot = w.cross(&c.a);
         let n_perp_dot = -c.a * self.normal.dot(&a_dot) - a_dot * self.normal.dot(&c.a);
         let d_dot = (n_perp_dot - c.d * c.d.dot(&n_perp_dot)) / c.sin_tilt;
@@ -233,7 +233,7 @@ impl Constraint for RollingDisk {
     fn position_error(&self, kin: &Kinematics<'_>, out: &mut [f64]) -> Result<(), Error> {
         let c = self.contact(kin)?;
         // n · (O' + C) − h, with O' added last to keep the relative digits.
-        out[0] = self.normal.dot(&c.point) + (self.normal.dot(&kin.buf.origin) - self.height);
+        out[0] = self.normal.dot(&c.point) + (self.normal.dot(&kin.stage().origin) - self.height);
         Ok(())
     }
 
@@ -241,7 +241,7 @@ impl Constraint for RollingDisk {
         let c = self.contact(kin)?;
         Ok(Some(Reaction {
             body: self.wheel,
-            point: kin.buf.origin + c.point,
+            point: kin.stage().origin + c.point,
             force: self.normal * lambda[0] + self.t1 * lambda[1] + self.t2 * lambda[2],
             torque: Vector3::zeros(),
         }))

@@ -6,8 +6,9 @@ use super::elimination::coeff;
 use super::reactions::Reaction;
 use super::workspace::Buffers;
 use super::{ConstraintError, ConstraintSet};
-use crate::error::{Error, EvalError};
+use crate::error::Error;
 use crate::kinematics::Kinematics;
+use crate::model::EvalError;
 use crate::model::check_len;
 use crate::workspace::DynamicsBuffers;
 

@@ -46,13 +46,13 @@
 
 use thiserror::Error as ThisError;
 
+pub(crate) mod constraint;
+#[cfg(feature = "urdf")]
+pub(crate) mod urdf;
+
+pub use crate::model::build_error::{BuildError, InertiaDefect};
+pub use crate::model::eval_error::EvalError;
 use crate::ode::OdeError;
-
-mod build;
-mod evaluation;
-
-pub use build::{BuildError, InertiaDefect};
-pub use evaluation::EvalError;
 
 /// The join of the crate's errors: what functions spanning several layers
 /// return (see the [module docs](self)). Its `Display` is the layer error's.
@@ -67,12 +67,12 @@ pub enum Error {
     Eval(#[from] EvalError),
     /// A motion constraint failed (see [`ConstraintError`](crate::constraints::ConstraintError)).
     #[error(transparent)]
-    Constraint(#[from] crate::constraints::ConstraintError),
+    Constraint(#[from] constraint::ConstraintError),
     /// A URDF robot description cannot be loaded (the element at fault is
     /// named in the [`UrdfError`](crate::urdf::UrdfError)).
     #[cfg(feature = "urdf")]
     #[error(transparent)]
-    Urdf(#[from] crate::urdf::UrdfError),
+    Urdf(#[from] urdf::UrdfError),
     /// An error of the ODE layer (tolerances, step sizes, output requests,
     /// non-finite derivatives, ...): see [`OdeError`].
     ///

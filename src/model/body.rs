@@ -2,7 +2,7 @@
 
 use nalgebra::{Isometry3, Matrix3, SymmetricEigen, Vector3};
 
-use crate::error::{BuildError, InertiaDefect};
+use crate::model::{BuildError, InertiaDefect};
 
 /// A rigid body's mass properties, in its own body frame.
 ///

@@ -10,8 +10,8 @@ use std::fmt;
 
 use nalgebra::Vector3;
 
-use crate::error::EvalError;
-use crate::kinematics::Kinematics;
+use super::view::Kinematics;
+use crate::model::EvalError;
 use crate::model::{BodyId, JointKind};
 use crate::spatial::Force;
 

@@ -31,7 +31,7 @@
 
 use nalgebra::{Matrix3, Point3, SymmetricEigen, Vector3};
 
-use crate::error::BuildError;
+use crate::model::BuildError;
 use crate::model::{Body, JointData, JointKind};
 
 /// Relative size below which a principal moment counts as zero.

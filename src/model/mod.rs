@@ -5,18 +5,24 @@
 //! than its children's).
 
 pub mod body;
+// The model layer's errors (re-exported at the crate root and in
+// `kane::error`, whose `Error` joins them with the other layers' from above).
+pub(crate) mod build_error;
+pub(crate) mod eval_error;
 pub mod force;
 pub mod joint;
 mod joint_inertia;
 pub(crate) mod topology;
+pub(crate) mod view;
 
 use std::collections::HashMap;
 use std::sync::Arc;
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
-use crate::error::{BuildError, EvalError};
 pub use body::{Body, parallel_axis};
+pub(crate) use build_error::{BuildError, InertiaDefect};
+pub(crate) use eval_error::EvalError;
 pub use force::ForceElement;
 pub use joint::{BodyId, Drive, Joint, JointKind, Parent};
 use topology::Topology;

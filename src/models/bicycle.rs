@@ -47,8 +47,9 @@ use nalgebra::{Isometry3, Matrix2, Matrix3, Vector3};
 
 use crate::UniformGravity;
 use crate::constraints::{ConstraintSet, ConstraintWorkspace, RollingDisk};
-use crate::error::{Error, EvalError};
+use crate::error::Error;
 use crate::linearize::{LinearModel, Linearizer};
+use crate::model::EvalError;
 use crate::model::{Body, Joint, Model, ModelBuilder, Parent};
 
 /// The benchmark parameters (the paper's Table 1), SI units, paper axes.

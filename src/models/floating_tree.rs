@@ -20,7 +20,8 @@
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
-use crate::error::{BuildError, Error};
+use crate::error::Error;
+use crate::model::BuildError;
 use crate::{Body, Joint, Model, ModelBuilder, Parent};
 
 /// Side of the cubic base, m.

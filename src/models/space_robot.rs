@@ -81,7 +81,8 @@
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
 use crate::attitude::quaternion_from_euler_123;
-use crate::error::{BuildError, Error};
+use crate::error::Error;
+use crate::model::BuildError;
 use crate::model::{Body, BodyId, Joint, Model, ModelBuilder, Parent};
 use crate::motion::{OneMinusCos, Sinusoid};
 

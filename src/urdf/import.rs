@@ -5,7 +5,8 @@ use std::collections::HashMap;
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
 use super::{parse::*, visuals::*, *};
-use crate::error::{BuildError, Error};
+use crate::error::Error;
+use crate::model::BuildError;
 use crate::model::{Body, BodyId, Joint, Parent, parallel_axis};
 
 /// A link's mass properties: mass (kg), centre of mass (m) and inertia

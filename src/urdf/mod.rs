@@ -95,7 +95,6 @@
 //! velocity or effort limits), `<calibration>`, `<safety_controller>`,
 //! `<transmission>` (actuator to joint mapping) and `<gazebo>` extensions.
 
-mod error;
 mod import;
 mod parse;
 mod robot;
@@ -109,7 +108,7 @@ use nalgebra::Isometry3;
 use crate::error::Error;
 use crate::model::{Body, BodyId, Joint, Parent};
 
-pub use error::UrdfError;
+pub use crate::error::urdf::UrdfError;
 
 /// Name of the free joint that carries a floating base.
 pub const ROOT_JOINT: &str = "root_joint";

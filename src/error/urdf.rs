@@ -31,7 +31,7 @@ pub enum UrdfError {
         /// The repeated name.
         link: String,
     },
-    /// Two joints have the same name (or a joint is named [`ROOT_JOINT`](super::ROOT_JOINT)
+    /// Two joints have the same name (or a joint is named [`ROOT_JOINT`](crate::urdf::ROOT_JOINT)
     /// on a floating base).
     #[error("joint name `{joint}` is used twice")]
     DuplicateJoint {
@@ -115,8 +115,8 @@ pub enum UrdfError {
         link: String,
     },
     /// A joint has non-zero damping or friction, which
-    /// [`JointDynamics::Reject`](super::JointDynamics::Reject) refuses (and
-    /// [`JointDynamics::ViscousDamping`](super::JointDynamics::ViscousDamping) for friction).
+    /// [`JointDynamics::Reject`](crate::urdf::JointDynamics::Reject) refuses (and
+    /// [`JointDynamics::ViscousDamping`](crate::urdf::JointDynamics::ViscousDamping) for friction).
     #[error(
         "joint `{joint}`: <dynamics damping=\"{damping}\" friction=\"{friction}\"> is not modelled (choose JointDynamics::Ignore or JointDynamics::ViscousDamping)"
     )]
@@ -140,13 +140,13 @@ pub enum UrdfError {
         /// The value.
         value: f64,
     },
-    /// [`UrdfRobot::prescribe`](super::UrdfRobot::prescribe) was given a joint the robot does not have.
+    /// [`UrdfRobot::prescribe`](crate::urdf::UrdfRobot::prescribe) was given a joint the robot does not have.
     #[error("the robot has no joint named `{joint}`")]
     UnknownJoint {
         /// The name given.
         joint: String,
     },
-    /// [`UrdfRobot::prescribe`](super::UrdfRobot::prescribe) was given a fixed joint (welded links have
+    /// [`UrdfRobot::prescribe`](crate::urdf::UrdfRobot::prescribe) was given a fixed joint (welded links have
     /// no coordinate) or the floating base's free joint.
     #[error(
         "joint `{joint}` has no single coordinate to prescribe (only revolute, continuous and prismatic joints can be)"
