@@ -16,9 +16,9 @@
 
 use kane::constraints::ConstraintWorkspace;
 use kane::models::bicycle::{WhippleBicycle, WhippleParams};
+use kane::models::chain::chain;
 use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
-use kane::{Body, ForwardDynamics, Joint, Model, ModelBuilder, Parent, Workspace};
-use nalgebra::{Isometry3, Vector3};
+use kane::{ForwardDynamics, Model, Workspace};
 
 /// A fixed linear congruential sequence in [-1, 1): the same states on every
 /// machine and every run.
@@ -65,38 +65,6 @@ fn dump_model(name: &str, model: &Model, rng: &mut Lcg, states: usize) {
             Err(e) => println!("{name} M {k}: error {e}"),
         }
     }
-}
-
-/// The chain of `benches/dynamics.rs`: `n` rods on a free box.
-fn chain(n: usize) -> Model {
-    let mut b = ModelBuilder::new();
-    let mut parent = b
-        .add_body(
-            Body::cuboid("base", 10.0, Vector3::new(1.0, 0.8, 0.6)).unwrap(),
-            Parent::Ground,
-            Joint::free("base"),
-        )
-        .unwrap();
-    for i in 0..n {
-        let rod = Body::slender_rod(format!("link{i}"), 1.0, 0.5, Vector3::x())
-            .unwrap()
-            .with_center_of_mass(Vector3::new(0.25, 0.0, 0.0))
-            .unwrap();
-        let axis = if i % 2 == 0 {
-            Vector3::z()
-        } else {
-            Vector3::y()
-        };
-        parent = b
-            .add_body(
-                rod,
-                parent,
-                Joint::revolute(format!("joint{i}"), axis)
-                    .with_parent_placement(Isometry3::translation(0.5, 0.0, 0.0)),
-            )
-            .unwrap();
-    }
-    b.build().unwrap()
 }
 
 fn main() {
@@ -168,7 +136,7 @@ fn main() {
         ForwardDynamics::MassMatrix,
         ForwardDynamics::ArticulatedBody,
     ] {
-        let model = chain(64).with_forward_dynamics(method);
+        let model = chain(64).unwrap().with_forward_dynamics(method);
         dump_model(&format!("chain64 {method:?}"), &model, &mut rng, 3);
     }
 }

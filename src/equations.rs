@@ -178,13 +178,33 @@ impl<'a> Dynamics<'a> {
 
     /// The drive forces of [`drive_forces`](Self::drive_forces) written into
     /// `out` (length [`Model::num_prescribed`](crate::Model::num_prescribed)),
-    /// one `(body, force)` entry per prescribed joint in body order, without
-    /// allocating (the entries' previous contents are ignored).
-    pub fn drive_forces_into(&self, out: &mut [(BodyId, f64)]) -> Result<(), EvalError> {
-        let prescribed = &self.kin.model.topology.prescribed;
+    /// one entry per prescribed joint in body order, with the same element
+    /// type. Allocation-free once `out` holds the joint names (a buffer
+    /// returned by an earlier [`drive_forces`](Self::drive_forces) or filled
+    /// by an earlier call): each name is copied into its entry's string,
+    /// reusing its capacity.
+    ///
+    /// ```
+    /// use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
+    /// use kane::Workspace;
+    /// let robot = SpaceRobot::new(&SpaceRobotParams::default())?;
+    /// let model = robot.model();
+    /// let s = Scenario::seed();
+    /// let mut ws = Workspace::new(model);
+    /// let mut out = model.dynamics(&mut ws, 0.0, &s.initial_q(), &s.initial_u())?.drive_forces();
+    /// // Every later step: no allocation.
+    /// model.dynamics(&mut ws, 1.0, &s.initial_q(), &s.initial_u())?.drive_forces_into(&mut out)?;
+    /// assert_eq!(out.len(), model.num_prescribed());
+    /// # Ok::<(), kane::Error>(())
+    /// ```
+    pub fn drive_forces_into(&self, out: &mut [DriveForce]) -> Result<(), EvalError> {
+        let model = self.kin.model;
+        let prescribed = &model.topology.prescribed;
         check_len("out", prescribed.len(), out.len())?;
         for (slot, &k) in out.iter_mut().zip(prescribed) {
-            *slot = (self.kin.model.body_id_of(k), self.drive_force(k));
+            slot.body = model.body_id_of(k);
+            slot.joint.clone_from(&model.joints[k].joint.name);
+            slot.force = self.drive_force(k);
         }
         Ok(())
     }

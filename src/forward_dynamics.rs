@@ -19,8 +19,8 @@
 //! of the time, at 22 about half (see `benches/README.md`).
 
 /// How [`Model::udot`](crate::Model::udot) solves for du/dt. Set it with
-/// [`ModelBuilder::forward_dynamics`](crate::ModelBuilder::forward_dynamics)
-/// or [`Model::with_forward_dynamics`](crate::Model::with_forward_dynamics).
+/// [`Model::with_forward_dynamics`](crate::Model::with_forward_dynamics)
+/// (on any model: built, imported, built-in).
 ///
 /// The mass matrix, the generalized forces and the partial velocity tables
 /// stay available whatever the choice, through

@@ -121,13 +121,13 @@ fn drive_forces_applied_as_joint_forces_reproduce_the_prescribed_motion() {
     let u_a: Vec<f64> = (0..a.nu()).map(|i| 0.3 * (1.0 + i as f64).sin()).collect();
     let mut ws = Workspace::new(&a);
     let d = a.dynamics(&mut ws, t, &q_a, &u_a).unwrap();
-    let mut out = vec![(a.body_ids().next().unwrap(), 0.0); a.num_prescribed()];
+    let mut out = d.drive_forces();
     d.drive_forces_into(&mut out).unwrap();
     assert_eq!(
-        out.iter().map(|(b, _)| b.index()).collect::<Vec<_>>(),
+        out.iter().map(|f| f.body.index()).collect::<Vec<_>>(),
         PRESCRIBED
     );
-    let drive = [out[0].1, out[1].1, out[2].1];
+    let drive = [out[0].force, out[1].force, out[2].force];
     assert!(
         drive.iter().all(|f| f.abs() > 1e-2),
         "nontrivial drives: {drive:?}"

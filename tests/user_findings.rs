@@ -280,15 +280,16 @@ fn a_joint_force_on_a_prescribed_hinge_is_netted_from_the_drive_force() {
     let d = model
         .dynamics(&mut ws, t, &model.neutral_q(), &[0.0; 6])
         .unwrap();
-    let mut out = vec![(rod, 0.0); 1];
+    let mut out = d.drive_forces();
+    out[0].force = f64::NAN;
     d.drive_forces_into(&mut out).unwrap();
     let theta_dd = -amp * w * w * (w * t).sin();
     let expected = m * l * l / 3.0 * theta_dd - tau0;
-    assert_eq!(out[0].0, rod);
+    assert_eq!(out[0].body, rod);
     assert!(
-        (out[0].1 - expected).abs() < 1e-12,
+        (out[0].force - expected).abs() < 1e-12,
         "{} vs {expected}",
-        out[0].1
+        out[0].force
     );
 }
 
@@ -320,15 +321,21 @@ fn drive_forces_momenta_energy_and_world_inertia_by_body() {
     let (drives, into) = {
         let mut ws = kane::Workspace::new(model);
         let d = model.dynamics(&mut ws, 2.0, &q, &u).unwrap();
-        let mut into = vec![(model.body_ids().next().unwrap(), f64::NAN); model.num_prescribed()];
+        let mut into = vec![
+            kane::DriveForce {
+                body: model.body_ids().next().unwrap(),
+                joint: String::new(),
+                force: f64::NAN,
+            };
+            model.num_prescribed()
+        ];
         d.drive_forces_into(&mut into).unwrap();
         (d.drive_forces(), into)
     };
     assert_eq!(model.num_prescribed(), 2);
     assert_eq!(drives.len(), 2);
-    for (d, (body, force)) in drives.iter().zip(&into) {
-        assert_eq!(d.body, *body);
-        assert_eq!(d.force, *force);
+    assert_eq!(drives, into, "the same element type, the same entries");
+    for d in &drives {
         assert_eq!(model.joint(d.body).unwrap().name(), d.joint);
         assert!(model.joint(d.body).unwrap().is_prescribed());
     }

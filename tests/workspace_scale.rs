@@ -3,40 +3,14 @@
 //! the process on an 80 GB allocation). On the default (articulated-body)
 //! path such a model needs no dense storage at all (issue 11).
 
+use kane::models::chain::chain;
 use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
-use kane::{Body, EvalError, Joint, Model, ModelBuilder, Parent, Workspace};
-use nalgebra::{Isometry3, Vector3};
-
-fn chain(n: usize) -> Model {
-    let mut b = ModelBuilder::new();
-    let mut parent = b
-        .add_body(
-            Body::cuboid("base", 10.0, Vector3::new(1.0, 0.8, 0.6)).unwrap(),
-            Parent::Ground,
-            Joint::free("base"),
-        )
-        .unwrap();
-    for i in 0..n {
-        let rod = Body::slender_rod(format!("link{i}"), 1.0, 0.5, Vector3::x())
-            .unwrap()
-            .with_center_of_mass(Vector3::new(0.25, 0.0, 0.0))
-            .unwrap();
-        let axis = if i % 2 == 0 {
-            Vector3::z()
-        } else {
-            Vector3::y()
-        };
-        let joint = Joint::revolute(format!("joint{i}"), axis)
-            .with_parent_placement(Isometry3::translation(0.5, 0.0, 0.0));
-        parent = b.add_body(rod, parent, joint).unwrap();
-    }
-    b.build().unwrap()
-}
+use kane::{EvalError, Workspace};
 
 #[test]
 fn a_100_000_link_chain_builds_and_its_workspace_never_aborts() {
     use kane::ForwardDynamics;
-    let model = chain(100_000);
+    let model = chain(100_000).unwrap();
     assert_eq!(model.nu(), 100_006);
     let dense_bytes = 100_006u128 * 100_006 * 8;
     let check_typed = |e: &EvalError| {

@@ -8,7 +8,7 @@ use kane::ode::{
     Direction, Event, Integrator, OdeError, OdeSystem, Output, PostStep, Rk45, Rk45Options, Stats,
     StepOptions, Tolerances,
 };
-use kane::{BodyId, Error, Model, Workspace};
+use kane::{BodyId, DriveForce, Error, Model, Workspace};
 use nalgebra::{UnitQuaternion, Vector3};
 
 /// The robot's equations of motion with one more state, the work the
@@ -150,18 +150,22 @@ pub fn simulate(
             options.t_end,
         )?;
     let mut ws = Workspace::new(model);
-    let mut drives = [(robot.satellite(), 0.0); 2];
+    let mut drives: Vec<DriveForce> = Vec::new();
     let mut rows = Vec::with_capacity(solution.len());
     for (t, y) in solution.iter() {
         let (q, u) = (&y[..nq], &y[nq..nq + nu]);
         let d = model.dynamics(&mut ws, t, q, u)?;
-        d.drive_forces_into(&mut drives)?;
+        if drives.is_empty() {
+            drives = d.drive_forces();
+        } else {
+            d.drive_forces_into(&mut drives)?;
+        }
         let kin = d.kinematics();
         let torque_of = |body: BodyId| {
             drives
                 .iter()
-                .find(|(b, _)| *b == body)
-                .map_or(f64::NAN, |(_, f)| *f)
+                .find(|f| f.body == body)
+                .map_or(f64::NAN, |f| f.force)
         };
         let angle = |body: BodyId| -> Result<f64, Error> {
             Ok(kin.joint_coordinate(body)?.map_or(f64::NAN, |s| s.position))

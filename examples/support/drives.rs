@@ -2,7 +2,7 @@
 //! trajectory: `Dynamics::drive_forces`, the inverse dynamics of the
 //! prescribed coordinates, evaluated at each output state.
 
-use kane::{BodyId, Error, Model, MultibodySystem};
+use kane::{DriveForce, Error, Model, MultibodySystem};
 
 use super::csv::column_name;
 
@@ -10,8 +10,8 @@ use super::csv::column_name;
 /// states, reusing one system and one buffer.
 pub struct Drives<'m> {
     system: MultibodySystem<'m>,
-    /// `(joint, value)` buffer, one entry per prescribed joint.
-    out: Vec<(BodyId, f64)>,
+    /// One entry per prescribed joint.
+    out: Vec<DriveForce>,
     /// Joint names, in the order of the values.
     names: Vec<String>,
 }
@@ -26,7 +26,11 @@ impl<'m> Drives<'m> {
             let joint = model.joint(id)?;
             if joint.is_prescribed() {
                 names.push(joint.name().to_string());
-                out.push((id, 0.0));
+                out.push(DriveForce {
+                    body: id,
+                    joint: joint.name().to_string(),
+                    force: 0.0,
+                });
             }
         }
         Ok(Self {
@@ -52,7 +56,7 @@ impl<'m> Drives<'m> {
         self.system
             .dynamics(t, y)?
             .drive_forces_into(&mut self.out)?;
-        Ok(self.out.iter().map(|&(_, tau)| tau).collect())
+        Ok(self.out.iter().map(|d| d.force).collect())
     }
 }
 

@@ -455,9 +455,18 @@ impl ConstraintSet {
         self.holonomic.len()
     }
 
-    /// Number of independent speeds `p = nu − m`.
-    pub fn independent_speeds(&self) -> usize {
+    /// Number of independent speeds `p = nu − m` (which ones they are at a
+    /// state: [`ConstrainedDynamics::independent_speeds`]).
+    pub fn num_independent_speeds(&self) -> usize {
         self.nu - self.rows()
+    }
+
+    /// Number of independent speeds `p = nu − m`.
+    #[deprecated(
+        note = "use `num_independent_speeds`: `independent_speeds` names the list of speeds (`ConstrainedDynamics::independent_speeds`, `Linearizer::independent_speeds`)"
+    )]
+    pub fn independent_speeds(&self) -> usize {
+        self.num_independent_speeds()
     }
 
     /// The constraints, in order.

@@ -572,6 +572,9 @@ impl ModelBuilder {
 
     /// Sets how [`Model::udot`] solves for du/dt (default
     /// [`ForwardDynamics::Auto`](crate::ForwardDynamics::Auto)).
+    #[deprecated(
+        note = "use `Model::with_forward_dynamics`, the one way to choose the method: it applies to every model (built, imported from URDF, built-in)"
+    )]
     pub fn forward_dynamics(&mut self, method: crate::ForwardDynamics) -> &mut ModelBuilder {
         self.forward_dynamics = method;
         self
