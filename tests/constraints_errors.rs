@@ -369,3 +369,43 @@ fn a_wheel_lying_flat_is_degenerate() {
         e => panic!("{e:?}"),
     }
 }
+
+#[test]
+fn both_assemblies_refuse_a_tolerance_that_is_not_positive() {
+    // One Newton loop behind both: complete_positions used to accept a NaN
+    // tolerance (and return at once with the errors unchecked).
+    let (model, _, b) = chain();
+    let pin = BallClosure::to_ground(
+        "pin",
+        b,
+        Vector3::new(1.0, 0.0, 0.0),
+        Vector3::new(1.2, -0.8, 0.0),
+    )
+    .in_plane(Vector3::z());
+    let set = ConstraintSet::new(&model, vec![Box::new(pin)]).unwrap();
+    let mut ws = ConstraintWorkspace::new(&model, &set).unwrap();
+    for tol in [f64::NAN, 0.0, -1e-12] {
+        let mut q = vec![-0.3, 1.2];
+        let refused = |r: Result<usize, Error>| {
+            matches!(
+                r,
+                Err(Error::Eval(kane::EvalError::InvalidParameter {
+                    name: "tol",
+                    ..
+                }))
+            )
+        };
+        assert!(refused(
+            set.project_positions(&model, &mut ws, 0.0, &mut q, tol)
+        ));
+        assert!(refused(set.complete_positions(
+            &model,
+            &mut ws,
+            0.0,
+            &mut q,
+            &[0, 1],
+            tol
+        )));
+        assert_eq!(q, [-0.3, 1.2], "refused before any step");
+    }
+}

@@ -100,6 +100,28 @@ fn below_resolution(du: &[f64], q: &[f64]) -> bool {
     du.iter().all(|d| d.abs() <= 4.0 * f64::EPSILON * q_max)
 }
 
+/// How a Newton step of [`ConstraintSet::newton_positions`] is chosen.
+#[derive(Clone, Copy)]
+enum NewtonStep<'a> {
+    /// The minimum-norm correction `δu = −A_hᵀ (A_h A_hᵀ)⁻¹ f`.
+    MinimumNorm,
+    /// Only the named directions move: `A_h[:, d] δu_d = −f`.
+    Along(&'a [usize]),
+}
+
+/// A Newton tolerance must be finite and positive.
+fn check_tol(context: &str, tol: f64) -> Result<(), Error> {
+    if !(tol.is_finite() && tol > 0.0) {
+        return Err(Error::Eval(EvalError::InvalidParameter {
+            context: context.into(),
+            name: "tol",
+            value: tol,
+            reason: "the tolerance must be finite and positive",
+        }));
+    }
+    Ok(())
+}
+
 /// Newton's stopping rule of the assemblies: converged once the largest
 /// position error is at most `tol`; failed after three iterations in a row
 /// that do not halve the best error so far (round-off or a singular
@@ -314,42 +336,11 @@ impl ConstraintSet {
         self.check_model(model)?;
         ws.check(self)?;
         check_len("q", model.nq(), q.len())?;
-        if !(tol.is_finite() && tol > 0.0) {
-            return Err(Error::Eval(EvalError::InvalidParameter {
-                context: "project_positions".into(),
-                name: "tol",
-                value: tol,
-                reason: "the tolerance must be finite and positive",
-            }));
-        }
-        let h = self.holonomic_rows();
-        if h == 0 {
+        check_tol("project_positions", tol)?;
+        if self.holonomic_rows() == 0 {
             return Ok(0);
         }
-        let ConstraintWorkspace { ws: tree, buf, .. } = ws;
-        let mut progress = NewtonProgress::new();
-        for it in 0..=MAX_NEWTON_ITERATIONS {
-            let kin = model.kinematics(tree, t, q, &buf.zeros)?;
-            position_errors_into(self, &kin, buf)?;
-            let (worst, residual) = max_abs(&buf.f);
-            if progress.check(self, it, worst, residual, tol)? {
-                return Ok(it);
-            }
-            fill_rows(self, &kin, buf)?;
-            buf.tmp[..h].copy_from_slice(&buf.f);
-            min_norm_correction(self, buf, Some(&self.holonomic), t)?;
-            if below_resolution(&buf.du, q) {
-                return Ok(it);
-            }
-            retract(model, q, &buf.du);
-        }
-        // NewtonProgress::check fails at the last iteration at the latest.
-        Err(ConstraintError::AssemblyFailed {
-            constraint: self.owner(self.holonomic[0]).0,
-            residual: f64::NAN,
-            iterations: MAX_NEWTON_ITERATIONS,
-        }
-        .into())
+        self.newton_positions(model, ws, t, q, tol, NewtonStep::MinimumNorm)
     }
 
     /// Projects `u` (in place) onto `A(q, t) u + b(q, t) = 0`:
@@ -467,6 +458,25 @@ impl ConstraintSet {
             }
             .into());
         }
+        check_tol("complete_positions", tol)?;
+        self.newton_positions(model, ws, t, q, tol, NewtonStep::Along(dependent))
+    }
+
+    /// Newton's method on the position errors `f(q, t) = 0`, the one loop of
+    /// both assemblies: at each iterate the holonomic rows `A_h` give the
+    /// step `δu` (chosen by `step`), retracted onto q through the kinematic
+    /// equations, until [`NewtonProgress`] says converged or failed, or the
+    /// step is below the resolution of q. Returns the iterations.
+    fn newton_positions(
+        &self,
+        model: &Model,
+        ws: &mut ConstraintWorkspace,
+        t: f64,
+        q: &mut [f64],
+        tol: f64,
+        step: NewtonStep<'_>,
+    ) -> Result<usize, Error> {
+        let h = self.holonomic_rows();
         let ConstraintWorkspace { ws: tree, buf, .. } = ws;
         let mut progress = NewtonProgress::new();
         for it in 0..=MAX_NEWTON_ITERATIONS {
@@ -477,25 +487,32 @@ impl ConstraintSet {
                 return Ok(it);
             }
             fill_rows(self, &kin, buf)?;
-            let n = buf.n;
-            for (i, &ri) in self.holonomic.iter().enumerate() {
-                for (j, &d) in dependent.iter().enumerate() {
-                    buf.gram[i * h + j] = buf.a[ri * n + d];
+            match step {
+                NewtonStep::MinimumNorm => {
+                    buf.tmp[..h].copy_from_slice(&buf.f);
+                    min_norm_correction(self, buf, Some(&self.holonomic), t)?;
                 }
-                buf.tmp[i] = -buf.f[i];
-            }
-            lu_solve(&mut buf.gram[..h * h], &mut buf.tmp[..h], h, RANK_TOLERANCE).map_err(
-                |(i, pivot)| {
-                    Error::from(ConstraintError::SingularJacobian {
-                        constraint: self.owner(self.holonomic[i]).0,
-                        pivot,
-                        t,
-                    })
-                },
-            )?;
-            buf.du.iter_mut().for_each(|x| *x = 0.0);
-            for (j, &d) in dependent.iter().enumerate() {
-                buf.du[d] = buf.tmp[j];
+                NewtonStep::Along(dependent) => {
+                    let n = buf.n;
+                    for (i, &ri) in self.holonomic.iter().enumerate() {
+                        for (j, &d) in dependent.iter().enumerate() {
+                            buf.gram[i * h + j] = buf.a[ri * n + d];
+                        }
+                        buf.tmp[i] = -buf.f[i];
+                    }
+                    lu_solve(&mut buf.gram[..h * h], &mut buf.tmp[..h], h, RANK_TOLERANCE)
+                        .map_err(|(i, pivot)| {
+                            Error::from(ConstraintError::SingularJacobian {
+                                constraint: self.owner(self.holonomic[i]).0,
+                                pivot,
+                                t,
+                            })
+                        })?;
+                    buf.du.iter_mut().for_each(|x| *x = 0.0);
+                    for (j, &d) in dependent.iter().enumerate() {
+                        buf.du[d] = buf.tmp[j];
+                    }
+                }
             }
             if below_resolution(&buf.du, q) {
                 return Ok(it);
