@@ -1,8 +1,19 @@
-//! Crate-private numerics: spatial (6D) algebra and the dense Cholesky
-//! kernels. Nothing here knows about bodies or joints; the passes in
-//! [`crate::algorithms`] call it. A tree-sparse LTDL factorization (the
-//! mass matrix's branch-induced sparsity) belongs here too, one file of its
-//! own.
+//! Crate-private numerics: spatial (6D) algebra and the dense kernels.
+//! Nothing here knows about bodies or joints; the passes in
+//! [`crate::algorithms`] and the constraint equations call it.
+//!
+//! One pivot rule per kind of kernel:
+//!
+//! - Cholesky (`M = Uᵀ U` column-major in [`cholesky`], fixed-size in
+//!   [`cholesky_fixed`], tree-sparse `LᵀDL` in [`ltdl`], row-major
+//!   `L Lᵀ` in [`dense`]): a pivot that is NaN or not above `rtol` times the
+//!   diagonal entry it came from; [`PIVOT_RTOL`] for mass matrices.
+//! - LU with partial pivoting ([`dense::lu_solve`]): a pivot not above
+//!   `rtol` times the matrix's largest entry.
+//!
+//! (The articulated-body recursion's pivots, `D = Sᵀ I^A S`, follow the
+//! Cholesky rule with the size of the terms that cancel in them as the
+//! scale: `algorithms/aba.rs`.)
 
 pub(crate) mod articulated_inertia;
 pub(crate) mod cholesky;
