@@ -85,12 +85,29 @@ use crate::model::{JointKind, Model, check_len};
 #[derive(Debug)]
 pub struct Linearizer<'m> {
     model: &'m Model,
-    set: &'m ConstraintSet,
+    set: SetRef<'m>,
     ws: ConstraintWorkspace,
     coordinates: Option<Vec<usize>>,
     speeds: Option<Vec<usize>>,
     inputs: Vec<usize>,
     step: f64,
+}
+
+/// The constraint set of a [`Linearizer`]: the user's, or its own empty one.
+#[derive(Debug)]
+enum SetRef<'m> {
+    Borrowed(&'m ConstraintSet),
+    Empty(Box<ConstraintSet>),
+}
+
+impl std::ops::Deref for SetRef<'_> {
+    type Target = ConstraintSet;
+    fn deref(&self) -> &ConstraintSet {
+        match self {
+            SetRef::Borrowed(set) => set,
+            SetRef::Empty(set) => set,
+        }
+    }
 }
 
 /// The linearized equations `d(δx)/dt = A δx + B δτ` about an operating
@@ -144,8 +161,25 @@ impl<'m> Linearizer<'m> {
     pub fn new(model: &'m Model, set: &'m ConstraintSet) -> Result<Linearizer<'m>, Error> {
         Ok(Linearizer {
             model,
-            set,
+            set: SetRef::Borrowed(set),
             ws: ConstraintWorkspace::new(model, set)?,
+            coordinates: None,
+            speeds: None,
+            inputs: Vec::new(),
+            step: 1e-2,
+        })
+    }
+
+    /// A linearizer for `model` without constraints (its state is the
+    /// model's own: all coordinates and speeds are independent), with the
+    /// defaults of [`new`](Self::new): the same as `new` with an empty
+    /// [`ConstraintSet`], which it holds itself.
+    pub fn unconstrained(model: &'m Model) -> Result<Linearizer<'m>, Error> {
+        let set = Box::new(ConstraintSet::new(model, Vec::new())?);
+        Ok(Linearizer {
+            model,
+            ws: ConstraintWorkspace::new(model, &set)?,
+            set: SetRef::Empty(set),
             coordinates: None,
             speeds: None,
             inputs: Vec::new(),
@@ -189,7 +223,7 @@ impl<'m> Linearizer<'m> {
     /// [`ConstraintError::SingularJacobian`] if the dependent coordinates
     /// or speeds cannot be solved for, and the errors of the evaluation.
     pub fn linearize(&mut self, t: f64, q0: &[f64], u0: &[f64]) -> Result<LinearModel, Error> {
-        let (model, set) = (self.model, self.set);
+        let model = self.model;
         check_len("q", model.nq(), q0.len())?;
         check_len("u", model.nu(), u0.len())?;
         let step = self.step;
@@ -205,12 +239,19 @@ impl<'m> Linearizer<'m> {
         model.normalize_quaternions(&mut q0)?;
         // An earlier call that failed may have left its split named.
         self.ws.set_dependent_speeds(None)?;
-        set.check_state(model, &mut self.ws, t, &q0, u0, 1e-9, 1e-9)?;
+        self.set
+            .check_state(model, &mut self.ws, t, &q0, u0, 1e-9, 1e-9)?;
         let n = model.nu();
         let coordinates = match &self.coordinates {
-            Some(c) => validate("independent coordinates", c, n, n - set.holonomic_rows())?,
+            Some(c) => validate(
+                "independent coordinates",
+                c,
+                n,
+                n - self.set.holonomic_rows(),
+            )?,
             None => self.automatic_coordinates(t, &q0)?,
         };
+        let set = &*self.set;
         let speeds = match &self.speeds {
             Some(s) => validate("independent speeds", s, n, n - set.rows())?,
             None => {

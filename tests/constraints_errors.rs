@@ -409,3 +409,34 @@ fn both_assemblies_refuse_a_tolerance_that_is_not_positive() {
         assert_eq!(q, [-0.3, 1.2], "refused before any step");
     }
 }
+
+#[test]
+fn a_foreign_body_in_a_constraint_is_named_as_the_model_layer_names_it() {
+    // It used to say "body index 2 is not in the model" (issue 20, point 14).
+    let (model, _, _) = chain();
+    let ghost = ghost_body();
+    let cases: Vec<Box<dyn Constraint>> = vec![
+        Box::new(BallClosure::to_ground(
+            "ball",
+            ghost,
+            Vector3::zeros(),
+            Vector3::x(),
+        )),
+        Box::new(RollingDisk::new(
+            "disk",
+            ghost,
+            Vector3::zeros(),
+            Vector3::y(),
+            0.1,
+        )),
+    ];
+    for c in cases {
+        match ConstraintSet::new(&model, vec![c]) {
+            Err(Error::Constraint(ConstraintError::InvalidDefinition { reason, .. })) => {
+                assert!(reason.contains("belongs to model #"), "{reason}");
+                assert!(reason.contains("look bodies up by name"), "{reason}");
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+}

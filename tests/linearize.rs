@@ -139,3 +139,48 @@ fn an_operating_point_off_the_constraints_is_refused() {
         other => panic!("expected a violated-constraint error, got {other:?}"),
     }
 }
+
+#[test]
+fn an_unconstrained_linearizer_needs_only_the_model() {
+    // A rod of length L on a hinge at its end, hanging under gravity:
+    // θ̈ = −(3 g / 2 L) cos θ, so about θ0 = −π/2 (hanging down)
+    // A = [[0, 1], [−3 g / (2 L), 0]] (issue 20, point 13: it needed an
+    // empty ConstraintSet).
+    let (g, len) = (9.81, 0.7);
+    let mut mb = kane::ModelBuilder::new();
+    mb.add_body(
+        kane::Body::slender_rod("rod", 1.3, len, nalgebra::Vector3::x())
+            .unwrap()
+            .with_center_of_mass(nalgebra::Vector3::new(len / 2.0, 0.0, 0.0))
+            .unwrap(),
+        kane::Parent::Ground,
+        kane::Joint::revolute("hinge", nalgebra::Vector3::z()),
+    )
+    .unwrap();
+    mb.add_force(kane::UniformGravity {
+        acceleration: nalgebra::Vector3::new(0.0, -g, 0.0),
+    });
+    let model = mb.build().unwrap();
+    let q0 = [-std::f64::consts::FRAC_PI_2];
+    let lin = kane::linearize::Linearizer::unconstrained(&model)
+        .unwrap()
+        .step(1e-4)
+        .linearize(0.0, &q0, &[0.0])
+        .unwrap();
+    let expected = -3.0 * g / (2.0 * len);
+    // Central differences of cos θ with step 1e-4: relative error h²/6.
+    assert!(
+        (lin.a[(1, 0)] - expected).abs() < 1e-7 * expected.abs(),
+        "{}",
+        lin.a
+    );
+    assert!((lin.a[(0, 1)] - 1.0).abs() < 1e-12 && lin.a[(0, 0)].abs() < 1e-12);
+    // The same as with an empty set of one's own.
+    let empty = kane::constraints::ConstraintSet::new(&model, Vec::new()).unwrap();
+    let with_set = kane::linearize::Linearizer::new(&model, &empty)
+        .unwrap()
+        .step(1e-4)
+        .linearize(0.0, &q0, &[0.0])
+        .unwrap();
+    assert_eq!(lin, with_set);
+}

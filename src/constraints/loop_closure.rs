@@ -88,9 +88,10 @@ fn check_body(name: &str, model: &Model, b: BodyId) -> Result<(), ConstraintErro
     model
         .check_body(b)
         .map(|_| ())
-        .map_err(|_| ConstraintError::InvalidDefinition {
+        .map_err(|e| ConstraintError::InvalidDefinition {
             constraint: name.to_owned(),
-            reason: format!("body index {} is not in the model", b.index),
+            // The model layer's message: a foreign id names both models.
+            reason: e.to_string(),
         })
 }
 

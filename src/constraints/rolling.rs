@@ -179,11 +179,9 @@ impl Constraint for RollingDisk {
             constraint: self.name.clone(),
             reason,
         };
-        if model.check_body(self.wheel).is_err() {
-            return Err(invalid(format!(
-                "body index {} is not in the model",
-                self.wheel.index
-            )));
+        if let Err(e) = model.check_body(self.wheel) {
+            // The model layer's message: a foreign id names both models.
+            return Err(invalid(e.to_string()));
         }
         if !(self.radius.is_finite() && self.radius > 0.0) {
             return Err(invalid(format!(
