@@ -268,3 +268,41 @@ fn loop_residual_stays_at_round_off_over_1000_s_with_projection() {
         "energy drift {worst_energy:e}"
     );
 }
+
+#[test]
+fn assemble_keeps_the_independent_speeds_the_user_set() {
+    // Issue 20, point 12: a crank started at 12 rad/s came out almost
+    // still (assemble projected all the speeds by minimum norm).
+    let (model, set) = four_bar(Joint::revolute("O", Vector3::z()), true);
+    let mut system = ConstrainedSystem::new(&model, &set).unwrap();
+    system
+        .workspace_mut()
+        .set_dependent_speeds(Some(&[1, 2]))
+        .unwrap();
+    let th2 = 1.0;
+    let (th3, th4) = closed_form(th2);
+    let mut y = vec![th2, th3 - th2 + 0.03, th4 - 0.02, 0.0, 0.0, 0.0];
+    {
+        let (_, u) = system.split_mut(&mut y).unwrap();
+        u[0] = 12.0;
+    }
+    system.assemble(0.0, &mut y, 1e-14).unwrap();
+    assert_eq!(y[3], 12.0, "the independent speed as set");
+    // The dependent rates from the closed form's derivative at the
+    // assembled crank angle (central differences, step 1e-6: ~1e-10).
+    let h = 1e-6;
+    let (p, m) = (closed_form(y[0] + h), closed_form(y[0] - h));
+    let (w3, w4) = (
+        12.0 * wrap(p.0 - m.0) / (2.0 * h),
+        12.0 * wrap(p.1 - m.1) / (2.0 * h),
+    );
+    assert!(
+        (y[4] - (w3 - 12.0)).abs() < 1e-7 * 12.0,
+        "{} vs {}",
+        y[4],
+        w3 - 12.0
+    );
+    assert!((y[5] - w4).abs() < 1e-7 * 12.0, "{} vs {w4}", y[5]);
+    let (residual, _) = system.velocity_residual(0.0, &y).unwrap();
+    assert!(residual < 1e-12, "{residual}");
+}

@@ -566,9 +566,17 @@ impl ConstraintSet {
         Ok(())
     }
 
-    /// The assembly helper: projects a user's guess `(q, u)` onto the
-    /// constraints (Newton on the positions to `tol`, then the speeds), in
-    /// place, and returns the Newton iterations taken.
+    /// The assembly helper: puts a user's guess `(q, u)` on the constraints
+    /// in place and returns the Newton iterations taken. The quaternions are
+    /// normalized, the positions projected by Newton to `tol`
+    /// ([`project_positions`](Self::project_positions)), and then the
+    /// independent speeds are kept as the user set them while the dependent
+    /// ones are solved for ([`complete_speeds`](Self::complete_speeds)),
+    /// with the workspace's split: the dependent speeds named by
+    /// [`ConstraintWorkspace::set_dependent_speeds`], or else those chosen by
+    /// complete pivoting at the assembled configuration. (To remove drift
+    /// by the smallest change of all the speeds instead, use
+    /// [`project_speeds`](Self::project_speeds), as [`Projector`](super::Projector) does.)
     #[allow(clippy::too_many_arguments)]
     pub fn assemble(
         &self,
@@ -581,7 +589,7 @@ impl ConstraintSet {
     ) -> Result<usize, Error> {
         model.normalize_quaternions(q)?;
         let it = self.project_positions(model, ws, t, q, tol)?;
-        self.project_speeds(model, ws, t, q, u)?;
+        self.complete_speeds(model, ws, t, q, u)?;
         Ok(it)
     }
 }

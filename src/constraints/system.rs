@@ -100,9 +100,17 @@ impl<'m> ConstrainedSystem<'m> {
         Ok(y.split_at(self.model.nq()))
     }
 
-    /// The assembly helper on a state: normalizes quaternions, Newton on the
-    /// position constraints to `tol`, then projects the speeds; in place.
-    /// Returns the Newton iterations.
+    /// Splits a state `y` into `(q, u)`, mutably (to set the independent
+    /// speeds before [`assemble`](Self::assemble), say).
+    pub fn split_mut<'y>(&self, y: &'y mut [f64]) -> Result<(&'y mut [f64], &'y mut [f64]), Error> {
+        check_len("y", self.model.nq() + self.model.nu(), y.len())?;
+        Ok(y.split_at_mut(self.model.nq()))
+    }
+
+    /// Puts a state on the constraints, in place (see
+    /// [`ConstraintSet::assemble`]): normalizes quaternions, Newton on the
+    /// position constraints to `tol`, then keeps the independent speeds as
+    /// set and solves for the dependent ones. Returns the Newton iterations.
     pub fn assemble(&mut self, t: f64, y: &mut [f64], tol: f64) -> Result<usize, Error> {
         check_len("y", self.model.nq() + self.model.nu(), y.len())?;
         let (q, u) = y.split_at_mut(self.model.nq());
@@ -185,9 +193,12 @@ impl Projector<'_> {
     pub fn project(&mut self, t: f64, y: &mut [f64]) -> Result<(), Error> {
         check_len("y", self.model.nq() + self.model.nu(), y.len())?;
         let (q, u) = y.split_at_mut(self.model.nq());
+        // Drift is removed by the smallest change of the speeds (minimum
+        // norm), not by keeping some of them as `assemble` does.
+        self.model.normalize_quaternions(q)?;
         self.set
-            .assemble(self.model, &mut self.ws, t, q, u, self.position_tol)
-            .map(|_| ())
+            .project_positions(self.model, &mut self.ws, t, q, self.position_tol)?;
+        self.set.project_speeds(self.model, &mut self.ws, t, q, u)
     }
 }
 
