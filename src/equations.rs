@@ -23,15 +23,10 @@
 
 use nalgebra::DMatrix;
 
-use crate::algorithms::drive_forces;
-use crate::error::EvalError;
 use crate::kinematics::Kinematics;
+use crate::model::EvalError;
 use crate::model::{BodyId, check_len};
 use crate::workspace::DynamicsBuffers;
-
-// The passes live in `algorithms/`; their old paths are kept for the crate.
-#[allow(unused_imports)]
-pub(crate) use crate::algorithms::kane::{dynamics_pass, symmetrize};
 
 /// The generalized force of one prescribed joint's drive, an owned value
 /// (it outlives the workspace borrow of the [`Dynamics`] it came from).
@@ -118,7 +113,7 @@ impl<'a> Dynamics<'a> {
         point: &nalgebra::Vector3<f64>,
     ) -> Result<nalgebra::Vector3<f64>, EvalError> {
         let k = self.kin.model.check_body(body)?;
-        let p = self.kin.buf.position[k] + self.kin.buf.rotation[k] * point;
+        let p = self.kin.stage().position[k] + self.kin.stage().rotation[k] * point;
         Ok(self.point_acceleration_rel(k, &p))
     }
 
@@ -127,7 +122,7 @@ impl<'a> Dynamics<'a> {
     }
 
     pub(crate) fn com_acceleration(&self, k: usize) -> nalgebra::Vector3<f64> {
-        self.point_acceleration_rel(k, &self.kin.buf.com[k])
+        self.point_acceleration_rel(k, &self.kin.stage().com[k])
     }
 
     /// Classical acceleration of the body-k point at `p` (relative to O'):
@@ -138,7 +133,7 @@ impl<'a> Dynamics<'a> {
         p: &nalgebra::Vector3<f64>,
     ) -> nalgebra::Vector3<f64> {
         let a = &self.dynamics.acceleration[k];
-        let tw = &self.kin.buf.twist[k];
+        let tw = &self.kin.stage().twist[k];
         a.lin + a.ang.cross(p) + tw.ang.cross(&tw.velocity_at(p))
     }
 
@@ -183,13 +178,33 @@ impl<'a> Dynamics<'a> {
 
     /// The drive forces of [`drive_forces`](Self::drive_forces) written into
     /// `out` (length [`Model::num_prescribed`](crate::Model::num_prescribed)),
-    /// one `(body, force)` entry per prescribed joint in body order, without
-    /// allocating (the entries' previous contents are ignored).
-    pub fn drive_forces_into(&self, out: &mut [(BodyId, f64)]) -> Result<(), EvalError> {
-        let prescribed = &self.kin.model.topology.prescribed;
+    /// one entry per prescribed joint in body order, with the same element
+    /// type. Allocation-free once `out` holds the joint names (a buffer
+    /// returned by an earlier [`drive_forces`](Self::drive_forces) or filled
+    /// by an earlier call): each name is copied into its entry's string,
+    /// reusing its capacity.
+    ///
+    /// ```
+    /// use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
+    /// use kane::Workspace;
+    /// let robot = SpaceRobot::new(&SpaceRobotParams::default())?;
+    /// let model = robot.model();
+    /// let s = Scenario::seed();
+    /// let mut ws = Workspace::new(model);
+    /// let mut out = model.dynamics(&mut ws, 0.0, &s.initial_q(), &s.initial_u())?.drive_forces();
+    /// // Every later step: no allocation.
+    /// model.dynamics(&mut ws, 1.0, &s.initial_q(), &s.initial_u())?.drive_forces_into(&mut out)?;
+    /// assert_eq!(out.len(), model.num_prescribed());
+    /// # Ok::<(), kane::Error>(())
+    /// ```
+    pub fn drive_forces_into(&self, out: &mut [DriveForce]) -> Result<(), EvalError> {
+        let model = self.kin.model;
+        let prescribed = &model.topology.prescribed;
         check_len("out", prescribed.len(), out.len())?;
         for (slot, &k) in out.iter_mut().zip(prescribed) {
-            *slot = (self.kin.model.body_id_of(k), self.drive_force(k));
+            slot.body = model.body_id_of(k);
+            slot.joint.clone_from(&model.joints[k].joint.name);
+            slot.force = self.drive_force(k);
         }
         Ok(())
     }
@@ -203,11 +218,17 @@ impl<'a> Dynamics<'a> {
             .topology
             .prescribed
             .iter()
-            .map(|&k| self.drive_force(k) * self.kin.buf.joint_sample[k].velocity)
+            .map(|&k| self.drive_force(k) * self.kin.stage().joint_sample[k].velocity)
             .sum()
     }
 
+    /// The drive force of body `k`'s prescribed joint, O(1) from the
+    /// subtree sums of the drive-forces stage (`external` holds the subtree
+    /// sums of the applied wrenches after the equations stage).
     fn drive_force(&self, k: usize) -> f64 {
-        drive_forces::drive_force(self.kin.buf, self.dynamics, k)
+        let d = self.dynamics;
+        let net = d.drive_wrench[k] - d.external[k];
+        // Joint force elements on the coordinate share the load with the drive.
+        self.kin.stage().joint_axis[k].dot(&net) - d.prescribed_joint_forces[k]
     }
 }

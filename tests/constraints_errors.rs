@@ -101,7 +101,7 @@ fn a_user_constraint_drives_a_speed() {
     );
     // The multiplier is the torque that keeps u_b constant: the generalized
     // inertia force on u_b at the solved accelerations.
-    let tree = eval.tree_dynamics();
+    let tree = eval;
     let mut fstar = [0.0; 2];
     tree.generalized_inertia_forces(eval.udot(), &mut fstar)
         .unwrap();
@@ -367,5 +367,76 @@ fn a_wheel_lying_flat_is_degenerate() {
     match udot_error(&model, &set, &q, &[0.0; 6]) {
         ConstraintError::Degenerate { constraint, .. } => assert_eq!(constraint, "wheel"),
         e => panic!("{e:?}"),
+    }
+}
+
+#[test]
+fn both_assemblies_refuse_a_tolerance_that_is_not_positive() {
+    // One Newton loop behind both: complete_positions used to accept a NaN
+    // tolerance (and return at once with the errors unchecked).
+    let (model, _, b) = chain();
+    let pin = BallClosure::to_ground(
+        "pin",
+        b,
+        Vector3::new(1.0, 0.0, 0.0),
+        Vector3::new(1.2, -0.8, 0.0),
+    )
+    .in_plane(Vector3::z());
+    let set = ConstraintSet::new(&model, vec![Box::new(pin)]).unwrap();
+    let mut ws = ConstraintWorkspace::new(&model, &set).unwrap();
+    for tol in [f64::NAN, 0.0, -1e-12] {
+        let mut q = vec![-0.3, 1.2];
+        let refused = |r: Result<usize, Error>| {
+            matches!(
+                r,
+                Err(Error::Eval(kane::EvalError::InvalidParameter {
+                    name: "tol",
+                    ..
+                }))
+            )
+        };
+        assert!(refused(
+            set.project_positions(&model, &mut ws, 0.0, &mut q, tol)
+        ));
+        assert!(refused(set.complete_positions(
+            &model,
+            &mut ws,
+            0.0,
+            &mut q,
+            &[0, 1],
+            tol
+        )));
+        assert_eq!(q, [-0.3, 1.2], "refused before any step");
+    }
+}
+
+#[test]
+fn a_foreign_body_in_a_constraint_is_named_as_the_model_layer_names_it() {
+    // It used to say "body index 2 is not in the model" (issue 20, point 14).
+    let (model, _, _) = chain();
+    let ghost = ghost_body();
+    let cases: Vec<Box<dyn Constraint>> = vec![
+        Box::new(BallClosure::to_ground(
+            "ball",
+            ghost,
+            Vector3::zeros(),
+            Vector3::x(),
+        )),
+        Box::new(RollingDisk::new(
+            "disk",
+            ghost,
+            Vector3::zeros(),
+            Vector3::y(),
+            0.1,
+        )),
+    ];
+    for c in cases {
+        match ConstraintSet::new(&model, vec![c]) {
+            Err(Error::Constraint(ConstraintError::InvalidDefinition { reason, .. })) => {
+                assert!(reason.contains("belongs to model #"), "{reason}");
+                assert!(reason.contains("look bodies up by name"), "{reason}");
+            }
+            other => panic!("{other:?}"),
+        }
     }
 }

@@ -19,10 +19,13 @@
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
-use super::kane::{Buffers, cholesky_solve, eliminate, fill_rows};
-use super::{ConstraintError, ConstraintSet, ConstraintWorkspace};
-use crate::error::{Error, EvalError};
+use super::elimination::{eliminate, fill_rows};
+use super::workspace::Buffers;
+use super::{ConstraintError, ConstraintSet, ConstraintWorkspace, RANK_TOLERANCE};
+use crate::error::Error;
 use crate::kinematics::Kinematics;
+use crate::math::dense::{cholesky_in_place, cholesky_solve, lu_solve};
+use crate::model::EvalError;
 use crate::model::{JointKind, Model, check_len};
 
 /// Iterations of Newton's method before [`ConstraintError::AssemblyFailed`].
@@ -97,6 +100,28 @@ fn below_resolution(du: &[f64], q: &[f64]) -> bool {
     du.iter().all(|d| d.abs() <= 4.0 * f64::EPSILON * q_max)
 }
 
+/// How a Newton step of [`ConstraintSet::newton_positions`] is chosen.
+#[derive(Clone, Copy)]
+enum NewtonStep<'a> {
+    /// The minimum-norm correction `δu = −A_hᵀ (A_h A_hᵀ)⁻¹ f`.
+    MinimumNorm,
+    /// Only the named directions move: `A_h[:, d] δu_d = −f`.
+    Along(&'a [usize]),
+}
+
+/// A Newton tolerance must be finite and positive.
+fn check_tol(context: &str, tol: f64) -> Result<(), Error> {
+    if !(tol.is_finite() && tol > 0.0) {
+        return Err(Error::Eval(EvalError::InvalidParameter {
+            context: context.into(),
+            name: "tol",
+            value: tol,
+            reason: "the tolerance must be finite and positive",
+        }));
+    }
+    Ok(())
+}
+
 /// Newton's stopping rule of the assemblies: converged once the largest
 /// position error is at most `tol`; failed after three iterations in a row
 /// that do not halve the best error so far (round-off or a singular
@@ -153,6 +178,11 @@ fn max_abs(v: &[f64]) -> (usize, f64) {
     )
 }
 
+/// Relative pivot of the Gram matrices' Cholesky factor, relative to the
+/// row's own squared norm: a row that is a combination of earlier ones to
+/// [`RANK_TOLERANCE`] (1e-10) leaves a pivot of its square.
+const GRAM_RTOL: f64 = 1e-20;
+
 /// Solves `(A_S A_Sᵀ) y = r` for the rows `S` of `A` (`rows`: global row
 /// indices, or all rows for `None`) and writes `−A_Sᵀ y` into `buf.du`.
 /// `r` is in `buf.tmp[..|S|]`.
@@ -189,12 +219,13 @@ fn factor_gram(
         }
     }
     let gram = &mut buf.gram[..s * s];
-    cholesky_in_place(gram, s).map_err(|(index, pivot)| {
+    cholesky_in_place(gram, s, GRAM_RTOL).map_err(|(index, v)| {
+        let diag = gram[index * s + index];
         let (constraint, local) = set.owner(row(index));
         Error::from(ConstraintError::Redundant {
             constraint,
             row: local,
-            pivot,
+            pivot: if diag > 0.0 { v / diag } else { v },
             t,
         })
     })?;
@@ -215,68 +246,6 @@ fn apply_min_norm_correction(buf: &mut Buffers, rows: Option<&[usize]>) {
             *d -= a * y;
         }
     }
-}
-
-/// Solves the s x s row-major system `a x = b` in place (`b` becomes `x`) by
-/// Gaussian elimination with partial pivoting; a relative pivot below
-/// [`RANK_TOLERANCE`](super::RANK_TOLERANCE) gives the row and pivot.
-pub(crate) fn solve_square(a: &mut [f64], b: &mut [f64], s: usize) -> Result<(), (usize, f64)> {
-    let scale = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    for k in 0..s {
-        let p = (k..s)
-            .max_by(|&i, &j| a[i * s + k].abs().total_cmp(&a[j * s + k].abs()))
-            .unwrap_or(k);
-        let pivot = a[p * s + k];
-        if pivot.is_nan() || pivot.abs() <= super::RANK_TOLERANCE * scale {
-            return Err((k, if scale > 0.0 { pivot / scale } else { pivot }));
-        }
-        if p != k {
-            for j in 0..s {
-                a.swap(k * s + j, p * s + j);
-            }
-            b.swap(k, p);
-        }
-        for i in k + 1..s {
-            let f = a[i * s + k] / pivot;
-            for j in k..s {
-                a[i * s + j] -= f * a[k * s + j];
-            }
-            b[i] -= f * b[k];
-        }
-    }
-    for k in (0..s).rev() {
-        let mut v = b[k];
-        for j in k + 1..s {
-            v -= a[k * s + j] * b[j];
-        }
-        b[k] = v / a[k * s + k];
-    }
-    Ok(())
-}
-
-/// Cholesky of the s x s row-major `a` in place (lower triangle).
-fn cholesky_in_place(a: &mut [f64], s: usize) -> Result<(), (usize, f64)> {
-    // The factor of a Gram matrix: copy-free variant of `kane::cholesky`.
-    for j in 0..s {
-        let diag = a[j * s + j];
-        for i in j..s {
-            let mut v = a[i * s + j];
-            for k in 0..j {
-                v -= a[i * s + k] * a[j * s + k];
-            }
-            if i == j {
-                // Relative to the row's own squared norm: a row that is a
-                // combination of earlier ones leaves only round-off.
-                if v.is_nan() || v <= 1e-20 * diag.abs() || diag == 0.0 {
-                    return Err((j, if diag > 0.0 { v / diag } else { v }));
-                }
-                a[j * s + j] = v.sqrt();
-            } else {
-                a[i * s + j] = v / a[j * s + j];
-            }
-        }
-    }
-    Ok(())
 }
 
 impl ConstraintSet {
@@ -367,42 +336,11 @@ impl ConstraintSet {
         self.check_model(model)?;
         ws.check(self)?;
         check_len("q", model.nq(), q.len())?;
-        if !(tol.is_finite() && tol > 0.0) {
-            return Err(Error::Eval(EvalError::InvalidParameter {
-                context: "project_positions".into(),
-                name: "tol",
-                value: tol,
-                reason: "the tolerance must be finite and positive",
-            }));
-        }
-        let h = self.holonomic_rows();
-        if h == 0 {
+        check_tol("project_positions", tol)?;
+        if self.holonomic_rows() == 0 {
             return Ok(0);
         }
-        let ConstraintWorkspace { ws: tree, buf, .. } = ws;
-        let mut progress = NewtonProgress::new();
-        for it in 0..=MAX_NEWTON_ITERATIONS {
-            let kin = model.kinematics(tree, t, q, &buf.zeros)?;
-            position_errors_into(self, &kin, buf)?;
-            let (worst, residual) = max_abs(&buf.f);
-            if progress.check(self, it, worst, residual, tol)? {
-                return Ok(it);
-            }
-            fill_rows(self, &kin, buf)?;
-            buf.tmp[..h].copy_from_slice(&buf.f);
-            min_norm_correction(self, buf, Some(&self.holonomic), t)?;
-            if below_resolution(&buf.du, q) {
-                return Ok(it);
-            }
-            retract(model, q, &buf.du);
-        }
-        // NewtonProgress::check fails at the last iteration at the latest.
-        Err(ConstraintError::AssemblyFailed {
-            constraint: self.owner(self.holonomic[0]).0,
-            residual: f64::NAN,
-            iterations: MAX_NEWTON_ITERATIONS,
-        }
-        .into())
+        self.newton_positions(model, ws, t, q, tol, NewtonStep::MinimumNorm)
     }
 
     /// Projects `u` (in place) onto `A(q, t) u + b(q, t) = 0`:
@@ -520,6 +458,25 @@ impl ConstraintSet {
             }
             .into());
         }
+        check_tol("complete_positions", tol)?;
+        self.newton_positions(model, ws, t, q, tol, NewtonStep::Along(dependent))
+    }
+
+    /// Newton's method on the position errors `f(q, t) = 0`, the one loop of
+    /// both assemblies: at each iterate the holonomic rows `A_h` give the
+    /// step `δu` (chosen by `step`), retracted onto q through the kinematic
+    /// equations, until [`NewtonProgress`] says converged or failed, or the
+    /// step is below the resolution of q. Returns the iterations.
+    fn newton_positions(
+        &self,
+        model: &Model,
+        ws: &mut ConstraintWorkspace,
+        t: f64,
+        q: &mut [f64],
+        tol: f64,
+        step: NewtonStep<'_>,
+    ) -> Result<usize, Error> {
+        let h = self.holonomic_rows();
         let ConstraintWorkspace { ws: tree, buf, .. } = ws;
         let mut progress = NewtonProgress::new();
         for it in 0..=MAX_NEWTON_ITERATIONS {
@@ -530,23 +487,32 @@ impl ConstraintSet {
                 return Ok(it);
             }
             fill_rows(self, &kin, buf)?;
-            let n = buf.n;
-            for (i, &ri) in self.holonomic.iter().enumerate() {
-                for (j, &d) in dependent.iter().enumerate() {
-                    buf.gram[i * h + j] = buf.a[ri * n + d];
+            match step {
+                NewtonStep::MinimumNorm => {
+                    buf.tmp[..h].copy_from_slice(&buf.f);
+                    min_norm_correction(self, buf, Some(&self.holonomic), t)?;
                 }
-                buf.tmp[i] = -buf.f[i];
-            }
-            solve_square(&mut buf.gram[..h * h], &mut buf.tmp[..h], h).map_err(|(i, pivot)| {
-                Error::from(ConstraintError::SingularJacobian {
-                    constraint: self.owner(self.holonomic[i]).0,
-                    pivot,
-                    t,
-                })
-            })?;
-            buf.du.iter_mut().for_each(|x| *x = 0.0);
-            for (j, &d) in dependent.iter().enumerate() {
-                buf.du[d] = buf.tmp[j];
+                NewtonStep::Along(dependent) => {
+                    let n = buf.n;
+                    for (i, &ri) in self.holonomic.iter().enumerate() {
+                        for (j, &d) in dependent.iter().enumerate() {
+                            buf.gram[i * h + j] = buf.a[ri * n + d];
+                        }
+                        buf.tmp[i] = -buf.f[i];
+                    }
+                    lu_solve(&mut buf.gram[..h * h], &mut buf.tmp[..h], h, RANK_TOLERANCE)
+                        .map_err(|(i, pivot)| {
+                            Error::from(ConstraintError::SingularJacobian {
+                                constraint: self.owner(self.holonomic[i]).0,
+                                pivot,
+                                t,
+                            })
+                        })?;
+                    buf.du.iter_mut().for_each(|x| *x = 0.0);
+                    for (j, &d) in dependent.iter().enumerate() {
+                        buf.du[d] = buf.tmp[j];
+                    }
+                }
             }
             if below_resolution(&buf.du, q) {
                 return Ok(it);
@@ -600,9 +566,17 @@ impl ConstraintSet {
         Ok(())
     }
 
-    /// The assembly helper: projects a user's guess `(q, u)` onto the
-    /// constraints (Newton on the positions to `tol`, then the speeds), in
-    /// place, and returns the Newton iterations taken.
+    /// The assembly helper: puts a user's guess `(q, u)` on the constraints
+    /// in place and returns the Newton iterations taken. The quaternions are
+    /// normalized, the positions projected by Newton to `tol`
+    /// ([`project_positions`](Self::project_positions)), and then the
+    /// independent speeds are kept as the user set them while the dependent
+    /// ones are solved for ([`complete_speeds`](Self::complete_speeds)),
+    /// with the workspace's split: the dependent speeds named by
+    /// [`ConstraintWorkspace::set_dependent_speeds`], or else those chosen by
+    /// complete pivoting at the assembled configuration. (To remove drift
+    /// by the smallest change of all the speeds instead, use
+    /// [`project_speeds`](Self::project_speeds), as [`Projector`](super::Projector) does.)
     #[allow(clippy::too_many_arguments)]
     pub fn assemble(
         &self,
@@ -615,7 +589,7 @@ impl ConstraintSet {
     ) -> Result<usize, Error> {
         model.normalize_quaternions(q)?;
         let it = self.project_positions(model, ws, t, q, tol)?;
-        self.project_speeds(model, ws, t, q, u)?;
+        self.complete_speeds(model, ws, t, q, u)?;
         Ok(it)
     }
 }

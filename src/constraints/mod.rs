@@ -93,9 +93,13 @@
 //!
 //! ## Limitations
 //!
-//! * The tree alone must have a positive definite mass matrix (its
-//!   evaluation is reused): a free or spherical joint's subtree needs
-//!   rotational inertia even if a constraint would take up that freedom.
+//! * The constrained mass matrix `Nᵀ M N` must be positive definite; the
+//!   tree's own `M` need not be (it is never factored): a body without
+//!   inertia of its own inside a loop (a coupler whose mass sits on its
+//!   pin) evaluates, since the loop moves it only with bodies that have
+//!   inertia. A model must still pass its build-time checks (every body
+//!   has a positive mass; a rigid subtree has inertia for its joint's
+//!   speeds).
 //! * A configuration where the constraints lose rank (a linkage at a
 //!   singular position, a wheel lying flat) is refused with a typed error,
 //!   not continued through.
@@ -167,12 +171,14 @@
 
 mod assembly;
 mod bias;
-mod error;
+mod elimination;
 mod kane;
 mod loop_closure;
 mod reactions;
 mod rolling;
 mod system;
+mod view;
+mod workspace;
 
 use std::fmt;
 
@@ -182,14 +188,16 @@ use crate::error::Error;
 use crate::kinematics::Kinematics;
 use crate::model::{BodyId, Model};
 
+pub use crate::error::constraint::ConstraintError;
 pub use assembly::MAX_NEWTON_ITERATIONS;
-pub(crate) use assembly::{retract as retract_from, solve_square};
-pub use error::ConstraintError;
-pub use kane::{ConstrainedDynamics, ConstraintWorkspace, RANK_TOLERANCE};
+pub(crate) use assembly::retract as retract_from;
+pub use elimination::RANK_TOLERANCE;
 pub use loop_closure::{BallClosure, HingeClosure};
 pub use reactions::Reaction;
 pub use rolling::RollingDisk;
 pub use system::{ConstrainedSystem, Projector};
+pub use view::ConstrainedDynamics;
+pub use workspace::ConstraintWorkspace;
 
 /// A motion constraint: `rows()` velocity constraints `A u + b = 0`, linear
 /// in the generalized speeds.
@@ -304,7 +312,7 @@ impl<'a> ConstraintRows<'a> {
         scale: f64,
     ) -> Result<(), Error> {
         let k = kin.model.check_body(body)?;
-        let p = kin.buf.position[k] + kin.buf.rotation[k] * point;
+        let p = kin.stage().position[k] + kin.stage().rotation[k] * point;
         self.add_point_velocity_rel(i, kin, k, &p, dir, scale);
         Ok(())
     }
@@ -324,9 +332,9 @@ impl<'a> ConstraintRows<'a> {
         let nu = self.nu;
         let row = &mut self.a[i * nu..(i + 1) * nu];
         bias::for_each_speed_of(kin, k, |r| {
-            row[r] += d.dot(&kin.buf.partial_twist[r].velocity_at(p_rel));
+            row[r] += d.dot(&kin.stage().partial_twist[r].velocity_at(p_rel));
         });
-        self.b[i] += d.dot(&kin.buf.twist_remainder[k].velocity_at(p_rel));
+        self.b[i] += d.dot(&kin.stage().twist_remainder[k].velocity_at(p_rel));
         self.bias[i] += d.dot(&bias::point_bias_rel(kin, k, p_rel));
     }
 
@@ -347,10 +355,10 @@ impl<'a> ConstraintRows<'a> {
         let nu = self.nu;
         let row = &mut self.a[i * nu..(i + 1) * nu];
         bias::for_each_speed_of(kin, k, |r| {
-            row[r] += d.dot(&kin.buf.partial_twist[r].ang);
+            row[r] += d.dot(&kin.stage().partial_twist[r].ang);
         });
-        self.b[i] += d.dot(&kin.buf.twist_remainder[k].ang);
-        self.bias[i] += d.dot(&kin.buf.bias_acceleration[k].ang);
+        self.b[i] += d.dot(&kin.stage().twist_remainder[k].ang);
+        self.bias[i] += d.dot(&kin.stage().bias_acceleration[k].ang);
         Ok(())
     }
 }
@@ -447,9 +455,18 @@ impl ConstraintSet {
         self.holonomic.len()
     }
 
-    /// Number of independent speeds `p = nu − m`.
-    pub fn independent_speeds(&self) -> usize {
+    /// Number of independent speeds `p = nu − m` (which ones they are at a
+    /// state: [`ConstrainedDynamics::independent_speeds`]).
+    pub fn num_independent_speeds(&self) -> usize {
         self.nu - self.rows()
+    }
+
+    /// Number of independent speeds `p = nu − m`.
+    #[deprecated(
+        note = "use `num_independent_speeds`: `independent_speeds` names the list of speeds (`ConstrainedDynamics::independent_speeds`, `Linearizer::independent_speeds`)"
+    )]
+    pub fn independent_speeds(&self) -> usize {
+        self.num_independent_speeds()
     }
 
     /// The constraints, in order.
