@@ -84,6 +84,7 @@ use nalgebra::{DMatrix, Matrix3, Matrix6, Vector3, Vector6};
 
 use crate::error::EvalError;
 use crate::kinematics::Kinematics;
+use crate::model::joint::OneDof;
 use crate::model::{BodyId, Drive, JointKind, Model};
 
 fn check_len(what: &'static str, expected: usize, found: usize) -> Result<(), EvalError> {
@@ -175,7 +176,7 @@ impl FreeFloating {
                         "the joint to the ground must be free",
                     ));
                 }
-                (Some(_), JointKind::Revolute { .. } | JointKind::Prismatic { .. }) => {
+                (Some(_), kind) if kind.one_dof().is_some() => {
                     let rate = match joint.drive() {
                         Drive::Free => JointRate::Speed(model.u_range(id)?.start),
                         Drive::Prescribed(_) => JointRate::Prescribed,
@@ -408,19 +409,19 @@ fn joint_screw(kin: &Kinematics<'_>, body: BodyId) -> Result<Screw, EvalError> {
     let r_jc = r_k * placement.rotation.to_rotation_matrix().matrix().transpose();
     let origin = body_origin_relative(kin, body)?;
     let point = origin - r_jc * placement.translation.vector;
-    Ok(match joint.kind() {
-        JointKind::Revolute { axis } => {
+    Ok(match joint.kind().one_dof() {
+        Some(OneDof::Rotation(axis)) => {
             let a = r_jc * axis;
             Screw {
                 ang: a,
                 lin: point.cross(&a),
             }
         }
-        JointKind::Prismatic { axis } => Screw {
+        Some(OneDof::Translation(axis)) => Screw {
             ang: Vector3::zeros(),
             lin: r_jc * axis,
         },
-        _ => Screw {
+        None => Screw {
             ang: Vector3::zeros(),
             lin: Vector3::zeros(),
         },

@@ -19,7 +19,7 @@ use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 
 use crate::Model;
 use crate::error::EvalError;
-use crate::model::{BodyId, JointKind};
+use crate::model::BodyId;
 use crate::motion::MotionSample;
 use crate::spatial::Motion;
 use crate::workspace::KinematicsBuffers;
@@ -182,12 +182,11 @@ impl<'a> Kinematics<'a> {
     /// `k`'s joint coordinate; `None` for joints that are not 1-DOF.
     pub fn joint_coordinate(&self, body: BodyId) -> Result<Option<MotionSample>, EvalError> {
         let k = self.model.check_body(body)?;
-        Ok(match self.model.joints[k].joint.kind {
-            JointKind::Revolute { .. } | JointKind::Prismatic { .. } => {
-                Some(self.buf.joint_sample[k])
-            }
-            _ => None,
-        })
+        Ok(self.model.joints[k]
+            .joint
+            .kind
+            .one_dof()
+            .map(|_| self.buf.joint_sample[k]))
     }
 
     fn partial_twist(&self, body: BodyId, r: usize) -> Result<Motion, EvalError> {

@@ -8,7 +8,9 @@
 //! one direction per generalized speed: `q(ξ) = q₀ ⊕ ξ` adds `ξ_r` to joint
 //! angles, displacements and free translations and turns quaternions by
 //! `q₀ ⊗ exp(ξ_ω / 2)` (ξ_ω in the joint's child-side frame, like its
-//! angular velocity). The `h` holonomic constraints remove `h` of these
+//! angular velocity); a planar joint's `(ξ_x, ξ_y, ξ_θ)` move it by the
+//! exponential of SE(2), the motion at those speeds for a unit time. The
+//! `h` holonomic constraints remove `h` of these
 //! directions: the **independent coordinates** `ξ_i` (nu − h of them) are
 //! set, the dependent ones are solved from `f(q₀ ⊕ ξ) = 0` by Newton's
 //! method. Of the speeds, the **independent speeds** `u_i` (nu − m) are set
@@ -18,6 +20,8 @@
 //! ```text
 //! dx/dt = g(x, τ) = (dξ_i/dt, du_i/dt),   dξ/dt = u  (angles, translations),
 //! dξ_ω/dt = J_r(ξ_ω)⁻¹ ω,   J_r⁻¹(θ) = 1 + ½[θ]× + (1/θ² − (1 + cos θ)/(2 θ sin θ)) [θ]×²
+//! planar: dξ_θ/dt = ω,  dρ/dt = g v − ω h ρ   (ρ = ξ_x + i ξ_y, v = v_x + i v_y,
+//!         g = (ξ_θ/2) cot(ξ_θ/2) + i ξ_θ/2,  h = (g − 1)/ξ_θ)
 //! ```
 //!
 //! with du_i/dt from Kane's equations with dependent speeds
@@ -73,11 +77,11 @@
 //! relative (tests/linearize.rs), the Whipple bicycle's to about 1e-11 of the
 //! benchmark values (tests/whipple_bicycle.rs).
 
-use nalgebra::{Complex, DMatrix, Matrix3, Vector3};
+use nalgebra::{Complex, DMatrix};
 
 use crate::constraints::{ConstraintError, ConstraintSet, ConstraintWorkspace};
 use crate::error::{Error, EvalError};
-use crate::model::{JointKind, Model, check_len};
+use crate::model::{Model, check_len};
 
 /// Linearizes a model under a constraint set (possibly empty) about an
 /// operating point. See the [module docs](self).
@@ -462,19 +466,13 @@ impl Rates<'_> {
             .generalized_forces_mut()
             .iter_mut()
             .for_each(|f| *f = 0.0);
-        // dξ/dt: u, except for rotation vectors of quaternion joints.
+        // dξ/dt: u, except for rotation vectors of quaternion joints and
+        // planar joints
         let mut xi_dot = u.clone();
+        // (each kind's chart rates are in its file of `crate::model::joint`).
         for j in &model.joints {
-            let rot = match j.joint.kind {
-                JointKind::Free if j.nq > 0 => Some(j.u_offset + 3),
-                JointKind::Spherical if j.nq > 0 => Some(j.u_offset),
-                _ => None,
-            };
-            if let Some(r) = rot {
-                let theta = Vector3::new(xi[r], xi[r + 1], xi[r + 2]);
-                let w = Vector3::new(u[r], u[r + 1], u[r + 2]);
-                let rate = inverse_right_jacobian(&theta) * w;
-                xi_dot[r..r + 3].copy_from_slice(rate.as_slice());
+            if j.nq > 0 {
+                j.chart_rates(&xi, &u, &mut xi_dot);
             }
         }
         for (k, &r) in self.coordinates.iter().enumerate() {
@@ -484,39 +482,5 @@ impl Rates<'_> {
             out[pc + k] = udot[r];
         }
         Ok(())
-    }
-}
-
-/// `J_r(θ)⁻¹ = 1 + ½[θ]× + (1/θ² − (1 + cos θ)/(2 θ sin θ)) [θ]×²`, with
-/// the series `1/12 + θ²/720` of the last coefficient for small θ.
-fn inverse_right_jacobian(theta: &Vector3<f64>) -> Matrix3<f64> {
-    let th = theta.norm();
-    let k = theta.cross_matrix();
-    let c = if th < 1e-4 {
-        1.0 / 12.0 + th * th / 720.0
-    } else {
-        1.0 / (th * th) - (1.0 + th.cos()) / (2.0 * th * th.sin())
-    };
-    Matrix3::identity() + k * 0.5 + k * k * c
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn inverse_right_jacobian_inverts_the_right_jacobian() {
-        // J_r(θ) = 1 − (1 − cos θ)/θ² [θ]× + (θ − sin θ)/θ³ [θ]×² (Chirikjian).
-        for theta in [
-            Vector3::<f64>::new(0.3, -0.2, 0.5),
-            Vector3::new(1e-5, 2e-5, -1e-5),
-        ] {
-            let th = theta.norm();
-            let k = theta.cross_matrix();
-            let jr = Matrix3::identity() - k * ((1.0 - th.cos()) / (th * th))
-                + k * k * ((th - th.sin()) / (th * th * th));
-            let err = (inverse_right_jacobian(&theta) * jr - Matrix3::identity()).norm();
-            assert!(err < 1e-9, "{err:e}");
-        }
     }
 }

@@ -162,7 +162,7 @@ impl<'m> State<'m> {
             return Err(EvalError::JointKindMismatch {
                 joint: j.name().to_owned(),
                 expected: want,
-                kind: kind_name(j.kind(), j.is_prescribed()),
+                kind: j.kind().name(j.is_prescribed()),
             });
         }
         self.model.state_offsets(id)
@@ -177,9 +177,7 @@ impl<'m> State<'m> {
     }
 
     fn one_dof(&self, joint: &impl JointRef) -> Result<JointOffsets, EvalError> {
-        self.offsets(joint, "revolute or prismatic", |k| {
-            matches!(k, JointKind::Revolute { .. } | JointKind::Prismatic { .. })
-        })
+        self.offsets(joint, "revolute or prismatic", |k| k.one_dof().is_some())
     }
 
     fn write3(&mut self, at: usize, v: &Vector3<f64>) {
@@ -325,17 +323,5 @@ impl<'m> State<'m> {
         joint: impl JointRef,
     ) -> Result<Vector3<f64>, EvalError> {
         Ok(self.read3(self.ball(&joint)?.y_u.start))
-    }
-}
-
-fn kind_name(kind: &JointKind, prescribed: bool) -> &'static str {
-    match (kind, prescribed) {
-        (JointKind::Revolute { .. }, true) => "prescribed revolute",
-        (JointKind::Prismatic { .. }, true) => "prescribed prismatic",
-        (JointKind::Free, _) => "free",
-        (JointKind::Revolute { .. }, _) => "revolute",
-        (JointKind::Prismatic { .. }, _) => "prismatic",
-        (JointKind::Spherical, _) => "spherical",
-        (JointKind::Fixed, _) => "fixed",
     }
 }

@@ -4,36 +4,16 @@
 //! The public view of its results is [`crate::kinematics::Kinematics`], whose
 //! module docs state the partial velocity tables it fills.
 
-use nalgebra::{Matrix3, Quaternion, Rotation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 use crate::Model;
 use crate::error::EvalError;
 use crate::kinematics::check_finite;
-use crate::model::{Drive, JointKind, check_len};
+use crate::model::joint::Frames;
+use crate::model::{Drive, check_len};
 use crate::motion::MotionSample;
 use crate::spatial::{Motion, mat_mat, mat_vec, rotate_inertia};
 use crate::workspace::KinematicsBuffers;
-
-/// `r R_i(angle)` for a rotation about the i-th coordinate axis: only the
-/// other two columns of `r` mix (`e_a -> c e_a + s e_b`, `e_b -> -s e_a + c e_b`
-/// with `(i, a, b)` cyclic).
-fn rotate_about_coordinate_axis(r: &Matrix3<f64>, i: usize, angle: f64) -> Matrix3<f64> {
-    let (s, c) = angle.sin_cos();
-    let (a, b) = ((i + 1) % 3, (i + 2) % 3);
-    let (col_a, col_b) = (r.column(a).into_owned(), r.column(b).into_owned());
-    let mut out = *r;
-    out.set_column(a, &(col_a * c + col_b * s));
-    out.set_column(b, &(col_b * c - col_a * s));
-    out
-}
-
-/// The rotation matrix of the unit quaternion (w, x, y, z) at `q[at..at + 4]`.
-fn rotation_from_unit_quaternion(q: &[f64], at: usize) -> Matrix3<f64> {
-    let unit = Quaternion::new(q[at], q[at + 1], q[at + 2], q[at + 3]);
-    *UnitQuaternion::new_unchecked(unit)
-        .to_rotation_matrix()
-        .matrix()
-}
 
 /// The kinematics pass (see the module docs of [`crate::kinematics`]). Fills `buf` at `(t, q, u)`.
 pub(crate) fn forward_pass(
@@ -116,33 +96,7 @@ pub(crate) fn forward_pass(
 
         // Child-side joint frame: its orientation, and the joint's own
         // displacement of its origin from the joint frame's.
-        let (r_jc, joint_displacement) = match j.joint.kind {
-            JointKind::Revolute { .. } => {
-                let r = match j.coordinate_axis {
-                    Some(i) => rotate_about_coordinate_axis(&r_j, i, sample.position),
-                    None => {
-                        let rot = Rotation3::from_axis_angle(
-                            &Unit::new_unchecked(j.axis),
-                            sample.position,
-                        );
-                        mat_mat(&r_j, rot.matrix())
-                    }
-                };
-                (r, Vector3::zeros())
-            }
-            JointKind::Prismatic { .. } => (r_j, mat_vec(&r_j, &(j.axis * sample.position))),
-            JointKind::Free => {
-                let qo = j.q_offset;
-                let t_j = Vector3::new(q[qo], q[qo + 1], q[qo + 2]);
-                let r = rotation_from_unit_quaternion(&buf.q, qo + 3);
-                (mat_mat(&r_j, &r), mat_vec(&r_j, &t_j))
-            }
-            JointKind::Spherical => (
-                mat_mat(&r_j, &rotation_from_unit_quaternion(&buf.q, j.q_offset)),
-                Vector3::zeros(),
-            ),
-            JointKind::Fixed => (r_j, Vector3::zeros()),
-        };
+        let (r_jc, joint_displacement) = j.place(&r_j, &buf.q, &sample);
         let r_k = if j.child_rotation_is_identity {
             r_jc
         } else {
@@ -163,50 +117,21 @@ pub(crate) fn forward_pass(
             p_k = p_jc + child_offset;
         }
 
-        // Motion subspace columns, relative twist, bias acceleration.
-        let mut v_rel = Motion::ZERO;
-        let mut a_local = Motion::ZERO;
-        let uo = j.u_offset;
-        match j.joint.kind {
-            JointKind::Revolute { .. } | JointKind::Prismatic { .. } => {
-                let s = if let JointKind::Revolute { .. } = j.joint.kind {
-                    Motion::rotation_about(mat_vec(&r_j, &j.axis), &p_j)
-                } else {
-                    Motion::translation(mat_vec(&r_j, &j.axis))
-                };
-                buf.joint_axis[k] = s;
-                v_rel = s.scaled(sample.velocity);
-                if j.nu == 1 {
-                    buf.partial_twist[uo] = s;
-                } else {
-                    a_local = s.scaled(sample.acceleration);
-                }
-            }
-            JointKind::Free => {
-                for i in 0..3 {
-                    buf.partial_twist[uo + i] = Motion::translation(r_j.column(i).into_owned());
-                    buf.partial_twist[uo + 3 + i] =
-                        Motion::rotation_about(r_jc.column(i).into_owned(), &p_jc);
-                }
-                // Σ S_r u_r, formed directly rather than column by column.
-                let v_t = mat_vec(&r_j, &Vector3::new(u[uo], u[uo + 1], u[uo + 2]));
-                let w = mat_vec(&r_jc, &Vector3::new(u[uo + 3], u[uo + 4], u[uo + 5]));
-                let v_trans = Motion::translation(v_t);
-                let v_rot = Motion::rotation_about(w, &p_jc);
-                v_rel = v_trans + v_rot;
-                // Translation directions are fixed in the parent, rotation
-                // axes in the child: their rates differ by this term.
-                a_local = v_trans.cross_motion(&v_rot);
-            }
-            JointKind::Spherical => {
-                for i in 0..3 {
-                    let s_a = Motion::rotation_about(r_jc.column(i).into_owned(), &p_jc);
-                    buf.partial_twist[uo + i] = s_a;
-                    v_rel += s_a.scaled(u[uo + i]);
-                }
-            }
-            JointKind::Fixed => {}
-        }
+        // Motion subspace columns, relative twist, across-joint bias (the
+        // joint room, `crate::model::joint`).
+        let frames = Frames {
+            r_j,
+            r_jc,
+            p_j,
+            p_jc,
+        };
+        let (v_rel, a_local) = j.motion(
+            &frames,
+            u,
+            &sample,
+            &mut buf.partial_twist,
+            &mut buf.joint_axis[k],
+        );
         let body = &model.bodies[k];
         buf.rotation[k] = r_k;
         buf.position[k] = p_k;

@@ -1,37 +1,13 @@
-//! The kinematic differential equations `dq/dt = f(q, u)`.
+//! The kinematic differential equations `dq/dt = f(q, u)`, joint by joint
+//! (each kind's in its file of [`crate::model::joint`]).
 
 use crate::Model;
-use crate::model::JointKind;
 
 /// `dq/dt` without checks (lengths and finiteness verified by the caller).
 pub(crate) fn kinematic_equations(model: &Model, q: &[f64], u: &[f64], qdot: &mut [f64]) {
     for j in &model.joints {
-        if j.nq == 0 {
-            continue;
-        }
-        let (qo, uo) = (j.q_offset, j.u_offset);
-        let quat_at = match j.joint.kind {
-            JointKind::Free => {
-                qdot[qo..qo + 3].copy_from_slice(&u[uo..uo + 3]);
-                Some((qo + 3, uo + 3))
-            }
-            JointKind::Spherical => Some((qo, uo)),
-            _ => {
-                qdot[qo] = u[uo];
-                None
-            }
-        };
-        if let Some((qi, ui)) = quat_at {
-            // The quaternion as given, not q/|q|: ½ q ⊗ (0, ω) is orthogonal
-            // to q, so |q| stays constant and q/|q| turns at ω whatever |q|
-            // is (with q/|q| here, q/|q| would turn at ω/|q|).
-            let (w, x, y, z) = (q[qi], q[qi + 1], q[qi + 2], q[qi + 3]);
-            let (p, r, s) = (u[ui], u[ui + 1], u[ui + 2]);
-            // ½ q ⊗ (0, ω), written out.
-            qdot[qi] = 0.5 * (-x * p - y * r - z * s);
-            qdot[qi + 1] = 0.5 * (w * p + y * s - z * r);
-            qdot[qi + 2] = 0.5 * (w * r + z * p - x * s);
-            qdot[qi + 3] = 0.5 * (w * s + x * r - y * p);
+        if j.nq > 0 {
+            j.kinematic_equations(q, u, qdot);
         }
     }
 }

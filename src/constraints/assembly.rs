@@ -11,55 +11,30 @@
 //! `A_h δu` is the first-order change of `f` when q moves along `δu`) and
 //! `q ⊕ δu` integrates the kinematic equations exactly over a unit time at
 //! constant `δu`: joint angles and displacements add, free translations add,
-//! quaternions turn by `q ← q ⊗ exp(δω / 2)`. Convergence is quadratic; a
+//! quaternions turn by `q ← q ⊗ exp(δω / 2)`, a planar joint moves by the
+//! exponential of SE(2). Convergence is quadratic; a
 //! rank-deficient `A_h` (redundant closures) is reported, not papered over.
 //!
 //! Speeds: `u ← u − Aᵀ (A Aᵀ)⁻¹ (A u + b)`, the nearest speeds (in the
 //! Euclidean norm of u) that satisfy the velocity constraints exactly.
 
-use nalgebra::{Quaternion, UnitQuaternion, Vector3};
-
 use super::kane::{Buffers, cholesky_solve, eliminate, fill_rows};
 use super::{ConstraintError, ConstraintSet, ConstraintWorkspace};
 use crate::error::{Error, EvalError};
 use crate::kinematics::Kinematics;
-use crate::model::{JointKind, Model, check_len};
+use crate::model::{Model, check_len};
 
 /// Iterations of Newton's method before [`ConstraintError::AssemblyFailed`].
 pub const MAX_NEWTON_ITERATIONS: usize = 50;
 
-/// `q ← q ⊕ δu`: moves q along the speeds `du` (see the module docs).
+/// `q ← q ⊕ δu`: moves q along the speeds `du` (see the module docs), joint
+/// by joint (each kind's retraction is in its file of [`crate::model::joint`]).
 pub(crate) fn retract(model: &Model, q: &mut [f64], du: &[f64]) {
     for j in &model.joints {
-        if j.nq == 0 {
-            continue;
-        }
-        let (qo, uo) = (j.q_offset, j.u_offset);
-        match j.joint.kind {
-            JointKind::Free => {
-                for i in 0..3 {
-                    q[qo + i] += du[uo + i];
-                }
-                turn_quaternion(q, qo + 3, &Vector3::new(du[uo + 3], du[uo + 4], du[uo + 5]));
-            }
-            JointKind::Spherical => {
-                turn_quaternion(q, qo, &Vector3::new(du[uo], du[uo + 1], du[uo + 2]));
-            }
-            _ => q[qo] += du[uo],
+        if j.nq > 0 {
+            j.retract(q, du);
         }
     }
-}
-
-/// `q ← q ⊗ exp(θ / 2)` for the quaternion at `q[at..at + 4]` (θ in the
-/// child-side frame, as the angular velocity of the speeds), renormalized.
-pub(crate) fn turn_quaternion(q: &mut [f64], at: usize, theta: &Vector3<f64>) {
-    let base = Quaternion::new(q[at], q[at + 1], q[at + 2], q[at + 3]);
-    let turned = UnitQuaternion::new_normalize(base) * UnitQuaternion::from_scaled_axis(*theta);
-    let c = turned.into_inner().coords; // (x, y, z, w)
-    q[at] = c.w;
-    q[at + 1] = c.x;
-    q[at + 2] = c.y;
-    q[at + 3] = c.z;
 }
 
 /// The position errors of every holonomic row into `buf.f`.

@@ -12,7 +12,7 @@ use nalgebra::Vector3;
 
 use crate::error::EvalError;
 use crate::kinematics::Kinematics;
-use crate::model::{BodyId, JointKind};
+use crate::model::BodyId;
 use crate::spatial::Force;
 
 /// A source of applied forces. Implement it to add your own (aerodynamic
@@ -97,8 +97,8 @@ impl ForceAccumulator<'_> {
     pub fn add_joint_force(&mut self, joint: BodyId, value: f64) -> Result<(), EvalError> {
         let k = self.kin.model.check_body(joint)?;
         let j = &self.kin.model.joints[k];
-        match j.joint.kind {
-            JointKind::Revolute { .. } | JointKind::Prismatic { .. } => {
+        match j.joint.kind.one_dof() {
+            Some(_) => {
                 if j.nu == 1 {
                     self.generalized[j.u_offset] += value;
                 } else {
@@ -106,7 +106,7 @@ impl ForceAccumulator<'_> {
                 }
                 Ok(())
             }
-            _ => Err(EvalError::InvalidParameter {
+            None => Err(EvalError::InvalidParameter {
                 context: format!("joint `{}`", j.joint.name),
                 name: "joint force",
                 value,

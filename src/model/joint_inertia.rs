@@ -8,7 +8,7 @@
 //! joint's subtree, so the check is exact when that subtree is rigid (the
 //! body and the descendants welded to it by fixed joints, merged into one
 //! composite). A subtree with a moving descendant (a free, revolute,
-//! prismatic, spherical or prescribed joint below) is not checked here: the
+//! prismatic, spherical, planar or prescribed joint below) is not checked here: the
 //! descendants may supply the missing inertia in some configurations and not
 //! in others. Such a singularity is reported by the first evaluation, as
 //! [`EvalError::MassMatrixNotPositiveDefinite`](crate::EvalError::MassMatrixNotPositiveDefinite) naming the body and joint.
@@ -23,6 +23,9 @@
 //! - spherical joint: `I_O` is singular (all the mass on one line through
 //!   the joint origin, with no inertia about it);
 //! - revolute joint: `a · I_O a = 0` for the axis `a`;
+//! - planar joint: `n · I_c n = 0` for the normal `n` (rotation about the
+//!   parallel line through the mass centre with no inertia about it; the
+//!   in-plane translations span every in-plane velocity of the mass centre);
 //!
 //! and never for prismatic and fixed joints (the mass is positive).
 //! "Singular" is taken as at most [`SINGULAR_RTOL`] of the largest principal
@@ -32,7 +35,8 @@
 use nalgebra::{Matrix3, Point3, SymmetricEigen, Vector3};
 
 use crate::error::BuildError;
-use crate::model::{Body, JointData, JointKind};
+use crate::model::joint::InertiaTest;
+use crate::model::{Body, JointData};
 
 /// Relative size below which a principal moment counts as zero.
 pub(crate) const SINGULAR_RTOL: f64 = 1e-12;
@@ -52,7 +56,8 @@ pub(crate) fn check(
     let mut composite: Vec<Option<Body>> = bodies.iter().cloned().map(Some).collect();
     for c in (0..n).rev() {
         let Some(p) = parent[c] else { continue };
-        let welded = matches!(joints[c].joint.kind, JointKind::Fixed);
+        // A weld: the only kind without a degree of freedom.
+        let welded = joints[c].joint.kind.nq() == 0;
         match (welded, &composite[c], &composite[p]) {
             (true, Some(child), Some(body)) => {
                 let pose = joints[c].joint.parent_placement * joints[c].joint.child_placement;
@@ -88,14 +93,18 @@ fn singular_axis(body: &Body, j: &JointData) -> Option<Vector3<f64>> {
     let i_o = body.inertia_about(&origin);
     let scale = largest_eigenvalue(&i_o);
     let tol = SINGULAR_RTOL * scale;
-    match j.joint.kind {
-        JointKind::Free => smallest_eigenpair(body.inertia()).filter(|(ev, _)| *ev <= tol),
-        JointKind::Spherical => smallest_eigenpair(&i_o).filter(|(ev, _)| *ev <= tol),
-        JointKind::Revolute { .. } => {
+    match j.joint.kind.inertia_test() {
+        InertiaTest::Central => smallest_eigenpair(body.inertia()).filter(|(ev, _)| *ev <= tol),
+        InertiaTest::AboutOrigin => smallest_eigenpair(&i_o).filter(|(ev, _)| *ev <= tol),
+        InertiaTest::AxisAboutOrigin => {
             let a = placement.inverse_transform_vector(&j.axis);
             (a.dot(&(i_o * a)) <= tol).then_some((0.0, a))
         }
-        _ => None,
+        InertiaTest::AxisCentral => {
+            let a = placement.inverse_transform_vector(&j.axis);
+            (a.dot(&(body.inertia() * a)) <= tol).then_some((0.0, a))
+        }
+        InertiaTest::None => None,
     }
     .map(|(_, axis)| axis)
 }

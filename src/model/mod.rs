@@ -14,38 +14,12 @@ pub(crate) mod topology;
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
-
 use crate::error::{BuildError, EvalError};
 pub use body::{Body, parallel_axis};
 pub use force::ForceElement;
+pub(crate) use joint::JointData;
 pub use joint::{BodyId, Drive, Joint, JointKind, Parent};
 use topology::Topology;
-
-/// A joint with everything the evaluation needs precomputed.
-#[derive(Debug, Clone)]
-pub(crate) struct JointData {
-    pub joint: Joint,
-    pub parent: Option<usize>,
-    /// Unit axis (revolute/prismatic), joint-frame components.
-    pub axis: Vector3<f64>,
-    /// `Some(i)` when the axis is exactly the joint frame's i-th coordinate
-    /// axis: a revolute rotation then mixes only two columns.
-    pub coordinate_axis: Option<usize>,
-    pub parent_rotation: Matrix3<f64>,
-    pub parent_translation: Vector3<f64>,
-    pub child_rotation: Matrix3<f64>,
-    pub child_translation: Vector3<f64>,
-    /// Placement rotations that are exactly the identity are skipped.
-    pub parent_rotation_is_identity: bool,
-    pub child_rotation_is_identity: bool,
-    /// First index of the joint's coordinates in q.
-    pub q_offset: usize,
-    /// First index of the joint's speeds in u.
-    pub u_offset: usize,
-    pub nq: usize,
-    pub nu: usize,
-}
 
 /// A multibody system: a tree of rigid bodies connected by joints, and the
 /// force elements acting on it. Immutable once built, `Send + Sync`, cheap to
@@ -226,9 +200,7 @@ impl Model {
     /// quaternions.
     pub fn neutral_q(&self) -> Vec<f64> {
         let mut q = vec![0.0; self.nq];
-        for &(w, _) in &self.quaternion_offsets {
-            q[w] = 1.0;
-        }
+        self.joints.iter().for_each(|j| j.neutral(&mut q));
         q
     }
 
@@ -259,15 +231,13 @@ impl Model {
     pub fn normalize_quaternions(&self, q: &mut [f64]) -> Result<(), EvalError> {
         check_len("q", self.nq, q.len())?;
         for &(w, body) in &self.quaternion_offsets {
-            let n = q[w..w + 4].iter().map(|x| x * x).sum::<f64>().sqrt();
-            if !(n.is_finite() && n > f64::MIN_POSITIVE.sqrt()) {
-                return Err(EvalError::DegenerateQuaternion {
+            joint::quaternion::normalize(&mut q[w..w + 4]).map_err(|norm| {
+                EvalError::DegenerateQuaternion {
                     joint: self.joints[body].joint.name.clone(),
                     index: w,
-                    norm: n,
-                });
-            }
-            q[w..w + 4].iter_mut().for_each(|x| *x /= n);
+                    norm,
+                }
+            })?;
         }
         Ok(())
     }
@@ -471,85 +441,8 @@ impl ModelBuilder {
         if self.joint_names.contains_key(&joint.name) {
             return Err(BuildError::DuplicateName { name: joint.name });
         }
-        let axis = match joint.kind {
-            JointKind::Revolute { axis } | JointKind::Prismatic { axis } => {
-                let n = axis.norm();
-                // The same rule as for body axes: any finite direction that
-                // can be normalized.
-                if !(n.is_finite() && n > f64::MIN_POSITIVE.sqrt()) {
-                    return Err(BuildError::InvalidAxis {
-                        joint: joint.name,
-                        axis: [axis.x, axis.y, axis.z],
-                    });
-                }
-                axis / n
-            }
-            _ => {
-                if joint.is_prescribed() {
-                    return Err(BuildError::PrescribedMultiDof { joint: joint.name });
-                }
-                Vector3::zeros()
-            }
-        };
-        let mut joint = joint;
-        match &mut joint.kind {
-            JointKind::Revolute { axis: a } | JointKind::Prismatic { axis: a } => *a = axis,
-            _ => {}
-        }
-        for (name, iso) in [
-            ("parent_placement", &joint.parent_placement),
-            ("child_placement", &joint.child_placement),
-        ] {
-            let bad = iso
-                .translation
-                .vector
-                .iter()
-                .chain(iso.rotation.coords.iter())
-                .find(|v| !v.is_finite());
-            if let Some(&value) = bad {
-                return Err(BuildError::InvalidParameter {
-                    context: format!("joint `{}`", joint.name),
-                    name,
-                    value,
-                    reason: "placements must be finite",
-                });
-            }
-            // A `UnitQuaternion` built unchecked may not be unit; a scaled
-            // rotation would silently scale the child's geometry.
-            let norm = iso.rotation.coords.norm();
-            if (norm - 1.0).abs() > 1e-12 {
-                return Err(BuildError::InvalidParameter {
-                    context: format!("joint `{}`", joint.name),
-                    name,
-                    value: norm,
-                    reason: "the placement's rotation quaternion must have unit norm",
-                });
-            }
-        }
-        let (nq, nu) = (joint.nq(), joint.nu());
-        let coordinate_axis = (0..3).find(|&i| axis == Vector3::ith(i, 1.0));
-        let data = JointData {
-            parent,
-            axis,
-            coordinate_axis,
-            parent_rotation: *joint
-                .parent_placement
-                .rotation
-                .to_rotation_matrix()
-                .matrix(),
-            parent_translation: joint.parent_placement.translation.vector,
-            child_rotation: *joint.child_placement.rotation.to_rotation_matrix().matrix(),
-            child_translation: joint.child_placement.translation.vector,
-            parent_rotation_is_identity: joint.parent_placement.rotation
-                == UnitQuaternion::identity(),
-            child_rotation_is_identity: joint.child_placement.rotation
-                == UnitQuaternion::identity(),
-            q_offset: self.nq,
-            u_offset: self.nu,
-            nq,
-            nu,
-            joint,
-        };
+        let data = JointData::new(joint, parent, self.nq, self.nu)?;
+        let (nq, nu) = (data.nq, data.nu);
         self.nq += nq;
         self.nu += nu;
         // Recorded only once every check has passed: a refused body leaves
@@ -616,12 +509,8 @@ impl ModelBuilder {
                 speed_body.push(k);
                 speed_names.push(format!("{}/{}", j.joint.name, label));
             }
-            if j.nq > 0 {
-                match j.joint.kind {
-                    JointKind::Free => quaternion_offsets.push((j.q_offset + 3, k)),
-                    JointKind::Spherical => quaternion_offsets.push((j.q_offset, k)),
-                    _ => {}
-                }
+            if let (true, Some(at)) = (j.nq > 0, j.joint.kind.quaternion_at()) {
+                quaternion_offsets.push((j.q_offset + at, k));
             }
         }
         let topology = Topology::new(parents, self.joints.iter().map(|j| j.joint.is_prescribed()));

@@ -1,10 +1,12 @@
-//! Joints: how a child body moves relative to its parent.
+//! The joint description: its kind, placements and drive, and the ids that
+//! name bodies and their joints.
 
 use std::fmt;
 use std::sync::Arc;
 
 use nalgebra::{Isometry3, Vector3};
 
+use super::JointKind;
 use crate::motion::PrescribedMotion;
 
 /// A body of one [`Model`](crate::Model): its index, tagged with the model
@@ -44,66 +46,6 @@ pub enum Parent {
 impl From<BodyId> for Parent {
     fn from(b: BodyId) -> Parent {
         Parent::Body(b)
-    }
-}
-
-/// The kinds of joint and their coordinates.
-///
-/// | kind | q (coordinates) | u (generalized speeds) |
-/// |---|---|---|
-/// | `Free` | position of the child-side joint origin (3, parent joint-frame components), quaternion (w, x, y, z) | velocity of the child-side joint origin relative to the parent (3, parent joint-frame components), angular velocity relative to the parent (3, child-side joint-frame components) |
-/// | `Revolute` | angle, rad | angle rate, rad/s |
-/// | `Prismatic` | displacement, m | its rate, m/s |
-/// | `Spherical` | quaternion (w, x, y, z) | relative angular velocity, child-side joint-frame components |
-/// | `Fixed` | none | none |
-///
-/// With the default (identity) placements the parent joint frame is the
-/// parent's frame and the child-side joint frame is the child's body frame, so
-/// a free joint to the ground has exactly the speeds of a free-floating base:
-/// the velocity of the body origin in inertial components and the angular
-/// velocity in body components.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[non_exhaustive]
-pub enum JointKind {
-    /// Six degrees of freedom (a floating base).
-    Free,
-    /// Rotation about `axis` (joint-frame components; normalized when the
-    /// model is built).
-    Revolute {
-        /// Rotation axis.
-        axis: Vector3<f64>,
-    },
-    /// Translation along `axis` (joint-frame components; normalized when the
-    /// model is built).
-    Prismatic {
-        /// Translation axis.
-        axis: Vector3<f64>,
-    },
-    /// Three rotational degrees of freedom about the joint origin.
-    Spherical,
-    /// A weld: the child moves with the parent.
-    Fixed,
-}
-
-impl JointKind {
-    /// Number of entries of q the kind uses when its coordinate is free.
-    pub fn nq(&self) -> usize {
-        match self {
-            JointKind::Free => 7,
-            JointKind::Revolute { .. } | JointKind::Prismatic { .. } => 1,
-            JointKind::Spherical => 4,
-            JointKind::Fixed => 0,
-        }
-    }
-
-    /// Number of generalized speeds the kind adds when its coordinate is free.
-    pub fn nu(&self) -> usize {
-        match self {
-            JointKind::Free => 6,
-            JointKind::Revolute { .. } | JointKind::Prismatic { .. } => 1,
-            JointKind::Spherical => 3,
-            JointKind::Fixed => 0,
-        }
     }
 }
 
@@ -189,6 +131,33 @@ impl Joint {
         Joint::with_kind(name, JointKind::Fixed)
     }
 
+    /// A planar joint (URDF's `planar`): translation in the plane through
+    /// the joint-frame origin normal to `normal_axis` (joint-frame
+    /// components), and rotation about it. Coordinates `q = (x, y, θ)`,
+    /// speeds `u = (v_x, v_y, ω)` in the child-side in-plane axes, as
+    /// Pinocchio's `JointModelPlanar`; [`JointKind::Planar`] states the
+    /// frames.
+    ///
+    /// ```
+    /// use kane::{Body, Joint, ModelBuilder, Parent};
+    /// use nalgebra::Vector3;
+    /// let mut b = ModelBuilder::new();
+    /// let puck = Body::solid_cylinder("puck", 0.2, 0.05, 0.02, Vector3::z())?;
+    /// let id = b.add_body(puck, Parent::Ground, Joint::planar("table", Vector3::z()))?;
+    /// let model = b.build()?;
+    /// assert_eq!((model.nq(), model.nu()), (3, 3));
+    /// assert_eq!(model.speed_name(2)?, "table/wz");
+    /// # Ok::<(), kane::Error>(())
+    /// ```
+    pub fn planar(name: impl Into<String>, normal_axis: Vector3<f64>) -> Joint {
+        Joint::with_kind(
+            name,
+            JointKind::Planar {
+                normal: normal_axis,
+            },
+        )
+    }
+
     /// Places the joint frame in the parent's frame (default: identity).
     pub fn with_parent_placement(mut self, placement: Isometry3<f64>) -> Joint {
         self.parent_placement = placement;
@@ -202,8 +171,8 @@ impl Joint {
         self
     }
 
-    /// Prescribes the joint coordinate as a function of time. Only revolute
-    /// and prismatic joints can be prescribed; the model builder reports
+    /// Prescribes the joint coordinate as a function of time. Only the
+    /// 1-DOF joints (revolute and prismatic) can be prescribed; the model builder reports
     /// [`BuildError::PrescribedMultiDof`](crate::BuildError::PrescribedMultiDof)
     /// otherwise.
     pub fn prescribed(self, motion: impl PrescribedMotion + 'static) -> Joint {
@@ -269,12 +238,6 @@ impl Joint {
         if self.is_prescribed() {
             return &[];
         }
-        match self.kind {
-            JointKind::Free => &["vx", "vy", "vz", "wx", "wy", "wz"],
-            JointKind::Revolute { .. } => &["angle_rate"],
-            JointKind::Prismatic { .. } => &["rate"],
-            JointKind::Spherical => &["wx", "wy", "wz"],
-            JointKind::Fixed => &[],
-        }
+        self.kind.speed_labels()
     }
 }

@@ -1,0 +1,63 @@
+//! The revolute joint: rotation by the angle `q` about the unit axis `a`
+//! (joint-frame components) through the joint-frame origin.
+//!
+//! ```text
+//! X_joint(q) = (Rot(a, q), 0)     S = (a, p_j × a)   (rotation about a through p_j)
+//! dq/dt = u                       across-joint bias: 0 (S is fixed in the parent)
+//! ```
+
+use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+
+use super::{Frames, JointData, one_dof_motion};
+use crate::motion::MotionSample;
+use crate::spatial::{Motion, mat_mat, mat_vec};
+
+pub(super) const NQ: usize = 1;
+pub(super) const SPEED_LABELS: &[&str] = &["angle_rate"];
+
+/// `r R_i(angle)` for a rotation about the i-th coordinate axis: only the
+/// other two columns of `r` mix (`e_a -> c e_a + s e_b`, `e_b -> -s e_a + c e_b`
+/// with `(i, a, b)` cyclic).
+fn rotate_about_coordinate_axis(r: &Matrix3<f64>, i: usize, angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    let (a, b) = ((i + 1) % 3, (i + 2) % 3);
+    let (col_a, col_b) = (r.column(a).into_owned(), r.column(b).into_owned());
+    let mut out = *r;
+    out.set_column(a, &(col_a * c + col_b * s));
+    out.set_column(b, &(col_b * c - col_a * s));
+    out
+}
+
+/// `r_j Rot(a, angle)` for the joint's unit axis `a` (also the planar
+/// joint's normal): two columns mixed when `a` is a coordinate axis.
+#[inline]
+pub(super) fn rotate(j: &JointData, r_j: &Matrix3<f64>, angle: f64) -> Matrix3<f64> {
+    match j.coordinate_axis {
+        Some(i) => rotate_about_coordinate_axis(r_j, i, angle),
+        None => {
+            let rot = Rotation3::from_axis_angle(&Unit::new_unchecked(j.axis), angle);
+            mat_mat(r_j, rot.matrix())
+        }
+    }
+}
+
+#[inline]
+pub(super) fn place(
+    j: &JointData,
+    r_j: &Matrix3<f64>,
+    sample: &MotionSample,
+) -> (Matrix3<f64>, Vector3<f64>) {
+    (rotate(j, r_j, sample.position), Vector3::zeros())
+}
+
+#[inline]
+pub(super) fn motion(
+    j: &JointData,
+    f: &Frames,
+    sample: &MotionSample,
+    partial: &mut [Motion],
+    axis: &mut Motion,
+) -> (Motion, Motion) {
+    let s = Motion::rotation_about(mat_vec(&f.r_j, &j.axis), &f.p_j);
+    one_dof_motion(s, sample, partial, axis)
+}
