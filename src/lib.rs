@@ -8,6 +8,10 @@
 //! - `model/`: the immutable description; `model/topology.rs` holds the
 //!   tree's tables (parent array, depth-first order, subtree ranges, the
 //!   prescribed joints), built once by [`ModelBuilder::build`];
+//!   `model/joint/` is the joint room: one file per kind (motion subspace,
+//!   across-joint bias, neutral, normalize, dq/dt, retraction, labels) and
+//!   one static `match` per operation in its `mod.rs`, so a new kind is one
+//!   file and a line in each `match` (see [`model::joint`]);
 //!   `model/evaluate.rs` is the single `impl Model` facade of the evaluation
 //!   entry points ([`Model::kinematics`], [`Model::udot`], [`Model::dynamics`], ...).
 //! - `algorithms/`: the passes, one per file (kinematics, dq/dt, applied

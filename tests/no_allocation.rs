@@ -514,3 +514,54 @@ fn constrained_integrator_steps_allocate_nothing() {
         assert!(t > 0.0);
     }
 }
+
+#[test]
+fn planar_joint_udot_and_qdot_allocate_nothing() {
+    // A planar joint (not about a coordinate axis) under a revolute and a
+    // spherical child, both forward-dynamics methods, and dq/dt.
+    use kane::ForwardDynamics;
+    let mut b = ModelBuilder::new();
+    let puck = b
+        .add_body(
+            Body::cuboid("puck", 2.0, Vector3::new(0.3, 0.2, 0.1)).unwrap(),
+            Parent::Ground,
+            Joint::planar("table", Vector3::new(0.1, 0.2, 1.0)),
+        )
+        .unwrap();
+    b.add_body(
+        Body::solid_cylinder("arm", 1.0, 0.02, 0.3, Vector3::x()).unwrap(),
+        puck,
+        Joint::revolute("hinge", Vector3::y())
+            .with_parent_placement(Isometry3::translation(0.2, 0.0, 0.0)),
+    )
+    .unwrap();
+    b.add_body(
+        Body::sphere("ball", 0.5, 0.05).unwrap(),
+        puck,
+        Joint::spherical("knob").with_parent_placement(Isometry3::translation(0.0, 0.1, 0.1)),
+    )
+    .unwrap();
+    b.add_force(UniformGravity {
+        acceleration: Vector3::new(0.0, -9.81, -1.0),
+    });
+    let model = b.build().unwrap();
+    let q = [0.1, -0.2, 0.7, 0.4, 0.9, 0.1, -0.2, 0.3];
+    let u = [0.5, -0.3, 1.2, 0.8, 0.1, -0.4, 0.6];
+    for method in [
+        ForwardDynamics::MassMatrix,
+        ForwardDynamics::ArticulatedBody,
+    ] {
+        let model = model.clone().with_forward_dynamics(method);
+        let mut ws = Workspace::new(&model);
+        let (mut qdot, mut udot) = (vec![0.0; model.nq()], vec![0.0; model.nu()]);
+        let n = allocations_in(|| {
+            for i in 0..100 {
+                model.qdot(&q, &u, &mut qdot).unwrap();
+                model
+                    .udot(&mut ws, i as f64 * 0.1, &q, &u, &mut udot)
+                    .unwrap();
+            }
+        });
+        assert_eq!(n, 0, "planar du/dt ({method:?}) allocated {n} times");
+    }
+}

@@ -39,7 +39,9 @@ impl Model {
     /// Writes the kinematic differential equations `dq/dt = f(q, u)` into
     /// `qdot` (length [`nq`](Self::nq)): free translations `dp/dt = v`,
     /// quaternions `dq/dt = ½ q ⊗ (0, ω)` (ω in the child-side joint frame),
-    /// revolute and prismatic coordinates `dq/dt = u`.
+    /// revolute and prismatic coordinates `dq/dt = u`, planar joints
+    /// `(ẋ, ẏ) = R(θ) (v_x, v_y)`, `θ̇ = ω` (each kind's in
+    /// [`crate::model::joint`]).
     ///
     /// The quaternion rate uses `q` as given, of any non-zero norm: it is
     /// orthogonal to `q`, so it keeps `|q|` constant, and the attitude
