@@ -30,7 +30,7 @@
 
 use std::ops::Range;
 
-use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use nalgebra::{Quaternion, UnitQuaternion, Vector2, Vector3};
 
 use crate::error::EvalError;
 use crate::model::{BodyId, JointKind, Model};
@@ -96,8 +96,8 @@ impl Model {
 /// (parent joint-frame components, m/s) and angular velocity (child-side
 /// joint-frame components, rad/s); a revolute or prismatic joint's
 /// coordinate (rad or m) and rate; a spherical joint's orientation and
-/// angular velocity. A joint of another kind than the accessor's, or a
-/// prescribed one (it has no entry in q or u), is refused with
+/// angular velocity; a planar joint's pose `(x, y, θ)` and speeds. A joint
+/// of another kind than the accessor's, or a prescribed one (it has no entry in q or u), is refused with
 /// [`EvalError::JointKindMismatch`].
 #[derive(Debug, Clone)]
 pub struct State<'m> {
@@ -174,6 +174,10 @@ impl<'m> State<'m> {
 
     fn ball(&self, joint: &impl JointRef) -> Result<JointOffsets, EvalError> {
         self.offsets(joint, "spherical", |k| matches!(k, JointKind::Spherical))
+    }
+
+    fn planar(&self, joint: &impl JointRef) -> Result<JointOffsets, EvalError> {
+        self.offsets(joint, "planar", |k| matches!(k, JointKind::Planar { .. }))
     }
 
     fn one_dof(&self, joint: &impl JointRef) -> Result<JointOffsets, EvalError> {
@@ -323,5 +327,48 @@ impl<'m> State<'m> {
         joint: impl JointRef,
     ) -> Result<Vector3<f64>, EvalError> {
         Ok(self.read3(self.ball(&joint)?.y_u.start))
+    }
+
+    /// Sets a planar joint's position `(x, y)` along the in-plane axes
+    /// (parent joint frame, m) and its angle θ about the normal (rad).
+    pub fn set_planar_pose(
+        &mut self,
+        joint: impl JointRef,
+        position: Vector2<f64>,
+        angle: f64,
+    ) -> Result<&mut Self, EvalError> {
+        let o = self.planar(&joint)?;
+        let at = o.y_q.start;
+        self.y[at..at + 3].copy_from_slice(&[position.x, position.y, angle]);
+        Ok(self)
+    }
+
+    /// A planar joint's position `(x, y)` (m) and angle θ (rad).
+    pub fn planar_pose(&self, joint: impl JointRef) -> Result<(Vector2<f64>, f64), EvalError> {
+        let at = self.planar(&joint)?.y_q.start;
+        Ok((Vector2::new(self.y[at], self.y[at + 1]), self.y[at + 2]))
+    }
+
+    /// Sets a planar joint's speeds: the velocity `(v_x, v_y)` of the
+    /// child-side origin along the child-side in-plane axes (m/s, not
+    /// `(ẋ, ẏ)`; see [`JointKind::Planar`]) and the angular velocity about
+    /// the normal (rad/s).
+    pub fn set_planar_velocity(
+        &mut self,
+        joint: impl JointRef,
+        velocity: Vector2<f64>,
+        angular_velocity: f64,
+    ) -> Result<&mut Self, EvalError> {
+        let o = self.planar(&joint)?;
+        let at = o.y_u.start;
+        self.y[at..at + 3].copy_from_slice(&[velocity.x, velocity.y, angular_velocity]);
+        Ok(self)
+    }
+
+    /// A planar joint's velocity `(v_x, v_y)` along the child-side in-plane
+    /// axes (m/s) and angular velocity about the normal (rad/s).
+    pub fn planar_velocity(&self, joint: impl JointRef) -> Result<(Vector2<f64>, f64), EvalError> {
+        let at = self.planar(&joint)?.y_u.start;
+        Ok((Vector2::new(self.y[at], self.y[at + 1]), self.y[at + 2]))
     }
 }

@@ -23,8 +23,8 @@ use kane::constraints::{BallClosure, ConstraintSet, ConstraintWorkspace};
 use kane::linearize::Linearizer;
 use kane::model::joint::plane_axes;
 use kane::{
-    Body, BodyId, BuildError, ForwardDynamics, Joint, Model, ModelBuilder, Parent, UniformGravity,
-    Workspace,
+    Body, BodyId, BuildError, ForwardDynamics, Joint, Model, ModelBuilder, Parent, State,
+    UniformGravity, Workspace,
 };
 use nalgebra::{
     DMatrix, Isometry3, Matrix2, Matrix3, Translation3, UnitQuaternion, Vector2, Vector3,
@@ -679,6 +679,32 @@ fn labels_neutral_state_and_refusals() {
     );
     assert_eq!(model.neutral_q(), vec![0.0; 4]);
     let id = model.joint_id("table").unwrap();
+    let mut state = State::new(&model);
+    state
+        .set_planar_pose("table", Vector2::new(0.4, -0.2), 1.1)
+        .unwrap()
+        .set_planar_velocity(id, Vector2::new(0.3, 0.5), -0.7)
+        .unwrap();
+    assert_eq!(state.y(), &[0.4, -0.2, 1.1, 0.0, 0.3, 0.5, -0.7, 0.0]);
+    assert_eq!(
+        state.planar_velocity("table").unwrap(),
+        (Vector2::new(0.3, 0.5), -0.7)
+    );
+    assert_eq!(
+        state.planar_pose(id).unwrap(),
+        (Vector2::new(0.4, -0.2), 1.1)
+    );
+    assert!(matches!(
+        state.planar_pose("hinge"),
+        Err(kane::EvalError::JointKindMismatch {
+            kind: "revolute",
+            ..
+        })
+    ));
+    assert!(matches!(
+        state.coordinate("table"),
+        Err(kane::EvalError::JointKindMismatch { kind: "planar", .. })
+    ));
     assert_eq!(
         (model.q_range(id).unwrap(), model.u_range(id).unwrap()),
         (0..3, 0..3)
