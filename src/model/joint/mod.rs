@@ -243,23 +243,24 @@ pub(crate) struct Frames {
 }
 
 /// The terms of a 1-DOF joint with the column `s`: the relative twist
-/// `s q̇`, and either the partial twist `s` (a free coordinate, `partial`
-/// of length 1) or the bias `s q̈(t)` (a prescribed one, no speed).
+/// `s q̇`, and either the partial twist `s` (a free coordinate: written into
+/// the model's `partial_twist` at the joint's speed) or the bias `s q̈(t)`
+/// (a prescribed one, no speed).
 #[inline]
 fn one_dof_motion(
+    j: &JointData,
     s: Motion,
     sample: &MotionSample,
-    partial: &mut [Motion],
+    partial_twist: &mut [Motion],
     axis: &mut Motion,
 ) -> (Motion, Motion) {
     *axis = s;
     let v_rel = s.scaled(sample.velocity);
-    match partial {
-        [p] => {
-            *p = s;
-            (v_rel, Motion::ZERO)
-        }
-        _ => (v_rel, s.scaled(sample.acceleration)),
+    if j.nu == 1 {
+        partial_twist[j.u_offset] = s;
+        (v_rel, Motion::ZERO)
+    } else {
+        (v_rel, s.scaled(sample.acceleration))
     }
 }
 
@@ -275,14 +276,16 @@ impl JointData {
         q: &[f64],
         sample: &MotionSample,
     ) -> (Matrix3<f64>, Vector3<f64>) {
-        let q = &q[self.q_offset..self.q_offset + self.nq];
+        // Slices only for the kinds that read them: the 1-DOF kinds (most
+        // joints) take their coordinate from `sample`.
+        let q = || &q[self.q_offset..self.q_offset + self.nq];
         match self.joint.kind {
             JointKind::Revolute { .. } => revolute::place(self, r_j, sample),
             JointKind::Prismatic { .. } => prismatic::place(self, r_j, sample),
-            JointKind::Free => free::place(r_j, q),
-            JointKind::Spherical => spherical::place(r_j, q),
+            JointKind::Free => free::place(r_j, q()),
+            JointKind::Spherical => spherical::place(r_j, q()),
             JointKind::Fixed => fixed::place(r_j),
-            JointKind::Planar { .. } => planar::place(self, r_j, q),
+            JointKind::Planar { .. } => planar::place(self, r_j, q()),
         }
     }
 
@@ -299,14 +302,16 @@ impl JointData {
         axis: &mut Motion,
     ) -> (Motion, Motion) {
         let speeds = self.u_offset..self.u_offset + self.nu;
-        let (u, partial) = (&u[speeds.clone()], &mut partial_twist[speeds]);
+        let u = || &u[speeds.clone()];
         match self.joint.kind {
-            JointKind::Revolute { .. } => revolute::motion(self, f, sample, partial, axis),
-            JointKind::Prismatic { .. } => prismatic::motion(self, f, sample, partial, axis),
-            JointKind::Free => free::motion(f, u, partial),
-            JointKind::Spherical => spherical::motion(f, u, partial),
+            JointKind::Revolute { .. } => revolute::motion(self, f, sample, partial_twist, axis),
+            JointKind::Prismatic { .. } => prismatic::motion(self, f, sample, partial_twist, axis),
+            JointKind::Free => free::motion(f, u(), &mut partial_twist[speeds.clone()]),
+            JointKind::Spherical => spherical::motion(f, u(), &mut partial_twist[speeds.clone()]),
             JointKind::Fixed => (Motion::ZERO, Motion::ZERO),
-            JointKind::Planar { .. } => planar::motion(self, f, u, partial),
+            JointKind::Planar { .. } => {
+                planar::motion(self, f, u(), &mut partial_twist[speeds.clone()])
+            }
         }
     }
 

@@ -29,9 +29,9 @@ pub(super) fn motion(
     j: &JointData,
     f: &Frames,
     sample: &MotionSample,
-    partial: &mut [Motion],
+    partial_twist: &mut [Motion],
     axis: &mut Motion,
 ) -> (Motion, Motion) {
     let s = Motion::translation(mat_vec(&f.r_j, &j.axis));
-    one_dof_motion(s, sample, partial, axis)
+    one_dof_motion(j, s, sample, partial_twist, axis)
 }
