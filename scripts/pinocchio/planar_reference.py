@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """Reference mass matrix and du/dt of two models with a planar joint, by Pinocchio.
 
-Writes tests/data/planar_pinocchio.txt, read by tests/joint_planar.rs.
+Writes tests/data/planar_pinocchio.txt, read by tests/joint_planar_reference.rs.
 
 Models (built here with Pinocchio's own joint models, JointModelPlanar with
-the normal z; the same numbers are typed into the Rust test):
+the normal z; the same numbers are typed into tests/planar/mod.rs):
 - "planar_root": world -planar(placement P1)- puck -revolute(unaligned axis,
   placement P2)- arm.
 - "planar_on_arm": world -RY- link -planar(placement P3)- slider, so the
@@ -49,7 +49,7 @@ def placement(axis, angle, translation):
     return pin.SE3(r, np.array(translation))
 
 
-# Shared with tests/joint_planar.rs (typed there by hand).
+# Shared with tests/planar/mod.rs (typed there by hand).
 PUCK = (2.0, [0.1, -0.05, 0.02], [[0.05, 0.004, -0.002], [0.004, 0.07, 0.003], [-0.002, 0.003, 0.09]])
 ARM = (0.7, [0.15, 0.0, 0.01], [[0.002, 0.0, 0.0003], [0.0, 0.02, 0.0], [0.0003, 0.0, 0.021]])
 LINK = (1.5, [0.2, 0.0, 0.0], [[0.01, 0.0, 0.0], [0.0, 0.03, 0.001], [0.0, 0.001, 0.03]])
@@ -99,7 +99,7 @@ def state(model, rng):
 def main():
     rng = np.random.default_rng(19)
     lines = [
-        "# Pinocchio %s planar-joint reference for tests/joint_planar.rs; written by "
+        "# Pinocchio %s planar-joint reference for tests/joint_planar_reference.rs; written by "
         "scripts/pinocchio/planar_reference.py (see its docstring)." % pin.__version__
     ]
     for name, build in [("planar_root", planar_root), ("planar_on_arm", planar_on_arm)]:
