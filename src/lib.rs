@@ -11,6 +11,10 @@
 //!   layer's errors ([`BuildError`], [`EvalError`]); `model/view.rs` the
 //!   [`Kinematics`] view that force elements take and the kinematics
 //!   stage's output it reads. The model imports nothing of the evaluation.
+//!   `model/joint/` is the joint room: one file per kind (motion subspace,
+//!   across-joint bias, neutral, normalize, dq/dt, retraction, labels) and
+//!   one static `match` per operation in its `mod.rs`, so a new kind is one
+//!   file and a line in each `match` (see [`model::joint`]).
 //! - `algorithms/`: the evaluation. The passes, one per file (kinematics,
 //!   dq/dt, applied forces, Kane's equations with the mass matrix, the O(n)
 //!   articulated-body recursion `aba.rs`, body accelerations, drive forces),

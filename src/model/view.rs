@@ -8,7 +8,7 @@
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
-use super::{BodyId, EvalError, JointKind, Model};
+use super::{BodyId, EvalError, Model};
 use crate::motion::MotionSample;
 use crate::spatial::Motion;
 
@@ -249,12 +249,11 @@ impl<'a> Kinematics<'a> {
     /// `k`'s joint coordinate; `None` for joints that are not 1-DOF.
     pub fn joint_coordinate(&self, body: BodyId) -> Result<Option<MotionSample>, EvalError> {
         let k = self.model.check_body(body)?;
-        Ok(match self.model.joints[k].joint.kind {
-            JointKind::Revolute { .. } | JointKind::Prismatic { .. } => {
-                Some(self.buf.joint_sample[k])
-            }
-            _ => None,
-        })
+        Ok(self.model.joints[k]
+            .joint
+            .kind
+            .one_dof()
+            .map(|_| self.buf.joint_sample[k]))
     }
 
     fn partial_twist(&self, body: BodyId, r: usize) -> Result<Motion, EvalError> {
