@@ -212,7 +212,10 @@ impl<'m> Linearizer<'m> {
     }
 
     /// The relative finite-difference step (default 1e-2; see the module
-    /// docs for the error it gives).
+    /// docs for the error it gives). It must lie in the open interval
+    /// (0, 1): zero (which would divide 0 by 0), a negative step, one of 1 or
+    /// more, or NaN is refused by [`linearize`](Self::linearize) with
+    /// [`EvalError::InvalidParameter`] naming `step`.
     pub fn step(mut self, step: f64) -> Linearizer<'m> {
         self.step = step;
         self
@@ -225,7 +228,9 @@ impl<'m> Linearizer<'m> {
     /// constraints, [`ConstraintError::InvalidSplit`] for a wrong choice of
     /// independent coordinates, speeds or inputs,
     /// [`ConstraintError::SingularJacobian`] if the dependent coordinates
-    /// or speeds cannot be solved for, and the errors of the evaluation.
+    /// or speeds cannot be solved for, [`EvalError::InvalidParameter`]
+    /// (`step`) for a [`step`](Self::step) outside (0, 1), and the errors of
+    /// the evaluation.
     pub fn linearize(&mut self, t: f64, q0: &[f64], u0: &[f64]) -> Result<LinearModel, Error> {
         let model = self.model;
         check_len("q", model.nq(), q0.len())?;

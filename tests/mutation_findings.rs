@@ -1,0 +1,258 @@
+//! Tests for behaviour a cargo-mutants sample found unchecked (issue 20.15):
+//! the articulated-body pivot test with a multi-DOF child, Radau5's Newton
+//! work against SciPy's `Radau` (tests/data/radau_newton_scipy.json, from
+//! scripts/radau_newton_scipy.py), and the `Dop853` accessors.
+
+use kane::ode::{
+    Dop853, Dop853Options, Integrator, OdeError, OdeSystem, Output, Radau5, Radau5Options,
+    Tolerances,
+};
+use kane::{Body, EvalError, ForwardDynamics, Joint, Model, ModelBuilder, Parent, Workspace};
+use nalgebra::{Matrix3, Vector3};
+
+// ---------------------------------------------------------------------------
+// Articulated body: a near-singular multi-DOF parent with a multi-DOF child.
+
+/// Perpendicular moment of the parent (kg m²).
+const I_PERP: f64 = 2.0;
+
+/// A spherical joint on the ground carrying a body with inertia
+/// `I⊥ (1 − n nᵀ) + ε n nᵀ` about the joint (n = (1, 1, 0)/√2, mass centre
+/// at the joint), and on it, at the same point, a spherical joint carrying a
+/// sphere centred there with moment `c = (I⊥ + ε)/2`.
+///
+/// The child's joint takes up all of its rotational inertia, so the
+/// parent's articulated pivots are those of its own inertia's Cholesky
+/// factor in the order x, y, z: the second is `2 I⊥ ε / (I⊥ + ε)` ≈ 2ε,
+/// after the cancellation of terms of size `J_yy + c = I⊥ + ε` (the parent's
+/// own `J_yy` plus the `c` its child's joint removed). The documented rule
+/// (a pivot not above 1e-13 of the terms that cancel is a dependent speed)
+/// refuses it for ε ≤ 0.5e-13 I⊥.
+fn gimbal(eps: f64) -> Model {
+    let n = Vector3::new(1.0, 1.0, 0.0).normalize();
+    let j = Matrix3::identity() * I_PERP - n * n.transpose() * (I_PERP - eps);
+    let parent = Body::new("outer", 3.0, Vector3::zeros(), j).unwrap();
+    let c = (I_PERP + eps) / 2.0;
+    // A solid sphere: c = 2/5 m r².
+    let (m, r) = (2.5, (c / (0.4 * 2.5)).sqrt());
+    let child = Body::sphere("inner", m, r).unwrap();
+    let mut mb = ModelBuilder::new();
+    let p = mb
+        .add_body(parent, Parent::Ground, Joint::spherical("outer"))
+        .unwrap();
+    mb.add_body(child, p, Joint::spherical("inner")).unwrap();
+    mb.build().unwrap()
+}
+
+fn udot(model: &Model, method: ForwardDynamics) -> Result<Vec<f64>, EvalError> {
+    let m = model.clone().with_forward_dynamics(method);
+    let mut ws = Workspace::new(&m);
+    let mut out = vec![0.0; m.nu()];
+    m.udot(&mut ws, 0.0, &m.neutral_q(), &vec![0.0; m.nu()], &mut out)?;
+    Ok(out)
+}
+
+#[test]
+fn near_singular_parent_of_a_multi_dof_child_is_refused_by_both_paths() {
+    // Catches the child joint's contribution to its parent's pivot scale
+    // being subtracted instead of added: the scale would become
+    // |J_yy − c| ≈ 0 and the ABA would accept a pivot of 0.4e-13 I⊥ that is
+    // round-off of terms of size I⊥.
+    let model = gimbal(0.2e-13 * I_PERP);
+    match udot(&model, ForwardDynamics::ArticulatedBody) {
+        Err(EvalError::MassMatrixNotPositiveDefinite { index, joint, .. }) => {
+            // The parent's second speed (ABA eliminates the leaves first).
+            assert_eq!((index, joint.as_str()), (1, "outer"));
+        }
+        other => panic!("articulated body: expected a singular mass matrix, got {other:?}"),
+    }
+    match udot(&model, ForwardDynamics::MassMatrix) {
+        Err(EvalError::MassMatrixNotPositiveDefinite { .. }) => {}
+        other => panic!("mass matrix: expected a singular mass matrix, got {other:?}"),
+    }
+}
+
+#[test]
+fn well_separated_parent_of_a_multi_dof_child_is_accepted_by_both_paths() {
+    // The same gimbal with ε = 1e-9 I⊥ (pivot 2e-9 of the scale): both
+    // paths solve it, and agree to the conditioning (cond M ≈ 1e9).
+    let model = gimbal(1e-9 * I_PERP);
+    let q = model.neutral_q();
+    assert_eq!(q.len(), 8);
+    let aba = udot(&model, ForwardDynamics::ArticulatedBody).unwrap();
+    let mm = udot(&model, ForwardDynamics::MassMatrix).unwrap();
+    // At rest with no load: no acceleration.
+    assert!(aba.iter().chain(&mm).all(|a| *a == 0.0), "{aba:?} {mm:?}");
+}
+
+// ---------------------------------------------------------------------------
+// Radau5: the Newton iteration's work against SciPy's `Radau`.
+
+fn reference() -> serde_json::Value {
+    serde_json::from_str(include_str!("data/radau_newton_scipy.json")).unwrap()
+}
+
+const MU: f64 = 1000.0;
+
+/// Van der Pol, μ = 1000, Hairer & Wanner's scaled form, analytic Jacobian.
+struct VanDerPol;
+
+impl OdeSystem for VanDerPol {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&mut self, _t: f64, y: &[f64], d: &mut [f64]) -> Result<(), OdeError> {
+        d[0] = y[1];
+        d[1] = MU * ((1.0 - y[0] * y[0]) * y[1] - y[0]);
+        Ok(())
+    }
+    fn jacobian(
+        &mut self,
+        _t: f64,
+        y: &[f64],
+        _f: &[f64],
+        jac: &mut [f64],
+        _work: &mut [f64],
+    ) -> Result<(), OdeError> {
+        // Column-major.
+        jac.copy_from_slice(&[
+            0.0,
+            MU * (-2.0 * y[0] * y[1] - 1.0),
+            1.0,
+            MU * (1.0 - y[0] * y[0]),
+        ]);
+        Ok(())
+    }
+}
+
+/// Robertson's kinetics, analytic Jacobian.
+struct Robertson;
+
+impl OdeSystem for Robertson {
+    fn dim(&self) -> usize {
+        3
+    }
+    fn rhs(&mut self, _t: f64, y: &[f64], d: &mut [f64]) -> Result<(), OdeError> {
+        d[0] = -0.04 * y[0] + 1e4 * y[1] * y[2];
+        d[1] = 0.04 * y[0] - 1e4 * y[1] * y[2] - 3e7 * y[1] * y[1];
+        d[2] = 3e7 * y[1] * y[1];
+        Ok(())
+    }
+    fn jacobian(
+        &mut self,
+        _t: f64,
+        y: &[f64],
+        _f: &[f64],
+        jac: &mut [f64],
+        _work: &mut [f64],
+    ) -> Result<(), OdeError> {
+        jac.copy_from_slice(&[
+            -0.04,
+            0.04,
+            0.0,
+            1e4 * y[2],
+            -1e4 * y[2] - 6e7 * y[1],
+            6e7 * y[1],
+            1e4 * y[1],
+            -1e4 * y[1],
+            0.0,
+        ]);
+        Ok(())
+    }
+}
+
+/// (accepted steps, evaluations) of Radau5 and of SciPy for the problem
+/// `name` at `rtol`.
+fn work(name: &str, rtol: f64) -> ((f64, f64), (f64, f64)) {
+    let all = reference();
+    // Keys are Python's repr of rtol ("1e-05"): match them by value.
+    let r = all[name]
+        .as_object()
+        .unwrap()
+        .iter()
+        .find(|(k, _)| k.parse::<f64>().unwrap() == rtol)
+        .map(|(_, v)| v.clone())
+        .unwrap();
+    let r = &r;
+    let scipy = (r["steps"].as_f64().unwrap(), r["nfev"].as_f64().unwrap());
+    let (atol, y0, t_end): (Vec<f64>, Vec<f64>, f64) = match name {
+        "van_der_pol" => (vec![rtol; 2], vec![2.0, 0.0], 20.0),
+        _ => (
+            vec![1e-6 * rtol, 1e-10 * rtol, 1e-6 * rtol],
+            vec![1.0, 0.0, 0.0],
+            1e5,
+        ),
+    };
+    let opts = Radau5Options {
+        tol: Tolerances {
+            rtol,
+            atol: atol.into(),
+        },
+        ..Default::default()
+    };
+    let mut stepper = Radau5::new(y0.len(), opts).unwrap();
+    let mut integ = Integrator::new().output(Output::Final).max_steps(1_000_000);
+    let sol = match name {
+        "van_der_pol" => integ.run(&mut VanDerPol, &mut stepper, 0.0, &y0, t_end),
+        _ => integ.run(&mut Robertson, &mut stepper, 0.0, &y0, t_end),
+    }
+    .unwrap();
+    let s = sol.stats;
+    eprintln!(
+        "{name} rtol {rtol:e}: Radau5 {} steps {} evaluations {} Jacobians {} LUs; SciPy {:?}",
+        s.accepted_steps, s.rhs_evaluations, s.jacobian_evaluations, s.lu_decompositions, r
+    );
+    ((s.accepted_steps as f64, s.rhs_evaluations as f64), scipy)
+}
+
+#[test]
+fn newton_work_on_stiff_problems_matches_scipy_radau() {
+    // Same method, step-size controller and Newton stopping rule as SciPy's
+    // Radau, with analytic Jacobians: the steps and the evaluations (three
+    // per Newton iteration) agree within 5 % (measured: within 2.5 %). Catches a Newton norm that
+    // leaves the complex part of the increment unscaled (`% sc` for `/ sc`):
+    // the iteration then stops on an increment measured in the wrong units.
+    for name in ["van_der_pol", "robertson"] {
+        for rtol in [1e-3, 1e-5, 1e-7] {
+            let ((steps, nfev), (s_steps, s_nfev)) = work(name, rtol);
+            assert!(
+                (steps - s_steps).abs() <= 0.05 * s_steps,
+                "{name} rtol {rtol:e}: {steps} steps, SciPy {s_steps}"
+            );
+            assert!(
+                (nfev - s_nfev).abs() <= 0.05 * s_nfev,
+                "{name} rtol {rtol:e}: {nfev} evaluations, SciPy {s_nfev}"
+            );
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Dop853 accessors.
+
+fn dop853(dim: usize, rtol: f64) -> Dop853 {
+    Dop853::new(
+        dim,
+        Dop853Options {
+            tol: Tolerances {
+                rtol,
+                atol: 1e-9.into(),
+            },
+            ..Default::default()
+        },
+    )
+    .unwrap()
+}
+
+#[test]
+fn dop853_reports_its_dimension_and_the_rtol_in_force() {
+    for dim in [1, 3, 17] {
+        assert_eq!(dop853(dim, 1e-6).dim(), dim);
+    }
+    for rtol in [0.5, 3.7e-5, 1e-11, 1e-13] {
+        assert_eq!(dop853(2, rtol).rtol(), rtol);
+    }
+    // Below 100 eps, 100 eps is in force (as for SciPy).
+    assert_eq!(dop853(2, 1e-20).rtol(), Tolerances::MIN_RTOL);
+    assert_eq!(Tolerances::MIN_RTOL, 100.0 * f64::EPSILON);
+}
