@@ -161,9 +161,16 @@ impl OdeSystem for Robertson {
     }
 }
 
-/// (accepted steps, evaluations) of Radau5 and of SciPy for the problem
-/// `name` at `rtol`.
-fn work(name: &str, rtol: f64) -> ((f64, f64), (f64, f64)) {
+/// Work counts (accepted steps, evaluations, Jacobians).
+#[derive(Debug, Clone, Copy)]
+struct Work {
+    steps: f64,
+    nfev: f64,
+    njev: f64,
+}
+
+/// Radau5's and SciPy's work for the problem `name` at `rtol`.
+fn work(name: &str, rtol: f64) -> (Work, Work) {
     let all = reference();
     // Keys are Python's repr of rtol ("1e-05"): match them by value.
     let r = all[name]
@@ -173,8 +180,12 @@ fn work(name: &str, rtol: f64) -> ((f64, f64), (f64, f64)) {
         .find(|(k, _)| k.parse::<f64>().unwrap() == rtol)
         .map(|(_, v)| v.clone())
         .unwrap();
-    let r = &r;
-    let scipy = (r["steps"].as_f64().unwrap(), r["nfev"].as_f64().unwrap());
+    let count = |key: &str| r[key].as_f64().unwrap();
+    let scipy = Work {
+        steps: count("steps"),
+        nfev: count("nfev"),
+        njev: count("njev"),
+    };
     let (atol, y0, t_end): (Vec<f64>, Vec<f64>, f64) = match name {
         "van_der_pol" => (vec![rtol; 2], vec![2.0, 0.0], 20.0),
         _ => (
@@ -198,30 +209,45 @@ fn work(name: &str, rtol: f64) -> ((f64, f64), (f64, f64)) {
     }
     .unwrap();
     let s = sol.stats;
+    let ours = Work {
+        steps: s.accepted_steps as f64,
+        nfev: s.rhs_evaluations as f64,
+        njev: s.jacobian_evaluations as f64,
+    };
     eprintln!(
-        "{name} rtol {rtol:e}: Radau5 {} steps {} evaluations {} Jacobians {} LUs; SciPy {:?}",
-        s.accepted_steps, s.rhs_evaluations, s.jacobian_evaluations, s.lu_decompositions, r
+        "{name} rtol {rtol:e}: Radau5 {ours:?} ({} LUs), SciPy {scipy:?}",
+        s.lu_decompositions
     );
-    ((s.accepted_steps as f64, s.rhs_evaluations as f64), scipy)
+    (ours, scipy)
 }
 
 #[test]
 fn newton_work_on_stiff_problems_matches_scipy_radau() {
-    // Same method, step-size controller and Newton stopping rule as SciPy's
-    // Radau, with analytic Jacobians: the steps and the evaluations (three
-    // per Newton iteration) agree within 5 % (measured: within 2.5 %). Catches a Newton norm that
-    // leaves the complex part of the increment unscaled (`% sc` for `/ sc`):
-    // the iteration then stops on an increment measured in the wrong units.
+    // Same method, step-size controller, Newton stopping rule and Jacobian
+    // update rule (a new Jacobian when Newton needed more than two
+    // iterations at a contraction rate above 1e-3) as SciPy's Radau, with
+    // analytic Jacobians. The Jacobian count is the sharpest witness of the
+    // Newton norm: it counts the iterations that contracted slowly as
+    // measured by that norm. Measured: steps and evaluations within 2.5 %,
+    // Jacobians within 1.3 % (identical at three of the six points).
+    //
+    // Catches a Newton norm that leaves the complex part of the increment
+    // unscaled (`% sc` for `/ sc`): the Jacobians then fall 3-13 % below
+    // SciPy's (Robertson at rtol 1e-3: 20 against 23).
     for name in ["van_der_pol", "robertson"] {
         for rtol in [1e-3, 1e-5, 1e-7] {
-            let ((steps, nfev), (s_steps, s_nfev)) = work(name, rtol);
+            let (ours, scipy) = work(name, rtol);
             assert!(
-                (steps - s_steps).abs() <= 0.05 * s_steps,
-                "{name} rtol {rtol:e}: {steps} steps, SciPy {s_steps}"
+                (ours.steps - scipy.steps).abs() <= 0.05 * scipy.steps,
+                "{name} rtol {rtol:e}: {ours:?} against SciPy {scipy:?}"
             );
             assert!(
-                (nfev - s_nfev).abs() <= 0.05 * s_nfev,
-                "{name} rtol {rtol:e}: {nfev} evaluations, SciPy {s_nfev}"
+                (ours.nfev - scipy.nfev).abs() <= 0.05 * scipy.nfev,
+                "{name} rtol {rtol:e}: {ours:?} against SciPy {scipy:?}"
+            );
+            assert!(
+                (ours.njev - scipy.njev).abs() <= 0.02 * scipy.njev + 1.0,
+                "{name} rtol {rtol:e}: {ours:?} against SciPy {scipy:?}"
             );
         }
     }

@@ -143,8 +143,9 @@ impl BallClosure {
     /// Keeps only the two rows perpendicular to `normal` (E components): the
     /// closure of a planar linkage moving in the plane normal to `normal`,
     /// whose out-of-plane row is identically satisfied (and would be
-    /// reported as [`ConstraintError::Redundant`]). A zero normal is
-    /// reported by [`ConstraintSet::new`](super::ConstraintSet::new).
+    /// reported as [`ConstraintError::Redundant`]). A normal whose norm is
+    /// not above 1e-12 (or not finite) is refused by
+    /// [`ConstraintSet::new`](super::ConstraintSet::new).
     pub fn in_plane(mut self, normal: Vector3<f64>) -> BallClosure {
         let n = normal.norm();
         if n.is_finite() && n > 1e-12 {
@@ -260,7 +261,9 @@ pub struct HingeClosure {
 
 impl HingeClosure {
     /// A hinge between `body_a` and `body_b`: the points coincide and the
-    /// axes (each in its own body frame) stay aligned.
+    /// axes (each in its own body frame) stay aligned. The axes need not be
+    /// unit; one whose norm is not above 1e-12 (or not finite) is refused by
+    /// [`ConstraintSet::new`](super::ConstraintSet::new).
     pub fn new(
         name: impl Into<String>,
         body_a: BodyId,

@@ -77,7 +77,9 @@ struct Contact {
 impl RollingDisk {
     /// The disk of `radius` (m) with centre `center` and axle `axis` (both
     /// in `wheel`'s body frame) on the ground plane `z = 0` of E, whose
-    /// upward normal is +z.
+    /// upward normal is +z. The axle need not be unit; one whose norm is not
+    /// above 1e-12 (or not finite) is refused by
+    /// [`ConstraintSet::new`](super::ConstraintSet::new).
     pub fn new(
         name: impl Into<String>,
         wheel: BodyId,
@@ -102,7 +104,9 @@ impl RollingDisk {
     }
 
     /// Puts the ground plane at `normal · p = height` (m), `normal` the
-    /// upward normal (E components; normalized).
+    /// upward normal (E components; normalized). A normal whose norm is not
+    /// above 1e-12 (or not finite) is refused by
+    /// [`ConstraintSet::new`](super::ConstraintSet::new).
     pub fn on_plane(mut self, normal: Vector3<f64>, height: f64) -> RollingDisk {
         let n = normal.norm();
         self.raw_normal = normal;
