@@ -316,3 +316,53 @@ fn axes_and_normals_of_norm_exactly_1e_12_are_refused() {
     }
     assert_eq!(ball.directions().len(), 2);
 }
+
+/// A nonholonomic user constraint `u0 + 2 u1 + 0.3 = 0` that keeps the
+/// trait's defaults (no holonomic rows, no position error, no check).
+#[derive(Debug)]
+struct SkewedSpeeds;
+
+impl Constraint for SkewedSpeeds {
+    fn name(&self) -> &str {
+        "skewed"
+    }
+    fn rows(&self) -> usize {
+        1
+    }
+    fn velocity_rows(
+        &self,
+        _kin: &Kinematics<'_>,
+        rows: &mut ConstraintRows<'_>,
+    ) -> Result<(), Error> {
+        rows.a_row_mut(0).copy_from_slice(&[1.0, 2.0]);
+        *rows.b_mut(0) = 0.3;
+        Ok(())
+    }
+}
+
+#[test]
+fn default_constraint_is_nonholonomic_and_its_coefficients_are_bounded() {
+    // Catches the trait's default `holonomic_rows` returning 1, and
+    // `dependent_coefficient` answering for k = m.
+    let (model, _, _) = arm();
+    let set = ConstraintSet::new(&model, vec![Box::new(SkewedSpeeds)]).unwrap();
+    assert_eq!((set.rows(), set.holonomic_rows()), (1, 0));
+    assert_eq!(SkewedSpeeds.holonomic_rows(), 0);
+    let mut ws = ConstraintWorkspace::new(&model, &set).unwrap();
+    // No position constraint: any configuration is on it.
+    let (pos, owner) = set
+        .position_residual(&model, &mut ws, 0.0, &[0.4, -1.0])
+        .unwrap();
+    assert_eq!((pos, owner), (0.0, None));
+    let q = [0.4, -1.0];
+    let u = [1.0, -0.65];
+    let eval = set.evaluate(&model, &mut ws, 0.0, &q, &u).unwrap();
+    // Complete pivoting picks the larger coefficient: u1 depends on u0,
+    // u1 = −u0/2 − 0.15, so A_dr = −1/2.
+    assert_eq!(eval.dependent_speeds(), &[1]);
+    assert_eq!(eval.independent_speeds(), &[0]);
+    assert_eq!(eval.dependent_coefficient(0, 0), Some(-0.5));
+    assert_eq!(eval.dependent_coefficient(1, 0), None);
+    assert_eq!(eval.dependent_coefficient(0, 1), None);
+    assert!(eval.velocity_residual() < 1e-16);
+}

@@ -245,3 +245,29 @@ fn j2_and_gradient_together_superpose() {
     );
     assert!(rel(&angular(&u), &gradient_angular_acceleration(&r, &att)) < 1e-12);
 }
+
+#[test]
+fn accessors_report_the_parameters_given() {
+    // Catches `J2::j2` and the other accessors returning constants (the
+    // field law reads the fields directly, so no dynamics test sees them).
+    let j2 = J2::new(0.05, 6.5e6).unwrap();
+    assert_eq!((j2.j2(), j2.equatorial_radius()), (0.05, 6.5e6));
+    let earth = J2::earth();
+    assert_eq!(
+        (earth.j2(), earth.equatorial_radius()),
+        (EARTH_J2, EARTH_EQUATORIAL_RADIUS)
+    );
+    assert_eq!(J2::default(), earth);
+    let center = Vector3::new(1.5, -2.0, 3.25);
+    let g = CentralGravity::new(4.2e13)
+        .unwrap()
+        .with_center(center)
+        .unwrap()
+        .with_j2(j2);
+    assert_eq!(g.mu(), 4.2e13);
+    assert_eq!(g.center(), center);
+    assert_eq!(g.j2(), Some(j2));
+    assert_eq!(g.gradient(), GravityGradient::SecondOrder);
+    assert_eq!(CentralGravity::earth().mu(), EARTH_MU);
+    assert_eq!(CentralGravity::earth().j2(), None);
+}

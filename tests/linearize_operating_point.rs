@@ -184,3 +184,63 @@ fn step_outside_the_open_unit_interval_is_refused_by_name() {
     let tiny = linearize(&model, Some(1e-4)).unwrap();
     assert!(tiny.a.iter().chain(tiny.b.iter()).all(|x| x.is_finite()));
 }
+
+#[test]
+fn hanging_double_pendulum_has_the_normal_mode_frequencies() {
+    // About the hanging equilibrium (θ1 = −π/2, θ2 = 0) the modes solve
+    // det(K − ω² M) = 0 with the stiffness K = ∂G/∂θ there,
+    // K = g [[m1 d1 + m2 l1 + m2 d2, m2 d2], [m2 d2, m2 d2]]: four
+    // eigenvalues ±iω1, ±iω2. Catches `eigenvalues` returning nothing (the
+    // other tests zip over it).
+    let model = double_pendulum();
+    let set = ConstraintSet::new(&model, vec![]).unwrap();
+    let th = Vector2::new(-std::f64::consts::FRAC_PI_2, 0.0);
+    let lm = Linearizer::new(&model, &set)
+        .unwrap()
+        .linearize(0.0, &[th.x, th.y], &[0.0, 0.0])
+        .unwrap();
+    let m = mass_matrix(&th);
+    let k = Matrix2::new(
+        G * (M1 * D1 + M2 * L1 + M2 * D2),
+        G * M2 * D2,
+        G * M2 * D2,
+        G * M2 * D2,
+    );
+    // det(K − λ M) = a λ² + b λ + c.
+    let a = m.determinant();
+    let b = -(k[(0, 0)] * m[(1, 1)] + k[(1, 1)] * m[(0, 0)] - 2.0 * k[(0, 1)] * m[(0, 1)]);
+    let c = k.determinant();
+    let disc = (b * b - 4.0 * a * c).sqrt();
+    let (slow, fast) = (
+        ((-b - disc) / (2.0 * a)).sqrt(),
+        ((-b + disc) / (2.0 * a)).sqrt(),
+    );
+    let ev = lm.eigenvalues();
+    assert_eq!(ev.len(), 4, "{ev:?}");
+    // Sorted by real part (all ≈ 0), then imaginary part.
+    let mut im: Vec<f64> = ev.iter().map(|e| e.im).collect();
+    im.sort_by(f64::total_cmp);
+    for (got, want) in im.iter().zip([-fast, -slow, slow, fast]) {
+        assert!(
+            (got - want).abs() < 1e-9 * fast,
+            "{ev:?} vs ±{slow}, ±{fast}"
+        );
+    }
+    assert!(ev.iter().all(|e| e.re.abs() < 1e-9 * fast), "{ev:?}");
+}
+
+#[test]
+fn eigenvalues_away_from_equilibrium_are_those_of_the_reference_state_matrix() {
+    let model = double_pendulum();
+    let x0 = [Q0[0], Q0[1], U0[0], U0[1]];
+    let want = reference_a(&x0);
+    let want = nalgebra::Matrix4::from_fn(|i, j| want[i][j]).complex_eigenvalues();
+    let mut want: Vec<_> = want.iter().copied().collect();
+    want.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
+    let got = linearize(&model, None).unwrap().eigenvalues();
+    assert_eq!(got.len(), 4);
+    let scale = want.iter().fold(0.0f64, |m, e| m.max(e.norm()));
+    for (g, w) in got.iter().zip(&want) {
+        assert!((g - w).norm() < 1e-8 * scale, "{got:?} vs {want:?}");
+    }
+}

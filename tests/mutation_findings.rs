@@ -85,6 +85,52 @@ fn well_separated_parent_of_a_multi_dof_child_is_accepted_by_both_paths() {
     assert!(aba.iter().chain(&mm).all(|a| *a == 0.0), "{aba:?} {mm:?}");
 }
 
+/// The parent of [`gimbal`] (`I⊥ = 2`) carrying, instead of a ball-jointed
+/// sphere, a disk on a hinge along the parent's near-null direction n: the
+/// disk's moment `c = 2` about n, `c/2` across. The hinge takes up `c` about
+/// n, and the disk's moments across n leave the parent's near-null direction
+/// alone (its `D` is the same shape with `I⊥' = I⊥ + c/2 = 3`). The parent's
+/// second pivot is ≈ 2ε; the terms that cancel in it are `D_yy = I⊥'/2` plus
+/// the `c n_y² = c/2` the hinge removed: 2.5. So ε = 1e-13 gives a pivot of
+/// 2e-13 against a threshold of 2.5e-13: refused.
+fn gimbal_with_rotor(eps: f64) -> Model {
+    let n = Vector3::new(1.0, 1.0, 0.0).normalize();
+    let nn = n * n.transpose();
+    let j = Matrix3::identity() * I_PERP - nn * (I_PERP - eps);
+    let parent = Body::new("outer", 3.0, Vector3::zeros(), j).unwrap();
+    let c = 2.0;
+    let disk = nn * c + (Matrix3::identity() - nn) * (c / 2.0);
+    let rotor = Body::new("rotor", 1.5, Vector3::zeros(), disk).unwrap();
+    let mut mb = ModelBuilder::new();
+    let p = mb
+        .add_body(parent, Parent::Ground, Joint::spherical("outer"))
+        .unwrap();
+    mb.add_body(rotor, p, Joint::revolute("spin", n)).unwrap();
+    mb.build().unwrap()
+}
+
+#[test]
+fn near_singular_parent_of_a_one_dof_child_is_refused_by_both_paths() {
+    // Catches the 1-DOF child's contribution to its parent's pivot scale
+    // dropped (`*=` or `-=` for `+=`): the threshold would fall to
+    // 1e-13 D_yy = 1.5e-13 (or 0.5e-13) and the 2e-13 pivot pass.
+    let model = gimbal_with_rotor(1e-13);
+    match udot(&model, ForwardDynamics::ArticulatedBody) {
+        Err(EvalError::MassMatrixNotPositiveDefinite { index, joint, .. }) => {
+            assert_eq!((index, joint.as_str()), (1, "outer"));
+        }
+        other => panic!("articulated body: expected a singular mass matrix, got {other:?}"),
+    }
+    match udot(&model, ForwardDynamics::MassMatrix) {
+        Err(EvalError::MassMatrixNotPositiveDefinite { .. }) => {}
+        other => panic!("mass matrix: expected a singular mass matrix, got {other:?}"),
+    }
+    // Well separated (ε = 1e-9), both paths accept it.
+    let fine = gimbal_with_rotor(1e-9);
+    assert!(udot(&fine, ForwardDynamics::ArticulatedBody).is_ok());
+    assert!(udot(&fine, ForwardDynamics::MassMatrix).is_ok());
+}
+
 // ---------------------------------------------------------------------------
 // Radau5: the Newton iteration's work against SciPy's `Radau`.
 
@@ -161,12 +207,13 @@ impl OdeSystem for Robertson {
     }
 }
 
-/// Work counts (accepted steps, evaluations, Jacobians).
+/// Work counts (accepted steps, evaluations, Jacobians, LU decompositions).
 #[derive(Debug, Clone, Copy)]
 struct Work {
     steps: f64,
     nfev: f64,
     njev: f64,
+    nlu: f64,
 }
 
 /// Radau5's and SciPy's work for the problem `name` at `rtol`.
@@ -185,6 +232,7 @@ fn work(name: &str, rtol: f64) -> (Work, Work) {
         steps: count("steps"),
         nfev: count("nfev"),
         njev: count("njev"),
+        nlu: count("nlu"),
     };
     let (atol, y0, t_end): (Vec<f64>, Vec<f64>, f64) = match name {
         "van_der_pol" => (vec![rtol; 2], vec![2.0, 0.0], 20.0),
@@ -213,11 +261,9 @@ fn work(name: &str, rtol: f64) -> (Work, Work) {
         steps: s.accepted_steps as f64,
         nfev: s.rhs_evaluations as f64,
         njev: s.jacobian_evaluations as f64,
+        nlu: s.lu_decompositions as f64,
     };
-    eprintln!(
-        "{name} rtol {rtol:e}: Radau5 {ours:?} ({} LUs), SciPy {scipy:?}",
-        s.lu_decompositions
-    );
+    eprintln!("{name} rtol {rtol:e}: Radau5 {ours:?}, SciPy {scipy:?}");
     (ours, scipy)
 }
 
@@ -229,7 +275,8 @@ fn newton_work_on_stiff_problems_matches_scipy_radau() {
     // analytic Jacobians. The Jacobian count is the sharpest witness of the
     // Newton norm: it counts the iterations that contracted slowly as
     // measured by that norm. Measured: steps and evaluations within 2.5 %,
-    // Jacobians within 1.3 % (identical at three of the six points).
+    // Jacobians within 1.3 % (identical at three of the six points), LU
+    // decompositions within 3.6 %.
     //
     // Catches a Newton norm that leaves the complex part of the increment
     // unscaled (`% sc` for `/ sc`): the Jacobians then fall 3-13 % below
@@ -247,6 +294,10 @@ fn newton_work_on_stiff_problems_matches_scipy_radau() {
             );
             assert!(
                 (ours.njev - scipy.njev).abs() <= 0.02 * scipy.njev + 1.0,
+                "{name} rtol {rtol:e}: {ours:?} against SciPy {scipy:?}"
+            );
+            assert!(
+                (ours.nlu - scipy.nlu).abs() <= 0.06 * scipy.nlu,
                 "{name} rtol {rtol:e}: {ours:?} against SciPy {scipy:?}"
             );
         }
@@ -281,4 +332,26 @@ fn dop853_reports_its_dimension_and_the_rtol_in_force() {
     // Below 100 eps, 100 eps is in force (as for SciPy).
     assert_eq!(dop853(2, 1e-20).rtol(), Tolerances::MIN_RTOL);
     assert_eq!(Tolerances::MIN_RTOL, 100.0 * f64::EPSILON);
+}
+
+#[test]
+fn dop853_last_step_ends_where_the_integration_ended() {
+    // Catches `last_step` returning a constant: the last accepted step
+    // (t0, h) ends at t_end, forwards and backwards.
+    for (t_end, sign) in [(3.0, 1.0), (-2.0, -1.0)] {
+        let mut sys = kane::ode::FnSystem::new(1, |_t: f64, y: &[f64], d: &mut [f64]| d[0] = -y[0]);
+        let mut stepper = dop853(1, 1e-8);
+        let sol = Integrator::new()
+            .output(Output::Final)
+            .run(&mut sys, &mut stepper, 0.0, &[1.0], t_end)
+            .unwrap();
+        let (t0, h) = stepper.last_step();
+        assert!(sol.stats.accepted_steps > 2);
+        assert!(h * sign > 0.0 && (h.abs()) < t_end.abs(), "{t0} {h}");
+        assert!(
+            ((t0 + h) - t_end).abs() <= 1e-15 * t_end.abs(),
+            "{t0} + {h}"
+        );
+        assert!(t0 * sign > 0.0);
+    }
 }

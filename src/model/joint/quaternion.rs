@@ -95,4 +95,25 @@ mod tests {
             assert!(err < 1e-9, "{err:e}");
         }
     }
+
+    #[test]
+    fn small_angle_series_inverts_the_right_jacobian_to_round_off() {
+        // Below θ = 1e-4 the last coefficient is its series; J_r is formed
+        // here without cancellation (1 − cos θ = 2 sin²(θ/2), and
+        // (θ − sin θ)/θ³ = 1/6 − θ²/120 + θ⁴/5040), so the product is the
+        // identity to round-off, far below the θ²/12 ≈ 1e-9 of a wrong
+        // series coefficient.
+        for theta in [
+            Vector3::<f64>::new(1e-5, 2e-5, -1e-5),
+            Vector3::new(5e-5, -3e-5, 6e-5),
+        ] {
+            let th = theta.norm();
+            let k = theta.cross_matrix();
+            let s = (th / 2.0).sin();
+            let jr = Matrix3::identity() - k * (2.0 * s * s / (th * th))
+                + k * k * (1.0 / 6.0 - th * th / 120.0 + th.powi(4) / 5040.0);
+            let err = (inverse_right_jacobian(&theta) * jr - Matrix3::identity()).norm();
+            assert!(err < 4e-15, "{err:e}");
+        }
+    }
 }
