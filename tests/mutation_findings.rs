@@ -242,13 +242,10 @@ fn work(name: &str, rtol: f64) -> (Work, Work) {
             1e5,
         ),
     };
-    let opts = Radau5Options {
-        tol: Tolerances {
-            rtol,
-            atol: atol.into(),
-        },
-        ..Default::default()
-    };
+    let opts = Radau5Options::with_tol(Tolerances {
+        rtol,
+        atol: atol.into(),
+    });
     let mut stepper = Radau5::new(y0.len(), opts).unwrap();
     let mut integ = Integrator::new().output(Output::Final).max_steps(1_000_000);
     let sol = match name {
@@ -310,13 +307,10 @@ fn newton_work_on_stiff_problems_matches_scipy_radau() {
 fn dop853(dim: usize, rtol: f64) -> Dop853 {
     Dop853::new(
         dim,
-        Dop853Options {
-            tol: Tolerances {
-                rtol,
-                atol: 1e-9.into(),
-            },
-            ..Default::default()
-        },
+        Dop853Options::with_tol(Tolerances {
+            rtol,
+            atol: 1e-9.into(),
+        }),
     )
     .unwrap()
 }
