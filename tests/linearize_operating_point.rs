@@ -92,17 +92,17 @@ fn reference_a(x0: &[f64; 4]) -> [[f64; 4]; 4] {
         let (gp, gm) = (rates(&p, &zero), rates(&m, &zero));
         [0, 1, 2, 3].map(|i| (gp[i] - gm[i]) / (2.0 * h))
     };
-    let mut a = [[0.0; 4]; 4];
-    for j in 0..4 {
+    // Column j: d/dx_j of every rate.
+    let columns = [0, 1, 2, 3].map(|j| {
         let h = 1e-2;
         let (d1, d2, d4) = (diff(j, h), diff(j, h / 2.0), diff(j, h / 4.0));
-        for i in 0..4 {
+        [0, 1, 2, 3].map(|i| {
             let r1 = (4.0 * d2[i] - d1[i]) / 3.0;
             let r2 = (4.0 * d4[i] - d2[i]) / 3.0;
-            a[i][j] = (16.0 * r2 - r1) / 15.0;
-        }
-    }
-    a
+            (16.0 * r2 - r1) / 15.0
+        })
+    });
+    std::array::from_fn(|i| std::array::from_fn(|j| columns[j][i]))
 }
 
 /// The operating point: neither angle nor rate zero, far from equilibrium.
