@@ -13,7 +13,14 @@ use crate::model::{BuildError, InertiaDefect};
 ///   moments must satisfy the triangle inequality `I1 + I2 >= I3`. An
 ///   asymmetry up to [`INERTIA_SYMMETRY_RTOL`] of the largest entry (CAD
 ///   exports print six or seven significant digits) is accepted and the
-///   tensor symmetrized, `(I + Iᵀ)/2`; a larger one is refused.
+///   tensor symmetrized, `(I + Iᵀ)/2`; a larger one is refused. A negative
+///   principal moment or a triangle-inequality defect is accepted up to
+///   1e-12 of the larger of the largest entry and `m · (1 m)²` (round-off:
+///   descriptions print a zero tensor as entries of 1e-20 kg m²).
+///
+/// [`Body::massless`] makes a body without mass (a frame between joints, a
+/// rotor), for which the model build and the evaluation check that the
+/// dynamics stays well posed.
 ///
 /// The constructors validate these and return [`BuildError::InvalidMass`],
 /// [`BuildError::InvalidInertia`] or [`BuildError::InvalidParameter`] naming the body.
@@ -110,7 +117,7 @@ impl Body {
                 });
             }
         }
-        let inertia = match check_inertia(&inertia) {
+        let inertia = match check_inertia_of(&inertia, mass, true) {
             Ok(symmetric) => symmetric,
             Err(defect) => return Err(BuildError::InvalidInertia { body: name, defect }),
         };
@@ -118,6 +125,51 @@ impl Body {
             name,
             mass,
             center_of_mass,
+            inertia,
+            shape: None,
+        })
+    }
+
+    /// A body without mass: a frame between two joints (the intermediate
+    /// links of a humanoid's hip or shoulder), or a rotor whose mass a
+    /// description rounded away, carrying only the rotational inertia
+    /// `inertia` (body frame, kg m²; zero for a bare frame). With no mass
+    /// the inertia is the same about every point and the centre of mass is
+    /// immaterial (it is set to the origin).
+    ///
+    /// Such a body is well posed only where its joint still moves inertia:
+    /// [`ModelBuilder::build`](crate::ModelBuilder::build) refuses it on a
+    /// joint whose rigid subtree has none to move
+    /// ([`BuildError::SingularJointInertia`],
+    /// [`BuildError::MasslessTranslation`]), and an evaluation refuses a
+    /// state where the descendants do not supply it
+    /// ([`EvalError::MassMatrixNotPositiveDefinite`](crate::EvalError::MassMatrixNotPositiveDefinite)
+    /// naming the speed). A model must have some mass in total
+    /// ([`BuildError::NoMass`]).
+    ///
+    /// ```
+    /// use kane::{Body, Joint, ModelBuilder, Parent};
+    /// use nalgebra::Vector3;
+    /// // A massless link between two hinges, the second carrying a rod.
+    /// let mut b = ModelBuilder::new();
+    /// let frame = b.add_body(Body::massless("frame", nalgebra::Matrix3::zeros())?, Parent::Ground,
+    ///     Joint::revolute("yaw", Vector3::z()))?;
+    /// b.add_body(Body::slender_rod("rod", 1.0, 1.0, Vector3::x())?, Parent::Body(frame),
+    ///     Joint::revolute("pitch", Vector3::y()))?;
+    /// let model = b.build()?;
+    /// assert_eq!(model.nu(), 2);
+    /// # Ok::<(), kane::Error>(())
+    /// ```
+    pub fn massless(name: impl Into<String>, inertia: Matrix3<f64>) -> Result<Body, BuildError> {
+        let name = name.into();
+        let inertia = match check_inertia(&inertia) {
+            Ok(symmetric) => symmetric,
+            Err(defect) => return Err(BuildError::InvalidInertia { body: name, defect }),
+        };
+        Ok(Body {
+            name,
+            mass: 0.0,
+            center_of_mass: Vector3::zeros(),
             inertia,
             shape: None,
         })
@@ -224,12 +276,20 @@ impl Body {
     ) -> Result<Body, BuildError> {
         let m = self.mass + other.mass;
         let c_other = pose_of_other * nalgebra::Point3::from(other.center_of_mass);
-        let c = (self.center_of_mass * self.mass + c_other.coords * other.mass) / m;
+        let c = if m > 0.0 {
+            (self.center_of_mass * self.mass + c_other.coords * other.mass) / m
+        } else {
+            Vector3::zeros()
+        };
         let rot = pose_of_other.rotation.to_rotation_matrix();
         let i_other = rot.matrix() * other.inertia * rot.matrix().transpose();
         let inertia = parallel_axis(&self.inertia, self.mass, &(self.center_of_mass - c))
             + parallel_axis(&i_other, other.mass, &(c_other.coords - c));
-        Body::new(self.name.clone(), m, c, inertia)
+        if m > 0.0 {
+            Body::new(self.name.clone(), m, c, inertia)
+        } else {
+            Body::massless(self.name.clone(), inertia)
+        }
     }
 
     /// Name of the body.
@@ -303,6 +363,48 @@ fn unit_axis(body: &str, axis: Vector3<f64>) -> Result<Vector3<f64>, BuildError>
 /// Checks that `i` is a physical inertia tensor; returns its symmetric part
 /// (see [`INERTIA_SYMMETRY_RTOL`]).
 fn check_inertia(i: &Matrix3<f64>) -> Result<Matrix3<f64>, InertiaDefect> {
+    check_inertia_of(i, 0.0, true)
+}
+
+impl Body {
+    /// A body whose inertia tensor is checked symmetric and positive
+    /// semi-definite but not for the triangle inequality: the URDF importer's
+    /// [`InertiaRule::PositiveSemiDefinite`](crate::urdf::InertiaRule::PositiveSemiDefinite), for
+    /// descriptions that carry tensors no mass distribution can have (the
+    /// mass matrix stays positive definite, as Pinocchio computes it).
+    #[cfg_attr(not(feature = "urdf"), allow(dead_code))]
+    pub(crate) fn new_without_triangle_check(
+        name: String,
+        mass: f64,
+        center_of_mass: Vector3<f64>,
+        inertia: Matrix3<f64>,
+    ) -> Result<Body, BuildError> {
+        let mut body = Body::new(name, mass, center_of_mass, Matrix3::zeros())?;
+        body.inertia = check_inertia_of(&inertia, mass, false).map_err(|defect| {
+            BuildError::InvalidInertia {
+                body: body.name.clone(),
+                defect,
+            }
+        })?;
+        Ok(body)
+    }
+}
+
+/// Mass-relative floor of the round-off tolerance: a defect (negative
+/// principal moment, triangle-inequality violation) smaller than
+/// `INERTIA_RTOL · m · (1 m)²` is round-off whatever the tensor's own size.
+/// Published descriptions print a zero tensor as entries of 1e-20 to 1e-35
+/// kg m² with zeros on the diagonal (the iCub files), which is indefinite
+/// relative to itself but zero, to 1e-12 m² per kg, for dynamics.
+const INERTIA_MASS_FLOOR: f64 = 1.0;
+
+/// [`check_inertia`] with the mass-relative floor (see
+/// [`INERTIA_MASS_FLOOR`]) and, if `triangle`, the triangle inequality.
+fn check_inertia_of(
+    i: &Matrix3<f64>,
+    mass: f64,
+    triangle: bool,
+) -> Result<Matrix3<f64>, InertiaDefect> {
     if i.iter().any(|v| !v.is_finite()) {
         return Err(InertiaDefect::NonFinite);
     }
@@ -310,7 +412,7 @@ fn check_inertia(i: &Matrix3<f64>) -> Result<Matrix3<f64>, InertiaDefect> {
     if scale == 0.0 {
         return Ok(*i); // a point mass
     }
-    let tol = INERTIA_RTOL * scale;
+    let tol = INERTIA_RTOL * scale.max(mass * INERTIA_MASS_FLOOR);
     if (i - i.transpose()).amax() > INERTIA_SYMMETRY_RTOL * scale {
         return Err(InertiaDefect::NotSymmetric);
     }
@@ -320,7 +422,7 @@ fn check_inertia(i: &Matrix3<f64>) -> Result<Matrix3<f64>, InertiaDefect> {
     if ev[0] < -tol {
         return Err(InertiaDefect::NegativePrincipalMoment);
     }
-    if ev[0] + ev[1] < ev[2] - tol {
+    if triangle && ev[0] + ev[1] < ev[2] - tol {
         return Err(InertiaDefect::TriangleInequality);
     }
     Ok(sym)

@@ -122,6 +122,23 @@ pub enum BuildError {
         /// The axis, body-frame components (unit).
         axis: [f64; 3],
     },
+    /// A body without mass, with nothing massive welded to it nor any
+    /// moving descendant, on a joint that translates it (prismatic, free):
+    /// the mass matrix would be singular in every state.
+    #[error(
+        "body `{body}` on joint `{joint}`: it has no mass (nor anything welded to it), and the joint translates it (the mass matrix would be singular)"
+    )]
+    MasslessTranslation {
+        /// Name of the body.
+        body: String,
+        /// Name of its joint.
+        joint: String,
+    },
+    /// The model's bodies have no mass in total (every body is
+    /// [`Body::massless`](crate::Body::massless)): its centre of mass is
+    /// undefined.
+    #[error("the model's bodies have no mass in total")]
+    NoMass,
     /// A model with no bodies was built.
     #[error("the model has no bodies")]
     EmptyModel,

@@ -24,7 +24,10 @@
 //!   the joint origin, with no inertia about it);
 //! - revolute joint: `a · I_O a = 0` for the axis `a`;
 //!
-//! and never for prismatic and fixed joints (the mass is positive).
+//! - prismatic joint, and the translations of a free joint: the mass is
+//!   zero (a [`Body::massless`] with nothing massive welded to it);
+//!
+//! and never for fixed joints.
 //! "Singular" is taken as at most [`SINGULAR_RTOL`] of the largest principal
 //! moment of `I_O`: the exact zero of a rod's axial inertia comes out of
 //! floating point at about 1e-16 of it.
@@ -66,6 +69,14 @@ pub(crate) fn check(
         let Some(body) = &composite[k] else { continue };
         if j.nu == 0 {
             continue; // fixed or prescribed: no speed
+        }
+        if body.mass() <= 0.0
+            && matches!(j.joint.kind, JointKind::Free | JointKind::Prismatic { .. })
+        {
+            return Err(BuildError::MasslessTranslation {
+                body: bodies[k].name().to_owned(),
+                joint: j.joint.name.clone(),
+            });
         }
         if let Some(axis) = singular_axis(body, j) {
             return Err(BuildError::SingularJointInertia {

@@ -600,6 +600,9 @@ impl ModelBuilder {
         }
         let parents: Vec<Option<usize>> = self.joints.iter().map(|j| j.parent).collect();
         joint_inertia::check(&self.bodies, &self.joints, &parents)?;
+        if self.bodies.iter().all(|b| b.mass() <= 0.0) {
+            return Err(BuildError::NoMass);
+        }
         let mut speed_body = Vec::with_capacity(self.nu);
         let mut speed_names = Vec::with_capacity(self.nu);
         let mut quaternion_offsets = Vec::new();

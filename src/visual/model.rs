@@ -362,7 +362,8 @@ fn default_visuals(body: &Body, color: Color, size: f64) -> Vec<Visual> {
     }
     let mut out = Vec::new();
     let i = body.inertia();
-    if i.amax() > 0.0 {
+    // A massless body (a frame, a rotor) has no equivalent box.
+    if i.amax() > 0.0 && body.mass() > 0.0 {
         let eig = SymmetricEigen::new(*i);
         let mut axes = eig.eigenvectors;
         // A proper rotation: flip one axis if the eigenvectors are left-handed.
