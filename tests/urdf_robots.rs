@@ -322,16 +322,34 @@ fn joint(name: &str, kind: &str, parent: &str, child: &str, extra: &str) -> Stri
 
 #[test]
 fn unsupported_joint_types_are_named() {
-    for kind in ["planar", "floating", "spherical"] {
-        let text =
-            robot_with(&(joint("j1", "revolute", "a", "b", "") + &joint("j2", kind, "b", "c", "")));
-        assert_eq!(
-            urdf_error(&text, &UrdfOptions::default()),
-            UrdfError::UnsupportedJointType {
-                joint: "j2".into(),
-                joint_type: kind
-            }
-        );
+    // Planar: the core has no planar joint kind yet.
+    let text =
+        robot_with(&(joint("j1", "revolute", "a", "b", "") + &joint("j2", "planar", "b", "c", "")));
+    assert_eq!(
+        urdf_error(&text, &UrdfOptions::default()),
+        UrdfError::UnsupportedJointType {
+            line: 1,
+            joint: "j2".into(),
+            joint_type: "planar"
+        }
+    );
+    // Not a URDF joint type at all (urdfdom refuses `spherical` too).
+    let text = robot_with(
+        &(joint("j1", "revolute", "a", "b", "") + &joint("j2", "spherical", "b", "c", "")),
+    );
+    match urdf_error(&text, &UrdfOptions::default()) {
+        UrdfError::Invalid {
+            line: 1,
+            context,
+            message,
+        } => {
+            assert_eq!(context, "joint `j2`, <joint>");
+            assert!(
+                message.contains("unknown joint type `spherical`"),
+                "{message}"
+            );
+        }
+        other => panic!("{other:?}"),
     }
 }
 
@@ -451,47 +469,6 @@ fn duplicate_names_are_refused() {
 }
 
 #[test]
-fn massless_moving_links_are_refused_and_massless_frames_merge() {
-    let text = r#"<robot name="r"><link name="base"/><link name="frame"/>
-        <link name="arm"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
-        <joint name="weld" type="fixed"><parent link="base"/><child link="frame"/></joint>
-        <joint name="hinge" type="revolute"><parent link="frame"/><child link="arm"/><origin xyz="1 0 0"/></joint>
-        </robot>"#;
-    // Fixed base: the massless base and frame are the ground.
-    let model = urdf::load_str(text, &UrdfOptions::fixed_base())
-        .unwrap()
-        .build()
-        .unwrap();
-    assert_eq!(model.num_bodies(), 1);
-    // Floating base: nothing with mass to float.
-    assert_eq!(
-        urdf_error(text, &UrdfOptions::floating_base()),
-        UrdfError::MasslessLink {
-            link: "base".into(),
-            joint: ROOT_JOINT.into()
-        }
-    );
-    // A massless link on a moving joint.
-    let text = text.replace(
-        r#"<link name="arm"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>"#,
-        r#"<link name="arm"/>"#,
-    );
-    assert_eq!(
-        urdf_error(&text, &UrdfOptions::fixed_base()),
-        UrdfError::MasslessLink {
-            link: "arm".into(),
-            joint: "hinge".into()
-        }
-    );
-    // Zero mass with inertia.
-    let text = r#"<robot name="r"><link name="a"><inertial><mass value="0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link></robot>"#;
-    assert_eq!(
-        urdf_error(text, &UrdfOptions::floating_base()),
-        UrdfError::InertiaWithoutMass { link: "a".into() }
-    );
-}
-
-#[test]
 fn bad_numbers_are_named() {
     let text = robot_with(
         &(joint("j1", "revolute", "a", "b", r#"<origin xyz="0 NaN 0"/>"#)
@@ -525,8 +502,8 @@ fn bad_numbers_are_named() {
 #[test]
 fn unreadable_input_is_a_typed_error() {
     assert!(matches!(
-        urdf_error("<robot name=\"r\"><link", &UrdfOptions::default()),
-        UrdfError::Parse { .. }
+        urdf_error("<robot name=\"r\">\n<link", &UrdfOptions::default()),
+        UrdfError::Xml { line: 2, .. }
     ));
     assert!(matches!(
         urdf_error(r#"<robot name="r"></robot>"#, &UrdfOptions::default()),
@@ -576,7 +553,7 @@ fn malformed_text_is_an_error_never_a_crash() {
     );
     assert!(matches!(
         urdf_error(&deep, &UrdfOptions::default()),
-        UrdfError::Parse { .. }
+        UrdfError::Xml { line: 1, .. }
     ));
     // Nesting inside comments and attribute values does not count.
     let text = format!(

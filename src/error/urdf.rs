@@ -15,11 +15,37 @@ pub enum UrdfError {
         /// The operating system's message.
         message: String,
     },
-    /// The text is not well-formed URDF (XML syntax, a missing required
-    /// attribute, an unknown joint type, a malformed number).
-    #[error("URDF parse error: {message}")]
-    Parse {
-        /// The parser's message.
+    /// The text is not well-formed XML, or its root element is not
+    /// `<robot>`.
+    #[error("URDF line {line}: {message}")]
+    Xml {
+        /// The 1-based line where the XML parser stopped.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// The text is unexpanded xacro (a `xacro:` element, or a `${...}`
+    /// expression): it must be expanded into URDF first, or it would load
+    /// as a different robot.
+    #[error(
+        "URDF line {line}: {what} is xacro, not URDF: expand the file first (`xacro file.urdf.xacro > file.urdf`)"
+    )]
+    Xacro {
+        /// The 1-based line.
+        line: usize,
+        /// The element or expression found.
+        what: String,
+    },
+    /// An element is not valid URDF: a missing required attribute or
+    /// element, a malformed number, a wrong count of numbers, an unknown
+    /// joint type.
+    #[error("URDF line {line}, {context}: {message}")]
+    Invalid {
+        /// The 1-based line of the element.
+        line: usize,
+        /// The link or joint and the element (`link `base`, <inertia>`).
+        context: String,
+        /// What is wrong.
         message: String,
     },
     /// The description has no `<link>`.
@@ -46,11 +72,14 @@ pub enum UrdfError {
         /// The undefined link.
         link: String,
     },
-    /// A joint type kane does not import (`planar`, `floating`, `spherical`).
+    /// A URDF joint type kane does not import (`planar`, see the module
+    /// docs).
     #[error(
-        "joint `{joint}`: type `{joint_type}` is not supported (revolute, continuous, prismatic and fixed are)"
+        "URDF line {line}, joint `{joint}`: type `{joint_type}` is not supported (revolute, continuous, prismatic, fixed and floating are)"
     )]
     UnsupportedJointType {
+        /// The 1-based line of the joint.
+        line: usize,
         /// The joint.
         joint: String,
         /// Its URDF type.
@@ -97,23 +126,6 @@ pub enum UrdfError {
         /// The first few of them.
         links: Vec<String>,
     },
-    /// A group of links welded together carries no mass but moves (on a
-    /// moving joint, or as a floating base).
-    #[error(
-        "link `{link}` on joint `{joint}` has no mass (nor any massive link welded to it), so it cannot move as a rigid body"
-    )]
-    MasslessLink {
-        /// The link.
-        link: String,
-        /// The joint it moves on.
-        joint: String,
-    },
-    /// A link has zero mass but a non-zero inertia tensor.
-    #[error("link `{link}`: mass is zero but the inertia tensor is not")]
-    InertiaWithoutMass {
-        /// The link.
-        link: String,
-    },
     /// A joint has non-zero damping or friction, which
     /// [`JointDynamics::Reject`](crate::urdf::JointDynamics::Reject) refuses (and
     /// [`JointDynamics::ViscousDamping`](crate::urdf::JointDynamics::ViscousDamping) for friction).
@@ -129,9 +141,11 @@ pub enum UrdfError {
         friction: f64,
     },
     /// A number in the description is NaN or infinite.
-    #[error("{element} `{name}`: {attribute} has a non-finite value {value}")]
+    #[error("URDF line {line}, {element} `{name}`: {attribute} has a non-finite value {value}")]
     NonFinite {
-        /// `"link"` or `"joint"`.
+        /// The 1-based line of the element.
+        line: usize,
+        /// `"link"`, `"joint"` or `"material"`.
         element: &'static str,
         /// Its name.
         name: String,

@@ -4,60 +4,44 @@ use std::collections::HashMap;
 
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
+use super::description::{Description, JointType, Link};
 use super::{parse::*, visuals::*, *};
 use crate::error::Error;
 use crate::model::BuildError;
 use crate::model::{Body, BodyId, Joint, Parent, parallel_axis};
 
 /// A link's mass properties: mass (kg), centre of mass (m) and inertia
-/// tensor about it (kg m²), link-frame components; `None` when massless.
-/// The tensor is not checked here: only the composite of a welded group is
-/// a body (see [`composite_bodies`]).
+/// tensor about it (kg m²), link-frame components; `None` when the link
+/// has neither mass nor inertia. A zero mass with a rotational inertia is
+/// kept (a rotor or a CAD export that rounded the mass away; Pinocchio
+/// keeps it too). The tensor is not checked here: only the composite of a
+/// welded group is a body (see [`composite_bodies`]).
 pub(super) struct MassProperties {
     mass: f64,
     center_of_mass: Vector3<f64>,
     inertia: Matrix3<f64>,
 }
 
-pub(super) fn link_mass(link: &urdf_rs::Link) -> Result<Option<MassProperties>, Error> {
-    let inertial = &link.inertial;
-    let m = inertial.mass.value;
-    let i = &inertial.inertia;
-    let entries = [i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz];
-    for (attribute, value) in [("mass", m)]
-        .into_iter()
-        .chain(entries.iter().map(|&v| ("inertia", v)))
-    {
-        if !value.is_finite() {
-            return Err(UrdfError::NonFinite {
-                element: "link",
-                name: link.name.clone(),
-                attribute,
-                value,
-            }
-            .into());
-        }
-    }
-    if m == 0.0 {
-        if entries.iter().any(|&v| v != 0.0) {
-            return Err(UrdfError::InertiaWithoutMass {
-                link: link.name.clone(),
-            }
-            .into());
-        }
+pub(super) fn link_mass(link: &Link) -> Result<Option<MassProperties>, Error> {
+    let Some(inertial) = &link.inertial else {
         return Ok(None);
-    }
+    };
+    let m = inertial.mass;
+    let [ixx, ixy, ixz, iyy, iyz, izz] = inertial.inertia;
     if m < 0.0 {
         return Err(Error::Build(BuildError::InvalidMass {
             body: link.name.clone(),
             mass: m,
         }));
     }
-    let frame = pose("link", &link.name, &inertial.origin)?;
+    if m == 0.0 && inertial.inertia.iter().all(|&v| v == 0.0) {
+        return Ok(None);
+    }
+    let frame = pose(&inertial.origin);
     let tensor = Matrix3::new(
-        i.ixx, i.ixy, i.ixz, //
-        i.ixy, i.iyy, i.iyz, //
-        i.ixz, i.iyz, i.izz,
+        ixx, ixy, ixz, //
+        ixy, iyy, iyz, //
+        ixz, iyz, izz,
     );
     let r = frame.rotation.to_rotation_matrix();
     Ok(Some(MassProperties {
@@ -68,18 +52,21 @@ pub(super) fn link_mass(link: &urdf_rs::Link) -> Result<Option<MassProperties>, 
 }
 
 /// The composite body of every welded group, indexed by its host link
-/// (`None` for massless groups and non-hosts): the masses summed, the
-/// centre of mass averaged, and the inertia about the composite centre by
-/// the parallel-axis theorem, all in the host frame. Only the composite is
-/// validated by [`Body::new`] (named after the host link): it is the only
-/// thing that enters the equations of motion, and published robots weld
-/// links whose own tensors are not physical (ANYmal C's camera and hatch
-/// links break the triangle inequality) into bodies that are.
+/// (`None` for non-hosts): the masses summed, the centre of mass averaged,
+/// and the inertia about the composite centre by the parallel-axis theorem,
+/// all in the host frame. A group without mass is a
+/// [`Body::massless`] carrying the rotational inertia of its links (none for
+/// a bare frame). Only the composite is validated by [`Body::new`] (named
+/// after the host link): it is the only thing that enters the equations of
+/// motion, and published robots weld links whose own tensors are not
+/// physical (ANYmal C's camera and hatch links break the triangle
+/// inequality) into bodies that are.
 pub(super) fn composite_bodies(
-    robot: &urdf_rs::Robot,
+    robot: &Description,
     order: &[usize],
     host: &[usize],
     pose_in_host: &[Isometry3<f64>],
+    rule: InertiaRule,
 ) -> Result<Vec<Option<Body>>, Error> {
     let n = robot.links.len();
     let mut parts: Vec<Option<MassProperties>> = Vec::with_capacity(n);
@@ -103,21 +90,39 @@ pub(super) fn composite_bodies(
             moment[host[l]] += p.center_of_mass * p.mass;
         }
     }
+    let center = |h: usize| {
+        if mass[h] > 0.0 {
+            moment[h] / mass[h]
+        } else {
+            Vector3::zeros()
+        }
+    };
     let mut inertia = vec![Matrix3::zeros(); n];
     for &l in order {
         if let Some(p) = &parts[l] {
             let h = host[l];
-            let c = moment[h] / mass[h];
-            inertia[h] += parallel_axis(&p.inertia, p.mass, &(p.center_of_mass - c));
+            inertia[h] += parallel_axis(&p.inertia, p.mass, &(p.center_of_mass - center(h)));
         }
     }
     let mut bodies = Vec::with_capacity(n);
     for h in 0..n {
-        bodies.push(if host[h] == h && mass[h] > 0.0 {
-            let c = moment[h] / mass[h];
+        bodies.push(if host[h] == h {
             // Symmetrize: the rotated tensors are symmetric to round-off only.
             let i = (inertia[h] + inertia[h].transpose()) * 0.5;
-            Some(Body::new(robot.links[h].name.clone(), mass[h], c, i)?)
+            let name = robot.links[h].name.clone();
+            Some(if mass[h] > 0.0 {
+                match Body::new(name.clone(), mass[h], center(h), i) {
+                    Err(BuildError::InvalidInertia {
+                        defect: crate::InertiaDefect::TriangleInequality,
+                        ..
+                    }) if rule == InertiaRule::PositiveSemiDefinite => {
+                        Body::new_without_triangle_check(name, mass[h], center(h), i)?
+                    }
+                    other => other?,
+                }
+            } else {
+                Body::massless(name, i)?
+            })
         } else {
             None
         });
@@ -125,19 +130,7 @@ pub(super) fn composite_bodies(
     Ok(bodies)
 }
 
-pub(super) fn joint_type_name(t: &urdf_rs::JointType) -> &'static str {
-    match t {
-        urdf_rs::JointType::Revolute => "revolute",
-        urdf_rs::JointType::Continuous => "continuous",
-        urdf_rs::JointType::Prismatic => "prismatic",
-        urdf_rs::JointType::Fixed => "fixed",
-        urdf_rs::JointType::Floating => "floating",
-        urdf_rs::JointType::Planar => "planar",
-        urdf_rs::JointType::Spherical => "spherical",
-    }
-}
-
-pub(super) fn import(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<UrdfRobot, Error> {
+pub(super) fn import(robot: Description, options: &UrdfOptions) -> Result<UrdfRobot, Error> {
     let tag = crate::model::new_builder_tag();
     let n = robot.links.len();
     if n == 0 {
@@ -160,14 +153,16 @@ pub(super) fn import(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Ur
     let mut children: Vec<Vec<usize>> = vec![Vec::new(); n];
     for (ji, j) in robot.joints.iter().enumerate() {
         let joint_type = match j.joint_type {
-            urdf_rs::JointType::Revolute => UrdfJointType::Revolute,
-            urdf_rs::JointType::Continuous => UrdfJointType::Continuous,
-            urdf_rs::JointType::Prismatic => UrdfJointType::Prismatic,
-            urdf_rs::JointType::Fixed => UrdfJointType::Fixed,
-            ref other => {
+            JointType::Revolute => UrdfJointType::Revolute,
+            JointType::Continuous => UrdfJointType::Continuous,
+            JointType::Prismatic => UrdfJointType::Prismatic,
+            JointType::Fixed => UrdfJointType::Fixed,
+            JointType::Floating => UrdfJointType::Floating,
+            JointType::Planar => {
                 return Err(UrdfError::UnsupportedJointType {
+                    line: j.line,
                     joint: j.name.clone(),
-                    joint_type: joint_type_name(other),
+                    joint_type: j.joint_type.name(),
                 }
                 .into());
             }
@@ -185,28 +180,11 @@ pub(super) fn import(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Ur
         {
             return Err(UrdfError::Mimic {
                 joint: j.name.clone(),
-                mimicked: mimic.joint.clone(),
+                mimicked: mimic.clone(),
             }
             .into());
         }
-        let (damping, friction) = j
-            .dynamics
-            .as_ref()
-            .map_or((0.0, 0.0), |d| (d.damping, d.friction));
-        for (attribute, value) in [
-            ("dynamics damping", damping),
-            ("dynamics friction", friction),
-        ] {
-            if !value.is_finite() {
-                return Err(UrdfError::NonFinite {
-                    element: "joint",
-                    name: j.name.clone(),
-                    attribute,
-                    value,
-                }
-                .into());
-            }
-        }
+        let [damping, friction] = j.dynamics;
         let moving = joint_type != UrdfJointType::Fixed;
         let refused = match options.joint_dynamics {
             JointDynamics::Reject => damping != 0.0 || friction != 0.0,
@@ -230,11 +208,11 @@ pub(super) fn import(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Ur
                     link: link.to_owned(),
                 })
         };
-        let parent = find(&j.parent.link)?;
-        let child = find(&j.child.link)?;
+        let parent = find(&j.parent)?;
+        let child = find(&j.child)?;
         if let Some(first) = parent_joint[child] {
             return Err(UrdfError::MultipleParents {
-                link: j.child.link.clone(),
+                link: j.child.clone(),
                 first: robot.joints[first].name.clone(),
                 second: j.name.clone(),
             }
@@ -245,13 +223,13 @@ pub(super) fn import(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Ur
         joints.push(UrdfJoint {
             name: j.name.clone(),
             joint_type,
-            parent_link: j.parent.link.clone(),
-            child_link: j.child.link.clone(),
+            parent_link: j.parent.clone(),
+            child_link: j.child.clone(),
             body: None,
-            lower: j.limit.lower,
-            upper: j.limit.upper,
-            effort: j.limit.effort,
-            velocity: j.limit.velocity,
+            lower: j.limit[0],
+            upper: j.limit[1],
+            effort: j.limit[2],
+            velocity: j.limit[3],
             damping,
             friction,
         });
@@ -284,8 +262,8 @@ pub(super) fn import(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Ur
         // Reverse so that children come out in file order.
         for &ji in children[l].iter().rev() {
             let j = &robot.joints[ji];
-            let c = link_index[j.child.link.as_str()];
-            let origin = pose("joint", &j.name, &j.origin)?;
+            let c = link_index[j.child.as_str()];
+            let origin = pose(&j.origin);
             if joints[ji].joint_type == UrdfJointType::Fixed {
                 host[c] = host[l];
                 pose_in_host[c] = compose(&pose_in_host[l], &origin);
@@ -302,7 +280,7 @@ pub(super) fn import(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Ur
         .into());
     }
 
-    let mut composite = composite_bodies(robot, &order, &host, &pose_in_host)?;
+    let mut composite = composite_bodies(&robot, &order, &host, &pose_in_host, options.inertia)?;
 
     // Pass 2: stage the bodies in depth-first order.
     let mut staged: Vec<Staged> = Vec::new();
@@ -313,13 +291,16 @@ pub(super) fn import(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Ur
         })
     })?;
     let mut body_of_host: Vec<Option<usize>> = vec![None; n];
+    let welded_only = host.iter().all(|&h| h == root);
     for &l in &order {
         if host[l] != l {
             continue;
         }
-        let name = &robot.links[l].name;
         let (parent, joint, damping) = if l == root {
             match options.base {
+                // Nothing moves: the robot is one body welded to the ground,
+                // a model with zero degrees of freedom.
+                Base::Fixed if welded_only => (None, Joint::fixed(ROOT_JOINT), 0.0),
                 Base::Fixed => continue, // the ground
                 Base::Floating => (None, Joint::free(ROOT_JOINT), 0.0),
             }
@@ -327,19 +308,26 @@ pub(super) fn import(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Ur
             // Every link but the root has a parent joint (one root, checked).
             let Some(ji) = parent_joint[l] else { continue };
             let j = &robot.joints[ji];
-            let pl = link_index[j.parent.link.as_str()];
-            let placement = compose(&pose_in_host[pl], &pose("joint", &j.name, &j.origin)?);
-            let axis = finite3("joint", &j.name, "axis xyz", &j.axis.xyz)?;
-            // Finite (checked above), so only a too-short axis is left.
-            if axis.norm() <= f64::MIN_POSITIVE.sqrt() {
-                return Err(Error::Build(BuildError::InvalidAxis {
-                    joint: j.name.clone(),
-                    axis: j.axis.xyz.0,
-                }));
-            }
+            let pl = link_index[j.parent.as_str()];
+            let placement = compose(&pose_in_host[pl], &pose(&j.origin));
             let joint = match joints[ji].joint_type {
-                UrdfJointType::Prismatic => Joint::prismatic(j.name.clone(), axis),
-                _ => Joint::revolute(j.name.clone(), axis),
+                UrdfJointType::Floating => Joint::free(j.name.clone()),
+                kind => {
+                    let axis = Vector3::from(j.axis);
+                    // Finite (checked by the reader), so only a too-short
+                    // axis is left.
+                    if axis.norm() <= f64::MIN_POSITIVE.sqrt() {
+                        return Err(Error::Build(BuildError::InvalidAxis {
+                            joint: j.name.clone(),
+                            axis: j.axis,
+                        }));
+                    }
+                    if kind == UrdfJointType::Prismatic {
+                        Joint::prismatic(j.name.clone(), axis)
+                    } else {
+                        Joint::revolute(j.name.clone(), axis)
+                    }
+                }
             };
             (
                 body_of_host[host[pl]],
@@ -347,12 +335,10 @@ pub(super) fn import(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Ur
                 joints[ji].damping,
             )
         };
+        // Every host has its composite (massive or not); the model build
+        // refuses a joint whose subtree has no inertia to move.
         let Some(body) = composite[l].take() else {
-            return Err(UrdfError::MasslessLink {
-                link: name.clone(),
-                joint: joint.name().to_owned(),
-            }
-            .into());
+            continue;
         };
         body_of_host[l] = Some(staged.len());
         if let Some(ji) = parent_joint[l] {
@@ -388,12 +374,13 @@ pub(super) fn import(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Ur
         })
         .collect();
 
-    let (visuals, skipped_visuals) = link_visuals(robot)?;
+    let (visuals, skipped_visuals) = link_visuals(&robot);
     Ok(UrdfRobot {
+        ignored: robot.ignored,
         tag,
         visuals,
         skipped_visuals,
-        name: robot.name.clone(),
+        name: robot.name,
         staged,
         joints,
         joint_index,

@@ -21,13 +21,23 @@
 //!
 //! # What is read, and how
 //!
+//! The text is read in one pass (quick-xml) into the URDF elements kane
+//! uses, each with its line: every parse error names the element, the link
+//! or joint, and the line ([`UrdfError::Xml`], [`UrdfError::Invalid`],
+//! [`UrdfError::NonFinite`]). Unexpanded xacro (a `xacro:` element, a
+//! `${...}` expression) is refused with [`UrdfError::Xacro`]: expand it
+//! first with `xacro file.urdf.xacro > file.urdf`. Every element kane does
+//! not read is listed by [`UrdfRobot::ignored_elements`] with its line.
+//!
 //! - **Links** become bodies. A link's `<inertial>` gives its mass, the
 //!   centre of mass (the inertial `origin` xyz) and the inertia tensor in the
 //!   inertial frame (rotated by the inertial `origin` rpy), all converted to
 //!   the link frame.
 //! - **Joints**: `revolute` and `continuous` become [`Joint::revolute`],
 //!   `prismatic` becomes [`Joint::prismatic`], about or along the URDF
-//!   `axis` (joint-frame components, normalized). The joint `origin` (xyz,
+//!   `axis` (joint-frame components, normalized; default x), `floating`
+//!   becomes a [`Joint::free`] (coordinates as for a floating base, relative
+//!   to the joint frame). The joint `origin` (xyz,
 //!   then rpy as fixed-axis roll, pitch, yaw: `R = Rz(yaw) Ry(pitch)
 //!   Rx(roll)`) places the joint frame in the parent link frame; the child
 //!   link frame is the joint frame moved by the joint coordinate, as in the
@@ -39,17 +49,26 @@
 //!   [`UrdfRobot::link_frame`] tells on which body (or the ground) every link
 //!   sits and where. Each body is named after the first link of its welded
 //!   group (the one on the moving joint, or the root).
-//! - **Massless links** (no `<inertial>`, or mass and inertia all zero) are
-//!   frames: welded to a massive link they add nothing; the root of a fixed
-//!   base may be massless. A massless group of welded links on a moving joint
-//!   (or the root of a floating base) cannot be a rigid body of positive
-//!   mass and is refused with [`UrdfError::MasslessLink`] naming the link: a
-//!   zero mass there makes the mass matrix singular (Pinocchio then fails as
-//!   well), and an invented small mass would be a silent change of the robot.
+//! - **Massless links** (no `<inertial>`, or zero mass): welded to a
+//!   massive link they add only their rotational inertia, if any. A group of
+//!   welded links without mass on a moving joint (the intermediate links of
+//!   a humanoid's hip or shoulder, a massless root under a floating base) is
+//!   a [`Body::massless`] carrying the group's rotational inertia (a rotor
+//!   whose mass was rounded away, as `bolt`'s feet). It is accepted where
+//!   the dynamics is well posed and refused where it is singular, saying
+//!   which subtree: at build, a joint whose rigid subtree has no inertia to
+//!   move ([`BuildError::SingularJointInertia`](crate::BuildError::SingularJointInertia),
+//!   [`BuildError::MasslessTranslation`](crate::BuildError::MasslessTranslation),
+//!   naming the body and joint; Pinocchio's ABA divides by zero there); at
+//!   evaluation, a state where the descendants do not supply it
+//!   ([`EvalError::MassMatrixNotPositiveDefinite`](crate::EvalError::MassMatrixNotPositiveDefinite)
+//!   naming the speed, its body and joint). No mass is invented.
 //! - **The base**: with [`UrdfOptions::fixed_base`] the root link and the
 //!   links welded to it are the ground (frame E, coinciding with the root
 //!   link frame); their mass does not enter the dynamics and they are not
-//!   bodies. With [`UrdfOptions::floating_base`] the root link's body is on a
+//!   bodies; a robot with no moving joint at all is one body welded to the
+//!   ground by a [`Joint::fixed`] named [`ROOT_JOINT`] (a model with zero
+//!   degrees of freedom). With [`UrdfOptions::floating_base`] the root link's body is on a
 //!   [`Joint::free`] named [`ROOT_JOINT`] to the ground: `q` starts with the
 //!   position of the root link frame origin (E components, m) and its
 //!   orientation quaternion (w, x, y, z), `u` with that origin's velocity (E
@@ -68,19 +87,29 @@
 //!
 //! # What is refused, and what is ignored
 //!
-//! Refused with a [`UrdfError`] naming the element: `planar`, `floating` and
-//! (non-standard) `spherical` joints; `<mimic>` (unless
+//! Refused with a [`UrdfError`] naming the element: `planar` joints (the
+//! core has no planar joint kind yet); an unknown joint type (such as the
+//! non-standard `spherical`); `<mimic>` (unless
 //! [`MimicJoints::Independent`]); a link that is the child of two joints, a
 //! closed loop of joints, several root links; a joint naming an undefined
 //! link; non-zero `<dynamics damping friction>` (unless
 //! [`JointDynamics::Ignore`] or [`JointDynamics::ViscousDamping`]); a
 //! non-finite number; a negative mass ([`BuildError::InvalidMass`](crate::BuildError::InvalidMass) inside [`Error::Build`] naming the
 //! link). Inertia tensors are checked (positive semi-definite, triangle
-//! inequality) on the bodies kane simulates, the composites of welded
-//! groups, by [`Body::new`] ([`BuildError::InvalidInertia`](crate::BuildError::InvalidInertia) naming the group's
+//! inequality, to the round-off tolerances documented at [`Body`]) on the
+//! bodies kane simulates, the composites of welded groups, by [`Body::new`]
+//! ([`BuildError::InvalidInertia`](crate::BuildError::InvalidInertia) naming the group's
 //! first link): only the composite enters the equations of motion, and
 //! published robots weld links whose own tensors are not physical (ANYmal
 //! C's camera and hatch links) into bodies that are.
+//! [`InertiaRule::PositiveSemiDefinite`] accepts tensors that break the
+//! triangle inequality, as Pinocchio does.
+//!
+//! Checked against Pinocchio: 66 of the 69 URDFs of example-robot-data
+//! load with a fixed and with a floating base and match Pinocchio's ABA
+//! (`tests/urdf_example_robot_data.rs`); the other three cannot be
+//! simulated by Pinocchio either (no links; a massless link without
+//! inertia on a moving joint, where its ABA returns NaN).
 //!
 //! Visual geometry does not enter the equations of motion but is kept for
 //! drawing: [`UrdfRobot::visual_model`] turns each link's `<visual>` boxes,
@@ -89,16 +118,20 @@
 //! capsules are skipped and listed by [`UrdfRobot::skipped_visuals`]; so
 //! are visuals of links welded to a fixed base (the ground has no visuals).
 //!
-//! Ignored, because they do not enter the rigid-body equations of motion:
-//! `<collision>` geometry, joint `<limit>`s
-//! (kept in [`UrdfJoint`] for the user; kane does not enforce position,
-//! velocity or effort limits), `<calibration>`, `<safety_controller>`,
-//! `<transmission>` (actuator to joint mapping) and `<gazebo>` extensions.
+//! Not read, because they do not enter the rigid-body equations of motion,
+//! and listed by [`UrdfRobot::ignored_elements`]: `<collision>` geometry,
+//! `<calibration>`, `<safety_controller>`, `<transmission>` (actuator to
+//! joint mapping), `<gazebo>` extensions, textures (a `<texture>` needs no
+//! filename), and any element URDF does not define. Joint `<limit>`s are
+//! read and kept in [`UrdfJoint`] for the user; kane does not enforce
+//! position, velocity or effort limits.
 
+mod description;
 mod import;
 mod parse;
 mod robot;
 mod visuals;
+mod xml;
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -151,12 +184,31 @@ pub enum MimicJoints {
     Independent,
 }
 
+/// Which inertia tensors of a body (a welded group's composite) are
+/// accepted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum InertiaRule {
+    /// Physical tensors only (the default): symmetric, positive
+    /// semi-definite, principal moments satisfying the triangle inequality
+    /// `I1 + I2 >= I3`, each to round-off (see [`Body::new`]); otherwise
+    /// [`BuildError::InvalidInertia`](crate::BuildError::InvalidInertia) naming the link.
+    #[default]
+    Physical,
+    /// Also tensors that break the triangle inequality (no distribution of
+    /// mass has them, but the mass matrix stays positive definite and the
+    /// motion defined): what Pinocchio loads. Romeo's `romeo_small.urdf`
+    /// has shoulder and elbow tensors 80 % short of it. Symmetry and
+    /// positive semi-definiteness are still required.
+    PositiveSemiDefinite,
+}
+
 /// Options of [`load_str`] and [`load_file`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct UrdfOptions {
     base: Base,
     joint_dynamics: JointDynamics,
     mimic: MimicJoints,
+    inertia: InertiaRule,
 }
 
 impl UrdfOptions {
@@ -191,6 +243,12 @@ impl UrdfOptions {
         self
     }
 
+    /// Sets the rule for inertia tensors.
+    pub fn with_inertia(mut self, rule: InertiaRule) -> UrdfOptions {
+        self.inertia = rule;
+        self
+    }
+
     /// The base.
     pub fn base(&self) -> Base {
         self.base
@@ -208,6 +266,21 @@ pub enum UrdfJointType {
     Prismatic,
     /// A weld (the child is merged into its parent's body).
     Fixed,
+    /// Six degrees of freedom: a [`Joint::free`] (coordinates as for a
+    /// floating base, relative to the joint frame).
+    Floating,
+}
+
+/// An element of the file the importer does not read (collision geometry,
+/// `<gazebo>`, `<transmission>`, `<calibration>`, a texture, anything
+/// unknown): listed by [`UrdfRobot::ignored_elements`] so that nothing in a
+/// file is dropped unseen. Its content is not read either.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct IgnoredElement {
+    /// Where it is: `link `base_link` <collision>`, `<robot> <gazebo>`.
+    pub path: String,
+    /// The 1-based line of its start tag.
+    pub line: usize,
 }
 
 /// A URDF joint as imported, with the data kane keeps for the user but does
@@ -281,6 +354,8 @@ pub struct UrdfRobot {
     visuals: Vec<LinkVisual>,
     /// `link: what` for each visual element that cannot be drawn.
     skipped_visuals: Vec<String>,
+    /// The elements not read, in file order.
+    ignored: Vec<IgnoredElement>,
 }
 
 /// A drawable `<visual>` element of a link, in the link frame.
@@ -298,11 +373,10 @@ struct LinkVisual {
 /// [`Error::Build`] with [`BuildError::InvalidMass`](crate::BuildError::InvalidMass), [`BuildError::InvalidInertia`](crate::BuildError::InvalidInertia) naming the link;
 /// [`BuildError::InvalidAxis`](crate::BuildError::InvalidAxis) naming the joint.
 pub fn load_str(urdf: &str, options: &UrdfOptions) -> Result<UrdfRobot, Error> {
-    parse::check_nesting(urdf)?;
-    let robot = urdf_rs::read_from_string(urdf).map_err(|e| UrdfError::Parse {
-        message: e.to_string(),
-    })?;
-    import::import(&robot, options)
+    let document = xml::parse(urdf)?;
+    let robot = description::read(&document)?;
+    drop(document);
+    import::import(robot, options)
 }
 
 /// Loads a robot from a URDF file (see [`load_str`]). Mesh files named by

@@ -39,6 +39,14 @@ impl UrdfRobot {
         }
     }
 
+    /// Every element of the file the importer did not read, in file order
+    /// (see [`IgnoredElement`]). Check it when loading a file for the first
+    /// time: a `<collision>` or `<gazebo>` is expected; an unknown element
+    /// may carry something the robot needs.
+    pub fn ignored_elements(&self) -> &[IgnoredElement] {
+        &self.ignored
+    }
+
     /// Where link `name` sits: its body (or the ground) and its pose there.
     pub fn link_frame(&self, name: &str) -> Option<&LinkFrame> {
         self.links.get(name)
@@ -83,7 +91,10 @@ impl UrdfRobot {
             }
             .into());
         };
-        let Some(BodyId { index: k, .. }) = info.body else {
+        let Some(BodyId { index: k, .. }) = info
+            .body
+            .filter(|_| info.joint_type != UrdfJointType::Floating)
+        else {
             return Err(UrdfError::NotPrescribable {
                 joint: name.to_owned(),
             }
