@@ -371,9 +371,15 @@ fn mutate(text: &str, rng: &mut Rng) -> String {
         }
         // A byte of markup replaced.
         _ => {
-            let mut k = rng.below(text.len());
-            while !text.is_char_boundary(k) || !text.is_char_boundary(k + 1) {
+            // A one-byte character at k (the files are ASCII but for a few
+            // names); none in a text too short or all multi-byte: unchanged.
+            let one_byte = |k: usize| text.is_char_boundary(k) && text.is_char_boundary(k + 1);
+            let mut k = rng.below(text.len().saturating_sub(1));
+            while k > 0 && !one_byte(k) {
                 k -= 1;
+            }
+            if text.is_empty() || !one_byte(k) {
+                return text.to_owned();
             }
             let by = ["<", ">", "\"", "&", "/", " ", "\u{0}"][rng.below(7)];
             format!("{}{by}{}", &text[..k], &text[k + 1..])
