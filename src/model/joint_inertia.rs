@@ -39,7 +39,7 @@ use nalgebra::{Matrix3, Point3, SymmetricEigen, Vector3};
 
 use crate::model::BuildError;
 use crate::model::joint::InertiaTest;
-use crate::model::{Body, JointData};
+use crate::model::{Body, JointData, JointKind};
 
 /// Relative size below which a principal moment counts as zero.
 pub(crate) const SINGULAR_RTOL: f64 = 1e-12;
@@ -76,7 +76,10 @@ pub(crate) fn check(
             continue; // fixed or prescribed: no speed
         }
         if body.mass() <= 0.0
-            && matches!(j.joint.kind, JointKind::Free | JointKind::Prismatic { .. })
+            && matches!(
+                j.joint.kind,
+                JointKind::Free | JointKind::Prismatic { .. } | JointKind::Planar { .. }
+            )
         {
             return Err(BuildError::MasslessTranslation {
                 body: bodies[k].name().to_owned(),
