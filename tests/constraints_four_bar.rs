@@ -306,3 +306,39 @@ fn assemble_keeps_the_independent_speeds_the_user_set() {
     let (residual, _) = system.velocity_residual(0.0, &y).unwrap();
     assert!(residual < 1e-12, "{residual}");
 }
+
+#[test]
+fn integration_from_a_state_off_the_constraints_is_refused() {
+    // Issue 20, point 1: 0.1 rad added to an assembled crank angle
+    // integrated without complaint, the loop open by 9e-2 m all along.
+    let (model, set) = four_bar(Joint::revolute("O", Vector3::z()), true);
+    let mut system = ConstrainedSystem::new(&model, &set).unwrap();
+    let th2 = 1.0;
+    let (th3, th4) = closed_form(th2);
+    let mut y = vec![th2, th3 - th2, th4, 0.0, 0.0, 0.0];
+    system.assemble(0.0, &mut y, 1e-14).unwrap();
+    let mut stepper = Rk45::new(6, options(1e-9, 1e-12)).unwrap();
+    // On the constraints: it runs.
+    let sol = Integrator::new()
+        .output(Output::Final)
+        .run(&mut system, &mut stepper, 0.0, &y, 0.1);
+    assert!(sol.is_ok(), "{sol:?}");
+    y[0] += 0.1;
+    let err = Integrator::new()
+        .output(Output::Final)
+        .run(&mut system, &mut stepper, 0.0, &y, 0.1)
+        .map_err(Error::from)
+        .unwrap_err();
+    match err {
+        Error::Constraint(ConstraintError::Violated {
+            constraint,
+            level,
+            residual,
+            ..
+        }) => {
+            assert_eq!((constraint.as_str(), level), ("B", "position"));
+            assert!(residual > 1e-2, "{residual}");
+        }
+        other => panic!("{other:?}"),
+    }
+}

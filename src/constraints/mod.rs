@@ -195,7 +195,7 @@ pub use elimination::RANK_TOLERANCE;
 pub use loop_closure::{BallClosure, HingeClosure};
 pub use reactions::Reaction;
 pub use rolling::RollingDisk;
-pub use system::{ConstrainedSystem, Projector};
+pub use system::{ConstrainedSystem, Projector, START_TOLERANCE};
 pub use view::ConstrainedDynamics;
 pub use workspace::ConstraintWorkspace;
 

@@ -55,7 +55,15 @@ pub struct ConstrainedSystem<'m> {
     model: &'m Model,
     set: &'m ConstraintSet,
     ws: ConstraintWorkspace,
+    /// Residuals an initial state may have (position, velocity).
+    start_tol: (f64, f64),
 }
+
+/// The largest position error (m or rad) and velocity residual an initial
+/// state may have for [`Integrator::run`](crate::ode::Integrator::run) to
+/// integrate a [`ConstrainedSystem`] (see
+/// [`ConstrainedSystem::set_start_tolerances`]).
+pub const START_TOLERANCE: f64 = 1e-8;
 
 /// Puts states back on the constraints after integration steps, with its
 /// own workspace (so that it can live in a post-step hook beside the system
@@ -76,7 +84,21 @@ impl<'m> ConstrainedSystem<'m> {
             model,
             set,
             ws: ConstraintWorkspace::new(model, set)?,
+            start_tol: (START_TOLERANCE, START_TOLERANCE),
         })
+    }
+
+    /// The largest position error (m or rad) and velocity residual `|A u +
+    /// b|` an initial state may have: [`Integrator::run`](crate::ode::Integrator::run)
+    /// refuses to start from a state beyond them with
+    /// [`ConstraintError::Violated`](super::ConstraintError::Violated)
+    /// naming the constraint and its residual (the equations enforce the
+    /// constraints only at the acceleration level, so a state off them
+    /// would be integrated with the loop open). Default
+    /// [`START_TOLERANCE`] for both; put a state on the constraints with
+    /// [`assemble`](Self::assemble).
+    pub fn set_start_tolerances(&mut self, position_tol: f64, velocity_tol: f64) {
+        self.start_tol = (position_tol, velocity_tol);
     }
 
     /// The model.
@@ -213,6 +235,15 @@ impl OdeSystem for ConstrainedSystem<'_> {
         let (qdot, udot) = dydt.split_at_mut(self.model.nq());
         self.set
             .state_derivative(self.model, &mut self.ws, t, q, u, qdot, udot)
+            .map_err(OdeError::from)
+    }
+
+    /// Refuses an initial state off the constraints (beyond the tolerances
+    /// of [`ConstrainedSystem::set_start_tolerances`]) with
+    /// [`ConstraintError::Violated`](super::ConstraintError::Violated).
+    fn check_initial_state(&mut self, t0: f64, y0: &[f64]) -> Result<(), OdeError> {
+        let (position_tol, velocity_tol) = self.start_tol;
+        self.check_state(t0, y0, position_tol, velocity_tol)
             .map_err(OdeError::from)
     }
 }

@@ -239,6 +239,7 @@ impl<'a> Integrator<'a> {
                 value,
             });
         }
+        sys.check_initial_state(t0, y0)?;
         let dir = if t_end >= t0 { 1.0 } else { -1.0 };
         let Integrator {
             output,

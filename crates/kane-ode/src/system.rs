@@ -17,6 +17,18 @@ pub trait OdeSystem {
     /// again, so a multibody evaluation error reaches the caller as itself.)
     fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), OdeError>;
 
+    /// Checks the initial state before an integration starts:
+    /// [`Integrator::run`](super::Integrator::run) calls it once with
+    /// `(t0, y0)` (after its own checks of the span and of `y0`'s length and
+    /// finiteness) and ends with its error, before any step. The default
+    /// accepts every state; a system with invariants the equations only
+    /// preserve (a constrained system started off its constraints would
+    /// integrate an open loop) refuses the states that violate them.
+    fn check_initial_state(&mut self, t0: f64, y0: &[f64]) -> Result<(), OdeError> {
+        let _ = (t0, y0);
+        Ok(())
+    }
+
     /// Writes the Jacobian ∂f/∂y at (t, y) into `jac`, column-major
     /// (`jac[i + j·n]` = ∂f_i/∂y_j, n = [`dim`](Self::dim)); `f` holds
     /// f(t, y). Used by the implicit stepper [`Radau5`](super::Radau5).
