@@ -1,0 +1,60 @@
+"""kane: rigid multibody dynamics by Kane's method, from Python.
+
+Models come from URDF files (:func:`load_urdf`), from a
+:class:`ModelBuilder`, or from :mod:`kane.models`. Every evaluation takes
+float64 array-likes (C or F order) and returns new numpy arrays; errors are
+``ValueError`` (shapes, dtypes, options) or a subclass of :class:`kane.Error`
+carrying the library's message.
+
+Conventions: a free joint's q is (position, quaternion (w, x, y, z)), its u
+the origin's velocity in world components then the angular velocity in body
+components; SI units throughout.
+"""
+
+from kane._kane import (
+    BuildError,
+    Constant,
+    ConstraintError,
+    Error,
+    EvalError,
+    Model,
+    ModelBuilder,
+    OdeError,
+    OneMinusCos,
+    Polynomial,
+    Sinusoid,
+    Solution,
+    SpaceRobot,
+    Trajectory,
+    UrdfError,
+    __version__,
+    load_urdf,
+    load_urdf_string,
+    simulate,
+    simulate_batch,
+)
+from kane import models
+
+__all__ = [
+    "BuildError",
+    "Constant",
+    "ConstraintError",
+    "Error",
+    "EvalError",
+    "Model",
+    "ModelBuilder",
+    "OdeError",
+    "OneMinusCos",
+    "Polynomial",
+    "Sinusoid",
+    "Solution",
+    "SpaceRobot",
+    "Trajectory",
+    "UrdfError",
+    "__version__",
+    "load_urdf",
+    "load_urdf_string",
+    "models",
+    "simulate",
+    "simulate_batch",
+]
