@@ -8,7 +8,7 @@
 //! `ValueError` naming the argument. Non-finite values are the library's to
 //! refuse (it names the entry).
 
-use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyAnyMethods;
 
@@ -63,30 +63,62 @@ pub fn with_vec<R>(
     len: usize,
     f: impl FnOnce(&[f64]) -> PyResult<R>,
 ) -> PyResult<R> {
-    if let Ok(a) = obj.cast::<PyArray1<f64>>() {
-        if a.len() != len {
-            return Err(shape_error(name, &[len], &[a.len()]));
+    // SAFETY: `fast_slice` reads the array's header only after checking
+    // it is a numpy array; the GIL is held, so no Python code runs while the
+    // values are copied out; the copy is what the evaluation reads, so a
+    // Python callback of the model that writes into the caller's array
+    // cannot change them under it.
+    if let Some(s) = unsafe { fast_slice(obj) } {
+        if s.len() != len {
+            return Err(shape_error(name, &[len], &[s.len()]));
         }
-        // SAFETY: the GIL is held, so no Python code runs while the values
-        // are copied out; the copy is what the evaluation reads, so a
-        // Python callback of the model that writes into the caller's array
-        // cannot change them under it. (rust-numpy's borrow tracking would
-        // cost more than the copy of a few values.)
-        if let Ok(s) = unsafe { a.as_slice() } {
-            if len <= SMALL {
-                let mut buf = [0.0; SMALL];
-                buf[..len].copy_from_slice(s);
-                return f(&buf[..len]);
-            }
-            let v = s.to_vec();
-            return f(&v);
+        if len <= SMALL {
+            let mut buf = [0.0; SMALL];
+            buf[..len].copy_from_slice(s);
+            return f(&buf[..len]);
         }
+        let v = s.to_vec();
+        return f(&v);
     }
     let inp = input(obj, name)?;
     if inp.shape.len() != 1 || inp.shape[0] != len {
         return Err(shape_error(name, &[len], &inp.shape));
     }
     f(&inp.data)
+}
+
+/// The values of a 1-D, aligned, C-contiguous, native-endian float64 numpy
+/// array, read from its header (rust-numpy's checked path compares dtypes
+/// and tracks borrows, which costs more than the evaluation of a small
+/// model's kinematics); `None` for anything else.
+///
+/// # Safety
+/// The GIL must be held and the slice used before any Python code runs.
+unsafe fn fast_slice<'a>(obj: &'a Bound<'_, PyAny>) -> Option<&'a [f64]> {
+    use numpy::npyffi::{
+        self, NPY_ARRAY_ALIGNED, NPY_ARRAY_C_CONTIGUOUS, NPY_TYPES, PyArrayObject,
+    };
+    let ptr = obj.as_ptr();
+    unsafe {
+        if npyffi::array::PyArray_Check(obj.py(), ptr) == 0 {
+            return None;
+        }
+        let arr = &(*(ptr as *mut PyArrayObject)).fields;
+        let descr = &(*arr.descr).fields;
+        let flags = NPY_ARRAY_ALIGNED | NPY_ARRAY_C_CONTIGUOUS;
+        if arr.nd != 1
+            || descr.type_num != NPY_TYPES::NPY_DOUBLE as std::os::raw::c_int
+            || descr.byteorder == b'>' as std::os::raw::c_char
+            || arr.flags & flags != flags
+        {
+            return None;
+        }
+        let n = *arr.dimensions as usize;
+        if n == 0 {
+            return Some(&[]);
+        }
+        Some(std::slice::from_raw_parts(arr.data as *const f64, n))
+    }
 }
 
 /// Vectors up to this length are copied to the stack.

@@ -13,49 +13,64 @@ use rayon::prelude::*;
 use crate::callbacks::TauGuard;
 use crate::errors::{clear_pending, value_error};
 
-/// The pool for `threads` (None: rayon's global pool, one thread per core).
-pub enum Pool {
-    /// Rayon's global pool.
-    Global,
-    /// A pool of a given size, cached for later calls.
-    Sized(Arc<rayon::ThreadPool>),
-}
+/// A rayon pool of the binding's own (never rayon's global pool: a process
+/// forked by `multiprocessing` inherits a pool whose threads it does not
+/// have, so pools are per process, see [`pool`]).
+pub struct Pool(Arc<rayon::ThreadPool>);
 
 impl Pool {
     /// Runs `f` inside the pool.
     pub fn install<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
-        match self {
-            Pool::Global => f(),
-            Pool::Sized(p) => p.install(f),
-        }
+        self.0.install(f)
     }
 }
 
-/// The pool of `threads` threads (`ValueError` for 0).
+/// The pools of this process, by size, and the process they belong to.
+struct Pools {
+    pid: u32,
+    by_size: HashMap<usize, Arc<rayon::ThreadPool>>,
+}
+
+/// The pool of `threads` threads (None: one per core; `ValueError` for 0).
+/// In a forked child the parent's pools are abandoned (their threads do not
+/// exist there) and new ones started.
 pub fn pool(threads: Option<usize>) -> PyResult<Pool> {
-    static POOLS: OnceLock<Mutex<HashMap<usize, Arc<rayon::ThreadPool>>>> = OnceLock::new();
-    let Some(n) = threads else {
-        return Ok(Pool::Global);
+    static POOLS: OnceLock<Mutex<Pools>> = OnceLock::new();
+    let n = match threads {
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
     if n == 0 || n > 1024 {
         return Err(value_error(format!(
             "`threads` = {n} must be between 1 and 1024 (or None for all cores)"
         )));
     }
+    let pid = std::process::id();
     let mut pools = POOLS
-        .get_or_init(|| Mutex::new(HashMap::new()))
+        .get_or_init(|| {
+            Mutex::new(Pools {
+                pid,
+                by_size: HashMap::new(),
+            })
+        })
         .lock()
         .unwrap_or_else(|e| e.into_inner());
-    if let Some(p) = pools.get(&n) {
-        return Ok(Pool::Sized(p.clone()));
+    if pools.pid != pid {
+        // Forked: the inherited pools have no threads here. Leak them (their
+        // drop would signal threads that do not exist).
+        std::mem::forget(std::mem::take(&mut pools.by_size));
+        pools.pid = pid;
+    }
+    if let Some(p) = pools.by_size.get(&n) {
+        return Ok(Pool(p.clone()));
     }
     let p = rayon::ThreadPoolBuilder::new()
         .num_threads(n)
         .build()
         .map_err(|e| value_error(format!("cannot start {n} threads: {e}")))?;
     let p = Arc::new(p);
-    pools.insert(n, p.clone());
-    Ok(Pool::Sized(p))
+    pools.by_size.insert(n, p.clone());
+    Ok(Pool(p))
 }
 
 /// The error of the lowest failing row (deterministic whatever the

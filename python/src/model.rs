@@ -375,10 +375,11 @@ impl PyModel {
         new_matrix(py, n, nu, out)
     }
 
-    /// The mean time of the Rust call behind `udot` (the workspace call on
-    /// slices, no Python), ns per call over `n` calls: the reference for
+    /// The time of the Rust call behind `udot` (the workspace call on
+    /// slices, no Python), ns per call: the best of `repeats` bursts of `n`
+    /// calls (the burst least disturbed by other load), the reference for
     /// the binding's overhead in the benchmark.
-    #[pyo3(signature = (q, u, tau = None, n = 100000))]
+    #[pyo3(signature = (q, u, tau = None, n = 1000, repeats = 100))]
     fn _rust_udot_ns(
         &self,
         py: Python<'_>,
@@ -386,6 +387,7 @@ impl PyModel {
         u: &Bound<'_, PyAny>,
         tau: Option<&Bound<'_, PyAny>>,
         n: usize,
+        repeats: usize,
     ) -> PyResult<f64> {
         let (nq, nu) = (self.model.nq(), self.model.nu());
         let q = arrays::vec(q, "q", nq)?;
@@ -400,12 +402,16 @@ impl PyModel {
             let mut out = vec![0.0; nu];
             let _tau = TauGuard::new(tau.as_deref());
             model.udot(&mut ws, 0.0, &q, &u, &mut out)?;
-            let start = std::time::Instant::now();
-            for _ in 0..n {
-                model.udot(&mut ws, 0.0, std::hint::black_box(&q), &u, &mut out)?;
-                std::hint::black_box(&out);
+            let mut best = f64::INFINITY;
+            for _ in 0..repeats.max(1) {
+                let start = std::time::Instant::now();
+                for _ in 0..n {
+                    model.udot(&mut ws, 0.0, std::hint::black_box(&q), &u, &mut out)?;
+                    std::hint::black_box(&out);
+                }
+                best = best.min(start.elapsed().as_secs_f64() * 1e9 / n.max(1) as f64);
             }
-            Ok(start.elapsed().as_secs_f64() * 1e9 / n.max(1) as f64)
+            Ok(best)
         })
         .map_err(|e: kane::EvalError| py_err(e))
     }

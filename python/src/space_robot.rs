@@ -230,10 +230,10 @@ impl PySpaceRobot {
             .map_err(py_err)?;
         let mut columns: Vec<String> = STATE_COLUMNS.iter().map(|s| s.to_string()).collect();
         for id in robot.model().body_ids() {
-            if let Ok(j) = robot.model().joint(id) {
-                if j.is_prescribed() {
-                    columns.push(drive_column(j.name()));
-                }
+            if let Ok(j) = robot.model().joint(id)
+                && j.is_prescribed()
+            {
+                columns.push(drive_column(j.name()));
             }
         }
         let stats = PyDict::new(py);
