@@ -39,7 +39,10 @@ echo "== pytest python/tests"
 "$venv_py" -m pytest -q python/tests
 
 echo "== stubtest"
-# From the temporary directory, so that the installed package is checked.
-(cd "$tmp" && "$venv_py" -m mypy.stubtest kane)
+# From the temporary directory, so that the installed package is checked;
+# mypy.ini and the allowlist are explained in their files.
+root="$(pwd)"
+(cd "$tmp" && "$venv_py" -m mypy.stubtest kane --mypy-config-file "$root/python/mypy.ini" \
+    --allowlist "$root/python/stubtest_allowlist.txt")
 
 echo "python CI took $(($(date +%s) - t0)) s in all"

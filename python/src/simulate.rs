@@ -4,7 +4,7 @@
 use kane::Model;
 use kane::ode::{
     Dop853, Dop853Options, Integrator, Output, PiController, PostStep, Radau5, Radau5Options, Rk4,
-    Rk4Step, Rk45, Rk45Options, Solution, Termination, Tolerances,
+    Rk4Step, Rk45, Rk45Options, Solution, StepOptions, Termination, Tolerances,
 };
 use kane::system::MultibodySystem;
 use numpy::{PyArray1, PyArray2};
@@ -80,7 +80,10 @@ pub fn run(
     let sol = match method {
         Method::Rk45 { rtol, atol } => {
             let opts = Rk45Options {
-                tol: tol(rtol, atol),
+                step: StepOptions {
+                    tol: tol(rtol, atol),
+                    ..Rk45Options::default().step
+                },
                 controller: PiController {
                     beta: 0.0,
                     ..PiController::default()
@@ -95,8 +98,10 @@ pub fn run(
         }
         Method::Radau { rtol, atol } => {
             let opts = Radau5Options {
-                tol: tol(rtol, atol),
-                ..Radau5Options::default()
+                step: StepOptions {
+                    tol: tol(rtol, atol),
+                    ..Radau5Options::default().step
+                },
             };
             integrator.run(&mut system, &mut Radau5::new(dim, opts)?, t0, y0, t1)?
         }
