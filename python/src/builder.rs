@@ -26,6 +26,7 @@ struct State {
     names: Vec<String>,
     calls: Py<PyList>,
     callback: Option<String>,
+    forward_dynamics: Option<ForwardDynamics>,
 }
 
 /// Builds a model body by body: `add_body` for each body with its joint
@@ -175,6 +176,7 @@ impl PyModelBuilder {
                 names: Vec::new(),
                 calls: PyList::empty(py).unbind(),
                 callback: None,
+                forward_dynamics: None,
             }),
         }
     }
@@ -398,7 +400,7 @@ impl PyModelBuilder {
                 )));
             }
         };
-        state.builder.forward_dynamics(m);
+        state.forward_dynamics = Some(m);
         let args = (method,).into_pyobject(py)?;
         Self::record(state, py, "set_forward_dynamics", args, PyDict::new(py))
     }
@@ -414,7 +416,10 @@ impl PyModelBuilder {
     fn build(&mut self) -> PyResult<PyModel> {
         let mut state = self.state.take().ok_or_else(closed)?;
         state.builder.add_force(JointTorques);
-        let model = state.builder.build().map_err(py_err)?;
+        let mut model = state.builder.build().map_err(py_err)?;
+        if let Some(m) = state.forward_dynamics {
+            model = model.with_forward_dynamics(m);
+        }
         let description = match state.callback {
             Some(why) => Description::Unpicklable(why),
             None => Description::Builder { calls: state.calls },

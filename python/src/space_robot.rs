@@ -180,10 +180,16 @@ impl PySpaceRobot {
             .detach(|| -> Result<_, kane::Error> {
                 let traj = robot.simulate(&Scenario::seed(), &options)?;
                 let model = robot.model();
-                let mut out: Vec<(kane::BodyId, f64)> = model
+                let mut out: Vec<kane::DriveForce> = model
                     .body_ids()
-                    .filter(|&id| model.joint(id).is_ok_and(|j| j.is_prescribed()))
-                    .map(|id| (id, 0.0))
+                    .filter_map(|id| {
+                        let j = model.joint(id).ok().filter(|j| j.is_prescribed())?;
+                        Some(kane::DriveForce {
+                            body: id,
+                            joint: j.name().to_string(),
+                            force: 0.0,
+                        })
+                    })
                     .collect();
                 let mut system = MultibodySystem::new(model);
                 let ncols = STATE_COLUMNS.len() + out.len();
@@ -223,7 +229,7 @@ impl PySpaceRobot {
                         s.angular_momentum.z,
                         s.kinetic_energy,
                     ]);
-                    rows.extend(out.iter().map(|&(_, tau)| tau));
+                    rows.extend(out.iter().map(|d| d.force));
                 }
                 Ok((rows, ncols, traj))
             })
