@@ -94,6 +94,7 @@ mod error;
 mod events;
 mod integrator;
 mod interpolant;
+mod num_jac;
 mod output;
 mod post_step;
 mod solution;
@@ -108,6 +109,9 @@ pub use error::{OdeError, SystemError};
 pub use events::{Direction, Event, EventHit};
 pub use integrator::Integrator;
 pub use interpolant::{Interpolant, InterpolantKind};
+pub use num_jac::{
+    finite_difference_jacobian, finite_difference_work_len, init_finite_difference_work,
+};
 pub use output::Output;
 pub use post_step::PostStep;
 pub use solution::{DenseOutput, Solution, Termination};
@@ -118,7 +122,7 @@ pub use steppers::ode45::{Ode45, Ode45Options};
 pub use steppers::radau5::{Radau5, Radau5Options};
 pub use steppers::rk4::{Rk4, Rk4Step};
 pub use stepsize::{AbsTol, Landing, PiController, StepOptions, Tolerances};
-pub use system::{FnSystem, OdeSystem, finite_difference_jacobian};
+pub use system::{FnSystem, OdeSystem};
 pub use tableau::Tableau;
 
 // The paths of the items before each had one (`kane::ode::dopri5::A`,

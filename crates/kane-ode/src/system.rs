@@ -1,6 +1,7 @@
 //! The right-hand side y' = f(t, y).
 
-use super::{OdeError, buffer::check_len};
+use super::OdeError;
+use super::num_jac::finite_difference_jacobian;
 
 /// A first-order system y' = f(t, y).
 ///
@@ -21,13 +22,16 @@ pub trait OdeSystem {
     /// (`jac[i + j·n]` = ∂f_i/∂y_j, n = [`dim`](Self::dim)); `f` holds
     /// f(t, y). Used by the implicit stepper [`Radau5`](super::Radau5).
     ///
-    /// The default forms it by forward differences of [`rhs`](Self::rhs),
-    /// one evaluation per column, with the increment
-    /// δ_j = √(eps · max(10⁻⁵, |y_j|)) of Hairer's RADAU5; `work` (2n
-    /// values) holds the perturbed state and its derivative, so the default
-    /// allocates nothing. Override it with an analytic Jacobian where one is
-    /// at hand: it is cheaper and exact. An error of `rhs` ends the
-    /// integration with it.
+    /// The default is [`finite_difference_jacobian`]: forward differences
+    /// of [`rhs`](Self::rhs), one evaluation per column plus one per column
+    /// whose difference is mostly round-off, with increments chosen from
+    /// the scale of y, f and atol and adapted from call to call (Salane's
+    /// method, as SciPy's `num_jac`). `work` (5n values) is owned by the
+    /// stepper and kept across calls: it holds the per-column increment
+    /// factors, the thresholds (atol) and scratch, so the default
+    /// allocates nothing. Override it with an analytic Jacobian where one
+    /// is at hand: it is cheaper and exact (an override may ignore `work`).
+    /// An error of `rhs` ends the integration with it.
     fn jacobian(
         &mut self,
         t: f64,
@@ -38,41 +42,6 @@ pub trait OdeSystem {
     ) -> Result<(), OdeError> {
         finite_difference_jacobian(self, t, y, f, jac, work)
     }
-}
-
-/// The forward-difference Jacobian of [`OdeSystem::jacobian`]'s default
-/// (same arguments), callable from an override that wants it for some
-/// states only.
-///
-/// # Errors
-/// [`OdeError::StateLength`] if `jac` is not n², or `work` not 2n, values
-/// long (n = `y.len()`, which `f` must match), and whatever `rhs` returns.
-pub fn finite_difference_jacobian<S: OdeSystem + ?Sized>(
-    sys: &mut S,
-    t: f64,
-    y: &[f64],
-    f: &[f64],
-    jac: &mut [f64],
-    work: &mut [f64],
-) -> Result<(), OdeError> {
-    let n = y.len();
-    check_len("f", n, f.len())?;
-    check_len("jacobian", n.saturating_mul(n), jac.len())?;
-    check_len("jacobian work", n.saturating_mul(2), work.len())?;
-    let (yp, fp) = work.split_at_mut(n);
-    yp.copy_from_slice(y);
-    for j in 0..n {
-        let delta = (f64::EPSILON * y[j].abs().max(1e-5)).sqrt();
-        yp[j] = y[j] + delta;
-        // The increment actually represented in floating point.
-        let dy = yp[j] - y[j];
-        sys.rhs(t, yp, fp)?;
-        for ((d, fp), f) in jac[j * n..(j + 1) * n].iter_mut().zip(fp.iter()).zip(f) {
-            *d = (fp - f) / dy;
-        }
-        yp[j] = y[j];
-    }
-    Ok(())
 }
 
 /// An [`OdeSystem`] made of a closure `f(t, y, dydt)` that cannot fail.

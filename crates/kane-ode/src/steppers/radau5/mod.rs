@@ -65,8 +65,11 @@ impl Radau5Options {
 ///
 /// Each attempt solves the three-stage collocation system by a simplified
 /// Newton iteration (at most 6 iterations) with the Jacobian J of
-/// [`OdeSystem::jacobian`] (analytic if the system provides it, forward
-/// differences otherwise) and two LU decompositions, of the real
+/// [`OdeSystem::jacobian`] (analytic if the system provides it, otherwise
+/// the adaptive forward differences of
+/// [`finite_difference_jacobian`](crate::finite_difference_jacobian), whose
+/// per-column increments the stepper keeps for the whole integration, with
+/// its atol as threshold) and two LU decompositions, of the real
 /// (μ_real/h·I − J) and of the complex (μ_complex/h·I − J) iteration
 /// matrix. J is kept across steps while the iteration converges fast (it is
 /// re-evaluated after a step that needed more than 2 iterations at a
@@ -126,7 +129,9 @@ pub struct Radau5 {
     f: Vec<f64>,
     f_new: Vec<f64>,
     y_new: Vec<f64>,
-    /// Column-major Jacobian and the work space of its default.
+    /// Column-major Jacobian and the work space of its default (the
+    /// finite-difference increment factors, kept for the whole
+    /// integration, thresholds atol, and scratch: 5n values).
     jac: Vec<f64>,
     jac_work: Vec<f64>,
     /// A Jacobian is in `jac`; it was evaluated at the current (t, y).
@@ -198,7 +203,7 @@ impl Radau5 {
             f_new: zeros(NAME, dim, 1)?,
             y_new: zeros(NAME, dim, 1)?,
             jac: zeros(NAME, nn, 1)?,
-            jac_work: zeros(NAME, dim, 2)?,
+            jac_work: zeros(NAME, dim, 5)?,
             jac_valid: false,
             jac_current: false,
             lu_real: DenseLu::new(NAME, dim)?,
@@ -320,6 +325,8 @@ impl Stepper for Radau5 {
         self.err_old = 0.0;
         self.jac_valid = false;
         self.jac_current = false;
+        // A new integration: the finite-difference factors start afresh.
+        crate::init_finite_difference_work(&mut self.jac_work, &self.weights.atol)?;
         self.lu_h = f64::NAN;
         self.cont[..self.dim].copy_from_slice(y0);
         self.t_old = t0;
