@@ -66,7 +66,7 @@ fn arenstorf_dop853_is_cheaper_at_tight_error_and_errors_fall_with_rtol() {
 /// rtol 1e-6 needs over 100 times fewer evaluations than Rk45, whose cost is
 /// set by stability: within 1 % the same at rtol 1e-4 as at 1e-6. Radau5's
 /// error falls with rtol; its finite-difference Jacobians are counted
-/// (2 evaluations each).
+/// (2 to 4 evaluations each: n, plus one per column refined).
 #[test]
 fn van_der_pol_radau_beats_the_stability_limited_explicit_method() {
     let p = problem("van_der_pol");
@@ -79,7 +79,8 @@ fn van_der_pol_radau_beats_the_stability_limited_explicit_method() {
         rk.total_evaluations
     );
     assert!(radau.jacobians > 0);
-    assert_eq!(radau.jacobian_rhs_evaluations, 2 * radau.jacobians);
+    assert!(radau.jacobian_rhs_evaluations >= 2 * radau.jacobians);
+    assert!(radau.jacobian_rhs_evaluations <= 4 * radau.jacobians);
     assert_eq!(
         radau.total_evaluations,
         radau.rhs_evaluations + radau.jacobian_rhs_evaluations

@@ -97,14 +97,16 @@ fn markdown(problems: &[Problem], rtols: &[f64], records: &[Record], notes: &[St
         let _ = writeln!(
             s,
             "Error: {}; {}. Radau5's evaluations include those of its finite-difference \
-             Jacobians (n = {} each; their total in parentheses).\n",
+             Jacobians (n = {} to 2n = {} each: one more for a column whose \
+             difference is mostly round-off; their total in parentheses).\n",
             p.error_measure,
             if p.atol_scale == 1.0 {
                 "atol = rtol".to_string()
             } else {
                 format!("atol = {} rtol", support::num(p.atol_scale))
             },
-            p.y0.len()
+            p.y0.len(),
+            2 * p.y0.len()
         );
         s.push_str("| rtol |");
         for m in Method::ALL {

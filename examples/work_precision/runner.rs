@@ -259,7 +259,8 @@ pub struct Record {
     pub rejected_steps: usize,
     /// `Stats::rhs_evaluations` (the steps' own evaluations).
     pub rhs_evaluations: usize,
-    /// Evaluations inside finite-difference Jacobians (n per Jacobian).
+    /// Evaluations inside finite-difference Jacobians (n to 2n per Jacobian:
+    /// one more for each column refined).
     pub jacobian_rhs_evaluations: usize,
     /// Every evaluation of f: the two above together.
     pub total_evaluations: usize,
