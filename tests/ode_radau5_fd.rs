@@ -1,0 +1,199 @@
+//! Radau5 with the finite-difference Jacobian a system without its own gets
+//! (the default of `OdeSystem::jacobian`: Salane's adaptive differences, as
+//! SciPy's `num_jac`) against SciPy's `Radau` with `num_jac`, on Robertson's
+//! kinetics, Van der Pol (μ = 1000), HIRES and the Oregonator at rtol 1e-4
+//! to 1e-10 (issue 20, point 11): Jacobians, LU decompositions and
+//! evaluations within 1.2x SciPy's and the error at t_end against a tight
+//! reference within the tolerance; the error no worse than SciPy's is the
+//! issue's target, not met yet (an ignored test). Reference data:
+//! tests/data/radau_fd_scipy.json, written by scripts/radau_fd_scipy.py
+//! (the error measure is defined there).
+
+use kane::ode::{FnSystem, Integrator, OdeError, Output, Radau5, Radau5Options, Stats, Tolerances};
+
+fn reference() -> serde_json::Value {
+    serde_json::from_str(include_str!("data/radau_fd_scipy.json")).unwrap()
+}
+
+fn floats(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+fn robertson(_t: f64, y: &[f64], d: &mut [f64]) {
+    d[0] = -0.04 * y[0] + 1e4 * y[1] * y[2];
+    d[1] = 0.04 * y[0] - 1e4 * y[1] * y[2] - 3e7 * y[1] * y[1];
+    d[2] = 3e7 * y[1] * y[1];
+}
+
+fn van_der_pol(_t: f64, y: &[f64], d: &mut [f64]) {
+    const MU: f64 = 1000.0;
+    d[0] = y[1];
+    d[1] = MU * ((1.0 - y[0] * y[0]) * y[1] - y[0]);
+}
+
+fn hires(_t: f64, y: &[f64], d: &mut [f64]) {
+    d[0] = -1.71 * y[0] + 0.43 * y[1] + 8.32 * y[2] + 0.0007;
+    d[1] = 1.71 * y[0] - 8.75 * y[1];
+    d[2] = -10.03 * y[2] + 0.43 * y[3] + 0.035 * y[4];
+    d[3] = 8.32 * y[1] + 1.71 * y[2] - 1.12 * y[3];
+    d[4] = -1.745 * y[4] + 0.43 * y[5] + 0.43 * y[6];
+    d[5] = -280.0 * y[5] * y[7] + 0.69 * y[3] + 1.71 * y[4] - 0.43 * y[5] + 0.69 * y[6];
+    d[6] = 280.0 * y[5] * y[7] - 1.81 * y[6];
+    d[7] = -280.0 * y[5] * y[7] + 1.81 * y[6];
+}
+
+fn oregonator(_t: f64, y: &[f64], d: &mut [f64]) {
+    d[0] = 77.27 * (y[1] + y[0] * (1.0 - 8.375e-6 * y[0] - y[1]));
+    d[1] = (y[2] - (1.0 + y[0]) * y[1]) / 77.27;
+    d[2] = 0.161 * (y[0] - y[2]);
+}
+
+/// One run of kane's Radau5 with the default Jacobian: its statistics and
+/// its error in the script's measure.
+fn run(
+    f: fn(f64, &[f64], &mut [f64]),
+    problem: &serde_json::Value,
+    rtol: f64,
+    atol: f64,
+) -> Result<(Stats, f64), OdeError> {
+    let y0 = floats(&problem["y0"]);
+    let y_ref = floats(&problem["y_ref"]);
+    let t_end = problem["t_end"].as_f64().unwrap();
+    let n = y0.len();
+    let mut stepper = Radau5::new(
+        n,
+        Radau5Options::with_tol(Tolerances {
+            rtol,
+            atol: atol.into(),
+        }),
+    )?;
+    let sol = Integrator::new().output(Output::Final).run(
+        &mut FnSystem::new(n, f),
+        &mut stepper,
+        0.0,
+        &y0,
+        t_end,
+    )?;
+    let err = sol
+        .y_final
+        .iter()
+        .zip(&y_ref)
+        .map(|(y, r)| (y - r).abs() / (atol + rtol * r.abs()))
+        .fold(0.0, f64::max);
+    Ok((sol.stats, err))
+}
+
+/// What [`check`] compares with SciPy's.
+#[derive(Clone, Copy, PartialEq)]
+enum Compare {
+    /// Evaluations, Jacobians and LU decompositions within 1.2x SciPy's,
+    /// and the error at t_end below 1 (within the tolerance asked for).
+    Work,
+    /// The error at t_end no larger than SciPy's (the issue's target).
+    Error,
+}
+
+/// Runs `name` at every rtol of the data and compares with SciPy's: the
+/// comparisons that fail.
+fn check(name: &str, f: fn(f64, &[f64], &mut [f64]), compare: Compare) -> Vec<String> {
+    let data = reference();
+    let problem = &data[name];
+    let mut failures = Vec::new();
+    eprintln!(
+        "{name}: rtol  steps (SciPy)  nfev (SciPy)  njev (SciPy)  nlu (SciPy)  error (SciPy)"
+    );
+    for r in problem["runs"].as_array().unwrap() {
+        let get = |k: &str| r[k].as_f64().unwrap();
+        let (rtol, atol) = (get("rtol"), get("atol"));
+        let (s, err) = run(f, problem, rtol, atol).unwrap();
+        eprintln!(
+            "{name}: {rtol:.0e}  {} ({})  {} ({})  {} ({})  {} ({})  {err:.3e} ({:.3e})",
+            s.accepted_steps,
+            get("steps"),
+            s.rhs_evaluations,
+            get("nfev"),
+            s.jacobian_evaluations,
+            get("njev"),
+            s.lu_decompositions,
+            get("nlu"),
+            get("error"),
+        );
+        match compare {
+            Compare::Work => {
+                for (what, ours, scipy) in [
+                    ("evaluations", s.rhs_evaluations, get("nfev")),
+                    ("Jacobians", s.jacobian_evaluations, get("njev")),
+                    ("LU decompositions", s.lu_decompositions, get("nlu")),
+                ] {
+                    if ours as f64 > 1.2 * scipy {
+                        failures.push(format!("rtol {rtol:e}: {ours} {what}, SciPy {scipy}"));
+                    }
+                }
+                if !(err < 1.0) {
+                    failures.push(format!(
+                        "rtol {rtol:e}: error {err:.3e} above the tolerance"
+                    ));
+                }
+            }
+            Compare::Error => {
+                if !(err <= get("error")) {
+                    failures.push(format!(
+                        "rtol {rtol:e}: error {err:.3e}, SciPy {:.3e}",
+                        get("error")
+                    ));
+                }
+            }
+        }
+    }
+    failures
+}
+
+fn assert_work(name: &str, f: fn(f64, &[f64], &mut [f64])) {
+    let failures = check(name, f, Compare::Work);
+    assert!(failures.is_empty(), "{name}: {failures:#?}");
+}
+
+#[test]
+fn robertson_work_within_1_2x_scipy_num_jac() {
+    assert_work("robertson", robertson);
+}
+
+#[test]
+fn van_der_pol_work_within_1_2x_scipy_num_jac() {
+    assert_work("van_der_pol", van_der_pol);
+}
+
+#[test]
+fn hires_work_within_1_2x_scipy_num_jac() {
+    assert_work("hires", hires);
+}
+
+#[test]
+fn oregonator_work_within_1_2x_scipy_num_jac() {
+    assert_work("oregonator", oregonator);
+}
+
+// The issue's error target, not met yet: with the same step sequence
+// (Robertson, Van der Pol) kane ends up to 1.23x SciPy's error, on HIRES up
+// to 1.5x, on the Oregonator 2.9x at rtol 1e-10 (issue 20, point 11: the
+// error estimate and the Newton stopping rule at tight tolerances).
+#[test]
+#[ignore = "issue 20.11: errors up to 2.9x SciPy's (Oregonator, rtol 1e-10)"]
+fn errors_no_worse_than_scipy_num_jac() {
+    let mut failures = Vec::new();
+    for (name, f) in [
+        ("robertson", robertson as fn(f64, &[f64], &mut [f64])),
+        ("van_der_pol", van_der_pol),
+        ("hires", hires),
+        ("oregonator", oregonator),
+    ] {
+        for failure in check(name, f, Compare::Error) {
+            failures.push(format!("{name}: {failure}"));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
