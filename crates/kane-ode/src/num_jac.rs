@@ -18,8 +18,13 @@ const DIFF_REJECT: f64 = 2.0097183471152322e-14; // EPS.powf(0.875)
 const DIFF_SMALL: f64 = 1.8189894035458565e-12; // EPS.powf(0.75)
 /// Above eps^(1/4) of the scale: the next increment is ten times smaller.
 const DIFF_BIG: f64 = 1.220703125e-4; // EPS.powf(0.25)
-/// The smallest factor, 10³ eps.
+/// The smallest factor, 10³ eps (SciPy's).
 const MIN_FACTOR: f64 = 1e3 * EPS;
+/// The largest factor, 0.1 (MATLAB's `numjac`, `facmax`; SciPy has none):
+/// a column on which f does not depend has a zero difference at every call,
+/// and its factor would otherwise grow tenfold per call until the increment
+/// overflows.
+const MAX_FACTOR: f64 = 0.1;
 /// The first factor of every column, √eps.
 const INITIAL_FACTOR: f64 = 1.4901161193847656e-8; // EPS.sqrt()
 /// A column's scale when both its threshold and |y_j| are zero (Hairer's
@@ -73,9 +78,12 @@ pub fn init_finite_difference_work(work: &mut [f64], threshold: &[f64]) -> Resul
 ///   evaluated again with 10 r_j, and that quotient (and 10 r_j) is kept if
 ///   its Δ'/s' is larger (one more evaluation);
 /// - afterwards r_j grows tenfold if Δ < eps^(3/4) s, shrinks tenfold if
-///   Δ > eps^(1/4) s, and is at least 10³ eps.
+///   Δ > eps^(1/4) s, and is kept within [10³ eps, 0.1] (the upper bound is
+///   MATLAB's; without it the factor of a column on which f does not
+///   depend grows tenfold per call until the increment overflows).
 ///
 /// This is Salane's adaptive rule (1986) in the form of SciPy's `num_jac`
+/// (its constants; the bound 0.1 from MATLAB's)
 /// and of `numjac` in the MATLAB ODE Suite (Shampine & Reichelt 1997),
 /// where `ode15s` uses it. It costs n evaluations of f, plus one per
 /// refined column.
@@ -115,6 +123,7 @@ pub fn finite_difference_jacobian<S: OdeSystem + ?Sized>(
         if !(factor[j].is_finite() && factor[j] > 0.0) {
             factor[j] = INITIAL_FACTOR;
         }
+        factor[j] = factor[j].min(MAX_FACTOR);
         let mut y_scale = threshold[j].max(y[j].abs());
         if !(y_scale.is_finite() && y_scale > 0.0) {
             y_scale = FALLBACK_SCALE;
@@ -125,11 +134,11 @@ pub fn finite_difference_jacobian<S: OdeSystem + ?Sized>(
         }
         let increment = |r: f64| (y[j] + r * y_scale) - y[j];
         let mut h = increment(factor[j]);
-        // An increment lost to round-off: y_scale ≥ |y_j| makes r = 1
-        // always representable (h = y_scale); the bound ends the loop for
-        // a non-finite y_j too.
-        while h == 0.0 && factor[j] < 1.0 {
-            factor[j] = (10.0 * factor[j]).min(1.0);
+        // An increment lost to round-off: y_scale ≥ |y_j| makes r = 0.1
+        // always representable; the bound ends the loop for a non-finite
+        // y_j too.
+        while h == 0.0 && factor[j] < MAX_FACTOR {
+            factor[j] = (10.0 * factor[j]).min(MAX_FACTOR);
             h = increment(factor[j]);
         }
         yp[j] = y[j] + h;
@@ -137,7 +146,7 @@ pub fn finite_difference_jacobian<S: OdeSystem + ?Sized>(
         let (mut diff, mut scale) = max_difference(fp, f);
         if diff < DIFF_REJECT * scale {
             // Mostly round-off: try a ten times larger increment.
-            let r_new = 10.0 * factor[j];
+            let r_new = (10.0 * factor[j]).min(MAX_FACTOR);
             let h_new = increment(r_new);
             yp[j] = y[j] + h_new;
             sys.rhs(t, yp, fp2)?;
@@ -159,7 +168,7 @@ pub fn finite_difference_jacobian<S: OdeSystem + ?Sized>(
         if diff > DIFF_BIG * scale {
             factor[j] *= 0.1;
         }
-        factor[j] = factor[j].max(MIN_FACTOR);
+        factor[j] = factor[j].clamp(MIN_FACTOR, MAX_FACTOR);
     }
     Ok(())
 }
@@ -271,6 +280,26 @@ mod tests {
         let expected = -3e7 * (2.0 * y[1] + h);
         assert!((jac[1 + n] - expected).abs() < 1e-6 * expected.abs());
         assert_eq!(jac[n], 0.0);
+    }
+
+    #[test]
+    fn the_factor_of_a_column_f_ignores_stops_at_0_1() {
+        // f_0 does not depend on y_1: Δ = 0 at every call, so the factor
+        // grows (and the refinement is tried) every time, but not past 0.1
+        // (400 calls would overflow a tenfold growth).
+        let mut sys = FnSystem::new(2, |_t: f64, y: &[f64], d: &mut [f64]| {
+            d[0] = -y[0];
+            d[1] = -y[0];
+        });
+        let mut work = vec![0.0; 10];
+        init_finite_difference_work(&mut work, &[1e-6, 1e-6]).unwrap();
+        for _ in 0..400 {
+            let (jac, n) = run(&mut sys, &[1.0, 1e300], &mut work);
+            assert_eq!(jac[n], 0.0);
+            assert_eq!(jac[n + 1], 0.0);
+            assert!((jac[0] + 1.0).abs() < 1e-6 && (jac[1] + 1.0).abs() < 1e-6);
+        }
+        assert_eq!(work[1], MAX_FACTOR);
     }
 
     #[test]
