@@ -133,14 +133,14 @@ fn check(name: &str, f: fn(f64, &[f64], &mut [f64]), compare: Compare) -> Vec<St
                         failures.push(format!("rtol {rtol:e}: {ours} {what}, SciPy {scipy}"));
                     }
                 }
-                if !(err < 1.0) {
+                if err.is_nan() || err >= 1.0 {
                     failures.push(format!(
                         "rtol {rtol:e}: error {err:.3e} above the tolerance"
                     ));
                 }
             }
             Compare::Error => {
-                if !(err <= get("error")) {
+                if err.is_nan() || err > get("error") {
                     failures.push(format!(
                         "rtol {rtol:e}: error {err:.3e}, SciPy {:.3e}",
                         get("error")
