@@ -29,6 +29,8 @@ echo "pip install ./python took $((t2 - t1)) s"
 
 echo "== test requirements"
 "$venv_py" -m pip install -q pytest numpy mypy hypothesis
+# The [dask] extra's packages, for kane.sweep's tests on a LocalCluster.
+"$venv_py" -m pip install -q "dask[distributed]>=2024.1" pandas "pyarrow>=14" tqdm
 if [ "${KANE_CI_PINOCCHIO:-0}" = 1 ]; then
     "$venv_py" -m pip install -q pin example-robot-data
 else
