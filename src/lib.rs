@@ -57,6 +57,7 @@
 
 mod algorithms;
 pub mod attitude;
+pub mod batch;
 pub mod constraints;
 pub mod diagnostics;
 pub mod equations;

@@ -250,6 +250,7 @@ fn space_robot_partials_match_the_seed_at_large_arm_angles() {
         yellow_frequency: 0.7,
         green_amplitude: -2.5,
         green_frequency: 1.1,
+        ..SpaceRobotParams::default()
     };
     let worst = check_robot(&params, 0x5EED_0002, 400);
     println!("large amplitudes: worst |deviation| {worst:e}");

@@ -78,6 +78,7 @@
 //! # Ok::<(), kane::Error>(())
 //! ```
 
+mod case;
 mod robot;
 mod scenario;
 mod simulate;
@@ -85,6 +86,7 @@ mod simulate;
 #[cfg(feature = "serde")]
 mod quaternion_wxyz;
 
+pub use case::{CaseSummary, SpaceRobotCase, run_cases};
 pub use robot::{SpaceRobot, SpaceRobotBodies, SpaceRobotParams};
 pub use scenario::Scenario;
 pub use simulate::{Method, Sample, SimulationOptions, Trajectory};

@@ -8,6 +8,14 @@ use crate::model::{Body, BodyId, Joint, Model, ModelBuilder, Parent};
 use crate::motion::{OneMinusCos, Sinusoid};
 
 /// Physical parameters of the space robot. `Default` gives the seed's values.
+///
+/// For sweeps and dispersions: with prescribed joint motion and no external
+/// forces, the equations of motion are homogeneous of degree one in the
+/// masses (`M(q, t) du/dt = f(q, u, t)` with `M` and `f` both linear in
+/// them), so scaling *every* mass by one factor changes no motion. Inertia
+/// dispersions act through the mass ratios (the arm masses
+/// [`yellow_arm_mass`](Self::yellow_arm_mass) and
+/// [`green_arm_mass`](Self::green_arm_mass) against `M`) and the lengths.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -15,9 +23,11 @@ use crate::motion::{OneMinusCos, Sinusoid};
     serde(deny_unknown_fields)
 )]
 pub struct SpaceRobotParams {
-    /// Satellite mass `M`, kg (each arm has `M/4`). Default 5.
+    /// Satellite mass `M`, kg (each arm has `M/4` unless its mass is given).
+    /// Default 5.
     pub satellite_mass: f64,
-    /// Length `L`, m: satellite long side and arm length. Default 1.
+    /// Length `L`, m: satellite long side (and each arm's length unless
+    /// given). Default 1.
     pub length: f64,
     /// Yellow arm amplitude `θy0`, rad. Default 20° = 20π/180 exactly.
     pub yellow_amplitude: f64,
@@ -27,6 +37,46 @@ pub struct SpaceRobotParams {
     pub green_amplitude: f64,
     /// Green arm angular frequency `Ωz`, rad/s. Default 0.8.
     pub green_frequency: f64,
+    /// Yellow arm mass, kg. `None` (the default): the seed's `M/4`.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub yellow_arm_mass: Option<f64>,
+    /// Green arm mass, kg. `None` (the default): the seed's `M/4`.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub green_arm_mass: Option<f64>,
+    /// Yellow arm length, m. `None` (the default): the seed's `L`.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub yellow_arm_length: Option<f64>,
+    /// Green arm length, m. `None` (the default): the seed's `L`. The hinges
+    /// stay where `L` puts them (`r_BM = (L/2) b1`,
+    /// `r_BN = −(L/2) b1 + (L/10) b2`).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub green_arm_length: Option<f64>,
+}
+
+impl SpaceRobotParams {
+    /// The yellow arm's mass: [`yellow_arm_mass`](Self::yellow_arm_mass),
+    /// else `M/4`.
+    pub fn yellow_mass(&self) -> f64 {
+        self.yellow_arm_mass.unwrap_or(self.satellite_mass / 4.0)
+    }
+
+    /// The green arm's mass: [`green_arm_mass`](Self::green_arm_mass), else
+    /// `M/4`.
+    pub fn green_mass(&self) -> f64 {
+        self.green_arm_mass.unwrap_or(self.satellite_mass / 4.0)
+    }
+
+    /// The yellow arm's length: [`yellow_arm_length`](Self::yellow_arm_length),
+    /// else `L`.
+    pub fn yellow_length(&self) -> f64 {
+        self.yellow_arm_length.unwrap_or(self.length)
+    }
+
+    /// The green arm's length: [`green_arm_length`](Self::green_arm_length),
+    /// else `L`.
+    pub fn green_length(&self) -> f64 {
+        self.green_arm_length.unwrap_or(self.length)
+    }
 }
 
 impl Default for SpaceRobotParams {
@@ -38,6 +88,10 @@ impl Default for SpaceRobotParams {
             yellow_frequency: 1.5,
             green_amplitude: (-10.0f64).to_radians(),
             green_frequency: 0.8,
+            yellow_arm_mass: None,
+            green_arm_mass: None,
+            yellow_arm_length: None,
+            green_arm_length: None,
         }
     }
 }
@@ -91,21 +145,25 @@ impl SpaceRobot {
         add: impl FnOnce(&mut ModelBuilder, &SpaceRobotBodies) -> Result<(), Error>,
     ) -> Result<SpaceRobot, Error> {
         let (m, l) = (params.satellite_mass, params.length);
-        if !(m.is_finite() && m > 0.0) {
-            return Err(Error::Build(BuildError::InvalidParameter {
-                context: "space robot".into(),
-                name: "satellite_mass",
-                value: m,
-                reason: "must be finite and positive",
-            }));
-        }
-        if !(l.is_finite() && l > 0.0) {
-            return Err(Error::Build(BuildError::InvalidParameter {
-                context: "space robot".into(),
-                name: "length",
-                value: l,
-                reason: "must be finite and positive",
-            }));
+        let positive = [
+            ("satellite_mass", Some(m)),
+            ("length", Some(l)),
+            ("yellow_arm_mass", params.yellow_arm_mass),
+            ("green_arm_mass", params.green_arm_mass),
+            ("yellow_arm_length", params.yellow_arm_length),
+            ("green_arm_length", params.green_arm_length),
+        ];
+        for (name, value) in positive {
+            if let Some(value) = value
+                && !(value.is_finite() && value > 0.0)
+            {
+                return Err(Error::Build(BuildError::InvalidParameter {
+                    context: "space robot".into(),
+                    name,
+                    value,
+                    reason: "must be finite and positive",
+                }));
+            }
         }
         for (name, value) in [
             ("yellow_amplitude", params.yellow_amplitude),
@@ -130,8 +188,9 @@ impl SpaceRobot {
         )?;
         // Each arm's frame turns with its joint; the rod lies along −x
         // (yellow) or +x (green) of that frame.
-        let yellow = Body::slender_rod("yellow arm", m / 4.0, l, Vector3::x())?
-            .with_center_of_mass(Vector3::new(-l / 2.0, 0.0, 0.0))?;
+        let (yellow_l, green_l) = (params.yellow_length(), params.green_length());
+        let yellow = Body::slender_rod("yellow arm", params.yellow_mass(), yellow_l, Vector3::x())?
+            .with_center_of_mass(Vector3::new(-yellow_l / 2.0, 0.0, 0.0))?;
         let yellow_arm = b.add_body(
             yellow,
             satellite,
@@ -142,8 +201,8 @@ impl SpaceRobot {
                     params.yellow_frequency,
                 )),
         )?;
-        let green = Body::slender_rod("green arm", m / 4.0, l, Vector3::x())?
-            .with_center_of_mass(Vector3::new(l / 2.0, 0.0, 0.0))?;
+        let green = Body::slender_rod("green arm", params.green_mass(), green_l, Vector3::x())?
+            .with_center_of_mass(Vector3::new(green_l / 2.0, 0.0, 0.0))?;
         let green_arm = b.add_body(
             green,
             satellite,

@@ -4,6 +4,8 @@ use nalgebra::{UnitQuaternion, Vector3};
 
 use crate::error::Error;
 use crate::model::BodyId;
+use crate::ode::Solution;
+use crate::system::MultibodySystem;
 
 use super::{Scenario, SpaceRobot};
 
@@ -156,17 +158,20 @@ impl Trajectory {
     }
 
     fn drift(&self, f: impl Fn(&Sample) -> Vector3<f64>) -> f64 {
-        let Some(first) = self.samples.first() else {
-            return 0.0;
-        };
-        let x0 = f(first);
-        // A zero initial value (a system at rest) has only an absolute drift.
-        let scale = if x0.norm() > 0.0 { x0.norm() } else { 1.0 };
-        self.samples
-            .iter()
-            .map(|s| (f(s) - x0).norm() / scale)
-            .fold(0.0, f64::max)
+        max_relative_drift(self.samples.iter().map(f))
     }
+}
+
+/// `max_k |x_k − x_0| / |x_0|` over a sequence (`|x_k − x_0|` if `x_0 = 0`;
+/// 0 for an empty sequence).
+pub(super) fn max_relative_drift(mut values: impl Iterator<Item = Vector3<f64>>) -> f64 {
+    let Some(x0) = values.next() else {
+        return 0.0;
+    };
+    // A zero initial value (a system at rest) has only an absolute drift.
+    let scale = if x0.norm() > 0.0 { x0.norm() } else { 1.0 };
+    // The first value's own term, |x0 − x0| / scale = 0, is the fold's start.
+    values.map(|x| (x - x0).norm() / scale).fold(0.0, f64::max)
 }
 
 impl SpaceRobot {
@@ -188,13 +193,33 @@ impl SpaceRobot {
         options: &SimulationOptions,
         progress: &mut dyn FnMut(f64),
     ) -> Result<Trajectory, Error> {
+        let mut system = MultibodySystem::new(self.model());
+        let solution = self.integrate(&mut system, scenario, options, progress)?;
+        let mut samples = Vec::with_capacity(solution.len());
+        for (t, y) in solution.iter() {
+            samples.push(self.sample(&mut system, t, y)?);
+        }
+        Ok(Trajectory {
+            samples,
+            stats: solution.stats,
+        })
+    }
+
+    /// The integration of [`simulate_with_progress`](Self::simulate_with_progress):
+    /// the solution's states `y = (q, u)` at the output times; `system` is
+    /// this robot's.
+    pub(super) fn integrate(
+        &self,
+        system: &mut MultibodySystem<'_>,
+        scenario: &Scenario,
+        options: &SimulationOptions,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<Solution, Error> {
         use crate::ode::{
             Dop853, Dop853Options, Integrator, Output, PiController, PostStep, Radau5,
             Radau5Options, Rk4, Rk4Step, Rk45, Rk45Options, StepOptions, Tolerances,
         };
-        use crate::system::MultibodySystem;
 
-        let mut system = MultibodySystem::new(self.model());
         let (model, nq) = (self.model(), self.model().nq());
         let y0 = scenario.initial_state();
         let (t0, t_end) = (scenario.t_start, options.t_end);
@@ -232,14 +257,14 @@ impl SpaceRobot {
                     },
                     ..Rk45Options::default()
                 };
-                integrator.run(&mut system, &mut Rk45::new(dim, opts)?, t0, &y0, t_end)?
+                integrator.run(system, &mut Rk45::new(dim, opts)?, t0, &y0, t_end)?
             }
             Method::Dop853 { rtol, atol } => {
                 let opts = Dop853Options::scipy(Tolerances {
                     rtol,
                     atol: atol.into(),
                 });
-                integrator.run(&mut system, &mut Dop853::new(dim, opts)?, t0, &y0, t_end)?
+                integrator.run(system, &mut Dop853::new(dim, opts)?, t0, &y0, t_end)?
             }
             Method::Radau { rtol, atol } => {
                 let opts = Radau5Options {
@@ -251,31 +276,23 @@ impl SpaceRobot {
                         ..Radau5Options::default().step
                     },
                 };
-                integrator.run(&mut system, &mut Radau5::new(dim, opts)?, t0, &y0, t_end)?
+                integrator.run(system, &mut Radau5::new(dim, opts)?, t0, &y0, t_end)?
             }
             Method::Rk4 { dt } => integrator.run(
-                &mut system,
+                system,
                 &mut Rk4::new(dim, Rk4Step::Size(dt))?,
                 t0,
                 &y0,
                 t_end,
             )?,
         };
-        drop(integrator);
-        let mut samples = Vec::with_capacity(solution.len());
-        for (t, y) in solution.iter() {
-            samples.push(self.sample(&mut system, t, y)?);
-        }
-        Ok(Trajectory {
-            samples,
-            stats: solution.stats,
-        })
+        Ok(solution)
     }
 
     /// The state and diagnostics at `(t, y)`; `system` is this robot's.
-    fn sample(
+    pub(super) fn sample(
         &self,
-        system: &mut crate::system::MultibodySystem<'_>,
+        system: &mut MultibodySystem<'_>,
         t: f64,
         y: &[f64],
     ) -> Result<Sample, Error> {
