@@ -52,6 +52,7 @@
 //! | URDF import | `urdf/` (`kane::urdf`, one file per concern), behind the default cargo feature `urdf` |
 //! | errors | by layer: [`BuildError`] (describing a model) and [`EvalError`] (evaluating it) in `model/`, [`OdeError`](ode::OdeError) in the crate `kane-ode`; [`error`] joins them in [`Error`] with `From`, beside the errors of the layers that return the join ([`ConstraintError`](constraints::ConstraintError), `UrdfError`: `error/constraint.rs`, `error/urdf.rs`); a new layer adds its enum and one variant |
 //! | steppers | [`ode`], the workspace crate `kane-ode` (`crates/kane-ode`, re-exported; it depends on nothing multibody, so the arrow runs one way): `Rk4`, `Dopri5` (alias `Rk45`), `Dop853`, `Ode45` (MATLAB's steps) on shared step control (`stepsize/`, one [`StepOptions`](ode::StepOptions) for every adaptive stepper) and typed tableaux (`tableaux/`, one file per method); the implicit `Radau5` (`steppers/radau5/`: Radau IIA, stiff systems, `OdeSystem::jacobian`) |
+//! | batch runs | [`batch`]: workers pulling cases from a counter, one state per worker, outcomes by case index (deterministic at any thread count); rayon behind the default feature `parallel`; the space robot's sweepable case in [`models::space_robot`] |
 //! | viewer | [`visual`], apart from the dynamics: a visual model keyed by [`BodyId`] (as Pinocchio keeps `GeometryModel` beside `Model`); [`Model`] holds no geometry |
 #![warn(missing_docs)]
 

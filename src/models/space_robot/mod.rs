@@ -49,6 +49,15 @@
 //! 8. Units: SI throughout (the seed labels positions in km). No gravity, as
 //!    in the seed.
 //!
+//! # Sweeps
+//! [`SpaceRobotCase`] joins [`SpaceRobotParams`] and [`Scenario`] into one
+//! value to sweep or draw (masses, lengths, joint amplitudes and rates,
+//! initial attitude and rates); [`SpaceRobotCase::run`] gives one
+//! [`CaseSummary`] row (final state, attitude change, momentum drifts,
+//! largest drive torques, work counters) and [`run_cases`] runs many on a
+//! [`Batch`](crate::batch::Batch), in parallel and bit for bit as one by
+//! one.
+//!
 //! Central gravity (point mass, gravity-gradient torques, J2) is an option:
 //! [`SpaceRobot::with_force_elements`] adds
 //! [`CentralGravity`](crate::gravity::CentralGravity), and
@@ -56,9 +65,11 @@
 //!
 //! # Serialization
 //! With the cargo feature `serde`, [`SpaceRobotParams`], [`Scenario`],
-//! [`Method`], [`SimulationOptions`] and [`Sample`] implement `Serialize` and
-//! `Deserialize`: structs as maps of their field names (unknown fields are
-//! refused), vectors as `[x, y, z]`, the Euler angles as `[φ, θ, ψ]`, the
+//! [`Method`], [`SimulationOptions`], [`Sample`], [`SpaceRobotCase`] and
+//! [`CaseSummary`] implement `Serialize` and `Deserialize`: structs as maps
+//! of their field names (unknown fields are refused; the optional arm
+//! masses and lengths may be left out, or `null`, for the seed's rule),
+//! vectors as `[x, y, z]`, the Euler angles as `[φ, θ, ψ]`, the
 //! method as `{"rk45": {"rtol": .., "atol": ..}}` or `{"rk4": {"dt": ..}}`,
 //! and quaternions scalar-first as `[w, x, y, z]`, the crate's convention
 //! (not nalgebra's own `[x, y, z, w]`). A quaternion read back must be unit to
