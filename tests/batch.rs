@@ -784,3 +784,57 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn panic_messages_statuses_and_wall_times_are_reported() {
+    let cases = [0u8, 1, 2, 3];
+    let outcomes = Batch::new()
+        .threads(Some(2))
+        .run(
+            &cases,
+            || Ok(()),
+            |_, &k| match k {
+                0 => panic!("a literal message"),
+                1 => panic!("formatted {}", k),
+                2 => std::panic::panic_any(42i32),
+                _ => {
+                    std::thread::sleep(std::time::Duration::from_millis(20));
+                    Ok(k)
+                }
+            },
+        )
+        .unwrap();
+    let message = |k: usize| match &outcomes[k].result {
+        Err(RunError::Panicked { message }) => message.clone(),
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(message(0), "a literal message");
+    assert_eq!(message(1), "formatted 1");
+    assert_eq!(message(2), "panic with a payload that is not a string");
+    assert_eq!(
+        outcomes[0].error_message().unwrap(),
+        "the run panicked: a literal message"
+    );
+    assert_eq!(outcomes[0].status().to_string(), "panicked");
+    assert_eq!(Status::Failed.as_str(), "failed");
+    assert_eq!(Status::Ok.as_str(), "ok");
+    assert_eq!(outcomes[3].value(), Some(&3));
+    assert_eq!(outcomes[3].error_message(), None);
+    assert_eq!(outcomes[0].value(), None);
+    // The wall time covers the run (a 20 ms sleep), and is given in seconds.
+    assert!(outcomes[3].wall_time >= std::time::Duration::from_millis(20));
+    assert_eq!(
+        outcomes[3].wall_time_s(),
+        outcomes[3].wall_time.as_secs_f64()
+    );
+    assert!(outcomes[3].wall_time_s() < 10.0);
+    let batch = Batch::new().threads(Some(3)).progress(|_, _| {});
+    assert_eq!(
+        format!("{batch:?}"),
+        "Batch { threads: Some(3), progress: true }"
+    );
+    assert_eq!(
+        format!("{:?}", Batch::default()),
+        "Batch { threads: None, progress: false }"
+    );
+}
