@@ -245,15 +245,7 @@ fn integrate_equals_serial_runs_with_every_stepper_and_output_rule() {
     let steps = |_: &InitialValue| Integrator::new();
     let times =
         |p: &InitialValue| Integrator::new().output(Output::Times(vec![p.t0, 1.0, 2.5, p.t_end]));
-    let rk45 = |n| {
-        Rk45::new(
-            n,
-            Rk45Options {
-                tol: tol.clone(),
-                ..Rk45Options::default()
-            },
-        )
-    };
+    let rk45 = |n| Rk45::new(n, Rk45Options::with_tol(tol.clone()));
     assert_integrate_matches_serial(&robot, &problems, rk45, interval);
     assert_integrate_matches_serial(&robot, &problems, rk45, steps);
     assert_integrate_matches_serial(&robot, &problems, rk45, times);
@@ -283,13 +275,10 @@ fn integrate_equals_serial_runs_with_every_stepper_and_output_rule() {
         |n| {
             Radau5::new(
                 n,
-                Radau5Options {
-                    tol: Tolerances {
-                        rtol: 1e-6,
-                        atol: 1e-9.into(),
-                    },
-                    ..Radau5Options::default()
-                },
+                Radau5Options::with_tol(Tolerances {
+                    rtol: 1e-6,
+                    atol: 1e-9.into(),
+                }),
             )
         },
         steps,
@@ -357,13 +346,10 @@ fn a_failing_case_is_that_cases_error_and_the_others_succeed() {
                 |n| {
                     Rk45::new(
                         n,
-                        Rk45Options {
-                            tol: Tolerances {
-                                rtol: 1e-10,
-                                atol: 1e-12.into(),
-                            },
-                            ..Rk45Options::default()
-                        },
+                        Rk45Options::with_tol(Tolerances {
+                            rtol: 1e-10,
+                            atol: 1e-12.into(),
+                        }),
                     )
                 },
                 |_| Integrator::new().output(Output::Final),
