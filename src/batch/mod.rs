@@ -92,7 +92,7 @@
 //!     let solution = outcome.result.as_ref().expect("every case runs");
 //!     assert_eq!(solution.t, [0.0, 0.5, 1.0, 1.5, 2.0]);
 //! }
-//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! # Ok::<(), kane::Error>(())
 //! ```
 
 mod engine;
@@ -104,7 +104,8 @@ pub use outcome::{Outcome, RunError, Status};
 
 use thiserror::Error as ThisError;
 
-/// A batch that cannot start (the cases never ran).
+/// A batch that cannot start (the cases never ran). Joined in
+/// [`Error::Batch`](crate::Error::Batch).
 #[derive(Debug, Clone, PartialEq, Eq, ThisError)]
 #[non_exhaustive]
 pub enum BatchError {
@@ -191,9 +192,9 @@ impl<'p> Batch<'p> {
     /// The number of worker threads: `None` for rayon's default (the
     /// `RAYON_NUM_THREADS` environment variable, else the number of logical
     /// CPUs), `Some(n)` for `n` (`Some(0)` is refused when the batch runs,
-    /// with [`BatchError::ZeroThreads`]). The pool is built for each run and
-    /// has at most as many threads as there are cases; one thread runs the
-    /// cases on the calling thread, without a pool. Without the cargo
+    /// with [`BatchError::ZeroThreads`]). The pool is built for each run
+    /// (`Some(n)` is capped at the number of cases); `Some(1)`, or a single
+    /// case, runs on the calling thread without a pool. Without the cargo
     /// feature `parallel`, every count runs on the calling thread.
     pub fn threads(mut self, threads: Option<usize>) -> Self {
         self.threads = threads;

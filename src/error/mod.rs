@@ -11,6 +11,7 @@
 //! | the ODE layer | [`OdeError`] | [`ode`](crate::ode) (it depends on nothing multibody) |
 //! | constraints | [`ConstraintError`](crate::constraints::ConstraintError) | inside [`Error::Constraint`] |
 //! | URDF import (feature `urdf`) | `kane::urdf::UrdfError` | inside `Error::Urdf` |
+//! | batch runs | [`BatchError`](crate::batch::BatchError) (a batch that cannot start) | inside [`Error::Batch`] |
 //!
 //! Functions that span layers (the built-in models' constructors, which
 //! build from parameters and evaluate; URDF import; constraint sets and
@@ -80,6 +81,10 @@ pub enum Error {
     /// it comes back as itself ([`Error::Eval`], ...).
     #[error(transparent)]
     Ode(OdeError),
+    /// A batch that cannot start (see [`BatchError`](crate::batch::BatchError));
+    /// the failures of its cases are in their outcomes, not here.
+    #[error(transparent)]
+    Batch(#[from] crate::batch::BatchError),
 }
 
 /// Converts back from the ODE layer: a crate error that travelled through it

@@ -179,7 +179,7 @@ impl SpaceRobotCase {
 /// assert!(outcomes[2].error_message().unwrap().contains("length"));
 /// // Bit for bit the case run alone.
 /// assert_eq!(outcomes[1].result.as_ref().ok(), Some(&cases[1].run(&options)?));
-/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// # Ok::<(), kane::Error>(())
 /// ```
 ///
 /// # Errors
