@@ -123,8 +123,15 @@ fn interleaved_pairs(cases: &[SpaceRobotCase], options: &SimulationOptions, roun
                 format!("{:.2}", c / t.wall.as_secs_f64())
             })
         };
+        // CPU time of the 2-thread batch over the 1-thread one: 1 when
+        // running in parallel adds no work (the speedup on an idle machine
+        // is then bounded by 2 / this ratio).
+        let work = match (one.cpu, two.cpu) {
+            (Some(c1), Some(c2)) => format!("{:.3}", c2 / c1),
+            _ => "?".to_string(),
+        };
         println!(
-            "round {round}: 1 thread {t1:.3} s ({:.2} ms/case, {} cores busy), 2 threads {t2:.3} s ({} cores busy), speedup {s:.3}",
+            "round {round}: 1 thread {t1:.3} s ({:.2} ms/case, {} cores busy), 2 threads {t2:.3} s ({} cores busy), speedup {s:.3}, CPU time 2 threads / 1 {work}",
             1e3 * t1 / cases.len() as f64,
             cores(&one),
             cores(&two),
