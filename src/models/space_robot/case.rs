@@ -1,6 +1,7 @@
 //! Sweepable cases: the robot's parameters and the scenario as one value,
 //! run to one summary row.
 
+use crate::DriveForce;
 use crate::attitude::rotation_angle_between;
 use crate::batch::{Batch, BatchError, Outcome};
 use crate::error::Error;
@@ -115,9 +116,10 @@ impl SpaceRobotCase {
         let robot = SpaceRobot::new(&self.params)?;
         let mut system = MultibodySystem::new(robot.model());
         let solution = robot.integrate(&mut system, &self.scenario, options, &mut |_| {})?;
-        // The robot's two prescribed joints, in body order.
+        // The robot's two prescribed joints' drives, filled by the first
+        // sample and overwritten in place by the others.
         let yellow = robot.yellow_arm();
-        let mut drives = [(yellow, 0.0); 2];
+        let mut drives: Vec<DriveForce> = Vec::new();
         let (mut max_yellow, mut max_green) = (0.0f64, 0.0f64);
         let mut momenta = Vec::with_capacity(solution.len());
         for (t, y) in solution.iter() {
@@ -127,10 +129,15 @@ impl SpaceRobotCase {
                 kin.angular_momentum_about_center_of_mass(),
                 kin.linear_momentum(),
             ));
-            dynamics.drive_forces_into(&mut drives)?;
-            for &(body, torque) in &drives {
+            if drives.is_empty() {
+                drives = dynamics.drive_forces();
+            } else {
+                dynamics.drive_forces_into(&mut drives)?;
+            }
+            for drive in &drives {
                 // The other drive is the green hinge's.
-                let max = if body == yellow {
+                let torque = drive.force;
+                let max = if drive.body == yellow {
                     &mut max_yellow
                 } else {
                     &mut max_green
