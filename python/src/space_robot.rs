@@ -23,6 +23,7 @@ fn params(p: [f64; 6]) -> SpaceRobotParams {
         yellow_frequency: p[3],
         green_amplitude: p[4],
         green_frequency: p[5],
+        ..SpaceRobotParams::default()
     }
 }
 
