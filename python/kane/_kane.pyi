@@ -17,7 +17,7 @@ __all__ = [
     "BuildError", "Constant", "ConstraintError", "Error", "EvalError", "Model", "ModelBuilder",
     "OdeError", "OneMinusCos", "Polynomial", "Sinusoid", "Solution", "SpaceRobot", "Trajectory",
     "UrdfError", "__version__", "load_urdf", "load_urdf_string", "simulate", "simulate_batch",
-    "space_robot", "_rebuild",
+    "space_robot", "run_space_robot_cases", "_rebuild",
 ]
 
 __version__: str
@@ -204,4 +204,8 @@ def space_robot(satellite_mass: float = 5.0, length: float = 1.0,
                 yellow_amplitude: Optional[float] = None, yellow_frequency: float = 1.5,
                 green_amplitude: Optional[float] = None,
                 green_frequency: float = 0.8) -> SpaceRobot: ...
+def run_space_robot_cases(columns: Dict[str, _ArrayLike], *, t_end: float = 300.0,
+                          rtol: float = 1e-8, atol: float = 1e-10, method: str = "rk45",
+                          dt: float = 0.01, output_dt: float = 0.5,
+                          threads: int = 1) -> Dict[str, Any]: ...
 def _rebuild(kind: str, payload: Any) -> Model: ...

@@ -6,6 +6,7 @@
 mod arrays;
 mod batch;
 mod builder;
+mod cases;
 mod callbacks;
 mod errors;
 mod model;
@@ -34,6 +35,7 @@ fn _kane(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::simulate_batch, m)?)?;
     m.add_function(wrap_pyfunction!(space_robot::space_robot, m)?)?;
+    m.add_function(wrap_pyfunction!(cases::run_space_robot_cases, m)?)?;
     m.add_function(wrap_pyfunction!(pickle::_rebuild, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
