@@ -97,7 +97,10 @@ fn cases(columns: &HashMap<String, Vec<f64>>, n: usize) -> PyResult<Vec<SpaceRob
                     columns["initial_yaw"][i],
                 );
             }
-            for (k, name) in ["initial_wx", "initial_wy", "initial_wz"].iter().enumerate() {
+            for (k, name) in ["initial_wx", "initial_wy", "initial_wz"]
+                .iter()
+                .enumerate()
+            {
                 if let Some(x) = col(name, i) {
                     s.initial_angular_velocity[k] = x;
                 }

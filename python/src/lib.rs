@@ -6,8 +6,8 @@
 mod arrays;
 mod batch;
 mod builder;
-mod cases;
 mod callbacks;
+mod cases;
 mod errors;
 mod model;
 mod motions;

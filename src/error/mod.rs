@@ -47,6 +47,7 @@
 
 use thiserror::Error as ThisError;
 
+pub(crate) mod batch;
 pub(crate) mod constraint;
 #[cfg(feature = "urdf")]
 pub(crate) mod urdf;
@@ -84,7 +85,7 @@ pub enum Error {
     /// A batch that cannot start (see [`BatchError`](crate::batch::BatchError));
     /// the failures of its cases are in their outcomes, not here.
     #[error(transparent)]
-    Batch(#[from] crate::batch::BatchError),
+    Batch(#[from] batch::BatchError),
 }
 
 /// Converts back from the ODE layer: a crate error that travelled through it

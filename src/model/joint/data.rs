@@ -4,7 +4,7 @@
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use super::Joint;
-use crate::error::BuildError;
+use crate::model::BuildError;
 
 /// A joint with everything the evaluation needs precomputed.
 #[derive(Debug, Clone)]
