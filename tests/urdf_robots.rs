@@ -322,17 +322,6 @@ fn joint(name: &str, kind: &str, parent: &str, child: &str, extra: &str) -> Stri
 
 #[test]
 fn unsupported_joint_types_are_named() {
-    // Planar: the core has no planar joint kind yet.
-    let text =
-        robot_with(&(joint("j1", "revolute", "a", "b", "") + &joint("j2", "planar", "b", "c", "")));
-    assert_eq!(
-        urdf_error(&text, &UrdfOptions::default()),
-        UrdfError::UnsupportedJointType {
-            line: 1,
-            joint: "j2".into(),
-            joint_type: "planar"
-        }
-    );
     // Not a URDF joint type at all (urdfdom refuses `spherical` too).
     let text = robot_with(
         &(joint("j1", "revolute", "a", "b", "") + &joint("j2", "spherical", "b", "c", "")),
@@ -561,4 +550,56 @@ fn malformed_text_is_an_error_never_a_crash() {
         "<x>".repeat(100)
     );
     assert!(urdf::load_str(&text, &UrdfOptions::floating_base()).is_ok());
+}
+
+/// A URDF `planar` joint loads as `Joint::planar` with the URDF axis as its
+/// normal: the same du/dt, bit for bit, as the model built by hand.
+#[test]
+fn planar_joint_is_the_core_planar_joint() {
+    use kane::{Body, Joint, ModelBuilder};
+    use nalgebra::Matrix3;
+    let text = r#"<robot name="r">
+  <link name="ground"/>
+  <link name="puck"><inertial><origin xyz="0.1 0.2 0"/><mass value="2"/>
+    <inertia ixx="0.3" ixy="0" ixz="0" iyy="0.4" iyz="0" izz="0.5"/></inertial></link>
+  <joint name="slide" type="planar"><parent link="ground"/><child link="puck"/>
+    <axis xyz="0 0 1"/></joint>
+</robot>"#;
+    let robot = urdf::load_str(text, &UrdfOptions::fixed_base()).unwrap();
+    assert_eq!(
+        robot.joint("slide").unwrap().joint_type,
+        UrdfJointType::Planar
+    );
+    let from_urdf = robot.build().unwrap();
+    assert_eq!((from_urdf.nq(), from_urdf.nu()), (3, 3));
+
+    let mut b = ModelBuilder::new();
+    let body = Body::new(
+        "puck",
+        2.0,
+        Vector3::new(0.1, 0.2, 0.0),
+        Matrix3::from_diagonal(&Vector3::new(0.3, 0.4, 0.5)),
+    )
+    .unwrap();
+    b.add_body(body, Parent::Ground, Joint::planar("slide", Vector3::z()))
+        .unwrap();
+    let by_hand = b.build().unwrap();
+
+    let (q, u) = ([0.3, -0.2, 0.7], [0.5, -1.0, 2.0]);
+    let (mut w1, mut w2) = (Workspace::new(&from_urdf), Workspace::new(&by_hand));
+    let (mut a1, mut a2) = ([0.0; 3], [0.0; 3]);
+    from_urdf.udot(&mut w1, 0.0, &q, &u, &mut a1).unwrap();
+    by_hand.udot(&mut w2, 0.0, &q, &u, &mut a2).unwrap();
+    assert_eq!(a1.map(f64::to_bits), a2.map(f64::to_bits));
+    // Not at rest: the offset centre of mass couples the spin into the
+    // translation (a check that the comparison sees a non-trivial du/dt).
+    assert!(a1.iter().any(|x| x.abs() > 1e-3), "{a1:?}");
+
+    // A planar joint cannot be prescribed.
+    let mut robot = urdf::load_str(text, &UrdfOptions::fixed_base()).unwrap();
+    assert!(
+        robot
+            .prescribe("slide", kane::motion::Constant(0.0))
+            .is_err()
+    );
 }

@@ -72,19 +72,6 @@ pub enum UrdfError {
         /// The undefined link.
         link: String,
     },
-    /// A URDF joint type kane does not import (`planar`, see the module
-    /// docs).
-    #[error(
-        "URDF line {line}, joint `{joint}`: type `{joint_type}` is not supported (revolute, continuous, prismatic, fixed and floating are)"
-    )]
-    UnsupportedJointType {
-        /// The 1-based line of the joint.
-        line: usize,
-        /// The joint.
-        joint: String,
-        /// Its URDF type.
-        joint_type: &'static str,
-    },
     /// A `<mimic>` element: a joint coupled to another is a kinematic
     /// constraint, which a tree of independent coordinates cannot honour.
     #[error(

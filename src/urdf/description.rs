@@ -68,23 +68,9 @@ pub(super) enum JointType {
     Planar,
 }
 
-impl JointType {
-    pub fn name(self) -> &'static str {
-        match self {
-            JointType::Revolute => "revolute",
-            JointType::Continuous => "continuous",
-            JointType::Prismatic => "prismatic",
-            JointType::Fixed => "fixed",
-            JointType::Floating => "floating",
-            JointType::Planar => "planar",
-        }
-    }
-}
-
 #[derive(Debug, Clone)]
 pub(super) struct Joint {
     pub name: String,
-    pub line: usize,
     pub joint_type: JointType,
     pub origin: Pose,
     pub parent: String,
@@ -406,7 +392,6 @@ impl<'d> Reader<'d> {
         };
         let mut joint = Joint {
             name: name.to_owned(),
-            line: e.line,
             joint_type,
             origin: Pose::default(),
             parent: String::new(),

@@ -158,14 +158,7 @@ pub(super) fn import(robot: Description, options: &UrdfOptions) -> Result<UrdfRo
             JointType::Prismatic => UrdfJointType::Prismatic,
             JointType::Fixed => UrdfJointType::Fixed,
             JointType::Floating => UrdfJointType::Floating,
-            JointType::Planar => {
-                return Err(UrdfError::UnsupportedJointType {
-                    line: j.line,
-                    joint: j.name.clone(),
-                    joint_type: j.joint_type.name(),
-                }
-                .into());
-            }
+            JointType::Planar => UrdfJointType::Planar,
         };
         if joint_index.insert(j.name.clone(), ji).is_some()
             || (options.base == Base::Floating && j.name == ROOT_JOINT)
@@ -189,7 +182,11 @@ pub(super) fn import(robot: Description, options: &UrdfOptions) -> Result<UrdfRo
         let refused = match options.joint_dynamics {
             JointDynamics::Reject => damping != 0.0 || friction != 0.0,
             JointDynamics::Ignore => false,
-            JointDynamics::ViscousDamping => friction != 0.0,
+            // The viscous damping force acts on one rate: a planar joint's
+            // three speeds would need a rule of their own, so it is refused.
+            JointDynamics::ViscousDamping => {
+                friction != 0.0 || (damping != 0.0 && joint_type == UrdfJointType::Planar)
+            }
         };
         if refused && moving {
             return Err(UrdfError::JointDynamics {
@@ -322,10 +319,10 @@ pub(super) fn import(robot: Description, options: &UrdfOptions) -> Result<UrdfRo
                             axis: j.axis,
                         }));
                     }
-                    if kind == UrdfJointType::Prismatic {
-                        Joint::prismatic(j.name.clone(), axis)
-                    } else {
-                        Joint::revolute(j.name.clone(), axis)
+                    match kind {
+                        UrdfJointType::Prismatic => Joint::prismatic(j.name.clone(), axis),
+                        UrdfJointType::Planar => Joint::planar(j.name.clone(), axis),
+                        _ => Joint::revolute(j.name.clone(), axis),
                     }
                 }
             };

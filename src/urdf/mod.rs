@@ -37,7 +37,8 @@
 //!   `prismatic` becomes [`Joint::prismatic`], about or along the URDF
 //!   `axis` (joint-frame components, normalized; default x), `floating`
 //!   becomes a [`Joint::free`] (coordinates as for a floating base, relative
-//!   to the joint frame). The joint `origin` (xyz,
+//!   to the joint frame), `planar` a [`Joint::planar`] moving in the plane
+//!   normal to the `axis`. The joint `origin` (xyz,
 //!   then rpy as fixed-axis roll, pitch, yaw: `R = Rz(yaw) Ry(pitch)
 //!   Rx(roll)`) places the joint frame in the parent link frame; the child
 //!   link frame is the joint frame moved by the joint coordinate, as in the
@@ -87,9 +88,10 @@
 //!
 //! # What is refused, and what is ignored
 //!
-//! Refused with a [`UrdfError`] naming the element: `planar` joints (the
-//! core has no planar joint kind yet); an unknown joint type (such as the
-//! non-standard `spherical`); `<mimic>` (unless
+//! Refused with a [`UrdfError`] naming the element: an unknown joint type
+//! (such as the non-standard `spherical`); viscous damping on a `planar`
+//! joint (loaded as [`Joint::planar`](crate::Joint::planar) with the URDF
+//! `axis` as its normal); `<mimic>` (unless
 //! [`MimicJoints::Independent`]); a link that is the child of two joints, a
 //! closed loop of joints, several root links; a joint naming an undefined
 //! link; non-zero `<dynamics damping friction>` (unless
@@ -269,6 +271,11 @@ pub enum UrdfJointType {
     /// Six degrees of freedom: a [`Joint::free`] (coordinates as for a
     /// floating base, relative to the joint frame).
     Floating,
+    /// Three degrees of freedom in the plane normal to the URDF `axis`
+    /// (given in the joint frame): a [`Joint::planar`] with that normal,
+    /// `q = (x, y, θ)`, `u = (v_x, v_y, ω)` as that joint documents. It
+    /// cannot be prescribed, and viscous damping on it is refused.
+    Planar,
 }
 
 /// An element of the file the importer does not read (collision geometry,

@@ -91,10 +91,12 @@ impl UrdfRobot {
             }
             .into());
         };
-        let Some(BodyId { index: k, .. }) = info
-            .body
-            .filter(|_| info.joint_type != UrdfJointType::Floating)
-        else {
+        let Some(BodyId { index: k, .. }) = info.body.filter(|_| {
+            !matches!(
+                info.joint_type,
+                UrdfJointType::Floating | UrdfJointType::Planar
+            )
+        }) else {
             return Err(UrdfError::NotPrescribable {
                 joint: name.to_owned(),
             }
