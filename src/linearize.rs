@@ -79,7 +79,10 @@
 
 use nalgebra::{Complex, DMatrix};
 
-use crate::constraints::{ConstraintError, ConstraintSet, ConstraintWorkspace, RANK_TOLERANCE};
+use crate::constraints::{
+    ConstraintError, ConstraintSet, ConstraintWorkspace, NewtonChart, NewtonStep, NewtonStop,
+    RANK_TOLERANCE,
+};
 use crate::error::Error;
 use crate::model::EvalError;
 use crate::model::{Model, check_len};
@@ -447,44 +450,25 @@ impl Rates<'_> {
         }
         let mut q = self.q0.to_vec();
         let h = set.holonomic_rows();
-        // Newton on the dependent ξ: the root is unique near ξ = 0, and the
-        // Jacobian A_h (tangent at q, not at q0) is exact at ξ = 0 and
-        // close nearby, so the iteration converges to that root.
+        // Newton on the dependent ξ, in the chart at q0 (so the independent
+        // ξ keep their values), to round-off: the root is unique near ξ = 0,
+        // and the Jacobian A_h (tangent at q, not at q0) is exact at ξ = 0
+        // and close nearby, so the iteration converges to that root.
         if h > 0 {
-            let mut f = vec![0.0; h];
-            let zeros = vec![0.0; n];
-            let mut last = f64::INFINITY;
-            for _ in 0..40 {
-                q.copy_from_slice(self.q0);
-                crate::constraints::retract_from(model, &mut q, &xi);
-                set.position_errors(model, self.ws, t, &q, &mut f)?;
-                let eval = set.evaluate(model, self.ws, t, &q, &zeros)?;
-                let mut jac = vec![0.0; h * h];
-                for (i, &row) in set.holonomic.iter().enumerate() {
-                    let a = eval.jacobian_row(row).unwrap_or(&[]);
-                    for (j, &d) in self.dependent_coordinates.iter().enumerate() {
-                        jac[i * h + j] = a[d];
-                    }
-                }
-                let mut delta: Vec<f64> = f.iter().map(|x| -x).collect();
-                crate::math::dense::lu_solve(&mut jac, &mut delta, h, RANK_TOLERANCE).map_err(
-                    |(i, pivot)| {
-                        Error::from(ConstraintError::SingularJacobian {
-                            constraint: set.owner(set.holonomic[i]).0,
-                            pivot,
-                            t,
-                        })
-                    },
-                )?;
-                let size = delta.iter().fold(0.0f64, |m, d| m.max(d.abs()));
-                for (j, &d) in self.dependent_coordinates.iter().enumerate() {
-                    xi[d] += delta[j];
-                }
-                if size <= 1e-15 || size >= last {
-                    break;
-                }
-                last = size;
-            }
+            q.copy_from_slice(self.q0);
+            crate::constraints::retract_from(model, &mut q, &xi);
+            set.newton_positions(
+                model,
+                self.ws,
+                t,
+                &mut q,
+                NewtonStep::Along(self.dependent_coordinates),
+                NewtonChart::At {
+                    q0: self.q0,
+                    xi: &mut xi,
+                },
+                NewtonStop::RoundOff,
+            )?;
         }
         q.copy_from_slice(self.q0);
         crate::constraints::retract_from(model, &mut q, &xi);

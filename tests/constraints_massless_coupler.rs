@@ -7,7 +7,7 @@
 //! constrained equations are well posed.
 //!
 //! Reference (independent of the code under test): the four-bar's closed
-//! form. The loop `a e(θ) + b e(ψ) = d x̂ + c e(φ)` gives the coupler and
+//! form (`common/four_bar.rs`). The loop `a e(θ) + b e(ψ) = d x̂ + c e(φ)` gives the coupler and
 //! rocker angles by intersecting two circles; differentiating it gives
 //! `φ̇ = k θ̇` and `φ̈ = k θ̈ + β` (2 x 2 linear solves); with one degree of
 //! freedom in the plane (and the slider's free, force-free `z`), Kane's
@@ -22,122 +22,16 @@
 //! the gravity moments about the pivots (the coupler's two point masses
 //! move with A).
 
-use kane::constraints::{BallClosure, ConstraintSet, ConstraintWorkspace};
-use kane::{Body, EvalError, Joint, ModelBuilder, Parent, UniformGravity, Workspace};
-use nalgebra::{Isometry3, Matrix2, Vector2, Vector3};
+use kane::constraints::ConstraintWorkspace;
+use kane::{EvalError, Workspace};
 
-const G: f64 = 9.81;
-/// Crank, coupler, rocker and ground lengths, m.
-const A: f64 = 0.3;
-const B: f64 = 1.0;
-const C: f64 = 0.8;
-const D: f64 = 1.0;
-/// Crank, coupler (at A), slider and rocker masses, kg.
-const M1: f64 = 1.0;
-const MA: f64 = 0.2;
-const MS: f64 = 0.1;
-const M3: f64 = 0.8;
-
-fn e(x: f64) -> Vector2<f64> {
-    Vector2::new(x.cos(), x.sin())
-}
-
-fn e_perp(x: f64) -> Vector2<f64> {
-    Vector2::new(-x.sin(), x.cos())
-}
-
-/// Coupler and rocker angles ψ, φ for the crank angle θ (B above the line AD).
-fn positions(theta: f64) -> (f64, f64) {
-    let pa = A * e(theta);
-    let pd = Vector2::new(D, 0.0);
-    let (dist, dir) = ((pd - pa).norm(), (pd - pa).normalize());
-    // B is at distance b from A and c from D.
-    let x = (B * B - C * C + dist * dist) / (2.0 * dist);
-    let h = (B * B - x * x).sqrt();
-    let perp = Vector2::new(-dir.y, dir.x);
-    let pb = pa + dir * x + perp * h;
-    let psi = (pb - pa).y.atan2((pb - pa).x);
-    let phi = (pb - pd).y.atan2((pb - pd).x);
-    (psi, phi)
-}
+#[path = "common/four_bar.rs"]
+mod four_bar;
 
 #[test]
 fn a_coupler_without_inertia_evaluates_and_matches_the_closed_form() {
-    let rod = |name: &str, mass: f64, len: f64| {
-        Body::slender_rod(name, mass, len, Vector3::x())
-            .unwrap()
-            .with_center_of_mass(Vector3::new(len / 2.0, 0.0, 0.0))
-            .unwrap()
-    };
-    let mut mb = ModelBuilder::new();
-    let crank = mb
-        .add_body(
-            rod("crank", M1, A),
-            Parent::Ground,
-            Joint::revolute("O", Vector3::z()),
-        )
-        .unwrap();
-    let coupler = mb
-        .add_body(
-            Body::point_mass("coupler", MA).unwrap(),
-            crank,
-            Joint::revolute("A", Vector3::z())
-                .with_parent_placement(Isometry3::translation(A, 0.0, 0.0)),
-        )
-        .unwrap();
-    mb.add_body(
-        Body::point_mass("slider", MS).unwrap(),
-        coupler,
-        Joint::prismatic("along A", Vector3::z()),
-    )
-    .unwrap();
-    let rocker = mb
-        .add_body(
-            rod("rocker", M3, C),
-            Parent::Ground,
-            Joint::revolute("D", Vector3::z())
-                .with_parent_placement(Isometry3::translation(D, 0.0, 0.0)),
-        )
-        .unwrap();
-    mb.add_force(UniformGravity {
-        acceleration: Vector3::new(0.0, -G, 0.0),
-    });
-    let model = mb.build().unwrap();
-    let closure = BallClosure::new(
-        "B",
-        coupler,
-        Vector3::new(B, 0.0, 0.0),
-        rocker,
-        Vector3::new(C, 0.0, 0.0),
-    )
-    .in_plane(Vector3::z());
-    let set = ConstraintSet::new(&model, vec![Box::new(closure)]).unwrap();
-
-    let (theta, theta_dot, z, z_dot) = (60f64.to_radians(), 1.7, 0.2, 0.3);
-    let (psi, phi) = positions(theta);
-    // Velocity and acceleration analysis: [b e⊥(ψ), −c e⊥(φ)] (ψ', φ')ᵀ = rhs.
-    let jac = Matrix2::from_columns(&[B * e_perp(psi), -C * e_perp(phi)]);
-    let lu = jac.lu();
-    let rates = lu.solve(&(-A * theta_dot * e_perp(theta))).unwrap();
-    let (psi_dot, phi_dot) = (rates.x, rates.y);
-    let k = lu.solve(&(-A * e_perp(theta))).unwrap();
-    let bias = lu
-        .solve(
-            &(A * theta_dot.powi(2) * e(theta) + B * psi_dot.powi(2) * e(psi)
-                - C * phi_dot.powi(2) * e(phi)),
-        )
-        .unwrap();
-    let (i1, i3) = (M1 * A * A / 3.0, M3 * C * C / 3.0);
-    let tau1 = -G * (M1 * A / 2.0 + (MA + MS) * A) * theta.cos();
-    let tau3 = -G * M3 * C / 2.0 * phi.cos();
-    let theta_ddot =
-        (tau1 + k.y * tau3 - k.y * i3 * bias.y) / (i1 + (MA + MS) * A * A + i3 * k.y * k.y);
-    let psi_ddot = k.x * theta_ddot + bias.x;
-    let phi_ddot = k.y * theta_ddot + bias.y;
-    let expected = [theta_ddot, psi_ddot - theta_ddot, 0.0, phi_ddot];
-
-    let q = [theta, psi - theta, z, phi];
-    let u = [theta_dot, psi_dot - theta_dot, z_dot, phi_dot];
+    let (model, set) = four_bar::model();
+    let (q, u, expected) = four_bar::closed_form(60f64.to_radians(), 1.7, 0.2, 0.3);
     // The premise: the tree alone is singular (the coupler's speed).
     let mut ws = Workspace::new(&model);
     let mut udot = [0.0; 4];

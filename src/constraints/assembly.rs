@@ -19,16 +19,14 @@
 //! Euclidean norm of u) that satisfy the velocity constraints exactly.
 
 use super::elimination::{eliminate, fill_rows};
+use super::newton::{NewtonChart, NewtonStep, NewtonStop, max_abs};
 use super::workspace::Buffers;
-use super::{ConstraintError, ConstraintSet, ConstraintWorkspace, RANK_TOLERANCE};
+use super::{ConstraintError, ConstraintSet, ConstraintWorkspace};
 use crate::error::Error;
 use crate::kinematics::Kinematics;
-use crate::math::dense::{cholesky_in_place, cholesky_solve, lu_solve};
+use crate::math::dense::{cholesky_in_place, cholesky_solve};
 use crate::model::EvalError;
 use crate::model::{Model, check_len};
-
-/// Iterations of Newton's method before [`ConstraintError::AssemblyFailed`].
-pub const MAX_NEWTON_ITERATIONS: usize = 50;
 
 /// `q ← q ⊕ δu`: moves q along the speeds `du` (see the module docs), joint
 /// by joint (each kind's retraction is in its file of [`crate::model::joint`]).
@@ -66,24 +64,6 @@ pub(crate) fn position_errors_into(
     Ok(())
 }
 
-/// True when the Newton correction `du` is below the resolution of the
-/// coordinates (4 ulp of the largest |q|, at least of 1): the errors left
-/// are the round-off of q itself (a joint angle of 500 rad is resolved only
-/// to 1e-13 rad) and no step can reduce them.
-fn below_resolution(du: &[f64], q: &[f64]) -> bool {
-    let q_max = q.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-    du.iter().all(|d| d.abs() <= 4.0 * f64::EPSILON * q_max)
-}
-
-/// How a Newton step of [`ConstraintSet::newton_positions`] is chosen.
-#[derive(Clone, Copy)]
-enum NewtonStep<'a> {
-    /// The minimum-norm correction `δu = −A_hᵀ (A_h A_hᵀ)⁻¹ f`.
-    MinimumNorm,
-    /// Only the named directions move: `A_h[:, d] δu_d = −f`.
-    Along(&'a [usize]),
-}
-
 /// A Newton tolerance must be finite and positive.
 fn check_tol(context: &str, tol: f64) -> Result<(), Error> {
     if !(tol.is_finite() && tol > 0.0) {
@@ -97,62 +77,6 @@ fn check_tol(context: &str, tol: f64) -> Result<(), Error> {
     Ok(())
 }
 
-/// Newton's stopping rule of the assemblies: converged once the largest
-/// position error is at most `tol`; failed after three iterations in a row
-/// that do not halve the best error so far (round-off or a singular
-/// configuration), or at [`MAX_NEWTON_ITERATIONS`].
-struct NewtonProgress {
-    best: f64,
-    stalled: usize,
-}
-
-impl NewtonProgress {
-    fn new() -> Self {
-        Self {
-            best: f64::INFINITY,
-            stalled: 0,
-        }
-    }
-
-    /// `Ok(true)` when converged, `Ok(false)` to iterate again; `worst` is
-    /// the index in `set.holonomic` of the largest error.
-    fn check(
-        &mut self,
-        set: &ConstraintSet,
-        it: usize,
-        worst: usize,
-        residual: f64,
-        tol: f64,
-    ) -> Result<bool, Error> {
-        if residual <= tol {
-            return Ok(true);
-        }
-        self.stalled = if residual >= 0.5 * self.best {
-            self.stalled + 1
-        } else {
-            0
-        };
-        if self.stalled >= 3 || it == MAX_NEWTON_ITERATIONS {
-            return Err(ConstraintError::AssemblyFailed {
-                constraint: set.owner(set.holonomic[worst]).0,
-                residual,
-                iterations: it,
-            }
-            .into());
-        }
-        self.best = self.best.min(residual);
-        Ok(false)
-    }
-}
-
-/// Largest entry of `v` in absolute value and its index.
-fn max_abs(v: &[f64]) -> (usize, f64) {
-    v.iter().enumerate().fold(
-        (0, 0.0f64),
-        |(i, s), (j, x)| if x.abs() > s { (j, x.abs()) } else { (i, s) },
-    )
-}
-
 /// Relative pivot of the Gram matrices' Cholesky factor, relative to the
 /// row's own squared norm: a row that is a combination of earlier ones to
 /// [`RANK_TOLERANCE`] (1e-10) leaves a pivot of its square.
@@ -161,7 +85,7 @@ const GRAM_RTOL: f64 = 1e-20;
 /// Solves `(A_S A_Sᵀ) y = r` for the rows `S` of `A` (`rows`: global row
 /// indices, or all rows for `None`) and writes `−A_Sᵀ y` into `buf.du`.
 /// `r` is in `buf.tmp[..|S|]`.
-fn min_norm_correction(
+pub(super) fn min_norm_correction(
     set: &ConstraintSet,
     buf: &mut Buffers,
     rows: Option<&[usize]>,
@@ -315,7 +239,15 @@ impl ConstraintSet {
         if self.holonomic_rows() == 0 {
             return Ok(0);
         }
-        self.newton_positions(model, ws, t, q, tol, NewtonStep::MinimumNorm)
+        self.newton_positions(
+            model,
+            ws,
+            t,
+            q,
+            NewtonStep::MinimumNorm,
+            NewtonChart::Incremental,
+            NewtonStop::Tolerance(tol),
+        )
     }
 
     /// Projects `u` (in place) onto `A(q, t) u + b(q, t) = 0`:
@@ -434,73 +366,15 @@ impl ConstraintSet {
             .into());
         }
         check_tol("complete_positions", tol)?;
-        self.newton_positions(model, ws, t, q, tol, NewtonStep::Along(dependent))
-    }
-
-    /// Newton's method on the position errors `f(q, t) = 0`, the one loop of
-    /// both assemblies: at each iterate the holonomic rows `A_h` give the
-    /// step `δu` (chosen by `step`), retracted onto q through the kinematic
-    /// equations, until [`NewtonProgress`] says converged or failed, or the
-    /// step is below the resolution of q. Returns the iterations.
-    fn newton_positions(
-        &self,
-        model: &Model,
-        ws: &mut ConstraintWorkspace,
-        t: f64,
-        q: &mut [f64],
-        tol: f64,
-        step: NewtonStep<'_>,
-    ) -> Result<usize, Error> {
-        let h = self.holonomic_rows();
-        let ConstraintWorkspace { ws: tree, buf, .. } = ws;
-        let mut progress = NewtonProgress::new();
-        for it in 0..=MAX_NEWTON_ITERATIONS {
-            let kin = model.kinematics(tree, t, q, &buf.zeros)?;
-            position_errors_into(self, &kin, buf)?;
-            let (worst, residual) = max_abs(&buf.f);
-            if progress.check(self, it, worst, residual, tol)? {
-                return Ok(it);
-            }
-            fill_rows(self, &kin, buf)?;
-            match step {
-                NewtonStep::MinimumNorm => {
-                    buf.tmp[..h].copy_from_slice(&buf.f);
-                    min_norm_correction(self, buf, Some(&self.holonomic), t)?;
-                }
-                NewtonStep::Along(dependent) => {
-                    let n = buf.n;
-                    for (i, &ri) in self.holonomic.iter().enumerate() {
-                        for (j, &d) in dependent.iter().enumerate() {
-                            buf.gram[i * h + j] = buf.a[ri * n + d];
-                        }
-                        buf.tmp[i] = -buf.f[i];
-                    }
-                    lu_solve(&mut buf.gram[..h * h], &mut buf.tmp[..h], h, RANK_TOLERANCE)
-                        .map_err(|(i, pivot)| {
-                            Error::from(ConstraintError::SingularJacobian {
-                                constraint: self.owner(self.holonomic[i]).0,
-                                pivot,
-                                t,
-                            })
-                        })?;
-                    buf.du.iter_mut().for_each(|x| *x = 0.0);
-                    for (j, &d) in dependent.iter().enumerate() {
-                        buf.du[d] = buf.tmp[j];
-                    }
-                }
-            }
-            if below_resolution(&buf.du, q) {
-                return Ok(it);
-            }
-            retract(model, q, &buf.du);
-        }
-        // NewtonProgress::check fails at the last iteration at the latest.
-        Err(ConstraintError::AssemblyFailed {
-            constraint: self.owner(self.holonomic[0]).0,
-            residual: f64::NAN,
-            iterations: MAX_NEWTON_ITERATIONS,
-        }
-        .into())
+        self.newton_positions(
+            model,
+            ws,
+            t,
+            q,
+            NewtonStep::Along(dependent),
+            NewtonChart::Incremental,
+            NewtonStop::Tolerance(tol),
+        )
     }
 
     /// Checks that `(q, u)` satisfies the constraints: every position error
