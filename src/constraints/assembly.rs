@@ -222,7 +222,7 @@ impl ConstraintSet {
     /// Errors: [`ConstraintError::Redundant`] if the holonomic rows are
     /// rank deficient at an iterate, [`ConstraintError::AssemblyFailed`]
     /// (naming the constraint with the largest error) if the errors stop
-    /// decreasing or [`MAX_NEWTON_ITERATIONS`] pass, and the errors of the
+    /// decreasing or [`MAX_NEWTON_ITERATIONS`](super::MAX_NEWTON_ITERATIONS) pass, and the errors of the
     /// kinematics.
     pub fn project_positions(
         &self,
