@@ -7,7 +7,10 @@
    inside the extension (``Model._rust_udot_ns``, the workspace call on
    slices, no Python) (target <= 0.3 us).
 3. ``udot_batch`` on 100,000 Panda states against a Python loop over
-   ``m.udot`` (target >= 20x), and with 2 threads against 1 (target >= 1.6x).
+   ``m.udot`` (target >= 20x), and with 2 threads against 1 (target >= 1.6x);
+   and the batch's floor, the Rust calls alone on the same rows
+   (``Model._rust_udot_rows_ns``): the loop can be at most (loop / floor)
+   times slower than a 1-thread batch, whatever the binding does.
 
 Per-call figures are the best of BURSTS interleaved bursts of BURST calls
 (a burst of ~2 ms fits in one scheduler slice, so the best one is the least
@@ -64,17 +67,24 @@ def main():
             a = pin.aba(pm, data, q, u, tau)
             err = np.max(np.abs(a - m.udot(q, u, tau=tau))) / max(1.0, np.max(np.abs(a)))
             assert err < 1e-10, err
-        best = {"kane": 1e9, "pin": 1e9, "rust": 1e9}
+        out = np.empty(m.nu)
+        best = {"kane": 1e9, "pin": 1e9, "rust": 1e9, "out": 1e9}
         for _ in range(BURSTS):
             best["kane"] = min(best["kane"], per_call(lambda: m.udot(q, u, tau=tau), BURST))
+            best["out"] = min(best["out"], per_call(lambda: m.udot(q, u, tau=tau, out=out), BURST))
             if pin:
                 best["pin"] = min(best["pin"], per_call(lambda: pin.aba(pm, data, q, u, tau), BURST))
             best["rust"] = min(best["rust"], m._rust_udot_ns(q, u, tau, BURST, 1) * 1e-9)
         k, r = best["kane"] * 1e6, best["rust"] * 1e6
+        o = best["out"] * 1e6
         line = f"{label:6s} m.udot {k:6.2f} us | Rust call {r:6.2f} us | binding overhead {k - r:5.2f} us"
         if pin:
             p = best["pin"] * 1e6
             line += f" | pin.aba {p:6.2f} us | kane/pin {k / p:4.2f}x"
+        print(line)
+        line = f"       with out=: {o:6.2f} us | binding overhead {o - r:5.2f} us"
+        if pin:
+            line += f" | kane/pin {o / p:4.2f}x"
         print(line)
 
     m = kane.load_urdf(os.path.join(URDF, "panda/panda.urdf"), joint_dynamics="ignore",
@@ -99,6 +109,17 @@ def main():
           f"udot_batch 1 thread {best[1] * 1e3:6.1f} ms ({best['loop'] / best[1]:4.1f}x the loop) | "
           f"2 threads {best[2] * 1e3:6.1f} ms ({best['loop'] / best[2]:4.1f}x the loop, "
           f"{best[1] / best[2]:4.2f}x 1 thread)")
+    # Why the batch cannot be 20x the loop: its floor is the Rust call on
+    # each row (one workspace, no threads), measured here on the same rows,
+    # and on one state repeated (the conditions of the per-call figure).
+    rows = m._rust_udot_rows_ns(Q, U, TAU, ROUNDS) * 1e-9 * BATCH
+    Q1, U1, T1 = (np.repeat(X[:1], BATCH, axis=0) for X in (Q, U, TAU))
+    rows1 = m._rust_udot_rows_ns(Q1, U1, T1, ROUNDS) * 1e-9 * BATCH
+    print(f"  floor: the Rust calls alone on these rows {rows * 1e3:6.1f} ms "
+          f"({rows / BATCH * 1e6:.2f} us/row; on one state repeated {rows1 / BATCH * 1e6:.2f} us/row): "
+          f"the loop / this floor = {best['loop'] / rows:4.1f}x at 1 thread, "
+          f"{best['loop'] / rows * 2:4.1f}x with 2 perfect threads; "
+          f"1-thread batch / floor = {best[1] / rows:4.2f}")
     print(f"  CPU time (all threads; the wall times above include waiting for cores "
           f"when the machine is loaded): loop {cpu['loop'] * 1e3:.1f} ms, "
           f"1 thread {cpu[1] * 1e3:.1f} ms, 2 threads {cpu[2] * 1e3:.1f} ms; "

@@ -73,9 +73,11 @@ pub fn with_vec<R>(
             return Err(shape_error(name, &[len], &[s.len()]));
         }
         if len <= SMALL {
-            let mut buf = [0.0; SMALL];
-            buf[..len].copy_from_slice(s);
-            return f(&buf[..len]);
+            // Uninitialized, not zeroed: only the `len` entries written are
+            // read (zeroing the whole buffer cost more than the copy).
+            let mut buf = [std::mem::MaybeUninit::<f64>::uninit(); SMALL];
+            let copy = buf[..len].write_copy_of_slice(s);
+            return f(copy);
         }
         let v = s.to_vec();
         return f(&v);
@@ -119,6 +121,80 @@ unsafe fn fast_slice<'a>(obj: &'a Bound<'_, PyAny>) -> Option<&'a [f64]> {
         }
         Some(std::slice::from_raw_parts(arr.data as *const f64, n))
     }
+}
+
+/// The `out=` argument of a call returning a vector of `len` entries: a
+/// 1-D, C-contiguous, aligned, writeable, native-endian float64 numpy array
+/// of length `len`; `ValueError` naming `name` and what is wrong for
+/// anything else (another type, dtype, shape, memory order, a read-only
+/// array). The result is written into it only once the evaluation has
+/// succeeded (an error leaves it unchanged), and the inputs were copied
+/// before, so it may be one of them (`m.udot(q, u, out=u)`).
+pub fn out_vec<'py>(
+    obj: &Bound<'py, PyAny>,
+    name: &str,
+    len: usize,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    use numpy::npyffi::{
+        self, NPY_ARRAY_ALIGNED, NPY_ARRAY_C_CONTIGUOUS, NPY_ARRAY_WRITEABLE, NPY_TYPES,
+        PyArrayObject,
+    };
+    let ptr = obj.as_ptr();
+    // SAFETY: the header is read only after `PyArray_Check` says `obj` is a
+    // numpy array; the GIL is held.
+    let problem = unsafe {
+        if npyffi::array::PyArray_Check(obj.py(), ptr) == 0 {
+            Some(format!("a numpy array, got {}", obj.get_type().name()?))
+        } else {
+            let arr = &(*(ptr as *mut PyArrayObject)).fields;
+            let descr = &(*arr.descr).fields;
+            if descr.type_num != NPY_TYPES::NPY_DOUBLE as std::os::raw::c_int
+                || descr.byteorder == b'>' as std::os::raw::c_char
+            {
+                Some("of dtype float64 (native byte order)".to_string())
+            } else if arr.nd != 1 || *arr.dimensions as usize != len {
+                let shape = std::slice::from_raw_parts(arr.dimensions, arr.nd as usize);
+                Some(format!("of shape {:?}, got {shape:?}", [len]))
+            } else if arr.flags & (NPY_ARRAY_ALIGNED | NPY_ARRAY_C_CONTIGUOUS)
+                != (NPY_ARRAY_ALIGNED | NPY_ARRAY_C_CONTIGUOUS)
+            {
+                Some("contiguous and aligned".to_string())
+            } else if arr.flags & NPY_ARRAY_WRITEABLE == 0 {
+                Some("writeable".to_string())
+            } else {
+                None
+            }
+        }
+    };
+    match problem {
+        // SAFETY: checked above: a 1-D float64 numpy array.
+        None => Ok(unsafe { obj.cast_unchecked::<PyArray1<f64>>() }.clone()),
+        Some(p) => Err(value_error(format!("`{name}` must be {p}"))),
+    }
+}
+
+/// Runs `f` on a scratch buffer of `n` zeros and copies it into `out` (see
+/// [`out_vec`]) once `f` has succeeded.
+pub fn write_out<'py>(
+    out: Bound<'py, PyArray1<f64>>,
+    n: usize,
+    f: impl FnOnce(&mut [f64]) -> PyResult<()>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let mut small = [0.0; SMALL];
+    let mut large = Vec::new();
+    let buf = if n <= SMALL {
+        &mut small[..n]
+    } else {
+        large.resize(n, 0.0);
+        &mut large[..]
+    };
+    f(buf)?;
+    // SAFETY: `out_vec` checked it is contiguous and writeable, of length
+    // `n`; the GIL is held and no Python code runs during the copy.
+    unsafe { out.as_slice_mut() }
+        .map_err(|e| value_error(e.to_string()))?
+        .copy_from_slice(buf);
+    Ok(out)
 }
 
 /// Vectors up to this length are copied to the stack.
@@ -180,10 +256,13 @@ pub fn new_vec<'py>(
     n: usize,
     f: impl FnOnce(&mut [f64]) -> PyResult<()>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let out = PyArray1::<f64>::zeros(py, n, false);
-    // SAFETY: the array was just created and is contiguous; no other
-    // reference to it exists until it is returned.
+    // SAFETY: a new, uninitialized, C-contiguous array (numpy's
+    // `PyArray_Zeros` goes through calloc and costs more than the fill
+    // below); its entries are set to zero before anything reads them, and no
+    // other reference to it exists until it is returned.
+    let out = unsafe { PyArray1::<f64>::new(py, n, false) };
     let s = unsafe { out.as_slice_mut() }.map_err(|e| value_error(e.to_string()))?;
+    s.fill(0.0);
     f(s)?;
     Ok(out)
 }

@@ -187,8 +187,11 @@ impl PyModel {
 
     /// The generalized accelerations du/dt at (t, q, u) with joint forces
     /// `tau` (generalized forces, length nu, added to the applied forces;
-    /// `None`: none). A new array of length nu.
-    #[pyo3(signature = (q, u, t = 0.0, tau = None))]
+    /// `None`: none). A new array of length nu, or, with `out` (a writeable,
+    /// contiguous float64 array of length nu), the result written into
+    /// `out` and `out` returned (no allocation; `out` is unchanged when the
+    /// call raises, and may be one of the inputs).
+    #[pyo3(signature = (q, u, t = 0.0, tau = None, out = None))]
     fn udot<'py>(
         &self,
         py: Python<'py>,
@@ -196,17 +199,26 @@ impl PyModel {
         u: &Bound<'py, PyAny>,
         t: f64,
         tau: Option<&Bound<'py, PyAny>>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         check_time(t, "t")?;
         let (nq, nu) = (self.model.nq(), self.model.nu());
+        let out = match out {
+            Some(o) if !o.is_none() => Some(arrays::out_vec(o, "out", nu)?),
+            _ => None,
+        };
         with_vec(q, "q", nq, |q| {
             with_vec(u, "u", nu, |u| {
                 with_tau(tau, nu, |tau| {
-                    new_vec(py, nu, |out| {
+                    let eval = |out: &mut [f64]| {
                         let _tau = TauGuard::new(tau);
                         self.with_ws(|ws| self.model.udot(ws, t, q, u, out))
                             .map_err(py_err)
-                    })
+                    };
+                    match out {
+                        None => new_vec(py, nu, eval),
+                        Some(o) => arrays::write_out(o, nu, eval),
+                    }
                 })
             })
         })
@@ -409,6 +421,47 @@ impl PyModel {
                     model.udot(&mut ws, 0.0, std::hint::black_box(&q), &u, &mut out)?;
                     std::hint::black_box(&out);
                 }
+                best = best.min(start.elapsed().as_secs_f64() * 1e9 / n.max(1) as f64);
+            }
+            Ok(best)
+        })
+        .map_err(|e: kane::EvalError| py_err(e))
+    }
+
+    /// The time of the Rust calls behind a 1-thread `udot_batch`: one
+    /// workspace, the rows of Q, U, TAU (N, nq), (N, nu), (N, nu) in order,
+    /// no threads, no Python; ns per row, the best of `repeats` passes. The
+    /// benchmark's reference for the batch's own cost per row.
+    #[pyo3(signature = (Q, U, TAU = None, repeats = 3))]
+    #[allow(non_snake_case)]
+    fn _rust_udot_rows_ns(
+        &self,
+        py: Python<'_>,
+        Q: &Bound<'_, PyAny>,
+        U: &Bound<'_, PyAny>,
+        TAU: Option<&Bound<'_, PyAny>>,
+        repeats: usize,
+    ) -> PyResult<f64> {
+        let (nq, nu) = (self.model.nq(), self.model.nu());
+        let (n, q) = arrays::matrix(Q, "Q", None, nq)?;
+        let (_, u) = arrays::matrix(U, "U", Some(n), nu)?;
+        let tau = match TAU {
+            Some(x) if !x.is_none() => Some(arrays::matrix(x, "TAU", Some(n), nu)?.1),
+            _ => None,
+        };
+        let model = self.model.clone();
+        py.detach(|| {
+            let mut ws = Workspace::new(&model);
+            let mut out = vec![0.0; n * nu];
+            let mut best = f64::INFINITY;
+            for _ in 0..repeats.max(1) {
+                let start = std::time::Instant::now();
+                for (i, o) in out.chunks_mut(nu.max(1)).enumerate().take(n) {
+                    let _tau = TauGuard::new(tau.as_ref().map(|x| &x[i * nu..(i + 1) * nu]));
+                    let (qi, ui) = (&q[i * nq..(i + 1) * nq], &u[i * nu..(i + 1) * nu]);
+                    model.udot(&mut ws, 0.0, qi, ui, &mut o[..nu])?;
+                }
+                std::hint::black_box(&out);
                 best = best.min(start.elapsed().as_secs_f64() * 1e9 / n.max(1) as f64);
             }
             Ok(best)
