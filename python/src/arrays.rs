@@ -76,7 +76,11 @@ pub fn with_vec<R>(
             // Uninitialized, not zeroed: only the `len` entries written are
             // read (zeroing the whole buffer cost more than the copy).
             let mut buf = [std::mem::MaybeUninit::<f64>::uninit(); SMALL];
-            let copy = buf[..len].write_copy_of_slice(s);
+            for (slot, &x) in buf.iter_mut().zip(s) {
+                slot.write(x);
+            }
+            // SAFETY: the first `len` entries were just written.
+            let copy = unsafe { std::slice::from_raw_parts(buf.as_ptr().cast::<f64>(), len) };
             return f(copy);
         }
         let v = s.to_vec();
