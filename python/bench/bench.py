@@ -68,12 +68,22 @@ def main():
             err = np.max(np.abs(a - m.udot(q, u, tau=tau))) / max(1.0, np.max(np.abs(a)))
             assert err < 1e-10, err
         out = np.empty(m.nu)
-        best = {"kane": 1e9, "pin": 1e9, "rust": 1e9, "out": 1e9}
+        probe = m._udot_binding_probe
+        calls = {
+            "kane": lambda: m.udot(q, u, tau=tau),
+            "out": lambda: m.udot(q, u, tau=tau, out=out),
+            "harness": lambda: None,
+            "parse": lambda: probe(q, u, tau=tau),
+            "stage0": lambda: probe(q, u, tau=tau, stage=0),
+            "read": lambda: probe(q, u, tau=tau, stage=1),
+            "alloc": lambda: probe(q, u, tau=tau, stage=2),
+        }
+        if pin:
+            calls["pin"] = lambda: pin.aba(pm, data, q, u, tau)
+        best = {k: 1e9 for k in list(calls) + ["rust"]}
         for _ in range(BURSTS):
-            best["kane"] = min(best["kane"], per_call(lambda: m.udot(q, u, tau=tau), BURST))
-            best["out"] = min(best["out"], per_call(lambda: m.udot(q, u, tau=tau, out=out), BURST))
-            if pin:
-                best["pin"] = min(best["pin"], per_call(lambda: pin.aba(pm, data, q, u, tau), BURST))
+            for k, f in calls.items():
+                best[k] = min(best[k], per_call(f, BURST))
             best["rust"] = min(best["rust"], m._rust_udot_ns(q, u, tau, BURST, 1) * 1e-9)
         k, r = best["kane"] * 1e6, best["rust"] * 1e6
         o = best["out"] * 1e6
@@ -86,6 +96,17 @@ def main():
         if pin:
             line += f" | kane/pin {o / p:4.2f}x"
         print(line)
+        # Where the overhead goes: the timing loop itself, the call with its
+        # argument parsing (stage 0), reading the inputs and taking the
+        # workspace (1), allocating the result (2); the rest is the Rust call
+        # running slower between Python calls than in a tight Rust loop.
+        # (Stages 1 and 2 pass `stage=` too: they are compared with stage 0
+        # passed the same way.)
+        h, a0, s0, a1, a2 = (best[x] * 1e6 for x in ("harness", "parse", "stage0", "read", "alloc"))
+        own = (a0 - h) + (a1 - s0) + (a2 - a1)
+        print(f"       overhead account: timing loop {h:4.2f} | call + parsing {a0 - h:4.2f} | "
+              f"inputs + workspace {a1 - s0:4.2f} | result array {a2 - a1:4.2f} | "
+              f"the Rust call slower from Python {k - r - own - h:4.2f} us")
 
     m = kane.load_urdf(os.path.join(URDF, "panda/panda.urdf"), joint_dynamics="ignore",
                        mimic="independent")
@@ -115,6 +136,10 @@ def main():
     rows = m._rust_udot_rows_ns(Q, U, TAU, ROUNDS) * 1e-9 * BATCH
     Q1, U1, T1 = (np.repeat(X[:1], BATCH, axis=0) for X in (Q, U, TAU))
     rows1 = m._rust_udot_rows_ns(Q1, U1, T1, ROUNDS) * 1e-9 * BATCH
+    n = BATCH
+    print(f"  per state, CPU time: loop {cpu['loop'] / n * 1e6:.2f} us | batch 1 thread "
+          f"{cpu[1] / n * 1e6:.2f} us | 2 threads {cpu[2] / n * 1e6:.2f} us (both threads) | "
+          f"floor {rows / n * 1e6:.2f} us (wall)")
     print(f"  floor: the Rust calls alone on these rows {rows * 1e3:6.1f} ms "
           f"({rows / BATCH * 1e6:.2f} us/row; on one state repeated {rows1 / BATCH * 1e6:.2f} us/row): "
           f"the loop / this floor = {best['loop'] / rows:4.1f}x at 1 thread, "

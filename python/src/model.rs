@@ -428,6 +428,44 @@ impl PyModel {
         .map_err(|e: kane::EvalError| py_err(e))
     }
 
+    /// The binding's own steps of `udot`, without the evaluation, for the
+    /// benchmark's account of the overhead: `stage` 0 parses the arguments
+    /// only, 1 also reads q, u, tau and takes the workspace, 2 also
+    /// allocates the result array (returned; its entries are zero).
+    #[pyo3(signature = (q, u, t = 0.0, tau = None, out = None, stage = 0))]
+    #[allow(clippy::too_many_arguments)]
+    fn _udot_binding_probe<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        u: &Bound<'py, PyAny>,
+        t: f64,
+        tau: Option<&Bound<'py, PyAny>>,
+        out: Option<&Bound<'py, PyAny>>,
+        stage: u8,
+    ) -> PyResult<Option<Bound<'py, PyArray1<f64>>>> {
+        let _ = out;
+        if stage == 0 {
+            return Ok(None);
+        }
+        check_time(t, "t")?;
+        let (nq, nu) = (self.model.nq(), self.model.nu());
+        with_vec(q, "q", nq, |q| {
+            with_vec(u, "u", nu, |u| {
+                with_tau(tau, nu, |tau| {
+                    let _tau = TauGuard::new(tau);
+                    self.with_ws(|ws| {
+                        std::hint::black_box((ws, q, u));
+                    });
+                    if stage == 1 {
+                        return Ok(None);
+                    }
+                    new_vec(py, nu, |_| Ok(())).map(Some)
+                })
+            })
+        })
+    }
+
     /// The time of the Rust calls behind a 1-thread `udot_batch`: one
     /// workspace, the rows of Q, U, TAU (N, nq), (N, nu), (N, nu) in order,
     /// no threads, no Python; ns per row, the best of `repeats` passes. The
