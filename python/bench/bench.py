@@ -136,10 +136,20 @@ def main():
     rows = m._rust_udot_rows_ns(Q, U, TAU, ROUNDS) * 1e-9 * BATCH
     Q1, U1, T1 = (np.repeat(X[:1], BATCH, axis=0) for X in (Q, U, TAU))
     rows1 = m._rust_udot_rows_ns(Q1, U1, T1, ROUNDS) * 1e-9 * BATCH
+    # The floor in CPU time, copies of Q, U, TAU included as in the batch
+    # (robust to other load on the machine, as the CPU times above).
+    cpu_rows = cpu_rows1 = 1e9
+    for _ in range(ROUNDS):
+        c0 = time.process_time()
+        m._rust_udot_rows_ns(Q, U, TAU, 1)
+        c1 = time.process_time()
+        m._rust_udot_rows_ns(Q1, U1, T1, 1)
+        cpu_rows = min(cpu_rows, c1 - c0)
+        cpu_rows1 = min(cpu_rows1, time.process_time() - c1)
     n = BATCH
     print(f"  per state, CPU time: loop {cpu['loop'] / n * 1e6:.2f} us | batch 1 thread "
           f"{cpu[1] / n * 1e6:.2f} us | 2 threads {cpu[2] / n * 1e6:.2f} us (both threads) | "
-          f"floor {rows / n * 1e6:.2f} us (wall)")
+          f"floor {cpu_rows / n * 1e6:.2f} us (one state repeated {cpu_rows1 / n * 1e6:.2f} us)")
     print(f"  floor: the Rust calls alone on these rows {rows * 1e3:6.1f} ms "
           f"({rows / BATCH * 1e6:.2f} us/row; on one state repeated {rows1 / BATCH * 1e6:.2f} us/row): "
           f"the loop / this floor = {best['loop'] / rows:4.1f}x at 1 thread, "
