@@ -12,6 +12,7 @@
 //! | constraints | [`ConstraintError`](crate::constraints::ConstraintError) | inside [`Error::Constraint`] |
 //! | URDF import (feature `urdf`) | `kane::urdf::UrdfError` | inside `Error::Urdf` |
 //! | batch runs | [`BatchError`](crate::batch::BatchError) (a batch that cannot start) | inside [`Error::Batch`] |
+//! | rigid impacts, joint limits | [`ImpactError`](crate::contact::ImpactError) | inside [`Error::Impact`] |
 //!
 //! Functions that span layers (the built-in models' constructors, which
 //! build from parameters and evaluate; URDF import; constraint sets and
@@ -49,6 +50,7 @@ use thiserror::Error as ThisError;
 
 pub(crate) mod batch;
 pub(crate) mod constraint;
+pub(crate) mod impact;
 #[cfg(feature = "urdf")]
 pub(crate) mod urdf;
 
@@ -86,6 +88,10 @@ pub enum Error {
     /// the failures of its cases are in their outcomes, not here.
     #[error(transparent)]
     Batch(#[from] batch::BatchError),
+    /// A rigid impact, a joint limit or an event-driven run with impacts
+    /// failed (see [`ImpactError`](crate::contact::ImpactError)).
+    #[error(transparent)]
+    Impact(#[from] impact::ImpactError),
 }
 
 /// Converts back from the ODE layer: a crate error that travelled through it
