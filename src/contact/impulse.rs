@@ -47,6 +47,12 @@
 //! - the angular momentum of the system about a contact point is conserved
 //!   when all impulses act at that point (they have no moment about it).
 //!
+//! With several contacts, the scaled impulse can leave a contact that was
+//! separating before (and was brought to rest by the others) approaching
+//! again (`v⁺_n = −e v⁻_n < 0`); then a final inelastic impact (`e = 0`,
+//! the same law, dissipative by the same bound) is added, so that no
+//! contact comes out approaching.
+//!
 //! Why not Newton's law on the normal combined with Coulomb friction: on a
 //! contact whose normal and tangential motions are coupled (a tilted rod, a
 //! double pendulum striking a surface) it can *gain* energy (Kane's paradox:
@@ -65,7 +71,12 @@
 //! each block exactly, to a relative fixed-point residual of 1e-12 within
 //! 1000 sweeps, or [`ImpactError::NotConverged`]; all contacts of one
 //! impact share one coefficient of restitution
-//! ([`ImpactError::MixedRestitution`] otherwise).
+//! ([`ImpactError::MixedRestitution`] otherwise). Frictional impacts of
+//! strongly coupled contacts can have several Coulomb solutions; the
+//! iteration may then alternate between them and is refused as not
+//! converged (about 3 % of random 2- and 3-contact impacts on random trees
+//! with μ up to 2 in `tests/contact_impulse.rs`; none of the frictionless or
+//! single-contact ones).
 
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
@@ -424,37 +435,28 @@ pub(crate) fn apply_sites(
         }
     }
     let mu: Vec<f64> = sites.iter().map(|s| s.law().1).collect();
-    let (p_c, sweeps) = match inelastic_impulses(&w, &v_before, &mu) {
-        Blocks::Converged(p, sweeps) => (p, sweeps),
-        Blocks::Local(contact, LocalFailure::Immovable) => {
-            return Err(ImpactError::Immovable {
-                contact,
-                normal_velocity: v_before[contact].x,
-            }
-            .into());
-        }
-        Blocks::Local(contact, LocalFailure::NoCoulombSolution) => {
-            return Err(ImpactError::NoCoulombSolution {
-                contact,
-                friction: mu[contact],
-            }
-            .into());
-        }
-        Blocks::NotConverged(iterations, residual) => {
-            return Err(ImpactError::NotConverged {
-                contacts: m,
-                iterations,
-                residual,
-            }
-            .into());
-        }
-    };
+    let (p_c, sweeps) = solve_blocks(&w, &v_before, &mu)?;
+    // The restitution phase can leave a contact approaching that separated
+    // before and was pushed to rest by the others; a final inelastic impact
+    // (e = 0, dissipative too) stops it.
+    let block = |i: usize, j: usize| Matrix3::from_fn(|r, c| w[(3 * i + r) * n + 3 * j + c]);
+    let mut impulse: Vec<Vector3<f64>> = p_c.iter().map(|p| p * (1.0 + e)).collect();
+    let v_scale = v_before.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    let v_after: Vec<Vector3<f64>> = (0..m)
+        .map(|i| v_before[i] + (0..m).map(|j| block(i, j) * impulse[j]).sum::<Vector3<f64>>())
+        .collect();
+    let mut sweeps = sweeps;
+    if v_after.iter().any(|v| v.x < -1e-12 * v_scale) {
+        let (p2, more) = solve_blocks(&w, &v_after, &mu)?;
+        sweeps += more;
+        impulse.iter_mut().zip(&p2).for_each(|(p, q)| *p += q);
+    }
     // The jump: Δu = X (1 + e) P_c; the contact velocities after compression
     // classify stick and slide.
     let mut du = vec![0.0; nu];
-    for (i, p) in p_c.iter().enumerate() {
+    for (i, p) in impulse.iter().enumerate() {
         for row in 0..3 {
-            let pk = (1.0 + e) * p[row];
+            let pk = p[row];
             if pk != 0.0 {
                 let col = &x[(3 * i + row) * nu..(3 * i + row + 1) * nu];
                 du.iter_mut().zip(col).for_each(|(d, c)| *d += c * pk);
@@ -467,18 +469,17 @@ pub(crate) fn apply_sites(
     let kinetic_energy_after = kin.kinetic_energy();
     let mut report_sites = Vec::with_capacity(m);
     for (i, site) in sites.iter().enumerate() {
-        let p = p_c[i] * (1.0 + e);
+        let p = impulse[i];
         let normal_velocity_after = match site {
             Site::Point(c) => c.normal_velocity(&kin)?,
             Site::Joint { r, sign, .. } => sign * u_after[*r],
         };
         let mut v_c = v_before[i];
         for (j, pj) in p_c.iter().enumerate() {
-            let block = Matrix3::from_fn(|r, c| w[(3 * i + r) * n + 3 * j + c]);
-            v_c += block * pj;
+            v_c += block(i, j) * pj;
         }
         let slip = v_c.y.hypot(v_c.z);
-        let regime = if p_c[i].x == 0.0 {
+        let regime = if p.x == 0.0 {
             ContactRegime::Inactive
         } else if slip <= 1e-9 * v_before[i].norm() {
             ContactRegime::Sticking
@@ -500,4 +501,30 @@ pub(crate) fn apply_sites(
         kinetic_energy_after,
         sweeps,
     })
+}
+
+/// The inelastic impulses of the sites, or the typed error of the failure.
+fn solve_blocks(
+    w: &[f64],
+    v: &[Vector3<f64>],
+    mu: &[f64],
+) -> Result<(Vec<Vector3<f64>>, usize), ImpactError> {
+    match inelastic_impulses(w, v, mu) {
+        Blocks::Converged(p, sweeps) => Ok((p, sweeps)),
+        Blocks::Local(contact, LocalFailure::Immovable) => Err(ImpactError::Immovable {
+            contact,
+            normal_velocity: v[contact].x,
+        }),
+        Blocks::Local(contact, LocalFailure::NoCoulombSolution) => {
+            Err(ImpactError::NoCoulombSolution {
+                contact,
+                friction: mu[contact],
+            })
+        }
+        Blocks::NotConverged(iterations, residual) => Err(ImpactError::NotConverged {
+            contacts: v.len(),
+            iterations,
+            residual,
+        }),
+    }
 }

@@ -35,37 +35,48 @@ const SLIDE_CELLS: usize = 720;
 /// Relative size below which a Delassus entry counts as zero.
 const DEGENERATE: f64 = 1e-12;
 
+/// The scales of an impact problem, for its relative tests.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Scales {
+    /// The largest diagonal entry of the whole Delassus matrix.
+    pub w: f64,
+    /// The largest contact speed before the impact.
+    pub v: f64,
+}
+
+/// Relative normal speed (to [`Scales::v`]) below which a contact counts as
+/// not approaching: round-off of the velocities the other contacts leave.
+const SPEED_RTOL: f64 = 1e-12;
+
 /// One contact's inelastic impulse (contact coordinates) for the Delassus
 /// block `w` (symmetric positive semi-definite), the free velocity `v` and
-/// the friction coefficient `mu` (0 for a frictionless contact). `scale` is
-/// the largest diagonal entry of the whole Delassus matrix (for the
-/// degeneracy test).
+/// the friction coefficient `mu` (0 for a frictionless contact).
 pub(crate) fn local_impulse(
     w: &Matrix3<f64>,
     v: &Vector3<f64>,
     mu: f64,
-    scale: f64,
+    scales: Scales,
 ) -> Result<Vector3<f64>, LocalFailure> {
     // Separating or resting without approach: no impulse is a solution
     // (and the one of least dissipation).
-    if v.x >= 0.0 {
+    if v.x >= -SPEED_RTOL * scales.v {
         return Ok(Vector3::zeros());
     }
-    if w[(0, 0)] <= DEGENERATE * scale {
+    if w[(0, 0)] <= DEGENERATE * scales.w {
         return Err(LocalFailure::Immovable);
     }
     if mu == 0.0 {
         return Ok(Vector3::new(-v.x / w[(0, 0)], 0.0, 0.0));
     }
-    if let Some(p) = stick(w, v, mu) {
+    if let Some(p) = stick(w, v, mu, scales) {
         return Ok(p);
     }
-    slide(w, v, mu)
+    slide(w, v, mu, scales)
 }
 
 /// The sticking impulse `P = −W⁺ v` (`v⁺ = 0`), if it exists and lies in
 /// the friction cone.
-fn stick(w: &Matrix3<f64>, v: &Vector3<f64>, mu: f64) -> Option<Vector3<f64>> {
+fn stick(w: &Matrix3<f64>, v: &Vector3<f64>, mu: f64, scales: Scales) -> Option<Vector3<f64>> {
     let eig = SymmetricEigen::new(*w);
     let top = eig.eigenvalues.amax();
     let mut p = Vector3::zeros();
@@ -79,7 +90,7 @@ fn stick(w: &Matrix3<f64>, v: &Vector3<f64>, mu: f64) -> Option<Vector3<f64>> {
     // A velocity component no impulse can change (a planar model's
     // out-of-plane tangent moving) cannot be brought to rest.
     let residual = (w * p + v).norm();
-    if residual > 1e-9 * v.norm() {
+    if residual > 1e-9 * scales.v {
         return None;
     }
     let tangential = Vector2::new(p.y, p.z).norm();
@@ -90,7 +101,12 @@ fn stick(w: &Matrix3<f64>, v: &Vector3<f64>, mu: f64) -> Option<Vector3<f64>> {
 /// direction `ŝ = (cos φ, sin φ)` is that of the tangential velocity after
 /// it. Roots of the slip condition are bracketed on a grid of the angle and
 /// bisected; of several valid ones the most dissipative is taken.
-fn slide(w: &Matrix3<f64>, v: &Vector3<f64>, mu: f64) -> Result<Vector3<f64>, LocalFailure> {
+fn slide(
+    w: &Matrix3<f64>,
+    v: &Vector3<f64>,
+    mu: f64,
+    scales: Scales,
+) -> Result<Vector3<f64>, LocalFailure> {
     // With a = (1, −μ ŝ), D = (W a)_n and P_n = −v_n / D, the velocity after
     // is v⁺ = v + P_n W a; slip along ŝ means v⁺_t ∥ ŝ. Multiplied by
     // D (> 0 where valid), the condition is continuous in φ:
@@ -114,7 +130,7 @@ fn slide(w: &Matrix3<f64>, v: &Vector3<f64>, mu: f64) -> Result<Vector3<f64>, Lo
         let after = v + wa * pn;
         // Sliding along ŝ, not against it.
         let along = after.y * c + after.z * s;
-        if along < -1e-9 * v.norm() {
+        if along < -1e-9 * scales.v {
             return None;
         }
         // Kinetic energy change for this impulse: ΔT = P·v + ½ PᵀWP.
@@ -193,10 +209,12 @@ pub(crate) fn inelastic_impulses(w: &[f64], v: &[Vector3<f64>], mu: &[f64]) -> B
     let block = |i: usize, j: usize| -> Matrix3<f64> {
         Matrix3::from_fn(|r, c| w[(3 * i + r) * n + 3 * j + c])
     };
-    let scale = (0..n).map(|k| w[k * n + k]).fold(0.0, f64::max);
+    let scales = Scales {
+        w: (0..n).map(|k| w[k * n + k]).fold(0.0, f64::max),
+        v: v.iter().map(|x| x.norm()).fold(0.0, f64::max),
+    };
     let mut p = vec![Vector3::zeros(); m];
-    let v_scale = v.iter().map(|x| x.norm()).fold(0.0, f64::max);
-    let p_scale = if scale > 0.0 { v_scale / scale } else { 0.0 };
+    let p_scale = if scales.w > 0.0 { scales.v / scales.w } else { 0.0 };
     let sweep = |p: &mut [Vector3<f64>], update: bool| -> Result<f64, (usize, LocalFailure)> {
         let mut change: f64 = 0.0;
         for i in 0..m {
@@ -206,7 +224,7 @@ pub(crate) fn inelastic_impulses(w: &[f64], v: &[Vector3<f64>], mu: &[f64]) -> B
                     free += block(i, j) * pj;
                 }
             }
-            let pi = local_impulse(&block(i, i), &free, mu[i], scale).map_err(|e| (i, e))?;
+            let pi = local_impulse(&block(i, i), &free, mu[i], scales).map_err(|e| (i, e))?;
             change = change.max((pi - p[i]).norm());
             if update {
                 p[i] = pi;
@@ -215,7 +233,7 @@ pub(crate) fn inelastic_impulses(w: &[f64], v: &[Vector3<f64>], mu: &[f64]) -> B
         Ok(change)
     };
     if m == 1 {
-        return match local_impulse(&block(0, 0), &v[0], mu[0], scale) {
+        return match local_impulse(&block(0, 0), &v[0], mu[0], scales) {
             Ok(p0) => Blocks::Converged(vec![p0], 1),
             Err(e) => Blocks::Local(0, e),
         };
@@ -234,8 +252,12 @@ pub(crate) fn inelastic_impulses(w: &[f64], v: &[Vector3<f64>], mu: &[f64]) -> B
             Ok(_) => {}
         }
     }
-    let residual = sweep(&mut p, false).unwrap_or(f64::INFINITY);
-    Blocks::NotConverged(MAX_SWEEPS, residual / p_scale)
+    // Slow (but steady) convergence may end within the bound.
+    match sweep(&mut p, false) {
+        Err((i, e)) => Blocks::Local(i, e),
+        Ok(residual) if residual <= bound => Blocks::Converged(p, MAX_SWEEPS),
+        Ok(residual) => Blocks::NotConverged(MAX_SWEEPS, residual / p_scale),
+    }
 }
 
 #[cfg(test)]
@@ -249,9 +271,10 @@ mod tests {
     fn point_mass_sticks_or_slides() {
         let w = Matrix3::identity() * 0.5; // m = 2
         let v = Vector3::new(-1.0, 0.5, 0.0);
-        let p = local_impulse(&w, &v, 1.0, 0.5).unwrap();
+        let sc = Scales { w: 0.5, v: v.norm() };
+        let p = local_impulse(&w, &v, 1.0, sc).unwrap();
         assert!((p - Vector3::new(2.0, -1.0, 0.0)).norm() < 1e-14);
-        let p = local_impulse(&w, &v, 0.1, 0.5).unwrap();
+        let p = local_impulse(&w, &v, 0.1, sc).unwrap();
         assert!((p.x - 2.0).abs() < 1e-14);
         assert!((p.y + 0.2).abs() < 1e-12 && p.z.abs() < 1e-12, "{p:?}");
     }
@@ -259,7 +282,8 @@ mod tests {
     #[test]
     fn separating_contacts_take_no_impulse() {
         let w = Matrix3::identity();
-        let p = local_impulse(&w, &Vector3::new(0.3, 1.0, 0.0), 0.5, 1.0).unwrap();
+        let sc = Scales { w: 1.0, v: 1.0 };
+        let p = local_impulse(&w, &Vector3::new(0.3, 1.0, 0.0), 0.5, sc).unwrap();
         assert_eq!(p, Vector3::zeros());
     }
 }

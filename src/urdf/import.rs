@@ -384,5 +384,6 @@ pub(super) fn import(robot: Description, options: &UrdfOptions) -> Result<UrdfRo
         links,
         viscous_damping: options.joint_dynamics == JointDynamics::ViscousDamping,
         floating: options.base == Base::Floating,
+        limit_enforcement: None,
     })
 }

@@ -125,11 +125,17 @@
 //! `<calibration>`, `<safety_controller>`, `<transmission>` (actuator to
 //! joint mapping), `<gazebo>` extensions, textures (a `<texture>` needs no
 //! filename), and any element URDF does not define. Joint `<limit>`s are
-//! read and kept in [`UrdfJoint`] for the user; kane does not enforce
-//! position, velocity or effort limits.
+//! read and kept in [`UrdfJoint`]. Position limits (`lower`, `upper`) of
+//! revolute and prismatic joints are enforced only when asked for (off by
+//! default): [`UrdfRobot::enforce_joint_limits`] chooses a one-sided
+//! spring-damper (added as force elements when the model is built) or an
+//! impact at the limit (for [`simulate_with_impacts`](crate::contact::simulate_with_impacts)), and
+//! [`UrdfRobot::joint_limits`] lists them. Velocity and effort limits are
+//! not enforced.
 
 mod description;
 mod import;
+mod limits;
 mod parse;
 mod robot;
 mod visuals;
@@ -260,7 +266,8 @@ impl UrdfOptions {
 /// The URDF type of an imported joint.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum UrdfJointType {
-    /// Bounded rotation (the bounds are not enforced).
+    /// Bounded rotation (the bounds are enforced only by
+    /// [`UrdfRobot::enforce_joint_limits`]).
     Revolute,
     /// Unbounded rotation.
     Continuous,
@@ -352,6 +359,9 @@ pub struct UrdfRobot {
     joint_index: HashMap<String, usize>,
     links: HashMap<String, LinkFrame>,
     viscous_damping: bool,
+    /// How the `<limit>`s are enforced (`None`: not enforced, the default;
+    /// see [`UrdfRobot::enforce_joint_limits`]).
+    limit_enforcement: Option<crate::contact::LimitEnforcement>,
     /// Body 0 is the root on a free joint.
     floating: bool,
     /// The tag of the builder the robot's bodies will be added to, so that the

@@ -110,6 +110,11 @@ impl UrdfRobot {
     /// A [`ModelBuilder`] holding the robot's bodies (ids as documented), to
     /// add force elements and further bodies to.
     pub fn into_builder(self) -> Result<ModelBuilder, Error> {
+        let springs: Vec<_> = self
+            .joint_limits()?
+            .iter()
+            .filter_map(crate::contact::JointLimitSpring::from_limit)
+            .collect();
         let mut builder = ModelBuilder::with_tag(self.tag);
         let mut ids = Vec::new();
         ids.try_reserve(self.staged.len()).map_err(|_| {
@@ -131,6 +136,9 @@ impl UrdfRobot {
                 builder.add_force(JointForce::new(id, move |_t, _q, rate| -d * rate));
             }
             ids.push(id);
+        }
+        for spring in springs {
+            builder.add_force(spring);
         }
         Ok(builder)
     }
@@ -206,7 +214,7 @@ impl UrdfRobot {
     }
 
     /// The model of the robot alone (no force elements, unless viscous joint
-    /// damping was asked for).
+    /// damping or spring-damper joint limits were asked for).
     pub fn build(self) -> Result<crate::Model, Error> {
         Ok(self.into_builder()?.build()?)
     }
