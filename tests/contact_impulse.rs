@@ -19,7 +19,9 @@ const R: f64 = 0.01;
 fn rod() -> (Model, BodyId) {
     let mut b = ModelBuilder::new();
     let body = Body::solid_cylinder("rod", M, R, L, Vector3::x()).unwrap();
-    let id = b.add_body(body, Parent::Ground, Joint::free("free")).unwrap();
+    let id = b
+        .add_body(body, Parent::Ground, Joint::free("free"))
+        .unwrap();
     (b.build().unwrap(), id)
 }
 
@@ -68,19 +70,30 @@ fn rod_corner_impact_sticking_matches_the_angular_momentum_closed_form() {
     let (q, mut u) = tilted_state(theta, v);
     let contact = end_contact(rod, ImpactLaw::new(0.0, 2.0).unwrap());
     let p = Vector3::zeros();
-    let h_before = model.kinematics(&mut ws, 0.0, &q, &u).unwrap().angular_momentum_about(&p);
+    let h_before = model
+        .kinematics(&mut ws, 0.0, &q, &u)
+        .unwrap()
+        .angular_momentum_about(&p);
     let report = apply_impact(&model, &mut ws, 0.0, &q, &mut u, &[contact]).unwrap();
     let kin = model.kinematics(&mut ws, 0.0, &q, &u).unwrap();
     let h_after = kin.angular_momentum_about(&p);
     let omega = kin.angular_velocity(rod).unwrap();
     let expected = M * v * L * theta.cos() / (2.0 * (i_g() + M * L * L / 4.0));
     let err = rel(omega.y, expected);
-    println!("sticking rod: ω⁺ = {} (closed form {expected}), rel err {err:e}", omega.y);
-    println!("H_P drift {:e}", (h_after - h_before).norm() / h_before.norm());
+    println!(
+        "sticking rod: ω⁺ = {} (closed form {expected}), rel err {err:e}",
+        omega.y
+    );
+    println!(
+        "H_P drift {:e}",
+        (h_after - h_before).norm() / h_before.norm()
+    );
     assert!(err < 1e-13, "{err:e}");
     assert!(omega.x.abs() < 1e-13 && omega.z.abs() < 1e-13);
     assert!((h_after - h_before).norm() <= 1e-13 * h_before.norm());
-    let v_p = kin.point_velocity(rod, &Vector3::new(-L / 2.0, 0.0, 0.0)).unwrap();
+    let v_p = kin
+        .point_velocity(rod, &Vector3::new(-L / 2.0, 0.0, 0.0))
+        .unwrap();
     assert!(v_p.norm() < 1e-13 * v, "{v_p:?}");
     assert_eq!(report.sites[0].regime, ContactRegime::Sticking);
     // Required friction ratio for the slender rod: 3cs/(4 − 3c²) ≈ 0.742 < 2.
@@ -174,7 +187,10 @@ fn elastic_frictionless_impact_conserves_energy() {
             // ΔT = −½ (1 − e²) v² / W_nn (frictionless, single contact).
             let expected = -0.5 * (1.0 - e * e) * v * v / w_nn;
             assert!(
-                rel(report.kinetic_energy_after - report.kinetic_energy_before, expected) < 1e-12
+                rel(
+                    report.kinetic_energy_after - report.kinetic_energy_before,
+                    expected
+                ) < 1e-12
             );
         }
     }
@@ -209,7 +225,12 @@ fn flat_rod_on_two_contacts_bounces_by_symmetry() {
     assert!(rel(vg.z, e * v) < 1e-10);
     assert!(omega.norm() < 1e-10 * v / L);
     assert!(rel(total, M * (1.0 + e) * v) < 1e-10);
-    assert!(rel(report.sites[0].normal_impulse, report.sites[1].normal_impulse) < 1e-10);
+    assert!(
+        rel(
+            report.sites[0].normal_impulse,
+            report.sites[1].normal_impulse
+        ) < 1e-10
+    );
 }
 
 /// A random tree of revolute, prismatic and spherical joints under a free
@@ -223,11 +244,19 @@ fn random_tree(rng: &mut Rng, n: usize) -> (Model, Vec<BodyId>) {
         let body = Body::new(
             format!("b{k}"),
             rng.range(0.5, 3.0),
-            Vector3::new(rng.range(-0.3, 0.3), rng.range(-0.3, 0.3), rng.range(-0.3, 0.3)),
+            Vector3::new(
+                rng.range(-0.3, 0.3),
+                rng.range(-0.3, 0.3),
+                rng.range(-0.3, 0.3),
+            ),
             inertia,
         )
         .unwrap();
-        let axis = Vector3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+        let axis = Vector3::new(
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+        );
         let joint = if k == 0 && floating {
             Joint::free("j0")
         } else {
@@ -275,12 +304,25 @@ fn random_impacts_never_increase_the_kinetic_energy() {
         let contacts: Vec<UnilateralContact> = (0..m)
             .map(|_| {
                 let body = ids[(rng.unit() * n as f64) as usize];
-                let mu = if rng.unit() < 0.25 { 0.0 } else { rng.range(0.0, 2.0) };
+                let mu = if rng.unit() < 0.25 {
+                    0.0
+                } else {
+                    rng.range(0.0, 2.0)
+                };
                 let normal = Vector3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), 1.0);
-                let point =
-                    Vector3::new(rng.range(-0.5, 0.5), rng.range(-0.5, 0.5), rng.range(-0.5, 0.5));
-                UnilateralContact::point_on_plane(body, point, normal, 0.0, ImpactLaw::new(e, mu).unwrap())
-                    .unwrap()
+                let point = Vector3::new(
+                    rng.range(-0.5, 0.5),
+                    rng.range(-0.5, 0.5),
+                    rng.range(-0.5, 0.5),
+                );
+                UnilateralContact::point_on_plane(
+                    body,
+                    point,
+                    normal,
+                    0.0,
+                    ImpactLaw::new(e, mu).unwrap(),
+                )
+                .unwrap()
             })
             .collect();
         let u0 = u.clone();
@@ -293,7 +335,9 @@ fn random_impacts_never_increase_the_kinetic_energy() {
                 assert!(gain <= 1e-10, "case {case}: energy gain {gain:e}");
                 for s in &report.sites {
                     assert!(s.normal_impulse >= 0.0);
-                    assert!(s.normal_velocity_after >= -1e-8 * (1.0 + s.normal_velocity_before.abs()));
+                    assert!(
+                        s.normal_velocity_after >= -1e-8 * (1.0 + s.normal_velocity_before.abs())
+                    );
                 }
             }
             Err(Error::Impact(
@@ -391,11 +435,15 @@ fn a_contact_no_free_speed_can_move_is_refused() {
     let mut ws = Workspace::new(&model);
     let law = ImpactLaw::frictionless(0.5).unwrap();
     // The bead's z is prescribed: its normal (z) velocity is the drive's.
-    let c = UnilateralContact::point_on_plane(free, Vector3::zeros(), Vector3::z(), 0.0, law).unwrap();
+    let c =
+        UnilateralContact::point_on_plane(free, Vector3::zeros(), Vector3::z(), 0.0, law).unwrap();
     let mut u = [0.7];
     // z = sin t: its rate cos t is negative at t = 3π/4.
     let t = std::f64::consts::PI * 0.75;
     let result = apply_impact(&model, &mut ws, t, &[0.0], &mut u, &[c]);
-    assert!(matches!(result, Err(Error::Impact(ImpactError::Immovable { .. }))), "{result:?}");
+    assert!(
+        matches!(result, Err(Error::Impact(ImpactError::Immovable { .. }))),
+        "{result:?}"
+    );
     assert_eq!(u, [0.7]);
 }

@@ -9,7 +9,11 @@
 //! [`ImpactOptions::event_time_tolerance`] (default: round-off). At the
 //! root, every site whose gap is within [`ImpactOptions::gap_tolerance`]
 //! joins the impact (simultaneous contacts), the jump is applied to `u`
-//! (the coordinates do not jump), and the integration restarts there.
+//! (the coordinates do not jump), and the integration restarts there. A
+//! site whose gap is at or below zero when a flight starts (the one just
+//! impacted, located a round-off below zero; or a run started in contact)
+//! is watched from that gap: its next event is where the gap falls below
+//! its starting value, so that a flight shorter than one step is not lost.
 //!
 //! # Chattering and Zeno behaviour
 //! A bouncing body with `e < 1` makes infinitely many impacts in finite
@@ -234,14 +238,24 @@ pub fn simulate_with_impacts<M: Stepper + ?Sized>(
     let mut y = y0.to_vec();
     loop {
         let mut sys = MultibodySystem::new(model);
-        let mut integrator = Integrator::new()
-            .max_steps(options.max_steps)
-            .post_step(|_t, y: &mut [f64]| {
-                model.normalize_quaternions(&mut y[..nq])?;
-                Ok(PostStep::Projected)
-            });
+        let mut integrator =
+            Integrator::new()
+                .max_steps(options.max_steps)
+                .post_step(|_t, y: &mut [f64]| {
+                    model.normalize_quaternions(&mut y[..nq])?;
+                    Ok(PostStep::Projected)
+                });
         for (&site, ws) in sites.iter().zip(workspaces.iter_mut()) {
-            let g = move |t: f64, y: &[f64]| gap(ws, site, t, y).unwrap_or(f64::NAN);
+            // A site at or below zero gap at the start of a flight (just
+            // impacted, the root located a round-off below zero) is watched
+            // from where it is: otherwise a flight shorter than the first
+            // step would start and end below zero and be missed.
+            let start = gap(ws, site, t, &y)?;
+            let g = move |t: f64, y: &[f64]| match gap(ws, site, t, y) {
+                Ok(g) if start <= 0.0 => (g - start) + f64::MIN_POSITIVE,
+                Ok(g) => g,
+                Err(_) => f64::NAN,
+            };
             integrator = integrator.event(
                 Event::new(g)
                     .terminal()

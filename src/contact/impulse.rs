@@ -229,7 +229,9 @@ impl UnilateralContact {
     /// The normal velocity `v_n = n · v_C` at the state of `kin`, m/s
     /// (negative: approaching).
     pub fn normal_velocity(&self, kin: &Kinematics<'_>) -> Result<f64, EvalError> {
-        Ok(self.normal.dot(&kin.point_velocity(self.body, &self.point)?))
+        Ok(self
+            .normal
+            .dot(&kin.point_velocity(self.body, &self.point)?))
     }
 
     /// The contact frame: rows n, t₁, t₂ (orthonormal, right-handed).
@@ -443,7 +445,12 @@ pub(crate) fn apply_sites(
     let mut impulse: Vec<Vector3<f64>> = p_c.iter().map(|p| p * (1.0 + e)).collect();
     let v_scale = v_before.iter().map(|v| v.norm()).fold(0.0, f64::max);
     let v_after: Vec<Vector3<f64>> = (0..m)
-        .map(|i| v_before[i] + (0..m).map(|j| block(i, j) * impulse[j]).sum::<Vector3<f64>>())
+        .map(|i| {
+            v_before[i]
+                + (0..m)
+                    .map(|j| block(i, j) * impulse[j])
+                    .sum::<Vector3<f64>>()
+        })
         .collect();
     let mut sweeps = sweeps;
     if v_after.iter().any(|v| v.x < -1e-12 * v_scale) {

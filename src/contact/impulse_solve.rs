@@ -214,7 +214,11 @@ pub(crate) fn inelastic_impulses(w: &[f64], v: &[Vector3<f64>], mu: &[f64]) -> B
         v: v.iter().map(|x| x.norm()).fold(0.0, f64::max),
     };
     let mut p = vec![Vector3::zeros(); m];
-    let p_scale = if scales.w > 0.0 { scales.v / scales.w } else { 0.0 };
+    let p_scale = if scales.w > 0.0 {
+        scales.v / scales.w
+    } else {
+        0.0
+    };
     let sweep = |p: &mut [Vector3<f64>], update: bool| -> Result<f64, (usize, LocalFailure)> {
         let mut change: f64 = 0.0;
         for i in 0..m {
@@ -271,7 +275,10 @@ mod tests {
     fn point_mass_sticks_or_slides() {
         let w = Matrix3::identity() * 0.5; // m = 2
         let v = Vector3::new(-1.0, 0.5, 0.0);
-        let sc = Scales { w: 0.5, v: v.norm() };
+        let sc = Scales {
+            w: 0.5,
+            v: v.norm(),
+        };
         let p = local_impulse(&w, &v, 1.0, sc).unwrap();
         assert!((p - Vector3::new(2.0, -1.0, 0.0)).norm() < 1e-14);
         let p = local_impulse(&w, &v, 0.1, sc).unwrap();

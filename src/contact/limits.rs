@@ -29,10 +29,10 @@
 //! `UrdfRobot::enforce_joint_limits`).
 
 use super::impulse::Site;
+use crate::ForceAccumulator;
 use crate::error::impact::ImpactError;
 use crate::kinematics::Kinematics;
 use crate::model::{BodyId, EvalError, ForceElement, Model, ModelBuilder};
-use crate::ForceAccumulator;
 
 /// How a joint limit is enforced (see the [module docs](self) for the
 /// equations and units).

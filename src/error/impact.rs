@@ -48,7 +48,9 @@ pub enum ImpactError {
     },
     /// A spring-damper limit was given to the event-driven run: it is a force
     /// element of the model ([`install_joint_limits`](crate::contact::install_joint_limits)).
-    #[error("joint `{joint}`: a spring-damper limit is a force element of the model, not an impact of the run")]
+    #[error(
+        "joint `{joint}`: a spring-damper limit is a force element of the model, not an impact of the run"
+    )]
     SpringLimitInRun {
         /// The joint.
         joint: String,
@@ -56,7 +58,9 @@ pub enum ImpactError {
     /// An approaching contact (normal velocity `normal_velocity < 0`) whose
     /// point no free speed can move along its normal (it is on the ground or
     /// moved by prescribed joints only): the impulse would be infinite.
-    #[error("contact {contact}: approaching at {normal_velocity} but no free speed moves it along its normal")]
+    #[error(
+        "contact {contact}: approaching at {normal_velocity} but no free speed moves it along its normal"
+    )]
     Immovable {
         /// Index of the contact in the impact set.
         contact: usize,
@@ -75,7 +79,9 @@ pub enum ImpactError {
     },
     /// The block Gauss-Seidel iteration over simultaneous contacts did not
     /// reach its tolerance.
-    #[error("simultaneous impact of {contacts} contacts: not converged after {iterations} sweeps (relative residual {residual:e})")]
+    #[error(
+        "simultaneous impact of {contacts} contacts: not converged after {iterations} sweeps (relative residual {residual:e})"
+    )]
     NotConverged {
         /// Number of contacts in the impact set.
         contacts: usize,
@@ -87,7 +93,9 @@ pub enum ImpactError {
     /// Simultaneous contacts with different coefficients of restitution: the
     /// impulse scaling rule (and its energy bound) needs one coefficient per
     /// impact.
-    #[error("simultaneous contacts with restitutions {first} and {other}: one coefficient per impact is needed")]
+    #[error(
+        "simultaneous contacts with restitutions {first} and {other}: one coefficient per impact is needed"
+    )]
     MixedRestitution {
         /// The first contact's coefficient.
         first: f64,
