@@ -392,7 +392,7 @@ fn bad_parameters_are_typed_errors() {
     u[2] = f64::NAN;
     let c = end_contact(rod, law);
     assert!(matches!(
-        apply_impact(&model, &mut ws, 0.0, &q, &mut u, &[c.clone()]),
+        apply_impact(&model, &mut ws, 0.0, &q, &mut u, std::slice::from_ref(&c)),
         Err(Error::Eval(kane::EvalError::NonFiniteState { .. }))
     ));
     // Mixed restitution in one impact is refused.

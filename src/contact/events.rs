@@ -4,7 +4,7 @@
 //! ([`impulse`](super::impulse)), continue.
 //!
 //! Each unilateral contact's gap `g = n · p_C − d` and each impact limit's
-//! `x − lower`, `upper − x` is an [`Event`](crate::ode::Event) falling
+//! `x − lower`, `upper − x` is an [`Event`] falling
 //! through zero, located on the stepper's dense output by Brent's method to
 //! [`ImpactOptions::event_time_tolerance`] (default: round-off). At the
 //! root, every site whose gap is within [`ImpactOptions::gap_tolerance`]

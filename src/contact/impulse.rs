@@ -92,7 +92,6 @@ use crate::workspace::Workspace;
 /// `[0, 1]`: 0 plastic, 1 elastic) and Coulomb friction `μ` (dimensionless,
 /// `≥ 0`), validated by [`ImpactLaw::new`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ImpactLaw {
     restitution: f64,
     friction: f64,
@@ -151,7 +150,6 @@ impl ImpactLaw {
 /// centred at `c` on a ground `z = 0` is the contact of point `c − ρ n`
 /// (in the body frame) with `n = e_z`, `d = 0`.
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct UnilateralContact {
     body: BodyId,
     point: Vector3<f64>,

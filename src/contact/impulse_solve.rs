@@ -139,10 +139,10 @@ fn slide(
     let step = std::f64::consts::TAU / SLIDE_CELLS as f64;
     let mut best: Option<(Vector3<f64>, f64)> = None;
     let mut consider = |phi: f64| {
-        if let Some((p, dt)) = candidate(phi) {
-            if best.is_none_or(|(_, b)| dt < b) {
-                best = Some((p, dt));
-            }
+        if let Some((p, dt)) = candidate(phi)
+            && best.is_none_or(|(_, b)| dt < b)
+        {
+            best = Some((p, dt));
         }
     };
     let mut a = 0.0;

@@ -84,7 +84,6 @@ impl LimitEnforcement {
 /// Bounds on a revolute or prismatic joint's coordinate and how they are
 /// enforced. A bound may be infinite (a one-sided limit).
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct JointLimit {
     joint: BodyId,
     name: String,
@@ -109,8 +108,9 @@ impl JointLimit {
         enforcement: LimitEnforcement,
     ) -> Result<JointLimit, ImpactError> {
         let name = name.into();
-        // `lower < upper` is false for NaN too.
-        if !(lower < upper) || lower == f64::INFINITY || upper == f64::NEG_INFINITY {
+        // Ordered bounds: NaN compares as no ordering and is refused too.
+        let ordered = lower.partial_cmp(&upper) == Some(std::cmp::Ordering::Less);
+        if !ordered || lower == f64::INFINITY || upper == f64::NEG_INFINITY {
             return Err(ImpactError::InvalidLimit {
                 joint: name,
                 lower,

@@ -9,7 +9,7 @@
 //! | `limits.rs` | [`JointLimit`], [`LimitEnforcement`], the spring-damper [`JointLimitSpring`], [`install_joint_limits`] |
 //! | `events.rs` | [`simulate_with_impacts`]: the event-driven run (touchdown as a terminal ODE event, jump, continue), its Zeno rule |
 
-mod events;
+pub mod events;
 pub mod impulse;
 mod impulse_solve;
 pub mod limits;
