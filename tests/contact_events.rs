@@ -181,3 +181,54 @@ fn bad_options_are_typed_errors() {
         "{r:?}"
     );
 }
+
+/// A horizontal rod (uniform cylinder, mass 2 kg, length 1 m along body x)
+/// dropped flat from 0.5 m lands on both ends at once: both contacts join
+/// the first impact, and by symmetry it leaves without spin at
+/// v_G⁺ = e √(2 g h) (the impulses, equal, sum to M (1 + e) √(2 g h)).
+#[test]
+fn a_flat_rod_lands_on_both_ends_in_one_impact() {
+    let (mass, length, h, e) = (2.0, 1.0, 0.5, 0.5);
+    let mut b = ModelBuilder::new();
+    let rod = b
+        .add_body(
+            Body::solid_cylinder("rod", mass, 0.01, length, Vector3::x()).unwrap(),
+            Parent::Ground,
+            Joint::free("free"),
+        )
+        .unwrap();
+    b.add_force(UniformGravity {
+        acceleration: Vector3::new(0.0, 0.0, -G),
+    });
+    let model = b.build().unwrap();
+    let law = ImpactLaw::new(e, 0.5).unwrap();
+    let ends = [-0.5 * length, 0.5 * length].map(|x| {
+        UnilateralContact::point_on_plane(rod, Vector3::new(x, 0.0, 0.0), Vector3::z(), 0.0, law)
+            .unwrap()
+    });
+    let y0 = [
+        0.0, 0.0, h, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+    ];
+    let run = simulate_with_impacts(
+        &model,
+        &ends,
+        &[],
+        &mut stepper(13),
+        0.0,
+        &y0,
+        0.5,
+        &ImpactOptions::default(),
+    )
+    .unwrap();
+    let first = &run.impacts[0];
+    assert_eq!(first.sites.len(), 2, "{:?}", first.sites);
+    let v = (2.0 * G * h).sqrt();
+    let after = first.report.sites.iter().map(|s| s.normal_velocity_after);
+    for va in after {
+        assert!((va - e * v).abs() < 1e-9 * v, "{va} vs {}", e * v);
+    }
+    let total: f64 = first.report.sites.iter().map(|s| s.normal_impulse).sum();
+    let err = (total - mass * (1.0 + e) * v).abs() / (mass * (1.0 + e) * v);
+    println!("flat rod: total impulse rel err {err:e}");
+    assert!(err < 1e-9);
+}
