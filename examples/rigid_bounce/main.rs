@@ -15,7 +15,6 @@
 //! √(2 g / l) and rebound ratio e. Prints the worst deviations.
 
 #[path = "../support/mod.rs"]
-#[allow(dead_code)]
 mod support;
 
 use std::path::PathBuf;
