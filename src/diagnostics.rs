@@ -17,6 +17,8 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+pub use crate::algorithms::centroidal::{CenterOfMassMotion, CentroidalMomentum};
+
 use crate::equations::Dynamics;
 use crate::kinematics::Kinematics;
 use crate::model::BodyId;

@@ -20,3 +20,4 @@
 //! elements take it; the pass that fills it is the evaluation's.
 
 pub use crate::model::view::Kinematics;
+pub use crate::model::{Components, FrameId, FrameRef};

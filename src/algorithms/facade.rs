@@ -4,8 +4,9 @@
 
 use nalgebra::DMatrix;
 
-use super::{pipeline, qdot};
+use super::{centroidal, pipeline, qdot};
 use crate::ForwardDynamics;
+use crate::diagnostics::{CenterOfMassMotion, CentroidalMomentum};
 use crate::equations::Dynamics;
 use crate::kinematics::Kinematics;
 use crate::model::EvalError;
@@ -180,5 +181,108 @@ impl Model {
             },
             dynamics: &ws.dynamics,
         })
+    }
+
+    /// Runs the kinematics at `(t, q, u)` and writes the centroidal momentum
+    /// matrix `A_G` (`6 x nu`) into `a_g`: column r is the linear momentum
+    /// and the angular momentum about the system's centre of mass G (world
+    /// components, linear first) that a unit speed `u_r` gives, so that
+    ///
+    /// ```text
+    /// h_G = [P; H_G] = A_G u + h_t,        ḣ_G = A_G du/dt + b_G,
+    /// A_G[:, r] = [P_r; H_O,r − c × P_r],  (H_O,r, P_r) = I^c_{b(r)} S_r
+    /// ```
+    ///
+    /// with `I^c_b` the composite spatial inertia of the subtree moved by
+    /// speed r, `S_r` its partial twist (about the computation origin O'),
+    /// `c` the centre of mass relative to O', `h_t` the prescribed joints'
+    /// part and `b_G` the rate at du/dt = 0 (the equations in
+    /// `algorithms/centroidal.rs`). Returns `h_G`, `h_t`, `b_G`, the mass
+    /// and centre of mass ([`CentroidalMomentum`]). O(n), allocation-free;
+    /// Pinocchio's `ccrba` (`Ag`) and `dccrba` (`dAg v` is `b_G` on a fixed
+    /// base without prescribed joints). Writes the workspace's composite
+    /// inertias.
+    ///
+    /// Errors: those of [`Model::kinematics`]; [`EvalError::StateLength`]
+    /// unless `a_g` is `6 x nu`.
+    ///
+    /// ```
+    /// use kane::{Body, Joint, ModelBuilder, Parent, Workspace};
+    /// use nalgebra::{DMatrix, Vector3};
+    /// let mut b = ModelBuilder::new();
+    /// let rod = Body::point_mass("bob", 2.0)?.with_center_of_mass(Vector3::x())?;
+    /// b.add_body(rod, Parent::Ground, Joint::revolute("hinge", Vector3::z()))?;
+    /// let model = b.build()?;
+    /// let mut ws = Workspace::new(&model);
+    /// let mut a_g = DMatrix::zeros(6, 1);
+    /// let h = model.centroidal_momentum_matrix(&mut ws, 0.0, &[0.0], &[3.0], &mut a_g)?;
+    /// // A point mass: momentum m ω r along +y, no angular momentum about itself.
+    /// assert_eq!(a_g.column(0).as_slice(), &[0.0, 2.0, 0.0, 0.0, 0.0, 0.0]);
+    /// assert_eq!(h.momentum[1], 6.0);
+    /// // Its rate at du/dt = 0: the centripetal force −m ω² r along x.
+    /// assert_eq!(h.momentum_rate_bias[0], -18.0);
+    /// # Ok::<(), kane::Error>(())
+    /// ```
+    #[doc(alias = "ccrba")]
+    #[doc(alias = "dccrba")]
+    pub fn centroidal_momentum_matrix(
+        &self,
+        ws: &mut Workspace,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        a_g: &mut DMatrix<f64>,
+    ) -> Result<CentroidalMomentum, EvalError> {
+        pipeline::kinematics(self, ws, t, q, u)?;
+        centroidal::composite_inertias(self, &ws.kin, &mut ws.dynamics.composite);
+        centroidal::centroidal_momentum(self, &ws.kin, &ws.dynamics.composite, a_g)
+    }
+
+    /// Runs the kinematics at `(t, q, u)` and writes the Jacobian of the
+    /// system's centre of mass (`3 x nu`, world components) into `jacobian`:
+    ///
+    /// ```text
+    /// v_G = J_G u + v_G,t,   a_G = J_G du/dt + b,
+    /// J_G[:, r] = (m^c_{b(r)} v_r + ω_r × h^c_{b(r)}) / m
+    /// ```
+    ///
+    /// with `m^c` and `h^c` the mass and first moment (about O') of the
+    /// subtree speed r moves, `(ω_r, v_r)` its partial twist and `m` the
+    /// total mass; the rows of `A_G` over `m`. Returns the position, the
+    /// velocity, its prescribed part and the acceleration at du/dt = 0
+    /// ([`CenterOfMassMotion`]). O(n), allocation-free; Pinocchio's
+    /// `jacobianCenterOfMass`. Writes the workspace's composite inertias.
+    ///
+    /// Errors: those of [`Model::kinematics`]; [`EvalError::StateLength`]
+    /// unless `jacobian` is `3 x nu`.
+    ///
+    /// ```
+    /// use kane::{Body, Joint, ModelBuilder, Parent, Workspace};
+    /// use nalgebra::{DMatrix, Vector3};
+    /// let mut b = ModelBuilder::new();
+    /// let hub = b.add_body(Body::sphere("hub", 1.0, 0.1)?, Parent::Ground, Joint::prismatic("slide", Vector3::x()))?;
+    /// let bob = Body::point_mass("bob", 1.0)?.with_center_of_mass(Vector3::y())?;
+    /// b.add_body(bob, hub, Joint::revolute("hinge", Vector3::z()))?;
+    /// let model = b.build()?;
+    /// let mut ws = Workspace::new(&model);
+    /// let mut j = DMatrix::zeros(3, 2);
+    /// let com = model.center_of_mass_jacobian(&mut ws, 0.0, &[0.0, 0.0], &[0.0, 0.0], &mut j)?;
+    /// assert_eq!(com.position, Vector3::new(0.0, 0.5, 0.0));
+    /// // The slide moves both masses; the hinge swings the bob (half the mass) along −x.
+    /// assert_eq!(j, DMatrix::from_row_slice(3, 2, &[1.0, -0.5, 0.0, 0.0, 0.0, 0.0]));
+    /// # Ok::<(), kane::Error>(())
+    /// ```
+    #[doc(alias = "jacobianCenterOfMass")]
+    pub fn center_of_mass_jacobian(
+        &self,
+        ws: &mut Workspace,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        jacobian: &mut DMatrix<f64>,
+    ) -> Result<CenterOfMassMotion, EvalError> {
+        pipeline::kinematics(self, ws, t, q, u)?;
+        centroidal::composite_inertias(self, &ws.kin, &mut ws.dynamics.composite);
+        centroidal::center_of_mass_jacobian(self, &ws.kin, &ws.dynamics.composite, jacobian)
     }
 }

@@ -14,13 +14,20 @@
 //! - [`drive_forces`]: inverse dynamics of the prescribed joints.
 //!
 //! - [`aba`]: the articulated-body recursion, du/dt in O(n) without a mass
-//!   matrix.
+//!   matrix;
+//! - [`jacobians`]: frames at a state (pose, `6 x nu` Jacobian, velocity,
+//!   bias acceleration and their prescribed-motion parts), O(depth) per
+//!   frame from the kinematics stage;
+//! - [`centroidal`]: centre of mass, its Jacobian, the centroidal momentum
+//!   matrix and its bias, O(n).
 
 pub(crate) mod aba;
 pub(crate) mod accelerations;
 pub(crate) mod applied_forces;
+pub(crate) mod centroidal;
 pub(crate) mod drive_forces;
 mod facade;
+pub(crate) mod jacobians;
 pub(crate) mod kane;
 pub(crate) mod kinematics;
 pub(crate) mod pipeline;

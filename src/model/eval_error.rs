@@ -118,6 +118,27 @@ pub enum EvalError {
         /// Tag of the model (or builder) it was given to.
         model: u64,
     },
+    /// A frame index is out of range.
+    #[error("frame index {index} is out of range (the model has {frames} frames)")]
+    UnknownFrame {
+        /// The index given.
+        index: usize,
+        /// Number of frames.
+        frames: usize,
+    },
+    /// A [`FrameId`](crate::model::FrameId) of another model was given; look
+    /// frames up by name ([`Model::frame_id`](crate::Model::frame_id)).
+    #[error(
+        "frame id {index} belongs to model #{id_model}, not to this model (#{model}); look frames up by name to carry them across models"
+    )]
+    ForeignFrame {
+        /// The id's frame index.
+        index: usize,
+        /// Tag of the model that issued the id.
+        id_model: u64,
+        /// Tag of the model it was given to.
+        model: u64,
+    },
     /// No joint has this name.
     #[error("no joint is named `{name}`")]
     UnknownName {

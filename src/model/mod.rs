@@ -10,6 +10,7 @@ pub mod body;
 pub(crate) mod build_error;
 pub(crate) mod eval_error;
 pub mod force;
+pub mod frame;
 pub mod joint;
 mod joint_inertia;
 pub(crate) mod topology;
@@ -22,6 +23,7 @@ pub use body::{Body, parallel_axis};
 pub(crate) use build_error::{BuildError, InertiaDefect};
 pub(crate) use eval_error::EvalError;
 pub use force::ForceElement;
+pub use frame::{Components, Frame, FrameId, FrameRef};
 pub(crate) use joint::JointData;
 pub use joint::{BodyId, Drive, Joint, JointKind, Parent};
 use topology::Topology;
@@ -69,6 +71,9 @@ pub struct Model {
     pub(crate) body_by_joint_name: HashMap<String, usize>,
     /// Parent array, depth-first order, subtree ranges, prescribed joints.
     pub(crate) topology: Topology,
+    /// Named frames fixed in bodies (`frame.rs`), and their index by name.
+    pub(crate) frames: Vec<frame::Frame>,
+    pub(crate) frame_by_name: HashMap<String, usize>,
 }
 
 /// Source of [`Model`] ids (drawn by [`ModelBuilder::new`]).
@@ -377,6 +382,9 @@ pub struct ModelBuilder {
     /// and the model's lookups by name.
     body_names: HashMap<String, usize>,
     joint_names: HashMap<String, usize>,
+    /// Frames added so far (`frame.rs`), and their index by name.
+    frames: Vec<frame::Frame>,
+    frame_names: HashMap<String, usize>,
 }
 
 impl Default for ModelBuilder {
@@ -405,6 +413,8 @@ impl ModelBuilder {
             forward_dynamics: crate::ForwardDynamics::default(),
             body_names: HashMap::new(),
             joint_names: HashMap::new(),
+            frames: Vec::new(),
+            frame_names: HashMap::new(),
         }
     }
 
@@ -542,6 +552,8 @@ impl ModelBuilder {
             sparse_factor: use_sparse_factor(&speed_parent),
             speed_tree: crate::math::ltdl::SpeedTree::new(speed_parent.clone()),
             speed_parent,
+            frames: self.frames,
+            frame_by_name: self.frame_names,
         })
     }
 }

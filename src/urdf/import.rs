@@ -382,6 +382,7 @@ pub(super) fn import(robot: Description, options: &UrdfOptions) -> Result<UrdfRo
         joints,
         joint_index,
         links,
+        link_names: robot.links.iter().map(|l| l.name.clone()).collect(),
         viscous_damping: options.joint_dynamics == JointDynamics::ViscousDamping,
         floating: options.base == Base::Floating,
     })

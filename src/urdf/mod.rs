@@ -49,7 +49,10 @@
 //!   exactly as [`Body::merged_with`]), and is not a body of its own.
 //!   [`UrdfRobot::link_frame`] tells on which body (or the ground) every link
 //!   sits and where. Each body is named after the first link of its welded
-//!   group (the one on the moving joint, or the root).
+//!   group (the one on the moving joint, or the root). The built model keeps
+//!   every link as a frame of the same name, in file order
+//!   ([`Model::frame_id`](crate::Model::frame_id)), whose pose, Jacobian and
+//!   bias acceleration the [`Kinematics`](crate::Kinematics) view gives.
 //! - **Massless links** (no `<inertial>`, or zero mass): welded to a
 //!   massive link they add only their rotational inertia, if any. A group of
 //!   welded links without mass on a moving joint (the intermediate links of
@@ -351,6 +354,8 @@ pub struct UrdfRobot {
     joints: Vec<UrdfJoint>,
     joint_index: HashMap<String, usize>,
     links: HashMap<String, LinkFrame>,
+    /// The link names in file order: the order of the model's frames.
+    link_names: Vec<String>,
     viscous_damping: bool,
     /// Body 0 is the root on a free joint.
     floating: bool,

@@ -132,6 +132,11 @@ impl UrdfRobot {
             }
             ids.push(id);
         }
+        // Every link as a frame, welded ones included, in file order.
+        for name in &self.link_names {
+            let frame = &self.links[name];
+            builder.add_frame(name.clone(), frame.parent, frame.pose)?;
+        }
         Ok(builder)
     }
 
