@@ -16,6 +16,23 @@
 //! two-point formula; bodies the speed does not move have zero entries.
 
 //!
+//! # Frames and their Jacobians
+//!
+//! A frame F ([`FrameRef`]: a model frame, a body frame or a body point)
+//! fixed in body k, with origin `p` (relative to O') and orientation `R`
+//! (frame to E), has the `6 x nu` Jacobian whose column r is, for a speed
+//! that moves k (zero otherwise), with the partial twist `(ω_r, v_r)`,
+//!
+//! ```text
+//! J_r = [ v_r + ω_r × p ; ω_r ]      (velocity of the origin, angular velocity)
+//! [v_F; ω_F] = J u + [v_t + ω_t × p ; ω_t]                (prescribed part)
+//! d/dt [v_F; ω_F] = J du/dt + b,   b = [a0 + α0 × p + ω × v_F ; α0]
+//! ```
+//!
+//! with `(α0, a0)` the body's bias acceleration (du/dt = 0) and `ω` its
+//! angular velocity; [`Components::Local`] rotates both halves by `Rᵀ`.
+//! See [`Kinematics::frame_jacobian`] and the other `frame_*` methods.
+//!
 //! The view is defined with the model (`model/view.rs`), since force
 //! elements take it; the pass that fills it is the evaluation's.
 

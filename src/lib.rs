@@ -21,7 +21,9 @@
 //!   each writing its own [`Workspace`] group; `pipeline.rs` the stages as
 //!   functions of (model, workspace), which `facade.rs`, the single
 //!   `impl Model` of the evaluation entry points ([`Model::kinematics`],
-//!   [`Model::udot`], [`Model::dynamics`], ...), and the constrained
+//!   [`Model::udot`], [`Model::dynamics`], ...), the frames and Jacobians
+//!   read from the kinematics stage (`jacobians.rs`) and the centroidal
+//!   quantities (`centroidal.rs`), and the constrained
 //!   equations sequence; [`ForwardDynamics`] chooses between the two du/dt
 //!   paths.
 //! - `math/`: spatial algebra, the articulated-body inertia, the dense
@@ -49,6 +51,7 @@
 //! | linearization (A, B about an operating point) | [`linearize`], a consumer of the equations |
 //! | gravity models | [`gravity`] (central gravity, gravity gradient, J2); higher zonal harmonics and third bodies go beside it, and it can move to `forces/` with `model/force.rs` |
 //! | free-floating tools | [`free_floating`] (generalized Jacobian) |
+//! | frames, Jacobians, centroidal quantities | `model/frame.rs` (named frames fixed in bodies, [`model::FrameId`], [`kinematics::FrameRef`], [`kinematics::Components`]); `algorithms/jacobians.rs` (the `Kinematics::frame_*` methods: pose, `6 x nu` Jacobian, velocity, bias acceleration and prescribed parts, O(depth) from the kinematics stage); `algorithms/centroidal.rs` ([`Model::centroidal_momentum_matrix`], [`Model::center_of_mass_jacobian`], O(n) from the composite inertias). Inverse dynamics and the generalized gravity vector go beside them |
 //! | URDF import | `urdf/` (`kane::urdf`, one file per concern), behind the default cargo feature `urdf` |
 //! | errors | by layer: [`BuildError`] (describing a model) and [`EvalError`] (evaluating it) in `model/`, [`OdeError`](ode::OdeError) in the crate `kane-ode`; [`error`] joins them in [`Error`] with `From`, beside the errors of the layers that return the join ([`ConstraintError`](constraints::ConstraintError), `UrdfError`: `error/constraint.rs`, `error/urdf.rs`); a new layer adds its enum and one variant |
 //! | steppers | [`ode`], the workspace crate `kane-ode` (`crates/kane-ode`, re-exported; it depends on nothing multibody, so the arrow runs one way): `Rk4`, `Dopri5` (alias `Rk45`), `Dop853`, `Ode45` (MATLAB's steps) on shared step control (`stepsize/`, one [`StepOptions`](ode::StepOptions) for every adaptive stepper) and typed tableaux (`tableaux/`, one file per method); the implicit `Radau5` (`steppers/radau5/`: Radau IIA, stiff systems, `OdeSystem::jacobian`) |

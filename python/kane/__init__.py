@@ -33,6 +33,17 @@ from kane._kane import (
     simulate,
     simulate_batch,
 )
+from kane._kane import (  # frames, Jacobians, centroidal quantities
+    center_of_mass,
+    centroidal_momentum,
+    centroidal_momentum_matrix,
+    com_jacobian,
+    frame_bias_acceleration,
+    frame_jacobian,
+    frame_names,
+    frame_pose,
+    frame_velocity,
+)
 from kane import models
 
 __all__ = [
@@ -57,4 +68,13 @@ __all__ = [
     "models",
     "simulate",
     "simulate_batch",
+    "center_of_mass",
+    "centroidal_momentum",
+    "centroidal_momentum_matrix",
+    "com_jacobian",
+    "frame_bias_acceleration",
+    "frame_jacobian",
+    "frame_names",
+    "frame_pose",
+    "frame_velocity",
 ]

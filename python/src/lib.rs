@@ -9,6 +9,7 @@ mod builder;
 mod callbacks;
 mod cases;
 mod errors;
+mod frames;
 mod model;
 mod motions;
 mod pickle;
@@ -37,6 +38,7 @@ fn _kane(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(space_robot::space_robot, m)?)?;
     m.add_function(wrap_pyfunction!(cases::run_space_robot_cases, m)?)?;
     m.add_function(wrap_pyfunction!(pickle::_rebuild, m)?)?;
+    frames::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
