@@ -42,7 +42,11 @@ const DIFFERENCE: f64 = 1e-8;
 /// The spec's model with, on every body, a frame `f<k>` at a fixed
 /// off-centre placement, and on the body a fixed-jointed body hangs from, a
 /// frame `w<k>` at that welded body's pose.
-fn build(s: &spec::SystemSpec) -> (Model, Vec<f64>, Vec<f64>, Vec<(usize, usize)>) {
+/// A model, its state (q, u) and its welded pairs (body, the body it is
+/// welded to).
+type WithFrames = (Model, Vec<f64>, Vec<f64>, Vec<(usize, usize)>);
+
+fn build(s: &spec::SystemSpec) -> WithFrames {
     let parts = spec::parts(s);
     let mut b = ModelBuilder::new();
     let mut ids: Vec<BodyId> = Vec::new();

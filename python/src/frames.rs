@@ -102,6 +102,9 @@ fn frame_names(model: &Bound<'_, PyModel>) -> Vec<String> {
     m.frames().iter().map(|f| f.name().to_string()).collect()
 }
 
+/// A pose as numpy arrays: origin (3,) and rotation (3, 3).
+type Pose<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>);
+
 /// The pose of `frame` at (t, q): its origin (3,), m, and its rotation
 /// matrix (3, 3) mapping frame components to world components.
 #[pyfunction]
@@ -112,7 +115,7 @@ fn frame_pose<'py>(
     q: &Bound<'py, PyAny>,
     frame: &str,
     t: f64,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>)> {
+) -> PyResult<Pose<'py>> {
     let m = &model.get().model;
     let target = frame_ref(m, frame)?;
     let pose = with_kinematics(m, q, None, t, |kin| kin.frame_pose(target).map_err(py_err))?;
