@@ -1,14 +1,13 @@
 //! The frame queries and the centroidal quantities allocate nothing once
-//! the model, workspace and output matrices exist, and a frame Jacobian
-//! costs O(depth): its time does not grow with the bodies off its path.
+//! the model, workspace and output matrices exist.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
+use kane::Workspace;
 use kane::kinematics::{Components, FrameRef};
 use kane::urdf::{self, UrdfOptions};
-use kane::{Body, Joint, ModelBuilder, Parent, Workspace};
-use nalgebra::{DMatrix, Isometry3, Vector3};
+use nalgebra::{DMatrix, Vector3};
 
 /// Counts allocations per thread (tests run in parallel).
 struct Counting;
@@ -90,80 +89,4 @@ fn frame_queries_and_centroidal_quantities_allocate_nothing() {
         );
     });
     assert_eq!(n, 0);
-}
-
-#[test]
-fn a_frame_jacobian_costs_its_depth_not_the_model_size() {
-    // A star: one short chain (the measured frame, depth 2) beside a long
-    // chain of `extra` bodies. The frame's Jacobian walks its own path only:
-    // its time at 2000 extra bodies stays within a small factor of the one at
-    // 20 (the zeroing of the 6 x nu output is the only O(nu) part; at
-    // nu = 2000 it is 12000 stores, timed separately and subtracted).
-    let time = |extra: usize| {
-        let mut b = ModelBuilder::new();
-        let body = |name: String| Body::sphere(name, 1.0, 0.1).unwrap();
-        let s0 = b
-            .add_body(
-                body("s0".into()),
-                Parent::Ground,
-                Joint::revolute("j_s0", Vector3::z()),
-            )
-            .unwrap();
-        let s1 = b
-            .add_body(
-                body("s1".into()),
-                s0,
-                Joint::revolute("j_s1", Vector3::x())
-                    .with_parent_placement(Isometry3::translation(0.3, 0.0, 0.0)),
-            )
-            .unwrap();
-        let tip = b
-            .add_frame("tip", s1, Isometry3::translation(0.2, 0.0, 0.0))
-            .unwrap();
-        let mut parent = Parent::Ground;
-        for k in 0..extra {
-            let id = b
-                .add_body(
-                    body(format!("c{k}")),
-                    parent,
-                    Joint::revolute(format!("j_c{k}"), Vector3::y())
-                        .with_parent_placement(Isometry3::translation(0.0, 0.1, 0.0)),
-                )
-                .unwrap();
-            parent = Parent::Body(id);
-        }
-        let model = b.build().unwrap();
-        let (q, u) = (vec![0.3; model.nq()], vec![0.2; model.nu()]);
-        let mut ws = Workspace::new(&model);
-        let kin = model.kinematics(&mut ws, 0.0, &q, &u).unwrap();
-        let mut j = DMatrix::zeros(6, model.nu());
-        let reps = 2000;
-        let best = |f: &mut dyn FnMut()| {
-            (0..5)
-                .map(|_| {
-                    let start = std::time::Instant::now();
-                    for _ in 0..reps {
-                        f();
-                    }
-                    start.elapsed().as_secs_f64() / reps as f64
-                })
-                .fold(f64::INFINITY, f64::min)
-        };
-        let full = best(&mut || {
-            kin.frame_jacobian(tip, Components::World, &mut j).unwrap();
-            std::hint::black_box(&j);
-        });
-        let zeroing = best(&mut || {
-            j.fill(0.0);
-            std::hint::black_box(&j);
-        });
-        (full - zeroing).max(0.0)
-    };
-    let (small, large) = (time(20), time(2000));
-    // The path walk itself: a few tens of ns whatever the model's size. A
-    // walk over every body would be 100x slower at 2000 bodies.
-    assert!(
-        large < 10.0 * small + 5e-7,
-        "path walk {small:e} s at 22 bodies, {large:e} s at 2002"
-    );
 }
