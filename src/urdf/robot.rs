@@ -140,6 +140,11 @@ impl UrdfRobot {
         for spring in springs {
             builder.add_force(spring);
         }
+        // Every link as a frame, welded ones included, in file order.
+        for name in &self.link_names {
+            let frame = &self.links[name];
+            builder.add_frame(name.clone(), frame.parent, frame.pose)?;
+        }
         Ok(builder)
     }
 
