@@ -77,3 +77,26 @@ pub(crate) fn for_each_speed_of(kin: &Kinematics<'_>, k: usize, mut f: impl FnMu
         at = jd.parent;
     }
 }
+
+/// Calls `f(j, S)` for every prescribed joint on body k's path to the ground
+/// (its own included), with `j` its index among the prescribed joints (body
+/// order) and `S` its unit motion vector: the partial twists of body k with
+/// respect to the prescribed rates (`v_rem = Σ_j S_j dq_j/dt`).
+#[inline]
+pub(crate) fn for_each_prescribed_of(
+    kin: &Kinematics<'_>,
+    k: usize,
+    mut f: impl FnMut(usize, &crate::spatial::Motion),
+) {
+    let prescribed = &kin.model.topology.prescribed;
+    if prescribed.is_empty() {
+        return;
+    }
+    let mut at = Some(k);
+    while let Some(j) = at {
+        if let Ok(index) = prescribed.binary_search(&j) {
+            f(index, &kin.stage().joint_axis[j]);
+        }
+        at = kin.model.joints[j].parent;
+    }
+}

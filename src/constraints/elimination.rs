@@ -23,6 +23,10 @@ pub(crate) fn fill_rows(
     buf.a.iter_mut().for_each(|x| *x = 0.0);
     buf.b.iter_mut().for_each(|x| *x = 0.0);
     buf.c.iter_mut().for_each(|x| *x = 0.0);
+    buf.ap.iter_mut().for_each(|x| *x = 0.0);
+    buf.by_hand.iter_mut().for_each(|x| *x = false);
+    buf.declared.iter_mut().for_each(|x| *x = false);
+    let np = buf.np;
     for (k, con) in set.constraints.iter().enumerate() {
         let (r0, r1) = (set.row_offset[k], set.row_offset[k + 1]);
         let mut rows = ConstraintRows {
@@ -30,6 +34,10 @@ pub(crate) fn fill_rows(
             a: &mut buf.a[r0 * n..r1 * n],
             b: &mut buf.b[r0..r1],
             bias: &mut buf.c[r0..r1],
+            np,
+            prescribed: &mut buf.ap[r0 * np..r1 * np],
+            by_hand: &mut buf.by_hand[r0..r1],
+            declared: &mut buf.declared[r0..r1],
         };
         con.velocity_rows(kin, &mut rows)?;
         let non_finite = |v: &[f64]| v.iter().any(|x| !x.is_finite());

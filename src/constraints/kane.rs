@@ -207,7 +207,6 @@ fn evaluate_into<'a>(
     pipeline::kinematics(model, tree, t, q, u)?;
     pipeline::equations(model, tree)?;
     pipeline::symmetrize(tree);
-    let tree = &*tree;
     let kin = Kinematics {
         model,
         buf: &tree.kin,
@@ -215,5 +214,18 @@ fn evaluate_into<'a>(
     fill_rows(set, &kin, buf)?;
     eliminate(set, buf, allowed.as_deref(), t)?;
     kane_solve(model, &tree.dynamics, buf)?;
+    if buf.np > 0 {
+        // The drives' share of the tree's inertia and applied loads at the
+        // constrained du/dt (O(n), only with prescribed joints); the view
+        // adds the constraint forces on the prescribed coordinates.
+        tree.dynamics.udot.copy_from_slice(&buf.udot);
+        pipeline::accelerations(model, tree);
+        pipeline::drive_forces(model, tree);
+    }
+    let tree = &*tree;
+    let kin = Kinematics {
+        model,
+        buf: &tree.kin,
+    };
     Ok((kin, &tree.dynamics, buf))
 }

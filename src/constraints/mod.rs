@@ -274,6 +274,11 @@ pub struct ConstraintRows<'a> {
     a: &'a mut [f64],
     b: &'a mut [f64],
     bias: &'a mut [f64],
+    /// Coefficients of the prescribed joints' rates (rows x np).
+    np: usize,
+    prescribed: &'a mut [f64],
+    by_hand: &'a mut [bool],
+    declared: &'a mut [bool],
 }
 
 impl<'a> ConstraintRows<'a> {
@@ -282,15 +287,38 @@ impl<'a> ConstraintRows<'a> {
         self.b.len()
     }
 
-    /// Row `i` of `A`: the coefficients of `u` (length `nu`).
+    /// Row `i` of `A`: the coefficients of `u` (length `nu`). A row written
+    /// by hand in a model with prescribed joints must also give its
+    /// coefficients of their rates with
+    /// [`prescribed_row_mut`](Self::prescribed_row_mut), or the drive
+    /// forces of [`ConstrainedDynamics::drive_forces`] are refused.
     pub fn a_row_mut(&mut self, i: usize) -> &mut [f64] {
+        self.by_hand[i] = true;
         &mut self.a[i * self.nu..(i + 1) * self.nu]
     }
 
     /// Entry `i` of `b` (the part of the constraint velocity that does not
     /// multiply `u`: from prescribed motion, or an explicit time dependence).
+    /// As for [`a_row_mut`](Self::a_row_mut), a hand-written `b` needs
+    /// [`prescribed_row_mut`](Self::prescribed_row_mut) for the drive forces.
     pub fn b_mut(&mut self, i: usize) -> &mut f64 {
+        self.by_hand[i] = true;
         &mut self.b[i]
+    }
+
+    /// Row `i`'s coefficients `a_ij` of the prescribed joints' rates
+    /// (one per prescribed joint, in body order, length
+    /// [`Model::num_prescribed`]): the part `Σ_j a_ij dq_j/dt` of `b`. They
+    /// are the row's partial velocities with respect to the prescribed
+    /// coordinates, so `Σ_i λ_i a_ij` is the constraint's generalized force
+    /// on prescribed coordinate `j`, which the drive must balance
+    /// ([`ConstrainedDynamics::drive_forces`]). The helpers fill them; a
+    /// row written by hand must fill them here (leave them zero if no
+    /// prescribed joint moves the row's points), which also declares that
+    /// it did.
+    pub fn prescribed_row_mut(&mut self, i: usize) -> &mut [f64] {
+        self.declared[i] = true;
+        &mut self.prescribed[i * self.np..(i + 1) * self.np]
     }
 
     /// Entry `i` of the acceleration bias `c = d/dt (A u + b)` at du/dt = 0.
@@ -337,6 +365,10 @@ impl<'a> ConstraintRows<'a> {
             row[r] += d.dot(&kin.stage().partial_twist[r].velocity_at(p_rel));
         });
         self.b[i] += d.dot(&kin.stage().twist_remainder[k].velocity_at(p_rel));
+        let ap = &mut self.prescribed[i * self.np..(i + 1) * self.np];
+        bias::for_each_prescribed_of(kin, k, |j, axis| {
+            ap[j] += d.dot(&axis.velocity_at(p_rel));
+        });
         self.bias[i] += d.dot(&bias::point_bias_rel(kin, k, p_rel));
     }
 
@@ -360,6 +392,10 @@ impl<'a> ConstraintRows<'a> {
             row[r] += d.dot(&kin.stage().partial_twist[r].ang);
         });
         self.b[i] += d.dot(&kin.stage().twist_remainder[k].ang);
+        let ap = &mut self.prescribed[i * self.np..(i + 1) * self.np];
+        bias::for_each_prescribed_of(kin, k, |j, axis| {
+            ap[j] += d.dot(&axis.ang);
+        });
         self.bias[i] += d.dot(&kin.stage().bias_acceleration[k].ang);
         Ok(())
     }

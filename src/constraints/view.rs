@@ -9,6 +9,7 @@ use super::{ConstraintError, ConstraintSet};
 use crate::error::Error;
 use crate::kinematics::Kinematics;
 use crate::model::EvalError;
+use crate::equations::DriveForce;
 use crate::model::check_len;
 use crate::workspace::DynamicsBuffers;
 
@@ -162,5 +163,118 @@ impl<'a> ConstrainedDynamics<'a> {
                 reason: format!("the set has {} constraints", self.set.constraints.len()),
             })?;
         self.set.constraints[k].reaction(&self.kinematics(), lambda)
+    }
+
+    /// Generalized force each prescribed joint's drive exerts (N m or N) at
+    /// the constrained motion, the constraint forces included: one entry
+    /// per prescribed joint, in body order
+    /// ([`Model::num_prescribed`](crate::Model::num_prescribed) of them),
+    ///
+    /// ```text
+    /// τ_j = S_j · Σ_subtree(j) (I a + v ×* I v − F_ext) − τ_elements − Σ_i λ_i a_ij
+    /// ```
+    ///
+    /// where the first two terms are the tree's inverse dynamics of the
+    /// coordinate at the constrained du/dt (as
+    /// [`Dynamics::drive_forces`](crate::Dynamics::drive_forces) for a
+    /// tree) and `a_ij` is row `i`'s coefficient of the prescribed rate
+    /// `dq_j/dt` ([`ConstraintRows::prescribed_row_mut`](super::ConstraintRows::prescribed_row_mut)):
+    /// `Σ_i λ_i a_ij` is the generalized force the constraints exert on the
+    /// coordinate, which the drive must balance. So `Σ_j τ_j dq_j/dt` is
+    /// the power the drives deliver (virtual work: with conservative force
+    /// elements only, `d(T + V)/dt`; the ideal constraints do no work).
+    /// A crank prescribed inside a slider-crank is held by its motor against
+    /// the loop: this is that motor torque. Allocates the result (see
+    /// [`drive_forces_into`](Self::drive_forces_into)).
+    ///
+    /// Errors: [`ConstraintError::InvalidDefinition`] naming a user
+    /// constraint whose rows were written by hand
+    /// ([`ConstraintRows::a_row_mut`](super::ConstraintRows::a_row_mut),
+    /// [`ConstraintRows::b_mut`](super::ConstraintRows::b_mut)) without
+    /// their prescribed-rate coefficients, in a model with prescribed
+    /// joints: its share of the drive forces is unknown.
+    pub fn drive_forces(&self) -> Result<Vec<DriveForce>, Error> {
+        let model = self.kin.model;
+        let mut out: Vec<DriveForce> = model
+            .topology
+            .prescribed
+            .iter()
+            .map(|&k| DriveForce {
+                body: model.body_id_of(k),
+                joint: model.joints[k].joint.name.clone(),
+                force: 0.0,
+            })
+            .collect();
+        self.drive_forces_into(&mut out)?;
+        Ok(out)
+    }
+
+    /// The drive forces of [`drive_forces`](Self::drive_forces) written into
+    /// `out` (length [`Model::num_prescribed`](crate::Model::num_prescribed)),
+    /// one entry per prescribed joint in body order; allocation-free once
+    /// `out` holds the joint names. Errors: those of
+    /// [`drive_forces`](Self::drive_forces), and a wrong length of `out`.
+    pub fn drive_forces_into(&self, out: &mut [DriveForce]) -> Result<(), Error> {
+        let model = self.kin.model;
+        let prescribed = &model.topology.prescribed;
+        check_len("out", prescribed.len(), out.len())?;
+        self.check_prescribed_rows()?;
+        for (j, (slot, &k)) in out.iter_mut().zip(prescribed).enumerate() {
+            slot.body = model.body_id_of(k);
+            slot.joint.clone_from(&model.joints[k].joint.name);
+            slot.force = self.drive_force(j, k);
+        }
+        Ok(())
+    }
+
+    /// Power delivered by the prescribed-motion drives, W:
+    /// `Σ_j τ_j dq_j/dt` with the drive forces of
+    /// [`drive_forces`](Self::drive_forces) (same errors).
+    pub fn drive_power(&self) -> Result<f64, Error> {
+        let model = self.kin.model;
+        self.check_prescribed_rows()?;
+        Ok(model
+            .topology
+            .prescribed
+            .iter()
+            .enumerate()
+            .map(|(j, &k)| self.drive_force(j, k) * self.kin.stage().joint_sample[k].velocity)
+            .sum())
+    }
+
+    /// A row written by hand without its prescribed-rate coefficients
+    /// leaves its share of the drive forces unknown: refuse, naming it.
+    fn check_prescribed_rows(&self) -> Result<(), Error> {
+        if self.buf.np == 0 {
+            return Ok(());
+        }
+        let unknown = (0..self.buf.m).find(|&i| self.buf.by_hand[i] && !self.buf.declared[i]);
+        if let Some(i) = unknown {
+            let k = self.set.row_owner[i];
+            return Err(ConstraintError::InvalidDefinition {
+                constraint: self.set.constraints[k].name().to_owned(),
+                reason: format!(
+                    "row {i} was written by hand (a_row_mut / b_mut) without its coefficients \
+                     of the prescribed joints' rates (prescribed_row_mut): the drive forces \
+                     would miss its constraint force"
+                ),
+            }
+            .into());
+        }
+        Ok(())
+    }
+
+    /// Drive force of prescribed joint `j` (body `k`): the tree's inverse
+    /// dynamics at the constrained du/dt, less the constraint forces on the
+    /// coordinate.
+    fn drive_force(&self, j: usize, k: usize) -> f64 {
+        let d = self.tree;
+        let net = d.drive_wrench[k] - d.external[k];
+        let tree = self.kin.stage().joint_axis[k].dot(&net) - d.prescribed_joint_forces[k];
+        let np = self.buf.np;
+        let reaction: f64 = (0..self.buf.m)
+            .map(|i| self.buf.lambda[i] * self.buf.ap[i * np + j])
+            .sum();
+        tree - reaction
     }
 }

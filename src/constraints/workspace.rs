@@ -55,6 +55,16 @@ pub(crate) struct Buffers {
     pub gram: Vec<f64>,
     pub tmp: Vec<f64>,
     pub du: Vec<f64>,
+    /// Number of prescribed joints, and the coefficients of their rates in
+    /// every row (m x np, row-major): the part of `b` that is
+    /// `Σ_j ap_ij dq_j/dt`, whose pairing with `λ` is the constraint's
+    /// generalized force on each prescribed coordinate.
+    pub np: usize,
+    pub ap: Vec<f64>,
+    /// Rows written by hand (`a_row_mut`, `b_mut`) and rows whose
+    /// prescribed-rate coefficients were given (`prescribed_row_mut`).
+    pub by_hand: Vec<bool>,
+    pub declared: Vec<bool>,
 }
 
 /// A zero vector of `len` entries, or a typed error instead of an abort.
@@ -74,6 +84,7 @@ impl ConstraintWorkspace {
     pub fn new(model: &Model, set: &ConstraintSet) -> Result<ConstraintWorkspace, Error> {
         set.check_model(model)?;
         let (n, m, h) = (model.nu(), set.rows(), set.holonomic_rows());
+        let np = model.num_prescribed();
         let p = n - m;
         let mul = |a: usize, b: usize| {
             a.checked_mul(b).ok_or(ConstraintError::InvalidDefinition {
@@ -107,6 +118,10 @@ impl ConstraintWorkspace {
             gram: zeros(mul(m, m)?)?,
             tmp: zeros(m)?,
             du: zeros(n)?,
+            np,
+            ap: zeros(mul(m, np)?)?,
+            by_hand: vec![false; m],
+            declared: vec![false; m],
         };
         Ok(ConstraintWorkspace {
             ws: Workspace::new(model),
