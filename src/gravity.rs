@@ -298,14 +298,20 @@ impl CentralGravity {
         body: crate::BodyId,
     ) -> Result<(Vector3<f64>, Vector3<f64>, f64), EvalError> {
         let offset = kin.computation_origin() - self.center;
-        self.load_at(kin, &offset, body)
+        self.load_at(kin, &offset, body, None)
     }
 
+    /// The load of [`body_load`](Self::body_load); with `free_fall`
+    /// (`1/|d|³` for `d = offset`, the vector from the centre to O') the
+    /// point-mass force is taken relative to the frame falling with O',
+    /// `−μ m (r/r³ − d/d³)`, formed from the mass centre's offset `s = r − d`
+    /// from O' alone (see [`tidal`]).
     fn load_at(
         &self,
         kin: &Kinematics<'_>,
         offset: &Vector3<f64>,
         body: crate::BodyId,
+        free_fall: Option<f64>,
     ) -> Result<(Vector3<f64>, Vector3<f64>, f64), EvalError> {
         let (r, rn) = self.radius(kin, offset, body)?;
         let b = kin.model().body(body)?;
@@ -313,7 +319,13 @@ impl CentralGravity {
         let mu = self.mu;
         let inv_r = 1.0 / rn;
         let inv_r3 = inv_r * inv_r * inv_r;
-        let mut force = r * (-mu * m * inv_r3);
+        let mut force = match free_fall {
+            Some(inv_d3) => {
+                let s = kin.center_of_mass_relative(body)?;
+                tidal(offset, &s, rn, inv_r3, inv_d3) * (-mu * m)
+            }
+            None => r * (-mu * m * inv_r3),
+        };
         let mut potential = -mu * m * inv_r;
         let mut torque = Vector3::zeros();
         if self.gradient == GravityGradient::SecondOrder {
@@ -353,8 +365,24 @@ impl ForceElement for CentralGravity {
         forces: &mut ForceAccumulator<'_>,
     ) -> Result<(), EvalError> {
         let offset = kin.computation_origin() - self.center;
-        for body in kin.model().body_ids() {
-            let (f, t, _) = self.load_at(kin, &offset, body)?;
+        // In a free-falling frame (body 0 on a free joint), the field's
+        // value at O' is the frame's acceleration and only its difference
+        // acts on body 0's subtree: no force of the size of the weight is
+        // formed, nor its moment about O' (0.2 m off a 830 kg satellite's
+        // mass centre that moment is 1e3 N m against a 1e-4 N m gradient
+        // torque, and its round-off was 1e-10 of the angular acceleration).
+        let d2 = offset.norm_squared();
+        let free_fall = (forces.free_fall() && d2.is_finite() && d2 > 0.0).then(|| {
+            let d = d2.sqrt();
+            1.0 / (d2 * d)
+        });
+        if let Some(inv_d3) = free_fall {
+            forces.add_frame_acceleration(&(offset * (-self.mu * inv_d3)));
+        }
+        let model = kin.model();
+        for body in model.body_ids() {
+            let in_frame = free_fall.filter(|_| model.supports(0, body.index));
+            let (f, t, _) = self.load_at(kin, &offset, body, in_frame)?;
             forces.add_force_at_center_of_mass(body, &f)?;
             if self.gradient == GravityGradient::SecondOrder {
                 forces.add_torque(body, &t)?;
@@ -367,8 +395,20 @@ impl ForceElement for CentralGravity {
         let offset = kin.computation_origin() - self.center;
         let mut v = 0.0;
         for body in kin.model().body_ids() {
-            v += self.load_at(kin, &offset, body)?.2;
+            v += self.load_at(kin, &offset, body, None)?.2;
         }
         Ok(Some(v))
     }
+}
+
+/// `r/r³ − d/d³` for `r = d + s` with `|s| ≪ |d|`, without cancellation:
+/// `s/r³ + d (1/r³ − 1/d³)` with
+/// `1/r³ − 1/d³ = (d − r)(d² + d r + r²) / (r³ d³)` and
+/// `d − r = −(2 d·s + s·s) / (d + r)`, every factor formed from `s`.
+/// `rn = |r|`, `inv_r3 = 1/r³`, `inv_d3 = 1/d³`.
+fn tidal(d: &Vector3<f64>, s: &Vector3<f64>, rn: f64, inv_r3: f64, inv_d3: f64) -> Vector3<f64> {
+    let dn = d.norm();
+    let d_minus_r = -(2.0 * d.dot(s) + s.norm_squared()) / (dn + rn);
+    let k = d_minus_r * (dn * dn + dn * rn + rn * rn) * inv_r3 * inv_d3;
+    s * inv_r3 + d * k
 }

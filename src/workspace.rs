@@ -140,6 +140,15 @@ pub(crate) struct DynamicsBuffers {
     /// Subtree sums of the inertial wrench `I a + v ×* I v` at the solved
     /// du/dt (for the drive forces; filled only when a joint is prescribed).
     pub drive_wrench: Vec<Force>,
+    /// Whether the applied forces may be taken in free fall (set by the
+    /// stage that runs them): the tree's own solves, not the constrained
+    /// equations.
+    pub free_fall: bool,
+    /// Acceleration (E components) of the free-falling frame the force
+    /// elements took out of the forces on body 0's subtree (zero unless
+    /// `free_fall` and body 0 is on a free joint): the solves find du/dt
+    /// relative to it and add it back to the root's translation.
+    pub frame_acceleration: nalgebra::Vector3<f64>,
 }
 
 impl DynamicsBuffers {
@@ -160,6 +169,8 @@ impl DynamicsBuffers {
             udot: buffer("du/dt", 0.0, nu, nu)?,
             acceleration: buffer("body accelerations", Motion::ZERO, nb, nu)?,
             drive_wrench: buffer("drive wrenches", Force::ZERO, nb, nu)?,
+            free_fall: false,
+            frame_acceleration: nalgebra::Vector3::zeros(),
         })
     }
 

@@ -17,6 +17,7 @@ pub(crate) fn accumulate(
     kin: &KinematicsBuffers,
     d: &mut DynamicsBuffers,
 ) -> Result<(), EvalError> {
+    d.frame_acceleration = nalgebra::Vector3::zeros();
     if model.forces.is_empty() {
         return Ok(());
     }
@@ -29,6 +30,7 @@ pub(crate) fn accumulate(
         wrenches: &mut d.external,
         generalized: &mut d.joint_forces,
         on_prescribed: &mut d.prescribed_joint_forces,
+        frame_acceleration: (d.free_fall && model.frame_root).then_some(&mut d.frame_acceleration),
     };
     for element in &model.forces {
         element.accumulate(&view, &mut acc)?;

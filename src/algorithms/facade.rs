@@ -99,7 +99,7 @@ impl Model {
         if self.forward_dynamics() == ForwardDynamics::ArticulatedBody {
             return pipeline::articulated_body(self, ws, udot);
         }
-        pipeline::equations(self, ws)?;
+        pipeline::equations_in_free_fall(self, ws)?;
         pipeline::solve(self, ws)?;
         udot.copy_from_slice(&ws.dynamics.udot);
         Ok(())
@@ -168,8 +168,9 @@ impl Model {
         ws.check(self)?;
         ws.ensure_dense(self)?;
         pipeline::kinematics(self, ws, t, q, u)?;
-        pipeline::equations(self, ws)?;
+        pipeline::equations_in_free_fall(self, ws)?;
         pipeline::solve(self, ws)?;
+        pipeline::restore_frame(self, ws);
         pipeline::symmetrize(ws);
         pipeline::accelerations(self, ws);
         pipeline::drive_forces(self, ws);

@@ -4,7 +4,7 @@
 //! and from them `F_r`, `C_r` and the columns of the mass matrix; the dense
 //! Cholesky (or tree-sparse `LᵀDL`) solve gives du/dt.
 
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, Vector3};
 
 use super::applied_forces;
 use crate::Model;
@@ -12,7 +12,7 @@ use crate::math::cholesky::{cholesky_in_place, solve_in_place};
 use crate::math::cholesky_fixed::solve_fixed;
 use crate::math::{PIVOT_RTOL, ltdl};
 use crate::model::EvalError;
-use crate::spatial::{Force, Inertia};
+use crate::spatial::{Force, Inertia, Motion};
 use crate::workspace::{DynamicsBuffers, KinematicsBuffers};
 
 /// `M du/dt = F − C` into `d.udot`, from the terms of [`equations_pass`].
@@ -20,7 +20,56 @@ pub(crate) fn solve(model: &Model, d: &mut DynamicsBuffers) -> Result<(), EvalEr
     for r in 0..model.nu {
         d.udot[r] = d.active[r] - d.bias[r];
     }
-    solve_mass_matrix(model, d)
+    solve_mass_matrix(model, d)?;
+    let a = d.frame_acceleration;
+    add_frame_acceleration(model, &a, &mut d.udot);
+    Ok(())
+}
+
+/// du/dt relative to the free-falling frame plus the frame's own motion:
+/// its acceleration `a` on the root's translation speeds (parent joint-frame
+/// components, `R_jᵀ a`). A uniform acceleration of body 0's subtree is
+/// exactly that change of the root's translation rates, whose partial
+/// velocities are the same for every body of the subtree.
+pub(crate) fn add_frame_acceleration(model: &Model, a: &Vector3<f64>, udot: &mut [f64]) {
+    if *a == Vector3::zeros() {
+        return;
+    }
+    let j = &model.joints[0];
+    let a = if j.parent_rotation_is_identity {
+        *a
+    } else {
+        j.parent_rotation.transpose() * a
+    };
+    for i in 0..3 {
+        udot[i] += a[i];
+    }
+}
+
+/// Puts the free-falling frame's uniform field back into the subtree sums
+/// of the applied wrenches and into `F` (after the solve): the subtree of
+/// body k under the field `a` has the wrench `I^c_k (0, a)` (its composite
+/// inertia), and its speeds the generalized forces `S_r · I^c_k (0, a)`.
+pub(crate) fn restore_frame(model: &Model, kin: &KinematicsBuffers, d: &mut DynamicsBuffers) {
+    let a = Motion {
+        ang: Vector3::zeros(),
+        lin: d.frame_acceleration,
+    };
+    if a.lin == Vector3::zeros() {
+        return;
+    }
+    for k in 0..model.bodies.len() {
+        if !model.supports(0, k) {
+            continue;
+        }
+        let w = d.composite[k].mul(&a);
+        d.external[k] += w;
+        let j = &model.joints[k];
+        for r in j.u_offset..j.u_offset + j.nu {
+            d.active[r] += kin.partial_twist[r].dot(&w);
+        }
+    }
+    d.frame_acceleration = Vector3::zeros();
 }
 
 /// The terms of Kane's equations `M du/dt = F − C` without the solve: the

@@ -39,6 +39,29 @@ pub(crate) fn forward_pass(
     // Quaternions are normalized on use; the view reports what was used.
     model.normalize_quaternions(&mut buf.q)?;
     buf.u.copy_from_slice(u);
+    // The computation frame (see `KinematicsBuffers::twist`): with body 0 on
+    // a free joint to the ground it translates with that joint, so the
+    // root's twist holds only its rotation and no velocity-product term is
+    // formed from the orbital velocity. Its translation speeds are read as
+    // zero below (body 0's speeds come first in u).
+    let root_speeds = model.frame_root.then(|| {
+        let j = &model.joints[0];
+        let v = Vector3::new(u[0], u[1], u[2]);
+        buf.frame_velocity = if j.parent_rotation_is_identity {
+            v
+        } else {
+            mat_vec(&j.parent_rotation, &v)
+        };
+        [0.0, 0.0, 0.0, u[3], u[4], u[5]]
+    });
+    if root_speeds.is_none() {
+        buf.frame_velocity = Vector3::zeros();
+    }
+    // The ground's twist in the computation frame.
+    let ground_twist = Motion {
+        ang: Vector3::zeros(),
+        lin: -buf.frame_velocity,
+    };
 
     for (k, j) in model.joints.iter().enumerate() {
         // Parent frame, relative to O'. The ground sits at -O'; O' is found
@@ -57,10 +80,16 @@ pub(crate) fn forward_pass(
                 } else {
                     -buf.origin
                 };
+                // Body 0's own translation is the frame's: it reads zero.
+                let tw_ground = if k == 0 || root_speeds.is_none() {
+                    Motion::ZERO
+                } else {
+                    ground_twist
+                };
                 (
                     Matrix3::identity(),
                     ground,
-                    Motion::ZERO,
+                    tw_ground,
                     Motion::ZERO,
                     Motion::ZERO,
                 )
@@ -125,9 +154,13 @@ pub(crate) fn forward_pass(
             p_j,
             p_jc,
         };
+        let speeds = match (&root_speeds, k) {
+            (Some(root), 0) => &root[..],
+            _ => u,
+        };
         let (v_rel, a_local) = j.motion(
             &frames,
-            u,
+            speeds,
             &sample,
             &mut buf.partial_twist,
             &mut buf.joint_axis[k],

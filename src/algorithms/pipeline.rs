@@ -42,7 +42,26 @@ pub(crate) fn kinematics(
 /// the dense group on first use. Needs [`kinematics`].
 pub(crate) fn equations(model: &Model, ws: &mut Workspace) -> Result<(), EvalError> {
     ws.ensure_dense(model)?;
+    ws.dynamics.free_fall = false;
     kane::equations_pass(model, &ws.kin, &mut ws.dynamics)
+}
+
+/// As [`equations`], with the applied forces in the free-falling frame
+/// where a force element offers one (body 0 on a free joint): `F` then
+/// holds the generalized forces less those of the frame's uniform field,
+/// and [`solve`] adds the frame's acceleration back. For the tree's own
+/// solve only; [`restore_frame`] puts the whole forces back for reports.
+pub(crate) fn equations_in_free_fall(model: &Model, ws: &mut Workspace) -> Result<(), EvalError> {
+    ws.ensure_dense(model)?;
+    ws.dynamics.free_fall = true;
+    kane::equations_pass(model, &ws.kin, &mut ws.dynamics)
+}
+
+/// Adds the free-falling frame's uniform field back into `F` and the
+/// subtree sums of the applied wrenches, so that the view reports the
+/// whole forces. Needs [`equations_in_free_fall`].
+pub(crate) fn restore_frame(model: &Model, ws: &mut Workspace) {
+    kane::restore_frame(model, &ws.kin, &mut ws.dynamics);
 }
 
 /// The mass matrix's upper triangle alone. Needs [`kinematics`].
@@ -69,6 +88,7 @@ pub(crate) fn articulated_body(
     ws: &mut Workspace,
     udot: &mut [f64],
 ) -> Result<(), EvalError> {
+    ws.dynamics.free_fall = true;
     applied_forces::accumulate(model, &ws.kin, &mut ws.dynamics)?;
     let d = &ws.dynamics;
     aba::articulated_body_pass(
@@ -78,7 +98,9 @@ pub(crate) fn articulated_body(
         &d.joint_forces,
         &mut ws.articulated,
         udot,
-    )
+    )?;
+    kane::add_frame_acceleration(model, &ws.dynamics.frame_acceleration, udot);
+    Ok(())
 }
 
 /// Body accelerations at the du/dt in `ws.dynamics.udot`.

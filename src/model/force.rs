@@ -46,9 +46,29 @@ pub struct ForceAccumulator<'a> {
     /// Joint forces on prescribed coordinates, per body: taken up by the
     /// drive, they enter only the drive forces reported by the dynamics.
     pub(crate) on_prescribed: &'a mut [f64],
+    /// The free-falling frame's acceleration, when the evaluation allows
+    /// one: a force element may take a uniform field `m a` out of its
+    /// forces on body 0's subtree and add `a` here (see
+    /// [`CentralGravity`](crate::gravity::CentralGravity)); the solve adds
+    /// it back to the root's translation.
+    pub(crate) frame_acceleration: Option<&'a mut Vector3<f64>>,
 }
 
 impl ForceAccumulator<'_> {
+    /// Whether this evaluation runs in a free-falling frame a force element
+    /// may use (body 0 on a free joint, the tree's own solve).
+    pub(crate) fn free_fall(&self) -> bool {
+        self.frame_acceleration.is_some()
+    }
+
+    /// Adds `a` to the free-falling frame's acceleration: the caller has
+    /// left `m_b a` out of its force on every body `b` of body 0's subtree.
+    pub(crate) fn add_frame_acceleration(&mut self, a: &Vector3<f64>) {
+        if let Some(f) = self.frame_acceleration.as_deref_mut() {
+            *f += a;
+        }
+    }
+
     /// Adds the force `force` (N, E components) acting at the body point
     /// `point` (body-frame components, m).
     pub fn add_force_at_point(

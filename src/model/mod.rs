@@ -64,6 +64,11 @@ pub struct Model {
     /// Whether the mass-matrix path factors M by the tree-sparse `LᵀDL`
     /// rather than the dense Cholesky (see `ModelBuilder::build`).
     pub(crate) sparse_factor: bool,
+    /// Whether body 0 is on a free joint to the ground: then the evaluation
+    /// runs in a frame that translates with that joint (see
+    /// [`Kinematics`](crate::kinematics::Kinematics) and the crate docs on
+    /// the computation frame).
+    pub(crate) frame_root: bool,
     /// Body index by body name, and by joint name.
     pub(crate) body_by_name: HashMap<String, usize>,
     pub(crate) body_by_joint_name: HashMap<String, usize>,
@@ -525,7 +530,11 @@ impl ModelBuilder {
             }
         }
         let topology = Topology::new(parents, self.joints.iter().map(|j| j.joint.is_prescribed()));
+        let frame_root = self.joints.first().is_some_and(|j| {
+            j.parent.is_none() && matches!(j.joint.kind, joint::JointKind::Free) && j.nu == 6
+        });
         Ok(Model {
+            frame_root,
             topology,
             bodies: self.bodies,
             joints: self.joints,
