@@ -23,8 +23,7 @@ use crate::model::BodyId;
 use crate::model::EvalError;
 
 impl Kinematics<'_> {
-    /// Relative (to O') system centre of mass and its velocity in the
-    /// computation frame (add `frame_velocity` for the absolute one).
+    /// Relative (to O') system centre of mass and its velocity.
     fn com_relative(&self) -> (Vector3<f64>, Vector3<f64>) {
         let mut r = Vector3::zeros();
         let mut v = Vector3::zeros();
@@ -43,12 +42,12 @@ impl Kinematics<'_> {
 
     /// Velocity of the system centre of mass, m/s.
     pub fn system_center_of_mass_velocity(&self) -> Vector3<f64> {
-        self.com_relative().1 + self.buf.frame_velocity
+        self.com_relative().1
     }
 
     /// Total linear momentum `P = Σ m_k v_k`, kg m/s.
     pub fn linear_momentum(&self) -> Vector3<f64> {
-        self.system_center_of_mass_velocity() * self.model.total_mass()
+        self.com_relative().1 * self.model.total_mass()
     }
 
     /// Total angular momentum about the system centre of mass,
@@ -70,7 +69,6 @@ impl Kinematics<'_> {
     pub fn angular_momentum_about(&self, point: &Vector3<f64>) -> Vector3<f64> {
         let (r_c, v_c) = self.com_relative();
         let arm = (self.buf.origin - point) + r_c;
-        let v_c = v_c + self.buf.frame_velocity;
         self.angular_momentum_about_center_of_mass() + arm.cross(&(v_c * self.model.total_mass()))
     }
 
@@ -79,7 +77,7 @@ impl Kinematics<'_> {
         let mut t = 0.0;
         for (k, b) in self.model.bodies.iter().enumerate() {
             let tw = &self.buf.twist[k];
-            let v = tw.velocity_at(&self.buf.com[k]) + self.buf.frame_velocity;
+            let v = tw.velocity_at(&self.buf.com[k]);
             t += b.mass() * v.dot(&v) + tw.ang.dot(&(self.buf.inertia_world[k] * tw.ang));
         }
         0.5 * t
@@ -105,8 +103,7 @@ impl Kinematics<'_> {
     /// its mass centre), kg m/s, E components.
     pub fn body_linear_momentum(&self, body: BodyId) -> Result<Vector3<f64>, EvalError> {
         let k = self.model.check_body(body)?;
-        let v = self.buf.twist[k].velocity_at(&self.buf.com[k]) + self.buf.frame_velocity;
-        Ok(v * self.model.bodies[k].mass())
+        Ok(self.buf.twist[k].velocity_at(&self.buf.com[k]) * self.model.bodies[k].mass())
     }
 
     /// Angular momentum of body `body` alone about the fixed point `point`
@@ -123,8 +120,8 @@ impl Kinematics<'_> {
         let c = &self.buf.com[k];
         // The arm from relative positions first: O' cancels between r_c and P.
         let arm = c + (self.buf.origin - point);
-        let v = tw.velocity_at(c) + self.buf.frame_velocity;
-        Ok(self.buf.inertia_world[k] * tw.ang + arm.cross(&(v * self.model.bodies[k].mass())))
+        Ok(self.buf.inertia_world[k] * tw.ang
+            + arm.cross(&(tw.velocity_at(c) * self.model.bodies[k].mass())))
     }
 
     /// Inertia tensor of body `body` about its mass centre, in E (world-axis)
@@ -168,7 +165,7 @@ impl Dynamics<'_> {
         let mut p = 0.0;
         for (k, body) in kin.model.bodies.iter().enumerate() {
             let tw = &kin.stage().twist[k];
-            let v = tw.velocity_at(&kin.stage().com[k]) + kin.stage().frame_velocity;
+            let v = tw.velocity_at(&kin.stage().com[k]);
             p += body.mass() * v.dot(&self.com_acceleration(k))
                 + tw.ang
                     .dot(&(kin.stage().inertia_world[k] * self.body_angular_acceleration(k)));

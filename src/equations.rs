@@ -133,7 +133,7 @@ impl<'a> Dynamics<'a> {
         p: &nalgebra::Vector3<f64>,
     ) -> nalgebra::Vector3<f64> {
         let a = &self.dynamics.acceleration[k];
-        let tw = &self.kin.stage().twist[k];
+        let tw = &self.kin.stage().frame_twist[k];
         a.lin + a.ang.cross(p) + tw.ang.cross(&tw.velocity_at(p))
     }
 

@@ -58,7 +58,7 @@ pub(crate) fn articulated_body_pass(
         &model.bodies[..nb],
         &kin.com[..nb],
         &kin.inertia_world[..nb],
-        &kin.twist[..nb],
+        &kin.frame_twist[..nb],
     );
     for k in 0..nb {
         let rigid = Inertia::from_body(bodies[k].mass(), &com[k], &inertia_world[k]);
@@ -199,10 +199,10 @@ pub(crate) fn articulated_body_pass(
 /// The joint's velocity-product acceleration `c_k = a0_k − a0_parent`.
 #[inline(always)]
 fn velocity_product(joints: &[JointData], kin: &KinematicsBuffers, k: usize) -> Motion {
-    let a0 = kin.bias_acceleration[k];
+    let a0 = kin.frame_bias_acceleration[k];
     match joints[k].parent {
         Some(p) => {
-            let ap = &kin.bias_acceleration[p];
+            let ap = &kin.frame_bias_acceleration[p];
             Motion {
                 ang: a0.ang - ap.ang,
                 lin: a0.lin - ap.lin,

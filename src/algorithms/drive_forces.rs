@@ -20,7 +20,7 @@ pub(crate) fn subtree_wrenches(model: &Model, kin: &KinematicsBuffers, d: &mut D
     for k in 0..model.bodies.len() {
         let inertia =
             Inertia::from_body(model.bodies[k].mass(), &kin.com[k], &kin.inertia_world[k]);
-        let tw = &kin.twist[k];
+        let tw = &kin.frame_twist[k];
         d.drive_wrench[k] = inertia.mul(&d.acceleration[k]) + inertia.bias_force(tw);
     }
     // Children have larger indices than their parents: a reverse sweep adds

@@ -90,9 +90,9 @@ pub(crate) fn equations_pass(
     for k in 0..model.bodies.len() {
         let inertia =
             Inertia::from_body(model.bodies[k].mass(), &kin.com[k], &kin.inertia_world[k]);
-        let tw = &kin.twist[k];
+        let tw = &kin.frame_twist[k];
         d.composite[k] = inertia;
-        d.inertial_bias[k] = inertia.mul(&kin.bias_acceleration[k]) + inertia.bias_force(tw);
+        d.inertial_bias[k] = inertia.mul(&kin.frame_bias_acceleration[k]) + inertia.bias_force(tw);
     }
     let m = &mut d.mass_matrix;
     for k in (0..model.bodies.len()).rev() {

@@ -39,40 +39,22 @@ pub(crate) fn forward_pass(
     // Quaternions are normalized on use; the view reports what was used.
     model.normalize_quaternions(&mut buf.q)?;
     buf.u.copy_from_slice(u);
-    // The computation frame (see `KinematicsBuffers::twist`): with body 0 on
-    // a free joint to the ground it translates with that joint, so the
-    // root's twist holds only its rotation and no velocity-product term is
-    // formed from the orbital velocity. Its translation speeds are read as
-    // zero below (body 0's speeds come first in u).
-    let root_speeds = model.frame_root.then(|| {
-        let j = &model.joints[0];
-        let v = Vector3::new(u[0], u[1], u[2]);
-        buf.frame_velocity = if j.parent_rotation_is_identity {
-            v
-        } else {
-            mat_vec(&j.parent_rotation, &v)
-        };
-        [0.0, 0.0, 0.0, u[3], u[4], u[5]]
-    });
-    if root_speeds.is_none() {
-        buf.frame_velocity = Vector3::zeros();
-    }
-    // The ground's twist in the computation frame.
-    let ground_twist = Motion {
-        ang: Vector3::zeros(),
-        lin: -buf.frame_velocity,
-    };
+    // The computation frame (see `KinematicsBuffers::frame_twist`): with
+    // body 0 on a free joint to the ground it translates with that joint's
+    // translation, found at body 0 below.
+    buf.frame_velocity = Vector3::zeros();
 
     for (k, j) in model.joints.iter().enumerate() {
         // Parent frame, relative to O'. The ground sits at -O'; O' is found
         // from body 0 below, so body 0 is placed in absolute terms first.
-        let (r_par, p_par, tw_par, tw_rem_par, a0_par) = match j.parent {
+        let (r_par, p_par, tw_par, ftw_par, tw_rem_par, a0_par) = match j.parent {
             Some(p) => (
                 buf.rotation[p],
                 buf.position[p],
                 buf.twist[p],
+                buf.frame_twist[p],
                 buf.twist_remainder[p],
-                buf.bias_acceleration[p],
+                buf.frame_bias_acceleration[p],
             ),
             None => {
                 let ground = if k == 0 {
@@ -80,8 +62,13 @@ pub(crate) fn forward_pass(
                 } else {
                     -buf.origin
                 };
-                // Body 0's own translation is the frame's: it reads zero.
-                let tw_ground = if k == 0 || root_speeds.is_none() {
+                // The ground moves in the computation frame (body 0's own
+                // translation is the frame's: it is read as zero below).
+                let ground_twist = Motion {
+                    ang: Vector3::zeros(),
+                    lin: -buf.frame_velocity,
+                };
+                let ftw = if k == 0 || !model.frame_root {
                     Motion::ZERO
                 } else {
                     ground_twist
@@ -89,7 +76,8 @@ pub(crate) fn forward_pass(
                 (
                     Matrix3::identity(),
                     ground,
-                    tw_ground,
+                    Motion::ZERO,
+                    ftw,
                     Motion::ZERO,
                     Motion::ZERO,
                 )
@@ -154,30 +142,46 @@ pub(crate) fn forward_pass(
             p_j,
             p_jc,
         };
-        let speeds = match (&root_speeds, k) {
-            (Some(root), 0) => &root[..],
-            _ => u,
-        };
         let (v_rel, a_local) = j.motion(
             &frames,
-            speeds,
+            u,
             &sample,
             &mut buf.partial_twist,
             &mut buf.joint_axis[k],
         );
+        // Body 0 on a free joint: in the computation frame its translation
+        // speeds read zero, so its twist is its rotation alone and its
+        // across-joint bias `v_t ×ᵐ v_r` vanishes; no product with the
+        // (orbital) translation velocity is formed. Its speeds come first
+        // in u, and the motion subspace does not depend on them.
+        let (v_rel_f, a_local_f) = if k == 0 && model.frame_root {
+            buf.frame_velocity = mat_vec(&r_j, &Vector3::new(u[0], u[1], u[2]));
+            let rotation_only = [0.0, 0.0, 0.0, u[3], u[4], u[5]];
+            j.motion(
+                &frames,
+                &rotation_only,
+                &sample,
+                &mut buf.partial_twist,
+                &mut buf.joint_axis[k],
+            )
+        } else {
+            (v_rel, a_local)
+        };
         let body = &model.bodies[k];
         buf.rotation[k] = r_k;
         buf.position[k] = p_k;
         buf.com[k] = p_k + mat_vec(&r_k, body.center_of_mass());
         buf.inertia_world[k] = rotate_inertia(&r_k, body.inertia());
         buf.twist[k] = tw_par + v_rel;
+        buf.frame_twist[k] = ftw_par + v_rel_f;
         buf.twist_remainder[k] = if j.joint.is_prescribed() {
             tw_rem_par + v_rel
         } else {
             tw_rem_par
         };
         // d/dt (S q̇) = S q̈ + Ṡ q̇ with Ṡ q̇ = v_parent ×ᵐ (S q̇) (+ a_local).
-        buf.bias_acceleration[k] = a0_par + tw_par.cross_motion(&v_rel) + a_local;
+        // In the computation frame (the same as E without a free root).
+        buf.frame_bias_acceleration[k] = a0_par + ftw_par.cross_motion(&v_rel_f) + a_local_f;
     }
     Ok(())
 }

@@ -31,7 +31,7 @@ impl Kinematics<'_> {
     /// Angular acceleration of the body with du/dt = 0, rad/s², E components.
     pub fn angular_bias_acceleration(&self, body: BodyId) -> Result<Vector3<f64>, Error> {
         let k = self.model.check_body(body)?;
-        Ok(self.buf.bias_acceleration[k].ang)
+        Ok(self.buf.frame_bias_acceleration[k].ang)
     }
 
     /// Remainder `v_t^P` (from prescribed motion) of the velocity of the body
@@ -59,8 +59,8 @@ impl Kinematics<'_> {
 
 /// Bias acceleration of body k's point at `p` (relative to O').
 pub(crate) fn point_bias_rel(kin: &Kinematics<'_>, k: usize, p: &Vector3<f64>) -> Vector3<f64> {
-    let a0 = &kin.stage().bias_acceleration[k];
-    let tw = &kin.stage().twist[k];
+    let a0 = &kin.stage().frame_bias_acceleration[k];
+    let tw = &kin.stage().frame_twist[k];
     a0.lin + a0.ang.cross(p) + tw.ang.cross(&tw.velocity_at(p))
 }
 

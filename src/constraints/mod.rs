@@ -396,7 +396,7 @@ impl<'a> ConstraintRows<'a> {
         bias::for_each_prescribed_of(kin, k, |j, axis| {
             ap[j] += d.dot(&axis.ang);
         });
-        self.bias[i] += d.dot(&kin.stage().bias_acceleration[k].ang);
+        self.bias[i] += d.dot(&kin.stage().frame_bias_acceleration[k].ang);
         Ok(())
     }
 }

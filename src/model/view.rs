@@ -51,23 +51,28 @@ pub(crate) struct KinematicsBuffers {
     pub com: Vec<Vector3<f64>>,
     /// Inertia tensors about the mass centres in E components.
     pub inertia_world: Vec<Matrix3<f64>>,
-    /// Twist of each body, seen from the computation frame: a frame that
-    /// translates at the constant velocity `frame_velocity` (the absolute
-    /// twist is `twist + (0, frame_velocity)`). Kane's equations are the same
-    /// in every such frame when no force depends on velocity (a Galilean
-    /// shift), and at orbital speed the frame keeps the velocity-product
-    /// terms small: see [`Model::computation_frame_velocity`](crate::Model).
+    /// Twist of each body.
     pub twist: Vec<Motion>,
+    /// Twist of each body seen from the computation frame, which translates
+    /// at the constant velocity `frame_velocity`:
+    /// `frame_twist = twist − (0, frame_velocity)`, formed without that
+    /// subtraction. Kane's equations are the same in every such frame when
+    /// no force depends on velocity (a Galilean shift); at orbital speed the
+    /// frame keeps the velocity-product terms of the dynamics small. The
+    /// bias accelerations are the frame's; the dynamics pair them with these
+    /// twists, the views report `twist`.
+    pub frame_twist: Vec<Motion>,
     /// Velocity of the computation frame, E components: zero unless body 0
     /// is on a free joint to the ground, then the velocity of that joint's
-    /// translation (the root moves in the frame only by its rotation).
+    /// translation (so that the root moves in the frame only by rotating).
     pub frame_velocity: Vector3<f64>,
     /// The part of each twist that does not multiply a generalized speed
     /// (from prescribed motion): the remainder terms `ω_t`, `v_t`.
     pub twist_remainder: Vec<Motion>,
     /// Spatial acceleration of each body with du/dt = 0, in the
-    /// computation frame (its classical point accelerations are absolute).
-    pub bias_acceleration: Vec<Motion>,
+    /// computation frame (with `frame_twist`; its classical point
+    /// accelerations are the absolute ones).
+    pub frame_bias_acceleration: Vec<Motion>,
     /// Partial twist of every generalized speed (motion subspace columns):
     /// the same for every body the speed moves.
     pub partial_twist: Vec<Motion>,
@@ -92,9 +97,10 @@ impl KinematicsBuffers {
             com: buffer("mass centres", Vector3::zeros(), nb, nu)?,
             inertia_world: buffer("inertia tensors", Matrix3::zeros(), nb, nu)?,
             twist: buffer("twists", Motion::ZERO, nb, nu)?,
+            frame_twist: buffer("twists in the computation frame", Motion::ZERO, nb, nu)?,
             frame_velocity: Vector3::zeros(),
             twist_remainder: buffer("twist remainders", Motion::ZERO, nb, nu)?,
-            bias_acceleration: buffer("bias accelerations", Motion::ZERO, nb, nu)?,
+            frame_bias_acceleration: buffer("bias accelerations", Motion::ZERO, nb, nu)?,
             partial_twist: buffer("partial twists", Motion::ZERO, nu, nu)?,
             joint_axis: buffer("joint axes", Motion::ZERO, nb, nu)?,
             joint_sample: buffer("joint samples", MotionSample::default(), nb, nu)?,
@@ -198,7 +204,7 @@ impl<'a> Kinematics<'a> {
     /// Velocity of the body's mass centre in E, m/s.
     pub fn velocity(&self, body: BodyId) -> Result<Vector3<f64>, EvalError> {
         let k = self.model.check_body(body)?;
-        Ok(self.buf.twist[k].velocity_at(&self.buf.com[k]) + self.buf.frame_velocity)
+        Ok(self.buf.twist[k].velocity_at(&self.buf.com[k]))
     }
 
     /// Velocity in E of the body point at `point` (body-frame components, m).
@@ -209,7 +215,7 @@ impl<'a> Kinematics<'a> {
     ) -> Result<Vector3<f64>, EvalError> {
         let k = self.model.check_body(body)?;
         let p = self.buf.position[k] + self.buf.rotation[k] * point;
-        Ok(self.buf.twist[k].velocity_at(&p) + self.buf.frame_velocity)
+        Ok(self.buf.twist[k].velocity_at(&p))
     }
 
     /// Partial angular velocity `ω_r^k = ∂ω^k/∂u_r` of body `k` (E components).
