@@ -13,8 +13,10 @@
 //! sets the state's speeds.
 
 use kane::gravity::{CentralGravity, EARTH_MU};
-use kane::{Body, Joint, Model, ModelBuilder, Parent, Workspace};
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use kane::ode::{Dop853, Dop853Options, Integrator, Output, Tolerances};
+use kane::{Body, Joint, Model, ModelBuilder, MultibodySystem, Parent, Workspace};
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+use serde_json::Value;
 
 const MASS: f64 = 830.0;
 const RADIUS: f64 = 6.9e6;
@@ -123,29 +125,105 @@ fn scaling_the_quaternion_does_not_change_the_angular_acceleration() {
     }
 }
 
+
+/// The reference of `scripts/satellite_attitude_reference.py` (SciPy's
+/// DOP853 on Newton-Euler about the mass centre, see the script).
+fn reference() -> Value {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/satellite_attitude_reference.json"
+    ))
+    .unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+fn vec3(v: &Value) -> Vector3<f64> {
+    Vector3::new(v[0].as_f64().unwrap(), v[1].as_f64().unwrap(), v[2].as_f64().unwrap())
+}
+
+fn quat(v: &Value) -> UnitQuaternion<f64> {
+    let c = |i: usize| v[i].as_f64().unwrap();
+    UnitQuaternion::from_quaternion(Quaternion::new(c(0), c(1), c(2), c(3)))
+}
+
+/// The attitude error (rad) of the model integrated by DOP853 at `rtol`
+/// against the reference, largest over the reference's nine times (two
+/// orbits), for the body origin `offset` m off the mass centre.
+fn attitude_error(reference: &Value, offset: f64, rtol: f64) -> f64 {
+    // The reference's parameters are the test's.
+    assert_eq!(reference["mass"].as_f64().unwrap(), MASS);
+    for r in 0..3 {
+        for c in 0..3 {
+            assert_eq!(reference["inertia"][r][c].as_f64().unwrap(), inertia()[(r, c)]);
+        }
+    }
+    let s = State {
+        att: quat(&reference["q0"]),
+        r_c: vec3(&reference["r0"]),
+        v_c: vec3(&reference["v0"]),
+        w_b: vec3(&reference["w0"]),
+    };
+    let model = satellite(offset);
+    let (q, u) = q_u(&s, offset, 1.0);
+    let y0: Vec<f64> = q.iter().chain(&u).copied().collect();
+    let samples = reference["samples"].as_array().unwrap();
+    let times: Vec<f64> = samples.iter().map(|x| x["t"].as_f64().unwrap()).collect();
+    // Absolute tolerances scaled with rtol: positions, quaternion, velocity, rates.
+    let k = rtol / 1e-13;
+    let atol: Vec<f64> = [1e-6; 3]
+        .iter()
+        .chain(&[1e-15; 4])
+        .chain(&[1e-9; 3])
+        .chain(&[1e-18; 3])
+        .map(|a| a * k)
+        .collect();
+    let mut stepper = Dop853::new(
+        y0.len(),
+        Dop853Options::with_tol(Tolerances {
+            rtol,
+            atol: atol.into(),
+        }),
+    )
+    .unwrap();
+    let mut sys = MultibodySystem::new(&model);
+    let sol = Integrator::new()
+        .output(Output::Times(times.clone()))
+        .max_steps(10_000_000)
+        .run(&mut sys, &mut stepper, 0.0, &y0, *times.last().unwrap())
+        .unwrap();
+    let mut worst = 0.0f64;
+    for (i, sample) in samples.iter().enumerate() {
+        let y = &sol.y[i * sol.dim..(i + 1) * sol.dim];
+        let att = UnitQuaternion::from_quaternion(Quaternion::new(y[3], y[4], y[5], y[6]));
+        worst = worst.max(att.angle_to(&quat(&sample["q"])));
+    }
+    worst
+}
+
+/// Two orbits at rtol 1e-13: the attitude within 1e-9 rad of the reference
+/// whatever the origin's offset (the issue measured about 1e-7 rad with the
+/// origin 0.1-0.3 m off the mass centre, from rtol 1e-10 to 3e-14).
 #[test]
-fn probe_terms() {
-    let s = state();
-    for offset in [0.1, 0.21, 0.3] {
-        // (a) gravity only: satellite at rest translationally (v_c = 0)
-        let mut s0 = state();
-        s0.v_c = Vector3::zeros();
-        let model = satellite(offset);
-        let (q, u) = q_u(&s0, offset, 1.0);
-        let got = angular_acceleration(&model, &q, &u);
-        let want = euler_reference(&s0);
-        let ra = (got - want).norm() / want.norm();
-        // (b) velocity only: negligible gravity
-        let body = Body::new("sat", MASS, com(offset), inertia()).unwrap();
-        let mut b = ModelBuilder::new();
-        b.add_body(body, Parent::Ground, Joint::free("float")).unwrap();
-        b.add_force(CentralGravity::new(1e-300).unwrap());
-        let m2 = b.build().unwrap();
-        let (q, u) = q_u(&s, offset, 1.0);
-        let got = angular_acceleration(&m2, &q, &u);
-        let i = inertia();
-        let want = i.lu().solve(&(-s.w_b.cross(&(i * s.w_b)))).unwrap();
-        let rb = (got - want).norm() / want.norm();
-        eprintln!("offset {offset}: gravity-only {ra:.2e}, velocity-only {rb:.2e} (|alpha| {:.2e})", want.norm());
+fn attitude_over_two_orbits_matches_the_newton_euler_reference() {
+    let reference = reference();
+    let self_difference = reference["self_difference_rad"].as_f64().unwrap();
+    assert!(self_difference < 1e-11, "{self_difference:e}");
+    for offset in [0.0, 0.1, 0.21, 0.3] {
+        let err = attitude_error(&reference, offset, 1e-13);
+        eprintln!("offset {offset} m, rtol 1e-13: attitude error {err:.2e} rad");
+        assert!(err < 1e-9, "offset {offset} m: {err:e} rad");
+    }
+}
+
+/// The error falls with the tolerance for an off-centre origin as for one
+/// at the mass centre (the issue's symptom was a floor near 1e-7 rad).
+#[test]
+fn attitude_error_falls_with_the_tolerance_off_the_mass_centre() {
+    let reference = reference();
+    for offset in [0.0, 0.3] {
+        let loose = attitude_error(&reference, offset, 1e-10);
+        let tight = attitude_error(&reference, offset, 1e-12);
+        eprintln!("offset {offset} m: rtol 1e-10 {loose:.2e} rad, rtol 1e-12 {tight:.2e} rad");
+        assert!(tight < 1e-9 && tight < loose, "offset {offset} m: {loose:e} -> {tight:e}");
     }
 }
