@@ -227,3 +227,238 @@ fn attitude_error_falls_with_the_tolerance_off_the_mass_centre() {
         assert!(tight < 1e-9 && tight < loose, "offset {offset} m: {loose:e} -> {tight:e}");
     }
 }
+
+/// A free-floating tree in orbit: the satellite with a two-link arm (one
+/// revolute, one ball joint) off its mass centre.
+fn satellite_with_arm(offset: f64) -> Model {
+    let mut b = ModelBuilder::new();
+    let sat = b
+        .add_body(
+            Body::new("sat", MASS, com(offset), inertia()).unwrap(),
+            Parent::Ground,
+            Joint::free("float"),
+        )
+        .unwrap();
+    let link = |name: &str| {
+        Body::solid_cylinder(name, 12.0, 0.05, 1.5, Vector3::x())
+            .unwrap()
+            .with_center_of_mass(Vector3::new(0.75, 0.0, 0.0))
+            .unwrap()
+    };
+    let upper = b
+        .add_body(
+            link("upper"),
+            sat,
+            Joint::revolute("shoulder", Vector3::new(0.0, 0.6, 0.8))
+                .with_parent_placement(nalgebra::Isometry3::translation(1.1, 0.2, -0.3)),
+        )
+        .unwrap();
+    b.add_body(
+        link("fore"),
+        upper,
+        Joint::spherical("elbow").with_parent_placement(nalgebra::Isometry3::translation(1.5, 0.0, 0.0)),
+    )
+    .unwrap();
+    b.add_force(CentralGravity::earth());
+    b.build().unwrap()
+}
+
+/// A state of the arm model: the satellite at `state()`, the arm moving.
+fn arm_state(model: &Model, offset: f64) -> (Vec<f64>, Vec<f64>) {
+    let s = state();
+    let (q6, u6) = q_u(&s, offset, 1.0);
+    let mut q = model.neutral_q();
+    q[..7].copy_from_slice(&q6);
+    q[7] = 0.4;
+    let elbow = UnitQuaternion::from_euler_angles(0.2, -0.3, 0.5);
+    q[8..12].copy_from_slice(&[elbow.w, elbow.i, elbow.j, elbow.k]);
+    let mut u = vec![0.0; model.nu()];
+    u[..6].copy_from_slice(&u6);
+    u[6] = 0.02;
+    u[7..10].copy_from_slice(&[0.01, -0.03, 0.015]);
+    (q, u)
+}
+
+/// Kane's equations do not change under a Galilean shift when no force
+/// depends on velocity: the root's velocity changed by 7.5 km/s leaves du/dt
+/// unchanged bit for bit (the dynamics are evaluated in a frame translating
+/// with the root), on both forward-dynamics paths.
+#[test]
+fn du_dt_is_unchanged_bit_for_bit_by_a_galilean_shift_of_the_root() {
+    for method in [
+        kane::ForwardDynamics::MassMatrix,
+        kane::ForwardDynamics::ArticulatedBody,
+    ] {
+        let model = satellite_with_arm(0.21).with_forward_dynamics(method);
+        let (q, u) = arm_state(&model, 0.21);
+        let mut shifted = u.clone();
+        for (x, dv) in shifted[..3].iter_mut().zip([-7400.0, 1200.5, 310.25]) {
+            *x += dv;
+        }
+        let mut ws = Workspace::new(&model);
+        let (mut a, mut b) = (vec![0.0; model.nu()], vec![0.0; model.nu()]);
+        model.udot(&mut ws, 0.0, &q, &u, &mut a).unwrap();
+        model.udot(&mut ws, 0.0, &q, &shifted, &mut b).unwrap();
+        assert_eq!(a, b, "{method:?}");
+        // The views still report the absolute velocities.
+        let kin = model.kinematics(&mut ws, 0.0, &q, &u).unwrap();
+        let root = model.body_ids().next().unwrap();
+        let want = state().v_c;
+        let got = kin.velocity(root).unwrap();
+        assert!((got - want).norm() < 1e-11 * want.norm(), "{got:?} vs {want:?}");
+    }
+}
+
+/// The mass-matrix and articulated-body paths agree on the arm model in
+/// orbit to round-off of the small terms (both take gravity relative to the
+/// free-falling frame), and the satellite's angular acceleration is the same
+/// whatever the origin offset's effect on the rounding.
+#[test]
+fn both_paths_agree_in_orbit() {
+    let mm = satellite_with_arm(0.3).with_forward_dynamics(kane::ForwardDynamics::MassMatrix);
+    let aba = satellite_with_arm(0.3).with_forward_dynamics(kane::ForwardDynamics::ArticulatedBody);
+    let (q, u) = arm_state(&mm, 0.3);
+    let (mut a, mut b) = (vec![0.0; mm.nu()], vec![0.0; mm.nu()]);
+    mm.udot(&mut Workspace::new(&mm), 0.0, &q, &u, &mut a).unwrap();
+    aba.udot(&mut Workspace::new(&aba), 0.0, &q, &u, &mut b).unwrap();
+    // Translation rates ~ 8.4 m/s² (the field), rotation rates ~ 1e-4.
+    for r in 0..3 {
+        assert!((a[r] - b[r]).abs() < 1e-14 * a[r].abs().max(1.0), "speed {r}: {} vs {}", a[r], b[r]);
+    }
+    for r in 3..mm.nu() {
+        let scale = a[3..].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        assert!((a[r] - b[r]).abs() < 1e-12 * scale, "speed {r}: {} vs {}", a[r], b[r]);
+    }
+}
+
+/// The dynamics view reports the whole forces although the solve took the
+/// field relative to the free-falling frame: Kane's equations
+/// `F + F* = 0` hold with its `F` and `F*`, and `F` is the generalized
+/// force of the whole field (the same as through the constrained
+/// equations with no constraint, which do not use the frame).
+#[test]
+fn the_dynamics_view_reports_the_whole_forces_in_orbit() {
+    let model = satellite_with_arm(0.21);
+    let (q, u) = arm_state(&model, 0.21);
+    let mut ws = Workspace::new(&model);
+    let dynamics = model.dynamics(&mut ws, 0.0, &q, &u).unwrap();
+    let f = dynamics.generalized_active_forces().to_vec();
+    let mut fstar = vec![0.0; model.nu()];
+    dynamics
+        .generalized_inertia_forces(dynamics.udot(), &mut fstar)
+        .unwrap();
+    let scale = f.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    assert!(scale > 1e3, "the weight is in F: {scale}");
+    for r in 0..model.nu() {
+        assert!((f[r] + fstar[r]).abs() < 1e-12 * scale, "speed {r}: F {} F* {}", f[r], fstar[r]);
+    }
+    let set = kane::constraints::ConstraintSet::new(&model, vec![]).unwrap();
+    let mut cws = kane::constraints::ConstraintWorkspace::new(&model, &set).unwrap();
+    let eval = set.evaluate(&model, &mut cws, 0.0, &q, &u).unwrap();
+    for (r, (a, b)) in f.iter().zip(eval.generalized_active_forces()).enumerate() {
+        assert!((a - b).abs() < 1e-12 * scale, "speed {r}: {a} vs {b}");
+    }
+}
+
+/// Drive forces of a prescribed joint in orbit: the view's (frame solve,
+/// field restored) against the constrained equations' with no constraint
+/// (no frame), and both paths' du/dt the same to round-off.
+#[test]
+fn drive_forces_in_orbit_agree_with_the_path_without_the_frame() {
+    let mut b = ModelBuilder::new();
+    let sat = b
+        .add_body(
+            Body::new("sat", MASS, com(0.21), inertia()).unwrap(),
+            Parent::Ground,
+            Joint::free("float"),
+        )
+        .unwrap();
+    b.add_body(
+        Body::slender_rod("arm", 20.0, 2.0, Vector3::x())
+            .unwrap()
+            .with_center_of_mass(Vector3::new(1.0, 0.0, 0.0))
+            .unwrap(),
+        sat,
+        Joint::revolute("drive", Vector3::z())
+            .with_parent_placement(nalgebra::Isometry3::translation(1.0, 0.0, 0.0))
+            .prescribed(kane::motion::Sinusoid::new(0.3, 0.05)),
+    )
+    .unwrap();
+    b.add_force(CentralGravity::earth());
+    let model = b.build().unwrap();
+    let s = state();
+    let (q, u) = q_u(&s, 0.21, 1.0);
+    let mut ws = Workspace::new(&model);
+    let dynamics = model.dynamics(&mut ws, 3.0, &q, &u).unwrap();
+    let tau = dynamics.drive_forces()[0].force;
+    let udot_tree = dynamics.udot().to_vec();
+    let set = kane::constraints::ConstraintSet::new(&model, vec![]).unwrap();
+    let mut cws = kane::constraints::ConstraintWorkspace::new(&model, &set).unwrap();
+    let eval = set.evaluate(&model, &mut cws, 3.0, &q, &u).unwrap();
+    let tau_c = eval.drive_forces().unwrap()[0].force;
+    // The arm's inertia torque ~ 27 kg m² x 1e-4 rad/s²; the frame-free
+    // path keeps ~1e-13 N m of round-off from the weight's moment.
+    assert!((tau - tau_c).abs() < 1e-9 * tau.abs().max(1e-4), "{tau} vs {tau_c}");
+    assert!(tau.abs() > 1e-6, "{tau}");
+    for (r, (a, b)) in udot_tree.iter().zip(eval.udot()).enumerate() {
+        assert!((a - b).abs() < 1e-9 * a.abs().max(1e-6), "speed {r}: {a} vs {b}");
+    }
+}
+
+/// A second tree on the ground beside the free satellite (body 0) sees the
+/// ground moving in the computation frame and the whole field: each tree's
+/// du/dt is the same as in a model of its own.
+#[test]
+fn a_second_tree_on_the_ground_is_unaffected_by_the_frame() {
+    // The hinge 12 m from the satellite (far bodies lose digits to the
+    // lever arm about the computation origin, frame or no frame).
+    let hinge = state().r_c + Vector3::new(7.0, -9.0, 3.5);
+    let pendulum = |b: &mut ModelBuilder| {
+        b.add_body(
+            Body::solid_cylinder("bob", 3.0, 0.1, 0.8, Vector3::x())
+                .unwrap()
+                .with_center_of_mass(Vector3::new(0.4, 0.0, 0.0))
+                .unwrap(),
+            Parent::Ground,
+            Joint::revolute("hinge", Vector3::new(0.0, 0.6, 0.8))
+                .with_parent_placement(nalgebra::Isometry3::translation(hinge.x, hinge.y, hinge.z)),
+        )
+        .unwrap();
+    };
+    let mut b = ModelBuilder::new();
+    b.add_body(
+        Body::new("sat", MASS, com(0.21), inertia()).unwrap(),
+        Parent::Ground,
+        Joint::free("float"),
+    )
+    .unwrap();
+    pendulum(&mut b);
+    b.add_force(CentralGravity::earth());
+    let both = b.build().unwrap();
+    let mut b = ModelBuilder::new();
+    pendulum(&mut b);
+    b.add_force(CentralGravity::earth());
+    let alone = b.build().unwrap();
+
+    let s = state();
+    let (q6, u6) = q_u(&s, 0.21, 1.0);
+    let (qp, up) = (0.7, 0.35);
+    let q: Vec<f64> = q6.iter().copied().chain([qp]).collect();
+    let u: Vec<f64> = u6.iter().copied().chain([up]).collect();
+    let mut a = vec![0.0; 7];
+    both.udot(&mut Workspace::new(&both), 0.0, &q, &u, &mut a).unwrap();
+    let mut p = [0.0];
+    alone
+        .udot(&mut Workspace::new(&alone), 0.0, &[qp], &[up], &mut p)
+        .unwrap();
+    // The pendulum's inertia about the satellite's origin (12 m away,
+    // m d² ≈ 430 kg m²) against its 0.6 kg m² about the hinge: the mass
+    // matrix keeps ε · 430 / 0.6 ≈ 1e-13 of the pendulum's rate.
+    assert!((a[6] - p[0]).abs() < 1e-12 * p[0].abs(), "{} vs {}", a[6], p[0]);
+    let sat = satellite(0.21);
+    let mut b6 = [0.0; 6];
+    sat.udot(&mut Workspace::new(&sat), 0.0, &q6, &u6, &mut b6).unwrap();
+    for r in 0..6 {
+        assert!((a[r] - b6[r]).abs() <= 1e-15 * b6[r].abs().max(1e-6), "speed {r}: {} vs {}", a[r], b6[r]);
+    }
+}

@@ -62,22 +62,16 @@ pub(crate) fn forward_pass(
                 } else {
                     -buf.origin
                 };
-                // The ground moves in the computation frame (body 0's own
-                // translation is the frame's: it is read as zero below).
-                let ground_twist = Motion {
-                    ang: Vector3::zeros(),
-                    lin: -buf.frame_velocity,
-                };
-                let ftw = if k == 0 || !model.frame_root {
-                    Motion::ZERO
-                } else {
-                    ground_twist
-                };
+                // Only body 0's subtree is seen from the computation frame
+                // (body 0's own translation is the frame's: it is read as
+                // zero below); other trees on the ground stay in E, where
+                // they move slowly. Each body's inertial wrench is the same
+                // in either frame, so the trees' wrenches still add.
                 (
                     Matrix3::identity(),
                     ground,
                     Motion::ZERO,
-                    ftw,
+                    Motion::ZERO,
                     Motion::ZERO,
                     Motion::ZERO,
                 )

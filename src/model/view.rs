@@ -55,8 +55,9 @@ pub(crate) struct KinematicsBuffers {
     pub twist: Vec<Motion>,
     /// Twist of each body seen from the computation frame, which translates
     /// at the constant velocity `frame_velocity`:
-    /// `frame_twist = twist − (0, frame_velocity)`, formed without that
-    /// subtraction. Kane's equations are the same in every such frame when
+    /// `frame_twist = twist − (0, frame_velocity)` on body 0's subtree,
+    /// formed without that subtraction; other trees on the ground are seen
+    /// from E (`frame_twist = twist`). Kane's equations are the same in every such frame when
     /// no force depends on velocity (a Galilean shift); at orbital speed the
     /// frame keeps the velocity-product terms of the dynamics small. The
     /// bias accelerations are the frame's; the dynamics pair them with these
