@@ -144,6 +144,11 @@ impl<'a> Dynamics<'a> {
     /// (springs, motors), so that `d(T + V)/dt` equals the drive power.
     /// One entry per prescribed joint, in body order
     /// ([`Model::num_prescribed`](crate::Model::num_prescribed) of them).
+    /// These are the tree's: for a model inside a
+    /// [`ConstraintSet`](crate::constraints::ConstraintSet) (a prescribed
+    /// crank in a loop), the drives also hold the loop, and
+    /// [`ConstrainedDynamics::drive_forces`](crate::constraints::ConstrainedDynamics::drive_forces)
+    /// gives their forces with the constraint reactions.
     /// O(n) for all of them together; allocates the result (see
     /// [`drive_forces_into`](Self::drive_forces_into) for the
     /// allocation-free form).

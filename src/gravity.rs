@@ -56,6 +56,32 @@
 //! is evaluated in body components (`r_b = Rᵀ r`, `T = R (r_b × I_body r_b)
 //! 3μ/r⁵`), so it is as accurate as if the frame were centred at the body.
 //!
+//! # Free fall (body 0 on a free joint)
+//! In the tree's own solves ([`Model::udot`](crate::Model::udot), the
+//! [`Model::dynamics`](crate::Model::dynamics) view) of a model whose body 0
+//! is on a free joint to the ground, the field on body 0's subtree is taken
+//! relative to the frame falling with O': with `d = O' − c` and
+//! `g_0 = −μ d / d³` the frame's acceleration, each body receives the
+//! point-mass force less its share of the uniform field,
+//!
+//! ```text
+//! F' = −μ m (r/r³ − d/d³) = −μ m [ s/r³ + d (d − r)(d² + d r + r²) / (r³ d³) ],
+//! d − r = −(2 d·s + s·s) / (d + r),   s = r − d (the mass centre relative to O')
+//! ```
+//!
+//! formed from `s` alone, without cancellation; the solve finds du/dt
+//! relative to the frame and adds `g_0` to the root's translation rates (a
+//! uniform acceleration of the subtree is exactly that change of them). So
+//! no force of the size of the weight, nor its moment about O', is formed:
+//! 0.2 m off a 830 kg satellite's mass centre that moment is 1.5e3 N m
+//! against a 1e-4 N m gradient torque, and its round-off was 1e-9 of the
+//! angular acceleration. The gradient force and torque and J2 (about 1e-3
+//! of the weight) are applied whole; bodies outside body 0's subtree, the
+//! constrained equations ([`constraints`](crate::constraints)), [`body_load`](CentralGravity::body_load)
+//! and the potential energy use the whole field. The
+//! [`Dynamics`](crate::Dynamics) view reports the whole generalized forces
+//! and drive forces (the frame's share is added back after the solve).
+//!
 //! ```
 //! use kane::gravity::{CentralGravity, GravityGradient, J2};
 //! use kane::{Body, Joint, ModelBuilder, Parent, Workspace};
@@ -85,7 +111,15 @@
 //! body at 7.5 km/s, comparable to a small pitch libration's torque). A
 //! body that translates at orbital speed without rotating has exactly zero
 //! angular acceleration (`free_body_at_orbital_speed_has_no_spurious_angular_acceleration`
-//! in `tests/gravity.rs`).
+//! in `tests/gravity.rs`). With body 0 on a free joint the dynamics are
+//! evaluated in a frame translating with it (see the
+//! [`kinematics`](crate::kinematics) module docs), so the remaining products
+//! of the orbital velocity with the rotation are not formed either: a
+//! satellite 6,900 km from the centre with its origin 0.1-0.3 m off its
+//! mass centre has its angular acceleration within 1e-15 of Euler's
+//! equations about the mass centre, and its attitude over two orbits within
+//! 3e-13 rad of a Newton-Euler reference at rtol 1e-13
+//! (`tests/orbit_accuracy.rs`).
 
 use nalgebra::Vector3;
 

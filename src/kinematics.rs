@@ -14,6 +14,27 @@
 //! world components, referred to the computation origin O') serves every body
 //! the speed moves: `ω_r^k` is its angular part and `v_r^k` follows by the
 //! two-point formula; bodies the speed does not move have zero entries.
+//!
+//! # The computation frame (free-floating roots)
+//! Every position is measured from the computation origin O' (body 0's
+//! frame origin), so that bodies far from the inertial origin keep their
+//! digits. When body 0 is on a free joint to the ground (a satellite, a
+//! floating base), the dynamics are also evaluated in a frame that
+//! translates with that joint: its velocity `v_f` (the joint's translation
+//! rate, [`Kinematics::frame_velocity`]) is taken out of the twists of body
+//! 0's subtree, which then hold only the motion relative to the frame, and
+//! the velocity-product (bias) terms are formed from those. Kane's equations
+//! are unchanged by such a Galilean shift when no force depends on velocity,
+//! and at orbital speed it keeps every velocity product small: formed from
+//! the absolute 7.5 km/s twists they carried `m |v| |ω| ρ ε` of round-off,
+//! 1e-9 of a satellite's angular acceleration with its origin 0.2 m off its
+//! mass centre. du/dt does not depend on the root's translation rate at all
+//! (bit for bit). The views ([`Kinematics::velocity`], momenta, energies)
+//! report absolute velocities, and force elements see them; other trees on
+//! the ground are evaluated in E. For the same reason
+//! [`CentralGravity`](crate::gravity::CentralGravity) takes its field on
+//! body 0's subtree relative to the frame falling with O' (see
+//! [`gravity`](crate::gravity)).
 
 //!
 //! The view is defined with the model (`model/view.rs`), since force

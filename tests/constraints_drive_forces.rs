@@ -116,7 +116,11 @@ struct Closed {
 }
 
 fn closed_form(t: f64) -> Closed {
-    let (th, thd, thdd) = (THETA0 + OMEGA * t + 0.5 * ALPHA * t * t, OMEGA + ALPHA * t, ALPHA);
+    let (th, thd, thdd) = (
+        THETA0 + OMEGA * t + 0.5 * ALPHA * t * t,
+        OMEGA + ALPHA * t,
+        ALPHA,
+    );
     let (s, c) = th.sin_cos();
     let phi = (-A * s / B).asin();
     let (sp, cp) = phi.sin_cos();
@@ -162,11 +166,18 @@ fn the_prescribed_crank_torque_includes_the_loop_and_matches_virtual_work() {
     for &t in &[0.0, 0.05, 0.13, 0.21] {
         let s = closed_form(t);
         let eval = set.evaluate(&model, &mut ws, t, &s.q, &s.u).unwrap();
-        assert!(eval.velocity_residual() < 1e-13, "{}", eval.velocity_residual());
+        assert!(
+            eval.velocity_residual() < 1e-13,
+            "{}",
+            eval.velocity_residual()
+        );
         // The motion itself: the loop's closed form.
         let want_udot = [s.phi[2] - s.theta[2], s.x[2]];
         for (got, want) in eval.udot().iter().zip(&want_udot) {
-            assert!((got - want).abs() < 1e-11 * want.abs().max(1.0), "{got} vs {want}");
+            assert!(
+                (got - want).abs() < 1e-11 * want.abs().max(1.0),
+                "{got} vs {want}"
+            );
         }
         let drives = eval.drive_forces().unwrap();
         assert_eq!(drives.len(), 1);
@@ -225,7 +236,8 @@ fn two_prescribed_joints_share_the_power_balance() {
             + 0.5 * M2 * B * B / 12.0 * phid * phid
             + 0.5 * M3 * s.x[1] * s.x[1]
             + 0.5 * mr * v3.norm_squared();
-        let pot = G * (M1 * A / 2.0 * th.sin() + M2 * (A * th.sin() + B / 2.0 * phi.sin()) + mr * p3.y);
+        let pot =
+            G * (M1 * A / 2.0 * th.sin() + M2 * (A * th.sin() + B / 2.0 * phi.sin()) + mr * p3.y);
         kin + pot
     };
     let t = 0.09;
@@ -260,7 +272,11 @@ impl Constraint for HandClosure {
     fn rows(&self) -> usize {
         2
     }
-    fn velocity_rows(&self, kin: &Kinematics<'_>, rows: &mut ConstraintRows<'_>) -> Result<(), Error> {
+    fn velocity_rows(
+        &self,
+        kin: &Kinematics<'_>,
+        rows: &mut ConstraintRows<'_>,
+    ) -> Result<(), Error> {
         let tip = Vector3::new(B, 0.0, 0.0);
         for (i, dir) in [Vector3::x(), Vector3::y()].iter().enumerate() {
             rows.add_point_velocity(i, kin, self.coupler, &tip, dir, 1.0)?;
@@ -290,7 +306,10 @@ fn a_hand_written_row_without_its_prescribed_coefficients_is_refused_by_name() {
         let mut ws = ConstraintWorkspace::new(&model, &set).unwrap();
         let eval = set.evaluate(&model, &mut ws, 0.05, &s.q, &s.u).unwrap();
         match (declare, eval.drive_forces()) {
-            (false, Err(Error::Constraint(ConstraintError::InvalidDefinition { constraint, .. }))) => {
+            (
+                false,
+                Err(Error::Constraint(ConstraintError::InvalidDefinition { constraint, .. })),
+            ) => {
                 assert_eq!(constraint, "hand-written B");
                 assert!(eval.drive_power().is_err());
             }

@@ -106,7 +106,10 @@ fn angular_acceleration_matches_euler_about_the_mass_centre_for_any_origin_offse
         let got = angular_acceleration(&model, &q, &u);
         let rel = (got - want).norm() / want.norm();
         eprintln!("offset {offset} m: dω/dt relative error {rel:.2e}");
-        assert!(rel < 1e-12, "offset {offset} m: {got:?} vs {want:?}: {rel:e}");
+        assert!(
+            rel < 1e-12,
+            "offset {offset} m: {got:?} vs {want:?}: {rel:e}"
+        );
     }
 }
 
@@ -125,7 +128,6 @@ fn scaling_the_quaternion_does_not_change_the_angular_acceleration() {
     }
 }
 
-
 /// The reference of `scripts/satellite_attitude_reference.py` (SciPy's
 /// DOP853 on Newton-Euler about the mass centre, see the script).
 fn reference() -> Value {
@@ -138,7 +140,11 @@ fn reference() -> Value {
 }
 
 fn vec3(v: &Value) -> Vector3<f64> {
-    Vector3::new(v[0].as_f64().unwrap(), v[1].as_f64().unwrap(), v[2].as_f64().unwrap())
+    Vector3::new(
+        v[0].as_f64().unwrap(),
+        v[1].as_f64().unwrap(),
+        v[2].as_f64().unwrap(),
+    )
 }
 
 fn quat(v: &Value) -> UnitQuaternion<f64> {
@@ -154,7 +160,10 @@ fn attitude_error(reference: &Value, offset: f64, rtol: f64) -> f64 {
     assert_eq!(reference["mass"].as_f64().unwrap(), MASS);
     for r in 0..3 {
         for c in 0..3 {
-            assert_eq!(reference["inertia"][r][c].as_f64().unwrap(), inertia()[(r, c)]);
+            assert_eq!(
+                reference["inertia"][r][c].as_f64().unwrap(),
+                inertia()[(r, c)]
+            );
         }
     }
     let s = State {
@@ -224,7 +233,10 @@ fn attitude_error_falls_with_the_tolerance_off_the_mass_centre() {
         let loose = attitude_error(&reference, offset, 1e-10);
         let tight = attitude_error(&reference, offset, 1e-12);
         eprintln!("offset {offset} m: rtol 1e-10 {loose:.2e} rad, rtol 1e-12 {tight:.2e} rad");
-        assert!(tight < 1e-9 && tight < loose, "offset {offset} m: {loose:e} -> {tight:e}");
+        assert!(
+            tight < 1e-9 && tight < loose,
+            "offset {offset} m: {loose:e} -> {tight:e}"
+        );
     }
 }
 
@@ -256,7 +268,8 @@ fn satellite_with_arm(offset: f64) -> Model {
     b.add_body(
         link("fore"),
         upper,
-        Joint::spherical("elbow").with_parent_placement(nalgebra::Isometry3::translation(1.5, 0.0, 0.0)),
+        Joint::spherical("elbow")
+            .with_parent_placement(nalgebra::Isometry3::translation(1.5, 0.0, 0.0)),
     )
     .unwrap();
     b.add_force(CentralGravity::earth());
@@ -305,7 +318,10 @@ fn du_dt_is_unchanged_bit_for_bit_by_a_galilean_shift_of_the_root() {
         let root = model.body_ids().next().unwrap();
         let want = state().v_c;
         let got = kin.velocity(root).unwrap();
-        assert!((got - want).norm() < 1e-11 * want.norm(), "{got:?} vs {want:?}");
+        assert!(
+            (got - want).norm() < 1e-11 * want.norm(),
+            "{got:?} vs {want:?}"
+        );
     }
 }
 
@@ -319,15 +335,27 @@ fn both_paths_agree_in_orbit() {
     let aba = satellite_with_arm(0.3).with_forward_dynamics(kane::ForwardDynamics::ArticulatedBody);
     let (q, u) = arm_state(&mm, 0.3);
     let (mut a, mut b) = (vec![0.0; mm.nu()], vec![0.0; mm.nu()]);
-    mm.udot(&mut Workspace::new(&mm), 0.0, &q, &u, &mut a).unwrap();
-    aba.udot(&mut Workspace::new(&aba), 0.0, &q, &u, &mut b).unwrap();
+    mm.udot(&mut Workspace::new(&mm), 0.0, &q, &u, &mut a)
+        .unwrap();
+    aba.udot(&mut Workspace::new(&aba), 0.0, &q, &u, &mut b)
+        .unwrap();
     // Translation rates ~ 8.4 m/s² (the field), rotation rates ~ 1e-4.
     for r in 0..3 {
-        assert!((a[r] - b[r]).abs() < 1e-14 * a[r].abs().max(1.0), "speed {r}: {} vs {}", a[r], b[r]);
+        assert!(
+            (a[r] - b[r]).abs() < 1e-14 * a[r].abs().max(1.0),
+            "speed {r}: {} vs {}",
+            a[r],
+            b[r]
+        );
     }
     for r in 3..mm.nu() {
         let scale = a[3..].iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        assert!((a[r] - b[r]).abs() < 1e-12 * scale, "speed {r}: {} vs {}", a[r], b[r]);
+        assert!(
+            (a[r] - b[r]).abs() < 1e-12 * scale,
+            "speed {r}: {} vs {}",
+            a[r],
+            b[r]
+        );
     }
 }
 
@@ -350,7 +378,12 @@ fn the_dynamics_view_reports_the_whole_forces_in_orbit() {
     let scale = f.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     assert!(scale > 1e3, "the weight is in F: {scale}");
     for r in 0..model.nu() {
-        assert!((f[r] + fstar[r]).abs() < 1e-12 * scale, "speed {r}: F {} F* {}", f[r], fstar[r]);
+        assert!(
+            (f[r] + fstar[r]).abs() < 1e-12 * scale,
+            "speed {r}: F {} F* {}",
+            f[r],
+            fstar[r]
+        );
     }
     let set = kane::constraints::ConstraintSet::new(&model, vec![]).unwrap();
     let mut cws = kane::constraints::ConstraintWorkspace::new(&model, &set).unwrap();
@@ -398,10 +431,16 @@ fn drive_forces_in_orbit_agree_with_the_path_without_the_frame() {
     let tau_c = eval.drive_forces().unwrap()[0].force;
     // The arm's inertia torque ~ 27 kg m² x 1e-4 rad/s²; the frame-free
     // path keeps ~1e-13 N m of round-off from the weight's moment.
-    assert!((tau - tau_c).abs() < 1e-9 * tau.abs().max(1e-4), "{tau} vs {tau_c}");
+    assert!(
+        (tau - tau_c).abs() < 1e-9 * tau.abs().max(1e-4),
+        "{tau} vs {tau_c}"
+    );
     assert!(tau.abs() > 1e-6, "{tau}");
     for (r, (a, b)) in udot_tree.iter().zip(eval.udot()).enumerate() {
-        assert!((a - b).abs() < 1e-9 * a.abs().max(1e-6), "speed {r}: {a} vs {b}");
+        assert!(
+            (a - b).abs() < 1e-9 * a.abs().max(1e-6),
+            "speed {r}: {a} vs {b}"
+        );
     }
 }
 
@@ -446,7 +485,8 @@ fn a_second_tree_on_the_ground_is_unaffected_by_the_frame() {
     let q: Vec<f64> = q6.iter().copied().chain([qp]).collect();
     let u: Vec<f64> = u6.iter().copied().chain([up]).collect();
     let mut a = vec![0.0; 7];
-    both.udot(&mut Workspace::new(&both), 0.0, &q, &u, &mut a).unwrap();
+    both.udot(&mut Workspace::new(&both), 0.0, &q, &u, &mut a)
+        .unwrap();
     let mut p = [0.0];
     alone
         .udot(&mut Workspace::new(&alone), 0.0, &[qp], &[up], &mut p)
@@ -454,11 +494,22 @@ fn a_second_tree_on_the_ground_is_unaffected_by_the_frame() {
     // The pendulum's inertia about the satellite's origin (12 m away,
     // m d² ≈ 430 kg m²) against its 0.6 kg m² about the hinge: the mass
     // matrix keeps ε · 430 / 0.6 ≈ 1e-13 of the pendulum's rate.
-    assert!((a[6] - p[0]).abs() < 1e-12 * p[0].abs(), "{} vs {}", a[6], p[0]);
+    assert!(
+        (a[6] - p[0]).abs() < 1e-12 * p[0].abs(),
+        "{} vs {}",
+        a[6],
+        p[0]
+    );
     let sat = satellite(0.21);
     let mut b6 = [0.0; 6];
-    sat.udot(&mut Workspace::new(&sat), 0.0, &q6, &u6, &mut b6).unwrap();
+    sat.udot(&mut Workspace::new(&sat), 0.0, &q6, &u6, &mut b6)
+        .unwrap();
     for r in 0..6 {
-        assert!((a[r] - b6[r]).abs() <= 1e-15 * b6[r].abs().max(1e-6), "speed {r}: {} vs {}", a[r], b6[r]);
+        assert!(
+            (a[r] - b6[r]).abs() <= 1e-15 * b6[r].abs().max(1e-6),
+            "speed {r}: {} vs {}",
+            a[r],
+            b6[r]
+        );
     }
 }

@@ -80,6 +80,19 @@
 //! along that direction: [`ConstrainedDynamics::reaction`] turns them into
 //! the force and torque the constraint exerts on its first body.
 //!
+//! ## Drive forces of prescribed joints
+//!
+//! A prescribed joint has no speed, so the constraint forces on its
+//! coordinate are not among `Aᵀ λ`: with `a_ij` the coefficient of the
+//! prescribed rate `dq_j/dt` in row `i` (the part `Σ_j a_ij dq_j/dt` of `b`,
+//! filled by the row helpers), the constraints exert `Σ_i λ_i a_ij` on it,
+//! and the drive holds the coordinate against the tree's inertia and loads
+//! and against that: [`ConstrainedDynamics::drive_forces`] reports
+//! `τ_j = (tree's inverse dynamics at the constrained du/dt)_j − Σ_i λ_i a_ij`,
+//! so that `Σ_j τ_j dq_j/dt` is the power the drives deliver (the motor
+//! torque of a prescribed crank in a slider-crank, checked against virtual
+//! work in `tests/constraints_drive_forces.rs`).
+//!
 //! ## Staying on the constraints
 //!
 //! The integrated equations enforce `A du/dt + c = 0`; round-off and the

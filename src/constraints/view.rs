@@ -6,10 +6,10 @@ use super::elimination::coeff;
 use super::reactions::Reaction;
 use super::workspace::Buffers;
 use super::{ConstraintError, ConstraintSet};
+use crate::equations::DriveForce;
 use crate::error::Error;
 use crate::kinematics::Kinematics;
 use crate::model::EvalError;
-use crate::equations::DriveForce;
 use crate::model::check_len;
 use crate::workspace::DynamicsBuffers;
 

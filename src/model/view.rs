@@ -156,6 +156,15 @@ impl<'a> Kinematics<'a> {
         &self.buf.u
     }
 
+    /// Velocity of the computation frame (m/s, E components): the
+    /// translation rate of body 0's free joint when body 0 is on a free joint
+    /// to the ground, else zero. The dynamics see body 0's subtree from this
+    /// frame (see the [`kinematics`](crate::kinematics) module docs); every
+    /// velocity this view reports is absolute.
+    pub fn frame_velocity(&self) -> Vector3<f64> {
+        self.buf.frame_velocity
+    }
+
     /// The computation origin O' (absolute position of body 0's frame origin),
     /// the point every internal position is measured from.
     pub fn computation_origin(&self) -> Vector3<f64> {
