@@ -56,6 +56,32 @@
 //! is evaluated in body components (`r_b = Rᵀ r`, `T = R (r_b × I_body r_b)
 //! 3μ/r⁵`), so it is as accurate as if the frame were centred at the body.
 //!
+//! # Free fall (body 0 on a free joint)
+//! In the tree's own solves ([`Model::udot`](crate::Model::udot), the
+//! [`Model::dynamics`](crate::Model::dynamics) view) of a model whose body 0
+//! is on a free joint to the ground, the field on body 0's subtree is taken
+//! relative to the frame falling with O': with `d = O' − c` and
+//! `g_0 = −μ d / d³` the frame's acceleration, each body receives the
+//! point-mass force less its share of the uniform field,
+//!
+//! ```text
+//! F' = −μ m (r/r³ − d/d³) = −μ m [ s/r³ + d (d − r)(d² + d r + r²) / (r³ d³) ],
+//! d − r = −(2 d·s + s·s) / (d + r),   s = r − d (the mass centre relative to O')
+//! ```
+//!
+//! formed from `s` alone, without cancellation; the solve finds du/dt
+//! relative to the frame and adds `g_0` to the root's translation rates (a
+//! uniform acceleration of the subtree is exactly that change of them). So
+//! no force of the size of the weight, nor its moment about O', is formed:
+//! 0.2 m off a 830 kg satellite's mass centre that moment is 1.5e3 N m
+//! against a 1e-4 N m gradient torque, and its round-off was 1e-9 of the
+//! angular acceleration. The gradient force and torque and J2 (about 1e-3
+//! of the weight) are applied whole; bodies outside body 0's subtree, the
+//! constrained equations ([`constraints`](crate::constraints)), [`body_load`](CentralGravity::body_load)
+//! and the potential energy use the whole field. The
+//! [`Dynamics`](crate::Dynamics) view reports the whole generalized forces
+//! and drive forces (the frame's share is added back after the solve).
+//!
 //! ```
 //! use kane::gravity::{CentralGravity, GravityGradient, J2};
 //! use kane::{Body, Joint, ModelBuilder, Parent, Workspace};
@@ -85,7 +111,15 @@
 //! body at 7.5 km/s, comparable to a small pitch libration's torque). A
 //! body that translates at orbital speed without rotating has exactly zero
 //! angular acceleration (`free_body_at_orbital_speed_has_no_spurious_angular_acceleration`
-//! in `tests/gravity.rs`).
+//! in `tests/gravity.rs`). With body 0 on a free joint the dynamics are
+//! evaluated in a frame translating with it (see the
+//! [`kinematics`](crate::kinematics) module docs), so the remaining products
+//! of the orbital velocity with the rotation are not formed either: a
+//! satellite 6,900 km from the centre with its origin 0.1-0.3 m off its
+//! mass centre has its angular acceleration within 1e-15 of Euler's
+//! equations about the mass centre, and its attitude over two orbits within
+//! 3e-13 rad of a Newton-Euler reference at rtol 1e-13
+//! (`tests/orbit_accuracy.rs`).
 
 use nalgebra::Vector3;
 
@@ -298,14 +332,20 @@ impl CentralGravity {
         body: crate::BodyId,
     ) -> Result<(Vector3<f64>, Vector3<f64>, f64), EvalError> {
         let offset = kin.computation_origin() - self.center;
-        self.load_at(kin, &offset, body)
+        self.load_at(kin, &offset, body, None)
     }
 
+    /// The load of [`body_load`](Self::body_load); with `free_fall`
+    /// (`1/|d|³` for `d = offset`, the vector from the centre to O') the
+    /// point-mass force is taken relative to the frame falling with O',
+    /// `−μ m (r/r³ − d/d³)`, formed from the mass centre's offset `s = r − d`
+    /// from O' alone (see [`tidal`]).
     fn load_at(
         &self,
         kin: &Kinematics<'_>,
         offset: &Vector3<f64>,
         body: crate::BodyId,
+        free_fall: Option<f64>,
     ) -> Result<(Vector3<f64>, Vector3<f64>, f64), EvalError> {
         let (r, rn) = self.radius(kin, offset, body)?;
         let b = kin.model().body(body)?;
@@ -313,7 +353,13 @@ impl CentralGravity {
         let mu = self.mu;
         let inv_r = 1.0 / rn;
         let inv_r3 = inv_r * inv_r * inv_r;
-        let mut force = r * (-mu * m * inv_r3);
+        let mut force = match free_fall {
+            Some(inv_d3) => {
+                let s = kin.center_of_mass_relative(body)?;
+                tidal(offset, &s, rn, inv_r3, inv_d3) * (-mu * m)
+            }
+            None => r * (-mu * m * inv_r3),
+        };
         let mut potential = -mu * m * inv_r;
         let mut torque = Vector3::zeros();
         if self.gradient == GravityGradient::SecondOrder {
@@ -353,8 +399,24 @@ impl ForceElement for CentralGravity {
         forces: &mut ForceAccumulator<'_>,
     ) -> Result<(), EvalError> {
         let offset = kin.computation_origin() - self.center;
-        for body in kin.model().body_ids() {
-            let (f, t, _) = self.load_at(kin, &offset, body)?;
+        // In a free-falling frame (body 0 on a free joint), the field's
+        // value at O' is the frame's acceleration and only its difference
+        // acts on body 0's subtree: no force of the size of the weight is
+        // formed, nor its moment about O' (0.2 m off a 830 kg satellite's
+        // mass centre that moment is 1e3 N m against a 1e-4 N m gradient
+        // torque, and its round-off was 1e-10 of the angular acceleration).
+        let d2 = offset.norm_squared();
+        let free_fall = (forces.free_fall() && d2.is_finite() && d2 > 0.0).then(|| {
+            let d = d2.sqrt();
+            1.0 / (d2 * d)
+        });
+        if let Some(inv_d3) = free_fall {
+            forces.add_frame_acceleration(&(offset * (-self.mu * inv_d3)));
+        }
+        let model = kin.model();
+        for body in model.body_ids() {
+            let in_frame = free_fall.filter(|_| model.supports(0, body.index));
+            let (f, t, _) = self.load_at(kin, &offset, body, in_frame)?;
             forces.add_force_at_center_of_mass(body, &f)?;
             if self.gradient == GravityGradient::SecondOrder {
                 forces.add_torque(body, &t)?;
@@ -367,8 +429,20 @@ impl ForceElement for CentralGravity {
         let offset = kin.computation_origin() - self.center;
         let mut v = 0.0;
         for body in kin.model().body_ids() {
-            v += self.load_at(kin, &offset, body)?.2;
+            v += self.load_at(kin, &offset, body, None)?.2;
         }
         Ok(Some(v))
     }
+}
+
+/// `r/r³ − d/d³` for `r = d + s` with `|s| ≪ |d|`, without cancellation:
+/// `s/r³ + d (1/r³ − 1/d³)` with
+/// `1/r³ − 1/d³ = (d − r)(d² + d r + r²) / (r³ d³)` and
+/// `d − r = −(2 d·s + s·s) / (d + r)`, every factor formed from `s`.
+/// `rn = |r|`, `inv_r3 = 1/r³`, `inv_d3 = 1/d³`.
+fn tidal(d: &Vector3<f64>, s: &Vector3<f64>, rn: f64, inv_r3: f64, inv_d3: f64) -> Vector3<f64> {
+    let dn = d.norm();
+    let d_minus_r = -(2.0 * d.dot(s) + s.norm_squared()) / (dn + rn);
+    let k = d_minus_r * (dn * dn + dn * rn + rn * rn) * inv_r3 * inv_d3;
+    s * inv_r3 + d * k
 }

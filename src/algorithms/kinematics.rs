@@ -39,17 +39,22 @@ pub(crate) fn forward_pass(
     // Quaternions are normalized on use; the view reports what was used.
     model.normalize_quaternions(&mut buf.q)?;
     buf.u.copy_from_slice(u);
+    // The computation frame (see `KinematicsBuffers::frame_twist`): with
+    // body 0 on a free joint to the ground it translates with that joint's
+    // translation, found at body 0 below.
+    buf.frame_velocity = Vector3::zeros();
 
     for (k, j) in model.joints.iter().enumerate() {
         // Parent frame, relative to O'. The ground sits at -O'; O' is found
         // from body 0 below, so body 0 is placed in absolute terms first.
-        let (r_par, p_par, tw_par, tw_rem_par, a0_par) = match j.parent {
+        let (r_par, p_par, tw_par, ftw_par, tw_rem_par, a0_par) = match j.parent {
             Some(p) => (
                 buf.rotation[p],
                 buf.position[p],
                 buf.twist[p],
+                buf.frame_twist[p],
                 buf.twist_remainder[p],
-                buf.bias_acceleration[p],
+                buf.frame_bias_acceleration[p],
             ),
             None => {
                 let ground = if k == 0 {
@@ -57,9 +62,15 @@ pub(crate) fn forward_pass(
                 } else {
                     -buf.origin
                 };
+                // Only body 0's subtree is seen from the computation frame
+                // (body 0's own translation is the frame's: it is read as
+                // zero below); other trees on the ground stay in E, where
+                // they move slowly. Each body's inertial wrench is the same
+                // in either frame, so the trees' wrenches still add.
                 (
                     Matrix3::identity(),
                     ground,
+                    Motion::ZERO,
                     Motion::ZERO,
                     Motion::ZERO,
                     Motion::ZERO,
@@ -132,19 +143,39 @@ pub(crate) fn forward_pass(
             &mut buf.partial_twist,
             &mut buf.joint_axis[k],
         );
+        // Body 0 on a free joint: in the computation frame its translation
+        // speeds read zero, so its twist is its rotation alone and its
+        // across-joint bias `v_t ×ᵐ v_r` vanishes; no product with the
+        // (orbital) translation velocity is formed. Its speeds come first
+        // in u, and the motion subspace does not depend on them.
+        let (v_rel_f, a_local_f) = if k == 0 && model.frame_root {
+            buf.frame_velocity = mat_vec(&r_j, &Vector3::new(u[0], u[1], u[2]));
+            let rotation_only = [0.0, 0.0, 0.0, u[3], u[4], u[5]];
+            j.motion(
+                &frames,
+                &rotation_only,
+                &sample,
+                &mut buf.partial_twist,
+                &mut buf.joint_axis[k],
+            )
+        } else {
+            (v_rel, a_local)
+        };
         let body = &model.bodies[k];
         buf.rotation[k] = r_k;
         buf.position[k] = p_k;
         buf.com[k] = p_k + mat_vec(&r_k, body.center_of_mass());
         buf.inertia_world[k] = rotate_inertia(&r_k, body.inertia());
         buf.twist[k] = tw_par + v_rel;
+        buf.frame_twist[k] = ftw_par + v_rel_f;
         buf.twist_remainder[k] = if j.joint.is_prescribed() {
             tw_rem_par + v_rel
         } else {
             tw_rem_par
         };
         // d/dt (S q̇) = S q̈ + Ṡ q̇ with Ṡ q̇ = v_parent ×ᵐ (S q̇) (+ a_local).
-        buf.bias_acceleration[k] = a0_par + tw_par.cross_motion(&v_rel) + a_local;
+        // In the computation frame (the same as E without a free root).
+        buf.frame_bias_acceleration[k] = a0_par + ftw_par.cross_motion(&v_rel_f) + a_local_f;
     }
     Ok(())
 }

@@ -31,7 +31,7 @@ impl Kinematics<'_> {
     /// Angular acceleration of the body with du/dt = 0, rad/s², E components.
     pub fn angular_bias_acceleration(&self, body: BodyId) -> Result<Vector3<f64>, Error> {
         let k = self.model.check_body(body)?;
-        Ok(self.buf.bias_acceleration[k].ang)
+        Ok(self.buf.frame_bias_acceleration[k].ang)
     }
 
     /// Remainder `v_t^P` (from prescribed motion) of the velocity of the body
@@ -59,8 +59,8 @@ impl Kinematics<'_> {
 
 /// Bias acceleration of body k's point at `p` (relative to O').
 pub(crate) fn point_bias_rel(kin: &Kinematics<'_>, k: usize, p: &Vector3<f64>) -> Vector3<f64> {
-    let a0 = &kin.stage().bias_acceleration[k];
-    let tw = &kin.stage().twist[k];
+    let a0 = &kin.stage().frame_bias_acceleration[k];
+    let tw = &kin.stage().frame_twist[k];
     a0.lin + a0.ang.cross(p) + tw.ang.cross(&tw.velocity_at(p))
 }
 
@@ -75,5 +75,28 @@ pub(crate) fn for_each_speed_of(kin: &Kinematics<'_>, k: usize, mut f: impl FnMu
             f(r);
         }
         at = jd.parent;
+    }
+}
+
+/// Calls `f(j, S)` for every prescribed joint on body k's path to the ground
+/// (its own included), with `j` its index among the prescribed joints (body
+/// order) and `S` its unit motion vector: the partial twists of body k with
+/// respect to the prescribed rates (`v_rem = Σ_j S_j dq_j/dt`).
+#[inline]
+pub(crate) fn for_each_prescribed_of(
+    kin: &Kinematics<'_>,
+    k: usize,
+    mut f: impl FnMut(usize, &crate::spatial::Motion),
+) {
+    let prescribed = &kin.model.topology.prescribed;
+    if prescribed.is_empty() {
+        return;
+    }
+    let mut at = Some(k);
+    while let Some(j) = at {
+        if let Ok(index) = prescribed.binary_search(&j) {
+            f(index, &kin.stage().joint_axis[j]);
+        }
+        at = kin.model.joints[j].parent;
     }
 }

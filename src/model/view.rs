@@ -53,11 +53,27 @@ pub(crate) struct KinematicsBuffers {
     pub inertia_world: Vec<Matrix3<f64>>,
     /// Twist of each body.
     pub twist: Vec<Motion>,
+    /// Twist of each body seen from the computation frame, which translates
+    /// at the constant velocity `frame_velocity`:
+    /// `frame_twist = twist − (0, frame_velocity)` on body 0's subtree,
+    /// formed without that subtraction; other trees on the ground are seen
+    /// from E (`frame_twist = twist`). Kane's equations are the same in every such frame when
+    /// no force depends on velocity (a Galilean shift); at orbital speed the
+    /// frame keeps the velocity-product terms of the dynamics small. The
+    /// bias accelerations are the frame's; the dynamics pair them with these
+    /// twists, the views report `twist`.
+    pub frame_twist: Vec<Motion>,
+    /// Velocity of the computation frame, E components: zero unless body 0
+    /// is on a free joint to the ground, then the velocity of that joint's
+    /// translation (so that the root moves in the frame only by rotating).
+    pub frame_velocity: Vector3<f64>,
     /// The part of each twist that does not multiply a generalized speed
     /// (from prescribed motion): the remainder terms `ω_t`, `v_t`.
     pub twist_remainder: Vec<Motion>,
-    /// Spatial acceleration of each body with du/dt = 0.
-    pub bias_acceleration: Vec<Motion>,
+    /// Spatial acceleration of each body with du/dt = 0, in the
+    /// computation frame (with `frame_twist`; its classical point
+    /// accelerations are the absolute ones).
+    pub frame_bias_acceleration: Vec<Motion>,
     /// Partial twist of every generalized speed (motion subspace columns):
     /// the same for every body the speed moves.
     pub partial_twist: Vec<Motion>,
@@ -82,8 +98,10 @@ impl KinematicsBuffers {
             com: buffer("mass centres", Vector3::zeros(), nb, nu)?,
             inertia_world: buffer("inertia tensors", Matrix3::zeros(), nb, nu)?,
             twist: buffer("twists", Motion::ZERO, nb, nu)?,
+            frame_twist: buffer("twists in the computation frame", Motion::ZERO, nb, nu)?,
+            frame_velocity: Vector3::zeros(),
             twist_remainder: buffer("twist remainders", Motion::ZERO, nb, nu)?,
-            bias_acceleration: buffer("bias accelerations", Motion::ZERO, nb, nu)?,
+            frame_bias_acceleration: buffer("bias accelerations", Motion::ZERO, nb, nu)?,
             partial_twist: buffer("partial twists", Motion::ZERO, nu, nu)?,
             joint_axis: buffer("joint axes", Motion::ZERO, nb, nu)?,
             joint_sample: buffer("joint samples", MotionSample::default(), nb, nu)?,
@@ -136,6 +154,15 @@ impl<'a> Kinematics<'a> {
     /// The generalized speeds.
     pub fn u(&self) -> &'a [f64] {
         &self.buf.u
+    }
+
+    /// Velocity of the computation frame (m/s, E components): the
+    /// translation rate of body 0's free joint when body 0 is on a free joint
+    /// to the ground, else zero. The dynamics see body 0's subtree from this
+    /// frame (see the [`kinematics`](crate::kinematics) module docs); every
+    /// velocity this view reports is absolute.
+    pub fn frame_velocity(&self) -> Vector3<f64> {
+        self.buf.frame_velocity
     }
 
     /// The computation origin O' (absolute position of body 0's frame origin),
