@@ -21,7 +21,7 @@
 //! digits. When body 0 is on a free joint to the ground (a satellite, a
 //! floating base), the dynamics are also evaluated in a frame that
 //! translates with that joint: its velocity `v_f` (the joint's translation
-//! rate, [`Kinematics::frame_velocity`]) is taken out of the twists of body
+//! rate, [`Kinematics::computation_frame_velocity`]) is taken out of the twists of body
 //! 0's subtree, which then hold only the motion relative to the frame, and
 //! the velocity-product (bias) terms are formed from those. Kane's equations
 //! are unchanged by such a Galilean shift when no force depends on velocity,

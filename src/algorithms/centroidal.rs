@@ -129,7 +129,8 @@ pub(crate) fn centroidal_momentum(
         let inertia = Inertia::from_body(body.mass(), &kin.com[k], &kin.inertia_world[k]);
         h += inertia.mul(&kin.twist[k]);
         h_t += inertia.mul(&kin.twist_remainder[k]);
-        rate += inertia.mul(&kin.bias_acceleration[k]) + inertia.bias_force(&kin.twist[k]);
+        rate +=
+            inertia.mul(&kin.frame_bias_acceleration[k]) + inertia.bias_force(&kin.frame_twist[k]);
     }
     Ok(CentroidalMomentum {
         mass,
@@ -161,10 +162,12 @@ pub(crate) fn center_of_mass_jacobian(
     let (mut v, mut v_t, mut a) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
     for (k, body) in model.bodies.iter().enumerate() {
         let (tw, p) = (&kin.twist[k], &kin.com[k]);
-        let a0 = &kin.bias_acceleration[k];
+        // The bias pairs with the computation frame's twist (its classical
+        // point accelerations are the absolute ones).
+        let (a0, ftw) = (&kin.frame_bias_acceleration[k], &kin.frame_twist[k]);
         v += tw.velocity_at(p) * body.mass();
         v_t += kin.twist_remainder[k].velocity_at(p) * body.mass();
-        a += (a0.velocity_at(p) + tw.ang.cross(&tw.velocity_at(p))) * body.mass();
+        a += (a0.velocity_at(p) + ftw.ang.cross(&ftw.velocity_at(p))) * body.mass();
     }
     Ok(CenterOfMassMotion {
         position: kin.origin + c,

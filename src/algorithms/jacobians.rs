@@ -303,8 +303,10 @@ impl Kinematics<'_> {
         Ok(match placed.body {
             Some(k) => acceleration_of(
                 &placed,
-                &self.buf.bias_acceleration[k],
-                &self.buf.twist[k],
+                // In the computation frame, whose classical point
+                // accelerations are the absolute ones.
+                &self.buf.frame_bias_acceleration[k],
+                &self.buf.frame_twist[k],
                 components,
             ),
             None => Vector6::zeros(),

@@ -161,7 +161,7 @@ impl<'a> Kinematics<'a> {
     /// to the ground, else zero. The dynamics see body 0's subtree from this
     /// frame (see the [`kinematics`](crate::kinematics) module docs); every
     /// velocity this view reports is absolute.
-    pub fn frame_velocity(&self) -> Vector3<f64> {
+    pub fn computation_frame_velocity(&self) -> Vector3<f64> {
         self.buf.frame_velocity
     }
 
