@@ -139,8 +139,11 @@ pub struct Radau5 {
     jac_current: bool,
     lu_real: DenseLu<f64>,
     lu_complex: DenseLu<Complex<f64>>,
-    /// Signed step size the LU factors belong to (NaN: none).
-    lu_h: f64,
+    /// The LU factors belong to the current Jacobian and step size: they
+    /// are formed anew only after a change of either (SciPy's rule; the
+    /// step as represented, t_new − t, varies by round-off from step to
+    /// step without being a change).
+    lu_valid: bool,
     /// Z, W (3 vectors each), a stage state and derivative, the error.
     z: Vec<f64>,
     w: Vec<f64>,
@@ -208,7 +211,7 @@ impl Radau5 {
             jac_current: false,
             lu_real: DenseLu::new(NAME, dim)?,
             lu_complex: DenseLu::new(NAME, dim)?,
-            lu_h: f64::NAN,
+            lu_valid: false,
             z: zeros(NAME, dim, 3)?,
             w: zeros(NAME, dim, 3)?,
             y_stage: zeros(NAME, dim, 1)?,
@@ -327,7 +330,7 @@ impl Stepper for Radau5 {
         self.jac_current = false;
         // A new integration: the finite-difference factors start afresh.
         crate::init_finite_difference_work(&mut self.jac_work, &self.weights.atol)?;
-        self.lu_h = f64::NAN;
+        self.lu_valid = false;
         self.cont[..self.dim].copy_from_slice(y0);
         self.t_old = t0;
         self.h_last = 0.0;
@@ -354,16 +357,25 @@ impl Stepper for Radau5 {
         let ulp = (next_toward(t, dir) - t).abs();
         let min_step = (10.0 * ulp).max(self.h_min);
         let mut h_abs = self.h_abs.min(self.h_max).max(min_step);
+        let (mut h_abs_old, mut err_old) = (self.h_abs_old, self.err_old);
+        if h_abs != self.h_abs {
+            // A bound moved the step: another size for the LU factors, and
+            // no predictive memory (SciPy's rule).
+            self.lu_valid = false;
+            (h_abs_old, err_old) = (0.0, 0.0);
+        }
         let mut rejected = false;
         let mut newton_failed = false;
         let mut singular = 0;
         let (t_new, h, err_norm, safety, recompute_jac) = loop {
-            let mut h = dir * h_abs;
+            let h = dir * h_abs;
             let mut t_new = t + h;
-            let last = dir * (t_new - t_end) >= 0.0;
-            if last {
+            if dir * (t_new - t_end) >= 0.0 {
+                if dir * (t_new - t_end) > 0.0 {
+                    // Cut to land on t_end: another step size.
+                    self.lu_valid = false;
+                }
                 t_new = t_end;
-                h = t_new - t;
             } else if h_abs < min_step {
                 return Err(if newton_failed {
                     OdeError::NewtonFailure {
@@ -379,6 +391,11 @@ impl Stepper for Radau5 {
                     }
                 });
             }
+            // The step as represented (SciPy's): the stages and the new
+            // state belong to t + h exactly, so rounding t + h does not
+            // drift the time against the state (about 10⁻¹² relative over
+            // 10⁴ steps, the whole error at rtol 1e-10).
+            let h = t_new - t;
             h_abs = h.abs();
             let (iterations, rate) = match self.solve_stages(sys, t, y, h, t_new, stats)? {
                 Stages::Converged { iterations, rate } => (iterations, rate),
@@ -400,6 +417,7 @@ impl Stepper for Radau5 {
                     newton_failed = true;
                     stats.rejected_steps += 1;
                     h_abs *= 0.5;
+                    self.lu_valid = false;
                     continue;
                 }
             };
@@ -414,20 +432,26 @@ impl Stepper for Radau5 {
                 let recompute = iterations > 2 && rate > 1e-3;
                 break (t_new, h, err_norm, safety, recompute);
             }
-            let factor = predict_factor(h_abs, self.h_abs_old, err_norm, self.err_old);
+            let factor = predict_factor(h_abs, h_abs_old, err_norm, err_old);
             // A NaN factor (non-finite error) takes the smallest one.
             h_abs *= (safety * factor).max(MIN_FACTOR);
+            self.lu_valid = false;
             rejected = true;
             stats.rejected_steps += 1;
         };
-        let mut factor = predict_factor(h_abs, self.h_abs_old, err_norm, self.err_old);
+        let mut factor = predict_factor(h_abs, h_abs_old, err_norm, err_old);
         factor = (safety * factor).min(MAX_FACTOR);
         if !recompute_jac && factor < 1.2 {
             // Keep h, and with it the LU factors.
             factor = 1.0;
+        } else {
+            self.lu_valid = false;
         }
         self.accept(sys, t, y, t_new, h, recompute_jac, stats)?;
-        self.h_abs_old = h_abs;
+        // SciPy's predictive memory: the size first tried at this step
+        // (not the accepted one), so a rejection here makes the next step
+        // more cautious (h/h_old < 1 in the predictive factor).
+        self.h_abs_old = self.h_abs;
         self.err_old = err_norm;
         self.h_abs = h_abs * factor;
         Ok(t_new)
@@ -470,7 +494,7 @@ impl Stepper for Radau5 {
         // The Jacobian and the predictor belong to the old state.
         self.jac_valid = false;
         self.jac_current = false;
-        self.lu_h = f64::NAN;
+        self.lu_valid = false;
         self.predict = false;
         Ok(())
     }

@@ -42,7 +42,7 @@ impl Radau5 {
         stats.jacobian_evaluations += 1;
         self.jac_valid = true;
         self.jac_current = true;
-        self.lu_h = f64::NAN;
+        self.lu_valid = false;
         Ok(())
     }
 
@@ -71,14 +71,14 @@ impl Radau5 {
             }
         }
         stats.lu_decompositions += 2;
-        self.lu_h = f64::NAN;
+        self.lu_valid = false;
         if !self.lu_real.factor() {
             return Some("real");
         }
         if !self.lu_complex.factor() {
             return Some("complex");
         }
-        self.lu_h = h;
+        self.lu_valid = true;
         None
     }
 
@@ -222,7 +222,7 @@ impl Radau5 {
             if !self.jac_valid {
                 self.eval_jacobian(sys, t, y, stats)?;
             }
-            if self.lu_h != h
+            if !self.lu_valid
                 && let Some(which) = self.factor(h, stats)
             {
                 return Ok(Stages::Singular(which));
