@@ -181,3 +181,58 @@ impl<M: Stepper + ?Sized> Stepper for Box<M> {
         (**self).state_modified(sys, t, y)
     }
 }
+
+/// The accessors the steppers share, spelled once: `stepper_accessors!(Ty
+/// { item => field.path, ... })` gives `Ty` the inherent methods named,
+/// each with one documentation. Items: `dim`, `rtol`,
+/// `next_step_size(signed)`, `next_step_size(unsigned)` (each reading the
+/// field path given), and `last_step` (reading the stepper's `t_old` and
+/// `h_last`). Attributes before an item (extra `///` lines) are added to
+/// its documentation.
+macro_rules! stepper_accessors {
+    ($ty:ident { $( $(#[$attr:meta])* $item:ident $(($kind:ident))? $(=> $($field:ident).+)? ),* $(,)? }) => {
+        impl $ty {
+            $( $crate::stepper::stepper_accessors!(@item [$(#[$attr])*] $item $(($kind))? $([$($field).+])?); )*
+        }
+    };
+    (@item [$(#[$attr:meta])*] dim [$($field:ident).+]) => {
+        /// State dimension the stepper was created for.
+        $(#[$attr])*
+        pub fn dim(&self) -> usize {
+            self.$($field).+
+        }
+    };
+    (@item [$(#[$attr:meta])*] rtol [$($field:ident).+]) => {
+        /// The relative tolerance in force (the one given, or 100·eps if it
+        /// was smaller).
+        $(#[$attr])*
+        pub fn rtol(&self) -> f64 {
+            self.$($field).+
+        }
+    };
+    (@item [$(#[$attr:meta])*] next_step_size(signed) [$($field:ident).+]) => {
+        /// Signed size of the next step attempt (0 before
+        /// [`Stepper::init`](crate::Stepper::init)).
+        $(#[$attr])*
+        pub fn next_step_size(&self) -> f64 {
+            self.$($field).+
+        }
+    };
+    (@item [$(#[$attr:meta])*] next_step_size(unsigned) [$($field:ident).+]) => {
+        /// Unsigned size of the next step attempt (0 before
+        /// [`Stepper::init`](crate::Stepper::init)).
+        $(#[$attr])*
+        pub fn next_step_size(&self) -> f64 {
+            self.$($field).+
+        }
+    };
+    (@item [$(#[$attr:meta])*] last_step) => {
+        /// Start time and signed size of the last accepted step (size 0
+        /// before the first one).
+        $(#[$attr])*
+        pub fn last_step(&self) -> (f64, f64) {
+            (self.t_old, self.h_last)
+        }
+    };
+}
+pub(crate) use stepper_accessors;

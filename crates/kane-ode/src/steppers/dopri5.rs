@@ -9,6 +9,7 @@
 
 use super::erk::{ErkCore, ErkMethod};
 use crate::interpolant::{Interpolant, InterpolantKind, eval_into};
+use crate::stepper::stepper_accessors;
 use crate::stepsize::{Landing, PiController, StepOptions, Tolerances};
 use crate::tableau::Tableau;
 use crate::tableaux::dopri5::{D, TABLEAU};
@@ -133,29 +134,14 @@ impl Dopri5 {
             h_last: 0.0,
         })
     }
-
-    /// State dimension the stepper was created for.
-    pub fn dim(&self) -> usize {
-        self.core.dim
-    }
-
-    /// The relative tolerance in force (the one given, or 100·eps if it was
-    /// smaller).
-    pub fn rtol(&self) -> f64 {
-        self.core.weights.rtol
-    }
-
-    /// Signed size of the next step attempt (0 before [`Stepper::init`]).
-    pub fn next_step_size(&self) -> f64 {
-        self.core.h
-    }
-
-    /// Start time and signed size of the last accepted step (size 0 before
-    /// the first one).
-    pub fn last_step(&self) -> (f64, f64) {
-        (self.t_old, self.h_last)
-    }
 }
+
+stepper_accessors!(Dopri5 {
+    dim => core.dim,
+    rtol => core.weights.rtol,
+    next_step_size(signed) => core.h,
+    last_step,
+});
 
 /// Forms the dense-output coefficients of the accepted step from (t, y)
 /// with size h into `cont`. Must run before the FSAL shift, which

@@ -8,6 +8,7 @@ use super::dopri5::Dopri5;
 use super::erk::ErkCore;
 use crate::buffer::zeros;
 use crate::interpolant::{Interpolant, InterpolantKind, eval_into};
+use crate::stepper::stepper_accessors;
 use crate::stepsize::{Landing, PiController, StepOptions, Tolerances};
 use crate::tableaux::dopri5::E;
 use crate::tableaux::ntrp45::BI;
@@ -83,6 +84,13 @@ pub struct Ode45 {
     h_last: f64,
 }
 
+stepper_accessors!(Ode45 {
+    rtol => core.weights.rtol,
+    /// MATLAB's `absh`.
+    next_step_size(unsigned) => absh,
+    last_step,
+});
+
 impl Ode45 {
     /// Creates a stepper for states of `dim` components.
     ///
@@ -125,22 +133,6 @@ impl Ode45 {
             t_old: 0.0,
             h_last: 0.0,
         })
-    }
-
-    /// The relative tolerance in force.
-    pub fn rtol(&self) -> f64 {
-        self.core.weights.rtol
-    }
-
-    /// MATLAB's `absh`: the unsigned size of the next step attempt (0 before
-    /// [`Stepper::init`]).
-    pub fn next_step_size(&self) -> f64 {
-        self.absh
-    }
-
-    /// Start time and signed size of the last accepted step.
-    pub fn last_step(&self) -> (f64, f64) {
-        (self.t_old, self.h_last)
     }
 
     /// threshold_i = atol_i / rtol.

@@ -26,6 +26,7 @@ use newton::Stages;
 use crate::buffer::{check_len, first_non_finite, zeros};
 use crate::dense_lu::DenseLu;
 use crate::interpolant::{Interpolant, InterpolantKind, eval_into};
+use crate::stepper::stepper_accessors;
 use crate::stepsize::{StepBounds, StepOptions, Tolerances, Weights, hairer_initial_step};
 use crate::tableaux::radau5::P;
 use crate::{OdeError, OdeSystem, Stats, Stepper};
@@ -163,6 +164,12 @@ pub struct Radau5 {
     initialized: bool,
 }
 
+stepper_accessors!(Radau5 {
+    dim => dim,
+    next_step_size(unsigned) => h_abs,
+    last_step,
+});
+
 impl Radau5 {
     /// Creates a stepper for states of `dim` components, validating the
     /// options.
@@ -226,22 +233,6 @@ impl Radau5 {
             predict: false,
             initialized: false,
         })
-    }
-
-    /// State dimension the stepper was created for.
-    pub fn dim(&self) -> usize {
-        self.dim
-    }
-
-    /// Unsigned size of the next step attempt (0 before [`Stepper::init`]).
-    pub fn next_step_size(&self) -> f64 {
-        self.h_abs
-    }
-
-    /// Start time and signed size of the last accepted step (size 0 before
-    /// the first one).
-    pub fn last_step(&self) -> (f64, f64) {
-        (self.t_old, self.h_last)
     }
 
     /// Completes the accepted step from (t, y) of signed size h to t_new
