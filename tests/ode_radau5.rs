@@ -505,3 +505,26 @@ fn options_are_validated() {
         OdeError::DimensionTooLarge { .. }
     ));
 }
+
+/// The state follows the time the stepper reports: y' = 1 from t0 = 1e6
+/// (where t + h rounds to a multiple of ulp(1e6) ≈ 1.2e-10) with h ≤ 0.1
+/// over 10⁴ steps must end with y = t_end − t0 to the round-off of y and of
+/// the stages, not of t. A stepper that advances the state by the h it
+/// chose while the time advances by fl(t + h) drifts by up to 10⁴ · 5.8e-11
+/// (issue 20.11: this drift was the Oregonator's whole error at rtol 1e-10).
+#[test]
+fn the_state_advances_by_the_step_as_represented() {
+    let (t0, span) = (1e6, 1000.0);
+    let mut sys = FnSystem::new(1, |_t: f64, _y: &[f64], d: &mut [f64]| d[0] = 1.0);
+    let mut opts = tol(1e-10, 1e-12);
+    opts.step.h_max = 0.1;
+    let mut stepper = Radau5::new(1, opts).unwrap();
+    let sol = Integrator::new()
+        .output(Output::Final)
+        .run(&mut sys, &mut stepper, t0, &[0.0], t0 + span)
+        .unwrap();
+    assert!(sol.stats.accepted_steps >= 10_000, "{:?}", sol.stats);
+    let drift = (sol.y_final[0] - span).abs();
+    // The state's own round-off: 10⁴ additions of ulp(1000)/2 ≈ 5.7e-14.
+    assert!(drift < 1e-10, "y - (t_end - t0) = {drift:e}");
+}

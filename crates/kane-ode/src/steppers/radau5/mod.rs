@@ -1,16 +1,59 @@
 //! Radau IIA of order 5 (three stages), the implicit method of Hairer &
 //! Wanner's RADAU5 and SciPy's `Radau`, for stiff systems.
 //!
-//! Facts used (Hairer & Wanner, *Solving ODEs II*, §IV.8; the constants as
-//! in SciPy's `scipy/integrate/_ivp/radau.py`): the stage increments
-//! Z = (z₁, z₂, z₃), z_i = Y_i − y, solve Z = h (A ⊗ I) F(Z). With A⁻¹ =
-//! T Λ T⁻¹ (one real eigenvalue γ = μ_real and a complex pair α ± iβ), the
-//! simplified Newton iteration on W = (T⁻¹ ⊗ I) Z splits into one real
-//! n×n system with matrix μ_real/h·I − J and one complex n×n system with
-//! matrix μ_complex/h·I − J, J ≈ ∂f/∂y at the step's start. The error
-//! estimate is (μ_real/h·I − J)⁻¹ (f(y) + (e·Z)/h), refined once by one more
-//! evaluation after a rejection; step sizes follow Gustafsson's predictive
-//! controller; the dense output is the collocation polynomial.
+//! Facts used (Hairer & Wanner, *Solving ODEs II*, §IV.8; the constants and
+//! the rules below as in SciPy's `scipy/integrate/_ivp/radau.py`):
+//!
+//! **Stages.** The stage increments Z = (z₁, z₂, z₃), z_i = Y_i − y, solve
+//! Z = h (A ⊗ I) F(Z). With A⁻¹ = T Λ T⁻¹ (one real eigenvalue μ_real and a
+//! complex pair μ_complex = α ± iβ), the simplified Newton iteration on
+//! W = (T⁻¹ ⊗ I) Z splits into one real n×n system with matrix
+//! μ_real/h·I − J and one complex n×n system with matrix
+//! μ_complex/h·I − J, J ≈ ∂f/∂y at the step's start. h is the step as
+//! represented, t_new − t (SciPy's): the stages and y_new = y + z₃ belong to
+//! the time the stepper reports, so rounding t + h does not drift the time
+//! against the state (over 10⁴ steps that drift reaches 10⁻¹² relative,
+//! the whole error at rtol 1e-10 on the Oregonator).
+//!
+//! **Newton stopping rule.** With ‖·‖ the RMS norm over the 3n components
+//! of ΔW_k scaled by atol_i + rtol |y_i|, the rate
+//! θ_k = ‖ΔW_k‖ / ‖ΔW_{k−1}‖ (from the second iteration on) and
+//!
+//! η = max(10 eps / rtol, min(0.03, √rtol)),
+//!
+//! the iteration has converged when ‖ΔW_k‖ = 0 or
+//! θ_k / (1 − θ_k) · ‖ΔW_k‖ < η (the error left after a contraction
+//! θ_k, below η), and it is given up when θ_k ≥ 1 or
+//! θ_k^(k_max − k) / (1 − θ_k) · ‖ΔW_k‖ > η (η is out of reach in the
+//! k_max = 6 iterations allowed; k counted from 0). Given up with a
+//! Jacobian of an earlier step, J is evaluated afresh and the attempt
+//! repeated; given up with a fresh J, h is halved.
+//!
+//! **Error estimate.** With γ₀ = μ_real and e the embedded formula's
+//! weights (E in [`tableaux::radau5`](crate::tableaux::radau5)),
+//!
+//! err = (γ₀/h · I − J)⁻¹ (f(t, y) + (e · Z)/h),
+//!
+//! one solve with the real LU factors already formed (the factor (γ₀/h)⁻¹
+//! of Hairer's E = (γ₀ h)⁻¹ ... is in the solve: it damps the stiff
+//! components, so the estimate stays bounded as h|λ| grows). After a
+//! rejection of the same step, an estimate whose norm is above 1 is
+//! refined once by one more evaluation: err ← (γ₀/h · I − J)⁻¹
+//! (f(t, y + err) + (e · Z)/h) (SciPy's; Hairer's RADAU5 refines at the
+//! first step too). Its norm is the RMS of err_i / (atol_i + rtol ·
+//! max(|y_i|, |y_new,i|)); the step is accepted when it is at most 1.
+//!
+//! **Step size.** Gustafsson's predictive controller, as SciPy:
+//! h_new = h · min(10, s · min(1, (h/h_old) (err_old/err)^(1/4)) · err^(−1/4)),
+//! with s = 0.9 (2 k_max + 1)/(2 k_max + k) for k Newton iterations, and
+//! h_old, err_old the size first tried at the previous step (a rejection
+//! there makes the next step more cautious) and that step's error; without
+//! them (the first step, or a step a bound moved) the bracket is 1. A
+//! rejection shrinks h by at least the factor 0.2. After an accepted step a
+//! factor below 1.2 (a decrease too) is not applied, to keep the LU
+//! factors, unless J is re-evaluated. The initial
+//! step is Hairer's with the estimate's order 3 (SciPy's
+//! `select_initial_step`). The dense output is the collocation polynomial.
 
 // The stage loops index several buffers with one component index.
 #![allow(clippy::needless_range_loop)]
