@@ -112,3 +112,76 @@ pub mod control {
     alias!(type PiController = crate::PiController, "PiController");
     alias!(type Tolerances = crate::Tolerances, "Tolerances");
 }
+
+#[cfg(test)]
+#[allow(deprecated)]
+mod tests {
+    use crate::tableaux::{dop853 as t8, dopri5 as t5, ntrp45, radau5 as tr};
+
+    /// `same!(Old, New)` compiles only if both paths name one type.
+    macro_rules! same {
+        ($old:ty, $new:ty) => {
+            let _: fn($new) -> $old = |x| x;
+        };
+    }
+
+    #[test]
+    fn every_constant_alias_is_its_item() {
+        for m in [
+            (super::dopri5::C, super::dopri5::B, super::dopri5::B_HAT),
+            (super::rk45::C, super::rk45::B, super::rk45::B_HAT),
+        ] {
+            assert_eq!(m, (t5::C, t5::B, t5::B_HAT));
+        }
+        for (a, e, d, tab) in [
+            (
+                super::dopri5::A,
+                super::dopri5::E,
+                super::dopri5::D,
+                super::dopri5::TABLEAU,
+            ),
+            (
+                super::rk45::A,
+                super::rk45::E,
+                super::rk45::D,
+                super::rk45::TABLEAU,
+            ),
+        ] {
+            assert_eq!((a, e, d), (t5::A, t5::E, t5::D));
+            assert_eq!(tab, t5::TABLEAU);
+        }
+        use super::dop853 as o;
+        assert_eq!((o::C, o::B, o::E5, o::E3), (t8::C, t8::B, t8::E5, t8::E3));
+        assert_eq!((o::A, o::C_EXTRA), (t8::A, t8::C_EXTRA));
+        assert_eq!((o::A_EXTRA, o::D_DENSE), (t8::A_EXTRA, t8::D_DENSE));
+        assert_eq!(o::TABLEAU, t8::TABLEAU);
+        assert_eq!(super::ode45::BI, ntrp45::BI);
+        assert_eq!((super::radau5::C, super::radau5::E), (tr::C, tr::E));
+    }
+
+    #[test]
+    fn every_type_alias_is_its_item() {
+        same!(super::dopri5::Dopri5, crate::Dopri5);
+        same!(super::dopri5::Dopri5Options, crate::Dopri5Options);
+        same!(super::dopri5::Rk45, crate::Rk45);
+        same!(super::dopri5::Rk45Options, crate::Rk45Options);
+        same!(super::rk45::Dopri5, crate::Dopri5);
+        same!(super::rk45::Dopri5Options, crate::Dopri5Options);
+        same!(super::rk45::Rk45, crate::Rk45);
+        same!(super::rk45::Rk45Options, crate::Rk45Options);
+        same!(super::rk45::AbsTol, crate::AbsTol);
+        same!(super::rk45::PiController, crate::PiController);
+        same!(super::rk45::Tolerances, crate::Tolerances);
+        same!(super::dop853::Dop853Dense, t8::Dop853Dense);
+        same!(super::dop853::Dop853, crate::Dop853);
+        same!(super::dop853::Dop853Options, crate::Dop853Options);
+        same!(super::ode45::Ode45, crate::Ode45);
+        same!(super::ode45::Ode45Options, crate::Ode45Options);
+        same!(super::radau5::Radau5, crate::Radau5);
+        same!(super::radau5::Radau5Options, crate::Radau5Options);
+        same!(super::control::AbsTol, crate::AbsTol);
+        same!(super::control::Landing, crate::Landing);
+        same!(super::control::PiController, crate::PiController);
+        same!(super::control::Tolerances, crate::Tolerances);
+    }
+}

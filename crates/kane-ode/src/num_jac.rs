@@ -299,7 +299,39 @@ mod tests {
             assert_eq!(jac[n + 1], 0.0);
             assert!((jac[0] + 1.0).abs() < 1e-6 && (jac[1] + 1.0).abs() < 1e-6);
         }
-        assert_eq!(work[1], MAX_FACTOR);
+        // The literal, not the constant: a changed bound must fail here.
+        assert_eq!(work[1], 0.1);
+    }
+
+    #[test]
+    fn the_factor_of_a_column_at_a_zero_of_f_stops_at_1e3_eps() {
+        // f = y − 1 at y = 1: f(y) = 0, so Δ/s = 1 > eps^(1/4) at every
+        // call and the factor shrinks tenfold per call, down to 10³ eps
+        // (25 calls from √eps would reach 1e-33 without the bound); the
+        // quotient of a linear f stays exact.
+        let mut sys = FnSystem::new(1, |_t: f64, y: &[f64], d: &mut [f64]| d[0] = y[0] - 1.0);
+        let mut work = vec![0.0; 5];
+        init_finite_difference_work(&mut work, &[1e-6]).unwrap();
+        for _ in 0..25 {
+            let (jac, _) = run(&mut sys, &[1.0], &mut work);
+            assert!((jac[0] - 1.0).abs() < 1e-3, "{}", jac[0]);
+        }
+        assert_eq!(work[0], 1e3 * f64::EPSILON);
+    }
+
+    #[test]
+    fn an_increment_lost_to_round_off_is_enlarged_until_it_is_not() {
+        // A kept factor of 1e-300 gives (y + 1e-300 y) − y = 0: the factor
+        // grows tenfold until the increment is representable, so the
+        // quotient is finite (about 1e3 to a few per cent: h is a few ulps
+        // of y, refined once tenfold) instead of 0/0.
+        let mut sys = FnSystem::new(1, |_t: f64, y: &[f64], d: &mut [f64]| d[0] = 1e3 * y[0]);
+        let mut work = vec![0.0; 5];
+        init_finite_difference_work(&mut work, &[1e-6]).unwrap();
+        work[0] = 1e-300;
+        let (jac, _) = run(&mut sys, &[1.0], &mut work);
+        assert!((jac[0] - 1e3).abs() < 0.1 * 1e3, "{}", jac[0]);
+        assert!(work[0] >= 1e3 * f64::EPSILON, "{}", work[0]);
     }
 
     #[test]
