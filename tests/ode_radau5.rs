@@ -528,3 +528,40 @@ fn the_state_advances_by_the_step_as_represented() {
     // The state's own round-off: 10⁴ additions of ulp(1000)/2 ≈ 5.7e-14.
     assert!(drift < 1e-10, "y - (t_end - t0) = {drift:e}");
 }
+
+/// A step cut to land on t_end forms the iteration matrices for its own h
+/// (Hairer's RADAU5; SciPy keeps the longer step's): from a state where
+/// the next step would reuse the LU factors, a step cut to half its size
+/// costs two LU decompositions.
+#[test]
+fn a_step_cut_to_land_on_t_end_forms_its_own_iteration_matrices() {
+    let mut sys = FnSystem::new(2, vdp_rhs);
+    let mut stepper = Radau5::new(2, tol(1e-6, 1e-6)).unwrap();
+    let mut stats = kane::ode::Stats::default();
+    let (mut t, mut y) = (0.0, vec![2.0, 0.0]);
+    stepper.init(&mut sys, t, &y, 2.0).unwrap();
+    // Find a state from which the next full step reuses the LU factors.
+    let mut found = false;
+    for _ in 0..500 {
+        let mut probe = stepper.clone();
+        let (mut yp, mut sp) = (y.clone(), stats);
+        probe.step(&mut sys, t, &mut yp, 2.0, &mut sp).unwrap();
+        if sp.lu_decompositions == stats.lu_decompositions
+            && sp.rejected_steps == stats.rejected_steps
+        {
+            found = true;
+            break;
+        }
+        t = stepper.step(&mut sys, t, &mut y, 2.0, &mut stats).unwrap();
+    }
+    assert!(found, "no step reusing the LU factors in 500 steps");
+    let before = stats;
+    let t_end = t + 0.5 * stepper.next_step_size();
+    let t_new = stepper
+        .step(&mut sys, t, &mut y, t_end, &mut stats)
+        .unwrap();
+    assert_eq!(t_new, t_end);
+    assert_eq!(stats.rejected_steps, before.rejected_steps);
+    assert_eq!(stats.jacobian_evaluations, before.jacobian_evaluations);
+    assert_eq!(stats.lu_decompositions, before.lu_decompositions + 2);
+}

@@ -178,6 +178,95 @@ fn oregonator_work_within_1_2x_scipy_num_jac() {
     assert_work("oregonator", oregonator);
 }
 
+/// On the two problems that do not amplify round-off into the step
+/// sequence, kane's Radau5 takes SciPy's steps: the same accepted steps and
+/// LU decompositions at every rtol (the same controller, Newton rule and
+/// Jacobian rule; Jacobians may differ by the one SciPy evaluates after
+/// its last Newton iteration there, which needs two more iterations with
+/// the iteration matrix of the step before the cut to t_end).
+#[test]
+fn van_der_pol_and_hires_take_scipys_steps() {
+    let data = reference();
+    let mut failures = Vec::new();
+    for (name, f) in [
+        ("van_der_pol", van_der_pol as fn(f64, &[f64], &mut [f64])),
+        ("hires", hires),
+    ] {
+        let problem = &data[name];
+        for r in problem["runs"].as_array().unwrap() {
+            let get = |k: &str| r[k].as_f64().unwrap();
+            let (s, _) = run(f, problem, get("rtol"), get("atol")).unwrap();
+            for (what, ours, scipy) in [
+                ("steps", s.accepted_steps, get("steps")),
+                ("LU decompositions", s.lu_decompositions, get("nlu")),
+            ] {
+                if ours as f64 != scipy {
+                    failures.push(format!(
+                        "{name} rtol {}: {ours} {what}, SciPy {scipy}",
+                        get("rtol")
+                    ));
+                }
+            }
+            if (s.jacobian_evaluations as f64 - get("njev")).abs() > 1.0 {
+                failures.push(format!(
+                    "{name} rtol {}: {} Jacobians, SciPy {}",
+                    get("rtol"),
+                    s.jacobian_evaluations,
+                    get("njev")
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// With a step bound that keeps moving the step (Van der Pol, μ = 1000,
+/// `h_max` 0.005 to 0.02), Radau5 takes SciPy's steps too: a step the
+/// bound moves starts without predictive memory and with new LU factors,
+/// as in SciPy (tests/data/radau_max_step_scipy.json, written by
+/// scripts/radau_max_step_scipy.py).
+#[test]
+fn a_bounded_step_follows_scipys_rule() {
+    let data: serde_json::Value =
+        serde_json::from_str(include_str!("data/radau_max_step_scipy.json")).unwrap();
+    let y0 = floats(&data["y0"]);
+    let t_end = data["t_end"].as_f64().unwrap();
+    let mut failures = Vec::new();
+    for r in data["runs"].as_array().unwrap() {
+        let get = |k: &str| r[k].as_f64().unwrap();
+        let mut opts = Radau5Options::with_tol(Tolerances {
+            rtol: get("rtol"),
+            atol: get("atol").into(),
+        });
+        opts.step.h_max = get("max_step");
+        let mut stepper = Radau5::new(2, opts).unwrap();
+        let sol = Integrator::new()
+            .output(Output::Final)
+            .run(
+                &mut FnSystem::new(2, van_der_pol),
+                &mut stepper,
+                0.0,
+                &y0,
+                t_end,
+            )
+            .unwrap();
+        let s = sol.stats;
+        for (what, ours, scipy) in [
+            ("steps", s.accepted_steps, get("steps")),
+            ("LU decompositions", s.lu_decompositions, get("nlu")),
+            ("Jacobians", s.jacobian_evaluations, get("njev")),
+        ] {
+            if ours as f64 != scipy {
+                failures.push(format!(
+                    "h_max {}: {ours} {what}, SciPy {scipy}",
+                    get("max_step")
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
 // The error target, not met run by run: a single SciPy run is not
 // a sharper yardstick than SciPy's own round-off. With the step as
 // represented (h = t_new - t) and SciPy's predictive memory, kane takes

@@ -393,9 +393,9 @@ impl Stepper for Radau5 {
         let mut h_abs = self.h_abs.min(self.h_max).max(min_step);
         let (mut h_abs_old, mut err_old) = (self.h_abs_old, self.err_old);
         if h_abs != self.h_abs {
-            // A bound moved the step: another size for the LU factors, and
-            // no predictive memory (SciPy's rule).
-            self.lu_valid = false;
+            // A bound moved the step: no predictive memory (SciPy's rule).
+            // The LU factors are already invalid (a size above h_max comes
+            // from a step-size change) or off by round-off (the 10 ulp floor).
             (h_abs_old, err_old) = (0.0, 0.0);
         }
         let mut rejected = false;
