@@ -505,3 +505,63 @@ fn options_are_validated() {
         OdeError::DimensionTooLarge { .. }
     ));
 }
+
+/// The state follows the time the stepper reports: y' = 1 from t0 = 1e6
+/// (where t + h rounds to a multiple of ulp(1e6) ≈ 1.2e-10) with h ≤ 0.1
+/// over 10⁴ steps must end with y = t_end − t0 to the round-off of y and of
+/// the stages, not of t. A stepper that advances the state by the h it
+/// chose while the time advances by fl(t + h) drifts by up to 10⁴ · 5.8e-11
+/// (issue 20.11: this drift was the Oregonator's whole error at rtol 1e-10).
+#[test]
+fn the_state_advances_by_the_step_as_represented() {
+    let (t0, span) = (1e6, 1000.0);
+    let mut sys = FnSystem::new(1, |_t: f64, _y: &[f64], d: &mut [f64]| d[0] = 1.0);
+    let mut opts = tol(1e-10, 1e-12);
+    opts.step.h_max = 0.1;
+    let mut stepper = Radau5::new(1, opts).unwrap();
+    let sol = Integrator::new()
+        .output(Output::Final)
+        .run(&mut sys, &mut stepper, t0, &[0.0], t0 + span)
+        .unwrap();
+    assert!(sol.stats.accepted_steps >= 10_000, "{:?}", sol.stats);
+    let drift = (sol.y_final[0] - span).abs();
+    // The state's own round-off: 10⁴ additions of ulp(1000)/2 ≈ 5.7e-14.
+    assert!(drift < 1e-10, "y - (t_end - t0) = {drift:e}");
+}
+
+/// A step cut to land on t_end forms the iteration matrices for its own h
+/// (Hairer's RADAU5; SciPy keeps the longer step's): from a state where
+/// the next step would reuse the LU factors, a step cut to half its size
+/// costs two LU decompositions.
+#[test]
+fn a_step_cut_to_land_on_t_end_forms_its_own_iteration_matrices() {
+    let mut sys = FnSystem::new(2, vdp_rhs);
+    let mut stepper = Radau5::new(2, tol(1e-6, 1e-6)).unwrap();
+    let mut stats = kane::ode::Stats::default();
+    let (mut t, mut y) = (0.0, vec![2.0, 0.0]);
+    stepper.init(&mut sys, t, &y, 2.0).unwrap();
+    // Find a state from which the next full step reuses the LU factors.
+    let mut found = false;
+    for _ in 0..500 {
+        let mut probe = stepper.clone();
+        let (mut yp, mut sp) = (y.clone(), stats);
+        probe.step(&mut sys, t, &mut yp, 2.0, &mut sp).unwrap();
+        if sp.lu_decompositions == stats.lu_decompositions
+            && sp.rejected_steps == stats.rejected_steps
+        {
+            found = true;
+            break;
+        }
+        t = stepper.step(&mut sys, t, &mut y, 2.0, &mut stats).unwrap();
+    }
+    assert!(found, "no step reusing the LU factors in 500 steps");
+    let before = stats;
+    let t_end = t + 0.5 * stepper.next_step_size();
+    let t_new = stepper
+        .step(&mut sys, t, &mut y, t_end, &mut stats)
+        .unwrap();
+    assert_eq!(t_new, t_end);
+    assert_eq!(stats.rejected_steps, before.rejected_steps);
+    assert_eq!(stats.jacobian_evaluations, before.jacobian_evaluations);
+    assert_eq!(stats.lu_decompositions, before.lu_decompositions + 2);
+}

@@ -1,16 +1,59 @@
 //! Radau IIA of order 5 (three stages), the implicit method of Hairer &
 //! Wanner's RADAU5 and SciPy's `Radau`, for stiff systems.
 //!
-//! Facts used (Hairer & Wanner, *Solving ODEs II*, §IV.8; the constants as
-//! in SciPy's `scipy/integrate/_ivp/radau.py`): the stage increments
-//! Z = (z₁, z₂, z₃), z_i = Y_i − y, solve Z = h (A ⊗ I) F(Z). With A⁻¹ =
-//! T Λ T⁻¹ (one real eigenvalue γ = μ_real and a complex pair α ± iβ), the
-//! simplified Newton iteration on W = (T⁻¹ ⊗ I) Z splits into one real
-//! n×n system with matrix μ_real/h·I − J and one complex n×n system with
-//! matrix μ_complex/h·I − J, J ≈ ∂f/∂y at the step's start. The error
-//! estimate is (μ_real/h·I − J)⁻¹ (f(y) + (e·Z)/h), refined once by one more
-//! evaluation after a rejection; step sizes follow Gustafsson's predictive
-//! controller; the dense output is the collocation polynomial.
+//! Facts used (Hairer & Wanner, *Solving ODEs II*, §IV.8; the constants and
+//! the rules below as in SciPy's `scipy/integrate/_ivp/radau.py`):
+//!
+//! **Stages.** The stage increments Z = (z₁, z₂, z₃), z_i = Y_i − y, solve
+//! Z = h (A ⊗ I) F(Z). With A⁻¹ = T Λ T⁻¹ (one real eigenvalue μ_real and a
+//! complex pair μ_complex = α ± iβ), the simplified Newton iteration on
+//! W = (T⁻¹ ⊗ I) Z splits into one real n×n system with matrix
+//! μ_real/h·I − J and one complex n×n system with matrix
+//! μ_complex/h·I − J, J ≈ ∂f/∂y at the step's start. h is the step as
+//! represented, t_new − t (SciPy's): the stages and y_new = y + z₃ belong to
+//! the time the stepper reports, so rounding t + h does not drift the time
+//! against the state (over 10⁴ steps that drift reaches 10⁻¹² relative,
+//! the whole error at rtol 1e-10 on the Oregonator).
+//!
+//! **Newton stopping rule.** With ‖·‖ the RMS norm over the 3n components
+//! of ΔW_k scaled by atol_i + rtol |y_i|, the rate
+//! θ_k = ‖ΔW_k‖ / ‖ΔW_{k−1}‖ (from the second iteration on) and
+//!
+//! η = max(10 eps / rtol, min(0.03, √rtol)),
+//!
+//! the iteration has converged when ‖ΔW_k‖ = 0 or
+//! θ_k / (1 − θ_k) · ‖ΔW_k‖ < η (the error left after a contraction
+//! θ_k, below η), and it is given up when θ_k ≥ 1 or
+//! θ_k^(k_max − k) / (1 − θ_k) · ‖ΔW_k‖ > η (η is out of reach in the
+//! k_max = 6 iterations allowed; k counted from 0). Given up with a
+//! Jacobian of an earlier step, J is evaluated afresh and the attempt
+//! repeated; given up with a fresh J, h is halved.
+//!
+//! **Error estimate.** With γ₀ = μ_real and e the embedded formula's
+//! weights (E in [`tableaux::radau5`](crate::tableaux::radau5)),
+//!
+//! err = (γ₀/h · I − J)⁻¹ (f(t, y) + (e · Z)/h),
+//!
+//! one solve with the real LU factors already formed (the factor (γ₀/h)⁻¹
+//! of Hairer's E = (γ₀ h)⁻¹ ... is in the solve: it damps the stiff
+//! components, so the estimate stays bounded as h|λ| grows). After a
+//! rejection of the same step, an estimate whose norm is above 1 is
+//! refined once by one more evaluation: err ← (γ₀/h · I − J)⁻¹
+//! (f(t, y + err) + (e · Z)/h) (SciPy's; Hairer's RADAU5 refines at the
+//! first step too). Its norm is the RMS of err_i / (atol_i + rtol ·
+//! max(|y_i|, |y_new,i|)); the step is accepted when it is at most 1.
+//!
+//! **Step size.** Gustafsson's predictive controller, as SciPy:
+//! h_new = h · min(10, s · min(1, (h/h_old) (err_old/err)^(1/4)) · err^(−1/4)),
+//! with s = 0.9 (2 k_max + 1)/(2 k_max + k) for k Newton iterations, and
+//! h_old, err_old the size first tried at the previous step (a rejection
+//! there makes the next step more cautious) and that step's error; without
+//! them (the first step, or a step a bound moved) the bracket is 1. A
+//! rejection shrinks h by at least the factor 0.2. After an accepted step a
+//! factor below 1.2 (a decrease too) is not applied, to keep the LU
+//! factors, unless J is re-evaluated. The initial
+//! step is Hairer's with the estimate's order 3 (SciPy's
+//! `select_initial_step`). The dense output is the collocation polynomial.
 
 // The stage loops index several buffers with one component index.
 #![allow(clippy::needless_range_loop)]
@@ -26,6 +69,7 @@ use newton::Stages;
 use crate::buffer::{check_len, first_non_finite, zeros};
 use crate::dense_lu::DenseLu;
 use crate::interpolant::{Interpolant, InterpolantKind, eval_into};
+use crate::stepper::stepper_accessors;
 use crate::stepsize::{StepBounds, StepOptions, Tolerances, Weights, hairer_initial_step};
 use crate::tableaux::radau5::P;
 use crate::{OdeError, OdeSystem, Stats, Stepper};
@@ -139,8 +183,11 @@ pub struct Radau5 {
     jac_current: bool,
     lu_real: DenseLu<f64>,
     lu_complex: DenseLu<Complex<f64>>,
-    /// Signed step size the LU factors belong to (NaN: none).
-    lu_h: f64,
+    /// The LU factors belong to the current Jacobian and step size: they
+    /// are formed anew only after a change of either (SciPy's rule; the
+    /// step as represented, t_new − t, varies by round-off from step to
+    /// step without being a change).
+    lu_valid: bool,
     /// Z, W (3 vectors each), a stage state and derivative, the error.
     z: Vec<f64>,
     w: Vec<f64>,
@@ -159,6 +206,12 @@ pub struct Radau5 {
     predict: bool,
     initialized: bool,
 }
+
+stepper_accessors!(Radau5 {
+    dim => dim,
+    next_step_size(unsigned) => h_abs,
+    last_step,
+});
 
 impl Radau5 {
     /// Creates a stepper for states of `dim` components, validating the
@@ -208,7 +261,7 @@ impl Radau5 {
             jac_current: false,
             lu_real: DenseLu::new(NAME, dim)?,
             lu_complex: DenseLu::new(NAME, dim)?,
-            lu_h: f64::NAN,
+            lu_valid: false,
             z: zeros(NAME, dim, 3)?,
             w: zeros(NAME, dim, 3)?,
             y_stage: zeros(NAME, dim, 1)?,
@@ -223,22 +276,6 @@ impl Radau5 {
             predict: false,
             initialized: false,
         })
-    }
-
-    /// State dimension the stepper was created for.
-    pub fn dim(&self) -> usize {
-        self.dim
-    }
-
-    /// Unsigned size of the next step attempt (0 before [`Stepper::init`]).
-    pub fn next_step_size(&self) -> f64 {
-        self.h_abs
-    }
-
-    /// Start time and signed size of the last accepted step (size 0 before
-    /// the first one).
-    pub fn last_step(&self) -> (f64, f64) {
-        (self.t_old, self.h_last)
     }
 
     /// Completes the accepted step from (t, y) of signed size h to t_new
@@ -327,7 +364,7 @@ impl Stepper for Radau5 {
         self.jac_current = false;
         // A new integration: the finite-difference factors start afresh.
         crate::init_finite_difference_work(&mut self.jac_work, &self.weights.atol)?;
-        self.lu_h = f64::NAN;
+        self.lu_valid = false;
         self.cont[..self.dim].copy_from_slice(y0);
         self.t_old = t0;
         self.h_last = 0.0;
@@ -354,16 +391,25 @@ impl Stepper for Radau5 {
         let ulp = (next_toward(t, dir) - t).abs();
         let min_step = (10.0 * ulp).max(self.h_min);
         let mut h_abs = self.h_abs.min(self.h_max).max(min_step);
+        let (mut h_abs_old, mut err_old) = (self.h_abs_old, self.err_old);
+        if h_abs != self.h_abs {
+            // A bound moved the step: no predictive memory (SciPy's rule).
+            // The LU factors are already invalid (a size above h_max comes
+            // from a step-size change) or off by round-off (the 10 ulp floor).
+            (h_abs_old, err_old) = (0.0, 0.0);
+        }
         let mut rejected = false;
         let mut newton_failed = false;
         let mut singular = 0;
         let (t_new, h, err_norm, safety, recompute_jac) = loop {
-            let mut h = dir * h_abs;
+            let h = dir * h_abs;
             let mut t_new = t + h;
-            let last = dir * (t_new - t_end) >= 0.0;
-            if last {
+            if dir * (t_new - t_end) >= 0.0 {
+                if dir * (t_new - t_end) > 0.0 {
+                    // Cut to land on t_end: another step size.
+                    self.lu_valid = false;
+                }
                 t_new = t_end;
-                h = t_new - t;
             } else if h_abs < min_step {
                 return Err(if newton_failed {
                     OdeError::NewtonFailure {
@@ -379,6 +425,11 @@ impl Stepper for Radau5 {
                     }
                 });
             }
+            // The step as represented (SciPy's): the stages and the new
+            // state belong to t + h exactly, so rounding t + h does not
+            // drift the time against the state (about 10⁻¹² relative over
+            // 10⁴ steps, the whole error at rtol 1e-10).
+            let h = t_new - t;
             h_abs = h.abs();
             let (iterations, rate) = match self.solve_stages(sys, t, y, h, t_new, stats)? {
                 Stages::Converged { iterations, rate } => (iterations, rate),
@@ -400,6 +451,7 @@ impl Stepper for Radau5 {
                     newton_failed = true;
                     stats.rejected_steps += 1;
                     h_abs *= 0.5;
+                    self.lu_valid = false;
                     continue;
                 }
             };
@@ -414,20 +466,26 @@ impl Stepper for Radau5 {
                 let recompute = iterations > 2 && rate > 1e-3;
                 break (t_new, h, err_norm, safety, recompute);
             }
-            let factor = predict_factor(h_abs, self.h_abs_old, err_norm, self.err_old);
+            let factor = predict_factor(h_abs, h_abs_old, err_norm, err_old);
             // A NaN factor (non-finite error) takes the smallest one.
             h_abs *= (safety * factor).max(MIN_FACTOR);
+            self.lu_valid = false;
             rejected = true;
             stats.rejected_steps += 1;
         };
-        let mut factor = predict_factor(h_abs, self.h_abs_old, err_norm, self.err_old);
+        let mut factor = predict_factor(h_abs, h_abs_old, err_norm, err_old);
         factor = (safety * factor).min(MAX_FACTOR);
         if !recompute_jac && factor < 1.2 {
             // Keep h, and with it the LU factors.
             factor = 1.0;
+        } else {
+            self.lu_valid = false;
         }
         self.accept(sys, t, y, t_new, h, recompute_jac, stats)?;
-        self.h_abs_old = h_abs;
+        // SciPy's predictive memory: the size first tried at this step
+        // (not the accepted one), so a rejection here makes the next step
+        // more cautious (h/h_old < 1 in the predictive factor).
+        self.h_abs_old = self.h_abs;
         self.err_old = err_norm;
         self.h_abs = h_abs * factor;
         Ok(t_new)
@@ -470,7 +528,7 @@ impl Stepper for Radau5 {
         // The Jacobian and the predictor belong to the old state.
         self.jac_valid = false;
         self.jac_current = false;
-        self.lu_h = f64::NAN;
+        self.lu_valid = false;
         self.predict = false;
         Ok(())
     }
