@@ -433,6 +433,10 @@ impl ForceElement for CentralGravity {
         }
         Ok(Some(v))
     }
+
+    fn is_gravity(&self) -> bool {
+        true
+    }
 }
 
 /// `r/r³ − d/d³` for `r = d + s` with `|s| ≪ |d|`, without cancellation:

@@ -45,6 +45,8 @@ pub struct Workspace {
     pub(crate) dynamics: DynamicsBuffers,
     /// The articulated-body path's group (O(n)).
     pub(crate) articulated: ArticulatedBuffers,
+    /// The inverse dynamics group (O(n)).
+    pub(crate) inverse: InverseBuffers,
 }
 
 /// The layout a refused per-body buffer asked for, to hand to the
@@ -107,6 +109,36 @@ impl ArticulatedBuffers {
             y: buffer("articulated joint forces", 0.0, nu, nu)?,
             factor: buffer("joint factors", [0.0; 6], nu, nu)?,
             acceleration: buffer("articulated accelerations", Motion::ZERO, nb, nu)?,
+        })
+    }
+}
+
+/// Buffers of the recursive Newton-Euler inverse dynamics, O(n) in size.
+#[derive(Debug, Clone)]
+pub(crate) struct InverseBuffers {
+    /// Spatial acceleration of each body at the given du/dt.
+    pub acceleration: Vec<Motion>,
+    /// Per body: its net wrench `I a + v ×* I v − f_ext`, then (after the
+    /// backward sweep) the wrench its joint transmits to its subtree.
+    pub wrench: Vec<Force>,
+    /// The generalized forces τ, one per speed.
+    pub tau: Vec<f64>,
+    /// The drive force of each prescribed joint, in body order.
+    pub drive: Vec<f64>,
+    /// nu zeros: the speeds and du/dt of the generalized gravity (never written).
+    pub zeros: Vec<f64>,
+}
+
+impl InverseBuffers {
+    /// Buffers for `nb` bodies, `nu` speeds and `np` prescribed joints, or
+    /// [`EvalError::WorkspaceTooLarge`] if the allocator refuses them.
+    pub fn try_new(nb: usize, nu: usize, np: usize) -> Result<InverseBuffers, EvalError> {
+        Ok(InverseBuffers {
+            acceleration: buffer("inverse dynamics accelerations", Motion::ZERO, nb, nu)?,
+            wrench: buffer("inverse dynamics wrenches", Force::ZERO, nb, nu)?,
+            tau: buffer("generalized forces", 0.0, nu, nu)?,
+            drive: buffer("drive forces", 0.0, np, nu)?,
+            zeros: buffer("zero speeds", 0.0, nu, nu)?,
         })
     }
 }
@@ -215,6 +247,8 @@ impl Workspace {
             .unwrap_or_else(|e| std::alloc::handle_alloc_error(layout_of(&e)));
         let articulated = ArticulatedBuffers::try_new(nb, nu)
             .unwrap_or_else(|e| std::alloc::handle_alloc_error(layout_of(&e)));
+        let inverse = InverseBuffers::try_new(nb, nu, model.num_prescribed())
+            .unwrap_or_else(|e| std::alloc::handle_alloc_error(layout_of(&e)));
         // Without the dense group the workspace still serves the O(n) paths;
         // the dense ones retry and report the error.
         if model.forward_dynamics() == ForwardDynamics::MassMatrix
@@ -228,6 +262,7 @@ impl Workspace {
             kin,
             dynamics,
             articulated,
+            inverse,
         }
     }
 
@@ -251,6 +286,7 @@ impl Workspace {
             kin: KinematicsBuffers::try_new(nb, nq, nu)?,
             dynamics,
             articulated: ArticulatedBuffers::try_new(nb, nu)?,
+            inverse: InverseBuffers::try_new(nb, nu, model.num_prescribed())?,
         })
     }
 

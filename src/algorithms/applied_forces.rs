@@ -21,6 +21,27 @@ pub(crate) fn accumulate(
     if model.forces.is_empty() {
         return Ok(());
     }
+    accumulate_where(model, kin, d, |_| true)
+}
+
+/// The applied forces of the gravity elements alone
+/// ([`ForceElement::is_gravity`](crate::ForceElement::is_gravity)), into the
+/// same buffers (always zeroed first: other elements may have left forces
+/// in them).
+pub(crate) fn accumulate_gravity(
+    model: &Model,
+    kin: &KinematicsBuffers,
+    d: &mut DynamicsBuffers,
+) -> Result<(), EvalError> {
+    accumulate_where(model, kin, d, |e| e.is_gravity())
+}
+
+fn accumulate_where(
+    model: &Model,
+    kin: &KinematicsBuffers,
+    d: &mut DynamicsBuffers,
+    keep: impl Fn(&dyn crate::ForceElement) -> bool,
+) -> Result<(), EvalError> {
     d.external.iter_mut().for_each(|w| *w = Force::ZERO);
     d.joint_forces.iter_mut().for_each(|f| *f = 0.0);
     d.prescribed_joint_forces.iter_mut().for_each(|f| *f = 0.0);
@@ -32,7 +53,7 @@ pub(crate) fn accumulate(
         on_prescribed: &mut d.prescribed_joint_forces,
         frame_acceleration: (d.free_fall && model.frame_root).then_some(&mut d.frame_acceleration),
     };
-    for element in &model.forces {
+    for element in model.forces.iter().filter(|e| keep(e.as_ref())) {
         element.accumulate(&view, &mut acc)?;
     }
     check_forces_finite(model, kin.t, d)

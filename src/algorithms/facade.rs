@@ -8,6 +8,7 @@ use super::{centroidal, pipeline, qdot};
 use crate::ForwardDynamics;
 use crate::diagnostics::{CenterOfMassMotion, CentroidalMomentum};
 use crate::equations::Dynamics;
+use crate::inverse_dynamics::InverseDynamics;
 use crate::kinematics::Kinematics;
 use crate::model::EvalError;
 use crate::model::view::check_finite;
@@ -285,5 +286,88 @@ impl Model {
         pipeline::kinematics(self, ws, t, q, u)?;
         centroidal::composite_inertias(self, &ws.kin, &mut ws.dynamics.composite);
         centroidal::center_of_mass_jacobian(self, &ws.kin, &ws.dynamics.composite, jacobian)
+    }
+
+    /// Inverse dynamics by the recursive Newton-Euler algorithm: the
+    /// generalized forces `τ = M du/dt + C − F` that the joint actuators
+    /// must supply at `(t, q, u)` so that the given `udot` (length
+    /// [`nu`](Self::nu)) results, with every force element of the model
+    /// (gravity included) acting as in [`Model::udot`], and the drive forces
+    /// of the prescribed joints (moving as prescribed at `t`). O(n), no mass
+    /// matrix, allocation-free. The equations, the sign and floating-base
+    /// conventions are in [`crate::inverse_dynamics`].
+    ///
+    /// Errors: those of [`Model::kinematics`], a wrong `udot` length
+    /// ([`EvalError::StateLength`]), a non-finite `udot` entry
+    /// ([`EvalError::NonFiniteState`]), a force element's error.
+    ///
+    /// ```
+    /// use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
+    /// use kane::Workspace;
+    /// let robot = SpaceRobot::new(&SpaceRobotParams::default())?;
+    /// let model = robot.model();
+    /// let s = Scenario::seed();
+    /// let (q, u) = (s.initial_q(), s.initial_u());
+    /// let mut ws = Workspace::new(model);
+    /// let mut udot = vec![0.0; model.nu()];
+    /// model.udot(&mut ws, 1.0, &q, &u, &mut udot)?;
+    /// // The base floats free: no force is needed for the forward dynamics'
+    /// // du/dt, and the arm drives exert what `Dynamics::drive_forces` says.
+    /// let id = model.inverse_dynamics(&mut ws, 1.0, &q, &u, &udot)?;
+    /// assert!(id.generalized_forces().iter().all(|f| f.abs() < 1e-12));
+    /// assert_eq!(id.drive_forces().len(), model.num_prescribed());
+    /// # Ok::<(), kane::Error>(())
+    /// ```
+    #[doc(alias = "rnea")]
+    pub fn inverse_dynamics<'a>(
+        &'a self,
+        ws: &'a mut Workspace,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        udot: &[f64],
+    ) -> Result<InverseDynamics<'a>, EvalError> {
+        check_len("du/dt", self.nu, udot.len())?;
+        check_finite("du/dt", udot)?;
+        pipeline::kinematics(self, ws, t, q, u)?;
+        pipeline::inverse_dynamics(self, ws, udot)?;
+        Ok(InverseDynamics {
+            kin: Kinematics {
+                model: self,
+                buf: &ws.kin,
+            },
+            buf: &ws.inverse,
+        })
+    }
+
+    /// The generalized gravity vector `g(q) = −F_gravity(q)`: the
+    /// generalized forces that hold the configuration `q` at rest against
+    /// the model's gravity elements alone (those whose
+    /// [`ForceElement::is_gravity`](crate::ForceElement::is_gravity) is true:
+    /// [`UniformGravity`](crate::UniformGravity),
+    /// [`CentralGravity`](crate::gravity::CentralGravity)), i.e.
+    /// [`Model::inverse_dynamics`] at `u = 0`, `du/dt = 0` with every
+    /// prescribed joint at its position at `t` and its rate and acceleration
+    /// zero, and no other force element. The drive forces of the view are
+    /// the prescribed joints' holding forces. O(n), allocation-free; see
+    /// [`crate::inverse_dynamics`].
+    ///
+    /// Errors: those of [`Model::kinematics`] for `t` and `q`, a gravity
+    /// element's error.
+    #[doc(alias = "computeGeneralizedGravity")]
+    pub fn generalized_gravity<'a>(
+        &'a self,
+        ws: &'a mut Workspace,
+        t: f64,
+        q: &[f64],
+    ) -> Result<InverseDynamics<'a>, EvalError> {
+        pipeline::generalized_gravity(self, ws, t, q)?;
+        Ok(InverseDynamics {
+            kin: Kinematics {
+                model: self,
+                buf: &ws.kin,
+            },
+            buf: &ws.inverse,
+        })
     }
 }

@@ -23,6 +23,34 @@ pub(crate) fn forward_pass(
     q: &[f64],
     u: &[f64],
 ) -> Result<(), EvalError> {
+    pass::<false>(model, buf, t, q, u)
+}
+
+/// The kinematics pass at rest: the configuration at `(t, q)` (prescribed
+/// joints at their prescribed positions at `t`) with every speed `u` (the
+/// caller passes zeros) and every prescribed rate and acceleration zero, so
+/// every twist and bias acceleration is zero. The generalized gravity's
+/// kinematics.
+pub(crate) fn forward_pass_at_rest(
+    model: &Model,
+    buf: &mut KinematicsBuffers,
+    t: f64,
+    q: &[f64],
+    u: &[f64],
+) -> Result<(), EvalError> {
+    pass::<true>(model, buf, t, q, u)
+}
+
+/// The pass itself; `AT_REST` (a constant, so the hot path carries no test)
+/// zeroes the prescribed rates and accelerations after sampling.
+#[inline(always)]
+fn pass<const AT_REST: bool>(
+    model: &Model,
+    buf: &mut KinematicsBuffers,
+    t: f64,
+    q: &[f64],
+    u: &[f64],
+) -> Result<(), EvalError> {
     check_len("q", model.nq, q.len())?;
     check_len("u", model.nu, u.len())?;
     if !t.is_finite() {
@@ -87,12 +115,16 @@ pub(crate) fn forward_pass(
         // 1-DOF coordinate value and rate (prescribed or free).
         let sample = match (&j.joint.drive, j.nq) {
             (Drive::Prescribed(m), _) => {
-                let s = m.sample(t);
+                let mut s = m.sample(t);
                 if !s.is_finite() {
                     return Err(EvalError::NonFiniteInput {
                         source_name: format!("prescribed motion of joint `{}`", j.joint.name),
                         t,
                     });
+                }
+                if AT_REST {
+                    s.velocity = 0.0;
+                    s.acceleration = 0.0;
                 }
                 s
             }

@@ -12,6 +12,8 @@
 //!   matrix) and the solve for du/dt;
 //! - [`accelerations`]: body accelerations at the solved du/dt;
 //! - [`drive_forces`]: inverse dynamics of the prescribed joints.
+//! - [`rnea`]: the recursive Newton-Euler inverse dynamics, τ in O(n) at a
+//!   given du/dt.
 //!
 //! - [`aba`]: the articulated-body recursion, du/dt in O(n) without a mass
 //!   matrix;
@@ -32,3 +34,4 @@ pub(crate) mod kane;
 pub(crate) mod kinematics;
 pub(crate) mod pipeline;
 pub(crate) mod qdot;
+pub(crate) mod rnea;

@@ -14,12 +14,15 @@
 //! | [`articulated_body`] | kinematics | applied forces, `ws.articulated`, du/dt in O(n) |
 //! | [`accelerations`] | a solved du/dt in `ws.dynamics.udot` | body accelerations |
 //! | [`drive_forces`] | accelerations | the subtree wrenches of the drive forces |
+//! | [`inverse_dynamics`] | kinematics, a given du/dt | applied forces, `ws.inverse`: τ and the drive forces in O(n) |
+//! | [`generalized_gravity`] | (t, q) | the kinematics at rest, the gravity elements' forces, `ws.inverse` |
 //!
 //! The constrained equations run kinematics and equations only: they solve
 //! `Nᵀ M N` themselves, so the tree's own `M` need not be invertible.
 
 use super::{
     aba, accelerations as acc, applied_forces, drive_forces as drives, kane, kinematics as kin,
+    rnea,
 };
 use crate::model::EvalError;
 use crate::model::Model;
@@ -112,4 +115,38 @@ pub(crate) fn accelerations(model: &Model, ws: &mut Workspace) {
 /// [`accelerations`].
 pub(crate) fn drive_forces(model: &Model, ws: &mut Workspace) {
     drives::subtree_wrenches(model, &ws.kin, &mut ws.dynamics);
+}
+
+/// Applied forces and the recursive Newton-Euler pass at the given `udot`
+/// (length nu, checked by the caller). Needs [`kinematics`].
+pub(crate) fn inverse_dynamics(
+    model: &Model,
+    ws: &mut Workspace,
+    udot: &[f64],
+) -> Result<(), EvalError> {
+    applied_forces::accumulate(model, &ws.kin, &mut ws.dynamics)?;
+    rnea::inverse_dynamics_pass(model, &ws.kin, &ws.dynamics, udot, &mut ws.inverse);
+    Ok(())
+}
+
+/// The kinematics at rest at `(t, q)`, the gravity elements' forces and the
+/// recursive Newton-Euler pass at du/dt = 0 (errors of
+/// [`Model::kinematics`]).
+pub(crate) fn generalized_gravity(
+    model: &Model,
+    ws: &mut Workspace,
+    t: f64,
+    q: &[f64],
+) -> Result<(), EvalError> {
+    ws.check(model)?;
+    // The zero buffer serves as u and du/dt; taking it out of the group
+    // (no allocation) lets the pass borrow the rest mutably.
+    let zeros = std::mem::take(&mut ws.inverse.zeros);
+    let result = kin::forward_pass_at_rest(model, &mut ws.kin, t, q, &zeros)
+        .and_then(|()| applied_forces::accumulate_gravity(model, &ws.kin, &mut ws.dynamics));
+    if result.is_ok() {
+        rnea::inverse_dynamics_pass(model, &ws.kin, &ws.dynamics, &zeros, &mut ws.inverse);
+    }
+    ws.inverse.zeros = zeros;
+    result
 }

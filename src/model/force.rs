@@ -34,6 +34,15 @@ pub trait ForceElement: Send + Sync + fmt::Debug {
         let _ = kin;
         Ok(None)
     }
+
+    /// Whether this element is a gravity field: the elements that answer
+    /// `true` ([`UniformGravity`], [`CentralGravity`](crate::gravity::CentralGravity))
+    /// are the ones [`Model::generalized_gravity`](crate::Model::generalized_gravity)
+    /// evaluates. The default is `false`; a user's own gravity model (a
+    /// field that depends on the configuration alone) may answer `true`.
+    fn is_gravity(&self) -> bool {
+        false
+    }
 }
 
 /// Collects the forces of the force elements: a wrench per body and a
@@ -156,6 +165,10 @@ impl ForceElement for UniformGravity {
             forces.wrenches[k] += Force::at_point(self.acceleration * body.mass(), &kin.buf.com[k]);
         }
         Ok(())
+    }
+
+    fn is_gravity(&self) -> bool {
+        true
     }
 
     fn potential_energy(&self, kin: &Kinematics<'_>) -> Result<Option<f64>, EvalError> {
