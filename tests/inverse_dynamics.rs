@@ -1,0 +1,551 @@
+//! Inverse dynamics (`Model::inverse_dynamics`) and the generalized gravity
+//! (`Model::generalized_gravity`) checked by identities that do not use the
+//! recursion under test:
+//!
+//! - forward then inverse: a model with extra generalized forces τ_app
+//!   applied (a force element) has du/dt from `Model::udot` (both forward
+//!   methods); the inverse dynamics of the model without them returns τ_app,
+//!   and the drive forces equal `Dynamics::drive_forces`;
+//! - the dense path: τ = −F*(du/dt) − F from `Model::dynamics` (the mass
+//!   matrix and Kane's terms) at any du/dt;
+//! - the generalized gravity: −F at rest from the dense path, the gradient of
+//!   the potential energy, what it includes and excludes;
+//! - errors on every wrong input.
+//!
+//! Pinocchio's values are in `tests/inverse_dynamics_pinocchio.rs`; random
+//! trees in `tests/inverse_dynamics_properties.rs`.
+#![cfg(feature = "urdf")]
+
+mod common;
+
+use common::Rng;
+use kane::gravity::CentralGravity;
+use kane::kinematics::Kinematics;
+use kane::models::bicycle::{WhippleBicycle, WhippleParams};
+use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
+use kane::motion::{Constant, Sinusoid};
+use kane::urdf::{self, Base, JointDynamics, MimicJoints, UrdfOptions};
+use kane::{
+    BodyId, EvalError, ForceAccumulator, ForceElement, ForwardDynamics, JointForce, Model, ModelBuilder,
+    SpringDamper, UniformGravity, Workspace,
+};
+use nalgebra::{DVector, Vector3};
+
+/// Round-off bound, relative to the size of the terms (see `scale`):
+/// measured at most 4e-15 over the cases below; a wrong term gives 1e-3 and
+/// more.
+const ROUNDOFF: f64 = 1e-12;
+const G: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
+
+/// Generalized forces applied on the speeds: the actuators of the identity.
+#[derive(Debug)]
+struct Applied(Vec<f64>);
+
+impl ForceElement for Applied {
+    fn accumulate(
+        &self,
+        _kin: &Kinematics<'_>,
+        forces: &mut ForceAccumulator<'_>,
+    ) -> Result<(), EvalError> {
+        for (r, &f) in self.0.iter().enumerate() {
+            forces.add_generalized_force(r, f)?;
+        }
+        Ok(())
+    }
+}
+
+fn inf_norm(x: &[f64]) -> f64 {
+    x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+}
+
+fn rel_diff(a: &[f64], b: &[f64], scale: f64) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        / scale
+}
+
+const ROBOTS: [&str; 4] = [
+    "panda/panda.urdf",
+    "ur5/ur5.urdf",
+    "anymal_c/anymal.urdf",
+    "kane_test_tree/kane_test_tree.urdf",
+];
+
+/// A URDF robot's builder (the test tree with its elbow prescribed if asked).
+fn urdf_builder(file: &str, base: Base, prescribe: bool) -> ModelBuilder {
+    urdf_builder_and_last_joint(file, base, prescribe).0
+}
+
+/// The builder and the body of the file's last 1-DOF joint (an id of this
+/// builder, for force elements on it).
+fn urdf_builder_and_last_joint(file: &str, base: Base, prescribe: bool) -> (ModelBuilder, BodyId) {
+    let path = format!("{}/tests/data/urdf/{file}", env!("CARGO_MANIFEST_DIR"));
+    let options = UrdfOptions::default()
+        .with_base(base)
+        .with_mimic(MimicJoints::Independent)
+        .with_joint_dynamics(JointDynamics::ViscousDamping);
+    let mut robot = urdf::load_file(path, &options).unwrap();
+    if prescribe {
+        robot.prescribe("elbow", Sinusoid::new(0.7, 1.3)).unwrap();
+    }
+    let last = robot
+        .joints()
+        .iter()
+        .rev()
+        .filter(|j| j.name != urdf::ROOT_JOINT)
+        .find_map(|j| j.body)
+        .unwrap();
+    (robot.into_builder().unwrap(), last)
+}
+
+type Factory = Box<dyn Fn() -> (ModelBuilder, BodyId)>;
+
+/// Every URDF case: (label, builder factory).
+fn urdf_cases() -> Vec<(String, Factory)> {
+    let mut out: Vec<(String, Factory)> = Vec::new();
+    for file in ROBOTS {
+        for base in [Base::Fixed, Base::Floating] {
+            out.push((
+                format!("{file} {base:?}"),
+                Box::new(move || urdf_builder_and_last_joint(file, base, false)),
+            ));
+            if file.starts_with("kane_test_tree") {
+                out.push((
+                    format!("{file} {base:?} prescribed elbow"),
+                    Box::new(move || urdf_builder_and_last_joint(file, base, true)),
+                ));
+            }
+        }
+    }
+    out
+}
+
+/// A random state: q from the neutral configuration (quaternions
+/// perturbed, then normalized by the core), u and du/dt in (−1, 1).
+fn random_state(model: &Model, rng: &mut Rng) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let q: Vec<f64> = model
+        .neutral_q()
+        .iter()
+        .map(|x| x + rng.range(-0.8, 0.8))
+        .collect();
+    let u = (0..model.nu()).map(|_| rng.range(-1.0, 1.0)).collect();
+    let a = (0..model.nu()).map(|_| rng.range(-1.0, 1.0)).collect();
+    (q, u, a)
+}
+
+/// The identity on one model: forward dynamics of `with` (which has the
+/// extra element `Applied(tau_app)`), inverse dynamics of `without`.
+fn forward_then_inverse(
+    with: &Model,
+    without: &Model,
+    t: f64,
+    q: &[f64],
+    u: &[f64],
+    tau_app: &[f64],
+) -> f64 {
+    let nu = with.nu();
+    let mut worst = 0.0f64;
+    for method in [ForwardDynamics::MassMatrix, ForwardDynamics::ArticulatedBody] {
+        let fwd = with.clone().with_forward_dynamics(method);
+        let mut ws = Workspace::new(&fwd);
+        let mut udot = vec![0.0; nu];
+        fwd.udot(&mut ws, t, q, u, &mut udot).unwrap();
+        let drives: Vec<f64> = fwd
+            .dynamics(&mut ws, t, q, u)
+            .unwrap()
+            .drive_forces()
+            .iter()
+            .map(|d| d.force)
+            .collect();
+        let mut ws = Workspace::new(without);
+        let id = without.inverse_dynamics(&mut ws, t, q, u, &udot).unwrap();
+        // The size of the terms: the applied forces and M du/dt + C (the
+        // inverse dynamics without the applied forces' share).
+        let scale = 1.0 + inf_norm(tau_app) + inf_norm(id.generalized_forces());
+        worst = worst.max(rel_diff(id.generalized_forces(), tau_app, scale));
+        let dscale = 1.0 + inf_norm(&drives);
+        worst = worst.max(rel_diff(id.drive_forces(), &drives, dscale));
+    }
+    worst
+}
+
+#[test]
+fn inverse_of_forward_dynamics_returns_the_applied_forces_on_urdf_robots() {
+    let mut rng = Rng(23);
+    for (label, builder) in urdf_cases() {
+        let nu = builder().0.build().unwrap().nu();
+        for s in 0..3 {
+            let tau_app: Vec<f64> = (0..nu).map(|_| rng.range(-20.0, 20.0)).collect();
+            let mut b = builder().0;
+            b.add_force(UniformGravity { acceleration: G });
+            let without = b.build().unwrap();
+            let mut b = builder().0;
+            b.add_force(UniformGravity { acceleration: G });
+            b.add_force(Applied(tau_app.clone()));
+            let with = b.build().unwrap();
+            let (q, u, _) = random_state(&without, &mut rng);
+            let err = forward_then_inverse(&with, &without, 0.4, &q, &u, &tau_app);
+            println!("{label} state {s}: {err:.1e}");
+            assert!(err <= ROUNDOFF, "{label} state {s}: {err:e}");
+        }
+    }
+}
+
+#[test]
+fn inverse_of_forward_dynamics_on_the_space_robot() {
+    let params = SpaceRobotParams::default();
+    let s = Scenario::seed();
+    let (q, u) = (s.initial_q(), s.initial_u());
+    let plain = SpaceRobot::new(&params).unwrap();
+    let nu = plain.model().nu();
+    let tau_app: Vec<f64> = (0..nu).map(|r| 3.0 * (r as f64 + 0.5).sin()).collect();
+    let applied = tau_app.clone();
+    let with = SpaceRobot::with_force_elements(&params, move |b, _| {
+        b.add_force(Applied(applied));
+        Ok(())
+    })
+    .unwrap();
+    for t in [0.0, 0.7, 3.1] {
+        let err = forward_then_inverse(with.model(), plain.model(), t, &q, &u, &tau_app);
+        assert!(err <= ROUNDOFF, "t = {t}: {err:e}");
+        // Without applied forces the free base needs none.
+        let mut ws = Workspace::new(plain.model());
+        let mut udot = vec![0.0; nu];
+        plain.model().udot(&mut ws, t, &q, &u, &mut udot).unwrap();
+        let id = plain
+            .model()
+            .inverse_dynamics(&mut ws, t, &q, &u, &udot)
+            .unwrap();
+        assert!(inf_norm(id.generalized_forces()) < 1e-13, "t = {t}");
+        assert_eq!(id.drive_forces().len(), 2);
+        assert!(inf_norm(id.drive_forces()) > 1e-3, "the arms are driven");
+    }
+}
+
+/// The generic identity for a built model: by linearity of the forward
+/// dynamics in the applied forces, `udot = udot_0 + M⁻¹ τ_app` (M from
+/// `Model::mass_matrix`, solved here by nalgebra's Cholesky) is the du/dt of
+/// the model with τ_app applied; its inverse dynamics is τ_app.
+fn identity_by_mass_matrix(model: &Model, t: f64, q: &[f64], u: &[f64], tau_app: &[f64]) -> f64 {
+    let nu = model.nu();
+    let mut ws = Workspace::new(model);
+    let mut udot0 = vec![0.0; nu];
+    model.udot(&mut ws, t, q, u, &mut udot0).unwrap();
+    let m = model.mass_matrix(&mut ws, t, q).unwrap().clone();
+    let x = m.clone().cholesky().unwrap().solve(&DVector::from_column_slice(tau_app));
+    let udot: Vec<f64> = udot0.iter().zip(x.iter()).map(|(a, b)| a + b).collect();
+    let id = model.inverse_dynamics(&mut ws, t, q, u, &udot).unwrap();
+    let scale = 1.0 + inf_norm(tau_app) + inf_norm((&m * &x).as_slice());
+    rel_diff(id.generalized_forces(), tau_app, scale)
+}
+
+#[test]
+fn inverse_of_forward_dynamics_on_the_bicycle_tree() {
+    let bike = WhippleBicycle::new(&WhippleParams::default()).unwrap();
+    let model = bike.model();
+    let nq = model.nq();
+    let mut rng = Rng(5);
+    for v in [0.0, 2.0, 5.0] {
+        let y = bike.state(v, 0.1, -0.2, 0.3, 0.4).unwrap();
+        let (q, u) = y.split_at(nq);
+        let tau_app: Vec<f64> = (0..model.nu()).map(|_| rng.range(-5.0, 5.0)).collect();
+        let err = identity_by_mass_matrix(model, 0.0, q, u, &tau_app);
+        assert!(err <= ROUNDOFF, "v = {v}: {err:e}");
+        let err = identity_by_mass_matrix(model, 0.0, q, u, &vec![0.0; model.nu()]);
+        assert!(err <= ROUNDOFF, "v = {v}, no applied force: {err:e}");
+    }
+}
+
+/// τ from the dense path: `τ = −F*(du/dt) − F`, with
+/// `F*(du/dt) = −(M du/dt + C)` and the generalized active forces F.
+fn dense_tau(model: &Model, t: f64, q: &[f64], u: &[f64], udot: &[f64]) -> (Vec<f64>, f64) {
+    let mut ws = Workspace::new(model);
+    let d = model.dynamics(&mut ws, t, q, u).unwrap();
+    let mut fstar = vec![0.0; model.nu()];
+    d.generalized_inertia_forces(udot, &mut fstar).unwrap();
+    let f = d.generalized_active_forces();
+    let scale = 1.0 + inf_norm(&fstar) + inf_norm(f);
+    (fstar.iter().zip(f).map(|(a, b)| -a - b).collect(), scale)
+}
+
+#[test]
+fn inverse_dynamics_equals_the_dense_path_at_any_acceleration() {
+    let mut rng = Rng(11);
+    for (label, builder) in urdf_cases() {
+        // A spring-damper and a motor on the last 1-DOF joint (on the
+        // prescribed tree's telescope, behind the driven elbow).
+        let (mut b, last) = builder();
+        b.add_force(UniformGravity { acceleration: G });
+        b.add_force(SpringDamper {
+            joint: last,
+            stiffness: 30.0,
+            damping: 0.2,
+            rest: 0.3,
+        });
+        b.add_force(JointForce::new(last, |t, q, v| 2.0 + t - q * v));
+        let model = b.build().unwrap();
+        for _ in 0..3 {
+            let (q, u, a) = random_state(&model, &mut rng);
+            let (want, scale) = dense_tau(&model, 0.4, &q, &u, &a);
+            let mut ws = Workspace::new(&model);
+            let id = model.inverse_dynamics(&mut ws, 0.4, &q, &u, &a).unwrap();
+            let err = rel_diff(id.generalized_forces(), &want, scale);
+            assert!(err <= ROUNDOFF, "{label}: {err:e}");
+        }
+    }
+}
+
+#[test]
+fn generalized_gravity_is_minus_the_active_forces_at_rest() {
+    for (label, builder) in urdf_cases() {
+        let mut b = builder().0;
+        b.add_force(UniformGravity { acceleration: G });
+        let model = b.build().unwrap();
+        let mut rng = Rng(3);
+        let (q, _, _) = random_state(&model, &mut rng);
+        let zeros = vec![0.0; model.nu()];
+        let mut ws = Workspace::new(&model);
+        let g = model
+            .generalized_gravity(&mut ws, 0.4, &q)
+            .unwrap()
+            .generalized_forces()
+            .to_vec();
+        if model.num_prescribed() == 0 {
+            let d = model.dynamics(&mut ws, 0.4, &q, &zeros).unwrap();
+            let f = d.generalized_active_forces().to_vec();
+            let scale = 1.0 + inf_norm(&f);
+            let minus_f: Vec<f64> = f.iter().map(|x| -x).collect();
+            assert!(rel_diff(&g, &minus_f, scale) <= ROUNDOFF, "{label}");
+            assert!(inf_norm(&g) > 1.0, "{label}: gravity acts");
+        }
+    }
+}
+
+#[test]
+fn generalized_gravity_holds_prescribed_joints_still_and_ignores_other_elements() {
+    let t = 0.4;
+    let elbow_at_t = 0.7 * (1.3 * t as f64).sin();
+    for base in [Base::Fixed, Base::Floating] {
+        let file = "kane_test_tree/kane_test_tree.urdf";
+        // The elbow on its sinusoid, with springs, joint forces, viscous
+        // damping (the URDF's), and gravity both uniform and central.
+        let mut b = urdf_builder(file, base, true);
+        b.add_force(UniformGravity { acceleration: G });
+        let (mut extra, c) = urdf_builder_and_last_joint(file, base, true);
+        extra.add_force(UniformGravity { acceleration: G });
+        let m0 = b.build().unwrap();
+        extra.add_force(SpringDamper {
+            joint: c,
+            stiffness: 50.0,
+            damping: 0.5,
+            rest: 0.1,
+        });
+        extra.add_force(JointForce::new(c, |_, _, _| 4.0));
+        let mixed = extra.build().unwrap();
+        // The same tree with the elbow held at its position at t.
+        let path = format!("{}/tests/data/urdf/{file}", env!("CARGO_MANIFEST_DIR"));
+        let options = UrdfOptions::default()
+            .with_base(base)
+            .with_joint_dynamics(JointDynamics::ViscousDamping);
+        let mut robot = urdf::load_file(path, &options).unwrap();
+        robot.prescribe("elbow", Constant(elbow_at_t)).unwrap();
+        let mut held = robot.into_builder().unwrap();
+        held.add_force(UniformGravity { acceleration: G });
+        let held = held.build().unwrap();
+
+        let mut rng = Rng(17);
+        let (q, _, _) = random_state(&m0, &mut rng);
+        let zeros = vec![0.0; m0.nu()];
+        let mut ws = Workspace::new(&m0);
+        let g0 = m0.generalized_gravity(&mut ws, t, &q).unwrap();
+        let (g0, d0) = (g0.generalized_forces().to_vec(), g0.drive_forces().to_vec());
+        let mut ws = Workspace::new(&mixed);
+        let gm = mixed.generalized_gravity(&mut ws, t, &q).unwrap();
+        assert_eq!(gm.generalized_forces(), &g0[..], "{base:?}: only gravity counts");
+        assert_eq!(gm.drive_forces(), &d0[..], "{base:?}");
+        let mut ws = Workspace::new(&held);
+        let id = held.inverse_dynamics(&mut ws, t, &q, &zeros, &zeros).unwrap();
+        let scale = 1.0 + inf_norm(&g0) + inf_norm(&d0);
+        assert!(rel_diff(id.generalized_forces(), &g0, scale) <= ROUNDOFF, "{base:?}");
+        assert!(rel_diff(id.drive_forces(), &d0, scale) <= ROUNDOFF, "{base:?}");
+        assert!(d0[0].abs() > 0.1, "{base:?}: the elbow holds its load");
+        // The moving elbow's own inverse dynamics at rest differs (its
+        // prescribed rate and acceleration act): the rest really is imposed.
+        let mut ws = Workspace::new(&m0);
+        let moving = m0.inverse_dynamics(&mut ws, t, &q, &zeros, &zeros).unwrap();
+        assert!(rel_diff(moving.generalized_forces(), &g0, scale) > 1e-6);
+    }
+}
+
+#[test]
+fn generalized_gravity_is_the_gradient_of_the_potential_energy() {
+    // Fixed-base arms with revolute joints only: q_r is the angle of speed r,
+    // so g_r = ∂V/∂q_r. Richardson-extrapolated central differences of V
+    // from the diagnostics (error O(h⁴) ~ 1e-10 relative at h = 1e-3).
+    for file in ["panda/panda.urdf", "ur5/ur5.urdf"] {
+        let mut b = urdf_builder(file, Base::Fixed, false);
+        b.add_force(UniformGravity { acceleration: G });
+        let model = b.build().unwrap();
+        assert_eq!(model.nq(), model.nu());
+        let mut rng = Rng(29);
+        let (q, _, _) = random_state(&model, &mut rng);
+        let zeros = vec![0.0; model.nu()];
+        let mut ws = Workspace::new(&model);
+        let g = model
+            .generalized_gravity(&mut ws, 0.0, &q)
+            .unwrap()
+            .generalized_forces()
+            .to_vec();
+        let mut v = |q: &[f64]| -> f64 {
+            let kin = model.kinematics(&mut ws, 0.0, q, &zeros).unwrap();
+            kin.potential_energy().unwrap()
+        };
+        let scale = 1.0 + inf_norm(&g);
+        for r in 0..model.nu() {
+            let mut d = |h: f64| {
+                let (mut a, mut b) = (q.clone(), q.clone());
+                a[r] += h;
+                b[r] -= h;
+                (v(&a) - v(&b)) / (2.0 * h)
+            };
+            let (d1, d2) = (d(1e-3), d(5e-4));
+            let grad = d2 + (d2 - d1) / 3.0;
+            // Prismatic fingers: q is m, the derivative is still ∂V/∂q.
+            assert!((g[r] - grad).abs() <= 1e-8 * scale, "{file} speed {r}: {} vs {grad}", g[r]);
+        }
+    }
+}
+
+#[test]
+fn central_gravity_counts_as_gravity() {
+    let robot = SpaceRobot::with_force_elements(&SpaceRobotParams::default(), |b, _| {
+        b.add_force(CentralGravity::default());
+        Ok(())
+    })
+    .unwrap();
+    let model = robot.model();
+    let s = Scenario::orbit(kane::gravity::EARTH_MU).unwrap();
+    let q = s.initial_q();
+    let mut ws = Workspace::new(model);
+    let g = model
+        .generalized_gravity(&mut ws, 0.0, &q)
+        .unwrap()
+        .generalized_forces()
+        .to_vec();
+    // The base's share: minus the gravitational pull, about μ m / r² ≈ 60 N
+    // on the 7.5 kg robot at orbit radius.
+    let pull = Vector3::new(g[0], g[1], g[2]).norm();
+    assert!((40.0..80.0).contains(&pull), "{pull}");
+}
+
+#[test]
+fn wrong_inputs_are_typed_errors() {
+    let mut b = urdf_builder("panda/panda.urdf", Base::Floating, false);
+    b.add_force(UniformGravity { acceleration: G });
+    let model = b.build().unwrap();
+    let (nq, nu) = (model.nq(), model.nu());
+    let mut ws = Workspace::new(&model);
+    let (q, u, a) = (model.neutral_q(), vec![0.1; nu], vec![0.2; nu]);
+    let len = |e| matches!(e, EvalError::StateLength { .. });
+    let nonfinite = |e| matches!(e, EvalError::NonFiniteState { .. });
+    assert!(len(model.inverse_dynamics(&mut ws, 0.0, &q, &u, &a[1..]).unwrap_err()));
+    assert!(len(model.inverse_dynamics(&mut ws, 0.0, &q[1..], &u, &a).unwrap_err()));
+    assert!(len(model.inverse_dynamics(&mut ws, 0.0, &q, &[0.0; 3], &a).unwrap_err()));
+    assert!(len(model.generalized_gravity(&mut ws, 0.0, &vec![0.0; nq + 1]).unwrap_err()));
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let mut x = a.clone();
+        x[3] = bad;
+        match model.inverse_dynamics(&mut ws, 0.0, &q, &u, &x).unwrap_err() {
+            EvalError::NonFiniteState { what, index, .. } => {
+                assert_eq!((what, index), ("du/dt", 3));
+            }
+            e => panic!("{e}"),
+        }
+        let mut x = q.clone();
+        x[8] = bad;
+        assert!(nonfinite(model.inverse_dynamics(&mut ws, 0.0, &x, &u, &a).unwrap_err()));
+        assert!(nonfinite(model.generalized_gravity(&mut ws, 0.0, &x).unwrap_err()));
+        let mut x = u.clone();
+        x[0] = bad;
+        assert!(nonfinite(model.inverse_dynamics(&mut ws, 0.0, &q, &x, &a).unwrap_err()));
+        assert!(nonfinite(model.inverse_dynamics(&mut ws, bad, &q, &u, &a).unwrap_err()));
+        assert!(nonfinite(model.generalized_gravity(&mut ws, bad, &q).unwrap_err()));
+    }
+    let mut zero_quat = q.clone();
+    zero_quat[3..7].fill(0.0);
+    assert!(matches!(
+        model.generalized_gravity(&mut ws, 0.0, &zero_quat).unwrap_err(),
+        EvalError::DegenerateQuaternion { .. }
+    ));
+    let other = urdf_builder("ur5/ur5.urdf", Base::Fixed, false).build().unwrap();
+    let mut foreign = Workspace::new(&other);
+    assert!(matches!(
+        model.inverse_dynamics(&mut foreign, 0.0, &q, &u, &a).unwrap_err(),
+        EvalError::WorkspaceMismatch { .. }
+    ));
+    assert!(matches!(
+        model.generalized_gravity(&mut foreign, 0.0, &q).unwrap_err(),
+        EvalError::WorkspaceMismatch { .. }
+    ));
+    // After errors the workspace still gives the right answer.
+    let (want, scale) = dense_tau(&model, 0.0, &q, &u, &a);
+    let id = model.inverse_dynamics(&mut ws, 0.0, &q, &u, &a).unwrap();
+    assert!(rel_diff(id.generalized_forces(), &want, scale) <= ROUNDOFF);
+}
+
+#[test]
+fn a_force_element_returning_nan_is_reported() {
+    #[derive(Debug)]
+    struct Broken;
+    impl ForceElement for Broken {
+        fn accumulate(
+            &self,
+            _kin: &Kinematics<'_>,
+            forces: &mut ForceAccumulator<'_>,
+        ) -> Result<(), EvalError> {
+            forces.add_generalized_force(0, f64::NAN)
+        }
+        fn is_gravity(&self) -> bool {
+            true
+        }
+    }
+    let mut b = urdf_builder("ur5/ur5.urdf", Base::Fixed, false);
+    b.add_force(Broken);
+    let model = b.build().unwrap();
+    let nu = model.nu();
+    let mut ws = Workspace::new(&model);
+    let q = model.neutral_q();
+    let z = vec![0.0; nu];
+    assert!(matches!(
+        model.inverse_dynamics(&mut ws, 0.0, &q, &z, &z).unwrap_err(),
+        EvalError::NonFiniteInput { .. }
+    ));
+    assert!(matches!(
+        model.generalized_gravity(&mut ws, 0.0, &q).unwrap_err(),
+        EvalError::NonFiniteInput { .. }
+    ));
+}
+
+#[test]
+fn a_long_chain_on_the_articulated_body_path_needs_no_dense_storage() {
+    // 2,000 links: the dense mass matrix would be 32 MB per matrix; the
+    // inverse dynamics runs in O(n) and agrees with the forward dynamics.
+    let model = kane::models::floating_tree::floating_tree(1, 2000).unwrap();
+    assert_eq!(model.forward_dynamics(), ForwardDynamics::ArticulatedBody);
+    let (q, u) = kane::models::floating_tree::sample_state(&model);
+    let mut ws = Workspace::new(&model);
+    let mut udot = vec![0.0; model.nu()];
+    model.udot(&mut ws, 0.0, &q, &u, &mut udot).unwrap();
+    let id = model.inverse_dynamics(&mut ws, 0.0, &q, &u, &udot).unwrap();
+    let tau = id.generalized_forces().to_vec();
+    assert_eq!(tau.len(), model.nu());
+    // τ = M du/dt + C cancels to round-off: relative to the size of C
+    // (the inverse dynamics at du/dt = 0).
+    let zeros = vec![0.0; model.nu()];
+    let c = model.inverse_dynamics(&mut ws, 0.0, &q, &u, &zeros).unwrap();
+    let scale = inf_norm(c.generalized_forces());
+    println!("{:e}", inf_norm(&tau) / scale);
+    assert!(inf_norm(&tau) <= 1e-9 * scale, "{:e}", inf_norm(&tau) / scale);
+}
