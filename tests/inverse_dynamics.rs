@@ -26,14 +26,15 @@ use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
 use kane::motion::{Constant, Sinusoid};
 use kane::urdf::{self, Base, JointDynamics, MimicJoints, UrdfOptions};
 use kane::{
-    BodyId, EvalError, ForceAccumulator, ForceElement, ForwardDynamics, JointForce, Model, ModelBuilder,
-    SpringDamper, UniformGravity, Workspace,
+    BodyId, EvalError, ForceAccumulator, ForceElement, ForwardDynamics, JointForce, Model,
+    ModelBuilder, SpringDamper, UniformGravity, Workspace,
 };
 use nalgebra::{DVector, Vector3};
 
-/// Round-off bound, relative to the size of the terms (see `scale`):
-/// measured at most 4e-15 over the cases below; a wrong term gives 1e-3 and
-/// more.
+/// Round-off bound, relative to the size of the terms (see
+/// `backward_error_scale`, `dense_tau`): measured at most 2e-15 over the
+/// cases below (print them with `--nocapture`); a wrong term gives 1e-3
+/// and more.
 const ROUNDOFF: f64 = 1e-12;
 const G: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
 
@@ -135,6 +136,33 @@ fn random_state(model: &Model, rng: &mut Rng) -> (Vec<f64>, Vec<f64>, Vec<f64>) 
     (q, u, a)
 }
 
+/// The size of the terms a backward-stable forward solve leaves its
+/// round-off relative to: `1 + |τ_app| + |C − F| + ‖M‖∞ |du/dt|∞` (a
+/// Cholesky solve's residual is O(ε ‖M‖ |x|), whatever M's condition).
+fn backward_error_scale(
+    model: &Model,
+    ws: &mut Workspace,
+    t: f64,
+    q: &[f64],
+    u: &[f64],
+    udot: &[f64],
+    tau_app: &[f64],
+) -> f64 {
+    let zeros = vec![0.0; model.nu()];
+    let bias = inf_norm(
+        model
+            .inverse_dynamics(ws, t, q, u, &zeros)
+            .unwrap()
+            .generalized_forces(),
+    );
+    let m = model.mass_matrix(ws, t, q).unwrap();
+    let m_norm = m
+        .row_iter()
+        .map(|r| r.iter().map(|x| x.abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    1.0 + inf_norm(tau_app) + bias + m_norm * inf_norm(udot)
+}
+
 /// The identity on one model: forward dynamics of `with` (which has the
 /// extra element `Applied(tau_app)`), inverse dynamics of `without`.
 fn forward_then_inverse(
@@ -147,7 +175,10 @@ fn forward_then_inverse(
 ) -> f64 {
     let nu = with.nu();
     let mut worst = 0.0f64;
-    for method in [ForwardDynamics::MassMatrix, ForwardDynamics::ArticulatedBody] {
+    for method in [
+        ForwardDynamics::MassMatrix,
+        ForwardDynamics::ArticulatedBody,
+    ] {
         let fwd = with.clone().with_forward_dynamics(method);
         let mut ws = Workspace::new(&fwd);
         let mut udot = vec![0.0; nu];
@@ -160,13 +191,15 @@ fn forward_then_inverse(
             .map(|d| d.force)
             .collect();
         let mut ws = Workspace::new(without);
+        let scale = backward_error_scale(without, &mut ws, t, q, u, &udot, tau_app);
         let id = without.inverse_dynamics(&mut ws, t, q, u, &udot).unwrap();
-        // The size of the terms: the applied forces and M du/dt + C (the
-        // inverse dynamics without the applied forces' share).
-        let scale = 1.0 + inf_norm(tau_app) + inf_norm(id.generalized_forces());
         worst = worst.max(rel_diff(id.generalized_forces(), tau_app, scale));
-        let dscale = 1.0 + inf_norm(&drives);
-        worst = worst.max(rel_diff(id.drive_forces(), &drives, dscale));
+        // The view's drive forces are at its own (mass-matrix) du/dt:
+        // compared where the forward method is the same.
+        if method == ForwardDynamics::MassMatrix {
+            let dscale = scale + inf_norm(&drives);
+            worst = worst.max(rel_diff(id.drive_forces(), &drives, dscale));
+        }
     }
     worst
 }
@@ -234,10 +267,14 @@ fn identity_by_mass_matrix(model: &Model, t: f64, q: &[f64], u: &[f64], tau_app:
     let mut udot0 = vec![0.0; nu];
     model.udot(&mut ws, t, q, u, &mut udot0).unwrap();
     let m = model.mass_matrix(&mut ws, t, q).unwrap().clone();
-    let x = m.clone().cholesky().unwrap().solve(&DVector::from_column_slice(tau_app));
+    let x = m
+        .clone()
+        .cholesky()
+        .unwrap()
+        .solve(&DVector::from_column_slice(tau_app));
     let udot: Vec<f64> = udot0.iter().zip(x.iter()).map(|(a, b)| a + b).collect();
+    let scale = backward_error_scale(model, &mut ws, t, q, u, &udot, tau_app);
     let id = model.inverse_dynamics(&mut ws, t, q, u, &udot).unwrap();
-    let scale = 1.0 + inf_norm(tau_app) + inf_norm((&m * &x).as_slice());
     rel_diff(id.generalized_forces(), tau_app, scale)
 }
 
@@ -363,13 +400,25 @@ fn generalized_gravity_holds_prescribed_joints_still_and_ignores_other_elements(
         let (g0, d0) = (g0.generalized_forces().to_vec(), g0.drive_forces().to_vec());
         let mut ws = Workspace::new(&mixed);
         let gm = mixed.generalized_gravity(&mut ws, t, &q).unwrap();
-        assert_eq!(gm.generalized_forces(), &g0[..], "{base:?}: only gravity counts");
+        assert_eq!(
+            gm.generalized_forces(),
+            &g0[..],
+            "{base:?}: only gravity counts"
+        );
         assert_eq!(gm.drive_forces(), &d0[..], "{base:?}");
         let mut ws = Workspace::new(&held);
-        let id = held.inverse_dynamics(&mut ws, t, &q, &zeros, &zeros).unwrap();
+        let id = held
+            .inverse_dynamics(&mut ws, t, &q, &zeros, &zeros)
+            .unwrap();
         let scale = 1.0 + inf_norm(&g0) + inf_norm(&d0);
-        assert!(rel_diff(id.generalized_forces(), &g0, scale) <= ROUNDOFF, "{base:?}");
-        assert!(rel_diff(id.drive_forces(), &d0, scale) <= ROUNDOFF, "{base:?}");
+        assert!(
+            rel_diff(id.generalized_forces(), &g0, scale) <= ROUNDOFF,
+            "{base:?}"
+        );
+        assert!(
+            rel_diff(id.drive_forces(), &d0, scale) <= ROUNDOFF,
+            "{base:?}"
+        );
         assert!(d0[0].abs() > 0.1, "{base:?}: the elbow holds its load");
         // The moving elbow's own inverse dynamics at rest differs (its
         // prescribed rate and acceleration act): the rest really is imposed.
@@ -413,7 +462,11 @@ fn generalized_gravity_is_the_gradient_of_the_potential_energy() {
             let (d1, d2) = (d(1e-3), d(5e-4));
             let grad = d2 + (d2 - d1) / 3.0;
             // Prismatic fingers: q is m, the derivative is still ∂V/∂q.
-            assert!((g[r] - grad).abs() <= 1e-8 * scale, "{file} speed {r}: {} vs {grad}", g[r]);
+            assert!(
+                (g[r] - grad).abs() <= 1e-8 * scale,
+                "{file} speed {r}: {} vs {grad}",
+                g[r]
+            );
         }
     }
 }
@@ -450,14 +503,25 @@ fn wrong_inputs_are_typed_errors() {
     let (q, u, a) = (model.neutral_q(), vec![0.1; nu], vec![0.2; nu]);
     let len = |e| matches!(e, EvalError::StateLength { .. });
     let nonfinite = |e| matches!(e, EvalError::NonFiniteState { .. });
-    assert!(len(model.inverse_dynamics(&mut ws, 0.0, &q, &u, &a[1..]).unwrap_err()));
-    assert!(len(model.inverse_dynamics(&mut ws, 0.0, &q[1..], &u, &a).unwrap_err()));
-    assert!(len(model.inverse_dynamics(&mut ws, 0.0, &q, &[0.0; 3], &a).unwrap_err()));
-    assert!(len(model.generalized_gravity(&mut ws, 0.0, &vec![0.0; nq + 1]).unwrap_err()));
+    assert!(len(model
+        .inverse_dynamics(&mut ws, 0.0, &q, &u, &a[1..])
+        .unwrap_err()));
+    assert!(len(model
+        .inverse_dynamics(&mut ws, 0.0, &q[1..], &u, &a)
+        .unwrap_err()));
+    assert!(len(model
+        .inverse_dynamics(&mut ws, 0.0, &q, &[0.0; 3], &a)
+        .unwrap_err()));
+    assert!(len(model
+        .generalized_gravity(&mut ws, 0.0, &vec![0.0; nq + 1])
+        .unwrap_err()));
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         let mut x = a.clone();
         x[3] = bad;
-        match model.inverse_dynamics(&mut ws, 0.0, &q, &u, &x).unwrap_err() {
+        match model
+            .inverse_dynamics(&mut ws, 0.0, &q, &u, &x)
+            .unwrap_err()
+        {
             EvalError::NonFiniteState { what, index, .. } => {
                 assert_eq!((what, index), ("du/dt", 3));
             }
@@ -465,28 +529,52 @@ fn wrong_inputs_are_typed_errors() {
         }
         let mut x = q.clone();
         x[8] = bad;
-        assert!(nonfinite(model.inverse_dynamics(&mut ws, 0.0, &x, &u, &a).unwrap_err()));
-        assert!(nonfinite(model.generalized_gravity(&mut ws, 0.0, &x).unwrap_err()));
+        assert!(nonfinite(
+            model
+                .inverse_dynamics(&mut ws, 0.0, &x, &u, &a)
+                .unwrap_err()
+        ));
+        assert!(nonfinite(
+            model.generalized_gravity(&mut ws, 0.0, &x).unwrap_err()
+        ));
         let mut x = u.clone();
         x[0] = bad;
-        assert!(nonfinite(model.inverse_dynamics(&mut ws, 0.0, &q, &x, &a).unwrap_err()));
-        assert!(nonfinite(model.inverse_dynamics(&mut ws, bad, &q, &u, &a).unwrap_err()));
-        assert!(nonfinite(model.generalized_gravity(&mut ws, bad, &q).unwrap_err()));
+        assert!(nonfinite(
+            model
+                .inverse_dynamics(&mut ws, 0.0, &q, &x, &a)
+                .unwrap_err()
+        ));
+        assert!(nonfinite(
+            model
+                .inverse_dynamics(&mut ws, bad, &q, &u, &a)
+                .unwrap_err()
+        ));
+        assert!(nonfinite(
+            model.generalized_gravity(&mut ws, bad, &q).unwrap_err()
+        ));
     }
     let mut zero_quat = q.clone();
     zero_quat[3..7].fill(0.0);
     assert!(matches!(
-        model.generalized_gravity(&mut ws, 0.0, &zero_quat).unwrap_err(),
+        model
+            .generalized_gravity(&mut ws, 0.0, &zero_quat)
+            .unwrap_err(),
         EvalError::DegenerateQuaternion { .. }
     ));
-    let other = urdf_builder("ur5/ur5.urdf", Base::Fixed, false).build().unwrap();
+    let other = urdf_builder("ur5/ur5.urdf", Base::Fixed, false)
+        .build()
+        .unwrap();
     let mut foreign = Workspace::new(&other);
     assert!(matches!(
-        model.inverse_dynamics(&mut foreign, 0.0, &q, &u, &a).unwrap_err(),
+        model
+            .inverse_dynamics(&mut foreign, 0.0, &q, &u, &a)
+            .unwrap_err(),
         EvalError::WorkspaceMismatch { .. }
     ));
     assert!(matches!(
-        model.generalized_gravity(&mut foreign, 0.0, &q).unwrap_err(),
+        model
+            .generalized_gravity(&mut foreign, 0.0, &q)
+            .unwrap_err(),
         EvalError::WorkspaceMismatch { .. }
     ));
     // After errors the workspace still gives the right answer.
@@ -519,7 +607,9 @@ fn a_force_element_returning_nan_is_reported() {
     let q = model.neutral_q();
     let z = vec![0.0; nu];
     assert!(matches!(
-        model.inverse_dynamics(&mut ws, 0.0, &q, &z, &z).unwrap_err(),
+        model
+            .inverse_dynamics(&mut ws, 0.0, &q, &z, &z)
+            .unwrap_err(),
         EvalError::NonFiniteInput { .. }
     ));
     assert!(matches!(
@@ -544,8 +634,14 @@ fn a_long_chain_on_the_articulated_body_path_needs_no_dense_storage() {
     // τ = M du/dt + C cancels to round-off: relative to the size of C
     // (the inverse dynamics at du/dt = 0).
     let zeros = vec![0.0; model.nu()];
-    let c = model.inverse_dynamics(&mut ws, 0.0, &q, &u, &zeros).unwrap();
+    let c = model
+        .inverse_dynamics(&mut ws, 0.0, &q, &u, &zeros)
+        .unwrap();
     let scale = inf_norm(c.generalized_forces());
     println!("{:e}", inf_norm(&tau) / scale);
-    assert!(inf_norm(&tau) <= 1e-9 * scale, "{:e}", inf_norm(&tau) / scale);
+    assert!(
+        inf_norm(&tau) <= 1e-11 * scale,
+        "{:e}",
+        inf_norm(&tau) / scale
+    );
 }
