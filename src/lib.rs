@@ -17,7 +17,8 @@
 //!   file and a line in each `match` (see [`model::joint`]).
 //! - `algorithms/`: the evaluation. The passes, one per file (kinematics,
 //!   dq/dt, applied forces, Kane's equations with the mass matrix, the O(n)
-//!   articulated-body recursion `aba.rs`, body accelerations, drive forces),
+//!   articulated-body recursion `aba.rs`, body accelerations, drive forces,
+//!   the O(n) recursive Newton-Euler inverse dynamics `rnea.rs`),
 //!   each writing its own [`Workspace`] group; `pipeline.rs` the stages as
 //!   functions of (model, workspace), which `facade.rs`, the single
 //!   `impl Model` of the evaluation entry points ([`Model::kinematics`],
@@ -34,7 +35,7 @@
 //! The imports run one way (`python3 scripts/import_graph.py` prints the
 //! graph of the top-level modules and finds no cycle): `math`, `motion`,
 //! `ode` (the crate `kane-ode`) at the bottom; `model`; the evaluation (`workspace`, `algorithms`)
-//! and the views (`kinematics`, `equations`, `diagnostics`); `error`, the
+//! and the views (`kinematics`, `equations`, `inverse_dynamics`, `diagnostics`); `error`, the
 //! join; then `constraints`, `linearize`, `urdf`, `visual` and `models`,
 //! which return the join.
 //! - `crates/kane-ode/`: the ODE layer, its own crate of the cargo workspace
@@ -46,6 +47,7 @@
 //! | capability | place |
 //! |---|---|
 //! | O(n) articulated-body forward dynamics | `algorithms/aba.rs`, with its own workspace group (no dense nu x nu storage) |
+//! | inverse dynamics, generalized gravity | `algorithms/rnea.rs` (recursive Newton-Euler, its own O(n) workspace group), the view [`InverseDynamics`] in [`inverse_dynamics`]; their derivatives go beside it |
 //! | tree-sparse `LᵀDL` of M | `math/ltdl.rs`, walking the speeds' parent array |
 //! | constraints (loop closures, rolling) | [`constraints`]: the [`Constraint`](constraints::Constraint) trait and a [`ConstraintSet`](constraints::ConstraintSet) bound to a model, one file per constraint kind, Kane's dependent speeds, assembly, the ODE adapter |
 //! | linearization (A, B about an operating point) | [`linearize`], a consumer of the equations |

@@ -13,6 +13,7 @@ mod frames;
 mod model;
 mod motions;
 mod pickle;
+mod rnea;
 mod simulate;
 mod space_robot;
 mod urdf;
@@ -39,6 +40,7 @@ fn _kane(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(cases::run_space_robot_cases, m)?)?;
     m.add_function(wrap_pyfunction!(pickle::_rebuild, m)?)?;
     frames::register(m)?;
+    rnea::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
