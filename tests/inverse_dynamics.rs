@@ -553,6 +553,16 @@ fn wrong_inputs_are_typed_errors() {
             model.generalized_gravity(&mut ws, bad, &q).unwrap_err()
         ));
     }
+    // Finite inputs that overflow: refused, never an infinite τ.
+    let huge = vec![1e200; nu];
+    assert!(matches!(
+        model
+            .inverse_dynamics(&mut ws, 0.0, &q, &huge, &a)
+            .unwrap_err(),
+        EvalError::NonFiniteInput { .. }
+    ));
+    let fine = vec![1e150; nu];
+    assert!(model.inverse_dynamics(&mut ws, 0.0, &q, &u, &fine).is_ok());
     let mut zero_quat = q.clone();
     zero_quat[3..7].fill(0.0);
     assert!(matches!(

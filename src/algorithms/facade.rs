@@ -299,7 +299,9 @@ impl Model {
     ///
     /// Errors: those of [`Model::kinematics`], a wrong `udot` length
     /// ([`EvalError::StateLength`]), a non-finite `udot` entry
-    /// ([`EvalError::NonFiniteState`]), a force element's error.
+    /// ([`EvalError::NonFiniteState`]), a force element's error, and
+    /// [`EvalError::NonFiniteInput`] naming the speed or drive if finite
+    /// but huge inputs overflow (a τ of ±∞ or NaN is never returned).
     ///
     /// ```
     /// use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
@@ -353,7 +355,7 @@ impl Model {
     /// [`crate::inverse_dynamics`].
     ///
     /// Errors: those of [`Model::kinematics`] for `t` and `q`, a gravity
-    /// element's error.
+    /// element's error, [`EvalError::NonFiniteInput`] on an overflow.
     #[doc(alias = "computeGeneralizedGravity")]
     pub fn generalized_gravity<'a>(
         &'a self,

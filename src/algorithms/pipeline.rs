@@ -126,7 +126,7 @@ pub(crate) fn inverse_dynamics(
 ) -> Result<(), EvalError> {
     applied_forces::accumulate(model, &ws.kin, &mut ws.dynamics)?;
     rnea::inverse_dynamics_pass(model, &ws.kin, &ws.dynamics, udot, &mut ws.inverse);
-    Ok(())
+    rnea::check_result(model, &ws.inverse, ws.kin.t)
 }
 
 /// The kinematics at rest at `(t, q)`, the gravity elements' forces and the
@@ -148,5 +148,6 @@ pub(crate) fn generalized_gravity(
         rnea::inverse_dynamics_pass(model, &ws.kin, &ws.dynamics, &zeros, &mut ws.inverse);
     }
     ws.inverse.zeros = zeros;
-    result
+    result?;
+    rnea::check_result(model, &ws.inverse, ws.kin.t)
 }

@@ -25,6 +25,7 @@
 
 use crate::Model;
 use crate::math::spatial::Inertia;
+use crate::model::EvalError;
 use crate::workspace::{DynamicsBuffers, InverseBuffers, KinematicsBuffers};
 
 /// Runs both sweeps on the kinematics in `kin`, with the applied forces of
@@ -84,4 +85,30 @@ pub(crate) fn inverse_dynamics_pass(
     for (slot, &k) in id.drive.iter_mut().zip(&model.topology.prescribed) {
         *slot = kin.joint_axis[k].dot(&wrench[k]) - applied.prescribed_joint_forces[k];
     }
+}
+
+/// Finite inputs can still overflow (speeds of 1e154 square to infinity):
+/// a non-finite τ or drive force is refused, naming the speed or joint,
+/// rather than returned.
+pub(crate) fn check_result(model: &Model, id: &InverseBuffers, t: f64) -> Result<(), EvalError> {
+    if let Some(r) = id.tau.iter().position(|x| !x.is_finite()) {
+        return Err(EvalError::NonFiniteInput {
+            source_name: format!(
+                "the inverse dynamics (an overflow of the state or du/dt) on speed `{}`",
+                model.speed_names[r]
+            ),
+            t,
+        });
+    }
+    if let Some(i) = id.drive.iter().position(|x| !x.is_finite()) {
+        let k = model.topology.prescribed[i];
+        return Err(EvalError::NonFiniteInput {
+            source_name: format!(
+                "the inverse dynamics (an overflow of the state or du/dt) on the drive of joint `{}`",
+                model.joints[k].joint.name
+            ),
+            t,
+        });
+    }
+    Ok(())
 }
