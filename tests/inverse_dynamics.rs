@@ -655,3 +655,65 @@ fn a_long_chain_on_the_articulated_body_path_needs_no_dense_storage() {
         inf_norm(&tau) / scale
     );
 }
+
+#[test]
+fn drive_forces_are_net_of_the_joint_forces_on_the_prescribed_joint() {
+    // A motor of 4 N m on the prescribed elbow shares its load: the drive
+    // exerts 4 N m less, and the motion (prescribed) is the same; a spring
+    // on it too, against Dynamics::drive_forces.
+    let file = "kane_test_tree/kane_test_tree.urdf";
+    let path = format!("{}/tests/data/urdf/{file}", env!("CARGO_MANIFEST_DIR"));
+    for base in [Base::Fixed, Base::Floating] {
+        let build = |motor: f64, spring: bool| {
+            let options = UrdfOptions::default().with_base(base);
+            let mut robot = urdf::load_file(&path, &options).unwrap();
+            robot.prescribe("elbow", Sinusoid::new(0.7, 1.3)).unwrap();
+            let elbow = robot.joint_body("elbow").unwrap();
+            let mut b = robot.into_builder().unwrap();
+            b.add_force(UniformGravity { acceleration: G });
+            b.add_force(JointForce::new(elbow, move |_, _, _| motor));
+            if spring {
+                b.add_force(SpringDamper {
+                    joint: elbow,
+                    stiffness: 25.0,
+                    damping: 0.4,
+                    rest: -0.2,
+                });
+            }
+            b.build().unwrap()
+        };
+        let (plain, motored, sprung) = (build(0.0, false), build(4.0, false), build(0.0, true));
+        let mut rng = Rng(41);
+        let (q, u, a) = random_state(&plain, &mut rng);
+        let t = 0.4;
+        let drive = |m: &Model| {
+            let mut ws = Workspace::new(m);
+            m.inverse_dynamics(&mut ws, t, &q, &u, &a)
+                .unwrap()
+                .drive_forces()[0]
+        };
+        let (d0, d4) = (drive(&plain), drive(&motored));
+        assert!(
+            (d0 - d4 - 4.0).abs() <= 1e-12 * (1.0 + d0.abs()),
+            "{base:?}: {d0} {d4}"
+        );
+        let mut ws = Workspace::new(&sprung);
+        let view = sprung.dynamics(&mut ws, t, &q, &u).unwrap();
+        let (udot, want) = (view.udot().to_vec(), view.drive_forces()[0].force);
+        let mut ws = Workspace::new(&sprung);
+        let got = sprung
+            .inverse_dynamics(&mut ws, t, &q, &u, &udot)
+            .unwrap()
+            .drive_forces()[0];
+        assert!(
+            (got - want).abs() <= 1e-12 * (1.0 + want.abs()),
+            "{base:?}: {got} {want}"
+        );
+        let mut ws = Workspace::new(&plain);
+        let unsprung = plain
+            .inverse_dynamics(&mut ws, t, &q, &u, &udot)
+            .unwrap()
+            .drive_forces()[0];
+        assert!((got - unsprung).abs() > 1e-3, "the spring loads the joint");
+    }
+}
