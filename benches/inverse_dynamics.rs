@@ -120,7 +120,10 @@ fn udot(model: &Model) -> Vec<f64> {
         .collect()
 }
 
-fn models() -> Vec<(String, Model, Vec<f64>, Vec<f64>, Vec<f64>)> {
+/// (id, model, q, u, du/dt) of every benchmark.
+type Case = (String, Model, Vec<f64>, Vec<f64>, Vec<f64>);
+
+fn models() -> Vec<Case> {
     let mut out = Vec::new();
     for gz in [0.0, -9.81] {
         let g = if gz == 0.0 { "g0" } else { "g9.81" };

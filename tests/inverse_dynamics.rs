@@ -362,8 +362,8 @@ fn generalized_gravity_is_minus_the_active_forces_at_rest() {
 
 #[test]
 fn generalized_gravity_holds_prescribed_joints_still_and_ignores_other_elements() {
-    let t = 0.4;
-    let elbow_at_t = 0.7 * (1.3 * t as f64).sin();
+    let t: f64 = 0.4;
+    let elbow_at_t = 0.7 * (1.3 * t).sin();
     for base in [Base::Fixed, Base::Floating] {
         let file = "kane_test_tree/kane_test_tree.urdf";
         // The elbow on its sinusoid, with springs, joint forces, viscous

@@ -15,6 +15,9 @@ use crate::arrays::{new_vec, with_vec};
 use crate::errors::py_err;
 use crate::model::{PyModel, check_time};
 
+/// `(tau, drive_forces)` as two new arrays.
+type ArrayPair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+
 /// Runs the inverse dynamics and hands the view's (τ, drive forces) to `f`.
 fn evaluate<'py, R>(
     model: &PyModel,
@@ -77,7 +80,7 @@ pub fn inverse_dynamics<'py>(
     u: &Bound<'py, PyAny>,
     udot: &Bound<'py, PyAny>,
     t: f64,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+) -> PyResult<ArrayPair<'py>> {
     evaluate(&model, q, u, udot, t, |tau, drives| {
         Ok((
             PyArray1::from_slice(py, tau),
