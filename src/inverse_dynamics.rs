@@ -4,7 +4,7 @@
 //!
 //! # What is computed
 //! For the state `(t, q, u)` and a given `du/dt` (any vector, not only the
-//! forward dynamics' solution), [`Model::inverse_dynamics`] returns
+//! forward dynamics' solution), [`Model::inverse_dynamics`](crate::Model::inverse_dynamics) returns
 //!
 //! ```text
 //! τ = M(q, t) du/dt + C(q, u, t) − F(q, u, t)
@@ -14,7 +14,7 @@
 //! motion) terms and `F` the generalized active forces of the model's force
 //! elements (gravity, springs, loads, joint forces), exactly as the forward
 //! dynamics treats them; in Kane's notation `τ = −(F_r + F*_r)`. This is the
-//! inverse of [`Model::udot`]: a model with the extra generalized forces τ
+//! inverse of [`Model::udot`](crate::Model::udot): a model with the extra generalized forces τ
 //! applied on its speeds (a [`ForceElement`](crate::ForceElement) calling
 //! `add_generalized_force(r, τ_r)`) has exactly this du/dt. Sign: τ_r acts
 //! on the joint's child in the direction of its speed u_r (a positive
@@ -48,7 +48,7 @@
 //! evaluates it at the forward dynamics' du/dt).
 //!
 //! # The generalized gravity
-//! [`Model::generalized_gravity`] is τ at rest under gravity alone:
+//! [`Model::generalized_gravity`](crate::Model::generalized_gravity) is τ at rest under gravity alone:
 //! `u = 0`, `du/dt = 0`, every prescribed rate and acceleration zero (the
 //! prescribed joints at their positions at `t`), and only the force
 //! elements that are gravity fields

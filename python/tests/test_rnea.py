@@ -79,7 +79,7 @@ def test_generalized_gravity(name):
     base = "floating" if "floating" in name else "fixed"
     rel = {"panda": "panda/panda.urdf", "anymal": "anymal_c/anymal.urdf",
            "ur5": "ur5/ur5.urdf"}[name.split("_")[0]]
-    assert np.abs(kane.generalized_gravity(load(rel, base=base, gravity=None), q)).max() == 0.0
+    assert np.abs(kane.generalized_gravity(load(rel, base=base, gravity=(0.0, 0.0, 0.0)), q)).max() == 0.0
 
 
 def test_drive_forces_of_a_prescribed_joint():
