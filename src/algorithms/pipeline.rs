@@ -124,6 +124,9 @@ pub(crate) fn inverse_dynamics(
     ws: &mut Workspace,
     udot: &[f64],
 ) -> Result<(), EvalError> {
+    // Whole forces: the recursion has no free-falling frame to move a
+    // uniform field into.
+    ws.dynamics.free_fall = false;
     applied_forces::accumulate(model, &ws.kin, &mut ws.dynamics)?;
     rnea::inverse_dynamics_pass(model, &ws.kin, &ws.dynamics, udot, &mut ws.inverse);
     rnea::check_result(model, &ws.inverse, ws.kin.t)
@@ -141,6 +144,7 @@ pub(crate) fn generalized_gravity(
     ws.check(model)?;
     // The zero buffer serves as u and du/dt; taking it out of the group
     // (no allocation) lets the pass borrow the rest mutably.
+    ws.dynamics.free_fall = false;
     let zeros = std::mem::take(&mut ws.inverse.zeros);
     let result = kin::forward_pass_at_rest(model, &mut ws.kin, t, q, &zeros)
         .and_then(|()| applied_forces::accumulate_gravity(model, &ws.kin, &mut ws.dynamics));

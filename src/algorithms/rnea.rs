@@ -49,8 +49,8 @@ pub(crate) fn inverse_dynamics_pass(
         &model.bodies[..nb],
         &kin.com[..nb],
         &kin.inertia_world[..nb],
-        &kin.twist[..nb],
-        &kin.bias_acceleration[..nb],
+        &kin.frame_twist[..nb],
+        &kin.frame_bias_acceleration[..nb],
     );
     let external = &applied.external[..nb];
     let (accel, wrench) = (&mut id.acceleration[..nb], &mut id.wrench[..nb]);
