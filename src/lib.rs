@@ -60,6 +60,7 @@ mod algorithms;
 pub mod attitude;
 pub mod batch;
 pub mod constraints;
+pub mod contact;
 pub mod diagnostics;
 pub mod equations;
 pub mod error;
