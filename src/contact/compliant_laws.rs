@@ -117,11 +117,16 @@ impl HuntCrossley {
         if !(depth > 0.0) {
             return 0.0;
         }
-        let elastic = if self.exponent == 1.0 {
-            self.stiffness * depth
+        // δⁿ for the two usual exponents without `powf` (a third of the
+        // cost of a contact): exact to round-off either way.
+        let power = if self.exponent == 1.0 {
+            depth
+        } else if self.exponent == 1.5 {
+            depth * depth.sqrt()
         } else {
-            self.stiffness * depth.powf(self.exponent)
+            depth.powf(self.exponent)
         };
+        let elastic = self.stiffness * power;
         (elastic * (1.0 + self.dissipation * rate)).max(0.0)
     }
 
