@@ -85,7 +85,7 @@ fn unexpanded_xacro_is_refused_with_the_command_that_expands_it() {
 #[test]
 fn every_unread_element_is_listed_with_its_line() {
     let text = pendulum(
-        "<collision><geometry><box size=\"1 1 1\"/></geometry></collision>\n<sensor name=\"imu\"/>",
+        "<collision><geometry><box size=\"1 1 1\"/></geometry><surface/></collision>\n<sensor name=\"imu\"/>",
         "<gazebo reference=\"bob\"><mu>0.5</mu></gazebo>\n<transmission name=\"t\"/>",
     );
     let robot = urdf::load_str(&text, &UrdfOptions::fixed_base()).unwrap();
@@ -97,7 +97,8 @@ fn every_unread_element_is_listed_with_its_line() {
     assert_eq!(
         ignored,
         [
-            ("link `bob` <collision>", 5),
+            // The collision is read; only its unknown child is listed.
+            ("link `bob` <collision> <surface>", 5),
             ("link `bob` <sensor>", 6),
             ("<robot> <gazebo>", 9),
             ("<robot> <transmission>", 10),
@@ -116,7 +117,8 @@ fn every_unread_element_is_listed_with_its_line() {
             line: 4
         }]
     );
-    // The Panda: its collision meshes and safety controllers, nothing else.
+    // The Panda: its safety controllers, nothing else; its collision meshes
+    // are read and skipped by the contact geometries.
     let robot = urdf::load_str(
         PANDA,
         &UrdfOptions::fixed_base()
@@ -129,12 +131,21 @@ fn every_unread_element_is_listed_with_its_line() {
     assert!(
         ignored
             .iter()
-            .all(|e| e.path.ends_with("<collision>") || e.path.ends_with("<safety_controller>")),
+            .all(|e| e.path.ends_with("<safety_controller>")),
         "{ignored:?}"
     );
     let first = &ignored[0];
     let line = PANDA.lines().nth(first.line - 1).unwrap();
-    assert!(line.contains("<collision"), "line {}: {line}", first.line);
+    assert!(
+        line.contains("<safety_controller"),
+        "line {}: {line}",
+        first.line
+    );
+    let skipped = robot.skipped_collisions();
+    assert!(
+        !skipped.is_empty() && skipped.iter().all(|s| s.contains(": mesh `")),
+        "{skipped:?}"
+    );
 }
 
 #[test]

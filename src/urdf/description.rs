@@ -3,10 +3,10 @@
 //!
 //! Read: `<robot name>`, its `<link>`s (`<inertial>` with `<origin>`,
 //! `<mass>`, `<inertia>`; `<visual>` with `<origin>`, `<geometry>` and
-//! `<material>` `<color>`), its `<joint>`s (`<origin>`, `<parent>`,
+//! `<material>` `<color>`; `<collision>` with `<origin>` and `<geometry>`),
+//! its `<joint>`s (`<origin>`, `<parent>`,
 //! `<child>`, `<axis>`, `<limit>`, `<dynamics>`, `<mimic>`) and its
-//! `<material>`s (`<color>`). Every other element (collision geometry,
-//! `<gazebo>`, `<transmission>`, `<calibration>`, textures, anything
+//! `<material>`s (`<color>`). Every other element (`<gazebo>`, `<transmission>`, `<calibration>`, textures, anything
 //! unknown) is recorded as an [`IgnoredElement`] with its line, its subtree
 //! skipped.
 
@@ -50,11 +50,19 @@ pub(super) struct Visual {
     pub material: Option<MaterialRef>,
 }
 
+/// A `<collision>` element: a shape at a pose in the link frame.
+#[derive(Debug, Clone)]
+pub(super) struct Collision {
+    pub origin: Pose,
+    pub geometry: Geometry,
+}
+
 #[derive(Debug, Clone)]
 pub(super) struct Link {
     pub name: String,
     pub inertial: Option<Inertial>,
     pub visuals: Vec<Visual>,
+    pub collisions: Vec<Collision>,
 }
 
 /// The URDF joint types.
@@ -334,6 +342,22 @@ impl<'d> Reader<'d> {
         }))
     }
 
+    fn collision(
+        &mut self,
+        e: &'d Element,
+        owner: Owner<'_>,
+    ) -> Result<Option<Collision>, UrdfError> {
+        let (mut origin, mut geometry) = (Pose::default(), None);
+        for c in self.children(e) {
+            match c.name.as_str() {
+                "origin" => origin = self.pose(c, owner, " <collision> <origin>")?,
+                "geometry" => geometry = self.geometry(c, owner)?,
+                _ => self.ignore(c, Some(owner), " <collision>"),
+            }
+        }
+        Ok(geometry.map(|geometry| Collision { origin, geometry }))
+    }
+
     fn link(&mut self, e: &'d Element) -> Result<Link, UrdfError> {
         let name = name_of(e)?;
         let owner = Owner { kind: "link", name };
@@ -341,6 +365,7 @@ impl<'d> Reader<'d> {
             name: name.to_owned(),
             inertial: None,
             visuals: Vec::new(),
+            collisions: Vec::new(),
         };
         for c in self.children(e) {
             match c.name.as_str() {
@@ -352,6 +377,10 @@ impl<'d> Reader<'d> {
                 }
                 "visual" => match self.visual(c, owner)? {
                     Some(v) => link.visuals.push(v),
+                    None => self.ignore(c, Some(owner), " (no geometry)"),
+                },
+                "collision" => match self.collision(c, owner)? {
+                    Some(v) => link.collisions.push(v),
                     None => self.ignore(c, Some(owner), " (no geometry)"),
                 },
                 _ => self.ignore(c, Some(owner), ""),

@@ -5,7 +5,7 @@ use std::collections::HashMap;
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
 use super::description::{Description, JointType, Link};
-use super::{parse::*, visuals::*, *};
+use super::{collisions::link_collisions, parse::*, visuals::*, *};
 use crate::error::Error;
 use crate::model::BuildError;
 use crate::model::{Body, BodyId, Joint, Parent, parallel_axis};
@@ -372,7 +372,10 @@ pub(super) fn import(robot: Description, options: &UrdfOptions) -> Result<UrdfRo
         .collect();
 
     let (visuals, skipped_visuals) = link_visuals(&robot);
+    let (collisions, skipped_collisions) = link_collisions(&robot);
     Ok(UrdfRobot {
+        collisions,
+        skipped_collisions,
         ignored: robot.ignored,
         tag,
         visuals,

@@ -120,14 +120,22 @@
 //! capsules are skipped and listed by [`UrdfRobot::skipped_visuals`]; so
 //! are visuals of links welded to a fixed base (the ground has no visuals).
 //!
+//! Collision geometry is read for contact: [`UrdfRobot::contact_geometries`]
+//! turns each link's `<collision>` boxes and spheres into
+//! [`ContactGeometry`](crate::contact::ContactGeometry)s on the body
+//! carrying the link (or on the ground, for links welded to a fixed base);
+//! meshes, cylinders and capsules are skipped and listed by
+//! [`UrdfRobot::skipped_collisions`].
+//!
 //! Not read, because they do not enter the rigid-body equations of motion,
-//! and listed by [`UrdfRobot::ignored_elements`]: `<collision>` geometry,
+//! and listed by [`UrdfRobot::ignored_elements`]:
 //! `<calibration>`, `<safety_controller>`, `<transmission>` (actuator to
 //! joint mapping), `<gazebo>` extensions, textures (a `<texture>` needs no
 //! filename), and any element URDF does not define. Joint `<limit>`s are
 //! read and kept in [`UrdfJoint`] for the user; kane does not enforce
 //! position, velocity or effort limits.
 
+mod collisions;
 mod description;
 mod import;
 mod parse;
@@ -278,13 +286,12 @@ pub enum UrdfJointType {
     Planar,
 }
 
-/// An element of the file the importer does not read (collision geometry,
-/// `<gazebo>`, `<transmission>`, `<calibration>`, a texture, anything
+/// An element of the file the importer does not read (`<gazebo>`, `<transmission>`, `<calibration>`, a texture, anything
 /// unknown): listed by [`UrdfRobot::ignored_elements`] so that nothing in a
 /// file is dropped unseen. Its content is not read either.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct IgnoredElement {
-    /// Where it is: `link `base_link` <collision>`, `<robot> <gazebo>`.
+    /// Where it is: `link `base_link` <sensor>`, `<robot> <gazebo>`.
     pub path: String,
     /// The 1-based line of its start tag.
     pub line: usize,
@@ -361,6 +368,10 @@ pub struct UrdfRobot {
     visuals: Vec<LinkVisual>,
     /// `link: what` for each visual element that cannot be drawn.
     skipped_visuals: Vec<String>,
+    /// Each link's `<collision>` shapes kane's contact supports.
+    collisions: Vec<LinkCollision>,
+    /// `link: what` for each collision element that is not a contact shape.
+    skipped_collisions: Vec<String>,
     /// The elements not read, in file order.
     ignored: Vec<IgnoredElement>,
 }
@@ -372,6 +383,14 @@ struct LinkVisual {
     geometry: crate::visual::Geometry,
     origin: Isometry3<f64>,
     color: Option<crate::visual::Color>,
+}
+
+/// A `<collision>` element of a link as a contact shape, in the link frame.
+#[derive(Debug, Clone)]
+struct LinkCollision {
+    link: String,
+    shape: crate::contact::Shape,
+    origin: Isometry3<f64>,
 }
 
 /// Loads a robot from URDF text.

@@ -205,6 +205,70 @@ impl UrdfRobot {
             .collect()
     }
 
+    /// The links' `<collision>` boxes and spheres as contact geometries of
+    /// `model`, the model built from this robot (call it on a clone kept
+    /// before [`build`](Self::build)): each on the body carrying its link
+    /// (or on the ground for links welded to a fixed base), placed by the
+    /// link frame and the collision `origin`, named `link/i` (the i-th
+    /// collision element of the link read). Pass them, with a ground plane,
+    /// to [`CompliantContact`](crate::contact::CompliantContact).
+    ///
+    /// Errors: [`EvalError::ForeignBody`](crate::EvalError::ForeignBody)
+    /// when `model` was not built from this robot;
+    /// [`BuildError::InvalidParameter`](crate::BuildError::InvalidParameter)
+    /// for a size that is not finite and positive.
+    ///
+    /// ```
+    /// use kane::urdf::{self, UrdfOptions};
+    /// let text = r#"<robot name="leg">
+    ///   <link name="foot">
+    ///     <inertial><mass value="1"/>
+    ///       <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
+    ///     <collision><origin xyz="0 0 -0.3"/><geometry><sphere radius="0.02"/></geometry></collision>
+    ///     <collision><geometry><cylinder radius="0.02" length="0.3"/></geometry></collision>
+    ///   </link>
+    /// </robot>"#;
+    /// let robot = urdf::load_str(text, &UrdfOptions::floating_base())?;
+    /// let model = robot.clone().build()?;
+    /// let geometries = robot.contact_geometries(&model)?;
+    /// assert_eq!(geometries.len(), 1);
+    /// assert_eq!(geometries[0].shape(), &kane::contact::Shape::Sphere { radius: 0.02 });
+    /// assert_eq!(geometries[0].pose().translation.vector.z, -0.3);
+    /// assert_eq!(robot.skipped_collisions(), ["foot: cylinder (no cylinder contact)"]);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn contact_geometries(
+        &self,
+        model: &crate::Model,
+    ) -> Result<Vec<crate::contact::ContactGeometry>, Error> {
+        let mut out = Vec::with_capacity(self.collisions.len());
+        let mut count: HashMap<&str, usize> = HashMap::new();
+        for c in &self.collisions {
+            let Some(frame) = self.links.get(&c.link) else {
+                continue;
+            };
+            if let Parent::Body(body) = frame.parent {
+                model.check_body(body)?;
+            }
+            let i = count.entry(c.link.as_str()).or_default();
+            let name = format!("{}/{i}", c.link);
+            *i += 1;
+            out.push(crate::contact::ContactGeometry::new(
+                name,
+                frame.parent,
+                frame.pose * c.origin,
+                c.shape,
+            )?);
+        }
+        Ok(out)
+    }
+
+    /// The `<collision>` elements [`contact_geometries`](Self::contact_geometries)
+    /// skips, as `link: what` (meshes, cylinders, capsules).
+    pub fn skipped_collisions(&self) -> &[String] {
+        &self.skipped_collisions
+    }
+
     /// The model of the robot alone (no force elements, unless viscous joint
     /// damping was asked for).
     pub fn build(self) -> Result<crate::Model, Error> {
