@@ -18,7 +18,6 @@ use crate::model::{BuildError, EvalError, Parent};
 /// forces. The force on A is `normal_force · normal + friction_force`, the
 /// force on B its opposite, both at `point`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ContactReport {
     /// Index of geometry A in the element's geometries.
     pub geometry_a: usize,

@@ -114,7 +114,7 @@ impl HuntCrossley {
     /// `depth` (m; none if not positive) and its rate `rate` (m/s).
     #[inline]
     pub fn normal_force(&self, depth: f64, rate: f64) -> f64 {
-        if !(depth > 0.0) {
+        if depth.is_nan() || depth <= 0.0 {
             return 0.0;
         }
         // δⁿ for the two usual exponents without `powf` (a third of the
@@ -132,7 +132,7 @@ impl HuntCrossley {
 
     /// The elastic energy `k δⁿ⁺¹ / (n + 1)`, J, stored at `depth` (m).
     pub fn elastic_energy(&self, depth: f64) -> f64 {
-        if !(depth > 0.0) {
+        if depth.is_nan() || depth <= 0.0 {
             return 0.0;
         }
         self.stiffness * depth.powf(self.exponent + 1.0) / (self.exponent + 1.0)

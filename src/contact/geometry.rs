@@ -17,7 +17,14 @@ use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 
 use crate::model::{BuildError, Parent};
 
-/// A contact shape in its own frame G (see the [module docs](self)).
+/// A contact shape in its own frame G.
+///
+/// | shape | in G |
+/// |---|---|
+/// | [`Shape::Sphere`] | centre at the origin, radius `r` |
+/// | [`Shape::Capsule`] | the points within `r` of the segment from `(0, 0, −l)` to `(0, 0, l)` (axis z, half-length `l`) |
+/// | [`Shape::Box`] | `|x| ≤ a`, `|y| ≤ b`, `|z| ≤ c` (half-extents `(a, b, c)`) |
+/// | [`Shape::HalfSpace`] | `z ≤ 0`: the plane z = 0 with outward normal +z (a ground plane) |
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Shape {

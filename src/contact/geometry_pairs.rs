@@ -139,7 +139,7 @@ fn spheres(ca: Vector3<f64>, ra: f64, cb: Vector3<f64>, rb: f64) -> Option<Touch
     let d = ca - cb;
     let dist = d.norm();
     let depth = ra + rb - dist;
-    if !(depth > 0.0) {
+    if depth.is_nan() || depth <= 0.0 {
         return None;
     }
     // Coincident centres have no line of centres: the documented rule is
@@ -253,7 +253,7 @@ fn sphere_box(c: &Vector3<f64>, r: f64, g: &Placed, h: &Vector3<f64>) -> Option<
         surface[i] = sign * h[i];
         (n, surface, r + gap[i])
     };
-    if !(depth > 0.0) {
+    if depth.is_nan() || depth <= 0.0 {
         return None;
     }
     let normal = g.rotation * normal_local;
