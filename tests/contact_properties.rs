@@ -273,3 +273,53 @@ fn pair_forces_are_equal_and_opposite() {
         assert!(p.abs() < 1e-9 * r.force().norm(), "momentum rate {i}: {p}");
     }
 }
+
+/// Geometries on a body and on its parent overlap at their joint: by
+/// default they are not tested, with `adjacent_bodies` they are; a body's
+/// own geometries never.
+#[test]
+fn adjacent_bodies_are_excluded_by_default() {
+    let contacts = |adjacent: bool| {
+        let mut b = ModelBuilder::new();
+        let upper = b
+            .add_body(
+                Body::sphere("upper", 1.0, 0.1).unwrap(),
+                Parent::Ground,
+                Joint::free("f"),
+            )
+            .unwrap();
+        let lower = b
+            .add_body(
+                Body::sphere("lower", 1.0, 0.1).unwrap(),
+                upper,
+                Joint::revolute("knee", Vector3::y()),
+            )
+            .unwrap();
+        let geometries = vec![
+            ContactGeometry::sphere("u", upper.into(), Vector3::zeros(), 0.1).unwrap(),
+            ContactGeometry::sphere("u2", upper.into(), Vector3::new(0.0, 0.0, 0.05), 0.1).unwrap(),
+            ContactGeometry::sphere("l", lower.into(), Vector3::new(0.0, 0.0, 0.15), 0.1).unwrap(),
+        ];
+        let contact = CompliantContact::with_options(
+            geometries,
+            HuntCrossley::new(1e4, 1.0, 0.0).unwrap(),
+            RegularizedCoulomb::frictionless(),
+            ContactOptions {
+                adjacent_bodies: adjacent,
+            },
+        )
+        .unwrap();
+        b.add_force(contact.clone());
+        let model = b.build().unwrap();
+        let mut ws = kane::Workspace::new(&model);
+        let q = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0];
+        let kin = model.kinematics(&mut ws, 0.0, &q, &[0.0; 7]).unwrap();
+        contact.contacts(&kin).unwrap()
+    };
+    assert!(contacts(false).is_empty());
+    let with = contacts(true);
+    // l (centre z = 0.15) against u (0) and u2 (0.05): two contacts, never
+    // u against u2.
+    assert_eq!(with.len(), 2, "{with:?}");
+    assert!(with.iter().all(|r| r.geometry_a == 2 || r.geometry_b == 2));
+}
