@@ -82,7 +82,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let args = common::Args::parse();
     let out = args.out_dir("bouncing_ball")?;
     let mut b = ModelBuilder::new();
-    common::add_floor(&mut b, 0.6, 0.6)?;
+    common::add_floor(&mut b, 0.0, 0.6, 0.6)?;
     let ball = b.add_body(
         Body::sphere("ball", MASS, RADIUS)?,
         Parent::Ground,
@@ -170,5 +170,14 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         bounces,
         max_restitution_error: max_err,
     };
-    common::write_outputs(&args, &out, &model, &solution, ball, 1.0, &summary)
+    common::write_outputs(
+        &args,
+        &out,
+        &model,
+        &kane::visual::VisualModel::from_model(&model),
+        &solution,
+        ball,
+        1.0,
+        &summary,
+    )
 }

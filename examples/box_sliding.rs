@@ -59,7 +59,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let out = args.out_dir("box_sliding")?;
     let half = Vector3::new(0.1, 0.075, 0.05);
     let mut b = ModelBuilder::new();
-    common::add_floor(&mut b, 0.8, 0.4)?;
+    common::add_floor(&mut b, 0.2, 0.8, 0.4)?;
     let body = b.add_body(
         Body::cuboid("box", MASS, 2.0 * half)?,
         Parent::Ground,
@@ -112,5 +112,14 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         summary.time_coulomb,
         MASS * G
     );
-    common::write_outputs(&args, &out, &model, &solution, body, 0.5, &summary)
+    common::write_outputs(
+        &args,
+        &out,
+        &model,
+        &kane::visual::VisualModel::from_model(&model),
+        &solution,
+        body,
+        0.5,
+        &summary,
+    )
 }

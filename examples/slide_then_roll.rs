@@ -52,7 +52,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let args = common::Args::parse();
     let out = args.out_dir("slide_then_roll")?;
     let mut b = ModelBuilder::new();
-    common::add_floor(&mut b, 2.0, 0.4)?;
+    common::add_floor(&mut b, 0.8, 2.0, 0.4)?;
     let ball = b.add_body(
         Body::sphere("ball", MASS, RADIUS)?,
         Parent::Ground,
@@ -109,5 +109,14 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         summary.rolling_starts,
         summary.rolling_starts_closed_form
     );
-    common::write_outputs(&args, &out, &model, &solution, ball, 0.5, &summary)
+    common::write_outputs(
+        &args,
+        &out,
+        &model,
+        &kane::visual::VisualModel::from_model(&model),
+        &solution,
+        ball,
+        0.5,
+        &summary,
+    )
 }

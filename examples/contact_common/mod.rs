@@ -42,10 +42,15 @@ impl Args {
 
 /// A drawn floor: a thin slab welded to the ground just below z = 0 (it
 /// only gives the animation a ground; the contact plane is on the ground).
-pub fn add_floor(b: &mut ModelBuilder, size_x: f64, size_y: f64) -> Result<BodyId, kane::Error> {
+pub fn add_floor(
+    b: &mut ModelBuilder,
+    centre_x: f64,
+    size_x: f64,
+    size_y: f64,
+) -> Result<BodyId, kane::Error> {
     let thickness = 0.01;
     let slab = Body::cuboid("floor", 1.0, Vector3::new(size_x, size_y, thickness))?;
-    let placement = Isometry3::translation(0.5 * size_x - 0.2, 0.0, -0.5 * thickness);
+    let placement = Isometry3::translation(centre_x, 0.0, -0.5 * thickness);
     Ok(b.add_body(
         slab,
         Parent::Ground,
@@ -86,11 +91,14 @@ pub fn simulate(
 }
 
 /// Writes `summary` as `summary.json` and, unless `--no-gif`, the motion as
-/// `animation.gif` (the trail of `body`'s origin), into `out`.
+/// `animation.gif` (the bodies drawn by `visuals`, the trail of `body`'s
+/// origin), into `out`.
+#[allow(clippy::too_many_arguments)]
 pub fn write_outputs(
     args: &Args,
     out: &std::path::Path,
     model: &Model,
+    visuals: &VisualModel,
     solution: &Solution,
     body: BodyId,
     speed: f64,
@@ -100,7 +108,6 @@ pub fn write_outputs(
     std::fs::write(out.join("summary.json"), text)?;
     println!("wrote {}", out.join("summary.json").display());
     if !args.no_gif {
-        let visuals = VisualModel::from_model(model);
         let recording = Recording::from_solution(model, solution)?;
         let view = View {
             trail: Some(Trail {
@@ -110,7 +117,7 @@ pub fn write_outputs(
             }),
             ..View::default()
         };
-        let scene = Scene::new(&visuals, &recording, &view)?;
+        let scene = Scene::new(visuals, &recording, &view)?;
         let gif = out.join("animation.gif");
         let options = GifOptions {
             speed,
