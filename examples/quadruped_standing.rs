@@ -99,7 +99,9 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         acceleration: Vector3::new(0.0, 0.0, -G),
     });
     let model = b.build()?;
-    let mass = model.total_mass();
+    // The robot's mass (the drawn floor, welded to the ground, is not
+    // carried by the feet).
+    let mass = probe.total_mass();
 
     // Neutral pose, lifted so that the lowest foot is DROP above the ground.
     let mut y0 = model.neutral_q();
