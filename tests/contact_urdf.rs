@@ -2,6 +2,7 @@
 //! and base box are read on the bodies carrying their links, placed by the
 //! link frame and the collision origin; its cylinders and meshes are
 //! listed as skipped.
+#![cfg(feature = "urdf")]
 
 use kane::contact::{CompliantContact, HuntCrossley, RegularizedCoulomb, Shape};
 use kane::urdf::{self, UrdfOptions};

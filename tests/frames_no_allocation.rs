@@ -1,5 +1,6 @@
 //! The frame queries and the centroidal quantities allocate nothing once
 //! the model, workspace and output matrices exist.
+#![cfg(feature = "urdf")]
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;

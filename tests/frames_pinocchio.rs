@@ -11,6 +11,7 @@
 //! difference over the case (all frames) divided by the largest reference
 //! entry. The bound 1e-10 is the issue's; the measured figures are printed
 //! with `--nocapture`.
+#![cfg(feature = "urdf")]
 
 use std::collections::HashMap;
 

@@ -5,11 +5,14 @@
 
 use std::f64::consts::FRAC_PI_2;
 
+#[cfg(feature = "urdf")]
+use kane::contact::JointLimitSpring;
 use kane::contact::{
-    ImpactError, ImpactOptions, JointLimit, JointLimitSpring, LimitEnforcement, SiteRef,
-    install_joint_limits, simulate_with_impacts,
+    ImpactError, ImpactOptions, JointLimit, LimitEnforcement, SiteRef, install_joint_limits,
+    simulate_with_impacts,
 };
 use kane::ode::{Integrator, Output, Rk45, Rk45Options, Tolerances};
+#[cfg(feature = "urdf")]
 use kane::urdf::{self, UrdfOptions};
 use kane::{
     Body, BodyId, Error, Joint, ModelBuilder, MultibodySystem, Parent, UniformGravity, Workspace,
@@ -191,6 +194,7 @@ fn spring_damper_limit_pushes_but_never_pulls() {
     assert!((udot[0] - G * 0.5f64.cos() / ARM).abs() < 1e-13);
 }
 
+#[cfg(feature = "urdf")]
 const URDF: &str = r#"<robot name="arm">
   <link name="base"/>
   <link name="upper"><inertial><origin xyz="0.8 0 0"/><mass value="1.5"/>
@@ -210,6 +214,7 @@ const URDF: &str = r#"<robot name="arm">
 /// URDF limits are off by default; enforced on request: the revolute
 /// `shoulder` (lower −0.5, upper 0.25) is listed, the prismatic `rail`
 /// without bounds (0, 0) and the continuous `wrist` are not.
+#[cfg(feature = "urdf")]
 #[test]
 fn urdf_limits_are_read_and_enforced_on_request() {
     let robot = urdf::load_str(URDF, &UrdfOptions::fixed_base()).unwrap();
