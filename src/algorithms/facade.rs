@@ -6,7 +6,7 @@ use nalgebra::DMatrix;
 
 use super::{centroidal, pipeline, qdot};
 use crate::ForwardDynamics;
-use crate::diagnostics::{CenterOfMassMotion, CentroidalMomentum};
+use super::centroidal::{CenterOfMassMotion, CentroidalMomentum};
 use crate::equations::Dynamics;
 use crate::inverse_dynamics::InverseDynamics;
 use crate::kinematics::Kinematics;
