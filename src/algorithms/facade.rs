@@ -4,9 +4,9 @@
 
 use nalgebra::DMatrix;
 
+use super::centroidal::{CenterOfMassMotion, CentroidalMomentum};
 use super::{centroidal, pipeline, qdot};
 use crate::ForwardDynamics;
-use super::centroidal::{CenterOfMassMotion, CentroidalMomentum};
 use crate::equations::Dynamics;
 use crate::inverse_dynamics::InverseDynamics;
 use crate::kinematics::Kinematics;
