@@ -440,3 +440,27 @@ fn a_foreign_body_in_a_constraint_is_named_as_the_model_layer_names_it() {
         }
     }
 }
+
+/// A finite but huge state overflows the velocity products: the
+/// constrained du/dt is refused with the model layer's typed error naming a
+/// speed, not returned infinite with `Ok`.
+#[test]
+fn an_overflowing_state_is_refused() {
+    let (model, _, _) = chain();
+    let set = ConstraintSet::new(&model, vec![lock("lock", 1, 1e200)]).unwrap();
+    let mut ws = ConstraintWorkspace::new(&model, &set).unwrap();
+    let mut udot = vec![0.0; model.nu()];
+    match set.udot(
+        &model,
+        &mut ws,
+        0.0,
+        &[0.3, 0.2],
+        &[1e200, 1e200],
+        &mut udot,
+    ) {
+        Err(Error::Eval(kane::EvalError::NonFiniteInput { source_name, .. })) => {
+            assert!(source_name.contains("speed `"), "{source_name}");
+        }
+        other => panic!("expected NonFiniteInput, got {other:?}"),
+    }
+}

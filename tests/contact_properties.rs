@@ -141,10 +141,10 @@ proptest! {
         let mut udot = vec![0.0; model.nu()];
         // Any state: an error (non-finite state or force, a degenerate
         // quaternion, a singular mass matrix) or the contacts' forces are
-        // finite, never pull and stay in the friction cone. (Whether du/dt
-        // is then finite is the dynamics' business, not the contact's: a
-        // finite but huge state, ω = 1e300, overflows its gyroscopic terms
-        // to an infinite du/dt with `Ok`, with or without contact.)
+        // finite, never pull and stay in the friction cone. (A finite but
+        // huge state, ω = 1e300, overflows the gyroscopic terms: the
+        // dynamics refuses it with `NonFiniteInput`, with or without
+        // contact.)
         if model.udot(&mut ws, 0.0, q, u, &mut udot).is_ok() {
             for r in contact.last_contacts() {
                 prop_assert!(r.normal_force >= 0.0 && r.normal_force.is_finite());

@@ -5,6 +5,7 @@
 use nalgebra::DMatrix;
 
 use super::centroidal::{CenterOfMassMotion, CentroidalMomentum};
+use super::pipeline::check_overflow;
 use super::{centroidal, pipeline, qdot};
 use crate::ForwardDynamics;
 use crate::equations::Dynamics;
@@ -85,9 +86,11 @@ impl Model {
     ///
     /// Errors: those of [`Model::kinematics`], a force element's error,
     /// [`EvalError::MassMatrixNotPositiveDefinite`] naming the speed (a speed
-    /// without inertia of its own, on either method), and
-    /// [`EvalError::WorkspaceTooLarge`] if the workspace's buffers could not be
-    /// allocated.
+    /// without inertia of its own, on either method),
+    /// [`EvalError::NonFiniteInput`] naming the speed when a finite but huge
+    /// state overflows du/dt (ω = 1e300 squares to infinity in the
+    /// gyroscopic terms), and [`EvalError::WorkspaceTooLarge`] if the
+    /// workspace's buffers could not be allocated.
     pub fn udot(
         &self,
         ws: &mut Workspace,
@@ -99,12 +102,13 @@ impl Model {
         check_len("du/dt", self.nu, udot.len())?;
         pipeline::kinematics(self, ws, t, q, u)?;
         if self.forward_dynamics() == ForwardDynamics::ArticulatedBody {
-            return pipeline::articulated_body(self, ws, udot);
+            pipeline::articulated_body(self, ws, udot)?;
+        } else {
+            pipeline::equations_in_free_fall(self, ws)?;
+            pipeline::solve(self, ws)?;
+            udot.copy_from_slice(&ws.dynamics.udot);
         }
-        pipeline::equations_in_free_fall(self, ws)?;
-        pipeline::solve(self, ws)?;
-        udot.copy_from_slice(&ws.dynamics.udot);
-        Ok(())
+        check_overflow(self, udot, t)
     }
 
     /// The state derivative `(dq/dt, du/dt)` at `(t, q, u)`: the kinematic
@@ -172,6 +176,7 @@ impl Model {
         pipeline::kinematics(self, ws, t, q, u)?;
         pipeline::equations_in_free_fall(self, ws)?;
         pipeline::solve(self, ws)?;
+        check_overflow(self, &ws.dynamics.udot, t)?;
         pipeline::restore_frame(self, ws);
         pipeline::symmetrize(ws);
         pipeline::accelerations(self, ws);

@@ -10,7 +10,7 @@ use super::elimination::{coeff, eliminate, fill_rows};
 use super::view::ConstrainedDynamics;
 use super::workspace::{Buffers, ConstraintWorkspace};
 use super::{ConstraintError, ConstraintSet};
-use crate::algorithms::pipeline;
+use crate::algorithms::pipeline::{self, check_overflow};
 use crate::error::Error;
 use crate::kinematics::Kinematics;
 use crate::math::PIVOT_RTOL;
@@ -214,6 +214,7 @@ fn evaluate_into<'a>(
     fill_rows(set, &kin, buf)?;
     eliminate(set, buf, allowed.as_deref(), t)?;
     kane_solve(model, &tree.dynamics, buf)?;
+    check_overflow(model, &buf.udot, t)?;
     if buf.np > 0 {
         // The drives' share of the tree's inertia and applied loads at the
         // constrained du/dt (O(n), only with prescribed joints); the view

@@ -4,8 +4,8 @@
 use approx::assert_relative_eq;
 use kane::motion::{FnMotion, MotionSample, Sinusoid};
 use kane::{
-    Body, BuildError, EvalError, InertiaDefect, Joint, Model, ModelBuilder, Parent, UniformGravity,
-    Workspace,
+    Body, BuildError, EvalError, ForwardDynamics, InertiaDefect, Joint, Model, ModelBuilder,
+    Parent, UniformGravity, Workspace,
 };
 use nalgebra::{Isometry3, Matrix3, Quaternion, UnitQuaternion, Vector3};
 

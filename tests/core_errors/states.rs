@@ -220,3 +220,47 @@ fn singular_mass_matrix_names_the_speed_body_and_joint() {
         "{err:?}"
     );
 }
+
+/// A finite but huge state (ω = 1e300) overflows the velocity products:
+/// both du/dt methods and the dynamics view refuse it with a typed error
+/// naming a speed, rather than returning an infinite du/dt with `Ok`.
+#[test]
+fn overflowing_state_is_refused_not_returned() {
+    for method in [
+        ForwardDynamics::MassMatrix,
+        ForwardDynamics::ArticulatedBody,
+    ] {
+        let model = test_model().with_forward_dynamics(method);
+        let mut ws = Workspace::new(&model);
+        let (q, mut u) = good_state();
+        // The free joint's six speeds and the shoulder: whichever of them
+        // are the angular ones, their squares overflow.
+        for (i, x) in u.iter_mut().take(7).enumerate() {
+            *x = if i % 2 == 0 { 1e300 } else { -1e300 };
+        }
+        let mut udot = vec![0.0; model.nu()];
+        let err = model.udot(&mut ws, 0.0, &q, &u, &mut udot).unwrap_err();
+        match &err {
+            EvalError::NonFiniteInput { source_name, t } => {
+                assert!(
+                    source_name.contains("forward dynamics"),
+                    "{method:?}: {err}"
+                );
+                assert!(source_name.contains("speed `"), "{method:?}: {err}");
+                assert_eq!(*t, 0.0);
+            }
+            other => panic!("{method:?}: expected NonFiniteInput, got {other:?}"),
+        }
+        let mut qdot = vec![0.0; model.nq()];
+        assert!(
+            model
+                .state_derivative(&mut ws, 0.0, &q, &u, &mut qdot, &mut udot)
+                .is_err()
+        );
+        assert!(model.dynamics(&mut ws, 0.0, &q, &u).is_err());
+        // The same model at a sane state still evaluates.
+        let (q, u) = good_state();
+        model.udot(&mut ws, 0.0, &q, &u, &mut udot).unwrap();
+        assert!(udot.iter().all(|x| x.is_finite()));
+    }
+}
