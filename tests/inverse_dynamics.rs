@@ -16,18 +16,21 @@
 #![cfg(feature = "urdf")]
 
 mod common;
+#[path = "common/urdf_cases.rs"]
+mod urdf_cases;
 
 use common::Rng;
 use kane::kinematics::Kinematics;
 use kane::models::bicycle::{WhippleBicycle, WhippleParams};
 use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
 use kane::motion::Sinusoid;
-use kane::urdf::{self, Base, JointDynamics, MimicJoints, UrdfOptions};
+use kane::urdf::{self, Base, UrdfOptions};
 use kane::{
-    BodyId, EvalError, ForceAccumulator, ForceElement, ForwardDynamics, JointForce, Model,
-    ModelBuilder, SpringDamper, UniformGravity, Workspace,
+    EvalError, ForceAccumulator, ForceElement, ForwardDynamics, JointForce, Model, SpringDamper,
+    UniformGravity, Workspace,
 };
 use nalgebra::{DVector, Vector3};
+use urdf_cases::*;
 
 /// Round-off bound, relative to the size of the terms (see
 /// `backward_error_scale`, `dense_tau`): measured at most 2e-15 over the
@@ -51,87 +54,6 @@ impl ForceElement for Applied {
         }
         Ok(())
     }
-}
-
-fn inf_norm(x: &[f64]) -> f64 {
-    x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
-}
-
-fn rel_diff(a: &[f64], b: &[f64], scale: f64) -> f64 {
-    assert_eq!(a.len(), b.len());
-    a.iter()
-        .zip(b)
-        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
-        / scale
-}
-
-const ROBOTS: [&str; 4] = [
-    "panda/panda.urdf",
-    "ur5/ur5.urdf",
-    "anymal_c/anymal.urdf",
-    "kane_test_tree/kane_test_tree.urdf",
-];
-
-/// A URDF robot's builder (the test tree with its elbow prescribed if asked).
-fn urdf_builder(file: &str, base: Base, prescribe: bool) -> ModelBuilder {
-    urdf_builder_and_last_joint(file, base, prescribe).0
-}
-
-/// The builder and the body of the file's last 1-DOF joint (an id of this
-/// builder, for force elements on it).
-fn urdf_builder_and_last_joint(file: &str, base: Base, prescribe: bool) -> (ModelBuilder, BodyId) {
-    let path = format!("{}/tests/data/urdf/{file}", env!("CARGO_MANIFEST_DIR"));
-    let options = UrdfOptions::default()
-        .with_base(base)
-        .with_mimic(MimicJoints::Independent)
-        .with_joint_dynamics(JointDynamics::ViscousDamping);
-    let mut robot = urdf::load_file(path, &options).unwrap();
-    if prescribe {
-        robot.prescribe("elbow", Sinusoid::new(0.7, 1.3)).unwrap();
-    }
-    let last = robot
-        .joints()
-        .iter()
-        .rev()
-        .filter(|j| j.name != urdf::ROOT_JOINT)
-        .find_map(|j| j.body)
-        .unwrap();
-    (robot.into_builder().unwrap(), last)
-}
-
-type Factory = Box<dyn Fn() -> (ModelBuilder, BodyId)>;
-
-/// Every URDF case: (label, builder factory).
-fn urdf_cases() -> Vec<(String, Factory)> {
-    let mut out: Vec<(String, Factory)> = Vec::new();
-    for file in ROBOTS {
-        for base in [Base::Fixed, Base::Floating] {
-            out.push((
-                format!("{file} {base:?}"),
-                Box::new(move || urdf_builder_and_last_joint(file, base, false)),
-            ));
-            if file.starts_with("kane_test_tree") {
-                out.push((
-                    format!("{file} {base:?} prescribed elbow"),
-                    Box::new(move || urdf_builder_and_last_joint(file, base, true)),
-                ));
-            }
-        }
-    }
-    out
-}
-
-/// A random state: q from the neutral configuration (quaternions
-/// perturbed, then normalized by the core), u and du/dt in (−1, 1).
-fn random_state(model: &Model, rng: &mut Rng) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-    let q: Vec<f64> = model
-        .neutral_q()
-        .iter()
-        .map(|x| x + rng.range(-0.8, 0.8))
-        .collect();
-    let u = (0..model.nu()).map(|_| rng.range(-1.0, 1.0)).collect();
-    let a = (0..model.nu()).map(|_| rng.range(-1.0, 1.0)).collect();
-    (q, u, a)
 }
 
 /// The size of the terms a backward-stable forward solve leaves its
