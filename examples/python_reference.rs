@@ -3,10 +3,18 @@
 //! the Rust crate itself, at deterministic states, on the models the Python
 //! package builds (URDF robots, a `ModelBuilder` model, the space robot),
 //! with joint forces `tau` added as the last force element, as the binding
-//! does. Every float is written as the hex of its bits.
+//! does; and a contact case: du/dt and the contact reports of a scene with
+//! compliant contact and a spring-damper joint limit, and a run with rigid
+//! impacts at a point contact and a joint limit. Every float is written as
+//! the hex of its bits.
 //!
 //! Run: `cargo run --release --example python_reference > python/tests/data/rust_reference.json`
 
+use kane::contact::{
+    CompliantContact, ContactGeometry, HuntCrossley, ImpactLaw, ImpactOptions, JointLimit,
+    LimitEnforcement, RegularizedCoulomb, Shape, UnilateralContact, install_joint_limits,
+    simulate_with_impacts,
+};
 use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
 use kane::motion::Sinusoid;
 use kane::urdf::{self, Base, JointDynamics, MimicJoints, UrdfOptions};
@@ -176,6 +184,240 @@ fn space_robot_model(tau: &[f64]) -> Model {
     r.model().clone()
 }
 
+/// The contact scene of python/tests/test_contact_bits.py, call for call: a
+/// ball and a box on free joints and an arm on a revolute joint; gravity,
+/// then compliant contact among a ground plane, a sphere, a box and a
+/// capsule, then the arm's limit (a spring-damper, or an impact), then
+/// `tau`. Returns the model, the contact element and the impact limits.
+fn contact_model(tau: &[f64], impact_limit: bool) -> (Model, CompliantContact, Vec<JointLimit>) {
+    let mut b = ModelBuilder::new();
+    let diag = |x: f64, y: f64, z: f64| Matrix3::from_diagonal(&Vector3::new(x, y, z));
+    let ball = b
+        .add_body(
+            Body::new("ball", 0.5, Vector3::zeros(), diag(0.002, 0.002, 0.002)).unwrap(),
+            Parent::Ground,
+            Joint::free("ball_joint"),
+        )
+        .unwrap();
+    let cube = b
+        .add_body(
+            Body::new("box", 1.0, Vector3::zeros(), diag(0.004, 0.004, 0.006)).unwrap(),
+            Parent::Ground,
+            Joint::free("box_joint"),
+        )
+        .unwrap();
+    let place = Isometry3::from_parts(
+        Translation3::new(0.0, 1.0, 0.6),
+        UnitQuaternion::from_quaternion(Quaternion::new(1.0, 0.0, 0.0, 0.0)),
+    );
+    let arm = b
+        .add_body(
+            Body::new(
+                "arm",
+                0.7,
+                Vector3::new(0.0, 0.0, -0.25),
+                diag(0.01, 0.01, 0.002),
+            )
+            .unwrap(),
+            Parent::Ground,
+            Joint::revolute("arm_joint", Vector3::new(0.0, 1.0, 0.0)).with_parent_placement(place),
+        )
+        .unwrap();
+    b.add_force(UniformGravity {
+        acceleration: Vector3::new(0.0, 0.0, -9.81),
+    });
+    let capsule_pose = Isometry3::from_parts(
+        Translation3::new(0.0, 0.0, -0.25),
+        UnitQuaternion::from_quaternion(Quaternion::new(1.0, 0.0, 0.0, 0.0)),
+    );
+    let box_pose = Isometry3::from_parts(
+        Translation3::new(0.0, 0.0, 0.0),
+        UnitQuaternion::from_quaternion(Quaternion::new(1.0, 0.0, 0.0, 0.0)),
+    );
+    let geometries = vec![
+        ContactGeometry::ground_plane("ground", 0.0).unwrap(),
+        ContactGeometry::sphere("ball", ball.into(), Vector3::zeros(), 0.1).unwrap(),
+        ContactGeometry::new(
+            "box",
+            cube.into(),
+            box_pose,
+            Shape::Box {
+                half_extents: Vector3::new(0.1, 0.1, 0.05),
+            },
+        )
+        .unwrap(),
+        ContactGeometry::new(
+            "arm",
+            arm.into(),
+            capsule_pose,
+            Shape::Capsule {
+                radius: 0.05,
+                half_length: 0.2,
+            },
+        )
+        .unwrap(),
+    ];
+    let contact = CompliantContact::new(
+        geometries,
+        HuntCrossley::new(1e5, 1.5, 0.3).unwrap(),
+        RegularizedCoulomb::new(0.6, 1e-2).unwrap(),
+    )
+    .unwrap();
+    b.add_force(contact.clone());
+    let enforcement = if impact_limit {
+        LimitEnforcement::Impact { restitution: 0.6 }
+    } else {
+        LimitEnforcement::SpringDamper {
+            stiffness: 200.0,
+            damping: 1.5,
+        }
+    };
+    let limit = JointLimit::new(arm, "arm_joint", -0.5, 0.5, enforcement).unwrap();
+    let impacts = install_joint_limits(&mut b, &[limit]);
+    if !tau.is_empty() {
+        b.add_force(Tau(tau.to_vec()));
+    }
+    (b.build().unwrap(), contact, impacts)
+}
+
+/// States of the contact scene: each geometry in contact (the ball 2 mm
+/// into the ground, the box tilted on a corner, the arm's capsule below
+/// the ground and past its lower limit), moving.
+fn contact_states() -> Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+    let (c, s) = (0.05f64.cos(), 0.05f64.sin());
+    (0..3)
+        .map(|k| {
+            let kf = k as f64;
+            let q = vec![
+                0.1 * kf,
+                0.0,
+                0.098 - 0.0005 * kf,
+                1.0,
+                0.0,
+                0.0,
+                0.0,
+                0.5,
+                0.2,
+                0.05 + 0.002 * kf,
+                c,
+                s,
+                0.0,
+                0.0,
+                -0.55 - 0.01 * kf,
+            ];
+            let u = vec![
+                0.3,
+                -0.1,
+                -0.2 * kf,
+                0.5,
+                0.0,
+                1.0,
+                0.4,
+                0.0,
+                -0.3,
+                0.0,
+                0.2,
+                0.0,
+                -0.7 + 0.3 * kf,
+            ];
+            let tau = (0..13).map(|i| 0.1 * (i as f64 - 6.0) * kf).collect();
+            (q, u, tau)
+        })
+        .collect()
+}
+
+fn contact_case() -> Value {
+    let mut states = Vec::new();
+    for (k, (q, u, tau)) in contact_states().into_iter().enumerate() {
+        let tau = if k == 0 { Vec::new() } else { tau };
+        let (model, contact, _) = contact_model(&tau, false);
+        let mut ws = Workspace::new(&model);
+        let mut udot = vec![0.0; model.nu()];
+        model.udot(&mut ws, 0.0, &q, &u, &mut udot).unwrap();
+        let kin = model.kinematics(&mut ws, 0.0, &q, &u).unwrap();
+        let reports = contact.contacts(&kin).unwrap();
+        let rows = |f: &dyn Fn(&kane::contact::ContactReport) -> Vector3<f64>| {
+            hexes(
+                &reports
+                    .iter()
+                    .flat_map(|r| f(r).iter().copied().collect::<Vec<_>>())
+                    .collect::<Vec<_>>(),
+            )
+        };
+        let tau_value = if tau.is_empty() {
+            Value::Null
+        } else {
+            hexes(&tau)
+        };
+        states.push(json!({
+            "q": hexes(&q), "u": hexes(&u), "tau": tau_value, "udot": hexes(&udot),
+            "point": rows(&|r| r.point), "normal": rows(&|r| r.normal), "force": rows(&|r| r.force()),
+            "normal_force": hexes(&reports.iter().map(|r| r.normal_force).collect::<Vec<_>>()),
+            "geometry_a": reports.iter().map(|r| r.geometry_a).collect::<Vec<_>>(),
+            "geometry_b": reports.iter().map(|r| r.geometry_b).collect::<Vec<_>>(),
+        }));
+    }
+    // A run with rigid impacts: the ball (its centre on the plane z = 0.1,
+    // e = 0.7, μ = 0.2) and the arm at its impact limit (e = 0.6), the box
+    // landing in compliant contact, rk45 at rtol 1e-9, atol 1e-11.
+    let (model, _, limits) = contact_model(&[], true);
+    let ball = model.body_id("ball").unwrap();
+    let point = UnilateralContact::point_on_plane(
+        ball,
+        Vector3::zeros(),
+        Vector3::new(0.0, 0.0, 1.0),
+        0.1,
+        ImpactLaw::new(0.7, 0.2).unwrap(),
+    )
+    .unwrap();
+    let mut y0 = vec![0.0; 28];
+    y0[2] = 0.6;
+    y0[3] = 1.0;
+    y0[9] = 1.0;
+    y0[10] = 1.0;
+    y0[14] = 0.3;
+    y0[15] = 0.4;
+    y0[18] = 1.5;
+    y0[27] = 3.0;
+    // The binding's "rk45": SciPy's RK45 step control (no PI term).
+    let options = kane::ode::Rk45Options {
+        step: kane::ode::StepOptions {
+            tol: kane::ode::Tolerances {
+                rtol: 1e-9,
+                atol: 1e-11.into(),
+            },
+            ..kane::ode::Rk45Options::default().step
+        },
+        controller: kane::ode::PiController {
+            beta: 0.0,
+            ..kane::ode::PiController::default()
+        },
+        ..kane::ode::Rk45Options::default()
+    };
+    let mut stepper = kane::ode::Rk45::new(28, options).unwrap();
+    let run = simulate_with_impacts(
+        &model,
+        &[point],
+        &limits,
+        &mut stepper,
+        0.0,
+        &y0,
+        1.5,
+        &ImpactOptions::default(),
+    )
+    .unwrap();
+    let impact_times: Vec<f64> = run.impacts.iter().map(|i| i.t).collect();
+    let triggers: Vec<String> = run
+        .impacts
+        .iter()
+        .map(|i| format!("{:?}", i.trigger))
+        .collect();
+    json!({"states": states,
+           "impacts": {"y0": hexes(&y0), "t_end": 1.5, "t": hexes(&run.t),
+                       "y_final": hexes(&run.y_final), "impact_times": hexes(&impact_times),
+                       "triggers": triggers}})
+}
+
 fn main() {
     let g = [0.0, 0.0, -9.81];
     let robots = [
@@ -234,6 +476,7 @@ fn main() {
         );
     }
     out.insert("space_robot".into(), json!({"states": states}));
+    out.insert("contact".into(), contact_case());
     println!(
         "{}",
         serde_json::to_string_pretty(&Value::Object(out)).unwrap()

@@ -13,8 +13,11 @@ use nalgebra::{Isometry3, Matrix3, Quaternion, Translation3, UnitQuaternion, Vec
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 
+use kane::contact::{CompliantContact, ContactGeometry, JointLimit, install_joint_limits};
+
 use crate::arrays;
 use crate::callbacks::{JointTorques, PyForce, PyMotion};
+use crate::contact;
 use crate::errors::{BuildError, py_err, value_error};
 use crate::model::PyModel;
 use crate::motions::{PyConstant, PyOneMinusCos, PyPolynomial, PySinusoid};
@@ -22,8 +25,14 @@ use crate::pickle::Description;
 
 struct State {
     builder: ModelBuilder,
+    /// Contact geometries added so far, and the element once added.
+    geometries: Vec<ContactGeometry>,
+    contact: Option<CompliantContact>,
+    impact_limits: Vec<JointLimit>,
     ids: Vec<BodyId>,
     names: Vec<String>,
+    /// Each body's joint name (for the limits' messages).
+    joint_names: Vec<String>,
     calls: Py<PyList>,
     callback: Option<String>,
     forward_dynamics: Option<ForwardDynamics>,
@@ -172,8 +181,12 @@ impl PyModelBuilder {
         PyModelBuilder {
             state: Some(State {
                 builder: ModelBuilder::new(),
+                geometries: Vec::new(),
+                contact: None,
+                impact_limits: Vec::new(),
                 ids: Vec::new(),
                 names: Vec::new(),
+                joint_names: Vec::new(),
                 calls: PyList::empty(py).unbind(),
                 callback: None,
                 forward_dynamics: None,
@@ -241,11 +254,11 @@ impl PyModelBuilder {
             }
         };
         let mut j = match joint {
-            "revolute" => Joint::revolute(jname, axis_v()?),
-            "prismatic" => Joint::prismatic(jname, axis_v()?),
-            "free" => Joint::free(jname),
-            "spherical" => Joint::spherical(jname),
-            "fixed" => Joint::fixed(jname),
+            "revolute" => Joint::revolute(jname.clone(), axis_v()?),
+            "prismatic" => Joint::prismatic(jname.clone(), axis_v()?),
+            "free" => Joint::free(jname.clone()),
+            "spherical" => Joint::spherical(jname.clone()),
+            "fixed" => Joint::fixed(jname.clone()),
             other => {
                 return Err(value_error(format!(
                     "`joint` = {other:?}: expected \"revolute\", \"prismatic\", \"free\", \
@@ -266,6 +279,7 @@ impl PyModelBuilder {
         let id = state.builder.add_body(body, parent_id, j).map_err(py_err)?;
         state.ids.push(id);
         state.names.push(name.clone());
+        state.joint_names.push(jname);
         if is_callback {
             state.callback = Some(format!("the motion of body `{name}` is a Python callable"));
         }
@@ -386,6 +400,124 @@ impl PyModelBuilder {
         Ok(())
     }
 
+    /// Adds the contact geometry `name` of `shape` on `body` (index or
+    /// name; None: the ground) at `pose` = (position (m), quaternion
+    /// (w, x, y, z)) in the body frame (None: the body frame): "sphere"
+    /// (`radius`), "capsule" (`radius`, `half_length`: the points within
+    /// radius of the segment (0, 0, ±half_length)), "box" (`half_extents`,
+    /// 3 values) or "half_space" (z ≤ 0 of the pose, outward normal +z; a
+    /// ground plane). Sizes in m, finite and positive (`kane.BuildError`).
+    /// Geometries are added before `add_compliant_contact`. Returns the
+    /// geometry's index (that of the contact reports).
+    #[pyo3(signature = (name, shape, body = None, *, radius = None, half_length = None,
+        half_extents = None, pose = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn add_contact_geometry(
+        &mut self,
+        py: Python<'_>,
+        name: String,
+        shape: &str,
+        body: Option<&Bound<'_, PyAny>>,
+        radius: Option<f64>,
+        half_length: Option<f64>,
+        half_extents: Option<&Bound<'_, PyAny>>,
+        pose: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<usize> {
+        let state = self.state()?;
+        if state.contact.is_some() {
+            return Err(BuildError::new_err(
+                "add_contact_geometry after add_compliant_contact: the contact element \
+                 takes the geometries added before it",
+            ));
+        }
+        let parent = match body.filter(|o| !o.is_none()) {
+            None => Parent::Ground,
+            Some(b) => Parent::Body(Self::body_ref(state, b, "body")?),
+        };
+        let kind = contact::shape(shape, radius, half_length, half_extents)?;
+        let g = contact::geometry(name.clone(), parent, placement(pose, "pose")?, kind)?;
+        state.geometries.push(g);
+        let kwargs = PyDict::new(py);
+        kwargs.set_item("body", body)?;
+        kwargs.set_item("radius", radius)?;
+        kwargs.set_item("half_length", half_length)?;
+        kwargs.set_item("half_extents", half_extents)?;
+        kwargs.set_item("pose", pose)?;
+        let args = (name, shape).into_pyobject(py)?;
+        Self::record(state, py, "add_contact_geometry", args, kwargs)?;
+        Ok(state.geometries.len() - 1)
+    }
+
+    /// Adds the ground plane z = `height` (m) as the contact geometry
+    /// `name` (a "half_space" on the ground). Returns its index.
+    #[pyo3(signature = (name = "ground".to_string(), height = 0.0))]
+    fn add_ground_plane(&mut self, py: Python<'_>, name: String, height: f64) -> PyResult<usize> {
+        let pose = ((0.0, 0.0, height), (1.0, 0.0, 0.0, 0.0)).into_pyobject(py)?;
+        self.add_contact_geometry(py, name, "half_space", None, None, None, None, Some(&pose))
+    }
+
+    /// Adds compliant contact with friction among the geometries added so
+    /// far, with the laws of `contact` (a kane.CompliantContact), as a force
+    /// element at this place in the model's force order. One per model.
+    /// Pairs of shapes without a contact test (box–box, box–capsule) never
+    /// touch: `Model.unsupported_contact_pairs` lists them.
+    fn add_compliant_contact(
+        &mut self,
+        py: Python<'_>,
+        contact: &Bound<'_, PyAny>,
+    ) -> PyResult<()> {
+        let state = self.state()?;
+        let law = contact::law(contact, "contact")?;
+        if state.contact.is_some() {
+            return Err(BuildError::new_err(
+                "one compliant contact element per model",
+            ));
+        }
+        if state.geometries.is_empty() {
+            return Err(BuildError::new_err(
+                "add_compliant_contact needs contact geometries: add them first \
+                 (add_contact_geometry, add_ground_plane)",
+            ));
+        }
+        let element = CompliantContact::with_options(
+            state.geometries.clone(),
+            law.normal,
+            law.friction,
+            law.options,
+        )
+        .map_err(py_err)?;
+        state.builder.add_force(element.clone());
+        state.contact = Some(element);
+        let args = (contact.clone(),).into_pyobject(py)?;
+        Self::record(state, py, "add_compliant_contact", args, PyDict::new(py))
+    }
+
+    /// Limits the revolute or prismatic joint of `body` (index or name) to
+    /// `lower` ≤ x ≤ `upper` (rad or m; ±inf: one-sided), enforced by
+    /// `enforcement`: a kane.SpringDamperLimit (a force element, seen by
+    /// `simulate`) or a kane.ImpactLimit (applied by
+    /// `simulate_with_impacts`). Errors: `kane.ImpactError` for NaN or
+    /// unordered bounds.
+    fn add_joint_limit(
+        &mut self,
+        py: Python<'_>,
+        body: &Bound<'_, PyAny>,
+        lower: f64,
+        upper: f64,
+        enforcement: &Bound<'_, PyAny>,
+    ) -> PyResult<()> {
+        let state = self.state()?;
+        let e = contact::enforcement(enforcement, "enforcement")?;
+        let id = Self::body_ref(state, body, "body")?;
+        let i = state.ids.iter().position(|x| *x == id).unwrap_or(0);
+        let name = state.joint_names[i].clone();
+        let limit = JointLimit::new(id, name, lower, upper, e).map_err(py_err)?;
+        let impacts = install_joint_limits(&mut state.builder, &[limit]);
+        state.impact_limits.extend(impacts);
+        let args = (body.clone(), lower, upper, enforcement.clone()).into_pyobject(py)?;
+        Self::record(state, py, "add_joint_limit", args, PyDict::new(py))
+    }
+
     /// Chooses the forward-dynamics method: "auto" (the default),
     /// "mass_matrix" or "articulated_body".
     fn set_forward_dynamics(&mut self, py: Python<'_>, method: &str) -> PyResult<()> {
@@ -424,6 +556,6 @@ impl PyModelBuilder {
             Some(why) => Description::Unpicklable(why),
             None => Description::Builder { calls: state.calls },
         };
-        Ok(PyModel::new(model, description))
+        Ok(PyModel::new(model, description).with_contact(state.contact, state.impact_limits))
     }
 }

@@ -38,6 +38,12 @@ create_exception!(
     "A URDF file cannot be loaded (the element at fault is named)."
 );
 create_exception!(kane, ConstraintError, Error, "A motion constraint failed.");
+create_exception!(
+    kane,
+    ImpactError,
+    Error,
+    "A rigid impact, a joint limit or a run with impacts failed (a bad coefficient or limit, no Coulomb solution, an impulse iteration that did not converge)."
+);
 
 thread_local! {
     /// The Python exception raised by a user callback (force element or
@@ -67,6 +73,7 @@ pub fn to_py(err: kane::Error) -> PyErr {
         kane::Error::Constraint(_) => ConstraintError::new_err(msg),
         kane::Error::Urdf(_) => UrdfError::new_err(msg),
         kane::Error::Ode(_) => OdeError::new_err(msg),
+        kane::Error::Impact(_) => ImpactError::new_err(msg),
         _ => Error::new_err(msg),
     };
     if let Some(cause) = PENDING.with(|p| p.borrow_mut().take()) {
@@ -95,5 +102,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("OdeError", py.get_type::<OdeError>())?;
     m.add("UrdfError", py.get_type::<UrdfError>())?;
     m.add("ConstraintError", py.get_type::<ConstraintError>())?;
+    m.add("ImpactError", py.get_type::<ImpactError>())?;
     Ok(())
 }

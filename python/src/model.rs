@@ -23,6 +23,10 @@ pub struct PyModel {
     ws: Mutex<Workspace>,
     /// How to rebuild the model (pickling).
     pub description: Description,
+    /// The compliant contact element, if the model has one (its reports).
+    pub contact: Option<kane::contact::CompliantContact>,
+    /// The impact joint limits, for `simulate_with_impacts`.
+    pub impact_limits: Vec<kane::contact::JointLimit>,
 }
 
 impl PyModel {
@@ -33,11 +37,24 @@ impl PyModel {
             model: Arc::new(model),
             ws: Mutex::new(ws),
             description,
+            contact: None,
+            impact_limits: Vec::new(),
         }
     }
 
+    /// The model with its compliant contact element and impact limits.
+    pub fn with_contact(
+        mut self,
+        contact: Option<kane::contact::CompliantContact>,
+        impact_limits: Vec<kane::contact::JointLimit>,
+    ) -> PyModel {
+        self.contact = contact;
+        self.impact_limits = impact_limits;
+        self
+    }
+
     /// Runs `f` with the serial workspace (a fresh one if it is in use).
-    fn with_ws<R>(&self, f: impl FnOnce(&mut Workspace) -> R) -> R {
+    pub(crate) fn with_ws<R>(&self, f: impl FnOnce(&mut Workspace) -> R) -> R {
         match self.ws.try_lock() {
             Ok(mut ws) => f(&mut ws),
             Err(_) => f(&mut Workspace::new(&self.model)),
@@ -525,6 +542,48 @@ impl PyModel {
             self.model.nu(),
             self.description.summary()
         )
+    }
+
+    /// The compliant contacts at (t, q, u): a dict of new arrays, a row per
+    /// contact: `point`, `normal` (B into A), `force` (on A; B gets its
+    /// opposite), `friction_force`, `slip_velocity` (K, 3; world, SI);
+    /// `normal_force`, `penetration`, `penetration_rate`, `geometry_a`,
+    /// `geometry_b` (K,). `ValueError` without compliant contact.
+    #[pyo3(signature = (q, u, t = 0.0))]
+    fn contacts<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        u: &Bound<'py, PyAny>,
+        t: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        crate::reports::contacts(self, py, q, u, t)
+    }
+
+    /// The compliant contact's geometry names, in index order (or empty).
+    #[getter]
+    fn contact_geometry_names(&self) -> Vec<String> {
+        crate::reports::geometry_names(self.contact.as_ref())
+    }
+
+    /// Geometry index pairs of shapes without a contact test (box–box,
+    /// box–capsule): they never touch.
+    #[getter]
+    fn unsupported_contact_pairs(&self) -> Vec<(usize, usize)> {
+        self.contact
+            .as_ref()
+            .map_or_else(Vec::new, |c| c.unsupported_pairs().to_vec())
+    }
+
+    /// The joints with an impact limit (kane.ImpactLimit), in the order of
+    /// the impact sites of `simulate_with_impacts`: (joint name, lower,
+    /// upper).
+    #[getter]
+    fn impact_limits(&self) -> Vec<(String, f64, f64)> {
+        self.impact_limits
+            .iter()
+            .map(|l| (l.name().to_string(), l.lower(), l.upper()))
+            .collect()
     }
 
     /// A dict of the model's sizes and names (for inspection).

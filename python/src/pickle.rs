@@ -23,6 +23,8 @@ pub enum Description {
         joint_dynamics: String,
         /// `"reject"` or `"independent"`.
         mimic: String,
+        /// Contact and joint-limit options.
+        extras: crate::urdf::Extras,
     },
     /// `ModelBuilder`: its calls, each `(method, args, kwargs)`.
     Builder {
@@ -53,13 +55,16 @@ impl Description {
                 gravity,
                 joint_dynamics,
                 mimic,
+                extras,
             } => {
+                let e = extras.clone_ref(py);
                 let payload = (
                     text.as_str(),
                     base.as_str(),
                     gravity.to_vec(),
                     joint_dynamics.as_str(),
                     mimic.as_str(),
+                    (e.contact, e.ground_height, e.joint_limits),
                 )
                     .into_pyobject(py)?;
                 PyTuple::new(
@@ -111,10 +116,17 @@ impl Description {
 pub fn _rebuild(py: Python<'_>, kind: &str, payload: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
     let model = match kind {
         "urdf" => {
-            let (text, base, gravity, jd, mimic): (String, String, Vec<f64>, String, String) =
+            type Extras = (Option<Py<PyAny>>, Option<f64>, Option<Py<PyAny>>);
+            type Payload = (String, String, Vec<f64>, String, String, Extras);
+            let (text, base, gravity, jd, mimic, (contact, ground_height, joint_limits)): Payload =
                 payload.extract()?;
             let g = gravity.into_pyobject(py)?;
-            crate::urdf::build(text, &base, &g, &jd, &mimic)?
+            let extras = crate::urdf::Extras {
+                contact,
+                ground_height,
+                joint_limits,
+            };
+            crate::urdf::build(text, &base, &g, &jd, &mimic, extras)?
         }
         "builder" => {
             let b = py.import("kane._kane")?.getattr("ModelBuilder")?.call0()?;

@@ -4,7 +4,7 @@
 use kane::Model;
 use kane::ode::{
     Dop853, Dop853Options, Integrator, Output, PiController, PostStep, Radau5, Radau5Options, Rk4,
-    Rk4Step, Rk45, Rk45Options, Solution, StepOptions, Termination, Tolerances,
+    Rk4Step, Rk45, Rk45Options, Solution, StepOptions, Stepper, Termination, Tolerances,
 };
 use kane::system::MultibodySystem;
 use numpy::{PyArray1, PyArray2};
@@ -47,6 +47,43 @@ pub fn method(name: &str, rtol: f64, atol: f64, dt: Option<f64>) -> PyResult<Met
     })
 }
 
+/// The stepper of `method` for a state of dimension `dim`.
+pub fn stepper(method: Method, dim: usize) -> Result<Box<dyn Stepper + Send>, kane::Error> {
+    let tol = |rtol: f64, atol: f64| Tolerances {
+        rtol,
+        atol: atol.into(),
+    };
+    Ok(match method {
+        Method::Rk45 { rtol, atol } => {
+            let opts = Rk45Options {
+                step: StepOptions {
+                    tol: tol(rtol, atol),
+                    ..Rk45Options::default().step
+                },
+                controller: PiController {
+                    beta: 0.0,
+                    ..PiController::default()
+                },
+                ..Rk45Options::default()
+            };
+            Box::new(Rk45::new(dim, opts)?)
+        }
+        Method::Dop853 { rtol, atol } => {
+            Box::new(Dop853::new(dim, Dop853Options::scipy(tol(rtol, atol)))?)
+        }
+        Method::Radau { rtol, atol } => {
+            let opts = Radau5Options {
+                step: StepOptions {
+                    tol: tol(rtol, atol),
+                    ..Radau5Options::default().step
+                },
+            };
+            Box::new(Radau5::new(dim, opts)?)
+        }
+        Method::Rk4 { dt } => Box::new(Rk4::new(dim, Rk4Step::Size(dt))?),
+    })
+}
+
 /// Integrates `model` from `y0` over `(t0, t1)`, renormalizing the
 /// quaternions after every step (as the space robot does); output at
 /// `t_eval` or at every accepted step.
@@ -72,47 +109,8 @@ pub fn run(
             model.normalize_quaternions(&mut y[..nq])?;
             Ok(PostStep::Projected)
         });
-    let dim = y0.len();
-    let tol = |rtol: f64, atol: f64| Tolerances {
-        rtol,
-        atol: atol.into(),
-    };
-    let sol = match method {
-        Method::Rk45 { rtol, atol } => {
-            let opts = Rk45Options {
-                step: StepOptions {
-                    tol: tol(rtol, atol),
-                    ..Rk45Options::default().step
-                },
-                controller: PiController {
-                    beta: 0.0,
-                    ..PiController::default()
-                },
-                ..Rk45Options::default()
-            };
-            integrator.run(&mut system, &mut Rk45::new(dim, opts)?, t0, y0, t1)?
-        }
-        Method::Dop853 { rtol, atol } => {
-            let opts = Dop853Options::scipy(tol(rtol, atol));
-            integrator.run(&mut system, &mut Dop853::new(dim, opts)?, t0, y0, t1)?
-        }
-        Method::Radau { rtol, atol } => {
-            let opts = Radau5Options {
-                step: StepOptions {
-                    tol: tol(rtol, atol),
-                    ..Radau5Options::default().step
-                },
-            };
-            integrator.run(&mut system, &mut Radau5::new(dim, opts)?, t0, y0, t1)?
-        }
-        Method::Rk4 { dt } => integrator.run(
-            &mut system,
-            &mut Rk4::new(dim, Rk4Step::Size(dt))?,
-            t0,
-            y0,
-            t1,
-        )?,
-    };
+    let mut stepper = stepper(method, y0.len())?;
+    let sol = integrator.run(&mut system, &mut *stepper, t0, y0, t1)?;
     Ok(sol)
 }
 
@@ -155,13 +153,18 @@ impl PySolution {
     }
 }
 
+pub fn solution_stats(py: Python<'_>, stats: &kane::ode::Stats) -> PyResult<Py<PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("accepted_steps", stats.accepted_steps)?;
+    d.set_item("rejected_steps", stats.rejected_steps)?;
+    d.set_item("rhs_evaluations", stats.rhs_evaluations)?;
+    d.set_item("jacobian_evaluations", stats.jacobian_evaluations)?;
+    d.set_item("lu_decompositions", stats.lu_decompositions)?;
+    Ok(d.unbind())
+}
+
 fn solution(py: Python<'_>, sol: Solution) -> PyResult<PySolution> {
-    let stats = PyDict::new(py);
-    stats.set_item("accepted_steps", sol.stats.accepted_steps)?;
-    stats.set_item("rejected_steps", sol.stats.rejected_steps)?;
-    stats.set_item("rhs_evaluations", sol.stats.rhs_evaluations)?;
-    stats.set_item("jacobian_evaluations", sol.stats.jacobian_evaluations)?;
-    stats.set_item("lu_decompositions", sol.stats.lu_decompositions)?;
+    let stats = solution_stats(py, &sol.stats)?;
     let k = sol.t.len();
     let status = match sol.termination {
         Termination::Completed => "completed",
@@ -173,19 +176,21 @@ fn solution(py: Python<'_>, sol: Solution) -> PyResult<PySolution> {
         y: arrays::new_matrix(py, k, sol.dim, sol.y)?.unbind(),
         t_final: sol.t_final,
         y_final: PyArray1::from_vec(py, sol.y_final).unbind(),
-        stats: stats.unbind(),
+        stats,
         status: status.to_string(),
     })
 }
 
-struct Args {
-    t0: f64,
-    t1: f64,
-    t_eval: Option<Vec<f64>>,
-    method: Method,
+/// The arguments shared by the simulate functions.
+pub struct Args {
+    pub t0: f64,
+    pub t1: f64,
+    pub t_eval: Option<Vec<f64>>,
+    pub method: Method,
 }
 
-fn args(
+/// Reads the arguments shared by the simulate functions.
+pub fn args(
     t_span: (f64, f64),
     t_eval: Option<&Bound<'_, PyAny>>,
     method: &str,
