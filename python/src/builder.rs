@@ -450,9 +450,10 @@ impl PyModelBuilder {
 
     /// Adds the ground plane z = `height` (m) as the contact geometry
     /// `name` (a "half_space" on the ground). Returns its index.
-    #[pyo3(signature = (name = "ground".to_string(), height = 0.0))]
-    fn add_ground_plane(&mut self, py: Python<'_>, name: String, height: f64) -> PyResult<usize> {
+    #[pyo3(signature = (name = "ground", height = 0.0))]
+    fn add_ground_plane(&mut self, py: Python<'_>, name: &str, height: f64) -> PyResult<usize> {
         let pose = ((0.0, 0.0, height), (1.0, 0.0, 0.0, 0.0)).into_pyobject(py)?;
+        let name = name.to_string();
         self.add_contact_geometry(py, name, "half_space", None, None, None, None, Some(&pose))
     }
 

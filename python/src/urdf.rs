@@ -174,7 +174,9 @@ pub fn build(
 /// option.
 #[pyfunction]
 #[pyo3(signature = (path, base = "fixed", gravity = None, joint_dynamics = "reject", mimic = "reject",
-    contact = None, ground_height = Some(0.0), joint_limits = None))]
+    contact = None, ground_height = Some(0.0), joint_limits = None),
+    text_signature = "(path, base='fixed', gravity=None, joint_dynamics='reject', mimic='reject', \
+    contact=None, ground_height=0.0, joint_limits=None)")]
 #[allow(clippy::too_many_arguments)]
 pub fn load_urdf(
     py: Python<'_>,
@@ -217,7 +219,9 @@ pub fn load_urdf(
 /// Loads a robot from URDF text (see `load_urdf`).
 #[pyfunction]
 #[pyo3(signature = (text, base = "fixed", gravity = None, joint_dynamics = "reject", mimic = "reject",
-    contact = None, ground_height = Some(0.0), joint_limits = None))]
+    contact = None, ground_height = Some(0.0), joint_limits = None),
+    text_signature = "(text, base='fixed', gravity=None, joint_dynamics='reject', mimic='reject', \
+    contact=None, ground_height=0.0, joint_limits=None)")]
 #[allow(clippy::too_many_arguments)]
 pub fn load_urdf_string(
     py: Python<'_>,

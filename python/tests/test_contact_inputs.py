@@ -254,3 +254,27 @@ def test_contact_models_pickle_by_description():
         assert np.array_equal(r.udot(q, u), m.udot(q, u))
         a, c = r.contacts(q, u), m.contacts(q, u)
         assert all(np.array_equal(a[k], c[k]) for k in a)
+
+
+def test_capsule_contacts_closed_form():
+    # A capsule (radius r, half-length l) on a free body: upright (axis z)
+    # with its lowest point delta below z = 0, one contact at the bottom end
+    # sphere, point -delta/2 (midway between the deepest points), force
+    # k delta^1.5; lying (axis along y: the pose turns G's z onto E's y), two
+    # contacts at y = +-l.
+    r, l, delta, k = 0.05, 0.2, 1e-3, 1e5
+    for turned, centre, ys in [(False, l + r - delta, [0.0]), (True, r - delta, [-l, l])]:
+        b = ball_builder()
+        b.add_ground_plane()
+        quat = (np.cos(np.pi / 4), -np.sin(np.pi / 4), 0.0, 0.0) if turned else (1, 0, 0, 0)
+        b.add_contact_geometry("cap", "capsule", body="ball", radius=r, half_length=l,
+                               pose=((0, 0, 0), quat))
+        b.add_compliant_contact(law(dissipation=0.0))
+        m = b.build()
+        q = np.array([0.0, 0.0, centre, 1.0, 0.0, 0.0, 0.0])
+        c = m.contacts(q, np.zeros(6))
+        order = np.argsort(c["point"][:, 1])
+        assert np.allclose(c["point"][order, 1], ys, atol=1e-12)
+        assert np.allclose(c["point"][:, 2], -delta / 2, atol=1e-12)
+        assert np.allclose(c["penetration"], delta, rtol=1e-9)
+        assert np.allclose(c["normal_force"], k * delta**1.5, rtol=1e-9)
