@@ -254,6 +254,16 @@ def test_contact_models_pickle_by_description():
         assert np.array_equal(r.udot(q, u), m.udot(q, u))
         a, c = r.contacts(q, u), m.contacts(q, u)
         assert all(np.array_equal(a[k], c[k]) for k in a)
+    # URDF limits survive the round trip: Panda beyond joint1's lower limit.
+    p = kane.load_urdf(urdf_path("panda/panda.urdf"), joint_dynamics="ignore",
+                       mimic="independent", joint_limits=kane.SpringDamperLimit(300.0, 5.0))
+    q = np.zeros(p.nq)
+    q[3], q[0] = -1.0, -3.0
+    r = pickle.loads(pickle.dumps(p))
+    assert np.array_equal(r.udot(q, np.zeros(p.nu)), p.udot(q, np.zeros(p.nu)))
+    free = kane.load_urdf(urdf_path("panda/panda.urdf"), joint_dynamics="ignore",
+                          mimic="independent")
+    assert not np.array_equal(r.udot(q, np.zeros(p.nu)), free.udot(q, np.zeros(p.nu)))
 
 
 def test_capsule_contacts_closed_form():
