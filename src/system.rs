@@ -123,7 +123,18 @@ impl OdeSystem for MultibodySystem<'_> {
     /// A model evaluation error travels as [`OdeError::System`] (holding the
     /// [`EvalError`]) and comes back as itself, [`Error::Eval`](crate::Error::Eval),
     /// through `From<OdeError> for kane::Error`.
+    ///
+    /// An overflow of du/dt at a finite state ([`EvalError::Overflow`], a
+    /// trial stage thrown far by too long a step) is handed to the stepper
+    /// as the non-finite derivative it is, so that the step is rejected and
+    /// retried shorter rather than the run ended.
     fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), OdeError> {
-        self.state_derivative(t, y, dydt).map_err(OdeError::from)
+        match self.state_derivative(t, y, dydt) {
+            Err(EvalError::Overflow { index, .. }) => {
+                dydt[self.model.nq() + index] = f64::INFINITY;
+                Ok(())
+            }
+            other => other.map_err(OdeError::from),
+        }
     }
 }

@@ -458,9 +458,16 @@ fn an_overflowing_state_is_refused() {
         &[1e200, 1e200],
         &mut udot,
     ) {
-        Err(Error::Eval(kane::EvalError::NonFiniteInput { source_name, .. })) => {
-            assert!(source_name.contains("speed `"), "{source_name}");
+        Err(Error::Eval(kane::EvalError::Overflow { index, speed, .. })) => {
+            assert_eq!(speed, model.speed_name(index).unwrap());
         }
-        other => panic!("expected NonFiniteInput, got {other:?}"),
+        other => panic!("expected Overflow, got {other:?}"),
     }
+    // The constrained ODE system hands it to the stepper as a non-finite
+    // derivative (a rejected step), not as an error.
+    let mut sys = ConstrainedSystem::new(&model, &set).unwrap();
+    let y = [0.3, 0.2, 1e200, 1e200];
+    let mut dydt = [0.0; 4];
+    kane::ode::OdeSystem::rhs(&mut sys, 0.0, &y, &mut dydt).unwrap();
+    assert!(dydt[2..].iter().any(|x| !x.is_finite()));
 }

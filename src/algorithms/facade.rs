@@ -87,7 +87,7 @@ impl Model {
     /// Errors: those of [`Model::kinematics`], a force element's error,
     /// [`EvalError::MassMatrixNotPositiveDefinite`] naming the speed (a speed
     /// without inertia of its own, on either method),
-    /// [`EvalError::NonFiniteInput`] naming the speed when a finite but huge
+    /// [`EvalError::Overflow`] naming the speed when a finite but huge
     /// state overflows du/dt (ω = 1e300 squares to infinity in the
     /// gyroscopic terms), and [`EvalError::WorkspaceTooLarge`] if the
     /// workspace's buffers could not be allocated.

@@ -157,16 +157,16 @@ pub(crate) fn generalized_gravity(
 }
 
 /// Finite states can still overflow (speeds of 1e154 square to infinity in
-/// the velocity products): a non-finite du/dt is refused, naming the first
-/// such speed, rather than returned with `Ok`.
+/// the velocity products): a non-finite du/dt is refused with
+/// [`EvalError::Overflow`], naming the first such speed, rather than
+/// returned with `Ok`.
 pub(crate) fn check_overflow(model: &Model, udot: &[f64], t: f64) -> Result<(), EvalError> {
     match udot.iter().position(|x| !x.is_finite()) {
         None => Ok(()),
-        Some(r) => Err(EvalError::NonFiniteInput {
-            source_name: format!(
-                "the forward dynamics (an overflow of the state) on speed `{}`",
-                model.speed_names[r]
-            ),
+        Some(index) => Err(EvalError::Overflow {
+            what: "du/dt",
+            index,
+            speed: model.speed_names[index].clone(),
             t,
         }),
     }

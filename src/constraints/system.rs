@@ -45,6 +45,7 @@
 use super::{ConstrainedDynamics, ConstraintSet, ConstraintWorkspace};
 use crate::error::Error;
 use crate::kinematics::Kinematics;
+use crate::model::EvalError;
 use crate::model::{Model, check_len};
 use crate::ode::{OdeError, OdeSystem};
 
@@ -233,9 +234,18 @@ impl OdeSystem for ConstrainedSystem<'_> {
         let (q, u) = self.split(y)?;
         check_len("dy/dt", y.len(), dydt.len())?;
         let (qdot, udot) = dydt.split_at_mut(self.model.nq());
-        self.set
+        match self
+            .set
             .state_derivative(self.model, &mut self.ws, t, q, u, qdot, udot)
-            .map_err(OdeError::from)
+        {
+            // A finite state thrown far by too long a step: the stepper
+            // rejects a non-finite stage and retries shorter.
+            Err(Error::Eval(EvalError::Overflow { index, .. })) => {
+                udot[index] = f64::INFINITY;
+                Ok(())
+            }
+            other => other.map_err(OdeError::from),
+        }
     }
 
     /// Refuses an initial state off the constraints (beyond the tolerances

@@ -43,6 +43,25 @@ pub enum EvalError {
         /// Its norm.
         norm: f64,
     },
+    /// A finite but huge state overflowed the result: speeds of 1e154 and
+    /// more square to infinity in the velocity products. The ODE layer's
+    /// systems ([`MultibodySystem`](crate::MultibodySystem),
+    /// [`ConstrainedSystem`](crate::constraints::ConstrainedSystem)) pass it
+    /// to the stepper as a non-finite derivative, which rejects the step and
+    /// retries it shorter, as for any non-finite stage.
+    #[error(
+        "{what} overflows at speed `{speed}` (u[{index}]) at t = {t}: the state is finite but too large"
+    )]
+    Overflow {
+        /// The result that overflowed (`"du/dt"`).
+        what: &'static str,
+        /// Index of its first non-finite entry.
+        index: usize,
+        /// The name of that speed (`joint/speed`).
+        speed: String,
+        /// Time of the evaluation.
+        t: f64,
+    },
     /// A prescribed motion, force element or user callback returned NaN or infinity.
     #[error("{source_name} returned a non-finite value at t = {t}")]
     NonFiniteInput {

@@ -241,16 +241,30 @@ fn overflowing_state_is_refused_not_returned() {
         let mut udot = vec![0.0; model.nu()];
         let err = model.udot(&mut ws, 0.0, &q, &u, &mut udot).unwrap_err();
         match &err {
-            EvalError::NonFiniteInput { source_name, t } => {
-                assert!(
-                    source_name.contains("forward dynamics"),
+            EvalError::Overflow {
+                what,
+                index,
+                speed,
+                t,
+            } => {
+                assert_eq!(*what, "du/dt");
+                assert_eq!(
+                    speed,
+                    model.speed_name(*index).unwrap(),
                     "{method:?}: {err}"
                 );
-                assert!(source_name.contains("speed `"), "{method:?}: {err}");
                 assert_eq!(*t, 0.0);
             }
-            other => panic!("{method:?}: expected NonFiniteInput, got {other:?}"),
+            other => panic!("{method:?}: expected Overflow, got {other:?}"),
         }
+        // Through the ODE layer's system, the overflow is a non-finite
+        // derivative (the stepper rejects the step and retries it shorter),
+        // not an error that ends the run.
+        let mut sys = kane::MultibodySystem::new(&model);
+        let y: Vec<f64> = q.iter().chain(&u).copied().collect();
+        let mut dydt = vec![0.0; y.len()];
+        kane::ode::OdeSystem::rhs(&mut sys, 0.0, &y, &mut dydt).unwrap();
+        assert!(dydt[model.nq()..].iter().any(|x| !x.is_finite()));
         let mut qdot = vec![0.0; model.nq()];
         assert!(
             model
