@@ -9,7 +9,8 @@
 //!
 //! Writes `summary.json` (per bounce: impact and rebound speeds, the
 //! measured and the law's restitution, the apex height and the height the
-//! law predicts from the one before) and `animation.gif` into `DIR`
+//! law predicts from the one before) and the motion with its contact points and force arrows as `viewer.html`,
+//! `animation.gif` and `contact.png` (the frame of the largest contact force) into `DIR`
 //! (default: `kane_bouncing_ball` in the temporary directory).
 
 #[path = "contact_common/mod.rs"]
@@ -88,14 +89,15 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         Parent::Ground,
         Joint::free("float"),
     )?;
-    b.add_force(CompliantContact::new(
+    let contact = CompliantContact::new(
         vec![
             ContactGeometry::ground_plane("ground", 0.0)?,
             ContactGeometry::sphere("ball", ball.into(), Vector3::zeros(), RADIUS)?,
         ],
         HuntCrossley::new(K, N, C)?,
         RegularizedCoulomb::new(0.5, 1e-3)?,
-    )?);
+    )?;
+    b.add_force(contact.clone());
     b.add_force(UniformGravity {
         acceleration: Vector3::new(0.0, 0.0, -G),
     });
@@ -121,8 +123,9 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         Event::new(|_, y: &[f64]| y[9]).direction(Direction::Falling),
     ];
     // h_max well under the contact time (≈ 3 ms here) so that no step
-    // jumps over a contact.
-    let solution = common::simulate(&model, &y0, 3.0, 0.01, 2e-4, events)?;
+    // jumps over a contact; output every millisecond so that the recording
+    // (and the viewer) holds frames in contact.
+    let solution = common::simulate(&model, &y0, 3.0, 1e-3, 2e-4, events)?;
     let pick = |i: usize, f: fn(&[f64]) -> f64| -> Vec<f64> {
         solution
             .events
@@ -176,6 +179,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         &model,
         &kane::visual::VisualModel::from_model(&model),
         &solution,
+        &contact,
         ball,
         1.0,
         &summary,

@@ -8,7 +8,8 @@
 //!
 //! Writes `summary.json` (the distance and the time to slow to `v_s`, with
 //! Coulomb's and the regularized law's closed forms, and the sum of the
-//! normal forces at rest against m g) and `animation.gif` into `DIR`
+//! normal forces at rest against m g) and the motion with its contact points and force arrows as `viewer.html`,
+//! `animation.gif` and `contact.png` (the frame of the largest contact force) into `DIR`
 //! (default: `kane_box_sliding` in the temporary directory).
 
 #[path = "contact_common/mod.rs"]
@@ -118,6 +119,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         &model,
         &kane::visual::VisualModel::from_model(&model),
         &solution,
+        &contact,
         body,
         0.5,
         &summary,

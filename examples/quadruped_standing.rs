@@ -9,8 +9,8 @@
 //! ```
 //!
 //! Writes `summary.json` (total mass, Σ f_n − m g at the end, each foot's
-//! normal force, the feet's drift over the last second) and
-//! `animation.gif` into `DIR` (default: `kane_quadruped_standing` in the
+//! normal force, the feet's drift over the last second) and the motion with its contact points and force arrows as `viewer.html`,
+//! `animation.gif` and `contact.png` (the frame of the largest contact force) into `DIR` (default: `kane_quadruped_standing` in the
 //! temporary directory).
 
 #[path = "contact_common/mod.rs"]
@@ -182,7 +182,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     }
     let base = model.body_ids().next().ok_or("no body")?;
     common::write_outputs(
-        &args, &out, &model, &visuals, &solution, base, 1.0, &summary,
+        &args, &out, &model, &visuals, &solution, &contact, base, 1.0, &summary,
     )
 }
 

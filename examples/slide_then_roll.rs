@@ -6,7 +6,8 @@
 //! ```
 //!
 //! Writes `summary.json` (the rolling speed and the time rolling starts,
-//! with the closed forms) and `animation.gif` into `DIR` (default:
+//! with the closed forms) and the motion with its contact points and force arrows as `viewer.html`,
+//! `animation.gif` and `contact.png` (the frame of the largest contact force) into `DIR` (default:
 //! `kane_slide_then_roll` in the temporary directory).
 
 #[path = "contact_common/mod.rs"]
@@ -58,14 +59,15 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         Parent::Ground,
         Joint::free("float"),
     )?;
-    b.add_force(CompliantContact::new(
+    let contact = CompliantContact::new(
         vec![
             ContactGeometry::ground_plane("ground", 0.0)?,
             ContactGeometry::sphere("ball", ball.into(), Vector3::zeros(), RADIUS)?,
         ],
         HuntCrossley::new(K, N, 0.1)?,
         RegularizedCoulomb::new(MU, VS)?,
-    )?);
+    )?;
+    b.add_force(contact.clone());
     b.add_force(UniformGravity {
         acceleration: Vector3::new(0.0, 0.0, -G),
     });
@@ -115,6 +117,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         &model,
         &kane::visual::VisualModel::from_model(&model),
         &solution,
+        &contact,
         ball,
         0.5,
         &summary,

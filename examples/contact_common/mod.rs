@@ -1,5 +1,7 @@
 //! What the contact examples share: the command line, the floor, the
-//! integration and the output files (`summary.json`, `animation.gif`).
+//! integration and the output files (`summary.json`, `viewer.html`,
+//! `animation.gif`, `contact.png`), which draw the contact points and force
+//! arrows.
 //!
 //! ```ignore
 //! #[path = "contact_common/mod.rs"]
@@ -9,10 +11,11 @@
 use std::path::PathBuf;
 
 use clap::Parser;
+use kane::contact::CompliantContact;
 use kane::ode::{
     Dopri5, Dopri5Options, Event, Integrator, Output, Solution, StepOptions, Tolerances,
 };
-use kane::visual::{GifOptions, Recording, Scene, Trail, View, VisualModel};
+use kane::visual::{GifOptions, HtmlOptions, Recording, Scene, Trail, View, VisualModel};
 use kane::{Body, BodyId, Joint, Model, ModelBuilder, MultibodySystem, Parent};
 use nalgebra::{Isometry3, Vector3};
 use serde::Serialize;
@@ -90,9 +93,11 @@ pub fn simulate(
     Ok(integrator.run(&mut system, &mut stepper, 0.0, y0, t_end)?)
 }
 
-/// Writes `summary` as `summary.json` and, unless `--no-gif`, the motion as
-/// `animation.gif` (the bodies drawn by `visuals`, the trail of `body`'s
-/// origin), into `out`.
+/// Writes `summary` as `summary.json`, the motion with the contacts of
+/// `contact` at every output state as `viewer.html` and, unless `--no-gif`,
+/// as `animation.gif` and `contact.png` (the recorded frame with the largest
+/// total contact force), into `out`. The bodies are drawn by `visuals`, with
+/// the trail of `body`'s origin.
 #[allow(clippy::too_many_arguments)]
 pub fn write_outputs(
     args: &Args,
@@ -100,6 +105,7 @@ pub fn write_outputs(
     model: &Model,
     visuals: &VisualModel,
     solution: &Solution,
+    contact: &CompliantContact,
     body: BodyId,
     speed: f64,
     summary: &impl Serialize,
@@ -107,17 +113,28 @@ pub fn write_outputs(
     let text = serde_json::to_string_pretty(summary)? + "\n";
     std::fs::write(out.join("summary.json"), text)?;
     println!("wrote {}", out.join("summary.json").display());
+    let recording = Recording::from_solution_with_contacts(model, solution, contact)?;
+    let view = View {
+        trail: Some(Trail {
+            body,
+            point: Vector3::zeros(),
+            color: kane::visual::Color::rgb(0xe0, 0x7b, 0x39),
+        }),
+        ..View::default()
+    };
+    let scene = Scene::new(visuals, &recording, &view)?;
+    let html = out.join("viewer.html");
+    let title = out
+        .file_name()
+        .map_or("kane contact".into(), |n| n.to_string_lossy().into_owned());
+    let html_options = HtmlOptions {
+        title,
+        speed,
+        ..HtmlOptions::default()
+    };
+    kane::visual::write_html(&html, &scene, &html_options)?;
+    println!("wrote {}", html.display());
     if !args.no_gif {
-        let recording = Recording::from_solution(model, solution)?;
-        let view = View {
-            trail: Some(Trail {
-                body,
-                point: Vector3::zeros(),
-                color: kane::visual::Color::rgb(0xe0, 0x7b, 0x39),
-            }),
-            ..View::default()
-        };
-        let scene = Scene::new(visuals, &recording, &view)?;
         let gif = out.join("animation.gif");
         let options = GifOptions {
             speed,
@@ -125,6 +142,26 @@ pub fn write_outputs(
         };
         kane::visual::write_gif(&gif, &scene, &options)?;
         println!("wrote {}", gif.display());
+        // The frame where the contacts push hardest.
+        let total = |i: usize| -> f64 {
+            recording
+                .contacts(i)
+                .unwrap_or(&[])
+                .iter()
+                .map(|c| c.force.norm())
+                .sum()
+        };
+        let peak = (0..recording.num_frames())
+            .max_by(|&a, &b| total(a).total_cmp(&total(b)))
+            .unwrap_or(0);
+        let png = out.join("contact.png");
+        kane::visual::write_png(&png, &scene, recording.times()[peak], 480, 360)?;
+        println!(
+            "wrote {} (t = {:.3} s, Σ|f| = {:.4} N)",
+            png.display(),
+            recording.times()[peak],
+            total(peak)
+        );
     }
     Ok(())
 }

@@ -118,7 +118,74 @@ pub(crate) fn frame(
     // Far first; the sort is stable, so equal depths keep the build order
     // (as JavaScript's Array.prototype.sort does).
     prims.sort_by(|a, b| b.0.total_cmp(&a.0));
-    (trail, prims.into_iter().map(|(_, p)| p).collect())
+    let mut out: Vec<Primitive> = prims.into_iter().map(|(_, p)| p).collect();
+    if scene.contact_style.show {
+        contact_overlay(&view, scene, t, &mut out);
+    }
+    (trail, out)
+}
+
+/// Radius of a contact point's disc, pixels.
+pub(crate) const CONTACT_MARKER_RADIUS: f64 = 4.0;
+/// Width of a force arrow's shaft, pixels.
+pub(crate) const ARROW_WIDTH: f64 = 2.0;
+/// Longest arrow head, pixels (at most 40 % of the arrow's length).
+pub(crate) const ARROW_HEAD: f64 = 10.0;
+
+/// The contacts of the frame nearest `t`, drawn over the bodies: for each,
+/// the force arrow (a shaft and a triangular head in screen space), then
+/// the point's disc.
+fn contact_overlay(view: &View, scene: &Scene, t: f64, out: &mut Vec<Primitive>) {
+    let style = &scene.contact_style;
+    let contacts = scene.contacts_at(t);
+    for c in contacts {
+        let tip = c.point + c.force * scene.force_scale;
+        if let Some((a, b)) = view.project(&c.point).zip(view.project(&tip)) {
+            out.extend(
+                arrow((a.0, a.1), (b.0, b.1), style.force_color)
+                    .into_iter()
+                    .flatten(),
+            );
+        }
+    }
+    for c in contacts {
+        if let Some((x, y, _)) = view.project(&c.point) {
+            out.push(Primitive::Disc {
+                center: (x, y),
+                radius: CONTACT_MARKER_RADIUS,
+                fill: style.point_color,
+                stroke: style.point_color,
+            });
+        }
+    }
+}
+
+/// An arrow from `a` to `b` (pixels): a shaft to the head's base and a
+/// head of length `h = min(ARROW_HEAD, 0.4 |b − a|)` and half-width `h/2`;
+/// nothing if shorter than a pixel.
+pub(crate) fn arrow(a: (f64, f64), b: (f64, f64), color: Color) -> Option<[Primitive; 2]> {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let len = dx.hypot(dy);
+    if !(len >= 1.0) {
+        return None;
+    }
+    let (ux, uy) = (dx / len, dy / len);
+    let head = ARROW_HEAD.min(0.4 * len);
+    let base = (b.0 - head * ux, b.1 - head * uy);
+    let (px, py) = (-uy * 0.5 * head, ux * 0.5 * head);
+    Some([
+        Primitive::Line {
+            a,
+            b: base,
+            width: ARROW_WIDTH,
+            color,
+        },
+        Primitive::Polygon {
+            points: vec![b, (base.0 + px, base.1 + py), (base.0 - px, base.1 - py)],
+            fill: color,
+            stroke: None,
+        },
+    ])
 }
 
 fn apply(t: &Isometry3<f64>, x: Vector3<f64>) -> Vector3<f64> {

@@ -54,7 +54,13 @@ pub fn write_html(
 ///
 /// The trajectory is embedded as JSON, rounded for display: positions to
 /// `10^(⌊log10 R⌋ − 6)` m for a scene of radius R (at most 10⁻⁶ R),
-/// quaternion components to 10⁻⁶; the times are exact.
+/// quaternion components to 10⁻⁶; the times are exact. Contacts (if the
+/// recording has them) are embedded per frame: points as positions, unit
+/// normals to 10⁻⁶, forces to `10^(⌊log10 F⌋ − 6)` N for the largest force
+/// F. The page draws them as [`ContactStyle`](super::ContactStyle) says,
+/// with a check box to hide them and a choice of arrow scale (¼× to 4× of
+/// the scene's [`force_scale`](Scene::force_scale)); the address can set
+/// both: `#contacts=0`, `#fscale=2`.
 pub fn html_string(scene: &Scene, options: &HtmlOptions) -> Result<String, VisualError> {
     if !(options.speed.is_finite() && options.speed > 0.0) {
         return Err(VisualError::InvalidParameter {
@@ -85,6 +91,8 @@ pub fn html_string(scene: &Scene, options: &HtmlOptions) -> Result<String, Visua
          <span id=\"label\"></span>\n\
          <label>speed <select id=\"speed\"></select></label>\n\
          <label><input id=\"trail\" type=\"checkbox\" checked> trail</label>\n\
+         <span id=\"contactControls\"><label><input id=\"contacts\" type=\"checkbox\" checked> contacts</label>\n\
+         <label>arrows <select id=\"fscale\"></select></label></span>\n\
          <button id=\"reset\">reset view</button>\n\
          </div>\n<script type=\"application/json\" id=\"kane-data\">",
     );
@@ -178,6 +186,7 @@ fn scene_json(scene: &Scene, options: &HtmlOptions) -> String {
         }
         None => s.push_str("null,\"trailColor\":\"#000000\""),
     }
+    push_contacts(&mut s, scene, decimals);
     let c = &scene.camera;
     let _ = write!(
         s,
@@ -193,6 +202,57 @@ fn scene_json(scene: &Scene, options: &HtmlOptions) -> String {
         options.autoplay
     );
     s
+}
+
+/// `,"contacts":{...}`: per frame the start of its contacts, then the
+/// points (relative to the view centre, `decimals` decimals), the unit
+/// normals (10⁻⁶) and the forces (to `10^(⌊log10 F⌋ − 6)` N for a largest
+/// force F), the arrow scale (m/N) and the style.
+fn push_contacts(s: &mut String, scene: &Scene, decimals: usize) {
+    let max_force = scene
+        .contacts
+        .iter()
+        .map(|c| c.force.norm())
+        .fold(0.0, f64::max);
+    let force_decimals = if max_force > 0.0 {
+        (6 - max_force.log10().floor() as i32).clamp(0, 15) as usize
+    } else {
+        6
+    };
+    s.push_str(",\"contacts\":{\"start\":[");
+    for (i, start) in scene.contact_start.iter().enumerate() {
+        if i > 0 {
+            s.push(',');
+        }
+        let _ = write!(s, "{start}");
+    }
+    s.push_str("],\"p\":[");
+    push_numbers(
+        s,
+        scene.contacts.iter().flat_map(|c| c.point.iter().copied()),
+        decimals,
+    );
+    s.push_str("],\"n\":[");
+    push_numbers(
+        s,
+        scene.contacts.iter().flat_map(|c| c.normal.iter().copied()),
+        6,
+    );
+    s.push_str("],\"f\":[");
+    push_numbers(
+        s,
+        scene.contacts.iter().flat_map(|c| c.force.iter().copied()),
+        force_decimals,
+    );
+    let style = &scene.contact_style;
+    let _ = write!(
+        s,
+        "],\"scale\":{:?},\"show\":{},\"pointColor\":\"{}\",\"forceColor\":\"{}\"}}",
+        scene.force_scale,
+        style.show,
+        style.point_color.hex(),
+        style.force_color.hex()
+    );
 }
 
 fn push_pose(s: &mut String, pose: &nalgebra::Isometry3<f64>, decimals: usize) {

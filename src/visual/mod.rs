@@ -54,6 +54,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod contacts;
 #[cfg(feature = "gif")]
 mod draw;
 mod html;
@@ -63,6 +64,7 @@ mod raster;
 mod recording;
 mod scene;
 
+pub use contacts::{ContactMark, ContactStyle};
 pub use html::{HtmlOptions, html_string, write_html};
 pub use model::{Color, Geometry, Visual, VisualModel};
 #[cfg(feature = "gif")]
@@ -125,6 +127,17 @@ pub enum VisualError {
         t: f64,
         /// The time of the frame before, s.
         previous: f64,
+    },
+    /// A contact mark with a non-finite point, normal or force (it is
+    /// refused, not skipped).
+    #[error("contact {contact} of frame {frame}: non-finite {field}")]
+    NonFiniteContact {
+        /// The frame it was to be recorded in.
+        frame: usize,
+        /// Its index among the frame's contacts.
+        contact: usize,
+        /// `"point"`, `"normal"` or `"force"`.
+        field: &'static str,
     },
     /// A scene needs at least one recorded frame.
     #[error("the recording has no frames")]

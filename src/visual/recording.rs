@@ -2,6 +2,7 @@
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
+use super::contacts::ContactMark;
 use super::{VisualError, try_vec};
 use crate::ode::Solution;
 use crate::{Model, Workspace};
@@ -21,6 +22,10 @@ pub struct Recording {
     /// Frame-major: frame `i`, body `k` at `i * nb + k`.
     poses: Vec<Isometry3<f64>>,
     center_of_mass: Vec<Vector3<f64>>,
+    /// Frame `i`'s contact marks are `contacts[contact_start[i]..]` up to
+    /// the next frame's start (see `contacts.rs`).
+    pub(super) contact_start: Vec<usize>,
+    pub(super) contacts: Vec<ContactMark>,
 }
 
 impl Recording {
@@ -140,9 +145,9 @@ pub(crate) fn blend(a: &Isometry3<f64>, b: &Isometry3<f64>, s: f64) -> Isometry3
 /// ```
 #[derive(Debug, Clone)]
 pub struct Recorder<'m> {
-    model: &'m Model,
-    ws: Workspace,
-    recording: Recording,
+    pub(super) model: &'m Model,
+    pub(super) ws: Workspace,
+    pub(super) recording: Recording,
 }
 
 impl<'m> Recorder<'m> {
@@ -160,6 +165,8 @@ impl<'m> Recorder<'m> {
                 times: Vec::new(),
                 poses: Vec::new(),
                 center_of_mass: Vec::new(),
+                contact_start: Vec::new(),
+                contacts: Vec::new(),
             },
         }
     }
@@ -176,22 +183,15 @@ impl<'m> Recorder<'m> {
         r.recording.times = try_vec("recorded times", frames)?;
         r.recording.poses = try_vec("recorded poses", poses)?;
         r.recording.center_of_mass = try_vec("recorded centres of mass", frames)?;
+        r.recording.contact_start = try_vec("recorded contact ranges", frames)?;
         Ok(r)
     }
 
     /// Appends the poses at `(t, q, u)` (the speeds do not change a pose but
     /// the kinematics check them). `t` must exceed the last recorded time.
     pub fn record(&mut self, t: f64, q: &[f64], u: &[f64]) -> Result<(), VisualError> {
+        self.check_time(t)?;
         let rec = &mut self.recording;
-        if let Some(&previous) = rec.times.last()
-            && (t.is_nan() || t <= previous)
-        {
-            return Err(VisualError::NonIncreasingTime {
-                index: rec.times.len(),
-                t,
-                previous,
-            });
-        }
         let nb = rec.names.len();
         rec.poses
             .try_reserve(nb)
@@ -211,6 +211,12 @@ impl<'m> Recorder<'m> {
                 what: "recorded centres of mass",
                 len: rec.center_of_mass.len().saturating_add(1),
             })?;
+        rec.contact_start
+            .try_reserve(1)
+            .map_err(|_| VisualError::TooLarge {
+                what: "recorded contact ranges",
+                len: rec.contact_start.len().saturating_add(1),
+            })?;
         let kin = self.model.kinematics(&mut self.ws, t, q, u)?;
         let start = rec.poses.len();
         for id in self.model.body_ids() {
@@ -226,8 +232,23 @@ impl<'m> Recorder<'m> {
                 .push(Isometry3::from_parts(Translation3::from(origin), rotation));
         }
         rec.center_of_mass.push(kin.system_center_of_mass());
+        rec.contact_start.push(rec.contacts.len());
         rec.times.push(t);
         Ok(())
+    }
+
+    /// [`VisualError::NonIncreasingTime`] unless `t` exceeds the last
+    /// recorded time.
+    pub(super) fn check_time(&self, t: f64) -> Result<(), VisualError> {
+        let times = &self.recording.times;
+        match times.last() {
+            Some(&previous) if t.is_nan() || t <= previous => Err(VisualError::NonIncreasingTime {
+                index: times.len(),
+                t,
+                previous,
+            }),
+            _ => Ok(()),
+        }
     }
 
     /// Frames recorded so far.

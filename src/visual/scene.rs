@@ -2,6 +2,7 @@
 
 use nalgebra::{Isometry3, Translation3, Vector3};
 
+use super::contacts::{ContactMark, ContactStyle};
 use super::model::{Color, Visual, VisualModel};
 use super::recording::{Recording, blend, bracket};
 use super::{VisualError, try_vec};
@@ -131,6 +132,9 @@ pub struct View {
     pub inertial_axes: bool,
     /// Background colour. Default light grey.
     pub background: Color,
+    /// How the recording's contacts are drawn ([`ContactStyle`]: points
+    /// and force arrows, shown by default).
+    pub contacts: ContactStyle,
 }
 
 impl Default for View {
@@ -141,6 +145,7 @@ impl Default for View {
             trail: None,
             inertial_axes: true,
             background: Color::rgb(0xf4, 0xf5, 0xf7),
+            contacts: ContactStyle::default(),
         }
     }
 }
@@ -163,6 +168,13 @@ pub struct Scene {
     pub(crate) radius: f64,
     pub(crate) axes_length: f64,
     pub(crate) background: Color,
+    /// Frame `i`'s contacts start at `contact_start[i]`; points relative
+    /// to the frame's view centre.
+    pub(crate) contact_start: Vec<usize>,
+    pub(crate) contacts: Vec<ContactMark>,
+    pub(crate) contact_style: ContactStyle,
+    /// Arrow length per unit force, m/N (resolved from the style).
+    pub(crate) force_scale: f64,
 }
 
 impl Scene {
@@ -222,12 +234,21 @@ impl Scene {
         if let Some(camera) = &view.camera {
             camera.check()?;
         }
+        view.contacts.check()?;
 
         let mut poses = try_vec("scene poses", n.saturating_mul(nb))?;
         let mut trail = match view.trail {
             Some(_) => Some(try_vec("trail points", n)?),
             None => None,
         };
+        let mut contact_start = try_vec("scene contact ranges", n)?;
+        let mut contacts = try_vec(
+            "scene contacts",
+            (0..n)
+                .map(|i| recording.contacts(i).map_or(0, <[_]>::len))
+                .sum(),
+        )?;
+        let mut max_force: f64 = 0.0;
         let mut radius: f64 = 0.0;
         for i in 0..n {
             let frame = recording.frame(i).unwrap_or(&[]);
@@ -255,6 +276,13 @@ impl Scene {
                 radius = radius.max(rel.norm());
                 points.push(rel);
             }
+            contact_start.push(contacts.len());
+            for m in recording.contacts(i).unwrap_or(&[]) {
+                let point = m.point - c;
+                radius = radius.max(point.norm());
+                max_force = max_force.max(m.force.norm());
+                contacts.push(ContactMark { point, ..*m });
+            }
         }
         if !(radius > 0.0 && radius.is_finite()) {
             radius = 1.0;
@@ -279,6 +307,10 @@ impl Scene {
                 0.0
             },
             background: view.background,
+            contact_start,
+            contacts,
+            contact_style: view.contacts,
+            force_scale: view.contacts.resolve(radius, max_force),
         })
     }
 
@@ -325,6 +357,32 @@ impl Scene {
         }
         let (i, j, s) = self.bracket(t);
         Ok(blend(&self.poses[i * nb + k], &self.poses[j * nb + k], s))
+    }
+
+    /// The contacts drawn at time `t`: those of the recorded frame nearest
+    /// `t` (the later one at a tie), points relative to that frame's view
+    /// centre.
+    pub fn contacts_at(&self, t: f64) -> &[ContactMark] {
+        let (i, j, s) = self.bracket(t);
+        self.frame_contacts(if s < 0.5 { i } else { j })
+    }
+
+    /// The contacts of frame `frame` (points relative to its view centre).
+    pub(crate) fn frame_contacts(&self, frame: usize) -> &[ContactMark] {
+        let start = self.contact_start.get(frame).copied().unwrap_or(0);
+        let end = self
+            .contact_start
+            .get(frame + 1)
+            .copied()
+            .unwrap_or(self.contacts.len());
+        self.contacts.get(start..end).unwrap_or(&[])
+    }
+
+    /// The length of the force arrows per unit force, m/N: the style's
+    /// [`force_scale`](ContactStyle::force_scale), or by its default rule
+    /// (0 if the recording has no force).
+    pub fn force_scale(&self) -> f64 {
+        self.force_scale
     }
 
     /// The frames around `t` and the weight of the later one.

@@ -1,6 +1,7 @@
 // kane viewer: draws the scene embedded as JSON in #kane-data on a 2D canvas.
 // Painter's algorithm over flat-shaded faces, the same perspective projection
-// and draw order as kane::visual's GIF renderer (see src/visual/scene.rs).
+// and draw order as kane::visual's GIF renderer (see src/visual/scene.rs);
+// contact points and force arrows are drawn over the bodies (see draw.rs).
 "use strict";
 (function () {
   const D = JSON.parse(document.getElementById("kane-data").textContent);
@@ -12,6 +13,10 @@
   const label = document.getElementById("label");
   const speedSel = document.getElementById("speed");
   const trailBox = document.getElementById("trail");
+  const contactBox = document.getElementById("contacts");
+  const fscaleSel = document.getElementById("fscale");
+  const C = D.contacts;
+  let fscale = 1;
   const nb = D.names.length, nf = D.times.length;
   const t0 = D.times[0], t1 = D.times[nf - 1];
   const cam = Object.assign({}, D.camera);
@@ -199,6 +204,7 @@
       ctx.strokeStyle = p.stroke || p.fill;
       ctx.stroke();
     }
+    document.body.dataset.arrows = String(contactsOverlay(B, s < 0.5 ? i : j));
     if (D.axes > 0) {
       ctx.font = "12px sans-serif";
       ["x", "y", "z"].forEach((name, a) => {
@@ -212,6 +218,50 @@
     slider.value = String(t);
     document.body.dataset.frame = String(s < 0.5 ? i : j);
     document.body.dataset.t = t.toFixed(6);
+  }
+  // --- contacts of the nearest frame, over the bodies (as draw.rs) ---
+  // Returns the number of arrows drawn.
+  function contactsOverlay(B, frame) {
+    if (!contactBox.checked) return 0;
+    const a = C.start[frame], b = frame + 1 < nf ? C.start[frame + 1] : C.p.length / 3;
+    const vec = (X, m) => [X[3 * m], X[3 * m + 1], X[3 * m + 2]];
+    let arrows = 0;
+    for (let m = a; m < b; m++) {
+      const p = vec(C.p, m), pa = project(B, p);
+      const pb = project(B, add(p, mul(vec(C.f, m), C.scale * fscale)));
+      if (pa && pb && arrow(pa, pb)) arrows++;
+    }
+    ctx.fillStyle = C.pointColor;
+    for (let m = a; m < b; m++) {
+      const xy = project(B, vec(C.p, m));
+      if (!xy) continue;
+      ctx.beginPath();
+      ctx.arc(xy[0], xy[1], 4, 0, 2 * Math.PI);
+      ctx.fill();
+    }
+    return arrows;
+  }
+  // Shaft to the head's base, head of length min(10, 0.4 |b - a|) px and half-width half that.
+  function arrow(a, b) {
+    const dx = b[0] - a[0], dy = b[1] - a[1], len = Math.hypot(dx, dy);
+    if (!(len >= 1)) return false;
+    const ux = dx / len, uy = dy / len, h = Math.min(10, 0.4 * len);
+    const base = [b[0] - h * ux, b[1] - h * uy], px = -uy * 0.5 * h, py = ux * 0.5 * h;
+    ctx.strokeStyle = C.forceColor;
+    ctx.fillStyle = C.forceColor;
+    ctx.lineWidth = 2;
+    ctx.lineCap = "round";
+    ctx.beginPath();
+    ctx.moveTo(a[0], a[1]);
+    ctx.lineTo(base[0], base[1]);
+    ctx.stroke();
+    ctx.beginPath();
+    ctx.moveTo(b[0], b[1]);
+    ctx.lineTo(base[0] + px, base[1] + py);
+    ctx.lineTo(base[0] - px, base[1] - py);
+    ctx.closePath();
+    ctx.fill();
+    return true;
   }
   function legend() {
     ctx.font = "13px sans-serif";
@@ -267,6 +317,21 @@
   speedSel.addEventListener("change", () => { speed = parseFloat(speedSel.value); });
   if (D.trail) trailBox.addEventListener("change", redraw);
   else trailBox.parentNode.style.display = "none";
+  for (const x of [0.25, 0.5, 1, 2, 4]) {
+    const o = document.createElement("option");
+    o.value = String(x);
+    o.textContent = x + "\u00d7";
+    o.selected = x === 1;
+    fscaleSel.appendChild(o);
+  }
+  contactBox.checked = C.show;
+  if (C.p.length) {
+    contactBox.addEventListener("change", redraw);
+    fscaleSel.addEventListener("change", () => { fscale = parseFloat(fscaleSel.value); redraw(); });
+  } else {
+    contactBox.checked = false;
+    document.getElementById("contactControls").style.display = "none";
+  }
   document.getElementById("reset").addEventListener("click", () => { Object.assign(cam, D.camera); redraw(); });
   let drag = null;
   canvas.addEventListener("pointerdown", (e) => { drag = [e.clientX, e.clientY]; canvas.setPointerCapture(e.pointerId); });
@@ -294,6 +359,12 @@
   const args = new URLSearchParams(location.hash.slice(1));
   if (args.has("t")) t = Math.min(t1, Math.max(t0, parseFloat(args.get("t")) || t0));
   if (args.has("paused")) playing = false;
+  // contacts=0 hides the contacts, contacts=1 shows them; fscale=F picks an arrow scale.
+  if (args.has("contacts") && C.p.length) contactBox.checked = args.get("contacts") !== "0";
+  if (args.has("fscale")) {
+    fscaleSel.value = args.get("fscale");
+    fscale = parseFloat(fscaleSel.value) || 1;
+  }
   resize();
   setPlaying(playing);
   draw();
