@@ -1,7 +1,9 @@
 //! The HTML viewer in a real headless browser (Chromium or Chrome): it opens
 //! without console messages, draws where the Rust camera projects, two
 //! screenshots at different times differ where the pendulum moves and agree
-//! everywhere else, and the time slider changes the drawn frame.
+//! everywhere else, the time slider changes the drawn frame, and a contact's
+//! point and force arrow are drawn where the camera projects them (hidden
+//! by the check box, scaled by the arrow-scale choice).
 //!
 //! The browser is `$KANE_BROWSER`, else the first of `chromium`,
 //! `chromium-browser`, `google-chrome`, `google-chrome-stable` on the PATH.
@@ -167,13 +169,19 @@ impl Shot {
 }
 
 fn shot(browser: &Path, hash: &str) -> Arc<Shot> {
+    shot_of(browser, &page().0, hash)
+}
+
+/// As [`shot`], of the page at `path`.
+fn shot_of(browser: &Path, path: &Path, hash: &str) -> Arc<Shot> {
     static SHOTS: OnceLock<Mutex<HashMap<String, Arc<Shot>>>> = OnceLock::new();
     let shots = SHOTS.get_or_init(Default::default);
-    if let Some(s) = shots.lock().unwrap().get(hash) {
+    let key = format!("{}#{hash}", path.display());
+    if let Some(s) = shots.lock().unwrap().get(&key) {
         return s.clone();
     }
-    let (path, _, _) = page();
-    let file = scratch().join(format!("shot-{}.png", hash.replace(['&', '='], "_")));
+    let stem = path.file_stem().unwrap_or_default().to_string_lossy();
+    let file = scratch().join(format!("shot-{stem}-{}.png", hash.replace(['&', '='], "_")));
     let run = run(
         browser,
         &url(path, hash),
@@ -199,7 +207,7 @@ fn shot(browser: &Path, hash: &str) -> Arc<Shot> {
         .flat_map(|p| [p[0], p[1], p[2]])
         .collect();
     let s = Arc::new(Shot { rgb });
-    shots.lock().unwrap().insert(hash.to_owned(), s.clone());
+    shots.lock().unwrap().insert(key, s.clone());
     s
 }
 
@@ -372,4 +380,67 @@ fn time_slider_changes_the_drawn_frame() {
         at_1.rgb[..canvas],
         "the slider drew another time"
     );
+}
+
+#[test]
+fn contact_point_and_force_arrow_are_drawn_where_they_project() {
+    let Some(browser) = browser_or_skip("contact_point_and_force_arrow_are_drawn") else {
+        return;
+    };
+    let (scene, p, tip, style) = visual_scene::contact::held_scene(true);
+    let path = scratch().join("contact.html");
+    write_html(&path, &scene, &HtmlOptions::default()).unwrap();
+    // The page counts the arrows it drew.
+    for (hash, arrows) in [("t=0&paused", "1"), ("t=0&paused&contacts=0", "0")] {
+        let dom = run(&browser, &url(&path, hash), &["--dump-dom".into()]);
+        assert!(
+            dom.console.is_empty(),
+            "console at #{hash}: {:?}",
+            dom.console
+        );
+        assert!(
+            dom.stdout.contains(&format!("data-arrows=\"{arrows}\"")),
+            "#{hash}: expected {arrows} arrows"
+        );
+    }
+    let (wf, hf) = (f64::from(W), f64::from(CANVAS_H));
+    let px = |v: &nalgebra::Vector3<f64>| visual_scene::contact::pixel(scene.camera(), v, wf, hf);
+    let (a, b) = (px(&p), px(&tip));
+    let along = |s: f64| (a.0 + s * (b.0 - a.0), a.1 + s * (b.1 - a.1));
+    let rgb_of = |c: Color| [c.r, c.g, c.b];
+    let near = |x: [u8; 3], y: [u8; 3]| x.iter().zip(y).all(|(p, q)| p.abs_diff(q) <= 8);
+    let (point, force) = (rgb_of(style.point_color), rgb_of(style.force_color));
+
+    let shown = shot_of(&browser, &path, "t=0&paused");
+    assert!(
+        near(shown.at(a.0, a.1), point),
+        "{:?} at the point",
+        shown.at(a.0, a.1)
+    );
+    for s in [0.3, 0.5, 0.8] {
+        let (x, y) = along(s);
+        assert!(near(shown.at(x, y), force), "{s}: {:?}", shown.at(x, y));
+    }
+    for s in [1.3, -0.5] {
+        let (x, y) = along(s);
+        assert!(
+            !near(shown.at(x, y), force),
+            "{s}: arrow drawn beyond its ends"
+        );
+    }
+    // Twice the scale: the arrow reaches 1.6 times as far.
+    let doubled = shot_of(&browser, &path, "t=0&paused&fscale=2");
+    let (x, y) = along(1.6);
+    assert!(
+        near(doubled.at(x, y), force),
+        "{:?} at 1.6",
+        doubled.at(x, y)
+    );
+    // Hidden by the check box.
+    let hidden = shot_of(&browser, &path, "t=0&paused&contacts=0");
+    assert!(!near(hidden.at(a.0, a.1), point));
+    for s in [0.3, 0.5, 0.8] {
+        let (x, y) = along(s);
+        assert!(!near(hidden.at(x, y), force), "{s}: drawn while hidden");
+    }
 }

@@ -5,6 +5,8 @@
 // Each test binary uses part of the shared scene.
 #![allow(dead_code)]
 
+pub mod contact;
+
 use kane::motion::Sinusoid;
 use kane::visual::{Recorder, Recording, Scene, View, VisualModel};
 use kane::{Body, BodyId, Joint, Model, ModelBuilder, Parent};
