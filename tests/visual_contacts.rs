@@ -37,11 +37,26 @@ fn a_held_ball_records_its_closed_form_contact() {
         );
     }
     assert!(rec.contacts(2).is_none());
-    // A frame recorded without contacts has none.
+    // A frame recorded without contacts has none; a scene draws the
+    // contacts of the frame nearest the time (the later one at a tie).
     let (q, u) = ball_scene::held();
     let mut r = Recorder::new(&b.model);
     r.record(0.0, &q, &u).unwrap();
-    assert_eq!(r.finish().contacts(0), Some(&[][..]));
+    r.record_with_contacts(1.0, &q, &u, &b.contact).unwrap();
+    r.record(2.0, &q, &u).unwrap();
+    // A refused frame leaves no marks behind (the time does not increase).
+    assert!(matches!(
+        r.record_with_contacts(2.0, &q, &u, &b.contact),
+        Err(VisualError::NonIncreasingTime { index: 3, .. })
+    ));
+    let rec = r.finish();
+    assert_eq!(rec.contacts(0), Some(&[][..]));
+    assert_eq!(rec.contacts(1).map(<[_]>::len), Some(1));
+    assert_eq!(rec.contacts(2), Some(&[][..]));
+    let scene = Scene::new(&VisualModel::from_model(&b.model), &rec, &View::default()).unwrap();
+    for (t, n) in [(0.0, 0), (0.49, 0), (0.5, 1), (1.3, 1), (1.5, 0), (9.0, 0)] {
+        assert_eq!(scene.contacts_at(t).len(), n, "t = {t}");
+    }
 }
 
 /// The JSON the viewer page embeds.

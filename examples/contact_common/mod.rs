@@ -124,9 +124,11 @@ pub fn write_outputs(
     };
     let scene = Scene::new(visuals, &recording, &view)?;
     let html = out.join("viewer.html");
-    let title = out
-        .file_name()
-        .map_or("kane contact".into(), |n| n.to_string_lossy().into_owned());
+    // The example's name (its executable's).
+    let title = std::env::current_exe()
+        .ok()
+        .and_then(|p| p.file_stem().map(|n| n.to_string_lossy().into_owned()))
+        .unwrap_or_else(|| "kane contact".into());
     let html_options = HtmlOptions {
         title,
         speed,
