@@ -9,9 +9,10 @@
 //!
 //! Writes `summary.json` (per bounce: impact and rebound speeds, the
 //! measured and the law's restitution, the apex height and the height the
-//! law predicts from the one before) and the motion with its contact points and force arrows as `viewer.html`,
-//! `animation.gif` and `contact.png` (the frame of the largest contact force) into `DIR`
-//! (default: `kane_bouncing_ball` in the temporary directory).
+//! law predicts from the one before) and the motion with its contact points
+//! and force arrows as `viewer.html`, `animation.gif` and `contact.png`
+//! (the frame of the largest contact force) into `DIR` (default:
+//! `kane_bouncing_ball` in the temporary directory).
 
 #[path = "contact_common/mod.rs"]
 mod common;

@@ -8,8 +8,9 @@
 //!
 //! Writes `summary.json` (the distance and the time to slow to `v_s`, with
 //! Coulomb's and the regularized law's closed forms, and the sum of the
-//! normal forces at rest against m g) and the motion with its contact points and force arrows as `viewer.html`,
-//! `animation.gif` and `contact.png` (the frame of the largest contact force) into `DIR`
+//! normal forces at rest against m g) and the motion with its contact
+//! points and force arrows as `viewer.html`, `animation.gif` and
+//! `contact.png` (the frame of the largest contact force) into `DIR`
 //! (default: `kane_box_sliding` in the temporary directory).
 
 #[path = "contact_common/mod.rs"]

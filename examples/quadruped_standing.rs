@@ -9,9 +9,10 @@
 //! ```
 //!
 //! Writes `summary.json` (total mass, Σ f_n − m g at the end, each foot's
-//! normal force, the feet's drift over the last second) and the motion with its contact points and force arrows as `viewer.html`,
-//! `animation.gif` and `contact.png` (the frame of the largest contact force) into `DIR` (default: `kane_quadruped_standing` in the
-//! temporary directory).
+//! normal force, the feet's drift over the last second) and the motion with
+//! its contact points and force arrows as `viewer.html`, `animation.gif`
+//! and `contact.png` (the frame of the largest contact force) into `DIR`
+//! (default: `kane_quadruped_standing` in the temporary directory).
 
 #[path = "contact_common/mod.rs"]
 mod common;

@@ -6,9 +6,10 @@
 //! ```
 //!
 //! Writes `summary.json` (the rolling speed and the time rolling starts,
-//! with the closed forms) and the motion with its contact points and force arrows as `viewer.html`,
-//! `animation.gif` and `contact.png` (the frame of the largest contact force) into `DIR` (default:
-//! `kane_slide_then_roll` in the temporary directory).
+//! with the closed forms) and the motion with its contact points and force
+//! arrows as `viewer.html`, `animation.gif` and `contact.png` (the frame of
+//! the largest contact force) into `DIR` (default: `kane_slide_then_roll`
+//! in the temporary directory).
 
 #[path = "contact_common/mod.rs"]
 mod common;

@@ -428,6 +428,14 @@ fn contact_point_and_force_arrow_are_drawn_where_they_project() {
             "{s}: arrow drawn beyond its ends"
         );
     }
+    // The head is at the tip, not at the point.
+    let (head, tail) = visual_scene::contact::beside_arrow(a, b);
+    assert!(
+        near(shown.at(head.0, head.1), force),
+        "{:?} beside the head",
+        shown.at(head.0, head.1)
+    );
+    assert!(!near(shown.at(tail.0, tail.1), force), "a head at the tail");
     // Twice the scale: the arrow reaches 1.6 times as far.
     let doubled = shot_of(&browser, &path, "t=0&paused&fscale=2");
     let (x, y) = along(1.6);

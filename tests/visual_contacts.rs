@@ -273,6 +273,14 @@ fn the_renderer_draws_the_point_and_the_arrow_where_they_project() {
     for s in [1.15, -0.5] {
         assert!(!near(at(&image, along(s)), force), "{s}");
     }
+    // The head is at the tip, not at the point.
+    let (head, tail) = ball_scene::beside_arrow(a, b);
+    assert!(
+        near(at(&image, head), force),
+        "{:?} beside the head",
+        at(&image, head)
+    );
+    assert!(!near(at(&image, tail), force), "a head at the tail");
     // Hidden: neither the point's colour nor the arrow's.
     let (hidden, ..) = ball_scene::held_scene(false);
     let image = kane::visual::render_rgb(&hidden, 0.0, w, h).unwrap();

@@ -136,6 +136,43 @@ impl Recording {
     /// evaluation error of the element ([`VisualError::Model`]), and
     /// [`VisualError::NonFiniteContact`] for a report with a non-finite
     /// point, normal or force.
+    ///
+    /// ```
+    /// use kane::contact::{CompliantContact, ContactGeometry, HuntCrossley, RegularizedCoulomb};
+    /// use kane::ode::{Integrator, Output, Rk45, Rk45Options};
+    /// use kane::visual::{Recording, Scene, View, VisualModel};
+    /// use kane::{Body, Joint, ModelBuilder, MultibodySystem, Parent, UniformGravity};
+    /// use nalgebra::Vector3;
+    /// // A ball resting 1 mm deep in the ground.
+    /// let mut b = ModelBuilder::new();
+    /// let ball = b.add_body(Body::sphere("ball", 1.0, 0.1)?, Parent::Ground, Joint::free("f"))?;
+    /// let contact = CompliantContact::new(
+    ///     vec![
+    ///         ContactGeometry::ground_plane("ground", 0.0)?,
+    ///         ContactGeometry::sphere("ball", ball.into(), Vector3::zeros(), 0.1)?,
+    ///     ],
+    ///     HuntCrossley::new(1e4, 1.5, 0.5)?,
+    ///     RegularizedCoulomb::new(0.5, 1e-3)?,
+    /// )?;
+    /// b.add_force(contact.clone());
+    /// b.add_force(UniformGravity { acceleration: Vector3::new(0.0, 0.0, -9.81) });
+    /// let model = b.build()?;
+    /// let mut y0 = vec![0.0, 0.0, 0.099, 1.0, 0.0, 0.0, 0.0];
+    /// y0.extend([0.0; 6]);
+    /// let solution = Integrator::new().output(Output::Interval(0.01)).run(
+    ///     &mut MultibodySystem::new(&model),
+    ///     &mut Rk45::new(y0.len(), Rk45Options::default())?,
+    ///     0.0, &y0, 0.1,
+    /// )?;
+    /// let recording = Recording::from_solution_with_contacts(&model, &solution, &contact)?;
+    /// let first = recording.contacts(0).unwrap();
+    /// // k δ^1.5 = 1e4 · (1e-3)^1.5 N, straight up, at the ball's lowest point's midway.
+    /// assert_eq!(first.len(), 1);
+    /// assert!((first[0].force.z - 1e4 * 1e-3f64.powf(1.5)).abs() < 1e-12);
+    /// let scene = Scene::new(&VisualModel::from_model(&model), &recording, &View::default())?;
+    /// assert!(scene.force_scale() > 0.0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn from_solution_with_contacts(
         model: &Model,
         solution: &Solution,

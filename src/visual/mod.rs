@@ -12,6 +12,11 @@
 //! * [`Recording`]: the pose of every body at output times, with the time
 //!   stamps, from a [`Solution`](crate::ode::Solution) or recorded state by
 //!   state with a [`Recorder`] (for example in a post-step hook).
+//! * [`ContactMark`]: a contact's point, normal and force, recorded per
+//!   frame beside the poses ([`Recorder::record_with_contacts`] from a
+//!   [`CompliantContact`](crate::contact::CompliantContact),
+//!   [`Recording::from_solution_with_contacts`]) and drawn as a point and a
+//!   force arrow as the view's [`ContactStyle`] says.
 //! * [`Scene`]: a visual model, a recording and a [`View`] (which point the
 //!   camera follows, the [`Camera`], an optional [`Trail`] of a body point,
 //!   the inertial axes), checked against each other once.

@@ -140,3 +140,16 @@ pub fn held_scene(show: bool) -> (Scene, Vector3<f64>, Vector3<f64>, ContactStyl
     let p = point - centre;
     (scene, p, p + force * 0.3 / force.norm(), style)
 }
+
+/// Pixels beside the arrow from `a` to `b`, 2.5 px off its axis and 7 px
+/// from an end: `(head, tail)`. The head (10 px long, 5 px half-width at
+/// its base) covers the first; only the 2-px shaft passes the second.
+pub fn beside_arrow(a: (f64, f64), b: (f64, f64)) -> ((f64, f64), (f64, f64)) {
+    let len = (b.0 - a.0).hypot(b.1 - a.1);
+    let (ux, uy) = ((b.0 - a.0) / len, (b.1 - a.1) / len);
+    let (px, py) = (-uy * 2.5, ux * 2.5);
+    (
+        (b.0 - 7.0 * ux + px, b.1 - 7.0 * uy + py),
+        (a.0 + 7.0 * ux + px, a.1 + 7.0 * uy + py),
+    )
+}
