@@ -166,7 +166,8 @@ fn contact_overlay(view: &View, scene: &Scene, t: f64, out: &mut Vec<Primitive>)
 pub(crate) fn arrow(a: (f64, f64), b: (f64, f64), color: Color) -> Option<[Primitive; 2]> {
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     let len = dx.hypot(dy);
-    if !(len >= 1.0) {
+    // A NaN length (a point at infinity) draws nothing too.
+    if len.is_nan() || len < 1.0 {
         return None;
     }
     let (ux, uy) = (dx / len, dy / len);
