@@ -12,6 +12,11 @@
 //! * [`Recording`]: the pose of every body at output times, with the time
 //!   stamps, from a [`Solution`](crate::ode::Solution) or recorded state by
 //!   state with a [`Recorder`] (for example in a post-step hook).
+//! * [`ContactMark`]: a contact's point, normal and force, recorded per
+//!   frame beside the poses ([`Recorder::record_with_contacts`] from a
+//!   [`CompliantContact`](crate::contact::CompliantContact),
+//!   [`Recording::from_solution_with_contacts`]) and drawn as a point and a
+//!   force arrow as the view's [`ContactStyle`] says.
 //! * [`Scene`]: a visual model, a recording and a [`View`] (which point the
 //!   camera follows, the [`Camera`], an optional [`Trail`] of a body point,
 //!   the inertial axes), checked against each other once.
@@ -54,6 +59,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod contacts;
 #[cfg(feature = "gif")]
 mod draw;
 mod html;
@@ -63,6 +69,7 @@ mod raster;
 mod recording;
 mod scene;
 
+pub use contacts::{ContactMark, ContactStyle};
 pub use html::{HtmlOptions, html_string, write_html};
 pub use model::{Color, Geometry, Visual, VisualModel};
 #[cfg(feature = "gif")]
@@ -125,6 +132,17 @@ pub enum VisualError {
         t: f64,
         /// The time of the frame before, s.
         previous: f64,
+    },
+    /// A contact mark with a non-finite point, normal or force (it is
+    /// refused, not skipped).
+    #[error("contact {contact} of frame {frame}: non-finite {field}")]
+    NonFiniteContact {
+        /// The frame it was to be recorded in.
+        frame: usize,
+        /// Its index among the frame's contacts.
+        contact: usize,
+        /// `"point"`, `"normal"` or `"force"`.
+        field: &'static str,
     },
     /// A scene needs at least one recorded frame.
     #[error("the recording has no frames")]
