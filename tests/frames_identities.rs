@@ -81,6 +81,24 @@ fn scale(v: &[f64]) -> f64 {
     v.iter().fold(1.0_f64, |m, x| m.max(x.abs()))
 }
 
+/// As [`close`], relative to `terms` (the size of the terms summed into
+/// `want`) when that exceeds the reference's own scale.
+fn close_scaled(
+    got: &[f64],
+    want: &[f64],
+    tol: f64,
+    terms: f64,
+    what: &str,
+) -> Result<(), TestCaseError> {
+    let s = scale(want).max(terms);
+    let d = got
+        .iter()
+        .zip(want)
+        .fold(0.0_f64, |m, (g, w)| m.max((g - w).abs()));
+    prop_assert!(d <= tol * s, "{what}: {d:e} > {tol:e} x {s}");
+    Ok(())
+}
+
 fn close(got: &[f64], want: &[f64], tol: f64, what: &str) -> Result<(), TestCaseError> {
     let s = scale(want);
     let d = got
@@ -342,10 +360,16 @@ fn check_accelerations(s: &spec::SystemSpec) -> Result<(), TestCaseError> {
         .unwrap();
     let rate_g = &a_g * &udot + m.momentum_rate_bias;
     let want = Vector6::new(dp.x, dp.y, dp.z, dh.x, dh.y, dh.z);
-    close(
+    // A sum of products: its round-off is relative to the size of the terms
+    // (|A_G|·|du/dt| + |b_G|), which can exceed the result's (a momentum
+    // rate that nearly cancels: 1.3e-12 of the result was seen, seed
+    // a858df2c).
+    let terms = a_g.abs() * udot.abs() + m.momentum_rate_bias.abs();
+    close_scaled(
         rate_g.as_slice(),
         want.as_slice(),
         ROUND_OFF,
+        scale(terms.as_slice()),
         "A_G du/dt + b_G vs momentum rates",
     )?;
     let mut j_g = DMatrix::zeros(3, nu);
