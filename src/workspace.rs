@@ -116,7 +116,9 @@ impl ArticulatedBuffers {
 /// Buffers of the recursive Newton-Euler inverse dynamics, O(n) in size.
 #[derive(Debug, Clone)]
 pub(crate) struct InverseBuffers {
-    /// Spatial acceleration of each body at the given du/dt.
+    /// Per body, `a_k − a0_k`: its spatial acceleration at the given du/dt
+    /// less its velocity-product part `frame_bias_acceleration`, with the
+    /// ground's `(0, −g)` of a folded uniform gravity (see `rnea`).
     pub acceleration: Vec<Motion>,
     /// Per body: its net wrench `I a + v ×* I v − f_ext`, then (after the
     /// backward sweep) the wrench its joint transmits to its subtree.

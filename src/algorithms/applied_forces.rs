@@ -1,9 +1,14 @@
 //! The applied forces: every force element's wrenches on bodies and forces
 //! on joint coordinates, accumulated into the workspace, and checked finite.
 
+use std::sync::Arc;
+
+use nalgebra::Vector3;
+
 use crate::Model;
 use crate::kinematics::Kinematics;
 use crate::model::EvalError;
+use crate::model::ForceElement;
 use crate::model::force::ForceAccumulator;
 use crate::spatial::Force;
 use crate::workspace::{DynamicsBuffers, KinematicsBuffers};
@@ -17,30 +22,57 @@ pub(crate) fn accumulate(
     kin: &KinematicsBuffers,
     d: &mut DynamicsBuffers,
 ) -> Result<(), EvalError> {
-    d.frame_acceleration = nalgebra::Vector3::zeros();
+    d.frame_acceleration = Vector3::zeros();
     if model.forces.is_empty() {
         return Ok(());
     }
-    accumulate_where(model, kin, d, |_| true)
+    accumulate_where(model, kin, d, &model.forces, |_| true)
 }
 
-/// The applied forces of the gravity elements alone
-/// ([`ForceElement::is_gravity`](crate::ForceElement::is_gravity)), into the
-/// same buffers (always zeroed first: other elements may have left forces
-/// in them).
-pub(crate) fn accumulate_gravity(
+/// The applied forces of the inverse dynamics, with the model's
+/// `UniformGravity` folded out ([`FoldedForces`](crate::model::force::FoldedForces)): the other elements (the
+/// gravity elements among them alone if `gravity_only`) into the same
+/// buffers, and the summed uniform gravity `g` returned for the recursion
+/// to fold into the ground's acceleration. `Ok(false)`: no element was
+/// evaluated and the buffers were not written (they may hold another
+/// evaluation's forces: the caller must not read them). A non-finite `g`
+/// (the fields' sum overflowed, or a field was built non-finite) is refused.
+pub(crate) fn accumulate_folded(
     model: &Model,
     kin: &KinematicsBuffers,
     d: &mut DynamicsBuffers,
-) -> Result<(), EvalError> {
-    accumulate_where(model, kin, d, |e| e.is_gravity())
+    gravity_only: bool,
+) -> Result<(bool, Vector3<f64>), EvalError> {
+    let folded = &model.folded;
+    let g = folded.uniform_gravity;
+    if !g.iter().all(|x| x.is_finite()) {
+        return Err(EvalError::NonFiniteInput {
+            source_name:
+                "the uniform gravity's acceleration (the sum of the UniformGravity elements)"
+                    .to_owned(),
+            t: kin.t,
+        });
+    }
+    d.frame_acceleration = Vector3::zeros();
+    let any = if gravity_only {
+        folded.others.iter().any(|e| e.is_gravity())
+    } else {
+        !folded.others.is_empty()
+    };
+    if any {
+        accumulate_where(model, kin, d, &folded.others, |e| {
+            !gravity_only || e.is_gravity()
+        })?;
+    }
+    Ok((any, g))
 }
 
 fn accumulate_where(
     model: &Model,
     kin: &KinematicsBuffers,
     d: &mut DynamicsBuffers,
-    keep: impl Fn(&dyn crate::ForceElement) -> bool,
+    elements: &[Arc<dyn ForceElement>],
+    keep: impl Fn(&dyn ForceElement) -> bool,
 ) -> Result<(), EvalError> {
     d.external.iter_mut().for_each(|w| *w = Force::ZERO);
     d.joint_forces.iter_mut().for_each(|f| *f = 0.0);
@@ -53,7 +85,7 @@ fn accumulate_where(
         on_prescribed: &mut d.prescribed_joint_forces,
         frame_acceleration: (d.free_fall && model.frame_root).then_some(&mut d.frame_acceleration),
     };
-    for element in model.forces.iter().filter(|e| keep(e.as_ref())) {
+    for element in elements.iter().filter(|e| keep(e.as_ref())) {
         element.accumulate(&view, &mut acc)?;
     }
     check_forces_finite(model, kin.t, d)

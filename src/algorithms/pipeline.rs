@@ -125,10 +125,11 @@ pub(crate) fn inverse_dynamics(
     udot: &[f64],
 ) -> Result<(), EvalError> {
     // Whole forces: the recursion has no free-falling frame to move a
-    // uniform field into.
+    // uniform field into. Uniform gravity is folded into the ground's
+    // acceleration instead (`rnea::inverse_dynamics_folded`).
     ws.dynamics.free_fall = false;
-    applied_forces::accumulate(model, &ws.kin, &mut ws.dynamics)?;
-    rnea::inverse_dynamics_pass(model, &ws.kin, &ws.dynamics, udot, &mut ws.inverse);
+    let (any, g) = applied_forces::accumulate_folded(model, &ws.kin, &mut ws.dynamics, false)?;
+    rnea::inverse_dynamics_folded(model, &ws.kin, &ws.dynamics, any, &g, udot, &mut ws.inverse);
     rnea::check_result(model, &ws.inverse, ws.kin.t)
 }
 
@@ -147,9 +148,10 @@ pub(crate) fn generalized_gravity(
     ws.dynamics.free_fall = false;
     let zeros = std::mem::take(&mut ws.inverse.zeros);
     let result = kin::forward_pass_at_rest(model, &mut ws.kin, t, q, &zeros)
-        .and_then(|()| applied_forces::accumulate_gravity(model, &ws.kin, &mut ws.dynamics));
-    if result.is_ok() {
-        rnea::inverse_dynamics_pass(model, &ws.kin, &ws.dynamics, &zeros, &mut ws.inverse);
+        .and_then(|()| applied_forces::accumulate_folded(model, &ws.kin, &mut ws.dynamics, true));
+    if let Ok((any, g)) = result {
+        let d = &ws.dynamics;
+        rnea::inverse_dynamics_folded(model, &ws.kin, d, any, &g, &zeros, &mut ws.inverse);
     }
     ws.inverse.zeros = zeros;
     result?;

@@ -183,6 +183,31 @@ impl ForceElement for UniformGravity {
     }
 }
 
+/// The force elements as the inverse dynamics evaluates them: every
+/// [`UniformGravity`] summed into one acceleration `g`, which the recursion
+/// folds into the ground's spatial acceleration (`a_ground = (0, −g)`, as
+/// Pinocchio's `rnea` does) instead of adding `m_k g` at every mass centre,
+/// and the other elements in their order. Only the crate's own
+/// `UniformGravity` is recognized (by its type): any other element, a
+/// user's uniform field included, keeps its per-body forces.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct FoldedForces {
+    /// Σ g of the model's `UniformGravity` elements, m/s², E components.
+    pub uniform_gravity: Vector3<f64>,
+    /// The elements that are not `UniformGravity`, in the model's order.
+    pub others: Vec<std::sync::Arc<dyn ForceElement>>,
+}
+
+impl FoldedForces {
+    /// Adds `element` (the model's next force element).
+    pub(crate) fn push<E: ForceElement + 'static>(&mut self, element: &std::sync::Arc<E>) {
+        match (element.as_ref() as &dyn std::any::Any).downcast_ref::<UniformGravity>() {
+            Some(g) => self.uniform_gravity += g.acceleration,
+            None => self.others.push(element.clone()),
+        }
+    }
+}
+
 /// The signature of a body load function: force (N) and torque (N m), E
 /// components, at the state `kin` for the body.
 pub type LoadFn = dyn Fn(&Kinematics<'_>, BodyId) -> (Vector3<f64>, Vector3<f64>) + Send + Sync;

@@ -41,6 +41,9 @@ pub struct Model {
     pub(crate) bodies: Vec<Body>,
     pub(crate) joints: Vec<JointData>,
     pub(crate) forces: Vec<Arc<dyn ForceElement>>,
+    /// The same elements with the `UniformGravity` ones summed into one
+    /// acceleration, which the inverse dynamics folds into the ground's.
+    pub(crate) folded: force::FoldedForces,
     pub(crate) nq: usize,
     pub(crate) nu: usize,
     /// For each speed: the body whose joint owns it.
@@ -380,6 +383,7 @@ pub struct ModelBuilder {
     bodies: Vec<Body>,
     joints: Vec<JointData>,
     forces: Vec<Arc<dyn ForceElement>>,
+    folded: force::FoldedForces,
     nq: usize,
     nu: usize,
     forward_dynamics: crate::ForwardDynamics,
@@ -413,6 +417,7 @@ impl ModelBuilder {
             bodies: Vec::new(),
             joints: Vec::new(),
             forces: Vec::new(),
+            folded: force::FoldedForces::default(),
             nq: 0,
             nu: 0,
             forward_dynamics: crate::ForwardDynamics::default(),
@@ -490,7 +495,9 @@ impl ModelBuilder {
 
     /// Adds a force element (gravity, a spring, a user's own).
     pub fn add_force(&mut self, element: impl ForceElement + 'static) -> &mut ModelBuilder {
-        self.forces.push(Arc::new(element));
+        let element = Arc::new(element);
+        self.folded.push(&element);
+        self.forces.push(element);
         self
     }
 
@@ -549,6 +556,7 @@ impl ModelBuilder {
             bodies: self.bodies,
             joints: self.joints,
             forces: self.forces,
+            folded: self.folded,
             nq: self.nq,
             nu: self.nu,
             speed_body,
