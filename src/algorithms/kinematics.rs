@@ -72,24 +72,50 @@ fn pass<const AT_REST: bool>(
     // translation, found at body 0 below.
     buf.frame_velocity = Vector3::zeros();
 
-    for (k, j) in model.joints.iter().enumerate() {
+    // The per-body buffers as slices of one length, borrowed apart: the
+    // loop then indexes local slices (no reloads of the vectors through
+    // `buf`, no bounds checks on `k`).
+    let nb = model.bodies.len();
+    let joints = &model.joints[..nb];
+    let bodies = &model.bodies[..nb];
+    let KinematicsBuffers {
+        q: q_used,
+        origin,
+        frame_velocity,
+        rotation,
+        position,
+        com,
+        inertia_world,
+        twist,
+        frame_twist,
+        twist_remainder,
+        frame_bias_acceleration,
+        joint_sample,
+        joint_axis,
+        partial_twist,
+        ..
+    } = buf;
+    let q_used: &[f64] = q_used;
+    let (rotation, position, com) = (&mut rotation[..nb], &mut position[..nb], &mut com[..nb]);
+    let (inertia_world, twist) = (&mut inertia_world[..nb], &mut twist[..nb]);
+    let (frame_twist, twist_remainder) = (&mut frame_twist[..nb], &mut twist_remainder[..nb]);
+    let frame_bias_acceleration = &mut frame_bias_acceleration[..nb];
+    let (joint_sample, joint_axis) = (&mut joint_sample[..nb], &mut joint_axis[..nb]);
+
+    for (k, j) in joints.iter().enumerate() {
         // Parent frame, relative to O'. The ground sits at -O'; O' is found
         // from body 0 below, so body 0 is placed in absolute terms first.
         let (r_par, p_par, tw_par, ftw_par, tw_rem_par, a0_par) = match j.parent {
             Some(p) => (
-                buf.rotation[p],
-                buf.position[p],
-                buf.twist[p],
-                buf.frame_twist[p],
-                buf.twist_remainder[p],
-                buf.frame_bias_acceleration[p],
+                rotation[p],
+                position[p],
+                twist[p],
+                frame_twist[p],
+                twist_remainder[p],
+                frame_bias_acceleration[p],
             ),
             None => {
-                let ground = if k == 0 {
-                    Vector3::zeros()
-                } else {
-                    -buf.origin
-                };
+                let ground = if k == 0 { Vector3::zeros() } else { -*origin };
                 // Only body 0's subtree is seen from the computation frame
                 // (body 0's own translation is the frame's: it is read as
                 // zero below); other trees on the ground stay in E, where
@@ -135,11 +161,11 @@ fn pass<const AT_REST: bool>(
             },
             _ => MotionSample::default(),
         };
-        buf.joint_sample[k] = sample;
+        joint_sample[k] = sample;
 
         // Child-side joint frame: its orientation, and the joint's own
         // displacement of its origin from the joint frame's.
-        let (r_jc, joint_displacement) = j.place(&r_j, &buf.q, &sample);
+        let (r_jc, joint_displacement) = j.place(&r_j, q_used, &sample);
         let r_k = if j.child_rotation_is_identity {
             r_jc
         } else {
@@ -151,7 +177,7 @@ fn pass<const AT_REST: bool>(
             // O' := body 0's origin. Positions relative to it are formed from
             // the relative offsets alone, never as differences of absolute
             // positions, so no digit is lost however far the body is.
-            buf.origin = p_j + joint_displacement + child_offset;
+            *origin = p_j + joint_displacement + child_offset;
             p_k = Vector3::zeros();
             p_jc = -child_offset;
             p_j = p_jc - joint_displacement;
@@ -168,46 +194,40 @@ fn pass<const AT_REST: bool>(
             p_j,
             p_jc,
         };
-        let (v_rel, a_local) = j.motion(
-            &frames,
-            u,
-            &sample,
-            &mut buf.partial_twist,
-            &mut buf.joint_axis[k],
-        );
+        let (v_rel, a_local) = j.motion(&frames, u, &sample, partial_twist, &mut joint_axis[k]);
         // Body 0 on a free joint: in the computation frame its translation
         // speeds read zero, so its twist is its rotation alone and its
         // across-joint bias `v_t ×ᵐ v_r` vanishes; no product with the
         // (orbital) translation velocity is formed. Its speeds come first
         // in u, and the motion subspace does not depend on them.
         let (v_rel_f, a_local_f) = if k == 0 && model.frame_root {
-            buf.frame_velocity = mat_vec(&r_j, &Vector3::new(u[0], u[1], u[2]));
+            *frame_velocity = mat_vec(&r_j, &Vector3::new(u[0], u[1], u[2]));
             let rotation_only = [0.0, 0.0, 0.0, u[3], u[4], u[5]];
             j.motion(
                 &frames,
                 &rotation_only,
                 &sample,
-                &mut buf.partial_twist,
-                &mut buf.joint_axis[k],
+                partial_twist,
+                &mut joint_axis[k],
             )
         } else {
             (v_rel, a_local)
         };
-        let body = &model.bodies[k];
-        buf.rotation[k] = r_k;
-        buf.position[k] = p_k;
-        buf.com[k] = p_k + mat_vec(&r_k, body.center_of_mass());
-        buf.inertia_world[k] = rotate_inertia(&r_k, body.inertia());
-        buf.twist[k] = tw_par + v_rel;
-        buf.frame_twist[k] = ftw_par + v_rel_f;
-        buf.twist_remainder[k] = if j.joint.is_prescribed() {
+        let body = &bodies[k];
+        rotation[k] = r_k;
+        position[k] = p_k;
+        com[k] = p_k + mat_vec(&r_k, body.center_of_mass());
+        inertia_world[k] = rotate_inertia(&r_k, body.inertia());
+        twist[k] = tw_par + v_rel;
+        frame_twist[k] = ftw_par + v_rel_f;
+        twist_remainder[k] = if j.joint.is_prescribed() {
             tw_rem_par + v_rel
         } else {
             tw_rem_par
         };
         // d/dt (S q̇) = S q̈ + Ṡ q̇ with Ṡ q̇ = v_parent ×ᵐ (S q̇) (+ a_local).
         // In the computation frame (the same as E without a free root).
-        buf.frame_bias_acceleration[k] = a0_par + ftw_par.cross_motion(&v_rel_f) + a_local_f;
+        frame_bias_acceleration[k] = a0_par + ftw_par.cross_motion(&v_rel_f) + a_local_f;
     }
     Ok(())
 }

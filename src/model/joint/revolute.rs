@@ -20,11 +20,23 @@ pub(super) const SPEED_LABELS: &[&str] = &["angle_rate"];
 /// with `(i, a, b)` cyclic).
 fn rotate_about_coordinate_axis(r: &Matrix3<f64>, i: usize, angle: f64) -> Matrix3<f64> {
     let (s, c) = angle.sin_cos();
-    let (a, b) = ((i + 1) % 3, (i + 2) % 3);
-    let (col_a, col_b) = (r.column(a).into_owned(), r.column(b).into_owned());
+    // One arm per axis: constant column indices (no division, no index
+    // checks in the hot path); the same arithmetic in each.
+    match i {
+        0 => mix_columns::<1, 2>(r, s, c),
+        1 => mix_columns::<2, 0>(r, s, c),
+        _ => mix_columns::<0, 1>(r, s, c),
+    }
+}
+
+/// `r` with columns `A, B` replaced by `c e_A + s e_B` and `c e_B − s e_A`.
+#[inline(always)]
+fn mix_columns<const A: usize, const B: usize>(r: &Matrix3<f64>, s: f64, c: f64) -> Matrix3<f64> {
+    let col = |j: usize| Vector3::new(r[(0, j)], r[(1, j)], r[(2, j)]);
+    let (col_a, col_b) = (col(A), col(B));
     let mut out = *r;
-    out.set_column(a, &(col_a * c + col_b * s));
-    out.set_column(b, &(col_b * c - col_a * s));
+    out.set_column(A, &(col_a * c + col_b * s));
+    out.set_column(B, &(col_b * c - col_a * s));
     out
 }
 
