@@ -269,7 +269,7 @@ impl JointData {
     /// of its origin (world components) for the joint frame's orientation
     /// `r_j`; `q` the model's (normalized) coordinates, `sample` the 1-DOF
     /// coordinate (free or prescribed).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn place(
         &self,
         r_j: &Matrix3<f64>,
@@ -292,7 +292,7 @@ impl JointData {
     /// Writes the joint's partial twists (its columns of S) into
     /// `partial_twist` (all speeds; the 1-DOF column also into `axis`) and
     /// returns the relative twist `S u` and the across-joint bias `c_J`.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn motion(
         &self,
         f: &Frames,

@@ -18,6 +18,7 @@ pub(super) const SPEED_LABELS: &[&str] = &["angle_rate"];
 /// `r R_i(angle)` for a rotation about the i-th coordinate axis: only the
 /// other two columns of `r` mix (`e_a -> c e_a + s e_b`, `e_b -> -s e_a + c e_b`
 /// with `(i, a, b)` cyclic).
+#[inline(always)]
 fn rotate_about_coordinate_axis(r: &Matrix3<f64>, i: usize, angle: f64) -> Matrix3<f64> {
     let (s, c) = angle.sin_cos();
     // One arm per axis: constant column indices (no division, no index
@@ -42,7 +43,7 @@ fn mix_columns<const A: usize, const B: usize>(r: &Matrix3<f64>, s: f64, c: f64)
 
 /// `r_j Rot(a, angle)` for the joint's unit axis `a` (also the planar
 /// joint's normal): two columns mixed when `a` is a coordinate axis.
-#[inline]
+#[inline(always)]
 pub(super) fn rotate(j: &JointData, r_j: &Matrix3<f64>, angle: f64) -> Matrix3<f64> {
     match j.coordinate_axis {
         Some(i) => rotate_about_coordinate_axis(r_j, i, angle),
