@@ -47,6 +47,19 @@
 //! [`Dynamics::drive_forces`](crate::Dynamics::drive_forces) (which
 //! evaluates it at the forward dynamics' du/dt).
 //!
+//! # Uniform gravity
+//! The model's [`UniformGravity`](crate::UniformGravity) elements (their
+//! accelerations summed into one `g`) are not evaluated as forces on every
+//! body: as in Pinocchio's `rnea`, the recursion lets the ground accelerate
+//! at `−g` (every root body starts from `a_parent = (0, −g)`), which adds
+//! the inertial wrench `I_k (0, −g) = −(c_k × m_k g, m_k g)`, exactly the
+//! negated gravity wrench, at no cost per body. The results equal those of
+//! the per-body forces to round-off (1.7e-15 relative measured, tests/
+//! inverse_dynamics_folded_gravity.rs). Other fields (central gravity, a
+//! user's own element) stay forces on the bodies. A non-finite `g` is
+//! refused with [`EvalError::NonFiniteInput`](crate::EvalError::NonFiniteInput).
+//! The forward dynamics ([`Model::udot`](crate::Model::udot)) is unaffected.
+//!
 //! # The generalized gravity
 //! [`Model::generalized_gravity`](crate::Model::generalized_gravity) is τ at rest under gravity alone:
 //! `u = 0`, `du/dt = 0`, every prescribed rate and acceleration zero (the

@@ -148,7 +148,9 @@ impl ForceAccumulator<'_> {
 /// Uniform gravity `g` (m/s², E components) on every body:
 /// `F_r = Σ_k v_r^k · m_k g`, potential energy `V = −Σ_k m_k g · r_k` with
 /// `r_k` measured from the inertial origin (far from it, `V` is large and
-/// `T + V` keeps fewer digits of `T`: compare energy differences).
+/// `T + V` keeps fewer digits of `T`: compare energy differences). The
+/// inverse dynamics folds it into the ground's acceleration instead of
+/// evaluating it per body (see [`crate::inverse_dynamics`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct UniformGravity {
     /// Gravitational acceleration, m/s², E components (e.g. (0, 0, −9.81)).
