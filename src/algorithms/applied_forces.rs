@@ -33,9 +33,9 @@ pub(crate) fn accumulate(
 /// `UniformGravity` folded out ([`FoldedForces`](crate::model::force::FoldedForces)): the other elements (the
 /// gravity elements among them alone if `gravity_only`) into the same
 /// buffers, and the summed uniform gravity `g` returned for the recursion
-/// to fold into the ground's acceleration. `Ok(false)`: no element was
-/// evaluated and the buffers were not written (they may hold another
-/// evaluation's forces: the caller must not read them). A non-finite `g`
+/// to fold into the ground's acceleration, as `(any, g)`. `any` false: no
+/// element was evaluated and the buffers were not written (they may hold
+/// another evaluation's forces: the caller must not read them). A non-finite `g`
 /// (the fields' sum overflowed, or a field was built non-finite) is refused.
 pub(crate) fn accumulate_folded(
     model: &Model,
