@@ -2,23 +2,24 @@
 //! starts from `a_ground = (0, −g)` instead of adding `m_k g` at every mass
 //! centre, see `src/algorithms/rnea.rs`): checked against the same field
 //! given as a user's force element, which the recursion cannot fold and so
-//! evaluates per body, on URDF robots (fixed and floating base, damping
-//! elements, a prescribed joint), on two trees on the ground, with several
+//! evaluates per body, on the shared URDF robots (fixed and floating base,
+//! damping elements, a prescribed joint), on two trees on the ground, with several
 //! fields summed and beside central gravity; and a non-finite field refused.
 #![cfg(feature = "urdf")]
 
 mod common;
+#[path = "common/urdf_cases.rs"]
+mod urdf_cases;
 
 use common::Rng;
 use kane::gravity::CentralGravity;
 use kane::kinematics::Kinematics;
-use kane::motion::Sinusoid;
-use kane::urdf::{self, Base, JointDynamics, MimicJoints, UrdfOptions};
 use kane::{
     Body, EvalError, ForceAccumulator, ForceElement, Joint, Model, ModelBuilder, Parent,
     UniformGravity, Workspace,
 };
 use nalgebra::{Isometry3, Vector3};
+use urdf_cases::{inf_norm, random_state, urdf_cases};
 
 /// Round-off bound relative to the size of τ: the two evaluations differ by
 /// the order of a few operations per body (measured at most 1.7e-15); a field
@@ -50,10 +51,6 @@ impl ForceElement for PerBodyField {
     }
 }
 
-fn inf_norm(x: &[f64]) -> f64 {
-    x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
-}
-
 fn rel_diff(a: &[f64], b: &[f64]) -> f64 {
     assert_eq!(a.len(), b.len());
     let d = a
@@ -61,21 +58,6 @@ fn rel_diff(a: &[f64], b: &[f64]) -> f64 {
         .zip(b)
         .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
     d / (1.0 + inf_norm(b))
-}
-
-/// A URDF robot with damping (force elements that stay per body), the test
-/// tree's elbow prescribed if asked.
-fn urdf_builder(file: &str, base: Base, prescribe: bool) -> ModelBuilder {
-    let path = format!("{}/tests/data/urdf/{file}", env!("CARGO_MANIFEST_DIR"));
-    let options = UrdfOptions::default()
-        .with_base(base)
-        .with_mimic(MimicJoints::Independent)
-        .with_joint_dynamics(JointDynamics::ViscousDamping);
-    let mut robot = urdf::load_file(path, &options).unwrap();
-    if prescribe {
-        robot.prescribe("elbow", Sinusoid::new(0.7, 1.3)).unwrap();
-    }
-    robot.into_builder().unwrap()
 }
 
 /// Two trees on the ground: a free box carrying a pendulum, and a
@@ -123,21 +105,14 @@ fn two_trees() -> ModelBuilder {
 
 type Factory = Box<dyn Fn() -> ModelBuilder>;
 
+/// The shared URDF cases (four robots, fixed and floating, the test tree
+/// also with its elbow prescribed; damping elements that stay per body)
+/// and the two trees.
 fn cases() -> Vec<(String, Factory)> {
-    let mut out: Vec<(String, Factory)> = Vec::new();
-    for file in [
-        "panda/panda.urdf",
-        "anymal_c/anymal.urdf",
-        "kane_test_tree/kane_test_tree.urdf",
-    ] {
-        for base in [Base::Fixed, Base::Floating] {
-            let prescribe = file.starts_with("kane_test_tree");
-            out.push((
-                format!("{file} {base:?}"),
-                Box::new(move || urdf_builder(file, base, prescribe)),
-            ));
-        }
-    }
+    let mut out: Vec<(String, Factory)> = urdf_cases()
+        .into_iter()
+        .map(|(label, f)| (label, Box::new(move || f().0) as Factory))
+        .collect();
     out.push(("two trees".to_owned(), Box::new(two_trees)));
     out
 }
@@ -145,14 +120,7 @@ fn cases() -> Vec<(String, Factory)> {
 /// τ and the drive forces of the inverse dynamics and of the generalized
 /// gravity at a random state.
 fn evaluate(model: &Model, seed: u64) -> [Vec<f64>; 4] {
-    let mut rng = Rng(seed);
-    let q: Vec<f64> = model
-        .neutral_q()
-        .iter()
-        .map(|x| x + rng.range(-0.8, 0.8))
-        .collect();
-    let u: Vec<f64> = (0..model.nu()).map(|_| rng.range(-1.0, 1.0)).collect();
-    let a: Vec<f64> = (0..model.nu()).map(|_| rng.range(-1.0, 1.0)).collect();
+    let (q, u, a) = random_state(model, &mut Rng(seed));
     let mut ws = Workspace::new(model);
     let id = model.inverse_dynamics(&mut ws, 0.3, &q, &u, &a).unwrap();
     let (tau, drive) = (id.generalized_forces().to_vec(), id.drive_forces().to_vec());
