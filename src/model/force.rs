@@ -148,7 +148,9 @@ impl ForceAccumulator<'_> {
 /// Uniform gravity `g` (m/s², E components) on every body:
 /// `F_r = Σ_k v_r^k · m_k g`, potential energy `V = −Σ_k m_k g · r_k` with
 /// `r_k` measured from the inertial origin (far from it, `V` is large and
-/// `T + V` keeps fewer digits of `T`: compare energy differences).
+/// `T + V` keeps fewer digits of `T`: compare energy differences). The
+/// inverse dynamics folds it into the ground's acceleration instead of
+/// evaluating it per body (see [`crate::inverse_dynamics`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct UniformGravity {
     /// Gravitational acceleration, m/s², E components (e.g. (0, 0, −9.81)).
@@ -180,6 +182,31 @@ impl ForceElement for UniformGravity {
             .map(|(b, c)| -b.mass() * self.acceleration.dot(&(kin.buf.origin + c)))
             .sum();
         Ok(Some(v))
+    }
+}
+
+/// The force elements as the inverse dynamics evaluates them: every
+/// [`UniformGravity`] summed into one acceleration `g`, which the recursion
+/// folds into the ground's spatial acceleration (`a_ground = (0, −g)`, as
+/// Pinocchio's `rnea` does) instead of adding `m_k g` at every mass centre,
+/// and the other elements in their order. Only the crate's own
+/// `UniformGravity` is recognized (by its type): any other element, a
+/// user's uniform field included, keeps its per-body forces.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct FoldedForces {
+    /// Σ g of the model's `UniformGravity` elements, m/s², E components.
+    pub uniform_gravity: Vector3<f64>,
+    /// The elements that are not `UniformGravity`, in the model's order.
+    pub others: Vec<std::sync::Arc<dyn ForceElement>>,
+}
+
+impl FoldedForces {
+    /// Adds `element` (the model's next force element).
+    pub(crate) fn push<E: ForceElement + 'static>(&mut self, element: &std::sync::Arc<E>) {
+        match (element.as_ref() as &dyn std::any::Any).downcast_ref::<UniformGravity>() {
+            Some(g) => self.uniform_gravity += g.acceleration,
+            None => self.others.push(element.clone()),
+        }
     }
 }
 

@@ -18,19 +18,32 @@ pub(super) const SPEED_LABELS: &[&str] = &["angle_rate"];
 /// `r R_i(angle)` for a rotation about the i-th coordinate axis: only the
 /// other two columns of `r` mix (`e_a -> c e_a + s e_b`, `e_b -> -s e_a + c e_b`
 /// with `(i, a, b)` cyclic).
+#[inline(always)]
 fn rotate_about_coordinate_axis(r: &Matrix3<f64>, i: usize, angle: f64) -> Matrix3<f64> {
     let (s, c) = angle.sin_cos();
-    let (a, b) = ((i + 1) % 3, (i + 2) % 3);
-    let (col_a, col_b) = (r.column(a).into_owned(), r.column(b).into_owned());
+    // One arm per axis: constant column indices (no division, no index
+    // checks in the hot path); the same arithmetic in each.
+    match i {
+        0 => mix_columns::<1, 2>(r, s, c),
+        1 => mix_columns::<2, 0>(r, s, c),
+        _ => mix_columns::<0, 1>(r, s, c),
+    }
+}
+
+/// `r` with columns `A, B` replaced by `c e_A + s e_B` and `c e_B − s e_A`.
+#[inline(always)]
+fn mix_columns<const A: usize, const B: usize>(r: &Matrix3<f64>, s: f64, c: f64) -> Matrix3<f64> {
+    let col = |j: usize| Vector3::new(r[(0, j)], r[(1, j)], r[(2, j)]);
+    let (col_a, col_b) = (col(A), col(B));
     let mut out = *r;
-    out.set_column(a, &(col_a * c + col_b * s));
-    out.set_column(b, &(col_b * c - col_a * s));
+    out.set_column(A, &(col_a * c + col_b * s));
+    out.set_column(B, &(col_b * c - col_a * s));
     out
 }
 
 /// `r_j Rot(a, angle)` for the joint's unit axis `a` (also the planar
 /// joint's normal): two columns mixed when `a` is a coordinate axis.
-#[inline]
+#[inline(always)]
 pub(super) fn rotate(j: &JointData, r_j: &Matrix3<f64>, angle: f64) -> Matrix3<f64> {
     match j.coordinate_axis {
         Some(i) => rotate_about_coordinate_axis(r_j, i, angle),
