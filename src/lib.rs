@@ -67,6 +67,7 @@ pub mod attitude;
 pub mod batch;
 pub mod constraints;
 pub mod contact;
+pub mod derivatives;
 pub mod diagnostics;
 pub mod equations;
 pub mod error;
@@ -99,7 +100,10 @@ pub use inverse_dynamics::InverseDynamics;
 pub use kinematics::Kinematics;
 pub use model::build_error::{BuildError, InertiaDefect};
 pub use model::eval_error::EvalError;
-pub use model::force::{BodyLoad, ForceAccumulator, JointForce, SpringDamper, UniformGravity};
+pub use derivatives::DynamicsDerivatives;
+pub use model::force::{
+    BodyLoad, ForceAccumulator, ForceDerivatives, JointForce, SpringDamper, UniformGravity,
+};
 pub use model::{Body, BodyId, Drive, ForceElement, Joint, JointKind, Model, ModelBuilder, Parent};
 pub use state::{JointOffsets, JointRef, State};
 pub use system::MultibodySystem;

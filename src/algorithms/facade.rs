@@ -6,8 +6,9 @@ use nalgebra::DMatrix;
 
 use super::centroidal::{CenterOfMassMotion, CentroidalMomentum};
 use super::pipeline::check_overflow;
-use super::{centroidal, pipeline, qdot};
+use super::{centroidal, derivatives, pipeline, qdot};
 use crate::ForwardDynamics;
+use crate::derivatives::DynamicsDerivatives;
 use crate::equations::Dynamics;
 use crate::inverse_dynamics::InverseDynamics;
 use crate::kinematics::Kinematics;
@@ -376,5 +377,100 @@ impl Model {
             },
             buf: &ws.inverse,
         })
+    }
+
+    /// `q ← q ⊕ δq`: moves `q` (length [`nq`](Self::nq)) along the tangent
+    /// `du` (length [`nu`](Self::nu), one entry per speed): the motion at
+    /// the constant speeds `du` for a unit time, joint by joint (a revolute
+    /// angle or prismatic displacement adds, a free joint's translation adds
+    /// and its quaternion turns by the body-frame rotation vector,
+    /// `Q ← Q ⊗ exp(δθ/2)`). The chart of the derivatives with respect to q
+    /// ([`crate::derivatives`]). Errors: wrong lengths, non-finite entries.
+    pub fn retract(&self, q: &mut [f64], du: &[f64]) -> Result<(), EvalError> {
+        check_len("q", self.nq, q.len())?;
+        check_len("du", self.nu, du.len())?;
+        check_finite("q", q)?;
+        check_finite("du", du)?;
+        for j in self.joints.iter().filter(|j| j.nq > 0) {
+            j.retract(q, du);
+        }
+        Ok(())
+    }
+
+    /// Exact derivatives of the inverse dynamics `τ = M du/dt + C − F` at
+    /// `(t, q, u)` and the given `udot` (length [`nu`](Self::nu)), into `d`:
+    ///
+    /// ```text
+    /// ∂τ/∂δq,  ∂τ/∂u,  ∂τ/∂(du/dt) = M        (each nu x nu)
+    /// ```
+    ///
+    /// by a tangent-linear recursive Newton-Euler pass, O(n) per column,
+    /// allocation-free; δq is the tangent of [`Model::retract`] (free and
+    /// spherical rotations as body-frame rotation vectors). The equations
+    /// and conventions are in [`crate::derivatives`]; τ itself is
+    /// [`Model::inverse_dynamics`]'s. The du/dt results of `d` are set to
+    /// NaN. Pinocchio's `computeRNEADerivatives`.
+    ///
+    /// Errors: those of [`Model::inverse_dynamics`];
+    /// [`EvalError::DerivativesUnavailable`] for a force element without
+    /// exact derivatives; [`EvalError::WorkspaceMismatch`] if `d` belongs to
+    /// another model.
+    ///
+    /// ```
+    /// use kane::{Body, DynamicsDerivatives, Joint, ModelBuilder, Parent, UniformGravity, Workspace};
+    /// use nalgebra::Vector3;
+    /// let mut b = ModelBuilder::new();
+    /// let bob = Body::point_mass("bob", 2.0)?.with_center_of_mass(Vector3::x())?;
+    /// b.add_body(bob, Parent::Ground, Joint::revolute("hinge", Vector3::z()))?;
+    /// b.add_force(UniformGravity { acceleration: Vector3::new(0.0, -9.81, 0.0) });
+    /// let model = b.build()?;
+    /// let (mut ws, mut d) = (Workspace::new(&model), DynamicsDerivatives::new(&model));
+    /// model.inverse_dynamics_derivatives(&mut ws, &mut d, 0.0, &[0.0], &[3.0], &[1.0])?;
+    /// // τ = m l² θ̈ + m g l cos θ: ∂τ/∂θ = −m g l sin θ = 0, ∂τ/∂θ̈ = m l² = 2.
+    /// assert_eq!(d.tau_wrt_udot()[(0, 0)], 2.0);
+    /// assert!(d.tau_wrt_q()[(0, 0)].abs() < 1e-15);
+    /// assert_eq!(d.tau_wrt_u()[(0, 0)], 0.0);
+    /// # Ok::<(), kane::Error>(())
+    /// ```
+    #[doc(alias = "computeRNEADerivatives")]
+    #[allow(clippy::too_many_arguments)]
+    pub fn inverse_dynamics_derivatives(
+        &self,
+        ws: &mut Workspace,
+        d: &mut DynamicsDerivatives,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+        udot: &[f64],
+    ) -> Result<(), EvalError> {
+        check_len("du/dt", self.nu, udot.len())?;
+        check_finite("du/dt", udot)?;
+        derivatives::inverse_dynamics_derivatives(self, ws, d, t, q, u, udot)
+    }
+
+    /// The forward dynamics du/dt at `(t, q, u)` (as [`Model::udot`]) and
+    /// its exact derivatives, into `d`:
+    ///
+    /// ```text
+    /// ∂(du/dt)/∂δq = −M⁻¹ ∂τ/∂δq,  ∂(du/dt)/∂u = −M⁻¹ ∂τ/∂u,  ∂(du/dt)/∂τ_applied = M⁻¹
+    /// ```
+    ///
+    /// with the derivatives of [`Model::inverse_dynamics_derivatives`] at
+    /// du/dt (also left in `d`) and `M` their `∂τ/∂(du/dt)`, factored by
+    /// Cholesky. Time is held fixed (no `∂/∂t`). Pinocchio's
+    /// `computeABADerivatives`; see [`crate::derivatives`].
+    ///
+    /// Errors: those of [`Model::udot`] and of
+    /// [`Model::inverse_dynamics_derivatives`].
+    #[doc(alias = "computeABADerivatives")]
+    pub fn udot_derivatives(
+        &self,
+        ws: &mut Workspace,
+        d: &mut DynamicsDerivatives,
+        t: f64,
+        q: &[f64],
+        u: &[f64],
+    ) -> Result<(), EvalError> {
+        derivatives::udot_derivatives(self, ws, d, t, q, u)
     }
 }

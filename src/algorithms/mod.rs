@@ -22,11 +22,14 @@
 //!   frame from the kinematics stage;
 //! - [`centroidal`]: centre of mass, its Jacobian, the centroidal momentum
 //!   matrix and its bias, O(n).
+//! - [`derivatives`]: exact derivatives of τ and du/dt (a tangent-linear
+//!   recursive Newton-Euler pass, O(n) per direction).
 
 pub(crate) mod aba;
 pub(crate) mod accelerations;
 pub(crate) mod applied_forces;
 pub(crate) mod centroidal;
+pub(crate) mod derivatives;
 pub(crate) mod drive_forces;
 mod facade;
 pub(crate) mod jacobians;

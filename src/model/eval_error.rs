@@ -198,4 +198,15 @@ pub enum EvalError {
         /// What the parameter must satisfy.
         reason: &'static str,
     },
+    /// Exact derivatives of the dynamics were asked of a model with a force
+    /// element that offers none
+    /// ([`ForceElement::add_derivatives`](crate::ForceElement::add_derivatives)
+    /// is not implemented for it): no finite difference is substituted.
+    #[error("force element `{element}` offers no exact derivatives ({reason})")]
+    DerivativesUnavailable {
+        /// The element's type name.
+        element: String,
+        /// Why (the element's own reason, or that it implements none).
+        reason: &'static str,
+    },
 }

@@ -11,6 +11,7 @@ use std::fmt;
 use nalgebra::Vector3;
 
 use super::view::Kinematics;
+pub use crate::model::force_derivatives::ForceDerivatives;
 use crate::model::BodyId;
 use crate::model::EvalError;
 use crate::spatial::Force;
@@ -42,6 +43,25 @@ pub trait ForceElement: Send + Sync + fmt::Debug {
     /// field that depends on the configuration alone) may answer `true`.
     fn is_gravity(&self) -> bool {
         false
+    }
+
+    /// Adds how this element's forces change with the state into `d`, for
+    /// the exact derivatives of the dynamics
+    /// ([`Model::inverse_dynamics_derivatives`](crate::Model::inverse_dynamics_derivatives)):
+    /// a uniform field, or generalized stiffness and damping (see
+    /// [`ForceDerivatives`]). The default refuses with
+    /// [`EvalError::DerivativesUnavailable`] naming the element's type: the
+    /// derivatives never fall back to finite differences silently.
+    fn add_derivatives(
+        &self,
+        kin: &Kinematics<'_>,
+        d: &mut ForceDerivatives<'_>,
+    ) -> Result<(), EvalError> {
+        let _ = (kin, d);
+        Err(EvalError::DerivativesUnavailable {
+            element: std::any::type_name::<Self>().to_owned(),
+            reason: "the element does not implement ForceElement::add_derivatives",
+        })
     }
 }
 
@@ -169,6 +189,16 @@ impl ForceElement for UniformGravity {
 
     fn is_gravity(&self) -> bool {
         true
+    }
+
+    /// Exact: the field `m_k g` at every mass centre moves with the bodies.
+    fn add_derivatives(
+        &self,
+        _kin: &Kinematics<'_>,
+        d: &mut ForceDerivatives<'_>,
+    ) -> Result<(), EvalError> {
+        d.add_uniform_field(&self.acceleration);
+        Ok(())
     }
 
     fn potential_energy(&self, kin: &Kinematics<'_>) -> Result<Option<f64>, EvalError> {
@@ -330,6 +360,20 @@ impl ForceElement for SpringDamper {
         let s = joint_sample(kin, self.joint)?;
         let f = -self.stiffness * (s.position - self.rest) - self.damping * s.velocity;
         forces.add_joint_force(self.joint, f)
+    }
+
+    /// `∂F/∂q = −stiffness`, `∂F/∂(dq/dt) = −damping` on the joint's speed
+    /// (nothing on a prescribed joint: its drive takes the force up).
+    fn add_derivatives(
+        &self,
+        _kin: &Kinematics<'_>,
+        d: &mut ForceDerivatives<'_>,
+    ) -> Result<(), EvalError> {
+        if let Some(r) = d.one_dof_speed(self.joint)? {
+            d.add_generalized_stiffness(r, r, -self.stiffness)?;
+            d.add_generalized_damping(r, r, -self.damping)?;
+        }
+        Ok(())
     }
 
     fn potential_energy(&self, kin: &Kinematics<'_>) -> Result<Option<f64>, EvalError> {

@@ -10,6 +10,7 @@ pub mod body;
 pub(crate) mod build_error;
 pub(crate) mod eval_error;
 pub mod force;
+pub mod force_derivatives;
 pub mod frame;
 pub mod joint;
 mod joint_inertia;

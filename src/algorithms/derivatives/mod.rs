@@ -1,0 +1,188 @@
+//! Exact derivatives of the inverse and forward dynamics, as stages of
+//! (model, workspace, derivatives buffers): the force elements' derivative
+//! data, the tangent-linear pass over every direction ([`tangent`]), and
+//! the solves with the mass matrix. The equations are in the module docs of
+//! [`crate::derivatives`].
+
+mod tangent;
+
+use tangent::{Direction, ElementTerms};
+
+use super::{applied_forces, pipeline};
+use crate::derivatives::DynamicsDerivatives;
+use crate::kinematics::Kinematics;
+use crate::math::cholesky::{cholesky_in_place, solve_in_place};
+use crate::model::force_derivatives::ForceDerivatives;
+use crate::model::{EvalError, Model};
+use crate::workspace::Workspace;
+
+/// The kinematics stage must have run at the state. Fills the applied
+/// forces (whole, no free-falling frame) and the force elements'
+/// derivative data, runs the base pass at `udot` and every direction:
+/// `d.tau`, `d.dtau_dq`, `d.dtau_du`, `d.mass_matrix`.
+fn tau_derivatives(
+    model: &Model,
+    ws: &mut Workspace,
+    d: &mut DynamicsDerivatives,
+    udot: &[f64],
+) -> Result<(), EvalError> {
+    ws.dynamics.free_fall = false;
+    applied_forces::accumulate(model, &ws.kin, &mut ws.dynamics)?;
+    element_terms(model, ws, d)?;
+    let kin = &ws.kin;
+    tangent::base_pass(
+        model,
+        kin,
+        &ws.dynamics.external,
+        &ws.dynamics.joint_forces,
+        udot,
+        &mut d.pass,
+        &mut d.tau,
+    );
+    let nu = model.nu;
+    let terms = ElementTerms {
+        field: d.uniform_field,
+        stiffness: &d.stiffness,
+        damping: &d.damping,
+    };
+    for (dir, out) in [
+        (Direction::Q, &mut d.dtau_dq),
+        (Direction::U, &mut d.dtau_du),
+        (Direction::Udot, &mut d.mass_matrix),
+    ] {
+        let out = out.as_mut_slice();
+        for r in 0..nu {
+            let column = &mut out[r * nu..(r + 1) * nu];
+            tangent::directional(model, kin, udot, &terms, &mut d.pass, dir, r, column);
+        }
+    }
+    check_finite(model, d, kin.t)
+}
+
+/// Asks every force element for its derivative data (the default refuses).
+fn element_terms(
+    model: &Model,
+    ws: &Workspace,
+    d: &mut DynamicsDerivatives,
+) -> Result<(), EvalError> {
+    d.uniform_field = nalgebra::Vector3::zeros();
+    d.stiffness.fill(0.0);
+    d.damping.fill(0.0);
+    let view = Kinematics { model, buf: &ws.kin };
+    let mut acc = ForceDerivatives {
+        kin: Kinematics { model, buf: &ws.kin },
+        uniform_field: &mut d.uniform_field,
+        stiffness: &mut d.stiffness,
+        damping: &mut d.damping,
+    };
+    for element in &model.forces {
+        element.add_derivatives(&view, &mut acc)?;
+    }
+    let finite = d.uniform_field.iter().all(|x| x.is_finite())
+        && d.stiffness.iter().chain(d.damping.iter()).all(|x| x.is_finite());
+    if !finite {
+        return Err(EvalError::NonFiniteInput {
+            source_name: "the force elements' derivatives".to_owned(),
+            t: ws.kin.t,
+        });
+    }
+    Ok(())
+}
+
+/// Finite inputs can still overflow: a non-finite τ or derivative is
+/// refused, naming the speed, rather than returned.
+fn check_finite(model: &Model, d: &DynamicsDerivatives, t: f64) -> Result<(), EvalError> {
+    let nu = model.nu;
+    let bad = |m: &nalgebra::DMatrix<f64>| m.iter().position(|x| !x.is_finite()).map(|i| i % nu);
+    let row = d
+        .tau
+        .iter()
+        .position(|x| !x.is_finite())
+        .or_else(|| bad(&d.dtau_dq))
+        .or_else(|| bad(&d.dtau_du))
+        .or_else(|| bad(&d.mass_matrix));
+    match row {
+        Some(r) => Err(EvalError::NonFiniteInput {
+            source_name: format!(
+                "the inverse dynamics derivatives (an overflow of the state or du/dt) on speed `{}`",
+                model.speed_names[r]
+            ),
+            t,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// The derivatives of τ at `(t, q, u, udot)` (lengths and finiteness of
+/// `udot` checked by the caller); the du/dt results are set to NaN.
+pub(crate) fn inverse_dynamics_derivatives(
+    model: &Model,
+    ws: &mut Workspace,
+    d: &mut DynamicsDerivatives,
+    t: f64,
+    q: &[f64],
+    u: &[f64],
+    udot: &[f64],
+) -> Result<(), EvalError> {
+    d.check(model)?;
+    pipeline::kinematics(model, ws, t, q, u)?;
+    for m in [
+        &mut d.dudot_dq,
+        &mut d.dudot_du,
+        &mut d.inverse_mass_matrix,
+    ] {
+        m.fill(f64::NAN);
+    }
+    d.udot.iter_mut().for_each(|x| *x = f64::NAN);
+    tau_derivatives(model, ws, d, udot)
+}
+
+/// The forward dynamics at `(t, q, u)` and its derivatives: du/dt, the
+/// derivatives of τ there, and `−M⁻¹ ∂τ/∂x`, `M⁻¹` by Cholesky of the
+/// tangent pass's M.
+pub(crate) fn udot_derivatives(
+    model: &Model,
+    ws: &mut Workspace,
+    d: &mut DynamicsDerivatives,
+    t: f64,
+    q: &[f64],
+    u: &[f64],
+) -> Result<(), EvalError> {
+    d.check(model)?;
+    let mut udot = std::mem::take(&mut d.udot);
+    let result = model
+        .udot(ws, t, q, u, &mut udot)
+        .and_then(|()| tau_derivatives(model, ws, d, &udot));
+    d.udot = udot;
+    result?;
+    let nu = model.nu;
+    cholesky_in_place(&d.mass_matrix, &mut d.factor).map_err(|(index, pivot)| {
+        let k = model.speed_body[index];
+        EvalError::MassMatrixNotPositiveDefinite {
+            index,
+            speed: model.speed_names[index].clone(),
+            body: model.bodies[k].name().to_owned(),
+            joint: model.joints[k].joint.name.clone(),
+            pivot,
+        }
+    })?;
+    let (dq, du, minv) = (
+        d.dudot_dq.as_mut_slice(),
+        d.dudot_du.as_mut_slice(),
+        d.inverse_mass_matrix.as_mut_slice(),
+    );
+    dq.copy_from_slice(d.dtau_dq.as_slice());
+    du.copy_from_slice(d.dtau_du.as_slice());
+    minv.fill(0.0);
+    for r in 0..nu {
+        let col = r * nu..(r + 1) * nu;
+        for x in dq[col.clone()].iter_mut().chain(du[col.clone()].iter_mut()) {
+            *x = -*x;
+        }
+        solve_in_place(&d.factor, &mut dq[col.clone()]);
+        solve_in_place(&d.factor, &mut du[col.clone()]);
+        minv[r * nu + r] = 1.0;
+        solve_in_place(&d.factor, &mut minv[col]);
+    }
+    Ok(())
+}
