@@ -1,0 +1,108 @@
+//! The exact derivatives allocate nothing per call once the model, the
+//! workspace and the derivative buffers exist (the first call included): on
+//! a URDF robot with a floating base, gravity, joint damping and a spring,
+//! and on a floating tree on the articulated-body path.
+#![cfg(feature = "urdf")]
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use kane::models::floating_tree::{floating_tree, sample_state};
+use kane::urdf::{self, Base, JointDynamics, MimicJoints, UrdfOptions};
+use kane::{DynamicsDerivatives, Model, SpringDamper, UniformGravity, Workspace};
+use nalgebra::Vector3;
+
+/// Counts allocations per thread, so that tests running in parallel do not
+/// see each other's.
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_in(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.with(|c| c.get());
+    f();
+    ALLOCATIONS.with(|c| c.get()) - before
+}
+
+#[test]
+fn counting_allocator_sees_allocations() {
+    let n = allocations_in(|| {
+        let v: Vec<f64> = std::hint::black_box(vec![1.0; 16]);
+        drop(v);
+    });
+    assert_eq!(n, 1);
+}
+
+/// 50 calls of each derivative function on fresh buffers.
+fn count(model: &Model, q: &[f64], u: &[f64]) -> usize {
+    let udot: Vec<f64> = (0..model.nu()).map(|i| (i as f64).sin()).collect();
+    let mut ws = Workspace::new(model);
+    let mut d = DynamicsDerivatives::new(model);
+    allocations_in(|| {
+        for i in 0..50 {
+            let t = i as f64 * 0.37;
+            model
+                .inverse_dynamics_derivatives(&mut ws, &mut d, t, q, u, &udot)
+                .unwrap();
+            std::hint::black_box(d.tau_wrt_q()[(0, 0)]);
+            model.udot_derivatives(&mut ws, &mut d, t, q, u).unwrap();
+            std::hint::black_box(d.udot_wrt_q()[(0, 0)]);
+        }
+    })
+}
+
+#[test]
+fn derivatives_with_force_elements_allocate_nothing() {
+    let path = format!(
+        "{}/tests/data/urdf/anymal_c/anymal.urdf",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let options = UrdfOptions::default()
+        .with_base(Base::Floating)
+        .with_mimic(MimicJoints::Independent)
+        .with_joint_dynamics(JointDynamics::ViscousDamping);
+    let robot = urdf::load_file(path, &options).unwrap();
+    let knee = robot.joints().iter().rev().find_map(|j| j.body).unwrap();
+    let mut b = robot.into_builder().unwrap();
+    b.add_force(UniformGravity {
+        acceleration: Vector3::new(0.0, 0.0, -9.81),
+    });
+    b.add_force(SpringDamper {
+        joint: knee,
+        stiffness: 40.0,
+        damping: 0.3,
+        rest: 0.2,
+    });
+    let model = b.build().unwrap();
+    let q = model.neutral_q();
+    let u = vec![0.3; model.nu()];
+    let n = count(&model, &q, &u);
+    assert_eq!(n, 0, "{n} allocations in 100 calls");
+}
+
+#[test]
+fn derivatives_on_the_articulated_body_path_allocate_nothing() {
+    let model = floating_tree(2, 12).unwrap();
+    let (q, u) = sample_state(&model);
+    let n = count(&model, &q, &u);
+    assert_eq!(n, 0, "{n} allocations in 100 calls");
+}
