@@ -255,3 +255,23 @@ impl DynamicsDerivatives {
         &self.inverse_mass_matrix
     }
 }
+
+/// How a Jacobian of the dynamics is formed where both ways are offered
+/// ([`MultibodySystem::with_jacobian`](crate::MultibodySystem::with_jacobian),
+/// [`Linearizer::jacobian`](crate::linearize::Linearizer::jacobian)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum JacobianMethod {
+    /// Finite differences of the equations of motion (each user's own
+    /// scheme: Salane's adaptive forward differences for the ODE layer,
+    /// Richardson-extrapolated central differences for the linearization).
+    /// The default: it works with every force element.
+    #[default]
+    FiniteDifference,
+    /// The exact derivatives of [`Model::udot_derivatives`]: every force
+    /// element must offer its derivatives
+    /// ([`ForceElement::add_derivatives`](crate::ForceElement::add_derivatives)),
+    /// else the evaluation fails with
+    /// [`EvalError::DerivativesUnavailable`] naming it.
+    Exact,
+}

@@ -93,6 +93,7 @@ pub mod urdf;
 pub mod visual;
 pub mod workspace;
 
+pub use derivatives::{DynamicsDerivatives, JacobianMethod};
 pub use equations::{DriveForce, Dynamics};
 pub use error::Error;
 pub use forward_dynamics::ForwardDynamics;
@@ -100,7 +101,6 @@ pub use inverse_dynamics::InverseDynamics;
 pub use kinematics::Kinematics;
 pub use model::build_error::{BuildError, InertiaDefect};
 pub use model::eval_error::EvalError;
-pub use derivatives::DynamicsDerivatives;
 pub use model::force::{
     BodyLoad, ForceAccumulator, ForceDerivatives, JointForce, SpringDamper, UniformGravity,
 };

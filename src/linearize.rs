@@ -83,6 +83,7 @@ use crate::constraints::{
     ConstraintError, ConstraintSet, ConstraintWorkspace, NewtonChart, NewtonStep, NewtonStop,
     RANK_TOLERANCE,
 };
+use crate::derivatives::JacobianMethod;
 use crate::error::Error;
 use crate::model::EvalError;
 use crate::model::{Model, check_len};
@@ -98,6 +99,7 @@ pub struct Linearizer<'m> {
     speeds: Option<Vec<usize>>,
     inputs: Vec<usize>,
     step: f64,
+    jacobian: JacobianMethod,
 }
 
 /// The constraint set of a [`Linearizer`]: the user's, or its own empty one.
@@ -174,6 +176,7 @@ impl<'m> Linearizer<'m> {
             speeds: None,
             inputs: Vec::new(),
             step: 1e-2,
+            jacobian: JacobianMethod::FiniteDifference,
         })
     }
 
@@ -191,6 +194,7 @@ impl<'m> Linearizer<'m> {
             speeds: None,
             inputs: Vec::new(),
             step: 1e-2,
+            jacobian: JacobianMethod::FiniteDifference,
         })
     }
 
@@ -221,6 +225,27 @@ impl<'m> Linearizer<'m> {
     /// [`EvalError::InvalidParameter`] naming `step`.
     pub fn step(mut self, step: f64) -> Linearizer<'m> {
         self.step = step;
+        self
+    }
+
+    /// How `A` is formed: Richardson-extrapolated central differences (the
+    /// default, see the module docs), or, for a linearizer without
+    /// constraints, exactly ([`JacobianMethod::Exact`]) from
+    /// [`Model::udot_derivatives`] in the chart `q₀ ⊕ ξ`:
+    ///
+    /// ```text
+    /// A = [ ∂(C(ξ) u)/∂ξ |₀   1           ]    B = [ 0        ]
+    ///     [ ∂(du/dt)/∂δq      ∂(du/dt)/∂u ]        [ M⁻¹ E_in ]
+    /// ```
+    ///
+    /// (`C` the chart rates; `∂(C u)/∂ξ` is `−½ [ω]×` for a rotation
+    /// vector and the planar joint's terms of `algorithms/derivatives/chart.rs`).
+    /// [`linearize`](Self::linearize) refuses `Exact` under constraints
+    /// ([`EvalError::InvalidParameter`] naming `jacobian`), and with a force
+    /// element that offers no derivatives
+    /// ([`EvalError::DerivativesUnavailable`]).
+    pub fn jacobian(mut self, method: JacobianMethod) -> Linearizer<'m> {
+        self.jacobian = method;
         self
     }
 
@@ -278,6 +303,33 @@ impl<'m> Linearizer<'m> {
                     format!("speed {r} is out of range (nu = {n})"),
                 ));
             }
+        }
+        if self.jacobian == JacobianMethod::Exact {
+            if set.rows() > 0 {
+                return Err(Error::Eval(EvalError::InvalidParameter {
+                    context: "Linearizer".into(),
+                    name: "jacobian",
+                    value: set.rows() as f64,
+                    reason: "the exact A is formed for systems without constraints only",
+                }));
+            }
+            let (a, b) = crate::algorithms::derivatives::exact_linearization(
+                model,
+                t,
+                &q0,
+                u0,
+                &coordinates,
+                &speeds,
+                &self.inputs,
+            )?;
+            let inputs = self.inputs.clone();
+            return Ok(LinearModel {
+                a,
+                b,
+                coordinates,
+                speeds,
+                inputs,
+            });
         }
         let dependent_speeds: Vec<usize> = (0..n).filter(|r| !speeds.contains(r)).collect();
         self.ws.set_dependent_speeds(Some(&dependent_speeds))?;

@@ -4,6 +4,7 @@
 //! `(dq/dt, du/dt)`: the kinematic differential equations and Kane's
 //! dynamical equations. The ODE layer knows nothing of bodies.
 
+use crate::derivatives::{DynamicsDerivatives, JacobianMethod};
 use crate::equations::Dynamics;
 use crate::kinematics::Kinematics;
 use crate::model::EvalError;
@@ -31,6 +32,8 @@ use crate::workspace::Workspace;
 pub struct MultibodySystem<'m> {
     model: &'m Model,
     ws: Workspace,
+    /// The buffers of the exact Jacobian, when it is selected.
+    derivatives: Option<Box<DynamicsDerivatives>>,
 }
 
 impl<'m> MultibodySystem<'m> {
@@ -39,6 +42,43 @@ impl<'m> MultibodySystem<'m> {
         MultibodySystem {
             model,
             ws: Workspace::new(model),
+            derivatives: None,
+        }
+    }
+
+    /// Selects how [`OdeSystem::jacobian`] (used by
+    /// [`Radau5`](crate::ode::Radau5)) is formed: by finite differences of
+    /// the right-hand side (the default), or exactly
+    /// ([`JacobianMethod::Exact`]) from [`Model::udot_derivatives`] and the
+    /// kinematic equations, with the chain rule from the raw coordinates to
+    /// the tangent:
+    ///
+    /// ```text
+    /// ∂f/∂y = [ ∂(N(q) u)/∂q          N(q)        ]     y = (q, u), dq/dt = N(q) u
+    ///         [ ∂(du/dt)/∂δq · ∂δq/∂q  ∂(du/dt)/∂u ]
+    /// ```
+    ///
+    /// (a quaternion's `∂δθ/∂Q = (2/|Q|) [−v̂ | ŵ 1 − [v̂]×]`, the body-frame
+    /// rotation vector of the normalized attitude; the equations per joint
+    /// kind are in `algorithms/derivatives/chart.rs`). The exact Jacobian
+    /// costs one forward dynamics and O(n · nu) tangent directions plus the
+    /// solves with M, against nq + nu right-hand sides for the differences,
+    /// and needs every force element to offer its derivatives
+    /// ([`EvalError::DerivativesUnavailable`] otherwise, which ends the
+    /// integration). Allocates the derivative buffers once, here.
+    pub fn with_jacobian(mut self, method: JacobianMethod) -> MultibodySystem<'m> {
+        self.derivatives = match method {
+            JacobianMethod::Exact => Some(Box::new(DynamicsDerivatives::new(self.model))),
+            JacobianMethod::FiniteDifference => None,
+        };
+        self
+    }
+
+    /// The Jacobian method selected by [`with_jacobian`](Self::with_jacobian).
+    pub fn jacobian_method(&self) -> JacobianMethod {
+        match self.derivatives {
+            Some(_) => JacobianMethod::Exact,
+            None => JacobianMethod::FiniteDifference,
         }
     }
 
@@ -136,5 +176,28 @@ impl OdeSystem for MultibodySystem<'_> {
             }
             other => other.map_err(OdeError::from),
         }
+    }
+
+    /// Finite differences by default; exact after
+    /// [`with_jacobian(JacobianMethod::Exact)`](MultibodySystem::with_jacobian).
+    fn jacobian(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        f: &[f64],
+        jac: &mut [f64],
+        work: &mut [f64],
+    ) -> Result<(), OdeError> {
+        let model = self.model;
+        let Some(d) = self.derivatives.as_deref_mut() else {
+            return crate::ode::finite_difference_jacobian(self, t, y, f, jac, work);
+        };
+        let n = model.nq() + model.nu();
+        check_len("y", n, y.len())?;
+        check_len("jacobian", n * n, jac.len())?;
+        let (q, u) = y.split_at(model.nq());
+        model.udot_derivatives(&mut self.ws, d, t, q, u)?;
+        crate::algorithms::derivatives::state_jacobian(model, q, u, d, jac);
+        Ok(())
     }
 }

@@ -19,127 +19,17 @@
 //! below, see the assertions), and `1e-8` is far below what a wrong or
 //! missing term gives (1e-3 and more: each was checked by removing it).
 
-use kane::kinematics::Kinematics;
-use kane::motion::Sinusoid;
-use kane::{
-    Body, DynamicsDerivatives, EvalError, ForceAccumulator, ForceElement, Joint, Model,
-    ModelBuilder, Parent, SpringDamper, UniformGravity, Workspace,
-};
-use nalgebra::{DMatrix, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+#[allow(dead_code)]
+#[path = "derivatives_tree/mod.rs"]
+mod derivatives_tree;
 
-const T: f64 = 0.3;
+use derivatives_tree::{T, state, tree, tree_builder};
+use kane::kinematics::Kinematics;
+use kane::{DynamicsDerivatives, EvalError, ForceAccumulator, ForceElement, Model, Workspace};
+use nalgebra::DMatrix;
+
 const H: f64 = 1e-3;
 const TOL: f64 = 1e-8;
-
-fn body(name: &str, m: f64, c: [f64; 3], i: [f64; 6]) -> Body {
-    let inertia = Matrix3::new(i[0], i[3], i[4], i[3], i[1], i[5], i[4], i[5], i[2]);
-    Body::new(name, m, Vector3::from(c), inertia).unwrap()
-}
-
-fn placement(t: [f64; 3], r: [f64; 3]) -> Isometry3<f64> {
-    Isometry3::from_parts(
-        Translation3::from(Vector3::from(t)),
-        UnitQuaternion::from_scaled_axis(Vector3::from(r)),
-    )
-}
-
-/// The tree, with or without a free root (fixed base otherwise).
-fn tree(free_root: bool) -> Model {
-    tree_builder(free_root).build().unwrap()
-}
-
-fn tree_builder(free_root: bool) -> ModelBuilder {
-    let mut b = ModelBuilder::new();
-    let root_joint = if free_root {
-        Joint::free("root")
-    } else {
-        Joint::revolute("root", Vector3::new(0.2, 0.3, 1.0))
-    };
-    let base = b
-        .add_body(
-            body("base", 3.0, [0.1, -0.05, 0.02], [0.3, 0.4, 0.5, 0.01, -0.02, 0.03]),
-            Parent::Ground,
-            root_joint.with_parent_placement(placement([0.1, 0.2, 0.3], [0.1, -0.2, 0.3])),
-        )
-        .unwrap();
-    let arm = b
-        .add_body(
-            body("arm", 1.2, [0.3, 0.02, -0.01], [0.02, 0.1, 0.11, 0.001, 0.002, -0.003]),
-            base,
-            Joint::revolute("shoulder", Vector3::new(0.0, 1.0, 0.2))
-                .with_parent_placement(placement([0.2, 0.0, 0.1], [0.3, 0.1, 0.0]))
-                .with_child_placement(placement([-0.05, 0.01, 0.0], [0.0, 0.2, -0.1])),
-        )
-        .unwrap();
-    let fore = b
-        .add_body(
-            body("fore", 0.8, [0.25, 0.0, 0.03], [0.02, 0.05, 0.06, 0.0, 0.001, 0.0]),
-            arm,
-            Joint::revolute("elbow", Vector3::new(0.1, 0.0, 1.0))
-                .with_parent_placement(placement([0.6, 0.0, 0.0], [0.0, 0.0, 0.4]))
-                .prescribed(Sinusoid::new(0.7, 1.3)),
-        )
-        .unwrap();
-    let slider = b
-        .add_body(
-            body("slider", 0.5, [0.0, 0.05, 0.0], [0.004, 0.003, 0.005, 0.0, 0.0, 0.0005]),
-            fore,
-            Joint::prismatic("slide", Vector3::new(1.0, 0.2, -0.1))
-                .with_parent_placement(placement([0.4, 0.05, 0.0], [0.2, 0.0, 0.1])),
-        )
-        .unwrap();
-    b.add_body(
-        body("hand", 0.3, [0.02, 0.03, 0.05], [0.0025, 0.003, 0.0015, 0.0002, 0.0, 0.0001]),
-        slider,
-        Joint::spherical("wrist")
-            .with_parent_placement(placement([0.1, 0.0, 0.05], [0.0, 0.3, 0.0]))
-            .with_child_placement(placement([0.0, 0.02, 0.03], [0.1, 0.0, 0.2])),
-    )
-    .unwrap();
-    let cart = b
-        .add_body(
-            body("cart", 0.9, [0.05, 0.02, -0.03], [0.01, 0.012, 0.014, 0.001, 0.0, 0.0]),
-            base,
-            Joint::planar("table", Vector3::new(0.1, 0.2, 1.0))
-                .with_parent_placement(placement([-0.2, 0.1, 0.0], [0.0, 0.1, 0.2])),
-        )
-        .unwrap();
-    b.add_body(
-        body("drone", 0.4, [0.01, -0.02, 0.04], [0.003, 0.004, 0.005, 0.0001, 0.0002, 0.0]),
-        cart,
-        Joint::free("tether")
-            .with_parent_placement(placement([0.1, 0.3, -0.1], [0.2, 0.1, 0.0]))
-            .with_child_placement(placement([0.02, 0.0, 0.01], [0.0, -0.1, 0.3])),
-    )
-    .unwrap();
-    b.add_force(UniformGravity {
-        acceleration: Vector3::new(0.3, -0.5, -9.81),
-    });
-    b.add_force(SpringDamper {
-        joint: arm,
-        stiffness: 40.0,
-        damping: 1.5,
-        rest: 0.2,
-    });
-    b.add_force(SpringDamper {
-        joint: slider,
-        stiffness: 15.0,
-        damping: 0.7,
-        rest: -0.1,
-    });
-    b
-}
-
-/// A state away from every symmetry: `q = q_neutral ⊕ ξ` with a fixed ξ.
-fn state(model: &Model) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-    let nu = model.nu();
-    let mut q = model.neutral_q();
-    let xi: Vec<f64> = (0..nu).map(|i| 0.4 * (1.7 * i as f64 + 0.3).sin()).collect();
-    model.retract(&mut q, &xi).unwrap();
-    let u = (0..nu).map(|i| 0.9 * (2.3 * i as f64 + 1.1).cos()).collect();
-    let udot = (0..nu).map(|i| (0.7 * i as f64 - 0.4).sin()).collect();
-    (q, u, udot)
-}
 
 /// Richardson-extrapolated central difference of `f` at 0 along a scalar.
 fn richardson(mut f: impl FnMut(f64) -> Vec<f64>) -> Vec<f64> {
@@ -148,7 +38,10 @@ fn richardson(mut f: impl FnMut(f64) -> Vec<f64>) -> Vec<f64> {
         p.iter().zip(&m).map(|(a, b)| (a - b) / (2.0 * h)).collect()
     };
     let (d1, d2) = (central(H), central(H / 2.0));
-    d1.iter().zip(&d2).map(|(a, b)| (4.0 * b - a) / 3.0).collect()
+    d1.iter()
+        .zip(&d2)
+        .map(|(a, b)| (4.0 * b - a) / 3.0)
+        .collect()
 }
 
 fn tau(model: &Model, q: &[f64], u: &[f64], udot: &[f64]) -> Vec<f64> {
@@ -173,7 +66,11 @@ fn differences(
     f: impl Fn(&[f64], &[f64], &[f64]) -> Vec<f64>,
 ) -> [DMatrix<f64>; 3] {
     let nu = model.nu();
-    let mut out = [DMatrix::zeros(nu, nu), DMatrix::zeros(nu, nu), DMatrix::zeros(nu, nu)];
+    let mut out = [
+        DMatrix::zeros(nu, nu),
+        DMatrix::zeros(nu, nu),
+        DMatrix::zeros(nu, nu),
+    ];
     for r in 0..nu {
         let e = |h: f64| -> Vec<f64> { (0..nu).map(|i| if i == r { h } else { 0.0 }).collect() };
         let along_q = richardson(|h| {
@@ -181,7 +78,8 @@ fn differences(
             model.retract(&mut qh, &e(h)).unwrap();
             f(&qh, u, a)
         });
-        let shift = |x: &[f64], h: f64| -> Vec<f64> { x.iter().zip(e(h)).map(|(x, d)| x + d).collect() };
+        let shift =
+            |x: &[f64], h: f64| -> Vec<f64> { x.iter().zip(e(h)).map(|(x, d)| x + d).collect() };
         let along_u = richardson(|h| f(q, &shift(u, h), a));
         let along_a = richardson(|h| f(q, u, &shift(a, h)));
         out[0].set_column(r, &nalgebra::DVector::from_vec(along_q));
@@ -213,7 +111,10 @@ fn inverse_dynamics_derivatives_agree_with_richardson_differences() {
             relative(d.tau_wrt_u(), &du),
             relative(d.tau_wrt_udot(), &da),
         ];
-        println!("free root {free_root}: dtau/dq {:.1e}, dtau/du {:.1e}, dtau/dudot {:.1e}", e[0], e[1], e[2]);
+        println!(
+            "free root {free_root}: dtau/dq {:.1e}, dtau/du {:.1e}, dtau/dudot {:.1e}",
+            e[0], e[1], e[2]
+        );
         assert!(e.iter().all(|&x| x < TOL), "{e:?}");
         assert!(d.udot().iter().all(|x| x.is_nan()));
         assert!(d.udot_wrt_q().iter().all(|x| x.is_nan()));
@@ -252,7 +153,10 @@ fn udot_derivatives_agree_with_richardson_differences_of_the_forward_dynamics() 
         let zeros = vec![0.0; model.nu()];
         let [dq, du, _] = differences(&model, &q, &u, &zeros, |q, u, _| forward(&model, q, u));
         let e = [relative(d.udot_wrt_q(), &dq), relative(d.udot_wrt_u(), &du)];
-        println!("free root {free_root}: dudot/dq {:.1e}, dudot/du {:.1e}", e[0], e[1]);
+        println!(
+            "free root {free_root}: dudot/dq {:.1e}, dudot/du {:.1e}",
+            e[0], e[1]
+        );
         assert!(e.iter().all(|&x| x < TOL), "{e:?}");
         let m = d.tau_wrt_udot().clone();
         let identity = DMatrix::<f64>::identity(model.nu(), model.nu());
@@ -266,7 +170,11 @@ fn udot_wrt_tau_is_the_response_to_an_applied_generalized_force() {
     #[derive(Debug)]
     struct Push(usize, f64);
     impl ForceElement for Push {
-        fn accumulate(&self, _: &Kinematics<'_>, f: &mut ForceAccumulator<'_>) -> Result<(), EvalError> {
+        fn accumulate(
+            &self,
+            _: &Kinematics<'_>,
+            f: &mut ForceAccumulator<'_>,
+        ) -> Result<(), EvalError> {
             f.add_generalized_force(self.0, self.1)
         }
     }
@@ -298,7 +206,11 @@ fn a_force_element_without_derivatives_is_refused_by_name() {
     #[derive(Debug)]
     struct Drag;
     impl ForceElement for Drag {
-        fn accumulate(&self, _: &Kinematics<'_>, _: &mut ForceAccumulator<'_>) -> Result<(), EvalError> {
+        fn accumulate(
+            &self,
+            _: &Kinematics<'_>,
+            _: &mut ForceAccumulator<'_>,
+        ) -> Result<(), EvalError> {
             Ok(())
         }
     }
@@ -312,7 +224,9 @@ fn a_force_element_without_derivatives_is_refused_by_name() {
         .inverse_dynamics_derivatives(&mut ws, &mut d, T, &q, &u, &udot)
         .unwrap_err();
     match e {
-        EvalError::DerivativesUnavailable { element, .. } => assert!(element.ends_with("Drag"), "{element}"),
+        EvalError::DerivativesUnavailable { element, .. } => {
+            assert!(element.ends_with("Drag"), "{element}")
+        }
         other => panic!("{other:?}"),
     }
     assert!(model.udot_derivatives(&mut ws, &mut d, T, &q, &u).is_err());
@@ -328,6 +242,13 @@ fn buffers_of_another_model_are_refused() {
         .inverse_dynamics_derivatives(&mut ws, &mut d, T, &q, &u, &udot)
         .unwrap_err();
     assert!(matches!(e, EvalError::WorkspaceMismatch { .. }), "{e:?}");
-    let e = a.inverse_dynamics_derivatives(&mut ws, &mut DynamicsDerivatives::new(&a), T, &q, &u, &udot[1..]);
+    let e = a.inverse_dynamics_derivatives(
+        &mut ws,
+        &mut DynamicsDerivatives::new(&a),
+        T,
+        &q,
+        &u,
+        &udot[1..],
+    );
     assert!(matches!(e, Err(EvalError::StateLength { .. })), "{e:?}");
 }

@@ -107,7 +107,13 @@ fn vector_error(got: &[f64], want: &[f64], perm: &[usize]) -> f64 {
 }
 
 const QUANTITIES: [&str; 7] = [
-    "dtau/dq", "dtau/du", "dtau/dudot", "du/dt", "dudot/dq", "dudot/du", "dudot/dtau",
+    "dtau/dq",
+    "dtau/du",
+    "dtau/dudot",
+    "du/dt",
+    "dudot/dq",
+    "dudot/du",
+    "dudot/dtau",
 ];
 
 /// Per quantity, the relative errors of one case.

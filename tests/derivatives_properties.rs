@@ -72,7 +72,10 @@ fn richardson(mut f: impl FnMut(f64) -> Vec<f64>) -> DVector<f64> {
         p.iter().zip(&m).map(|(a, b)| (a - b) / (2.0 * h)).collect()
     };
     let (d1, d2) = (central(H), central(H / 2.0));
-    DVector::from_iterator(d1.len(), d1.iter().zip(&d2).map(|(a, b)| (4.0 * b - a) / 3.0))
+    DVector::from_iterator(
+        d1.len(),
+        d1.iter().zip(&d2).map(|(a, b)| (4.0 * b - a) / 3.0),
+    )
 }
 
 /// Difference Jacobians of `f(q, u, a)` along q (retraction), u and a.
@@ -84,10 +87,15 @@ fn differences(
     f: impl Fn(&[f64], &[f64], &[f64]) -> Vec<f64>,
 ) -> [DMatrix<f64>; 3] {
     let nu = model.nu();
-    let mut out = [DMatrix::zeros(nu, nu), DMatrix::zeros(nu, nu), DMatrix::zeros(nu, nu)];
+    let mut out = [
+        DMatrix::zeros(nu, nu),
+        DMatrix::zeros(nu, nu),
+        DMatrix::zeros(nu, nu),
+    ];
     for r in 0..nu {
         let e = |h: f64| -> Vec<f64> { (0..nu).map(|i| if i == r { h } else { 0.0 }).collect() };
-        let shift = |x: &[f64], h: f64| -> Vec<f64> { x.iter().zip(e(h)).map(|(x, d)| x + d).collect() };
+        let shift =
+            |x: &[f64], h: f64| -> Vec<f64> { x.iter().zip(e(h)).map(|(x, d)| x + d).collect() };
         out[0].set_column(
             r,
             &richardson(|h| {

@@ -11,9 +11,9 @@ use std::fmt;
 use nalgebra::Vector3;
 
 use super::view::Kinematics;
-pub use crate::model::force_derivatives::ForceDerivatives;
 use crate::model::BodyId;
 use crate::model::EvalError;
+pub use crate::model::force_derivatives::ForceDerivatives;
 use crate::spatial::Force;
 
 /// A source of applied forces. Implement it to add your own (aerodynamic

@@ -1,10 +1,14 @@
 //! Exact derivatives of the inverse and forward dynamics, as stages of
 //! (model, workspace, derivatives buffers): the force elements' derivative
 //! data, the tangent-linear pass over every direction ([`tangent`]), and
-//! the solves with the mass matrix. The equations are in the module docs of
-//! [`crate::derivatives`].
+//! the solves with the mass matrix; [`chart`] carries them to the raw
+//! coordinates (the ODE layer's state Jacobian) and to the linearization's
+//! chart. The equations are in the module docs of [`crate::derivatives`].
 
+mod chart;
 mod tangent;
+
+pub(crate) use chart::{exact_linearization, state_jacobian};
 
 use tangent::{Direction, ElementTerms};
 
@@ -68,9 +72,15 @@ fn element_terms(
     d.uniform_field = nalgebra::Vector3::zeros();
     d.stiffness.fill(0.0);
     d.damping.fill(0.0);
-    let view = Kinematics { model, buf: &ws.kin };
+    let view = Kinematics {
+        model,
+        buf: &ws.kin,
+    };
     let mut acc = ForceDerivatives {
-        kin: Kinematics { model, buf: &ws.kin },
+        kin: Kinematics {
+            model,
+            buf: &ws.kin,
+        },
         uniform_field: &mut d.uniform_field,
         stiffness: &mut d.stiffness,
         damping: &mut d.damping,
@@ -79,7 +89,10 @@ fn element_terms(
         element.add_derivatives(&view, &mut acc)?;
     }
     let finite = d.uniform_field.iter().all(|x| x.is_finite())
-        && d.stiffness.iter().chain(d.damping.iter()).all(|x| x.is_finite());
+        && d.stiffness
+            .iter()
+            .chain(d.damping.iter())
+            .all(|x| x.is_finite());
     if !finite {
         return Err(EvalError::NonFiniteInput {
             source_name: "the force elements' derivatives".to_owned(),
@@ -126,11 +139,7 @@ pub(crate) fn inverse_dynamics_derivatives(
 ) -> Result<(), EvalError> {
     d.check(model)?;
     pipeline::kinematics(model, ws, t, q, u)?;
-    for m in [
-        &mut d.dudot_dq,
-        &mut d.dudot_du,
-        &mut d.inverse_mass_matrix,
-    ] {
+    for m in [&mut d.dudot_dq, &mut d.dudot_du, &mut d.inverse_mass_matrix] {
         m.fill(f64::NAN);
     }
     d.udot.iter_mut().for_each(|x| *x = f64::NAN);

@@ -97,7 +97,8 @@ pub(crate) fn base_pass(
         for r in j.u_offset..j.u_offset + j.nu {
             a += kin.partial_twist[r].scaled(udot[r]);
         }
-        let inertia = Inertia::from_body(model.bodies[k].mass(), &kin.com[k], &kin.inertia_world[k]);
+        let inertia =
+            Inertia::from_body(model.bodies[k].mass(), &kin.com[k], &kin.inertia_world[k]);
         b.inertia[k] = inertia;
         b.acceleration[k] = a;
         b.subtree_wrench[k] =
