@@ -84,7 +84,7 @@
 //! element must implement
 //! [`ForceElement::add_derivatives`](crate::ForceElement::add_derivatives);
 //! one that does not is refused with
-//! [`EvalError::DerivativesUnavailable`](crate::EvalError::DerivativesUnavailable)
+//! [`EvalError::DerivativesUnavailable`]
 //! naming it.
 //!
 //! # Prescribed joints
@@ -137,14 +137,22 @@ pub(crate) struct TangentBuffers {
 }
 
 impl DynamicsDerivatives {
-    /// Buffers for `model` (usable with it and its clones only). Panics only
-    /// if the allocator refuses; [`DynamicsDerivatives::try_new`] reports
-    /// that instead.
+    /// Buffers for `model` (usable with it and its clones only). An
+    /// allocator that refuses them fails as any allocation does
+    /// (`handle_alloc_error`); [`DynamicsDerivatives::try_new`] reports
+    /// [`EvalError::WorkspaceTooLarge`] instead.
     pub fn new(model: &Model) -> DynamicsDerivatives {
-        match DynamicsDerivatives::try_new(model) {
-            Ok(d) => d,
-            Err(e) => panic!("{e}"),
-        }
+        DynamicsDerivatives::try_new(model).unwrap_or_else(|e| {
+            let bytes = match e {
+                EvalError::WorkspaceTooLarge { bytes, .. } => {
+                    usize::try_from(bytes).unwrap_or(usize::MAX)
+                }
+                _ => 0,
+            };
+            let layout = std::alloc::Layout::from_size_align(bytes.min(isize::MAX as usize - 7), 8)
+                .unwrap_or(std::alloc::Layout::new::<u64>());
+            std::alloc::handle_alloc_error(layout)
+        })
     }
 
     /// As [`DynamicsDerivatives::new`], or [`EvalError::WorkspaceTooLarge`]

@@ -47,7 +47,8 @@
 //! | capability | place |
 //! |---|---|
 //! | O(n) articulated-body forward dynamics | `algorithms/aba.rs`, with its own workspace group (no dense nu x nu storage) |
-//! | inverse dynamics, generalized gravity | `algorithms/rnea.rs` (recursive Newton-Euler, its own O(n) workspace group), the view [`InverseDynamics`] in [`inverse_dynamics`]; their derivatives go beside it |
+//! | inverse dynamics, generalized gravity | `algorithms/rnea.rs` (recursive Newton-Euler, its own O(n) workspace group), the view [`InverseDynamics`] in [`inverse_dynamics`] |
+//! | exact derivatives of the dynamics | `algorithms/derivatives/` (the tangent-linear recursive Newton-Euler pass in `tangent.rs`, the chain rule to raw coordinates and the linearization's chart in `chart.rs`), the buffers and equations in [`derivatives`] ([`DynamicsDerivatives`], [`JacobianMethod`]), the force elements' part in `model/force_derivatives.rs` ([`ForceDerivatives`]); used by [`MultibodySystem::with_jacobian`] and [`linearize::Linearizer::jacobian`] |
 //! | tree-sparse `LᵀDL` of M | `math/ltdl.rs`, walking the speeds' parent array |
 //! | constraints (loop closures, rolling) | [`constraints`]: the [`Constraint`](constraints::Constraint) trait and a [`ConstraintSet`](constraints::ConstraintSet) bound to a model, one file per constraint kind, Kane's dependent speeds, assembly, the ODE adapter |
 //! | linearization (A, B about an operating point) | [`linearize`], a consumer of the equations |

@@ -1,7 +1,8 @@
 //! The exact derivatives allocate nothing per call once the model, the
 //! workspace and the derivative buffers exist (the first call included): on
 //! a URDF robot with a floating base, gravity, joint damping and a spring,
-//! and on a floating tree on the articulated-body path.
+//! on a floating tree on the articulated-body path, and in
+//! `MultibodySystem`'s exact state Jacobian.
 #![cfg(feature = "urdf")]
 
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -105,4 +106,23 @@ fn derivatives_on_the_articulated_body_path_allocate_nothing() {
     let (q, u) = sample_state(&model);
     let n = count(&model, &q, &u);
     assert_eq!(n, 0, "{n} allocations in 100 calls");
+}
+
+#[test]
+fn the_exact_state_jacobian_allocates_nothing() {
+    use kane::ode::OdeSystem;
+    use kane::{JacobianMethod, MultibodySystem};
+    let model = floating_tree(2, 3).unwrap();
+    let (q, u) = sample_state(&model);
+    let y: Vec<f64> = q.iter().chain(&u).copied().collect();
+    let n = y.len();
+    let mut system = MultibodySystem::new(&model).with_jacobian(JacobianMethod::Exact);
+    let (mut f, mut jac) = (vec![0.0; n], vec![0.0; n * n]);
+    let count = allocations_in(|| {
+        for _ in 0..50 {
+            system.rhs(0.0, &y, &mut f).unwrap();
+            system.jacobian(0.0, &y, &f, &mut jac, &mut []).unwrap();
+        }
+    });
+    assert_eq!(count, 0, "{count} allocations in 50 Jacobians");
 }

@@ -171,7 +171,7 @@ fn derivatives_match_pinocchio_on_panda_and_ur5() {
             None => worst.push((key, e)),
         }
         for (name, e) in QUANTITIES.iter().zip(&e) {
-            if !(*e <= TOL) {
+            if e.is_nan() || *e > TOL {
                 failures.push(format!(
                     "{} {} g={} state {}: {name} off by {e:e}",
                     case.robot, case.base, case.gravity_z, case.state

@@ -102,8 +102,9 @@ pub(crate) fn state_jacobian(
         let quaternion = |qa: usize, ua: usize, set: &mut dyn FnMut(usize, usize, f64)| {
             let e = quaternion_tangent(&q[qa..qa + 4]);
             for i in 0..nu {
+                let row = [dq[(i, ua)], dq[(i, ua + 1)], dq[(i, ua + 2)]];
                 for k in 0..4 {
-                    let v: f64 = (0..3).map(|c| dq[(i, ua + c)] * e[c][k]).sum();
+                    let v: f64 = row.iter().zip(&e).map(|(d, e_c)| d * e_c[k]).sum();
                     set(nq + i, qa + k, v);
                 }
             }
@@ -111,12 +112,12 @@ pub(crate) fn state_jacobian(
                 quaternion_rate_wrt_q(&u[ua..ua + 3]),
                 quaternion_rate_wrt_w(&q[qa..qa + 4]),
             );
-            for r in 0..4 {
-                for k in 0..4 {
-                    set(qa + r, qa + k, wq[r][k]);
+            for (r, (row_q, row_w)) in wq.iter().zip(&ww).enumerate() {
+                for (k, &v) in row_q.iter().enumerate() {
+                    set(qa + r, qa + k, v);
                 }
-                for c in 0..3 {
-                    set(qa + r, nq + ua + c, ww[r][c]);
+                for (c, &v) in row_w.iter().enumerate() {
+                    set(qa + r, nq + ua + c, v);
                 }
             }
         };

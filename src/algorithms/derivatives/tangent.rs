@@ -88,14 +88,14 @@ pub(crate) fn base_pass(
     tau: &mut [f64],
 ) {
     let nb = model.bodies.len();
-    for k in 0..nb {
-        let j = &model.joints[k];
+    for (k, j) in model.joints.iter().enumerate() {
         let mut a = kin.frame_bias_acceleration[k];
         if let Some(p) = j.parent {
             a += minus(&b.acceleration[p], &kin.frame_bias_acceleration[p]);
         }
-        for r in j.u_offset..j.u_offset + j.nu {
-            a += kin.partial_twist[r].scaled(udot[r]);
+        let speeds = j.u_offset..j.u_offset + j.nu;
+        for (s, du) in kin.partial_twist[speeds.clone()].iter().zip(&udot[speeds]) {
+            a += s.scaled(*du);
         }
         let inertia =
             Inertia::from_body(model.bodies[k].mass(), &kin.com[k], &kin.inertia_world[k]);
@@ -161,8 +161,7 @@ pub(crate) fn directional(
         // tangents, for its bias v_t ×ᵐ v_r.
         let (mut v_t, mut v_r, mut dv_t, mut dv_r) =
             (Motion::ZERO, Motion::ZERO, Motion::ZERO, Motion::ZERO);
-        for c in j.u_offset..j.u_offset + j.nu {
-            let local = c - j.u_offset;
+        for (local, c) in (j.u_offset..j.u_offset + j.nu).enumerate() {
             let s = kin.partial_twist[c];
             let ds = if moves && (k != j0 || fixed_in_child(&j.joint.kind, local)) {
                 s_r.cross_motion(&s)
@@ -226,10 +225,10 @@ pub(crate) fn directional(
         let j = &model.joints[k];
         let df = b.df[k];
         let inside_moved = moves && b.in_subtree[k];
-        for c in j.u_offset..j.u_offset + j.nu {
+        for (local, c) in (j.u_offset..j.u_offset + j.nu).enumerate() {
             let s = kin.partial_twist[c];
             let mut value = s.dot(&df);
-            if inside_moved && (k != j0 || fixed_in_child(&j.joint.kind, c - j.u_offset)) {
+            if inside_moved && (k != j0 || fixed_in_child(&j.joint.kind, local)) {
                 value += s_r.cross_motion(&s).dot(&b.subtree_wrench[k]);
             }
             value -= match dir {
