@@ -47,7 +47,8 @@
 //! | capability | place |
 //! |---|---|
 //! | O(n) articulated-body forward dynamics | `algorithms/aba.rs`, with its own workspace group (no dense nu x nu storage) |
-//! | inverse dynamics, generalized gravity | `algorithms/rnea.rs` (recursive Newton-Euler, its own O(n) workspace group), the view [`InverseDynamics`] in [`inverse_dynamics`]; their derivatives go beside it |
+//! | inverse dynamics, generalized gravity | `algorithms/rnea.rs` (recursive Newton-Euler, its own O(n) workspace group), the view [`InverseDynamics`] in [`inverse_dynamics`] |
+//! | exact derivatives of the dynamics | `algorithms/derivatives/` (the tangent-linear recursive Newton-Euler pass in `tangent.rs`, the chain rule to raw coordinates and the linearization's chart in `chart.rs`), the buffers and equations in [`derivatives`] ([`DynamicsDerivatives`], [`JacobianMethod`]), the force elements' part in `model/force_derivatives.rs` ([`ForceDerivatives`]); used by [`MultibodySystem::with_jacobian`] and [`linearize::Linearizer::jacobian`] |
 //! | tree-sparse `LᵀDL` of M | `math/ltdl.rs`, walking the speeds' parent array |
 //! | constraints (loop closures, rolling) | [`constraints`]: the [`Constraint`](constraints::Constraint) trait and a [`ConstraintSet`](constraints::ConstraintSet) bound to a model, one file per constraint kind, Kane's dependent speeds, assembly, the ODE adapter |
 //! | linearization (A, B about an operating point) | [`linearize`], a consumer of the equations |
@@ -67,6 +68,7 @@ pub mod attitude;
 pub mod batch;
 pub mod constraints;
 pub mod contact;
+pub mod derivatives;
 pub mod diagnostics;
 pub mod equations;
 pub mod error;
@@ -92,6 +94,7 @@ pub mod urdf;
 pub mod visual;
 pub mod workspace;
 
+pub use derivatives::{DynamicsDerivatives, JacobianMethod};
 pub use equations::{DriveForce, Dynamics};
 pub use error::Error;
 pub use forward_dynamics::ForwardDynamics;
@@ -99,7 +102,9 @@ pub use inverse_dynamics::InverseDynamics;
 pub use kinematics::Kinematics;
 pub use model::build_error::{BuildError, InertiaDefect};
 pub use model::eval_error::EvalError;
-pub use model::force::{BodyLoad, ForceAccumulator, JointForce, SpringDamper, UniformGravity};
+pub use model::force::{
+    BodyLoad, ForceAccumulator, ForceDerivatives, JointForce, SpringDamper, UniformGravity,
+};
 pub use model::{Body, BodyId, Drive, ForceElement, Joint, JointKind, Model, ModelBuilder, Parent};
 pub use state::{JointOffsets, JointRef, State};
 pub use system::MultibodySystem;
