@@ -104,7 +104,18 @@ fn inverse_dynamics_derivatives_agree_with_richardson_differences() {
         model
             .inverse_dynamics_derivatives(&mut ws, &mut d, T, &q, &u, &udot)
             .unwrap();
-        assert_eq!(d.tau(), tau(&model, &q, &u, &udot).as_slice());
+        // The tangent pass's own τ against `Model::inverse_dynamics`: two
+        // formulations (spatial wrenches about O' with gravity per body;
+        // wrenches at the mass centres with gravity folded into the ground's
+        // acceleration), so equal to round-off, not bit for bit.
+        let want = tau(&model, &q, &u, &udot);
+        let scale = want.iter().fold(1.0_f64, |m, x| m.max(x.abs()));
+        let diff = d
+            .tau()
+            .iter()
+            .zip(want.iter())
+            .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+        assert!(diff <= 1e-13 * scale, "τ: {diff:e} of {scale}");
         let [dq, du, da] = differences(&model, &q, &u, &udot, |q, u, a| tau(&model, q, u, a));
         let e = [
             relative(d.tau_wrt_q(), &dq),
