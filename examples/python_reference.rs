@@ -5,7 +5,8 @@
 //! with joint forces `tau` added as the last force element, as the binding
 //! does; and a contact case: du/dt and the contact reports of a scene with
 //! compliant contact and a spring-damper joint limit, and a run with rigid
-//! impacts at a point contact and a joint limit. Every float is written as
+//! impacts at a point contact and a joint limit; and the exact derivatives
+//! of the dynamics (python/tests/test_derivatives.py). Every float is written as
 //! the hex of its bits.
 //!
 //! Run: `cargo run --release --example python_reference > python/tests/data/rust_reference.json`
@@ -19,8 +20,8 @@ use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
 use kane::motion::Sinusoid;
 use kane::urdf::{self, Base, JointDynamics, MimicJoints, UrdfOptions};
 use kane::{
-    Body, BodyLoad, EvalError, ForceAccumulator, ForceElement, Joint, Kinematics, Model,
-    ModelBuilder, Parent, SpringDamper, UniformGravity, Workspace,
+    Body, BodyLoad, DynamicsDerivatives, EvalError, ForceAccumulator, ForceElement, Joint,
+    Kinematics, Model, ModelBuilder, Parent, SpringDamper, UniformGravity, Workspace,
 };
 use nalgebra::{Isometry3, Matrix3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use serde_json::{Value, json};
@@ -418,6 +419,39 @@ fn contact_case() -> Value {
                        "triggers": triggers}})
 }
 
+/// The exact derivatives of the floating ANYmal (no joint forces) at state
+/// 0, t = 0.2: `Model::inverse_dynamics_derivatives` at du/dt = u / 2 and
+/// `Model::udot_derivatives`, matrices in C order (python/tests/test_derivatives.py).
+fn derivatives_case(g: [f64; 3]) -> Value {
+    let model = urdf_model(
+        "tests/data/urdf/anymal_c/anymal.urdf",
+        Base::Floating,
+        g,
+        &[],
+    );
+    let (q, u, _) = state(&model, 0);
+    let a: Vec<f64> = u.iter().map(|x| 0.5 * x).collect();
+    let nu = model.nu();
+    let c = |m: &nalgebra::DMatrix<f64>| -> Vec<f64> {
+        (0..nu * nu).map(|i| m[(i / nu, i % nu)]).collect()
+    };
+    let mut ws = Workspace::new(&model);
+    let mut d = DynamicsDerivatives::new(&model);
+    model
+        .inverse_dynamics_derivatives(&mut ws, &mut d, 0.2, &q, &u, &a)
+        .unwrap();
+    let id = json!({"udot": hexes(&a), "tau": hexes(d.tau()),
+                    "dtau_dq": hexes(&c(d.tau_wrt_q())), "dtau_du": hexes(&c(d.tau_wrt_u())),
+                    "dtau_dudot": hexes(&c(d.tau_wrt_udot()))});
+    model
+        .udot_derivatives(&mut ws, &mut d, 0.2, &q, &u)
+        .unwrap();
+    let fd = json!({"udot": hexes(d.udot()), "dudot_dq": hexes(&c(d.udot_wrt_q())),
+                    "dudot_du": hexes(&c(d.udot_wrt_u())), "dudot_dtau": hexes(&c(d.udot_wrt_tau()))});
+    json!({"t": hex(0.2), "q": hexes(&q), "u": hexes(&u),
+           "inverse_dynamics_derivatives": id, "udot_derivatives": fd})
+}
+
 fn main() {
     let g = [0.0, 0.0, -9.81];
     let robots = [
@@ -477,6 +511,7 @@ fn main() {
     }
     out.insert("space_robot".into(), json!({"states": states}));
     out.insert("contact".into(), contact_case());
+    out.insert("derivatives".into(), derivatives_case(g));
     println!(
         "{}",
         serde_json::to_string_pretty(&Value::Object(out)).unwrap()

@@ -23,6 +23,7 @@ __all__ = [
     "center_of_mass", "centroidal_momentum", "centroidal_momentum_matrix", "com_jacobian",
     "frame_bias_acceleration", "frame_jacobian", "frame_names", "frame_pose", "frame_velocity",
     "generalized_gravity", "inverse_dynamics", "rnea",
+    "inverse_dynamics_derivatives", "retract", "udot_derivatives",
 ]
 
 __version__: str
@@ -361,3 +362,9 @@ def rnea(model: Model, q: _ArrayLike, u: _ArrayLike, udot: _ArrayLike,
 def inverse_dynamics(model: Model, q: _ArrayLike, u: _ArrayLike, udot: _ArrayLike,
                      t: float = 0.0) -> Tuple[_F64, _F64]: ...
 def generalized_gravity(model: Model, q: _ArrayLike, t: float = 0.0) -> _F64: ...
+
+def inverse_dynamics_derivatives(model: Model, q: _ArrayLike, u: _ArrayLike,
+                                 udot: _ArrayLike, t: float = 0.0) -> Dict[str, _F64]: ...
+def udot_derivatives(model: Model, q: _ArrayLike, u: _ArrayLike, t: float = 0.0,
+                     tau: Optional[_ArrayLike] = None) -> Dict[str, _F64]: ...
+def retract(model: Model, q: _ArrayLike, dq: _ArrayLike) -> _F64: ...

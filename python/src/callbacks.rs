@@ -65,6 +65,16 @@ impl ForceElement for JointTorques {
         }
         Ok(())
     }
+
+    /// The joint forces are inputs, constant in the state: no stiffness,
+    /// no damping (`∂(du/dt)/∂τ` carries their effect).
+    fn add_derivatives(
+        &self,
+        _kin: &Kinematics<'_>,
+        _d: &mut kane::ForceDerivatives<'_>,
+    ) -> Result<(), EvalError> {
+        Ok(())
+    }
 }
 
 /// A force element written in Python: `f(t, q, u) -> generalized forces`

@@ -9,6 +9,7 @@ mod builder;
 mod callbacks;
 mod cases;
 mod contact;
+mod derivatives;
 mod errors;
 mod frames;
 mod impacts;
@@ -50,6 +51,7 @@ fn _kane(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(pickle::_rebuild, m)?)?;
     frames::register(m)?;
     rnea::register(m)?;
+    derivatives::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

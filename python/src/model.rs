@@ -92,7 +92,7 @@ pub fn check_tau(tau: &[f64], name: &str) -> PyResult<()> {
 }
 
 /// Runs `f` with the optional `tau` argument read as nu values.
-fn with_tau<R>(
+pub fn with_tau<R>(
     tau: Option<&Bound<'_, PyAny>>,
     nu: usize,
     f: impl FnOnce(Option<&[f64]>) -> PyResult<R>,
