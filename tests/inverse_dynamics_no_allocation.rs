@@ -5,54 +5,15 @@
 //! which the inverse dynamics must not ask for).
 #![cfg(feature = "urdf")]
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
 use kane::models::floating_tree::{floating_tree, sample_state};
 use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
 use kane::urdf::{self, Base, JointDynamics, MimicJoints, UrdfOptions};
 use kane::{Model, SpringDamper, UniformGravity, Workspace};
 use nalgebra::Vector3;
 
-/// Counts allocations per thread, so that tests running in parallel do not
-/// see each other's.
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations_in(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.with(|c| c.get());
-    f();
-    ALLOCATIONS.with(|c| c.get()) - before
-}
-
-#[test]
-fn counting_allocator_sees_allocations() {
-    let n = allocations_in(|| {
-        let v: Vec<f64> = std::hint::black_box(vec![1.0; 16]);
-        drop(v);
-    });
-    assert_eq!(n, 1);
-}
+#[path = "common/counting_alloc.rs"]
+mod counting_alloc;
+use counting_alloc::allocations_in;
 
 /// 100 inverse dynamics and 100 generalized gravity calls on a fresh
 /// workspace (the first call included).
