@@ -66,6 +66,7 @@
 mod algorithms;
 pub mod attitude;
 pub mod batch;
+pub mod codegen;
 pub mod constraints;
 pub mod contact;
 pub mod derivatives;
@@ -103,7 +104,8 @@ pub use kinematics::Kinematics;
 pub use model::build_error::{BuildError, InertiaDefect};
 pub use model::eval_error::EvalError;
 pub use model::force::{
-    BodyLoad, ForceAccumulator, ForceDerivatives, JointForce, SpringDamper, UniformGravity,
+    BodyLoad, ForceAccumulator, ForceDerivatives, ForceForm, JointForce, SpringDamper,
+    UniformGravity,
 };
 pub use model::{Body, BodyId, Drive, ForceElement, Joint, JointKind, Model, ModelBuilder, Parent};
 pub use state::{JointOffsets, JointRef, State};

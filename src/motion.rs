@@ -35,6 +35,34 @@ impl MotionSample {
 pub trait PrescribedMotion: Send + Sync + fmt::Debug {
     /// The coordinate and its first two derivatives at time `t` (s).
     fn sample(&self, t: f64) -> MotionSample;
+
+    /// The motion as a closed form of `t`, for the code generator
+    /// ([`crate::codegen`]), which emits it as arithmetic on `t`. `None`
+    /// (the default, and the answer of [`FnMotion`]) means the motion has no
+    /// closed form the generator knows: generating code for a model with it
+    /// is refused ([`CodegenError::UnsupportedMotion`](crate::codegen::CodegenError::UnsupportedMotion)).
+    /// A user's motion that is one of the [`MotionForm`]s may return it; it
+    /// must then sample exactly as that form does.
+    fn closed_form(&self) -> Option<MotionForm> {
+        None
+    }
+}
+
+/// A prescribed motion in closed form (see [`PrescribedMotion::closed_form`]):
+/// the library's own motions, by value.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum MotionForm {
+    /// [`Sinusoid`].
+    Sinusoid(Sinusoid),
+    /// [`OneMinusCos`].
+    OneMinusCos(OneMinusCos),
+    /// [`Constant`].
+    Constant(f64),
+    /// [`Polynomial`]'s coefficients, lowest degree first.
+    Polynomial(Vec<f64>),
+    /// [`Sum`] of motions that all have closed forms.
+    Sum(Vec<MotionForm>),
 }
 
 /// `q(t) = amplitude sin(angular_frequency t + phase) + offset`.
@@ -72,6 +100,10 @@ impl PrescribedMotion for Sinusoid {
             acceleration: -self.amplitude * w * w * s,
         }
     }
+
+    fn closed_form(&self) -> Option<MotionForm> {
+        Some(MotionForm::Sinusoid(*self))
+    }
 }
 
 /// `q(t) = amplitude (1 − cos(angular_frequency t))`: starts at rest at zero.
@@ -93,6 +125,10 @@ impl PrescribedMotion for OneMinusCos {
             acceleration: self.amplitude * w * w * c,
         }
     }
+
+    fn closed_form(&self) -> Option<MotionForm> {
+        Some(MotionForm::OneMinusCos(*self))
+    }
 }
 
 /// A coordinate held at a constant value (a locked joint).
@@ -106,6 +142,10 @@ impl PrescribedMotion for Constant {
             velocity: 0.0,
             acceleration: 0.0,
         }
+    }
+
+    fn closed_form(&self) -> Option<MotionForm> {
+        Some(MotionForm::Constant(self.0))
     }
 }
 
@@ -131,6 +171,10 @@ impl PrescribedMotion for Polynomial {
             acceleration: ddp,
         }
     }
+
+    fn closed_form(&self) -> Option<MotionForm> {
+        Some(MotionForm::Polynomial(self.coefficients.clone()))
+    }
 }
 
 /// The sum of several motions (e.g. a few sinusoids on a polynomial).
@@ -147,6 +191,14 @@ impl PrescribedMotion for Sum {
                 acceleration: acc.acceleration + s.acceleration,
             }
         })
+    }
+
+    fn closed_form(&self) -> Option<MotionForm> {
+        self.0
+            .iter()
+            .map(|m| m.closed_form())
+            .collect::<Option<Vec<_>>>()
+            .map(MotionForm::Sum)
     }
 }
 

@@ -13,6 +13,7 @@
 //! | URDF import (feature `urdf`) | `kane::urdf::UrdfError` | inside `Error::Urdf` |
 //! | batch runs | [`BatchError`](crate::batch::BatchError) (a batch that cannot start) | inside [`Error::Batch`] |
 //! | rigid impacts, joint limits | [`ImpactError`](crate::contact::ImpactError) | inside [`Error::Impact`] |
+//! | code generation | [`CodegenError`](crate::codegen::CodegenError) | [`codegen::generate`](crate::codegen::generate), inside [`Error::Codegen`] |
 //!
 //! Functions that span layers (the built-in models' constructors, which
 //! build from parameters and evaluate; URDF import; constraint sets and
@@ -92,6 +93,10 @@ pub enum Error {
     /// failed (see [`ImpactError`](crate::contact::ImpactError)).
     #[error(transparent)]
     Impact(#[from] impact::ImpactError),
+    /// Code cannot be generated for a model (see
+    /// [`CodegenError`](crate::codegen::CodegenError)).
+    #[error(transparent)]
+    Codegen(#[from] crate::codegen::CodegenError),
 }
 
 /// Converts back from the ODE layer: a crate error that travelled through it

@@ -63,6 +63,24 @@ pub trait ForceElement: Send + Sync + fmt::Debug {
             reason: "the element does not implement ForceElement::add_derivatives",
         })
     }
+
+    /// The element in a closed form the code generator ([`crate::codegen`])
+    /// emits as arithmetic. `None` (the default: closures, contact, central
+    /// gravity) means generating code for a model with it is refused
+    /// ([`CodegenError::UnsupportedForceElement`](crate::codegen::CodegenError::UnsupportedForceElement)).
+    fn closed_form(&self) -> Option<ForceForm> {
+        None
+    }
+}
+
+/// A force element in closed form (see [`ForceElement::closed_form`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum ForceForm {
+    /// [`UniformGravity`].
+    UniformGravity(UniformGravity),
+    /// [`SpringDamper`].
+    SpringDamper(SpringDamper),
 }
 
 /// Collects the forces of the force elements: a wrench per body and a
@@ -191,6 +209,10 @@ impl ForceElement for UniformGravity {
 
     fn is_gravity(&self) -> bool {
         true
+    }
+
+    fn closed_form(&self) -> Option<ForceForm> {
+        Some(ForceForm::UniformGravity(*self))
     }
 
     /// Exact: the field `m_k g` at every mass centre moves with the bodies.
@@ -387,6 +409,10 @@ impl ForceElement for SpringDamper {
         let s = joint_sample(kin, self.joint)?;
         let f = -self.stiffness * (s.position - self.rest) - self.damping * s.velocity;
         forces.add_joint_force(self.joint, f)
+    }
+
+    fn closed_form(&self) -> Option<ForceForm> {
+        Some(ForceForm::SpringDamper(*self))
     }
 
     /// `∂F/∂q = −stiffness`, `∂F/∂(dq/dt) = −damping` on the joint's speed

@@ -1,7 +1,7 @@
 //! What a loaded robot offers before it is built.
 
 use super::*;
-use crate::JointForce;
+use crate::SpringDamper;
 use crate::error::Error;
 use crate::model::{BodyId, ModelBuilder, Parent};
 use crate::motion::PrescribedMotion;
@@ -132,8 +132,14 @@ impl UrdfRobot {
             };
             let id = builder.add_body(s.body, parent, s.joint)?;
             if self.viscous_damping && s.damping != 0.0 {
-                let d = s.damping;
-                builder.add_force(JointForce::new(id, move |_t, _q, rate| -d * rate));
+                // A spring-damper without stiffness: −d q̇, with exact
+                // derivatives and a closed form for the code generator.
+                builder.add_force(SpringDamper {
+                    joint: id,
+                    stiffness: 0.0,
+                    damping: s.damping,
+                    rest: 0.0,
+                });
             }
             ids.push(id);
         }

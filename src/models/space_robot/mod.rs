@@ -90,6 +90,7 @@
 //! ```
 
 mod case;
+mod generated;
 mod robot;
 mod scenario;
 mod simulate;
@@ -98,6 +99,7 @@ mod simulate;
 mod quaternion_wxyz;
 
 pub use case::{CaseSummary, SpaceRobotCase, run_cases};
+pub use generated::SpaceRobotEquations;
 pub use robot::{SpaceRobot, SpaceRobotBodies, SpaceRobotParams};
 pub use scenario::Scenario;
 pub use simulate::{Method, Sample, SimulationOptions, Trajectory};

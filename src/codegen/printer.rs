@@ -1,0 +1,213 @@
+//! Prints a recorded graph as straight-line Rust or C: one `let` (or
+//! `const double`) per operation reachable from an output, in the order the
+//! trace made them (operands first), inputs and constants inline.
+
+use std::fmt::Write as _;
+
+use super::expr::{Graph, Node};
+
+/// The language printed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Lang {
+    Rust,
+    C,
+}
+
+/// Which nodes an output set needs, and the name each gets.
+pub(crate) struct Listing<'g> {
+    graph: &'g Graph,
+    lang: Lang,
+    /// `Some(n)`: the node is printed as the variable `x{n}`.
+    var: Vec<Option<u32>>,
+    /// The nodes printed, in order.
+    pub order: Vec<u32>,
+    /// Rust: the temporaries live in one array `x` (see [`Listing::new`]).
+    pub array: bool,
+}
+
+/// Above this many operations a Rust listing keeps its temporaries in one
+/// stack array instead of a `let` each: every `let` opens a lexical scope,
+/// and LLVM's debug-info emission recurses once per nested scope (thousands
+/// of them overflow the compiler's stack).
+pub(crate) const MAX_LETS: usize = 1500;
+
+impl<'g> Listing<'g> {
+    /// The nodes the `roots` need, operations only (inputs and constants
+    /// print inline).
+    pub fn new(graph: &'g Graph, roots: &[u32], lang: Lang) -> Listing<'g> {
+        let n = graph.nodes.len();
+        let mut needed = vec![false; n];
+        let mut stack: Vec<u32> = roots.to_vec();
+        while let Some(i) = stack.pop() {
+            if std::mem::replace(&mut needed[i as usize], true) {
+                continue;
+            }
+            stack.extend(operands(&graph.nodes[i as usize]));
+        }
+        let mut var = vec![None; n];
+        let mut order = Vec::new();
+        for (i, node) in graph.nodes.iter().enumerate() {
+            let is_op = !matches!(node, Node::Const(_) | Node::Time | Node::Q(_) | Node::U(_));
+            if needed[i] && is_op {
+                var[i] = Some(order.len() as u32);
+                order.push(i as u32);
+            }
+        }
+        let array = lang == Lang::Rust && order.len() > MAX_LETS;
+        Listing {
+            graph,
+            lang,
+            var,
+            order,
+            array,
+        }
+    }
+
+    /// How node `i` is referred to.
+    pub fn name(&self, i: u32) -> String {
+        if let Some(v) = self.var[i as usize] {
+            return if self.array {
+                format!("x[{v}]")
+            } else {
+                format!("x{v}")
+            };
+        }
+        match self.graph.nodes[i as usize] {
+            Node::Const(bits) => literal(f64::from_bits(bits), self.lang),
+            Node::Time => "t".to_owned(),
+            Node::Q(k) => format!("q[{k}]"),
+            Node::U(k) => format!("u[{k}]"),
+            _ => unreachable!("operations are variables"),
+        }
+    }
+
+    /// The right-hand side of node `i`'s definition.
+    pub fn definition(&self, i: u32) -> String {
+        let n = |a: u32| self.name(a);
+        let call = |f: &str, a: u32| match self.lang {
+            Lang::Rust => format!("{}.{f}()", n(a)),
+            Lang::C => format!("{f}({})", n(a)),
+        };
+        match self.graph.nodes[i as usize] {
+            Node::Add(a, b) => format!("{} + {}", n(a), n(b)),
+            Node::Sub(a, b) => format!("{} - {}", n(a), n(b)),
+            Node::Mul(a, b) => format!("{} * {}", n(a), n(b)),
+            Node::Div(a, b) => format!("{} / {}", n(a), n(b)),
+            Node::Neg(a) => format!("-{}", n(a)),
+            Node::Sin(a) => call("sin", a),
+            Node::Cos(a) => call("cos", a),
+            _ => n(i),
+        }
+    }
+
+    /// The definitions, one per line, each with `indent`.
+    pub fn body(&self, indent: &str) -> String {
+        let mut out = String::new();
+        if self.array {
+            let _ = writeln!(out, "{indent}let mut x = [0.0f64; {}];", self.order.len());
+        }
+        for &i in &self.order {
+            let v = self.var[i as usize].unwrap_or_default();
+            let rhs = self.definition(i);
+            match self.lang {
+                Lang::Rust if self.array => writeln!(out, "{indent}x[{v}] = {rhs};"),
+                Lang::Rust => writeln!(out, "{indent}let x{v} = {rhs};"),
+                Lang::C => writeln!(out, "{indent}const double x{v} = {rhs};"),
+            }
+            .unwrap_or(());
+        }
+        out
+    }
+}
+
+fn operands(node: &Node) -> Vec<u32> {
+    match *node {
+        Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => vec![a, b],
+        Node::Neg(a) | Node::Sin(a) | Node::Cos(a) => vec![a],
+        _ => vec![],
+    }
+}
+
+/// A constant that reads back as the same `f64` (the shortest such
+/// decimal), negative ones in parentheses.
+fn literal(x: f64, lang: Lang) -> String {
+    if x.is_nan() {
+        return match lang {
+            Lang::Rust => "f64::NAN".into(),
+            Lang::C => "NAN".into(),
+        };
+    }
+    if x.is_infinite() {
+        let s = match lang {
+            Lang::Rust => "f64::INFINITY",
+            Lang::C => "INFINITY",
+        };
+        return if x > 0.0 { s.into() } else { format!("(-{s})") };
+    }
+    let s = format!("{x:?}");
+    // `{:?}` writes `1e-13`, `2.0`, `0.1`: all valid in both languages.
+    if x < 0.0 { format!("({s})") } else { s }
+}
+
+/// Counts of the operations a listing performs.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct OperationCount {
+    /// Additions.
+    pub add: usize,
+    /// Subtractions.
+    pub sub: usize,
+    /// Multiplications.
+    pub mul: usize,
+    /// Divisions.
+    pub div: usize,
+    /// Negations.
+    pub neg: usize,
+    /// Sines and cosines.
+    pub functions: usize,
+}
+
+impl OperationCount {
+    /// All operations: `+ − · / neg` and function calls.
+    pub fn total(&self) -> usize {
+        self.add + self.sub + self.mul + self.div + self.neg + self.functions
+    }
+
+    pub(crate) fn of(listing: &Listing<'_>) -> OperationCount {
+        let mut c = OperationCount::default();
+        for &i in &listing.order {
+            match listing.graph.nodes[i as usize] {
+                Node::Add(..) => c.add += 1,
+                Node::Sub(..) => c.sub += 1,
+                Node::Mul(..) => c.mul += 1,
+                Node::Div(..) => c.div += 1,
+                Node::Neg(..) => c.neg += 1,
+                Node::Sin(_) | Node::Cos(_) => c.functions += 1,
+                _ => {}
+            }
+        }
+        c
+    }
+}
+
+/// Evaluates the listed nodes at `(t, q, u)`: the graph read as a program
+/// (the reference the printed code is checked against).
+pub(crate) fn interpret(graph: &Graph, t: f64, q: &[f64], u: &[f64]) -> Vec<f64> {
+    let mut v = vec![0.0; graph.nodes.len()];
+    for (i, node) in graph.nodes.iter().enumerate() {
+        let x = |a: u32| v[a as usize];
+        v[i] = match *node {
+            Node::Const(bits) => f64::from_bits(bits),
+            Node::Time => t,
+            Node::Q(k) => q[k as usize],
+            Node::U(k) => u[k as usize],
+            Node::Add(a, b) => x(a) + x(b),
+            Node::Sub(a, b) => x(a) - x(b),
+            Node::Mul(a, b) => x(a) * x(b),
+            Node::Div(a, b) => x(a) / x(b),
+            Node::Neg(a) => -x(a),
+            Node::Sin(a) => x(a).sin(),
+            Node::Cos(a) => x(a).cos(),
+        };
+    }
+    v
+}

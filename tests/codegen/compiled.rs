@@ -1,0 +1,118 @@
+//! The generated Rust, compiled: bit for bit the recorded graph, and the
+//! generic core's du/dt and dq/dt to round-off, at 1,000 random states per
+//! model; its checked entry points refuse what the generic model refuses.
+
+use crate::agreement::{random_state, rel_err};
+use crate::common::Rng;
+use crate::regenerate;
+use kane::codegen::{self, GeneratedEquations};
+use kane::models::space_robot::SpaceRobotEquations;
+use kane::{EvalError, Model, Workspace};
+
+#[path = "generated/bicycle.rs"]
+mod bicycle;
+#[path = "generated/chain12.rs"]
+mod chain12;
+#[cfg(feature = "urdf")]
+#[path = "generated/panda.rs"]
+mod panda;
+
+/// (worst du/dt error, worst dq/dt error) of `eq` against the generic model,
+/// after checking that every du/dt is bit for bit the interpreted graph's.
+fn compare(model: &Model, name: &str, eq: &dyn GeneratedEquations) -> (f64, f64) {
+    let code = codegen::generate(model, name).unwrap();
+    let mut ws = Workspace::new(model);
+    let mut rng = Rng(11);
+    let (nq, nu) = (model.nq(), model.nu());
+    let (mut a, mut b, mut c) = (vec![0.0; nu], vec![0.0; nu], vec![0.0; nu]);
+    let (mut qa, mut qb) = (vec![0.0; nq], vec![0.0; nq]);
+    let (mut eu, mut eq_) = (0.0f64, 0.0f64);
+    for _ in 0..1000 {
+        let (t, q, u) = random_state(model, &mut rng);
+        eq.udot(t, &q, &u, &mut a).unwrap();
+        code.interpret(t, &q, &u, &mut c).unwrap();
+        assert!(
+            a.iter().zip(&c).all(|(x, y)| x.to_bits() == y.to_bits()),
+            "{name}: compiled {a:?} != interpreted {c:?}"
+        );
+        model.udot(&mut ws, t, &q, &u, &mut b).unwrap();
+        eu = eu.max(rel_err(&a, &b));
+        eq.qdot(&q, &u, &mut qa).unwrap();
+        model.qdot(&q, &u, &mut qb).unwrap();
+        eq_ = eq_.max(rel_err(&qa, &qb));
+    }
+    println!("{name}: worst du/dt {eu:.2e}, dq/dt {eq_:.2e}");
+    (eu, eq_)
+}
+
+#[test]
+fn space_robot() {
+    let (eu, eq) = compare(
+        &regenerate::space_robot(),
+        "space_robot",
+        &SpaceRobotEquations,
+    );
+    assert!(eu <= 1e-13 && eq <= 1e-15, "{eu:e} {eq:e}");
+}
+
+#[test]
+fn chain12() {
+    let (eu, eq) = compare(
+        &regenerate::chain12(),
+        "chain12",
+        &chain12::Chain12Equations,
+    );
+    assert!(eu <= 1e-12 && eq <= 1e-15, "{eu:e} {eq:e}");
+}
+
+#[test]
+fn bicycle() {
+    let (eu, eq) = compare(
+        &regenerate::bicycle(),
+        "bicycle",
+        &bicycle::BicycleEquations,
+    );
+    assert!(eu <= 1e-13 && eq <= 1e-15, "{eu:e} {eq:e}");
+}
+
+#[cfg(feature = "urdf")]
+#[test]
+fn panda() {
+    let (eu, eq) = compare(&regenerate::panda(), "panda", &panda::PandaEquations);
+    assert!(eu <= 1e-13 && eq <= 1e-15, "{eu:e} {eq:e}");
+}
+
+#[test]
+fn checked_entry_points_refuse_what_the_model_refuses() {
+    let e = SpaceRobotEquations;
+    let (q, u) = (regenerate::space_robot().neutral_q(), vec![0.0; 6]);
+    let mut out = vec![0.0; 6];
+    let err = e.udot(0.0, &q[..6], &u, &mut out).unwrap_err();
+    assert!(matches!(err, EvalError::StateLength { .. }), "{err}");
+    let mut bad = q.clone();
+    bad[0] = f64::NAN;
+    let err = e.udot(0.0, &bad, &u, &mut out).unwrap_err();
+    assert!(
+        matches!(err, EvalError::NonFiniteState { index: 0, .. }),
+        "{err}"
+    );
+    let err = e.udot(f64::INFINITY, &q, &u, &mut out).unwrap_err();
+    assert!(
+        matches!(err, EvalError::NonFiniteState { what: "t", .. }),
+        "{err}"
+    );
+    let mut zero_quaternion = q.clone();
+    zero_quaternion[3..7].fill(0.0);
+    let err = e.udot(0.0, &zero_quaternion, &u, &mut out).unwrap_err();
+    assert!(
+        matches!(&err, EvalError::DegenerateQuaternion { joint, index: 3, .. } if joint == "satellite"),
+        "{err}"
+    );
+    let mut huge = u.clone();
+    huge[3] = 1e200;
+    huge[4] = 1e200;
+    let err = e.udot(0.0, &q, &huge, &mut out).unwrap_err();
+    assert!(matches!(err, EvalError::Overflow { .. }), "{err}");
+    let mut qdot = vec![0.0; 7];
+    assert!(e.qdot(&q, &u[..5], &mut qdot).is_err());
+}

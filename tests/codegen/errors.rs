@@ -1,0 +1,1 @@
+//! Unsupported inputs are typed errors naming the item.

@@ -1,0 +1,14 @@
+//! The code generator (`kane::codegen`): the recorded equations agree with
+//! the generic core's du/dt and dq/dt, unsupported items are refused by
+//! name, and the generated Rust (committed under `tests/codegen/generated/`
+//! and `src/models/space_robot/`) is what the generator prints today and
+//! agrees with the generic path.
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod agreement;
+mod errors;
+
+mod compiled;
+mod regenerate;
