@@ -83,6 +83,9 @@ struct Cli {
     /// also write animation.gif, animation.png and viewer.html (independent of --no-plots)
     #[arg(long)]
     animate: bool,
+    /// du/dt from the generic core instead of the generated code (to compare)
+    #[arg(long)]
+    generic: bool,
 }
 
 /// A validated run configuration.
@@ -118,6 +121,7 @@ pub fn parse_args<T: Into<OsString> + Clone>(
         dt: cli.dt,
         t_end: cli.t_end,
         output_dt: cli.output_dt,
+        generic: cli.generic,
     };
     check_row_count(&sim).map_err(|m| command.error(ErrorKind::ValueValidation, m))?;
     check_step_count(&sim).map_err(|m| command.error(ErrorKind::ValueValidation, m))?;

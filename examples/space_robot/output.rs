@@ -138,7 +138,10 @@ pub struct Summary {
     pub jacobian_evals: u64,
     /// LU decompositions of the iteration matrices (radau; 0 otherwise).
     pub lu_decompositions: u64,
+    /// Wall time of the integration alone, s.
     pub wall_seconds: f64,
+    /// Where du/dt came from: `generated` (the default) or `generic`.
+    pub equations: &'static str,
     /// max over outputs of |H(t) - H(0)| / |H(0)|.
     pub h_drift_max_rel: f64,
     /// max over outputs of |P(t) - P(0)| / |P(0)|.
@@ -167,6 +170,7 @@ impl Summary {
             jacobian_evals: info.jacobian_evals,
             lu_decompositions: info.lu_decompositions,
             wall_seconds: info.wall_seconds,
+            equations: if opts.generic { "generic" } else { "generated" },
             h_drift_max_rel: max_of(&relative_drift(rows, angular_momentum)),
             p_drift_max_rel: max_of(&relative_drift(rows, linear_momentum)),
             ke_min: ke.clone().fold(f64::INFINITY, f64::min),
@@ -300,6 +304,7 @@ mod tests {
             dt: 0.01,
             t_end: 2.0,
             output_dt: 1.0,
+            generic: false,
         };
         let s = Summary::new(&opts, &info(), &rows);
         assert_eq!((s.h_drift_max_rel, s.p_drift_max_rel), (0.1, 0.1));
@@ -349,6 +354,7 @@ mod tests {
             dt: 0.01,
             t_end: 2.0,
             output_dt: 1.0,
+            generic: false,
         };
         let s = Summary::new(&opts, &info(), &rows());
         let json = json::to_string(&s).unwrap();
@@ -385,6 +391,7 @@ mod tests {
             dt: 0.01,
             t_end: 2.0,
             output_dt: 1.0,
+            generic: false,
         };
         let radau_info = RunInfo {
             jacobian_evals: 3,

@@ -1,8 +1,6 @@
 //! The simulation behind the example: the built-in space robot and the seed
 //! scenario, integrated by `kane`, turned into output rows.
 
-use std::time::Instant;
-
 use kane::models::space_robot::{
     self, Sample, Scenario, SimulationOptions, SpaceRobot, SpaceRobotParams,
 };
@@ -76,6 +74,9 @@ pub struct SimOptions {
     pub t_end: f64,
     /// Spacing of the output rows, s.
     pub output_dt: f64,
+    /// du/dt from the generic core instead of the generated code
+    /// (`SpaceRobotEquations`, the default).
+    pub generic: bool,
 }
 
 /// One output row; all SI units; names match the CSV header.
@@ -137,9 +138,13 @@ pub fn run(
         t_end: opts.t_end,
         output_dt: opts.output_dt,
     };
-    let start = Instant::now();
-    let trajectory = robot.simulate_with_progress(&Scenario::seed(), &options, progress)?;
-    let wall_seconds = start.elapsed().as_secs_f64();
+    let trajectory = if opts.generic {
+        robot.simulate_with_progress(&Scenario::seed(), &options, progress)?
+    } else {
+        robot.simulate_generated_with_progress(&Scenario::seed(), &options, progress)?
+    };
+    // The integration alone: the sampling of the output rows is not in it.
+    let wall_seconds = trajectory.integration_seconds;
     let mut drives = Drives::new(robot.model())?;
     let mut rows = Vec::with_capacity(trajectory.samples.len());
     for s in &trajectory.samples {
@@ -216,6 +221,7 @@ mod tests {
             dt: 0.01,
             t_end,
             output_dt,
+            generic: false,
         }
     }
 

@@ -31,6 +31,16 @@ pub enum CodegenError {
         /// What is wrong.
         reason: &'static str,
     },
+    /// Generated code that was made for another model than the one given
+    /// (a built-in model's shipped module and a robot with other
+    /// parameters).
+    #[error("the generated code of the {model} does not fit this model: {reason}")]
+    ModelMismatch {
+        /// The model.
+        model: String,
+        /// What differs, and what to do.
+        reason: &'static str,
+    },
     /// A name for the generated items that is not an identifier of both
     /// Rust and C (ASCII letters, digits and `_`, not starting with a digit,
     /// not a keyword).

@@ -8,6 +8,7 @@
 mod common;
 
 mod agreement;
+mod c_ffi;
 mod errors;
 
 mod compiled;

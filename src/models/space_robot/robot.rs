@@ -230,6 +230,32 @@ impl SpaceRobot {
         })
     }
 
+    /// The robot's generated equations (the module
+    /// `src/models/space_robot/generated.rs`, regenerated and compared in the
+    /// tests), if they are this robot's: the default parameters and no
+    /// force elements. Otherwise [`CodegenError::ModelMismatch`](crate::codegen::CodegenError::ModelMismatch).
+    pub fn generated_equations(&self) -> Result<super::SpaceRobotEquations, Error> {
+        let reason = if self.params != SpaceRobotParams::default() {
+            Some(
+                "it was generated for the default SpaceRobotParams; generate code for this robot with kane::codegen::generate",
+            )
+        } else if !self.model.force_elements().is_empty() {
+            Some(
+                "it was generated without force elements; generate code for this robot with kane::codegen::generate",
+            )
+        } else {
+            None
+        };
+        match reason {
+            None => Ok(super::SpaceRobotEquations),
+            Some(reason) => Err(crate::codegen::CodegenError::ModelMismatch {
+                model: "space robot".to_owned(),
+                reason,
+            }
+            .into()),
+        }
+    }
+
     /// The multibody model: `q = (x, y, z, qw, qx, qy, qz)`, `u = (u1..u6)`.
     pub fn model(&self) -> &Model {
         &self.model

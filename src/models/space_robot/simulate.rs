@@ -142,6 +142,8 @@ pub struct Trajectory {
     pub samples: Vec<Sample>,
     /// The integrator's work counters.
     pub stats: crate::ode::Stats,
+    /// Wall time of the integration alone (not of the sampling), s.
+    pub integration_seconds: f64,
 }
 
 impl Trajectory {
@@ -194,23 +196,60 @@ impl SpaceRobot {
         progress: &mut dyn FnMut(f64),
     ) -> Result<Trajectory, Error> {
         let mut system = MultibodySystem::new(self.model());
+        let start = std::time::Instant::now();
         let solution = self.integrate(&mut system, scenario, options, progress)?;
+        let integration_seconds = start.elapsed().as_secs_f64();
+        self.trajectory(&mut system, solution, integration_seconds)
+    }
+
+    /// As [`simulate_with_progress`](Self::simulate_with_progress), with du/dt
+    /// from the generated code ([`SpaceRobotEquations`](super::SpaceRobotEquations),
+    /// see [`crate::codegen`]) instead of the generic core: the same
+    /// equations, so the same trajectory to round-off, several times faster.
+    /// The samples' diagnostics come from the model as before.
+    ///
+    /// The generated module holds the default parameters: a robot built
+    /// with other parameters or with force elements is refused with
+    /// [`CodegenError::ModelMismatch`](crate::codegen::CodegenError::ModelMismatch).
+    pub fn simulate_generated_with_progress(
+        &self,
+        scenario: &Scenario,
+        options: &SimulationOptions,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<Trajectory, Error> {
+        let equations = self.generated_equations()?;
+        let mut generated = crate::codegen::GeneratedSystem::new(equations);
+        let start = std::time::Instant::now();
+        let solution = self.integrate(&mut generated, scenario, options, progress)?;
+        let integration_seconds = start.elapsed().as_secs_f64();
+        let mut system = MultibodySystem::new(self.model());
+        self.trajectory(&mut system, solution, integration_seconds)
+    }
+
+    /// The samples of `solution` (its states at the output times).
+    fn trajectory(
+        &self,
+        system: &mut MultibodySystem<'_>,
+        solution: Solution,
+        integration_seconds: f64,
+    ) -> Result<Trajectory, Error> {
         let mut samples = Vec::with_capacity(solution.len());
         for (t, y) in solution.iter() {
-            samples.push(self.sample(&mut system, t, y)?);
+            samples.push(self.sample(system, t, y)?);
         }
         Ok(Trajectory {
             samples,
             stats: solution.stats,
+            integration_seconds,
         })
     }
 
     /// The integration of [`simulate_with_progress`](Self::simulate_with_progress):
     /// the solution's states `y = (q, u)` at the output times; `system` is
     /// this robot's.
-    pub(super) fn integrate(
+    pub(super) fn integrate<S: crate::ode::OdeSystem>(
         &self,
-        system: &mut MultibodySystem<'_>,
+        system: &mut S,
         scenario: &Scenario,
         options: &SimulationOptions,
         progress: &mut dyn FnMut(f64),
