@@ -6,10 +6,15 @@
 
 #[path = "../common/mod.rs"]
 mod common;
+#[allow(dead_code)] // the random trees' helpers this test does not use
+#[path = "../properties/spec.rs"]
+mod spec;
 
 mod agreement;
 mod c_ffi;
 mod errors;
+mod properties;
 
 mod compiled;
 mod regenerate;
+mod seed_run;

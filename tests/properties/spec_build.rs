@@ -100,6 +100,10 @@ impl PrescribedMotion for Shared {
     fn sample(&self, t: f64) -> kane::motion::MotionSample {
         self.0.sample(t)
     }
+
+    fn closed_form(&self) -> Option<kane::motion::MotionForm> {
+        self.0.closed_form()
+    }
 }
 
 /// A body ready for the builder: the body, its parent (index into the
