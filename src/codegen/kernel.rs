@@ -23,7 +23,10 @@
 //! whose partial twists are unit vectors, so that `M` does not depend on
 //! the root's attitude; the solved `dw/dt` gives
 //! `dv/dt = R(Q) (dw_v/dt + ω × w_v)` back (the derivative of
-//! `v = R(Q) w_v`, with `Ṙ(Q) = R(Q) [ω]×`). Uniform gravity on the root's
+//! `v = R(Q) w_v`, with `Ṙ(Q) = R(Q) [ω]×`). The velocity products are
+//! formed at `v = 0` (du/dt is Galilean invariant, and the generic core's
+//! computation frame does the same), so that `w_v = 0` and
+//! `dv/dt = R(Q) dw_v/dt`. Uniform gravity on the root's
 //! subtree is taken out of the relative motion and added to `dv/dt` as
 //! `R_Pᵀ g` (the subtree falls with the field, as in the generic core's
 //! free-falling frame).
@@ -230,8 +233,14 @@ pub(crate) fn evaluate<T: Real>(p: &Plan, t: T, q: &[T], u: &[T]) -> Outputs<T> 
         let j = &p.joints[0];
         let qj = &q[j.q_offset..];
         let rq = quaternion_rotation(qj[3], qj[4], qj[5], qj[6]);
-        let vc = rq.tr_mul_v(&V3([u[0], u[1], u[2]]));
-        w[..3].copy_from_slice(&vc.0);
+        // Galilean invariance: du/dt does not change when every body's
+        // velocity changes by the same constant vector, the root's
+        // translation speeds with it (they are the velocity of its
+        // child-side origin, in the parent's fixed frame). The velocity
+        // products are formed at zero translation speed, as in the generic
+        // core's computation frame: no term grows with the translation
+        // speed only to cancel.
+        w[..3].fill(zero);
         // The child-side joint origin in E is P_t + R_P p: p_G = −R_Gᴱ of it.
         let rp: M3<T> = mat(&j.parent_rotation).unwrap_or_else(M3::identity);
         r_ground = rp.mul(&rq).transpose();
@@ -371,8 +380,8 @@ pub(crate) fn evaluate<T: Real>(p: &Plan, t: T, q: &[T], u: &[T]) -> Outputs<T> 
     }
     let mut udot = y;
     if let Some(rq) = root_rotation {
-        let (wv, om) = (V3([w[0], w[1], w[2]]), V3([w[3], w[4], w[5]]));
-        let mut a = rq.mul_v(&V3([udot[0], udot[1], udot[2]]).add(&om.cross(&wv)));
+        // v = R(Q) w_v with w_v = 0 at this instant: dv/dt = R(Q) dw_v/dt.
+        let mut a = rq.mul_v(&V3([udot[0], udot[1], udot[2]]));
         if gravity_on {
             let rp: Option<M3<T>> = mat(&p.joints[0].parent_rotation);
             a = a.add(&rp.map_or(g, |r| r.tr_mul_v(&g)));

@@ -242,6 +242,18 @@ impl GeneratedCode {
         Ok(())
     }
 
+    /// Evaluates the recorded dq/dt at `(q, u)` (see [`interpret`](Self::interpret)).
+    pub fn interpret_qdot(&self, q: &[f64], u: &[f64], qdot: &mut [f64]) -> Result<(), EvalError> {
+        crate::model::check_len("q", self.nq, q.len())?;
+        crate::model::check_len("u", self.nu, u.len())?;
+        crate::model::check_len("dq/dt", self.nq, qdot.len())?;
+        let v = printer::interpret(&self.graph, 0.0, q, u);
+        for (o, &i) in qdot.iter_mut().zip(&self.qdot) {
+            *o = v[i as usize];
+        }
+        Ok(())
+    }
+
     fn pivot_error(&self, index: usize, pivot: f64) -> EvalError {
         EvalError::MassMatrixNotPositiveDefinite {
             index,

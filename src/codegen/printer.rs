@@ -21,15 +21,19 @@ pub(crate) struct Listing<'g> {
     var: Vec<Option<u32>>,
     /// The nodes printed, in order.
     pub order: Vec<u32>,
-    /// Rust: the temporaries live in one array `x` (see [`Listing::new`]).
-    pub array: bool,
+    /// Rust: the temporaries are declared in groups (see [`LET_GROUP`]).
+    pub grouped: bool,
 }
 
-/// Above this many operations a Rust listing keeps its temporaries in one
-/// stack array instead of a `let` each: every `let` opens a lexical scope,
-/// and LLVM's debug-info emission recurses once per nested scope (thousands
-/// of them overflow the compiler's stack).
-pub(crate) const MAX_LETS: usize = 1500;
+/// Above this many operations a Rust listing declares its temporaries
+/// [`LET_GROUP`] at a time (`let (x0, x1, ...);`, each assigned once
+/// later) instead of a `let` each: every `let` opens a lexical scope nested
+/// in the previous one, and LLVM's debug-info emission recurses once per
+/// nesting level (a few thousand overflow the compiler's stack).
+pub(crate) const MAX_LETS: usize = 1000;
+
+/// Temporaries per grouped declaration.
+pub(crate) const LET_GROUP: usize = 128;
 
 impl<'g> Listing<'g> {
     /// The nodes the `roots` need, operations only (inputs and constants
@@ -53,24 +57,20 @@ impl<'g> Listing<'g> {
                 order.push(i as u32);
             }
         }
-        let array = lang == Lang::Rust && order.len() > MAX_LETS;
+        let grouped = lang == Lang::Rust && order.len() > MAX_LETS;
         Listing {
             graph,
             lang,
             var,
             order,
-            array,
+            grouped,
         }
     }
 
     /// How node `i` is referred to.
     pub fn name(&self, i: u32) -> String {
         if let Some(v) = self.var[i as usize] {
-            return if self.array {
-                format!("x[{v}]")
-            } else {
-                format!("x{v}")
-            };
+            return format!("x{v}");
         }
         match self.graph.nodes[i as usize] {
             Node::Const(bits) => literal(f64::from_bits(bits), self.lang),
@@ -103,14 +103,16 @@ impl<'g> Listing<'g> {
     /// The definitions, one per line, each with `indent`.
     pub fn body(&self, indent: &str) -> String {
         let mut out = String::new();
-        if self.array {
-            let _ = writeln!(out, "{indent}let mut x = [0.0f64; {}];", self.order.len());
-        }
-        for &i in &self.order {
+        for (n, &i) in self.order.iter().enumerate() {
             let v = self.var[i as usize].unwrap_or_default();
             let rhs = self.definition(i);
+            if self.grouped && n % LET_GROUP == 0 {
+                let end = (n + LET_GROUP).min(self.order.len());
+                let names: Vec<String> = (n..end).map(|k| format!("x{k}")).collect();
+                let _ = writeln!(out, "{indent}let ({},);", names.join(", "));
+            }
             match self.lang {
-                Lang::Rust if self.array => writeln!(out, "{indent}x[{v}] = {rhs};"),
+                Lang::Rust if self.grouped => writeln!(out, "{indent}x{v} = {rhs};"),
                 Lang::Rust => writeln!(out, "{indent}let x{v} = {rhs};"),
                 Lang::C => writeln!(out, "{indent}const double x{v} = {rhs};"),
             }

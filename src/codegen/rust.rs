@@ -93,7 +93,7 @@ pub(crate) fn module(code: &GeneratedCode, kane: &str) -> String {
         w,
         "\n    /// du/dt at `(t, q, u)` into `udot`. `Err((k, d))`: the pivot `d` of speed `k`\n    \
          /// failed the factorization's test (`d > 1e-13 M_kk`).\n    \
-         #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::neg_cmp_op_on_partial_ord, clippy::too_many_lines, unused_variables)]\n    \
+         #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::needless_late_init, clippy::neg_cmp_op_on_partial_ord, clippy::too_many_lines, unused_variables)]\n    \
          pub fn udot(t: f64, q: &[f64; {nq}], u: &[f64; {nu}], udot: &mut [f64; {nu}]) -> Result<(), (usize, f64)> {{"
     );
     s.push_str(&ud.body("        "));
@@ -114,7 +114,7 @@ pub(crate) fn module(code: &GeneratedCode, kane: &str) -> String {
     let _ = writeln!(
         s,
         "    /// dq/dt at `(q, u)` into `qdot` (quaternions as given, of any norm).\n    \
-         #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::neg_cmp_op_on_partial_ord, clippy::too_many_lines, unused_variables)]\n    \
+         #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::needless_late_init, clippy::neg_cmp_op_on_partial_ord, clippy::too_many_lines, unused_variables)]\n    \
          pub fn qdot(q: &[f64; {nq}], u: &[f64; {nu}], qdot: &mut [f64; {nq}]) {{"
     );
     s.push_str(&qd.body("        "));

@@ -2,7 +2,7 @@
 //! generic core's du/dt and dq/dt to round-off, at 1,000 random states per
 //! model; its checked entry points refuse what the generic model refuses.
 
-use crate::agreement::{random_state, rel_err};
+use crate::agreement::{backward_error, random_state, rel_err};
 use crate::common::Rng;
 use crate::regenerate;
 use kane::codegen::{self, GeneratedEquations};
@@ -17,16 +17,18 @@ mod chain12;
 #[path = "generated/panda.rs"]
 mod panda;
 
-/// (worst du/dt error, worst dq/dt error) of `eq` against the generic model,
-/// after checking that every du/dt is bit for bit the interpreted graph's.
-fn compare(model: &Model, name: &str, eq: &dyn GeneratedEquations) -> (f64, f64) {
+/// Checks that every du/dt of `eq` is bit for bit the interpreted graph's,
+/// solves the generic core's equations to a backward error of 1e-14, and
+/// that its dq/dt is the core's; returns the largest difference of du/dt
+/// from the core's (relative, `rel_err`).
+fn compare(model: &Model, name: &str, eq: &dyn GeneratedEquations) -> f64 {
     let code = codegen::generate(model, name).unwrap();
     let mut ws = Workspace::new(model);
     let mut rng = Rng(11);
     let (nq, nu) = (model.nq(), model.nu());
     let (mut a, mut b, mut c) = (vec![0.0; nu], vec![0.0; nu], vec![0.0; nu]);
     let (mut qa, mut qb) = (vec![0.0; nq], vec![0.0; nq]);
-    let (mut eu, mut eq_) = (0.0f64, 0.0f64);
+    let (mut eu, mut eq_, mut eb) = (0.0f64, 0.0f64, 0.0f64);
     for _ in 0..1000 {
         let (t, q, u) = random_state(model, &mut rng);
         eq.udot(t, &q, &u, &mut a).unwrap();
@@ -37,49 +39,48 @@ fn compare(model: &Model, name: &str, eq: &dyn GeneratedEquations) -> (f64, f64)
         );
         model.udot(&mut ws, t, &q, &u, &mut b).unwrap();
         eu = eu.max(rel_err(&a, &b));
+        eb = eb.max(backward_error(model, &mut ws, t, &q, &u, &a));
         eq.qdot(&q, &u, &mut qa).unwrap();
         model.qdot(&q, &u, &mut qb).unwrap();
         eq_ = eq_.max(rel_err(&qa, &qb));
     }
-    println!("{name}: worst du/dt {eu:.2e}, dq/dt {eq_:.2e}");
-    (eu, eq_)
+    println!("{name}: du/dt {eu:.2e} from the core's (backward error {eb:.2e}), dq/dt {eq_:.2e}");
+    assert!(eb <= 1e-14, "{name}: backward error {eb:e}");
+    assert!(eq_ == 0.0, "{name}: dq/dt differs by {eq_:e}");
+    eu
 }
 
 #[test]
 fn space_robot() {
-    let (eu, eq) = compare(
+    compare(
         &regenerate::space_robot(),
         "space_robot",
         &SpaceRobotEquations,
     );
-    assert!(eu <= 1e-13 && eq <= 1e-15, "{eu:e} {eq:e}");
 }
 
 #[test]
 fn chain12() {
-    let (eu, eq) = compare(
+    compare(
         &regenerate::chain12(),
         "chain12",
         &chain12::Chain12Equations,
     );
-    assert!(eu <= 1e-12 && eq <= 1e-15, "{eu:e} {eq:e}");
 }
 
 #[test]
 fn bicycle() {
-    let (eu, eq) = compare(
+    compare(
         &regenerate::bicycle(),
         "bicycle",
         &bicycle::BicycleEquations,
     );
-    assert!(eu <= 1e-13 && eq <= 1e-15, "{eu:e} {eq:e}");
 }
 
 #[cfg(feature = "urdf")]
 #[test]
 fn panda() {
-    let (eu, eq) = compare(&regenerate::panda(), "panda", &panda::PandaEquations);
-    assert!(eu <= 1e-13 && eq <= 1e-15, "{eu:e} {eq:e}");
+    compare(&regenerate::panda(), "panda", &panda::PandaEquations);
 }
 
 #[test]

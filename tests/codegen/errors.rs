@@ -58,12 +58,12 @@ fn a_user_closure_motion_is_refused_naming_the_joint() {
     );
 }
 
+/// Adds a force element to the arm (builder, base, rod).
+type AddForce = Box<dyn Fn(&mut ModelBuilder, kane::BodyId, kane::BodyId)>;
+
 #[test]
 fn force_elements_without_a_closed_form_are_refused_naming_them() {
-    let cases: Vec<(
-        &str,
-        Box<dyn Fn(&mut ModelBuilder, kane::BodyId, kane::BodyId)>,
-    )> = vec![
+    let cases: Vec<(&str, AddForce)> = vec![
         (
             "JointForce",
             Box::new(|b, _, rod| {

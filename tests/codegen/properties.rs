@@ -8,11 +8,8 @@ use kane::Workspace;
 use kane::codegen;
 use proptest::prelude::*;
 
+use crate::agreement::backward_error;
 use crate::spec::{Options, build, gravity, system};
-
-fn inf(x: &[f64]) -> f64 {
-    x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
-}
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
@@ -31,18 +28,11 @@ proptest! {
         let mut a = vec![0.0; nu];
         code.interpret(t, q, u, &mut a).unwrap();
         let mut ws = Workspace::new(model);
-        let dynamics = model.dynamics(&mut ws, t, q, u).unwrap();
-        let f = dynamics.generalized_active_forces().to_vec();
-        let (mut fstar, mut bias) = (vec![0.0; nu], vec![0.0; nu]);
-        dynamics.generalized_inertia_forces(&a, &mut fstar).unwrap();
-        dynamics.generalized_inertia_forces(&vec![0.0; nu], &mut bias).unwrap();
-        let m = dynamics.mass_matrix();
-        let m_norm = (0..nu).map(|r| (0..nu).map(|c| m[(r, c)].abs()).sum::<f64>()).fold(0.0, f64::max);
-        let residual: Vec<f64> = f.iter().zip(&fstar).map(|(x, y)| x + y).collect();
-        let scale = inf(&f) + m_norm * inf(&a) + inf(&bias);
-        // Round-off of two evaluations of the same terms: a few ulps of
-        // the largest term (a wrong term leaves a residual of its own size).
-        prop_assert!(inf(&residual) <= 1e-13 * scale.max(1e-300),
-            "residual {:e} of scale {:e}", inf(&residual), scale);
+        let e = backward_error(model, &mut ws, t, q, u, &a);
+        prop_assert!(e <= 1e-14, "backward error {:e}", e);
+        let (mut qa, mut qb) = (vec![0.0; model.nq()], vec![0.0; model.nq()]);
+        code.interpret_qdot(q, u, &mut qa).unwrap();
+        model.qdot(q, u, &mut qb).unwrap();
+        prop_assert!(qa == qb, "dq/dt {:?} != {:?}", qa, qb);
     }
 }
