@@ -1,0 +1,89 @@
+#!/usr/bin/env python3
+"""Check the SymPy-generated C du/dt against the crate's and an independent reference.
+
+Compiles space_robot_sympy.c with gcc -O2 -shared -fPIC, loads it through
+ctypes and compares space_robot_udot_sympy(t, q, u, udot) with
+  1. space_robot_udot_kane.json: the crate's generic du/dt (kane_reference.py),
+  2. tests/data/space_robot_udot_reference.csv: the independent Newton-Euler
+     formulation of scripts/space_robot_reference.py (not the crate).
+The measure per state is max_i |udot_C - udot_ref|_i / max_i |udot_ref|_i;
+the check fails if any exceeds TOL. Standard library only.
+
+Usage: python3 scripts/sympy_codegen/check.py [SOURCE.c]   (default: the
+committed space_robot_sympy.c; CC to change the compiler)
+"""
+
+import csv
+import ctypes
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+TOL = 1e-13
+
+Arr7 = ctypes.c_double * 7
+Arr6 = ctypes.c_double * 6
+
+
+def build(tmp, source):
+    so = os.path.join(tmp, "libspace_robot_sympy.so")
+    cc = os.environ.get("CC", "gcc")
+    cmd = [cc, "-O2", "-shared", "-fPIC", "-std=c99", "-Wall", "-Werror",
+           "-I" + HERE, source, "-o", so, "-lm"]
+    subprocess.run(cmd, check=True)
+    lib = ctypes.CDLL(so)
+    f = lib.space_robot_udot_sympy
+    f.argtypes = [ctypes.c_double, Arr7, Arr6, Arr6]
+    f.restype = None
+    return f
+
+
+def udot(f, t, q, u):
+    out = Arr6()
+    f(t, Arr7(*q), Arr6(*u), out)
+    return list(out)
+
+
+def rel(a, b):
+    return max(abs(x - y) for x, y in zip(a, b)) / max(abs(y) for y in b)
+
+
+def main():
+    with tempfile.TemporaryDirectory() as tmp:
+        source = sys.argv[1] if len(sys.argv) > 1 else os.path.join(HERE, "space_robot_sympy.c")
+        f = build(tmp, source)
+        worst = {}
+        ok = True
+        data = json.load(open(os.path.join(HERE, "space_robot_udot_kane.json")))
+        errs = []
+        for c in data["cases"]:
+            e = rel(udot(f, c["t"], c["q"], c["u"]), c["udot"])
+            errs.append(e)
+            ok &= e <= TOL
+        worst["kane generic du/dt (space_robot_udot_kane.json)"] = (len(errs), max(errs))
+        print("vs the crate's generic du/dt, per state:", " ".join("%.1e" % e for e in errs))
+        errs = []
+        with open(os.path.join(ROOT, "tests", "data", "space_robot_udot_reference.csv")) as fh:
+            rows = list(csv.reader(fh))[1:]
+        for r in rows:
+            v = [float(x) for x in r]
+            t, qa, u, ref = v[0], v[1:5], v[5:11], v[11:17]
+            e = rel(udot(f, t, [0.0, 0.0, 0.0] + qa, u), ref)
+            errs.append(e)
+            ok &= e <= TOL
+        worst["independent Newton-Euler (tests/data/space_robot_udot_reference.csv)"] = (
+            len(errs), max(errs))
+        print("vs the independent Newton-Euler reference, per state:",
+              " ".join("%.1e" % e for e in errs))
+        for k, (n, e) in worst.items():
+            print("%-72s %2d states, max rel. difference %.2e (tolerance %.0e)" % (k, n, e, TOL))
+    print("OK" if ok else "FAILED")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
