@@ -13,6 +13,7 @@
 #                 builds $OUT/pin_linked and $OUT/pin_header_native if they are missing.
 #   PIN_BUILDS    which Pinocchio builds to run: "linked native" (default), "linked", "native"
 #   SYMPY_CALLS, SYMPY_REPS   bench_sympy arguments (default 1000000 11)
+#   SYMPY_CFLAGS  gcc flags for bench_sympy and the generated C (default -O2, the reference's)
 #   PIN_CALLS, PIN_REPS       space_robot_aba arguments (default 200000 7)
 #   EXTRA_CMD     the hook for a third program: a shell command run in every round, in the
 #                 repository root, after the others.  Its output must contain a line
@@ -35,6 +36,7 @@ OUT=${OUT:-/tmp/sympy_codegen_bench}
 PIN_BUILDS=${PIN_BUILDS:-linked native}
 SYMPY_CALLS=${SYMPY_CALLS:-1000000}
 SYMPY_REPS=${SYMPY_REPS:-11}
+SYMPY_CFLAGS=${SYMPY_CFLAGS:--O2}
 PIN_CALLS=${PIN_CALLS:-200000}
 PIN_REPS=${PIN_REPS:-7}
 EXTRA_CMD=${EXTRA_CMD:-}
@@ -48,7 +50,8 @@ done
 mkdir -p "$OUT"
 
 # ---- builds ----------------------------------------------------------------------------
-gcc -O2 -std=c99 -Wall -Wextra -Werror "$HERE/bench_sympy.c" "$HERE/space_robot_sympy.c" \
+# shellcheck disable=SC2086  # SYMPY_CFLAGS is a list of flags
+gcc $SYMPY_CFLAGS -std=c99 -Wall -Wextra -Werror "$HERE/bench_sympy.c" "$HERE/space_robot_sympy.c" \
   -o "$OUT/bench_sympy" -lm
 need_pin=0
 for b in $PIN_BUILDS; do
@@ -89,7 +92,7 @@ for b in $PIN_BUILDS; do programs="$programs pin_$b"; done
 
 echo "# run_interleaved.sh: $ROUNDS rounds, $(date -u '+%Y-%m-%d %H:%M:%S UTC'), nproc $(nproc)"
 echo "# $(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //'); gcc $(gcc -dumpfullversion)"
-echo "# sympy: bench_sympy $SYMPY_CALLS calls x $SYMPY_REPS reps (gcc -O2); pinocchio: $PIN_CALLS calls x $PIN_REPS reps"
+echo "# sympy: bench_sympy $SYMPY_CALLS calls x $SYMPY_REPS reps (gcc $SYMPY_CFLAGS); pinocchio: $PIN_CALLS calls x $PIN_REPS reps"
 echo "# pin_linked: -O3, libpinocchio_default (SSE2); pin_native: header-only -O3 -march=native"
 echo "# (a) = aba on the full 8-DOF model, (b) = crba + rnea + 6x6 LLT; all figures are medians, ns per call"
 : > "$OUT/raw.txt"
