@@ -20,7 +20,21 @@
 #include <stdlib.h>
 #include <time.h>
 
+/* -DBENCH_KANE_C times the crate's generated C instead (src/models/space_robot/c/
+ * space_robot.c, int space_robot_udot(t, q, u, udot), which returns -1 or a failed pivot's
+ * index; the status is added to the checksum), with the same harness and states:
+ *   gcc -O2 -std=c99 -DBENCH_KANE_C -I src/models/space_robot/c \
+ *       scripts/sympy_codegen/bench_sympy.c src/models/space_robot/c/space_robot.c -o bench_kane_c -lm
+ * It then prints "RESULT kane_c median_ns <x>", for run_interleaved.sh's EXTRA_CMD. */
+#ifdef BENCH_KANE_C
+#include "space_robot.h"
+#define BENCH_LABEL "kane_c"
+#define BENCH_CALL(t, q, u, out) ((double)space_robot_udot((t), (q), (u), (out)))
+#else
 #include "space_robot_sympy.h"
+#define BENCH_LABEL "sympy"
+#define BENCH_CALL(t, q, u, out) (space_robot_udot_sympy((t), (q), (u), (out)), 0.0)
+#endif
 
 #define RING 16
 
@@ -56,7 +70,7 @@ static double run(long calls)
     double acc = 0.0;
     for (long i = 0; i < calls; ++i) {
         const int k = (int)(i & (RING - 1));
-        space_robot_udot_sympy(ts_[k], qs_[k], us_[k], udot);
+        acc += BENCH_CALL(ts_[k], qs_[k], us_[k], udot);
         acc += udot[0] + udot[3] + udot[5];
     }
     return acc;
@@ -86,11 +100,12 @@ int main(int argc, char **argv)
         sink += run(calls);
         ns[r] = (now_ns() - t0) / (double)calls;
     }
-    printf("sympy space_robot_udot_sympy: %ld calls x %d reps, ring of %d states; ns per call:",
-           calls, reps, RING);
+    printf("%s: %ld calls x %d reps, ring of %d states; ns per call:", BENCH_LABEL, calls, reps,
+           RING);
     for (int r = 0; r < reps; ++r) printf(" %.1f", ns[r]);
     qsort(ns, (size_t)reps, sizeof ns[0], cmp_double);
-    printf("\nsympy min %.1f ns   median %.1f ns   (checksum %.17g)\n", ns[0], ns[reps / 2], sink);
-    printf("RESULT sympy median_ns %.2f\n", ns[reps / 2]);
+    printf("\n%s min %.1f ns   median %.1f ns   (checksum %.17g)\n", BENCH_LABEL, ns[0],
+           ns[reps / 2], sink);
+    printf("RESULT %s median_ns %.2f\n", BENCH_LABEL, ns[reps / 2]);
     return 0;
 }

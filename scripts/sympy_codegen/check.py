@@ -9,8 +9,12 @@ ctypes and compares space_robot_udot_sympy(t, q, u, udot) with
 The measure per state is max_i |udot_C - udot_ref|_i / max_i |udot_ref|_i;
 the check fails if any exceeds TOL. Standard library only.
 
-Usage: python3 scripts/sympy_codegen/check.py [SOURCE.c]   (default: the
-committed space_robot_sympy.c; CC to change the compiler)
+Usage: python3 scripts/sympy_codegen/check.py [SOURCE.c [FUNCTION]]
+(default: the committed space_robot_sympy.c and space_robot_udot_sympy; CC to
+change the compiler). Another C du/dt with the same arguments can be checked
+the same way, e.g. the crate's generated C, whose function returns -1 or the
+index of a failed pivot (any other value than -1 fails the check):
+    python3 scripts/sympy_codegen/check.py src/models/space_robot/c/space_robot.c space_robot_udot
 """
 
 import csv
@@ -29,22 +33,25 @@ Arr7 = ctypes.c_double * 7
 Arr6 = ctypes.c_double * 6
 
 
-def build(tmp, source):
+def build(tmp, source, function):
     so = os.path.join(tmp, "libspace_robot_sympy.so")
     cc = os.environ.get("CC", "gcc")
     cmd = [cc, "-O2", "-shared", "-fPIC", "-std=c99", "-Wall", "-Werror",
-           "-I" + HERE, source, "-o", so, "-lm"]
+           "-I" + HERE, "-I" + os.path.dirname(os.path.abspath(source)), source, "-o", so, "-lm"]
     subprocess.run(cmd, check=True)
     lib = ctypes.CDLL(so)
-    f = lib.space_robot_udot_sympy
+    f = getattr(lib, function)
     f.argtypes = [ctypes.c_double, Arr7, Arr6, Arr6]
-    f.restype = None
+    # The SymPy function returns nothing; others (the crate's generated C) an int status.
+    f.restype = None if function == "space_robot_udot_sympy" else ctypes.c_int
     return f
 
 
 def udot(f, t, q, u):
     out = Arr6()
-    f(t, Arr7(*q), Arr6(*u), out)
+    status = f(t, Arr7(*q), Arr6(*u), out)
+    if status is not None and status != -1:
+        raise RuntimeError("the function reports a failed pivot at speed %d" % status)
     return list(out)
 
 
@@ -55,7 +62,9 @@ def rel(a, b):
 def main():
     with tempfile.TemporaryDirectory() as tmp:
         source = sys.argv[1] if len(sys.argv) > 1 else os.path.join(HERE, "space_robot_sympy.c")
-        f = build(tmp, source)
+        function = sys.argv[2] if len(sys.argv) > 2 else "space_robot_udot_sympy"
+        print("checking %s of %s" % (function, source))
+        f = build(tmp, source, function)
         worst = {}
         ok = True
         data = json.load(open(os.path.join(HERE, "space_robot_udot_kane.json")))
