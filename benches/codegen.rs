@@ -12,8 +12,10 @@ use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotEquations, Space
 use kane::urdf::{self, Base, JointDynamics, MimicJoints, UrdfOptions};
 use kane::{Model, Workspace};
 
+#[allow(dead_code)] // the constants the bench does not read
 #[path = "../tests/codegen/generated/chain12.rs"]
 mod chain12;
+#[allow(dead_code)]
 #[path = "../tests/codegen/generated/panda.rs"]
 mod panda;
 

@@ -16,6 +16,11 @@
 //! repetition cycles over a ring of 16 prepared states (t in [0, 300], a
 //! random unit quaternion, speeds in [-1, 1]); it prints every repetition's
 //! ns per call and the median as `RESULT kane_<what> median_ns <ns>`.
+//!
+//! `seed [RUNS]` instead integrates the seed scenario (RK45, rtol 1e-8,
+//! atol 1e-10, 300 s) RUNS times [10] with the generated and with the
+//! generic du/dt, alternating, and prints each run's integration wall time
+//! and the medians (the figure `summary.json` reports as `wall_seconds`).
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -27,12 +32,48 @@ use kane::models::space_robot::{SpaceRobot, SpaceRobotEquations, SpaceRobotParam
 const RING: usize = 16;
 
 fn usage() -> ! {
-    eprintln!("usage: codegen_timing generated|checked|generic [CALLS [REPS]]");
+    eprintln!("usage: codegen_timing generated|checked|generic [CALLS [REPS]] | seed [RUNS]");
     std::process::exit(2);
+}
+
+/// The seed scenario's integration wall time, generated and generic.
+fn seed(runs: usize) {
+    use kane::models::space_robot::{Scenario, SimulationOptions};
+    let robot = SpaceRobot::new(&SpaceRobotParams::default()).expect("the built-in model is valid");
+    let (scenario, options) = (Scenario::seed(), SimulationOptions::default());
+    let (mut generated, mut generic) = (Vec::new(), Vec::new());
+    for _ in 0..runs {
+        let a = robot
+            .simulate_generated_with_progress(&scenario, &options, &mut |_| {})
+            .expect("the seed run succeeds");
+        let b = robot
+            .simulate(&scenario, &options)
+            .expect("the seed run succeeds");
+        assert_eq!(a.stats.rhs_evaluations, b.stats.rhs_evaluations);
+        generated.push(a.integration_seconds * 1e3);
+        generic.push(b.integration_seconds * 1e3);
+    }
+    for (name, v) in [("generated", &mut generated), ("generic", &mut generic)] {
+        let line: Vec<String> = v.iter().map(|x| format!("{x:.2}")).collect();
+        v.sort_by(f64::total_cmp);
+        println!(
+            "seed run, {name}: ms {} ; median {:.2} ms",
+            line.join(" "),
+            v[runs / 2]
+        );
+    }
 }
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.first().map(String::as_str) == Some("seed") {
+        let runs = match args.get(1).map(|a| a.parse::<usize>()) {
+            None => 10,
+            Some(Ok(n)) if n > 0 => n,
+            _ => usage(),
+        };
+        return seed(runs);
+    }
     let what = args.first().map(String::as_str).unwrap_or_else(|| usage());
     if !matches!(what, "generated" | "checked" | "generic") {
         usage();

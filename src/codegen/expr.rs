@@ -281,7 +281,9 @@ mod tests {
             assert_eq!(zero - x, -x);
             assert_eq!(x - (-y), x + y);
         });
-        // Inputs, constants and the few distinct operations only.
-        assert!(g.nodes.len() < 16, "{:?}", g.nodes);
+        // Two inputs, six constants (0, 1, −2, 2, 3, 6) and eight distinct
+        // operations (x y, x + y, −x, −y, x − y, −(x y), 2 x, −(2 x)):
+        // every repeat above shared a node.
+        assert_eq!(g.nodes.len(), 16, "{:?}", g.nodes);
     }
 }

@@ -117,3 +117,25 @@ fn checked_entry_points_refuse_what_the_model_refuses() {
     let mut qdot = vec![0.0; 7];
     assert!(e.qdot(&q, &u[..5], &mut qdot).is_err());
 }
+
+#[test]
+fn the_operation_counts_are_the_listings() {
+    let count = |m: &Model, name: &str| codegen::generate(m, name).unwrap().operations().0.total();
+    assert_eq!(
+        SpaceRobotEquations::OPERATIONS,
+        count(&regenerate::space_robot(), "space_robot")
+    );
+    assert_eq!(
+        chain12::Chain12Equations::OPERATIONS,
+        count(&regenerate::chain12(), "chain12")
+    );
+    assert_eq!(
+        bicycle::BicycleEquations::OPERATIONS,
+        count(&regenerate::bicycle(), "bicycle")
+    );
+    #[cfg(feature = "urdf")]
+    assert_eq!(
+        panda::PandaEquations::OPERATIONS,
+        count(&regenerate::panda(), "panda")
+    );
+}
