@@ -194,25 +194,25 @@ fn pass<const AT_REST: bool>(
             p_j,
             p_jc,
         };
-        let (v_rel, a_local) = j.motion(&frames, u, &sample, partial_twist, &mut joint_axis[k]);
         // Body 0 on a free joint: in the computation frame its translation
-        // speeds read zero, so its twist is its rotation alone and its
-        // across-joint bias `v_t ×ᵐ v_r` vanishes; no product with the
-        // (orbital) translation velocity is formed. Its speeds come first
-        // in u, and the motion subspace does not depend on them.
-        let (v_rel_f, a_local_f) = if k == 0 && model.frame_root {
-            *frame_velocity = mat_vec(&r_j, &Vector3::new(u[0], u[1], u[2]));
-            let rotation_only = [0.0, 0.0, 0.0, u[3], u[4], u[5]];
-            j.motion(
-                &frames,
-                &rotation_only,
-                &sample,
-                partial_twist,
-                &mut joint_axis[k],
-            )
+        // speeds read zero, so its twist there is its rotation `v_r` alone
+        // and its across-joint bias `v_t ×ᵐ v_r` vanishes; no product with
+        // the (orbital) translation velocity is formed. Both twists come
+        // from one evaluation of the joint's motion. (Adding `v_t = 0` and
+        // the bias's signed zeros, as a second evaluation with the
+        // translation speeds zeroed did, changes no bit: the parent terms
+        // are +0, and +0 + (±0) = +0.)
+        let (v_rel, v_rel_f, a_local_f);
+        if k == 0 && model.frame_root {
+            let (v_trans, v_rot) = j.free_root_motion(&frames, u, partial_twist);
+            *frame_velocity = v_trans.lin;
+            v_rel = v_trans + v_rot;
+            v_rel_f = v_rot;
+            a_local_f = Motion::ZERO;
         } else {
-            (v_rel, a_local)
-        };
+            (v_rel, a_local_f) = j.motion(&frames, u, &sample, partial_twist, &mut joint_axis[k]);
+            v_rel_f = v_rel;
+        }
         let body = &bodies[k];
         rotation[k] = r_k;
         position[k] = p_k;

@@ -37,18 +37,24 @@ pub(super) fn place(r_j: &Matrix3<f64>, q: &[f64]) -> (Matrix3<f64>, Vector3<f64
 
 #[inline]
 pub(super) fn motion(f: &Frames, u: &[f64], partial: &mut [Motion]) -> (Motion, Motion) {
+    let (v_trans, v_rot) = motion_parts(f, u, partial);
+    // Translation directions are fixed in the parent, rotation axes in the
+    // child: their rates differ by this term.
+    (v_trans + v_rot, v_trans.cross_motion(&v_rot))
+}
+
+/// The partial twists, and `S u` in its two parts: the translation
+/// `v_t = Σ S_i u_i` and the rotation `v_r = Σ S_{3+i} u_{3+i}` (each formed
+/// directly rather than column by column).
+#[inline(always)]
+pub(super) fn motion_parts(f: &Frames, u: &[f64], partial: &mut [Motion]) -> (Motion, Motion) {
     for i in 0..3 {
         partial[i] = Motion::translation(f.r_j.column(i).into_owned());
         partial[3 + i] = Motion::rotation_about(f.r_jc.column(i).into_owned(), &f.p_jc);
     }
-    // Σ S_r u_r, formed directly rather than column by column.
     let v_t = mat_vec(&f.r_j, &Vector3::new(u[0], u[1], u[2]));
     let w = mat_vec(&f.r_jc, &Vector3::new(u[3], u[4], u[5]));
-    let v_trans = Motion::translation(v_t);
-    let v_rot = Motion::rotation_about(w, &f.p_jc);
-    // Translation directions are fixed in the parent, rotation axes in the
-    // child: their rates differ by this term.
-    (v_trans + v_rot, v_trans.cross_motion(&v_rot))
+    (Motion::translation(v_t), Motion::rotation_about(w, &f.p_jc))
 }
 
 #[inline]

@@ -315,6 +315,23 @@ impl JointData {
         }
     }
 
+    /// [`motion`](Self::motion) of a free joint (`self` must be one; its
+    /// speeds are `u[..6]`, body 0's) in its two parts: writes the partial
+    /// twists and returns the translation `v_t = Σ S_i u_i` and the rotation
+    /// `v_r = Σ S_{3+i} u_{3+i}` of `S u`. The kinematics pass forms from them
+    /// both the twist (`v_t + v_r`, bias `v_t ×ᵐ v_r`) and the twist seen from
+    /// the computation frame (`v_r`, bias zero) in one evaluation.
+    #[inline(always)]
+    pub(crate) fn free_root_motion(
+        &self,
+        f: &Frames,
+        u: &[f64],
+        partial_twist: &mut [Motion],
+    ) -> (Motion, Motion) {
+        debug_assert!(matches!(self.joint.kind, JointKind::Free) && self.u_offset == 0);
+        free::motion_parts(f, &u[..6], &mut partial_twist[..6])
+    }
+
     /// Writes the joint's neutral coordinates into the model's `q`: zero
     /// positions and angles, identity quaternions.
     pub(crate) fn neutral(&self, q: &mut [f64]) {
