@@ -72,8 +72,16 @@ pub(crate) fn articulated_body_pass(
         let mut ia = inertia[k];
         let mut pa = bias[k];
         let uo = j.u_offset;
+        // A root (no parent) hands no articulated inertia or bias on: its
+        // `Ia` and `pa` are never formed (the forward pass needs only `U`,
+        // `D` and `y`). Bit-identical: the skipped values are never read.
+        let hands_on = j.parent.is_some();
         match j.nu {
-            0 => pa += ia.mul(&c),
+            0 => {
+                if hands_on {
+                    pa += ia.mul(&c);
+                }
+            }
             1 => {
                 let s = &s_all[uo];
                 let u = ia.mul(s);
@@ -81,9 +89,11 @@ pub(crate) fn articulated_body_pass(
                 check_pivot(model, uo, d, d + pivot_scale[uo])?;
                 let d_inv = 1.0 / d;
                 let y = joint_forces[uo] - s.dot(&pa);
-                ia.sub_outer(&u, d_inv);
-                pa += ia.mul(&c);
-                pa += scaled(&u, y * d_inv);
+                if hands_on {
+                    ia.sub_outer(&u, d_inv);
+                    pa += ia.mul(&c);
+                    pa += scaled(&u, y * d_inv);
+                }
                 // What this joint removed from its parent joint's pivots.
                 if let Some(last) = model.speed_parent[uo] {
                     let a = &joints[model.speed_body[last]];
@@ -132,10 +142,12 @@ pub(crate) fn articulated_body_pass(
                     w[i] = scaled(&wi, 1.0 / l[i][i]);
                     y[i] = yi / l[i][i];
                 }
-                for wi in &w[..n] {
-                    ia.sub_outer(wi, 1.0);
+                if hands_on {
+                    for wi in &w[..n] {
+                        ia.sub_outer(wi, 1.0);
+                    }
+                    pa += ia.mul(&c);
                 }
-                pa += ia.mul(&c);
                 if let Some(last) = model.speed_parent[uo] {
                     let a = &joints[model.speed_body[last]];
                     for r in a.u_offset..=last {
@@ -146,7 +158,9 @@ pub(crate) fn articulated_body_pass(
                     }
                 }
                 for i in 0..n {
-                    pa += scaled(&w[i], y[i]);
+                    if hands_on {
+                        pa += scaled(&w[i], y[i]);
+                    }
                     w_all[uo + i] = w[i];
                     y_all[uo + i] = y[i];
                     factor[uo + i] = l[i];
