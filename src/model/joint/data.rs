@@ -14,9 +14,10 @@ pub(crate) struct JointData {
     /// Unit axis (revolute, prismatic) or normal (planar), joint-frame
     /// components; zero for the other kinds.
     pub axis: Vector3<f64>,
-    /// `Some(i)` when the axis is exactly the joint frame's i-th coordinate
-    /// axis: a rotation about it then mixes only two columns.
-    pub coordinate_axis: Option<usize>,
+    /// `Some((i, σ))` when the axis is exactly `σ e_i`, σ = ±1, a coordinate
+    /// axis of the joint frame or its opposite: a rotation about it then
+    /// mixes only two columns (`Rot(−e_i, θ) = Rot(e_i, −θ)`).
+    pub coordinate_axis: Option<(usize, f64)>,
     /// The planar joint's in-plane axes `(e₁, e₂)`, joint-frame components
     /// ([`plane_axes`](super::plane_axes) of the normal); zero for the other kinds.
     pub plane_axes: [Vector3<f64>; 2],
@@ -98,7 +99,12 @@ impl JointData {
         }
         let plane_axes = joint.kind.plane_axes(&axis);
         let (nq, nu) = (joint.nq(), joint.nu());
-        let coordinate_axis = (0..3).find(|&i| axis == Vector3::ith(i, 1.0));
+        let coordinate_axis = (0..3).find_map(|i| {
+            [1.0, -1.0]
+                .into_iter()
+                .find(|&sign| axis == Vector3::ith(i, sign))
+                .map(|sign| (i, sign))
+        });
         Ok(JointData {
             parent,
             axis,

@@ -15,12 +15,20 @@ use crate::spatial::{Motion, mat_mat, mat_vec};
 pub(super) const NQ: usize = 1;
 pub(super) const SPEED_LABELS: &[&str] = &["angle_rate"];
 
-/// `r R_i(angle)` for a rotation about the i-th coordinate axis: only the
-/// other two columns of `r` mix (`e_a -> c e_a + s e_b`, `e_b -> -s e_a + c e_b`
-/// with `(i, a, b)` cyclic).
+/// `r R_i(σ angle)` for a rotation about `σ e_i`, σ = ±1: only the other two
+/// columns of `r` mix (`e_a -> c e_a + s e_b`, `e_b -> -s e_a + c e_b` with
+/// `(i, a, b)` cyclic, `s = σ sin(angle)`, `c = cos(angle)`).
+///
+/// The same numbers as `r Rot(σ e_i, angle)` by the general formula: its
+/// matrix has the entries `1`, `c`, `±s` exactly (and zeros), and every
+/// entry of the product is the same two products added, in either order.
+/// Only the sign of an entry that is exactly zero can differ.
 #[inline(always)]
-fn rotate_about_coordinate_axis(r: &Matrix3<f64>, i: usize, angle: f64) -> Matrix3<f64> {
+fn rotate_about_coordinate_axis(r: &Matrix3<f64>, i: usize, sign: f64, angle: f64) -> Matrix3<f64> {
     let (s, c) = angle.sin_cos();
+    // Exact: σ = ±1 (the sine of −angle is not computed, so nothing relies
+    // on the library's sine being odd).
+    let s = s * sign;
     // One arm per axis: constant column indices (no division, no index
     // checks in the hot path); the same arithmetic in each.
     match i {
@@ -42,11 +50,12 @@ fn mix_columns<const A: usize, const B: usize>(r: &Matrix3<f64>, s: f64, c: f64)
 }
 
 /// `r_j Rot(a, angle)` for the joint's unit axis `a` (also the planar
-/// joint's normal): two columns mixed when `a` is a coordinate axis.
+/// joint's normal): two columns mixed when `a` is a coordinate axis or its
+/// opposite.
 #[inline(always)]
 pub(super) fn rotate(j: &JointData, r_j: &Matrix3<f64>, angle: f64) -> Matrix3<f64> {
     match j.coordinate_axis {
-        Some(i) => rotate_about_coordinate_axis(r_j, i, angle),
+        Some((i, sign)) => rotate_about_coordinate_axis(r_j, i, sign, angle),
         None => {
             let rot = Rotation3::from_axis_angle(&Unit::new_unchecked(j.axis), angle);
             mat_mat(r_j, rot.matrix())
@@ -73,4 +82,38 @@ pub(super) fn motion(
 ) -> (Motion, Motion) {
     let s = Motion::rotation_about(mat_vec(&f.r_j, &j.axis), &f.p_j);
     one_dof_motion(j, s, sample, partial_twist, axis)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::joint::Joint;
+
+    /// The two-column rotation about `±e_i` gives the general axis-angle
+    /// formula's numbers (zeros compared by value), and the fast path is
+    /// taken for the six signed coordinate axes only.
+    #[test]
+    fn signed_coordinate_axes_match_the_axis_angle_formula() {
+        let r = *Rotation3::from_euler_angles(0.3, -1.1, 2.4).matrix();
+        for i in 0..3 {
+            for sign in [1.0, -1.0] {
+                let axis = Vector3::ith(i, sign);
+                let j = JointData::new(Joint::revolute("j", axis), None, 0, 0).unwrap();
+                assert_eq!(j.coordinate_axis, Some((i, sign)));
+                for angle in [0.0, 0.7, -2.9, 1e-9, 40.0] {
+                    let fast = rotate(&j, &r, angle);
+                    let rot = Rotation3::from_axis_angle(&Unit::new_unchecked(axis), angle);
+                    let general = mat_mat(&r, rot.matrix());
+                    assert_eq!(fast, general, "axis {axis:?} angle {angle}");
+                }
+            }
+        }
+        let tilted = JointData::new(
+            Joint::revolute("j", Vector3::new(0.0, -1.0, 1e-3)),
+            None,
+            0,
+            0,
+        );
+        assert_eq!(tilted.unwrap().coordinate_axis, None);
+    }
 }
