@@ -76,6 +76,10 @@ pub(crate) fn articulated_body_pass(
         // `Ia` and `pa` are never formed (the forward pass needs only `U`,
         // `D` and `y`). Bit-identical: the skipped values are never read.
         let hands_on = j.parent.is_some();
+        // Body 0 on a free joint seen from the computation frame: its
+        // velocity-product acceleration is zero (the kinematics pass), so
+        // the forward pass's `Uᵀ a'` vanishes for it and `W` is not needed.
+        let zero_bias_root = k == 0 && model.frame_root;
         match j.nu {
             0 => {
                 if hands_on {
@@ -133,14 +137,20 @@ pub(crate) fn articulated_body_pass(
                 // W = U L⁻ᵀ (column j of U is Σ_{i<=j} W_i L_ji) and y = L⁻¹ (τ − Sᵀ p^A).
                 let mut y = [0.0f64; 6];
                 for i in 0..n {
-                    let mut wi = w[i];
                     let mut yi = joint_forces[uo + i] - s[i].dot(&pa);
                     for m in 0..i {
-                        wi = wi - scaled(&w[m], l[i][m]);
                         yi -= l[i][m] * y[m];
                     }
-                    w[i] = scaled(&wi, 1.0 / l[i][i]);
                     y[i] = yi / l[i][i];
+                }
+                if !zero_bias_root {
+                    for i in 0..n {
+                        let mut wi = w[i];
+                        for m in 0..i {
+                            wi = wi - scaled(&w[m], l[i][m]);
+                        }
+                        w[i] = scaled(&wi, 1.0 / l[i][i]);
+                    }
                 }
                 if hands_on {
                     for wi in &w[..n] {
@@ -188,8 +198,13 @@ pub(crate) fn articulated_body_pass(
             }
             n => {
                 let mut z = [0.0f64; 6];
-                for i in 0..n {
-                    z[i] = y_all[uo + i] - a.dot(&w_all[uo + i]);
+                if k == 0 && model.frame_root {
+                    // a' = 0 (see the backward sweep): z = y.
+                    z[..n].copy_from_slice(&y_all[uo..uo + n]);
+                } else {
+                    for i in 0..n {
+                        z[i] = y_all[uo + i] - a.dot(&w_all[uo + i]);
+                    }
                 }
                 // du/dt = L⁻ᵀ z.
                 for i in (0..n).rev() {
