@@ -11,12 +11,15 @@
 //! default) picks the mass matrix up to [`AUTO_MASS_MATRIX_MAX_NU`] = 8
 //! speeds and the articulated body above. The crossover, measured on the
 //! free-floating chains and trees of
-//! [`floating_tree`](crate::models::floating_tree::floating_tree): the two
-//! paths cost the same within 3 % at 8 to 10 speeds (a free base with 2 to 4
-//! links: callgrind instructions per du/dt 8.4 k / 8.9 k at 8 speeds, 10.4 k
-//! / 10.5 k at 9, 12.9 k / 12.1 k at 10, mass matrix / articulated body;
-//! interleaved timings agree); at 14 speeds the articulated body takes 0.63
-//! of the time, at 22 about half (see `benches/README.md`).
+//! [`floating_tree`](crate::models::floating_tree::floating_tree) (a free
+//! base with 1 to 4 links): callgrind instructions per du/dt, mass matrix /
+//! articulated body, 6.17 k / 6.26 k at 7 speeds, 8.17 k / 7.90 k at 8,
+//! 10.2 k / 9.5 k at 9, 12.6 k / 11.1 k at 10; in interleaved timings the
+//! mass matrix is still as fast or faster at 8 and 9 speeds (0.80–0.90 µs
+//! against 0.84–1.25 µs at 8: its Cholesky keeps more independent work in
+//! flight than the recursion's chain of dependent steps), so the crossover
+//! stays at 8. At 14 speeds the articulated body takes 0.63 of the time, at
+//! 22 about half (see `benches/README.md`).
 
 /// How [`Model::udot`](crate::Model::udot) solves for du/dt. Set it with
 /// [`Model::with_forward_dynamics`](crate::Model::with_forward_dynamics)

@@ -295,3 +295,56 @@ fn non_free_floating_systems_are_refused() {
     let err = FreeFloating::new(&b.build().unwrap()).unwrap_err();
     assert!(err.to_string().contains("pin"), "{err}");
 }
+
+/// The computation frame's velocity (`Kinematics::computation_frame_velocity`):
+/// the free root's translation rate in world components, `R_p (u₀, u₁, u₂)`
+/// for a root joint frame turned by `R_p` (found here from the placement
+/// alone), whatever the root's angular speeds; the origin of body 0 moves
+/// with it (the root's child frame sits on its joint origin). Zero without a
+/// free root.
+#[test]
+fn computation_frame_velocity_is_the_free_roots_translation_rate() {
+    let placement = Isometry3::new(Vector3::new(0.3, -0.1, 0.2), Vector3::new(0.4, -0.7, 0.25));
+    let mut b = ModelBuilder::new();
+    let base = b
+        .add_body(
+            Body::cuboid("base", 3.0, Vector3::new(0.4, 0.3, 0.2)).unwrap(),
+            Parent::Ground,
+            Joint::free("base").with_parent_placement(placement),
+        )
+        .unwrap();
+    b.add_body(
+        Body::solid_cylinder("arm", 0.5, 0.02, 0.3, Vector3::x()).unwrap(),
+        base,
+        Joint::revolute("hinge", Vector3::z())
+            .with_parent_placement(Isometry3::translation(0.2, 0.1, 0.0)),
+    )
+    .unwrap();
+    let model = b.build().unwrap();
+    let mut q = model.neutral_q();
+    q[3..7].copy_from_slice(&[0.8, 0.1, -0.5, 0.3]);
+    q[7] = 0.6;
+    let u = [1.5, -2.0, 0.7, 0.9, -0.4, 1.1, 0.3];
+    let mut ws = Workspace::new(&model);
+    let kin = model.kinematics(&mut ws, 0.0, &q, &u).unwrap();
+    let expected = placement.rotation * Vector3::new(u[0], u[1], u[2]);
+    let got = kin.computation_frame_velocity();
+    assert!((got - expected).norm() < 1e-14, "{got} vs {expected}");
+    let origin_velocity = kin.velocity(base).unwrap();
+    assert!(
+        (origin_velocity - expected).norm() < 1e-14,
+        "{origin_velocity}"
+    );
+
+    let mut b = ModelBuilder::new();
+    b.add_body(
+        Body::cuboid("link", 1.0, Vector3::new(0.1, 0.1, 0.1)).unwrap(),
+        Parent::Ground,
+        Joint::revolute("hinge", Vector3::y()),
+    )
+    .unwrap();
+    let fixed = b.build().unwrap();
+    let mut ws = Workspace::new(&fixed);
+    let kin = fixed.kinematics(&mut ws, 0.0, &[0.4], &[1.2]).unwrap();
+    assert_eq!(kin.computation_frame_velocity(), Vector3::zeros());
+}

@@ -302,6 +302,57 @@ mod tests {
         assert!(err < 1e-12, "{err}");
     }
 
+    /// Multi-speed roots other than the free-floating body 0 (whose
+    /// velocity-product acceleration is zero and whose `W` is skipped): a
+    /// spherical and a planar root off the joint origin, each carrying a
+    /// hinge, and a second tree on the ground.
+    #[test]
+    fn matches_with_spherical_and_planar_roots() {
+        for root in [
+            Joint::spherical("root"),
+            Joint::planar("root", Vector3::new(0.3, -1.0, 0.2)),
+        ] {
+            let mut b = ModelBuilder::new();
+            let body = |n: &str| {
+                Body::solid_cylinder(n, 0.9, 0.03, 0.4, Vector3::x())
+                    .unwrap()
+                    .with_center_of_mass(Vector3::new(0.2, 0.05, -0.03))
+                    .unwrap()
+            };
+            let off = Isometry3::translation(0.1, -0.2, 0.15);
+            let r = b
+                .add_body(
+                    body("r"),
+                    Parent::Ground,
+                    root.clone().with_child_placement(off),
+                )
+                .unwrap();
+            b.add_body(
+                body("h"),
+                r,
+                Joint::revolute("h", Vector3::new(0.0, 0.0, -1.0)).with_parent_placement(off),
+            )
+            .unwrap();
+            b.add_body(
+                body("s"),
+                Parent::Ground,
+                Joint::spherical("second").with_child_placement(off),
+            )
+            .unwrap();
+            let model = b.build().unwrap();
+            let mut q = model.neutral_q();
+            for (i, qi) in q.iter_mut().enumerate() {
+                *qi += 0.3 * (1.3 * i as f64).sin();
+            }
+            let u: Vec<f64> = (0..model.nu())
+                .map(|i| 0.8 * (0.7 * i as f64 + 0.4).cos())
+                .collect();
+            let err = compare(&model, 0.0, &q, &u);
+            eprintln!("relative difference {err:e}");
+            assert!(err < 1e-12, "{err}");
+        }
+    }
+
     #[test]
     fn matches_with_every_joint_kind() {
         let mut b = ModelBuilder::new();
