@@ -72,8 +72,20 @@ pub(crate) fn articulated_body_pass(
         let mut ia = inertia[k];
         let mut pa = bias[k];
         let uo = j.u_offset;
+        // A root (no parent) hands no articulated inertia or bias on: its
+        // `Ia` and `pa` are never formed (the forward pass needs only `U`,
+        // `D` and `y`). Bit-identical: the skipped values are never read.
+        let hands_on = j.parent.is_some();
+        // Body 0 on a free joint seen from the computation frame: its
+        // velocity-product acceleration is zero (the kinematics pass), so
+        // the forward pass's `Uᵀ a'` vanishes for it and `W` is not needed.
+        let zero_bias_root = k == 0 && model.frame_root;
         match j.nu {
-            0 => pa += ia.mul(&c),
+            0 => {
+                if hands_on {
+                    pa += ia.mul(&c);
+                }
+            }
             1 => {
                 let s = &s_all[uo];
                 let u = ia.mul(s);
@@ -81,9 +93,11 @@ pub(crate) fn articulated_body_pass(
                 check_pivot(model, uo, d, d + pivot_scale[uo])?;
                 let d_inv = 1.0 / d;
                 let y = joint_forces[uo] - s.dot(&pa);
-                ia.sub_outer(&u, d_inv);
-                pa += ia.mul(&c);
-                pa += scaled(&u, y * d_inv);
+                if hands_on {
+                    ia.sub_outer(&u, d_inv);
+                    pa += ia.mul(&c);
+                    pa += scaled(&u, y * d_inv);
+                }
                 // What this joint removed from its parent joint's pivots.
                 if let Some(last) = model.speed_parent[uo] {
                     let a = &joints[model.speed_body[last]];
@@ -123,19 +137,27 @@ pub(crate) fn articulated_body_pass(
                 // W = U L⁻ᵀ (column j of U is Σ_{i<=j} W_i L_ji) and y = L⁻¹ (τ − Sᵀ p^A).
                 let mut y = [0.0f64; 6];
                 for i in 0..n {
-                    let mut wi = w[i];
                     let mut yi = joint_forces[uo + i] - s[i].dot(&pa);
                     for m in 0..i {
-                        wi = wi - scaled(&w[m], l[i][m]);
                         yi -= l[i][m] * y[m];
                     }
-                    w[i] = scaled(&wi, 1.0 / l[i][i]);
                     y[i] = yi / l[i][i];
                 }
-                for wi in &w[..n] {
-                    ia.sub_outer(wi, 1.0);
+                if !zero_bias_root {
+                    for i in 0..n {
+                        let mut wi = w[i];
+                        for m in 0..i {
+                            wi = wi - scaled(&w[m], l[i][m]);
+                        }
+                        w[i] = scaled(&wi, 1.0 / l[i][i]);
+                    }
                 }
-                pa += ia.mul(&c);
+                if hands_on {
+                    for wi in &w[..n] {
+                        ia.sub_outer(wi, 1.0);
+                    }
+                    pa += ia.mul(&c);
+                }
                 if let Some(last) = model.speed_parent[uo] {
                     let a = &joints[model.speed_body[last]];
                     for r in a.u_offset..=last {
@@ -146,7 +168,9 @@ pub(crate) fn articulated_body_pass(
                     }
                 }
                 for i in 0..n {
-                    pa += scaled(&w[i], y[i]);
+                    if hands_on {
+                        pa += scaled(&w[i], y[i]);
+                    }
                     w_all[uo + i] = w[i];
                     y_all[uo + i] = y[i];
                     factor[uo + i] = l[i];
@@ -174,8 +198,13 @@ pub(crate) fn articulated_body_pass(
             }
             n => {
                 let mut z = [0.0f64; 6];
-                for i in 0..n {
-                    z[i] = y_all[uo + i] - a.dot(&w_all[uo + i]);
+                if k == 0 && model.frame_root {
+                    // a' = 0 (see the backward sweep): z = y.
+                    z[..n].copy_from_slice(&y_all[uo..uo + n]);
+                } else {
+                    for i in 0..n {
+                        z[i] = y_all[uo + i] - a.dot(&w_all[uo + i]);
+                    }
                 }
                 // du/dt = L⁻ᵀ z.
                 for i in (0..n).rev() {
@@ -271,6 +300,57 @@ mod tests {
         let err = compare(&model, 0.0, &q, &u);
         eprintln!("relative difference {err:e}");
         assert!(err < 1e-12, "{err}");
+    }
+
+    /// Multi-speed roots other than the free-floating body 0 (whose
+    /// velocity-product acceleration is zero and whose `W` is skipped): a
+    /// spherical and a planar root off the joint origin, each carrying a
+    /// hinge, and a second tree on the ground.
+    #[test]
+    fn matches_with_spherical_and_planar_roots() {
+        for root in [
+            Joint::spherical("root"),
+            Joint::planar("root", Vector3::new(0.3, -1.0, 0.2)),
+        ] {
+            let mut b = ModelBuilder::new();
+            let body = |n: &str| {
+                Body::solid_cylinder(n, 0.9, 0.03, 0.4, Vector3::x())
+                    .unwrap()
+                    .with_center_of_mass(Vector3::new(0.2, 0.05, -0.03))
+                    .unwrap()
+            };
+            let off = Isometry3::translation(0.1, -0.2, 0.15);
+            let r = b
+                .add_body(
+                    body("r"),
+                    Parent::Ground,
+                    root.clone().with_child_placement(off),
+                )
+                .unwrap();
+            b.add_body(
+                body("h"),
+                r,
+                Joint::revolute("h", Vector3::new(0.0, 0.0, -1.0)).with_parent_placement(off),
+            )
+            .unwrap();
+            b.add_body(
+                body("s"),
+                Parent::Ground,
+                Joint::spherical("second").with_child_placement(off),
+            )
+            .unwrap();
+            let model = b.build().unwrap();
+            let mut q = model.neutral_q();
+            for (i, qi) in q.iter_mut().enumerate() {
+                *qi += 0.3 * (1.3 * i as f64).sin();
+            }
+            let u: Vec<f64> = (0..model.nu())
+                .map(|i| 0.8 * (0.7 * i as f64 + 0.4).cos())
+                .collect();
+            let err = compare(&model, 0.0, &q, &u);
+            eprintln!("relative difference {err:e}");
+            assert!(err < 1e-12, "{err}");
+        }
     }
 
     #[test]
