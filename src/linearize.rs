@@ -305,23 +305,33 @@ impl<'m> Linearizer<'m> {
             }
         }
         if self.jacobian == JacobianMethod::Exact {
-            if set.rows() > 0 {
-                return Err(Error::Eval(EvalError::InvalidParameter {
-                    context: "Linearizer".into(),
-                    name: "jacobian",
-                    value: set.rows() as f64,
-                    reason: "the exact A is formed for systems without constraints only",
-                }));
-            }
-            let (a, b) = crate::algorithms::derivatives::exact_linearization(
-                model,
-                t,
-                &q0,
-                u0,
-                &coordinates,
-                &speeds,
-                &self.inputs,
-            )?;
+            let (a, b) = if set.rows() > 0 {
+                let dependent: Vec<usize> = (0..n).filter(|r| !speeds.contains(r)).collect();
+                self.ws.set_dependent_speeds(Some(&dependent))?;
+                let result = crate::algorithms::derivatives::exact_constrained_linearization(
+                    model,
+                    set,
+                    &mut self.ws,
+                    t,
+                    &q0,
+                    u0,
+                    &coordinates,
+                    &speeds,
+                    &self.inputs,
+                );
+                self.ws.set_dependent_speeds(None)?;
+                result?
+            } else {
+                crate::algorithms::derivatives::exact_linearization(
+                    model,
+                    t,
+                    &q0,
+                    u0,
+                    &coordinates,
+                    &speeds,
+                    &self.inputs,
+                )?
+            };
             let inputs = self.inputs.clone();
             return Ok(LinearModel {
                 a,

@@ -26,7 +26,7 @@ use kane::constraints::{ConstraintSet, HingeClosure};
 use kane::linearize::Linearizer;
 use kane::ode::{Integrator, OdeSystem, Output, Radau5, Radau5Options, Tolerances};
 use kane::{
-    Body, EvalError, JacobianMethod, Joint, ModelBuilder, MultibodySystem, Parent, SpringDamper,
+    Body, JacobianMethod, Joint, ModelBuilder, MultibodySystem, Parent, SpringDamper,
     UniformGravity,
 };
 use nalgebra::{DMatrix, Vector3};
@@ -192,7 +192,9 @@ fn exact_linearization_agrees_with_the_richardson_one() {
 }
 
 #[test]
-fn exact_linearization_under_constraints_is_refused() {
+fn exact_linearization_under_constraints_agrees_with_the_richardson_one() {
+    // Formerly refused; the constrained case is tested in depth in
+    // tests/linearize_exact_constrained.rs.
     let mut b = ModelBuilder::new();
     let bob = Body::sphere("bob", 2.0, 0.1)
         .unwrap()
@@ -212,19 +214,19 @@ fn exact_linearization_under_constraints_is_refused() {
     );
     let set = ConstraintSet::new(&model, vec![Box::new(hinge)]).unwrap();
     let q = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0];
-    let e = Linearizer::new(&model, &set)
+    let u = [0.0, 0.0, 0.0, 0.0, 0.0, 1.3];
+    let exact = Linearizer::new(&model, &set)
         .unwrap()
+        .inputs(&[5])
         .jacobian(JacobianMethod::Exact)
-        .linearize(0.0, &q, &[0.0; 6])
-        .unwrap_err();
-    assert!(
-        matches!(
-            e,
-            kane::Error::Eval(EvalError::InvalidParameter {
-                name: "jacobian",
-                ..
-            })
-        ),
-        "{e:?}"
-    );
+        .linearize(0.0, &q, &u)
+        .unwrap();
+    let richardson = Linearizer::new(&model, &set)
+        .unwrap()
+        .inputs(&[5])
+        .linearize(0.0, &q, &u)
+        .unwrap();
+    let ea = (&exact.a - &richardson.a).amax() / richardson.a.amax().max(1.0);
+    let eb = (&exact.b - &richardson.b).amax() / richardson.b.amax().max(1.0);
+    assert!(ea < 1e-10 && eb < 1e-10, "{ea:e} {eb:e}");
 }

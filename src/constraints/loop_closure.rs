@@ -28,7 +28,7 @@
 use nalgebra::Vector3;
 
 use super::reactions::Reaction;
-use super::{Constraint, ConstraintError, ConstraintRows};
+use super::{Constraint, ConstraintError, ConstraintRows, RowTangents};
 use crate::error::Error;
 use crate::kinematics::Kinematics;
 use crate::model::{BodyId, Model};
@@ -220,6 +220,27 @@ impl Constraint for BallClosure {
         Ok(())
     }
 
+    fn row_tangents(
+        &self,
+        kin: &Kinematics<'_>,
+        tangents: &mut RowTangents<'_>,
+    ) -> Result<(), Error> {
+        // Material points, directions fixed in E: the point helper is exact.
+        let ka = self.body_a.index;
+        let pa = kin.stage().position[ka] + kin.stage().rotation[ka] * self.point_a;
+        let dpa = tangents.body_motion(ka).velocity_at(&pa);
+        for (i, e) in self.dirs[..self.rows].iter().enumerate() {
+            tangents.add_point_velocity_rel(i, kin, ka, &pa, &dpa, e, 1.0);
+            if let End::Body(b, p) = self.other {
+                let kb = b.index;
+                let pb = kin.stage().position[kb] + kin.stage().rotation[kb] * p;
+                let dpb = tangents.body_motion(kb).velocity_at(&pb);
+                tangents.add_point_velocity_rel(i, kin, kb, &pb, &dpb, e, -1.0);
+            }
+        }
+        Ok(())
+    }
+
     fn position_error(&self, kin: &Kinematics<'_>, out: &mut [f64]) -> Result<(), Error> {
         let ka = self.body_a.index;
         let d = kin.stage().position[ka] + kin.stage().rotation[ka] * self.point_a
@@ -373,6 +394,46 @@ impl Constraint for HingeClosure {
             // The direction turns with both bodies.
             let dir_rate = w_a.cross(&alpha).cross(&perp) + alpha.cross(&w_b.cross(&perp));
             *rows.bias_mut(i) += dir_rate.dot(&w_rel);
+        }
+        Ok(())
+    }
+
+    fn row_tangents(
+        &self,
+        kin: &Kinematics<'_>,
+        tangents: &mut RowTangents<'_>,
+    ) -> Result<(), Error> {
+        self.ball.row_tangents(kin, tangents)?;
+        let ka = self.ball.body_a.index;
+        let (alpha, beta, gamma, w_b) = self.frames(kin);
+        let w_a = kin.stage().twist[ka].ang;
+        // α turns with a, β and γ with b (fixed in E for the ground).
+        let d_alpha = tangents.body_motion(ka).ang.cross(&alpha);
+        let (theta_b, dw_b, kb) = match self.ball.other {
+            End::Body(b, _) => (
+                tangents.body_motion(b.index).ang,
+                tangents.angular_velocity_tangent(b.index),
+                Some(b.index),
+            ),
+            End::Ground(_) => (Vector3::zeros(), Vector3::zeros(), None),
+        };
+        let dw_a = tangents.angular_velocity_tangent(ka);
+        let (w_rel, dw_rel) = (w_a - w_b, dw_a - dw_b);
+        for (i, perp) in [(3, beta), (4, gamma)] {
+            let d_perp = theta_b.cross(&perp);
+            let dir = alpha.cross(&perp);
+            let d_dir = d_alpha.cross(&perp) + alpha.cross(&d_perp);
+            tangents.add_angular_velocity_rel(i, kin, ka, &dir, &d_dir, 1.0);
+            if let Some(kb) = kb {
+                tangents.add_angular_velocity_rel(i, kin, kb, &dir, &d_dir, -1.0);
+            }
+            // The bias term ḋir · ω_rel of velocity_rows, differentiated.
+            let dir_rate = w_a.cross(&alpha).cross(&perp) + alpha.cross(&w_b.cross(&perp));
+            let d_dir_rate = (dw_a.cross(&alpha) + w_a.cross(&d_alpha)).cross(&perp)
+                + w_a.cross(&alpha).cross(&d_perp)
+                + d_alpha.cross(&w_b.cross(&perp))
+                + alpha.cross(&(dw_b.cross(&perp) + w_b.cross(&d_perp)));
+            tangents.add_acceleration(i, d_dir_rate.dot(&w_rel) + dir_rate.dot(&dw_rel));
         }
         Ok(())
     }

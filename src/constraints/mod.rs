@@ -191,6 +191,7 @@ mod newton;
 mod reactions;
 mod rolling;
 mod system;
+mod tangents;
 mod view;
 mod workspace;
 
@@ -211,6 +212,7 @@ pub(crate) use newton::{NewtonChart, NewtonStep, NewtonStop};
 pub use reactions::Reaction;
 pub use rolling::RollingDisk;
 pub use system::{ConstrainedSystem, Projector, START_TOLERANCE};
+pub use tangents::RowTangents;
 pub use view::ConstrainedDynamics;
 pub use workspace::ConstraintWorkspace;
 
@@ -266,6 +268,31 @@ pub trait Constraint: Send + Sync + fmt::Debug {
     fn position_error(&self, kin: &Kinematics<'_>, out: &mut [f64]) -> Result<(), Error> {
         let _ = (kin, out);
         Ok(())
+    }
+
+    /// The exact derivatives of the rows along one tangent direction of the
+    /// state (a tangent coordinate of q or a speed), written into
+    /// `tangents`: `∂(A u + b)/∂δq`, `∂(A a + c)/∂x` at the constrained
+    /// accelerations `a`, and `∂(Aᵀ λ)/∂δq` at the multipliers `λ` (the
+    /// equations and the point helper are on [`RowTangents`]). Used by the
+    /// exact linearization of a constrained system
+    /// ([`Linearizer::jacobian`](crate::linearize::Linearizer::jacobian)
+    /// with [`JacobianMethod::Exact`](crate::JacobianMethod::Exact)).
+    /// Default: refused with
+    /// [`EvalError::DerivativesUnavailable`](crate::EvalError::DerivativesUnavailable)
+    /// naming the constraint. The built-ins ([`BallClosure`],
+    /// [`HingeClosure`], [`RollingDisk`]) implement it.
+    fn row_tangents(
+        &self,
+        kin: &Kinematics<'_>,
+        tangents: &mut RowTangents<'_>,
+    ) -> Result<(), Error> {
+        let _ = (kin, tangents);
+        Err(crate::model::EvalError::DerivativesUnavailable {
+            element: format!("constraint `{}`", self.name()),
+            reason: "the constraint does not implement Constraint::row_tangents",
+        }
+        .into())
     }
 
     /// The force and torque the constraint exerts on its first body, from

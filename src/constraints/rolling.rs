@@ -43,7 +43,7 @@ use nalgebra::Vector3;
 
 use super::loop_closure::perpendiculars;
 use super::reactions::Reaction;
-use super::{Constraint, ConstraintError, ConstraintRows};
+use super::{Constraint, ConstraintError, ConstraintRows, RowTangents};
 use crate::error::Error;
 use crate::kinematics::Kinematics;
 use crate::model::{BodyId, Model};
@@ -228,6 +228,52 @@ impl Constraint for RollingDisk {
         for (i, e) in [self.normal, self.t1, self.t2].iter().enumerate() {
             rows.add_point_velocity_rel(i, kin, k, &c.point, e, 1.0);
             *rows.bias_mut(i) += e.dot(&correction);
+        }
+        Ok(())
+    }
+
+    fn row_tangents(
+        &self,
+        kin: &Kinematics<'_>,
+        tangents: &mut RowTangents<'_>,
+    ) -> Result<(), Error> {
+        let k = self.wheel.index;
+        let c = self.contact(kin)?;
+        let n = self.normal;
+        let radius = self.radius;
+        // The wheel's displacement: the axle turns, the centre moves, and
+        // the contact point slides over the rim (δC = δc − r δd).
+        let s = tangents.body_motion(k);
+        let centre = c.point - c.rho;
+        let da = s.ang.cross(&c.a);
+        let dn_perp = da.cross(&n.cross(&c.a)) + c.a.cross(&n.cross(&da));
+        let ds = c.d.dot(&dn_perp);
+        let dd = (dn_perp - c.d * ds) / c.sin_tilt;
+        let drho = -dd * radius;
+        let dpoint = s.velocity_at(&centre) + drho;
+        // The bias correction ω × ρ̇ − ω × (ω × ρ) of velocity_rows and its
+        // tangent, term by term.
+        let w = kin.stage().twist[k].ang;
+        let dw = tangents.angular_velocity_tangent(k);
+        let a_dot = w.cross(&c.a);
+        let da_dot = dw.cross(&c.a) + w.cross(&da);
+        let (na, dna) = (n.dot(&c.a), n.dot(&da));
+        let (na_dot, dna_dot) = (n.dot(&a_dot), n.dot(&da_dot));
+        let n_perp_dot = -c.a * na_dot - a_dot * na;
+        let dn_perp_dot = -da * na_dot - c.a * dna_dot - da_dot * na - a_dot * dna;
+        let proj = c.d.dot(&n_perp_dot);
+        let dproj = dd.dot(&n_perp_dot) + c.d.dot(&dn_perp_dot);
+        let d_dot = (n_perp_dot - c.d * proj) / c.sin_tilt;
+        let dd_dot =
+            (dn_perp_dot - dd * proj - c.d * dproj) / c.sin_tilt - d_dot * (ds / c.sin_tilt);
+        let (rho_dot, drho_dot) = (-d_dot * radius, -dd_dot * radius);
+        let dcorrection = dw.cross(&rho_dot) + w.cross(&drho_dot)
+            - dw.cross(&w.cross(&c.rho))
+            - w.cross(&dw.cross(&c.rho))
+            - w.cross(&w.cross(&drho));
+        for (i, e) in [self.normal, self.t1, self.t2].iter().enumerate() {
+            tangents.add_point_velocity_rel(i, kin, k, &c.point, &dpoint, e, 1.0);
+            tangents.add_acceleration(i, e.dot(&dcorrection));
         }
         Ok(())
     }

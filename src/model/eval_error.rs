@@ -204,7 +204,7 @@ pub enum EvalError {
     /// is not implemented for it): no finite difference is substituted.
     #[error("force element `{element}` offers no exact derivatives ({reason})")]
     DerivativesUnavailable {
-        /// The element's type name.
+        /// The element's type name (for a constraint: `constraint `name``).
         element: String,
         /// Why (the element's own reason, or that it implements none).
         reason: &'static str,

@@ -178,6 +178,13 @@ pub(crate) fn chart_state_matrix(
             a[(nu + i, nu + r)] = d.dudot_du[(i, r)];
         }
     }
+    chart_rate_block(model, u, a);
+}
+
+/// Writes `∂(C(ξ) u)/∂ξ` at ξ = 0 (fixed u) into the top-left nu x nu block
+/// of `a`, whose other entries of that block must be zero: the rotation
+/// vectors' `−½ [ω]×` and the planar joints' terms (module docs).
+pub(crate) fn chart_rate_block(model: &Model, u: &[f64], a: &mut DMatrix<f64>) {
     for j in model.joints.iter().filter(|j| j.nq > 0) {
         let uo = j.u_offset;
         let rotation = match j.joint.kind {

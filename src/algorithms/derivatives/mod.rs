@@ -6,9 +6,12 @@
 //! chart. The equations are in the module docs of [`crate::derivatives`].
 
 mod chart;
+mod constrained;
 mod tangent;
 
 pub(crate) use chart::{exact_linearization, state_jacobian};
+pub(crate) use constrained::exact_constrained_linearization;
+pub(crate) use tangent::fixed_in_child;
 
 use tangent::{Direction, ElementTerms};
 
@@ -30,6 +33,23 @@ fn tau_derivatives(
     d: &mut DynamicsDerivatives,
     udot: &[f64],
 ) -> Result<(), EvalError> {
+    tau_derivatives_with(model, ws, d, udot, |_, _, _, _| Ok(()))
+}
+
+/// As [`tau_derivatives`], calling `hook(dir, r, kin, pass)` after each
+/// direction's tangent pass, while its body tangents are in `pass`.
+fn tau_derivatives_with<E: From<EvalError>>(
+    model: &Model,
+    ws: &mut Workspace,
+    d: &mut DynamicsDerivatives,
+    udot: &[f64],
+    mut hook: impl FnMut(
+        Direction,
+        usize,
+        &crate::workspace::KinematicsBuffers,
+        &crate::derivatives::TangentBuffers,
+    ) -> Result<(), E>,
+) -> Result<(), E> {
     ws.dynamics.free_fall = false;
     applied_forces::accumulate(model, &ws.kin, &mut ws.dynamics)?;
     element_terms(model, ws, d)?;
@@ -58,9 +78,10 @@ fn tau_derivatives(
         for r in 0..nu {
             let column = &mut out[r * nu..(r + 1) * nu];
             tangent::directional(model, kin, udot, &terms, &mut d.pass, dir, r, column);
+            hook(dir, r, kin, &d.pass)?;
         }
     }
-    check_finite(model, d, kin.t)
+    Ok(check_finite(model, d, kin.t)?)
 }
 
 /// Asks every force element for its derivative data (the default refuses).

@@ -59,7 +59,7 @@ fn carried_inertia_times(i: &Inertia, s: &Motion, y: &Motion) -> Force {
 /// the parent; a 1-DOF column's rate along itself is `S ×ᵐ S = 0`, so it is
 /// skipped.
 #[inline]
-fn fixed_in_child(kind: &JointKind, local: usize) -> bool {
+pub(crate) fn fixed_in_child(kind: &JointKind, local: usize) -> bool {
     match kind {
         JointKind::Free => local >= 3,
         JointKind::Revolute { .. } | JointKind::Prismatic { .. } | JointKind::Fixed => false,

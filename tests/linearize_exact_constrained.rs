@@ -1,0 +1,508 @@
+//! The exact linearization of constrained systems
+//! (`Linearizer::jacobian(JacobianMethod::Exact)` with constraints, issue 23):
+//! against the four-bar's closed form, against the Richardson-extrapolated
+//! central differences of the same linearizer (the default method, an
+//! independent formulation: it differentiates the evaluated rates, never the
+//! row tangents), and the Whipple bicycle's eigenvalues against those of the
+//! benchmark's published matrices (Meijaard et al. 2007, /work/shared/WHIPPLE.md).
+//!
+//! Richardson's accuracy here: truncation O(h⁶) at h = 1e-2 and round-off
+//! ~ε/h, about 1e-12 relative to the largest entry of A (module docs of
+//! `linearize`). The comparisons use 1e-10 of the largest entry: a factor
+//! of ~100 above the measured agreement (printed by each test).
+
+use kane::constraints::{
+    BallClosure, Constraint, ConstraintRows, ConstraintSet, ConstraintWorkspace, HingeClosure,
+    RollingDisk,
+};
+use kane::linearize::{LinearModel, Linearizer};
+use kane::models::bicycle::{WhippleBicycle, WhippleParams};
+use kane::{
+    Body, Error, EvalError, JacobianMethod, Joint, Kinematics, Model, ModelBuilder, Parent,
+    UniformGravity,
+};
+use nalgebra::{DMatrix, Isometry3, Matrix2, Matrix3, Matrix4, UnitQuaternion, Vector3};
+use proptest::prelude::*;
+
+#[path = "common/four_bar.rs"]
+mod four_bar;
+
+/// Both linearizations of `(model, set)` at `(q, u)` with the given split.
+fn both(
+    model: &Model,
+    set: &ConstraintSet,
+    split: Option<(&[usize], &[usize])>,
+    inputs: &[usize],
+    q: &[f64],
+    u: &[f64],
+) -> (LinearModel, LinearModel) {
+    let lin = |method: JacobianMethod| {
+        let mut l = Linearizer::new(model, set)
+            .unwrap()
+            .inputs(inputs)
+            .jacobian(method);
+        if let Some((c, s)) = split {
+            l = l.independent_coordinates(c).independent_speeds(s);
+        }
+        l.linearize(0.0, q, u).unwrap()
+    };
+    (
+        lin(JacobianMethod::Exact),
+        lin(JacobianMethod::FiniteDifference),
+    )
+}
+
+/// `max |X − Y| / max(|Y|, 1)`.
+fn rel(x: &DMatrix<f64>, y: &DMatrix<f64>) -> f64 {
+    (x - y).amax() / y.amax().max(1.0)
+}
+
+fn assert_agree(exact: &LinearModel, fd: &LinearModel, what: &str) -> f64 {
+    assert_eq!(exact.coordinates, fd.coordinates, "{what}");
+    assert_eq!(exact.speeds, fd.speeds, "{what}");
+    let (ea, eb) = (rel(&exact.a, &fd.a), rel(&exact.b, &fd.b));
+    assert!(
+        ea < 1e-10 && eb < 1e-10,
+        "{what}: exact A differs from Richardson's by {ea:e} (B {eb:e})\nexact {:.8}\nrichardson {:.8}",
+        exact.a,
+        fd.a
+    );
+    ea.max(eb)
+}
+
+#[test]
+fn four_bar_exact_a_matches_the_closed_form() {
+    // The closed form θ̈(θ, θ̇) of `common/four_bar.rs`, differentiated by
+    // Richardson differences of h = 1e-3, h/2 (accurate to ~1e-12; see
+    // tests/linearize_four_bar.rs): independent of the code under test.
+    let (theta, theta_dot) = (1.0, 1.7);
+    let f = |th: f64, w: f64| four_bar::closed_form(th, w, 0.2, 0.3).2[0];
+    let derivative = |g: &dyn Fn(f64) -> f64, x: f64| {
+        let d = |h: f64| (g(x + h) - g(x - h)) / (2.0 * h);
+        (4.0 * d(0.5e-3) - d(1e-3)) / 3.0
+    };
+    let (model, set) = four_bar::model();
+    let (q, u, _) = four_bar::closed_form(theta, theta_dot, 0.2, 0.3);
+    let (exact, fd) = both(&model, &set, Some((&[0, 2], &[0, 2])), &[0], &q, &u);
+    let mut want = DMatrix::<f64>::zeros(4, 4);
+    want[(0, 2)] = 1.0;
+    want[(1, 3)] = 1.0;
+    want[(2, 0)] = derivative(&|th| f(th, theta_dot), theta);
+    want[(2, 2)] = derivative(&|w| f(theta, w), theta_dot);
+    let scale = want[(2, 0)].abs();
+    let e = (&exact.a - &want).amax() / scale;
+    let d = assert_agree(&exact, &fd, "four-bar");
+    println!("four-bar: exact A against the closed form {e:.1e}, against Richardson {d:.1e}");
+    assert!(e < 1e-11, "{e:e}\n{}", exact.a);
+}
+
+#[test]
+fn four_bar_exact_matches_richardson_with_the_automatic_split() {
+    let (model, set) = four_bar::model();
+    let mut worst = 0.0f64;
+    for (theta, rate) in [(0.3, -2.0), (1.0, 1.7), (2.5, 0.4), (-1.2, 3.0)] {
+        let (q, u, _) = four_bar::closed_form(theta, rate, 0.4, -0.7);
+        let (exact, fd) = both(&model, &set, None, &[0, 1, 3], &q, &u);
+        worst = worst.max(assert_agree(&exact, &fd, "four-bar"));
+    }
+    println!("four-bar, automatic split: exact against Richardson {worst:.1e}");
+}
+
+/// A state of the bicycle off upright, moving (lean, steer and their rates
+/// nonzero): the constraint rows' q-derivatives and multipliers all enter.
+fn bicycle_state(bike: &WhippleBicycle, s: [f64; 5]) -> Vec<f64> {
+    bike.state(s[0], s[1], s[2], s[3], s[4]).unwrap()
+}
+
+fn bicycle_both(bike: &WhippleBicycle, y: &[f64]) -> (LinearModel, LinearModel) {
+    let (q, u) = y.split_at(bike.model().nq());
+    both(
+        bike.model(),
+        bike.constraints(),
+        Some((
+            &WhippleBicycle::INDEPENDENT_COORDINATES,
+            &WhippleBicycle::INDEPENDENT_SPEEDS,
+        )),
+        &[WhippleBicycle::LEAN, WhippleBicycle::STEER],
+        q,
+        u,
+    )
+}
+
+#[test]
+fn bicycle_exact_matches_richardson_upright_and_off_upright() {
+    let bike = WhippleBicycle::new(&WhippleParams::default()).unwrap();
+    let mut worst = 0.0f64;
+    for s in [
+        [5.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0],
+        [4.0, 0.2, -0.3, 0.5, -1.0],
+        [1.5, -0.6, 0.8, -2.0, 3.0],
+        [8.0, 0.05, 0.4, 0.0, 0.7],
+    ] {
+        let y = bicycle_state(&bike, s);
+        let (exact, fd) = bicycle_both(&bike, &y);
+        worst = worst.max(assert_agree(&exact, &fd, &format!("bicycle at {s:?}")));
+    }
+    println!("bicycle: exact A against Richardson {worst:.1e} of the largest entry");
+}
+
+/// The paper's matrices (eqs. A21-A24 for Table 1, as printed to 14 digits
+/// in /work/shared/WHIPPLE.md).
+fn paper() -> [Matrix2<f64>; 4] {
+    [
+        Matrix2::new(
+            80.81722,
+            2.31941332208709,
+            2.31941332208709,
+            0.29784188199686,
+        ),
+        Matrix2::new(0.0, 33.86641391492494, -0.85035641456978, 1.68540397397560),
+        Matrix2::new(
+            -80.95,
+            -2.59951685249872,
+            -2.59951685249872,
+            -0.80329488458618,
+        ),
+        Matrix2::new(0.0, 76.59734589573222, 0.0, 2.65431523794604),
+    ]
+}
+
+fn sorted_eigenvalues(a: &Matrix4<f64>) -> Vec<nalgebra::Complex<f64>> {
+    let mut e: Vec<_> = a.complex_eigenvalues().iter().copied().collect();
+    e.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
+    e
+}
+
+/// The lean-steer block `(φ, δ, φ', δ')` of the exact linearization at `v`.
+fn exact_lean_steer(bike: &WhippleBicycle, v: f64) -> Matrix4<f64> {
+    let y = bike.upright_state(v).unwrap();
+    let (q, u) = y.split_at(bike.model().nq());
+    let lm = Linearizer::new(bike.model(), bike.constraints())
+        .unwrap()
+        .independent_coordinates(&WhippleBicycle::INDEPENDENT_COORDINATES)
+        .independent_speeds(&WhippleBicycle::INDEPENDENT_SPEEDS)
+        .jacobian(JacobianMethod::Exact)
+        .linearize(0.0, q, u)
+        .unwrap();
+    let idx = [
+        lm.coordinate_index(WhippleBicycle::LEAN).unwrap(),
+        lm.coordinate_index(WhippleBicycle::STEER).unwrap(),
+        lm.speed_index(WhippleBicycle::LEAN).unwrap(),
+        lm.speed_index(WhippleBicycle::STEER).unwrap(),
+    ];
+    Matrix4::from_fn(|i, j| lm.a[(idx[i], idx[j])])
+}
+
+#[test]
+fn bicycle_eigenvalues_from_the_exact_a_match_the_paper() {
+    let bike = WhippleBicycle::new(&WhippleParams::default()).unwrap();
+    // At 5 m/s against the eigenvalues the paper prints (12 digits: the
+    // printed rounding alone is up to 5e-13 relative; 1e-11 allows it).
+    let printed = [
+        (-14.0783896928, 0.0),
+        (-0.775341882196, -4.46486771379),
+        (-0.775341882196, 4.46486771379),
+        (-0.322866429004, 0.0),
+    ];
+    let ours = sorted_eigenvalues(&exact_lean_steer(&bike, 5.0));
+    let mut worst_printed = 0.0f64;
+    for (e, (re, im)) in ours.iter().zip(printed) {
+        let p = nalgebra::Complex::new(re, im);
+        worst_printed = worst_printed.max((e - p).norm() / p.norm());
+    }
+    // Over 0-10 m/s (steps of 0.1 m/s) against the eigenvalues of the
+    // paper's matrices A(v) = [0 1; −M⁻¹(g K0 + v² K2)  −v M⁻¹ C1] (14
+    // printed digits, so their eigenvalues carry ~1e-14 relative where they
+    // are well conditioned). The error is relative to max(|λ|, 1e-3 ρ(A)):
+    // the capsize eigenvalue crosses zero near 6.02 m/s, where a relative
+    // error of λ itself would measure nothing but its smallness. (The grid
+    // misses the double real root near 0.69 m/s, where any perturbation ε
+    // of A moves the pair by ~√ε.)
+    let [m, c1, k0, k2] = paper();
+    let minv = m.try_inverse().unwrap();
+    let (mut worst, mut worst_v) = (0.0f64, 0.0);
+    for i in 0..=100 {
+        let v = 0.1 * i as f64;
+        let a = exact_lean_steer(&bike, v);
+        let mut ap = Matrix4::zeros();
+        ap[(0, 2)] = 1.0;
+        ap[(1, 3)] = 1.0;
+        ap.fixed_view_mut::<2, 2>(2, 0)
+            .copy_from(&(-minv * (k0 * 9.81 + k2 * (v * v))));
+        ap.fixed_view_mut::<2, 2>(2, 2).copy_from(&(-minv * c1 * v));
+        let (ours, theirs) = (sorted_eigenvalues(&a), sorted_eigenvalues(&ap));
+        let scale = theirs.iter().map(|e| e.norm()).fold(0.0, f64::max);
+        for (e, p) in ours.iter().zip(&theirs) {
+            let err = (e - p).norm() / p.norm().max(1e-3 * scale);
+            if err > worst {
+                (worst, worst_v) = (err, v);
+            }
+        }
+    }
+    // For the record: the same measure for Richardson's A.
+    let mut worst_fd = 0.0f64;
+    for i in 0..=100 {
+        let v = 0.1 * i as f64;
+        let (a, _) = bike.lean_steer_model(v).unwrap();
+        let mut ap = Matrix4::zeros();
+        ap[(0, 2)] = 1.0;
+        ap[(1, 3)] = 1.0;
+        ap.fixed_view_mut::<2, 2>(2, 0)
+            .copy_from(&(-minv * (k0 * 9.81 + k2 * (v * v))));
+        ap.fixed_view_mut::<2, 2>(2, 2).copy_from(&(-minv * c1 * v));
+        let (ours, theirs) = (sorted_eigenvalues(&a), sorted_eigenvalues(&ap));
+        let scale = theirs.iter().map(|e| e.norm()).fold(0.0, f64::max);
+        for (e, p) in ours.iter().zip(&theirs) {
+            worst_fd = worst_fd.max((e - p).norm() / p.norm().max(1e-3 * scale));
+        }
+    }
+    println!("(Richardson's A over the same grid: {worst_fd:.1e})");
+    println!(
+        "bicycle eigenvalues from the exact A: {worst_printed:.1e} of the printed ones at 5 m/s, \
+         {worst:.1e} (at v = {worst_v:.1} m/s) of those of the paper's matrices over 0-10 m/s"
+    );
+    assert!(worst_printed < 1e-11, "{worst_printed:e}");
+    assert!(worst < 1e-12, "{worst:e} at v = {worst_v}");
+}
+
+#[test]
+fn bicycle_benchmark_matrices_from_the_exact_a() {
+    // M from B is exact in both methods; K0, K2 and C1 read off the exact A
+    // (as `WhippleBicycle::benchmark_matrices` does off Richardson's).
+    let bike = WhippleBicycle::new(&WhippleParams::default()).unwrap();
+    let [m, c1, k0, k2] = paper();
+    let (a0, a1) = (exact_lean_steer(&bike, 0.0), exact_lean_steer(&bike, 1.0));
+    let a21 = |a: &Matrix4<f64>| a.fixed_view::<2, 2>(2, 0).into_owned();
+    let a22 = |a: &Matrix4<f64>| a.fixed_view::<2, 2>(2, 2).into_owned();
+    let gk0 = -m * a21(&a0);
+    let ours = [gk0 / 9.81, -m * a21(&a1) - gk0, -m * a22(&a1)];
+    let mut worst = 0.0f64;
+    for (o, p) in ours.iter().zip([k0, k2, c1]) {
+        let scale = p.amax();
+        for (x, y) in o.iter().zip(p.iter()) {
+            worst = worst.max((x - y).abs() / if *y != 0.0 { y.abs() } else { scale });
+        }
+    }
+    println!("K0, K2, C1 from the exact A: largest relative difference to the paper {worst:.1e}");
+    // The paper's 14 digits: up to 5e-14 relative; the read-off multiplies
+    // by the paper's own M (also 14 digits).
+    assert!(worst < 1e-12, "{worst:e}");
+}
+
+/// A floating base (a 5 kg box) with two limbs of two 1 kg rods each
+/// (revolute about z, then y), their tips joined by a ball closure: a loop
+/// in a floating tree, under gravity. The tips coincide at q = 0.
+fn floating_loop() -> (Model, ConstraintSet) {
+    let rod = |name: &str| {
+        Body::slender_rod(name, 1.0, 0.3, Vector3::x())
+            .unwrap()
+            .with_center_of_mass(Vector3::new(0.15, 0.0, 0.0))
+            .unwrap()
+    };
+    let mut mb = ModelBuilder::new();
+    let base = mb
+        .add_body(
+            Body::new("base", 5.0, Vector3::zeros(), Matrix3::identity() * 0.13).unwrap(),
+            Parent::Ground,
+            Joint::free("base"),
+        )
+        .unwrap();
+    let mut tips = Vec::new();
+    for (side, y) in [("a", 0.2), ("b", -0.2)] {
+        let l1 = mb
+            .add_body(
+                rod(&format!("{side}1")),
+                base,
+                Joint::revolute(format!("{side}z"), Vector3::z())
+                    .with_parent_placement(Isometry3::translation(0.0, y, 0.0)),
+            )
+            .unwrap();
+        let l2 = mb
+            .add_body(
+                rod(&format!("{side}2")),
+                l1,
+                Joint::revolute(format!("{side}y"), Vector3::y())
+                    .with_parent_placement(Isometry3::translation(0.3, 0.0, 0.0)),
+            )
+            .unwrap();
+        tips.push(l2);
+    }
+    mb.add_force(UniformGravity {
+        acceleration: Vector3::new(0.0, 0.0, -9.81),
+    });
+    let model = mb.build().unwrap();
+    let closure = BallClosure::new(
+        "tips",
+        tips[0],
+        Vector3::new(0.3, 0.0, 0.0),
+        tips[1],
+        Vector3::new(0.3, 0.4, 0.0),
+    );
+    let set = ConstraintSet::new(&model, vec![Box::new(closure)]).unwrap();
+    (model, set)
+}
+
+/// A free body hinged to the ground at its origin about z (the module
+/// example of `linearize`): one coordinate and one speed remain.
+fn hinged_pendulum() -> (Model, ConstraintSet) {
+    let mut mb = ModelBuilder::new();
+    let bob = Body::sphere("bob", 2.0, 0.1)
+        .unwrap()
+        .with_center_of_mass(Vector3::new(0.4, 0.1, 0.05))
+        .unwrap();
+    let b = mb
+        .add_body(bob, Parent::Ground, Joint::free("free"))
+        .unwrap();
+    mb.add_force(UniformGravity {
+        acceleration: Vector3::new(0.0, -9.81, 0.0),
+    });
+    let model = mb.build().unwrap();
+    let hinge = HingeClosure::to_ground(
+        "pivot",
+        b,
+        Vector3::zeros(),
+        Vector3::z(),
+        Vector3::zeros(),
+        Vector3::z(),
+    );
+    let set = ConstraintSet::new(&model, vec![Box::new(hinge)]).unwrap();
+    (model, set)
+}
+
+/// A thin disk (radius 0.3 m, 1.5 kg) on a free joint rolling on z = 0.
+fn rolling_coin() -> (Model, ConstraintSet) {
+    let (m, r) = (1.5, 0.3);
+    let inertia = Matrix3::from_diagonal(&Vector3::new(0.25, 0.5, 0.25)) * (m * r * r);
+    let mut mb = ModelBuilder::new();
+    let d = mb
+        .add_body(
+            Body::new("disk", m, Vector3::zeros(), inertia).unwrap(),
+            Parent::Ground,
+            Joint::free("free"),
+        )
+        .unwrap();
+    mb.add_force(UniformGravity {
+        acceleration: Vector3::new(0.0, 0.0, -9.81),
+    });
+    let model = mb.build().unwrap();
+    let wheel = RollingDisk::new("contact", d, Vector3::zeros(), Vector3::y(), r);
+    let set = ConstraintSet::new(&model, vec![Box::new(wheel)]).unwrap();
+    (model, set)
+}
+
+/// Assembles the guess `(q, u)` onto the constraints (positions to
+/// round-off, then the dependent speeds).
+fn assemble(model: &Model, set: &ConstraintSet, q: &mut [f64], u: &mut [f64]) {
+    let mut ws = ConstraintWorkspace::new(model, set).unwrap();
+    set.assemble(model, &mut ws, 0.0, q, u, 1e-14).unwrap();
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    #[test]
+    fn bicycle_random_states(
+        v in 0.0..10.0f64, lean in -0.5..0.5f64, steer in -0.6..0.6f64,
+        lean_rate in -2.0..2.0f64, steer_rate in -3.0..3.0f64,
+    ) {
+        let bike = WhippleBicycle::new(&WhippleParams::default()).unwrap();
+        let y = bicycle_state(&bike, [v, lean, steer, lean_rate, steer_rate]);
+        let (exact, fd) = bicycle_both(&bike, &y);
+        assert_agree(&exact, &fd, "bicycle");
+    }
+
+    #[test]
+    fn floating_loop_random_states(
+        euler in prop::array::uniform3(-3.0..3.0f64),
+        p in prop::array::uniform3(-1.0..1.0f64),
+        angles in prop::array::uniform4(-0.4..0.4f64),
+        u in prop::array::uniform10(-1.5..1.5f64),
+    ) {
+        let (model, set) = floating_loop();
+        let r = UnitQuaternion::from_euler_angles(euler[0], euler[1], euler[2]);
+        let mut q = vec![p[0], p[1], p[2], r.w, r.i, r.j, r.k];
+        // The loop holds the limbs mirror-symmetric: start near that.
+        q.extend_from_slice(&[angles[0], angles[1], -angles[0], angles[1]]);
+        let mut u = u.to_vec();
+        assemble(&model, &set, &mut q, &mut u);
+        let (exact, fd) = both(&model, &set, None, &[6, 9], &q, &u);
+        assert_agree(&exact, &fd, "floating loop");
+    }
+
+    #[test]
+    fn hinged_pendulum_random_states(theta in -3.0..3.0f64, w in -4.0..4.0f64) {
+        let (model, set) = hinged_pendulum();
+        let r = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), theta);
+        let mut q = vec![0.0, 0.0, 0.0, r.w, r.i, r.j, r.k];
+        let mut u = vec![0.0, 0.0, 0.0, 0.0, 0.0, w];
+        assemble(&model, &set, &mut q, &mut u);
+        let (exact, fd) = both(&model, &set, None, &[5], &q, &u);
+        assert_agree(&exact, &fd, "hinged pendulum");
+    }
+
+    #[test]
+    fn rolling_coin_random_states(
+        heading in -3.0..3.0f64, tilt in -1.0..1.0f64, spin_angle in -3.0..3.0f64,
+        w in prop::array::uniform3(-5.0..5.0f64),
+    ) {
+        let (model, set) = rolling_coin();
+        let r = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), heading)
+            * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), tilt)
+            * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), spin_angle);
+        let mut q = vec![0.2, -0.1, 0.3, r.w, r.i, r.j, r.k];
+        let mut u = vec![0.0, 0.0, 0.0, w[0], w[1], w[2]];
+        assemble(&model, &set, &mut q, &mut u);
+        let (exact, fd) = both(&model, &set, None, &[4], &q, &u);
+        assert_agree(&exact, &fd, "rolling coin");
+    }
+}
+
+/// A user constraint (the pendulum's bob held at x velocity zero) that
+/// offers no row tangents.
+#[derive(Debug)]
+struct NoTangents(kane::BodyId);
+
+impl Constraint for NoTangents {
+    fn name(&self) -> &str {
+        "no tangents"
+    }
+    fn rows(&self) -> usize {
+        1
+    }
+    fn velocity_rows(
+        &self,
+        kin: &Kinematics<'_>,
+        rows: &mut ConstraintRows<'_>,
+    ) -> Result<(), Error> {
+        rows.add_point_velocity(0, kin, self.0, &Vector3::zeros(), &Vector3::x(), 1.0)
+    }
+}
+
+#[test]
+fn a_constraint_without_row_tangents_is_refused_by_name() {
+    let mut mb = ModelBuilder::new();
+    let b = mb
+        .add_body(
+            Body::sphere("bob", 1.0, 0.1).unwrap(),
+            Parent::Ground,
+            Joint::free("free"),
+        )
+        .unwrap();
+    let model = mb.build().unwrap();
+    let set = ConstraintSet::new(&model, vec![Box::new(NoTangents(b))]).unwrap();
+    let q = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0];
+    let mut lin = Linearizer::new(&model, &set)
+        .unwrap()
+        .jacobian(JacobianMethod::Exact);
+    let e = lin.linearize(0.0, &q, &[0.0; 6]).unwrap_err();
+    match e {
+        Error::Eval(EvalError::DerivativesUnavailable { element, .. }) => {
+            assert!(element.contains("no tangents"), "{element}")
+        }
+        other => panic!("{other:?}"),
+    }
+    // Richardson still linearizes it, and the linearizer stays usable.
+    let mut fd = Linearizer::new(&model, &set).unwrap();
+    assert!(fd.linearize(0.0, &q, &[0.0; 6]).is_ok());
+}
