@@ -44,7 +44,11 @@
 //! is a generalized force added on the speeds, as a force element's
 //! `add_generalized_force` does.) Time is held fixed: there is no `∂/∂t`
 //! (a prescribed motion gives its position, rate and acceleration at t, not
-//! the jerk that `∂/∂t` of its bias would need).
+//! the jerk that `∂/∂t` of its bias would need: with prescribed coordinates
+//! `q_p(t)`, `∂τ/∂t = Σ_p (∂τ/∂q_p q̇_p + ∂τ/∂q̇_p q̈_p + ∂τ/∂q̈_p q⃛_p)`,
+//! and [`PrescribedMotion`](crate::motion::PrescribedMotion) offers no
+//! `q⃛_p`). The linearization needs none: its `A` and `B` are taken at a
+//! fixed t.
 //!
 //! # The tangent pass
 //! One direction per column, O(n) each, in world components about the

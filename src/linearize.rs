@@ -76,6 +76,12 @@
 //! eigenvalues of a pendulum closed by a hinge to the ground to 1e-12
 //! relative (tests/linearize.rs), the Whipple bicycle's to about 1e-11 of the
 //! benchmark values (tests/whipple_bicycle.rs).
+//!
+//! [`Linearizer::jacobian`] with [`JacobianMethod::Exact`] forms `A`
+//! exactly instead, with or without constraints: the bicycle's eigenvalues
+//! then agree with those of the benchmark's published matrices to 6.5e-13
+//! over 0-10 m/s (Richardson's: 4.7e-12;
+//! tests/linearize_exact_constrained.rs).
 
 use nalgebra::{Complex, DMatrix};
 
@@ -229,9 +235,9 @@ impl<'m> Linearizer<'m> {
     }
 
     /// How `A` is formed: Richardson-extrapolated central differences (the
-    /// default, see the module docs), or, for a linearizer without
-    /// constraints, exactly ([`JacobianMethod::Exact`]) from
-    /// [`Model::udot_derivatives`] in the chart `q₀ ⊕ ξ`:
+    /// default, see the module docs), or exactly ([`JacobianMethod::Exact`]).
+    /// Without constraints, from [`Model::udot_derivatives`] in the chart
+    /// `q₀ ⊕ ξ`:
     ///
     /// ```text
     /// A = [ ∂(C(ξ) u)/∂ξ |₀   1           ]    B = [ 0        ]
@@ -240,10 +246,30 @@ impl<'m> Linearizer<'m> {
     ///
     /// (`C` the chart rates; `∂(C u)/∂ξ` is `−½ [ω]×` for a rotation
     /// vector and the planar joint's terms of `algorithms/derivatives/chart.rs`).
-    /// [`linearize`](Self::linearize) refuses `Exact` under constraints
-    /// ([`EvalError::InvalidParameter`] naming `jacobian`), and with a force
-    /// element that offers no derivatives
-    /// ([`EvalError::DerivativesUnavailable`]).
+    ///
+    /// Under constraints, from the tree's derivatives of τ at the
+    /// constrained accelerations `a` and the rows' exact tangents
+    /// ([`Constraint::row_tangents`](crate::constraints::Constraint::row_tangents):
+    /// `∂(A u + b)/∂δq`, `∂(A a + c)/∂(δq, u)`, `D = ∂(Aᵀλ)/∂δq`), through
+    /// the chart of the configuration constraints (a unit independent
+    /// coordinate moves the tangent by `Ξ = [1; −A_h,d⁻¹ A_h,i]`), the
+    /// dependent speeds' elimination (`u_d` follows q by
+    /// `−A_d⁻¹ ∂(A u + b)/∂δq Ξ` and `u_i` by `N = [1; −A_d⁻¹ A_i]`) and
+    /// the derivative of Kane's reduced equations
+    ///
+    /// ```text
+    /// (Nᵀ M N) δa_i = Nᵀ ((D − ∂τ/∂δq) δq − ∂τ/∂u δu − M w + δτ_in),   w_d = −A_d⁻¹ (∂(A a + c)/∂δq δq + ∂(A a + c)/∂u δu)
+    /// ```
+    ///
+    /// (the full derivation in `algorithms/derivatives/constrained.rs`). No
+    /// step and no finite differences: the agreement with the Richardson
+    /// `A` is Richardson's own error, measured below 1e-11 of the largest
+    /// entry on the Whipple bicycle, a four-bar, a loop in a floating tree,
+    /// two hinged free bodies and a rolling disk
+    /// (tests/linearize_exact_constrained.rs). [`linearize`](Self::linearize)
+    /// refuses `Exact` with a force element that offers no derivatives
+    /// ([`EvalError::DerivativesUnavailable`]), and with a constraint that
+    /// offers no row tangents (the same error, naming the constraint).
     pub fn jacobian(mut self, method: JacobianMethod) -> Linearizer<'m> {
         self.jacobian = method;
         self
@@ -305,33 +331,15 @@ impl<'m> Linearizer<'m> {
             }
         }
         if self.jacobian == JacobianMethod::Exact {
-            let (a, b) = if set.rows() > 0 {
-                let dependent: Vec<usize> = (0..n).filter(|r| !speeds.contains(r)).collect();
-                self.ws.set_dependent_speeds(Some(&dependent))?;
-                let result = crate::algorithms::derivatives::exact_constrained_linearization(
-                    model,
-                    set,
-                    &mut self.ws,
-                    t,
-                    &q0,
-                    u0,
-                    &coordinates,
-                    &speeds,
-                    &self.inputs,
-                );
-                self.ws.set_dependent_speeds(None)?;
-                result?
-            } else {
-                crate::algorithms::derivatives::exact_linearization(
-                    model,
-                    t,
-                    &q0,
-                    u0,
-                    &coordinates,
-                    &speeds,
-                    &self.inputs,
-                )?
-            };
+            let (a, b) = crate::algorithms::derivatives::exact_linearization_under(
+                model,
+                set,
+                &mut self.ws,
+                (t, &q0, u0),
+                &coordinates,
+                &speeds,
+                &self.inputs,
+            )?;
             let inputs = self.inputs.clone();
             return Ok(LinearModel {
                 a,

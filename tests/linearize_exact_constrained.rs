@@ -370,6 +370,64 @@ fn hinged_pendulum() -> (Model, ConstraintSet) {
     (model, set)
 }
 
+/// Two free bodies hinged to each other (a loop between two tree
+/// branches, both moving): the hinge's axis rows turn with both bodies.
+/// The hinge sits at `H_A` on A (axis `α_A`) and `H_B` on B.
+const H_A: [f64; 3] = [0.3, -0.1, 0.2];
+const H_B: [f64; 3] = [-0.2, 0.15, 0.05];
+
+fn alpha_a() -> Vector3<f64> {
+    Vector3::new(0.3, 0.5, 0.8).normalize()
+}
+
+/// B's attitude relative to A at zero hinge angle.
+fn r0() -> UnitQuaternion<f64> {
+    UnitQuaternion::from_euler_angles(0.4, -0.3, 0.9)
+}
+
+fn hinged_pair() -> (Model, ConstraintSet) {
+    let mut mb = ModelBuilder::new();
+    let box_body = |name: &str, m: f64, c: Vector3<f64>| {
+        Body::new(
+            name,
+            m,
+            c,
+            Matrix3::new(0.3, 0.02, -0.01, 0.02, 0.2, 0.03, -0.01, 0.03, 0.25),
+        )
+        .unwrap()
+    };
+    let a = mb
+        .add_body(
+            box_body("A", 3.0, Vector3::new(0.05, 0.1, -0.02)),
+            Parent::Ground,
+            Joint::free("A"),
+        )
+        .unwrap();
+    let b = mb
+        .add_body(
+            box_body("B", 2.0, Vector3::new(-0.1, 0.0, 0.07)),
+            Parent::Ground,
+            Joint::free("B"),
+        )
+        .unwrap();
+    mb.add_force(UniformGravity {
+        acceleration: Vector3::new(0.0, 0.0, -9.81),
+    });
+    let model = mb.build().unwrap();
+    let alpha_b = r0().inverse() * alpha_a();
+    let hinge = HingeClosure::new(
+        "hinge",
+        a,
+        Vector3::from(H_A),
+        alpha_a(),
+        b,
+        Vector3::from(H_B),
+        alpha_b,
+    );
+    let set = ConstraintSet::new(&model, vec![Box::new(hinge)]).unwrap();
+    (model, set)
+}
+
 /// A thin disk (radius 0.3 m, 1.5 kg) on a free joint rolling on z = 0.
 fn rolling_coin() -> (Model, ConstraintSet) {
     let (m, r) = (1.5, 0.3);
@@ -439,6 +497,26 @@ proptest! {
         assemble(&model, &set, &mut q, &mut u);
         let (exact, fd) = both(&model, &set, None, &[5], &q, &u);
         assert_agree(&exact, &fd, "hinged pendulum");
+    }
+
+    #[test]
+    fn hinged_pair_random_states(
+        euler in prop::array::uniform3(-3.0..3.0f64),
+        p in prop::array::uniform3(-1.0..1.0f64),
+        gamma in -3.0..3.0f64,
+        u in prop::array::uniform12(-2.0..2.0f64),
+    ) {
+        let (model, set) = hinged_pair();
+        let ra = UnitQuaternion::from_euler_angles(euler[0], euler[1], euler[2]);
+        let rb = ra * UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(alpha_a()), gamma) * r0();
+        let pa = Vector3::from(p);
+        let pb = pa + ra * Vector3::from(H_A) - rb * Vector3::from(H_B);
+        let mut q = vec![pa.x, pa.y, pa.z, ra.w, ra.i, ra.j, ra.k];
+        q.extend_from_slice(&[pb.x, pb.y, pb.z, rb.w, rb.i, rb.j, rb.k]);
+        let mut u = u.to_vec();
+        assemble(&model, &set, &mut q, &mut u);
+        let (exact, fd) = both(&model, &set, None, &[3, 10], &q, &u);
+        assert_agree(&exact, &fd, "hinged pair");
     }
 
     #[test]

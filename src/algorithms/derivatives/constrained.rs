@@ -102,11 +102,43 @@ fn minus_solve(
     }
 }
 
+/// The exact `(A, B)` of [`crate::linearize::Linearizer`] at the operating
+/// point `(t, q0, u0)`: [`exact_linearization`](super::exact_linearization)
+/// without constraints, [`exact_constrained_linearization`] with the split
+/// `speeds` named in `cws` for the call.
+pub(crate) fn exact_linearization_under(
+    model: &Model,
+    set: &ConstraintSet,
+    cws: &mut ConstraintWorkspace,
+    (t, q0, u0): (f64, &[f64], &[f64]),
+    coordinates: &[usize],
+    speeds: &[usize],
+    inputs: &[usize],
+) -> Result<(DMatrix<f64>, DMatrix<f64>), Error> {
+    if set.rows() == 0 {
+        return Ok(super::exact_linearization(
+            model,
+            t,
+            q0,
+            u0,
+            coordinates,
+            speeds,
+            inputs,
+        )?);
+    }
+    let dependent: Vec<usize> = (0..model.nu).filter(|r| !speeds.contains(r)).collect();
+    cws.set_dependent_speeds(Some(&dependent))?;
+    let result =
+        exact_constrained_linearization(model, set, cws, t, q0, u0, coordinates, speeds, inputs);
+    cws.set_dependent_speeds(None)?;
+    result
+}
+
 /// The exact `(A, B)` of [`crate::linearize::Linearizer`] for a model under
 /// a non-empty constraint set (module docs); `ws` must already hold the
 /// named split `speeds` (the evaluation checks that `A_d` is regular).
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn exact_constrained_linearization(
+fn exact_constrained_linearization(
     model: &Model,
     set: &ConstraintSet,
     cws: &mut ConstraintWorkspace,

@@ -10,7 +10,7 @@ mod constrained;
 mod tangent;
 
 pub(crate) use chart::{exact_linearization, state_jacobian};
-pub(crate) use constrained::exact_constrained_linearization;
+pub(crate) use constrained::exact_linearization_under;
 pub(crate) use tangent::fixed_in_child;
 
 use tangent::{Direction, ElementTerms};
