@@ -584,3 +584,94 @@ fn a_constraint_without_row_tangents_is_refused_by_name() {
     let mut fd = Linearizer::new(&model, &set).unwrap();
     assert!(fd.linearize(0.0, &q, &[0.0; 6]).is_ok());
 }
+
+/// The four-bar's closure at B written as a user constraint with the public
+/// helpers (rows, position errors and row tangents): the exact
+/// linearization through `RowTangents::add_point_velocity` matches the
+/// built-in `BallClosure`'s and Richardson's.
+#[derive(Debug)]
+struct UserBall {
+    coupler: kane::BodyId,
+    rocker: kane::BodyId,
+}
+
+impl UserBall {
+    const DIRS: [Vector3<f64>; 2] = [Vector3::new(1.0, 0.0, 0.0), Vector3::new(0.0, 1.0, 0.0)];
+    fn ends(&self) -> [(kane::BodyId, Vector3<f64>, f64); 2] {
+        [
+            (self.coupler, Vector3::new(four_bar::B, 0.0, 0.0), 1.0),
+            (self.rocker, Vector3::new(four_bar::C, 0.0, 0.0), -1.0),
+        ]
+    }
+}
+
+impl Constraint for UserBall {
+    fn name(&self) -> &str {
+        "user ball"
+    }
+    fn rows(&self) -> usize {
+        2
+    }
+    fn holonomic_rows(&self) -> usize {
+        2
+    }
+    fn velocity_rows(
+        &self,
+        kin: &Kinematics<'_>,
+        rows: &mut ConstraintRows<'_>,
+    ) -> Result<(), Error> {
+        for (i, e) in Self::DIRS.iter().enumerate() {
+            for (body, point, scale) in self.ends() {
+                rows.add_point_velocity(i, kin, body, &point, e, scale)?;
+            }
+        }
+        Ok(())
+    }
+    fn position_error(&self, kin: &Kinematics<'_>, out: &mut [f64]) -> Result<(), Error> {
+        let [(a, pa, _), (b, pb, _)] = self.ends();
+        let d = kin.point_position(a, &pa)? - kin.point_position(b, &pb)?;
+        for (o, e) in out.iter_mut().zip(&Self::DIRS) {
+            *o = e.dot(&d);
+        }
+        Ok(())
+    }
+    fn row_tangents(
+        &self,
+        kin: &Kinematics<'_>,
+        tangents: &mut kane::constraints::RowTangents<'_>,
+    ) -> Result<(), Error> {
+        for (i, e) in Self::DIRS.iter().enumerate() {
+            for (body, point, scale) in self.ends() {
+                tangents.add_point_velocity(i, kin, body, &point, e, scale)?;
+            }
+        }
+        // A row out of range is refused, not a panic.
+        let bad = tangents.add_point_velocity(
+            2,
+            kin,
+            self.coupler,
+            &Vector3::zeros(),
+            &Self::DIRS[0],
+            1.0,
+        );
+        assert!(bad.is_err());
+        Ok(())
+    }
+}
+
+#[test]
+fn a_user_constraint_with_the_public_helpers_linearizes_exactly() {
+    let (model, builtin) = four_bar::model();
+    let user = UserBall {
+        coupler: model.body_id("coupler").unwrap(),
+        rocker: model.body_id("rocker").unwrap(),
+    };
+    let set = ConstraintSet::new(&model, vec![Box::new(user)]).unwrap();
+    let (q, u, _) = four_bar::closed_form(0.8, -1.3, 0.1, 0.5);
+    let split: Option<(&[usize], &[usize])> = Some((&[0, 2], &[0, 2]));
+    let (exact, fd) = both(&model, &set, split, &[0, 2], &q, &u);
+    assert_agree(&exact, &fd, "user ball");
+    let (builtin_exact, _) = both(&model, &builtin, split, &[0, 2], &q, &u);
+    let e = rel(&exact.a, &builtin_exact.a);
+    assert!(e < 1e-13, "{e:e}");
+}

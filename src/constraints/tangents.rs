@@ -93,6 +93,8 @@ impl RowTangents<'_> {
     /// point of `body` at `point` (body-frame components, m) and a direction
     /// `dir` fixed in E: the counterpart of
     /// [`ConstraintRows::add_point_velocity`](super::ConstraintRows::add_point_velocity).
+    /// Errors: a body not in the model, a row `i` not below
+    /// [`rows`](Self::rows) ([`ConstraintError::InvalidDefinition`](super::ConstraintError::InvalidDefinition)).
     pub fn add_point_velocity(
         &mut self,
         i: usize,
@@ -103,6 +105,13 @@ impl RowTangents<'_> {
         scale: f64,
     ) -> Result<(), Error> {
         let k = kin.model.check_body(body)?;
+        if i >= self.rows() {
+            return Err(super::ConstraintError::InvalidDefinition {
+                constraint: String::new(),
+                reason: format!("row {i} written of a constraint with {} rows", self.rows()),
+            }
+            .into());
+        }
         let p = kin.stage().position[k] + kin.stage().rotation[k] * point;
         let dp = self.body_motion(k).velocity_at(&p);
         self.add_point_velocity_rel(i, kin, k, &p, &dp, dir, scale);
