@@ -19,6 +19,9 @@
 //! the computation frame C: body 0's child-side joint frame when body 0 is
 //! on a free joint to the ground (its pose then enters only through
 //! gravity and the final change of speeds), the ground frame otherwise.
+//! Trees on the ground beside a free root take C's orientation but the
+//! ground's origin (they are decoupled from the root's subtree, so the
+//! reference point is free, and the root's distance never enters them).
 //! In C the free root's speeds are the body-frame twist `w = (R(Q)ᵀ v, ω)`,
 //! whose partial twists are unit vectors, so that `M` does not depend on
 //! the root's attitude; the solved `dw/dt` gives
@@ -226,8 +229,15 @@ pub(crate) fn evaluate<T: Real>(p: &Plan, t: T, q: &[T], u: &[T]) -> Outputs<T> 
     let mut w: Vec<T> = u.to_vec();
     let g = V3::<T>::from_f64(&p.gravity);
     let gravity_on = p.gravity != Vector3::zeros();
-    // The ground's pose in C: (R_G, p_G) with R_G taking E components to C.
-    let (mut r_ground, mut p_ground) = (M3::identity(), V3::zero());
+    // The ground's orientation in C: R_G takes E components to C. Trees on
+    // the ground beside a free root are placed from the ground's origin,
+    // not from the root's: they share no body and no speed with the root's
+    // subtree (M is block-diagonal between trees and no wrench crosses), so
+    // the reference point of their spatial quantities is free, and placing
+    // them at −R_G (root position) would lose digits as the root moves away
+    // (products of distances that cancel: 2e-8 relative at 1 km).
+    let mut r_ground = M3::identity();
+    let p_ground = V3::zero();
     let mut root_rotation = None;
     if p.free_root {
         let j = &p.joints[0];
@@ -241,11 +251,8 @@ pub(crate) fn evaluate<T: Real>(p: &Plan, t: T, q: &[T], u: &[T]) -> Outputs<T> 
         // core's computation frame: no term grows with the translation
         // speed only to cancel.
         w[..3].fill(zero);
-        // The child-side joint origin in E is P_t + R_P p: p_G = −R_Gᴱ of it.
         let rp: M3<T> = mat(&j.parent_rotation).unwrap_or_else(M3::identity);
         r_ground = rp.mul(&rq).transpose();
-        let origin = V3::from_f64(&j.parent_translation).add(&rp.mul_v(&V3([qj[0], qj[1], qj[2]])));
-        p_ground = r_ground.mul_v(&origin).neg();
         root_rotation = Some(rq);
     }
     let g_c = r_ground.mul_v(&g);

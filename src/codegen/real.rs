@@ -73,9 +73,6 @@ impl<T: Real> V3<T> {
     pub fn scale(&self, s: T) -> Self {
         V3([self.0[0] * s, self.0[1] * s, self.0[2] * s])
     }
-    pub fn neg(&self) -> Self {
-        V3([-self.0[0], -self.0[1], -self.0[2]])
-    }
     pub fn dot(&self, b: &Self) -> T {
         self.0[0] * b.0[0] + self.0[1] * b.0[1] + self.0[2] * b.0[2]
     }
