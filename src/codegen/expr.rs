@@ -271,6 +271,7 @@ mod tests {
             assert_eq!(x + (-y), x - y);
             assert_eq!((-x) * y, -(x * y));
             assert_eq!(x * Sym::constant(-2.0), -(x * Sym::constant(2.0)));
+            assert_eq!(Sym::constant(-3.0) * y, -(Sym::constant(3.0) * y));
             assert_eq!(
                 (Sym::constant(2.0) * Sym::constant(3.0)).as_constant(),
                 Some(6.0)
@@ -281,9 +282,9 @@ mod tests {
             assert_eq!(zero - x, -x);
             assert_eq!(x - (-y), x + y);
         });
-        // Two inputs, six constants (0, 1, −2, 2, 3, 6) and eight distinct
-        // operations (x y, x + y, −x, −y, x − y, −(x y), 2 x, −(2 x)):
-        // every repeat above shared a node.
-        assert_eq!(g.nodes.len(), 16, "{:?}", g.nodes);
+        // Two inputs, seven constants (0, 1, −2, 2, −3, 3, 6) and ten
+        // distinct operations (x y, x + y, −x, −y, x − y, −(x y), 2 x,
+        // −(2 x), 3 y, −(3 y)): every repeat above shared a node.
+        assert_eq!(g.nodes.len(), 19, "{:?}", g.nodes);
     }
 }

@@ -109,6 +109,28 @@ fn checked_entry_points_refuse_what_the_model_refuses() {
         matches!(&err, EvalError::DegenerateQuaternion { joint, index: 3, .. } if joint == "satellite"),
         "{err}"
     );
+    // Below sqrt(f64::MIN_POSITIVE) the norm carries no attitude.
+    let mut tiny_quaternion = q.clone();
+    tiny_quaternion[3..7].copy_from_slice(&[1e-160, 0.0, 0.0, 0.0]);
+    let err = e.udot(0.0, &tiny_quaternion, &u, &mut out).unwrap_err();
+    assert!(
+        matches!(&err, EvalError::DegenerateQuaternion { index: 3, .. }),
+        "{err}"
+    );
+    let mut bad_u = u.clone();
+    bad_u[4] = f64::INFINITY;
+    let err = e.udot(0.0, &q, &bad_u, &mut out).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            EvalError::NonFiniteState {
+                what: "u",
+                index: 4,
+                ..
+            }
+        ),
+        "{err}"
+    );
     let mut huge = u.clone();
     huge[3] = 1e200;
     huge[4] = 1e200;
@@ -116,6 +138,30 @@ fn checked_entry_points_refuse_what_the_model_refuses() {
     assert!(matches!(err, EvalError::Overflow { .. }), "{err}");
     let mut qdot = vec![0.0; 7];
     assert!(e.qdot(&q, &u[..5], &mut qdot).is_err());
+}
+
+/// The ODE system hands an overflowing du/dt entry to the stepper as +∞ in
+/// its place in dy/dt (after the nq entries of dq/dt), so that the step is
+/// rejected; other errors end the integration.
+#[test]
+fn the_ode_system_reports_an_overflow_as_an_infinite_derivative() {
+    use kane::ode::OdeSystem;
+    let mut system = codegen::GeneratedSystem::new(SpaceRobotEquations);
+    let (nq, nu) = (SpaceRobotEquations::NQ, SpaceRobotEquations::NU);
+    assert_eq!(system.dim(), nq + nu);
+    let mut y = regenerate::space_robot().neutral_q();
+    y.extend([0.0, 0.0, 0.0, 1e200, 1e200, 0.0]);
+    let mut out = vec![0.0; nu];
+    let err = SpaceRobotEquations.udot(0.0, &y[..nq], &y[nq..], &mut out);
+    let Err(EvalError::Overflow { index, .. }) = err else {
+        panic!("{err:?}")
+    };
+    let mut dydt = vec![0.0; nq + nu];
+    system.rhs(0.0, &y, &mut dydt).unwrap();
+    assert_eq!(dydt[nq + index], f64::INFINITY);
+    assert!(dydt[..nq].iter().all(|x| x.is_finite()), "{dydt:?}");
+    y[0] = f64::NAN;
+    assert!(system.rhs(0.0, &y, &mut dydt).is_err());
 }
 
 #[test]

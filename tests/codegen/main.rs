@@ -13,6 +13,7 @@ mod spec;
 mod agreement;
 mod c_ffi;
 mod errors;
+mod paths;
 mod properties;
 
 mod compiled;
