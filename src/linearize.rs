@@ -81,7 +81,7 @@
 //! exactly instead, with or without constraints: the bicycle's eigenvalues
 //! then agree with those of the benchmark's published matrices to 6.5e-13
 //! over 0-10 m/s (Richardson's: 4.7e-12;
-//! tests/linearize_exact_constrained.rs).
+//! tests/linearize_exact_constrained/).
 
 use nalgebra::{Complex, DMatrix};
 
@@ -261,12 +261,12 @@ impl<'m> Linearizer<'m> {
     /// (Nᵀ M N) δa_i = Nᵀ ((D − ∂τ/∂δq) δq − ∂τ/∂u δu − M w + δτ_in),   w_d = −A_d⁻¹ (∂(A a + c)/∂δq δq + ∂(A a + c)/∂u δu)
     /// ```
     ///
-    /// (the full derivation in `algorithms/derivatives/constrained.rs`). No
+    /// (the full derivation in `constraints/linearization.rs`). No
     /// step and no finite differences: the agreement with the Richardson
     /// `A` is Richardson's own error, measured below 1e-11 of the largest
     /// entry on the Whipple bicycle, a four-bar, a loop in a floating tree,
     /// two hinged free bodies and a rolling disk
-    /// (tests/linearize_exact_constrained.rs). [`linearize`](Self::linearize)
+    /// (tests/linearize_exact_constrained/). [`linearize`](Self::linearize)
     /// refuses `Exact` with a force element that offers no derivatives
     /// ([`EvalError::DerivativesUnavailable`]), and with a constraint that
     /// offers no row tangents (the same error, naming the constraint).
@@ -331,7 +331,7 @@ impl<'m> Linearizer<'m> {
             }
         }
         if self.jacobian == JacobianMethod::Exact {
-            let (a, b) = crate::algorithms::derivatives::exact_linearization_under(
+            let (a, b) = crate::constraints::linearization::exact_linearization_under(
                 model,
                 set,
                 &mut self.ws,

@@ -186,6 +186,7 @@ mod assembly;
 mod bias;
 mod elimination;
 mod kane;
+pub(crate) mod linearization;
 mod loop_closure;
 mod newton;
 mod reactions;

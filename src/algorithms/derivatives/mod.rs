@@ -6,14 +6,13 @@
 //! chart. The equations are in the module docs of [`crate::derivatives`].
 
 mod chart;
-mod constrained;
 mod tangent;
 
-pub(crate) use chart::{exact_linearization, state_jacobian};
-pub(crate) use constrained::exact_linearization_under;
+pub(crate) use chart::{chart_rate_block, exact_linearization, state_jacobian};
 pub(crate) use tangent::fixed_in_child;
 
-use tangent::{Direction, ElementTerms};
+pub(crate) use tangent::Direction;
+use tangent::ElementTerms;
 
 use super::{applied_forces, pipeline};
 use crate::derivatives::DynamicsDerivatives;
@@ -38,7 +37,7 @@ fn tau_derivatives(
 
 /// As [`tau_derivatives`], calling `hook(dir, r, kin, pass)` after each
 /// direction's tangent pass, while its body tangents are in `pass`.
-fn tau_derivatives_with<E: From<EvalError>>(
+pub(crate) fn tau_derivatives_with<E: From<EvalError>>(
     model: &Model,
     ws: &mut Workspace,
     d: &mut DynamicsDerivatives,

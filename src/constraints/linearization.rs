@@ -56,8 +56,8 @@
 
 use nalgebra::DMatrix;
 
-use super::tangent::Direction;
-use super::{chart::chart_rate_block, pipeline, tau_derivatives_with};
+use crate::algorithms::derivatives::{Direction, chart_rate_block, tau_derivatives_with};
+use crate::algorithms::pipeline;
 use crate::constraints::{ConstraintError, ConstraintSet, ConstraintWorkspace, RowTangents};
 use crate::derivatives::DynamicsDerivatives;
 use crate::error::Error;
@@ -116,7 +116,7 @@ pub(crate) fn exact_linearization_under(
     inputs: &[usize],
 ) -> Result<(DMatrix<f64>, DMatrix<f64>), Error> {
     if set.rows() == 0 {
-        return Ok(super::exact_linearization(
+        return Ok(crate::algorithms::derivatives::exact_linearization(
             model,
             t,
             q0,
