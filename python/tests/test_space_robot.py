@@ -19,8 +19,12 @@ def rust_csv(tmp_path_factory):
         pytest.skip("cargo not found: the Rust example cannot be run for the reference")
     out = tmp_path_factory.mktemp("space_robot_out")
     subprocess.run(
+        # --generic: the package's simulate runs the generic core, so the
+        # same arithmetic; the example's default (the generated equations,
+        # the same equations in another order) agrees to round-off grown
+        # over 300 s (2e-11), which this bound is not about.
         ["cargo", "run", "--release", "-q", "--example", "space_robot", "--",
-         "--out", str(out), "--no-plots"],
+         "--out", str(out), "--no-plots", "--generic"],
         cwd=REPO,
         check=True,
     )
