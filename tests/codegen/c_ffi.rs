@@ -116,6 +116,5 @@ fn the_committed_space_robot_c_compiles_strictly() {
     for f in ["space_robot.c", "space_robot.h"] {
         std::fs::copy(dir.join(f), scratch.join(f)).unwrap();
     }
-    let _ = regenerate::space_robot();
     compile(&cc, &scratch, "space_robot");
 }
