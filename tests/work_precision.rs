@@ -29,7 +29,7 @@ fn ok(problem: &Problem, method: Method, rtol: f64) -> Record {
 #[test]
 fn references_load_and_match_the_problems() {
     let problems = runner::problems().unwrap();
-    assert_eq!(problems.len(), 3);
+    assert_eq!(problems.len(), 4);
     for p in &problems {
         assert_eq!(p.reference.len(), p.y0.len(), "{}", p.name);
         assert!(p.t_end > 0.0);
@@ -53,7 +53,10 @@ fn arenstorf_dop853_is_cheaper_at_tight_error_and_errors_fall_with_rtol() {
     };
     let (dop, rk) = (cheapest(Method::Dop853), cheapest(Method::Rk45));
     assert!(2 * dop < rk, "DOP853 {dop}, Rk45 {rk}");
-    for m in Method::ALL {
+    for m in Method::ALL
+        .into_iter()
+        .filter(|&m| m != Method::Radau5Exact)
+    {
         let e: Vec<f64> = [1e-4, 1e-8, 1e-12]
             .iter()
             .map(|&rtol| ok(&p, m, rtol).error)
@@ -116,4 +119,73 @@ fn space_robot_counts_and_reference_agreement() {
     assert_eq!(dop.total_evaluations, 60_710);
     assert!(dop.error < 1e-7, "{}", dop.error);
     assert!(rk.error < 1e-7, "{}", rk.error);
+}
+
+/// The stiff chain (8 rods, joint springs of 1e5 N m/rad with dampers of
+/// 1e3 N m s/rad, the reference from Pinocchio and SciPy): Radau5 with
+/// either Jacobian needs over 100 times fewer evaluations than either
+/// explicit method at rtol 1e-6 (whose cost is set by stability: within 1 %
+/// the same at 1e-4 as at 1e-6); both Radau5 runs stay within 10 rtol of
+/// the reference in the mixed error and reach 1e-13 at rtol 1e-12; the exact
+/// Jacobian evaluates f inside no Jacobian, and at rtol 1e-4, where the two
+/// take the same 70 steps, it saves the differences' evaluations.
+#[test]
+fn stiff_chain_radau_beats_explicit_methods_and_the_exact_jacobian_saves_evaluations() {
+    let p = problem("stiff_chain");
+    let radau = ok(&p, Method::Radau5, 1e-6);
+    let exact = ok(&p, Method::Radau5Exact, 1e-6);
+    for m in [Method::Rk45, Method::Dop853] {
+        let r = ok(&p, m, 1e-6);
+        for x in [&radau, &exact] {
+            assert!(
+                100 * x.total_evaluations < r.total_evaluations,
+                "{:?} {} vs {m:?} {}",
+                x.method,
+                x.total_evaluations,
+                r.total_evaluations
+            );
+        }
+        let n4 = ok(&p, m, 1e-4).total_evaluations as f64;
+        assert!(
+            (n4 / r.total_evaluations as f64 - 1.0).abs() < 0.01,
+            "{m:?}"
+        );
+    }
+    for rtol in [1e-4, 1e-8, 1e-12] {
+        for m in [Method::Radau5, Method::Radau5Exact] {
+            let r = ok(&p, m, rtol);
+            assert!(r.error < 10.0 * rtol, "{m:?} rtol {rtol}: {}", r.error);
+            if rtol == 1e-12 {
+                assert!(r.error < 1e-13, "{m:?}: {}", r.error);
+            }
+        }
+    }
+    let (fd, ex) = (
+        ok(&p, Method::Radau5, 1e-4),
+        ok(&p, Method::Radau5Exact, 1e-4),
+    );
+    assert_eq!(ex.jacobian_rhs_evaluations, 0);
+    assert!(ex.jacobians > 0);
+    assert!(fd.jacobian_rhs_evaluations >= 16 * fd.jacobians);
+    assert_eq!(fd.accepted_steps, ex.accepted_steps);
+    assert!(
+        ex.total_evaluations < fd.total_evaluations,
+        "exact {} vs differences {}",
+        ex.total_evaluations,
+        fd.total_evaluations
+    );
+}
+
+/// The exact method refuses a problem that is not a multibody model, with
+/// a reason, rather than running differences under its name.
+#[test]
+fn the_exact_jacobian_is_refused_for_a_plain_ode() {
+    let r = runner::run(&problem("van_der_pol"), Method::Radau5Exact, 1e-6);
+    assert!(
+        r.failure
+            .as_deref()
+            .unwrap()
+            .contains("not a multibody model")
+    );
+    assert_eq!(r.total_evaluations, 0);
 }

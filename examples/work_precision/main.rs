@@ -1,15 +1,20 @@
 //! Work-precision comparison of kane's adaptive steppers (issue 13, point 6).
 //!
-//! For three problems (the seed scenario of the space robot, the Arenstorf
-//! orbit, and the stiff Van der Pol oscillator with μ = 1000), three methods
-//! (`Rk45`, `Dop853`, `Radau5` with its finite-difference Jacobian) and each
+//! For four problems (the seed scenario of the space robot, the Arenstorf
+//! orbit, the stiff Van der Pol oscillator with μ = 1000, and a chain with
+//! stiff joint springs), four methods (`Rk45`, `Dop853`, `Radau5` with its
+//! finite-difference Jacobian, and on the two multibody problems `Radau5`
+//! with the model's exact Jacobian) and each
 //! rtol in 1e-4, 1e-5, ..., 1e-12 (atol = rtol), it integrates to the end
 //! time and records the work (evaluations of f, including the n evaluations
 //! of every finite-difference Jacobian, which `Stats::rhs_evaluations` leaves
 //! out; steps; Jacobians; LU decompositions; wall time) and the error at the
 //! end against a reference that does not come from kane
 //! (`tests/data/work_precision_reference.json`, written by
-//! `scripts/work_precision_reference.py`). See `docs/work_precision.md`.
+//! `scripts/work_precision_reference.py`; the chain's
+//! `tests/data/stiff_chain_reference.json`, by
+//! `scripts/stiff_chain_reference.py` with Pinocchio and SciPy). See
+//! `docs/work_precision.md`.
 //!
 //! ```text
 //! cargo run --release --example work_precision [-- [--quick] [OUTPUT_DIR]]
@@ -34,7 +39,7 @@ use clap::Parser;
 use runner::{Kind, Method, Problem, Record};
 use support::{Error, say};
 
-/// Work-precision comparison of Rk45, DOP853 and Radau5.
+/// Work-precision comparison of Rk45, DOP853 and Radau5 (differences and exact Jacobians).
 #[derive(Debug, Parser)]
 #[command(name = "work_precision")]
 struct Cli {
@@ -112,11 +117,11 @@ fn markdown(problems: &[Problem], rtols: &[f64], records: &[Record], notes: &[St
         for m in Method::ALL {
             let _ = write!(s, " {0} evals | {0} steps (rej.) | {0} error |", m.name());
         }
-        s.push_str(" Radau5 Jacobians / LU |\n|---:|");
+        s.push_str(" Radau5 Jacobians / LU | Radau5 wall s (exact J) |\n|---:|");
         for _ in Method::ALL {
             s.push_str("---:|---:|---:|");
         }
-        s.push_str("---:|\n");
+        s.push_str("---:|---:|\n");
         for &rtol in rtols {
             let _ = write!(s, "| {} |", support::num(rtol));
             for m in Method::ALL {
@@ -147,14 +152,28 @@ fn markdown(problems: &[Problem], rtols: &[f64], records: &[Record], notes: &[St
                     }
                 }
             }
-            match records
-                .iter()
-                .find(|r| r.problem == p.name && r.method == Method::Radau5 && r.rtol == rtol)
-            {
-                Some(r) => {
-                    let _ = writeln!(s, " {} / {} |", r.jacobians, r.lu_decompositions);
+            let find = |m: Method| {
+                records
+                    .iter()
+                    .find(|r| r.problem == p.name && r.method == m && r.rtol == rtol)
+            };
+            match (find(Method::Radau5), find(Method::Radau5Exact)) {
+                (Some(r), exact) => {
+                    let _ = write!(s, " {} / {}", r.jacobians, r.lu_decompositions);
+                    match exact {
+                        Some(e) => {
+                            let _ = writeln!(
+                                s,
+                                " (exact J: {} / {}) | {:.3} ({:.3}) |",
+                                e.jacobians, e.lu_decompositions, r.wall_s, e.wall_s
+                            );
+                        }
+                        None => {
+                            let _ = writeln!(s, " | {:.3} |", r.wall_s);
+                        }
+                    }
                 }
-                None => s.push_str(" |\n"),
+                (None, _) => s.push_str(" | |\n"),
             }
         }
         s.push('\n');
@@ -176,6 +195,9 @@ fn run_into(dir: &Path, rtols: &[f64]) -> Result<Vec<Record>, Error> {
     let mut records = Vec::new();
     for p in &problems {
         for m in Method::ALL {
+            if m == Method::Radau5Exact && !p.kind.is_multibody() {
+                continue;
+            }
             for &rtol in rtols {
                 let r = runner::run(p, m, rtol);
                 match &r.failure {

@@ -95,7 +95,8 @@ fn draw(
             .light_line_style(RGBColor(235, 235, 235))
             .draw()?;
         for (i, (method, pts)) in series.iter().enumerate() {
-            let color = COLORS[i % COLORS.len()];
+            // A fourth colour (matplotlib's purple) for Radau5 exact J.
+            let color = COLORS.get(i).copied().unwrap_or(RGBColor(148, 103, 189));
             chart
                 .draw_series(LineSeries::new(
                     pts.iter().map(|p| (p.0, p.1)),

@@ -11,11 +11,19 @@ use kane::ode::{
     PostStep, Radau5, Radau5Options, Rk45, Rk45Options, StepOptions, Stepper, Tolerances,
 };
 use kane::system::MultibodySystem;
-use nalgebra::{Quaternion, UnitQuaternion};
+use kane::{
+    Body, JacobianMethod, Joint, Model, ModelBuilder, Parent, SpringDamper, UniformGravity,
+};
+use nalgebra::{Isometry3, Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 /// The reference final states (scripts/work_precision_reference.py: SciPy on
 /// an independent formulation, the test set's published values; not kane).
 pub const REFERENCE_JSON: &str = include_str!("../../tests/data/work_precision_reference.json");
+
+/// The stiff chain's reference (scripts/stiff_chain_reference.py: Pinocchio's
+/// `aba` integrated by SciPy's Radau with Pinocchio's exact Jacobian,
+/// cross-checked by SciPy's DOP853; not kane).
+pub const STIFF_CHAIN_JSON: &str = include_str!("../../tests/data/stiff_chain_reference.json");
 
 /// The relative tolerances of the full comparison: 1e-4, 1e-5, ..., 1e-12.
 pub const RTOLS: [f64; 9] = [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12];
@@ -27,7 +35,7 @@ pub const QUICK_RTOLS: [f64; 3] = [1e-4, 1e-8, 1e-12];
 /// method that needs more on the stiff problem is recorded as failed.
 pub const MAX_STEPS: usize = 10_000_000;
 
-/// The three methods compared.
+/// The methods compared.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Method {
     /// Dormand–Prince 5(4) with SciPy's `RK45` step control, configured as
@@ -38,11 +46,20 @@ pub enum Method {
     /// Radau IIA order 5, finite-difference Jacobian (the default of
     /// `OdeSystem::jacobian`).
     Radau5,
+    /// Radau IIA order 5 with the exact Jacobian of a multibody system
+    /// (`MultibodySystem::with_jacobian(JacobianMethod::Exact)`: the
+    /// analytical derivatives of du/dt); multibody problems only.
+    Radau5Exact,
 }
 
 impl Method {
-    /// All three, in the order of the table.
-    pub const ALL: [Method; 3] = [Method::Rk45, Method::Dop853, Method::Radau5];
+    /// All of them, in the order of the table.
+    pub const ALL: [Method; 4] = [
+        Method::Rk45,
+        Method::Dop853,
+        Method::Radau5,
+        Method::Radau5Exact,
+    ];
 
     /// The name in the table and the plot.
     pub fn name(self) -> &'static str {
@@ -50,6 +67,7 @@ impl Method {
             Method::Rk45 => "Rk45",
             Method::Dop853 => "DOP853",
             Method::Radau5 => "Radau5",
+            Method::Radau5Exact => "Radau5 exact J",
         }
     }
 
@@ -71,7 +89,7 @@ impl Method {
                 },
             )?),
             Method::Dop853 => Box::new(Dop853::new(dim, Dop853Options::scipy(tol))?),
-            Method::Radau5 => Box::new(Radau5::new(
+            Method::Radau5 | Method::Radau5Exact => Box::new(Radau5::new(
                 dim,
                 Radau5Options {
                     step: StepOptions {
@@ -99,6 +117,58 @@ pub enum Kind {
         /// Stiffness parameter.
         mu: f64,
     },
+    /// A pendulum chain whose joints below the first carry stiff, heavily
+    /// damped springs ([`stiff_chain`]).
+    StiffChain(Box<Model>),
+}
+
+impl Kind {
+    /// Whether the problem is a kane multibody model (so `Radau5Exact`,
+    /// which needs its exact derivatives, applies).
+    pub fn is_multibody(&self) -> bool {
+        matches!(self, Kind::SpaceRobot(_) | Kind::StiffChain(_))
+    }
+}
+
+/// The stiff chain of scripts/stiff_chain_reference.py: `links` rods of
+/// 1 kg, homogeneous boxes of 0.5 × 0.05 × 0.05 m hanging from their joints
+/// (mass centre 0.25 m along x), revolute about z, joint k at x = 0.5 m of
+/// rod k − 1; joint 0 a free hinge, every other joint a spring of
+/// `stiffness` with a damper of `damping` relaxed at 0; gravity −9.81 m/s²
+/// along y.
+pub fn stiff_chain(
+    links: usize,
+    stiffness: f64,
+    damping: f64,
+    gravity: Vector3<f64>,
+) -> Result<Model, String> {
+    let (m, (x, y, z)) = (1.0, (0.5, 0.05, 0.05));
+    let inertia =
+        Matrix3::from_diagonal(&Vector3::new(y * y + z * z, x * x + z * z, x * x + y * y))
+            * (m / 12.0);
+    let mut b = ModelBuilder::new();
+    let mut parent = Parent::Ground;
+    for k in 0..links {
+        let rod = Body::new(format!("rod{k}"), m, Vector3::new(0.25, 0.0, 0.0), inertia)
+            .map_err(|e| e.to_string())?;
+        let offset = if k == 0 { 0.0 } else { 0.5 };
+        let joint = Joint::revolute(format!("j{k}"), Vector3::z())
+            .with_parent_placement(Isometry3::translation(offset, 0.0, 0.0));
+        let id = b.add_body(rod, parent, joint).map_err(|e| e.to_string())?;
+        if k > 0 {
+            b.add_force(SpringDamper {
+                joint: id,
+                stiffness,
+                damping,
+                rest: 0.0,
+            });
+        }
+        parent = Parent::Body(id);
+    }
+    b.add_force(UniformGravity {
+        acceleration: gravity,
+    });
+    b.build().map_err(|e| e.to_string())
 }
 
 /// One test problem: its equations, initial state, span, reference final
@@ -165,10 +235,22 @@ pub fn space_robot_reference_run() -> Result<(f64, usize, usize), String> {
     ))
 }
 
-/// The three problems of the comparison, with their references.
+/// The problems of the comparison, with their references.
 pub fn problems() -> Result<Vec<Problem>, String> {
     let data: serde_json::Value =
         serde_json::from_str(REFERENCE_JSON).map_err(|e| format!("reference data: {e}"))?;
+    let chain: serde_json::Value =
+        serde_json::from_str(STIFF_CHAIN_JSON).map_err(|e| format!("reference data: {e}"))?;
+    let g = numbers(&chain, &["gravity"])?;
+    if g.len() != 3 {
+        return Err("reference data: 'gravity' is not a 3-vector".to_string());
+    }
+    let chain_model = stiff_chain(
+        number(&chain, &["links"])? as usize,
+        number(&chain, &["stiffness"])?,
+        number(&chain, &["damping"])?,
+        Vector3::new(g[0], g[1], g[2]),
+    )?;
     let robot = SpaceRobot::new(&SpaceRobotParams::default()).map_err(|e| e.to_string())?;
     let scenario = Scenario::seed();
     let y0 = scenario.initial_state();
@@ -219,6 +301,16 @@ pub fn problems() -> Result<Vec<Problem>, String> {
             t_end: number(&data, &["van_der_pol", "t_end"])?,
             reference: numbers(&data, &["van_der_pol", "y_final"])?,
         },
+        Problem {
+            name: "stiff_chain",
+            title: "Stiff chain, 8 links, 0-5 s",
+            error_measure: "mixed error max_i |y_i - ref_i| / (1 + |ref_i|)",
+            atol_scale: 1.0,
+            kind: Kind::StiffChain(Box::new(chain_model)),
+            y0: numbers(&chain, &["y0"])?,
+            t_end: number(&chain, &["t_end"])?,
+            reference: numbers(&chain, &["y_final"])?,
+        },
     ])
 }
 
@@ -237,6 +329,33 @@ impl<S: OdeSystem> OdeSystem for Counting<S> {
     fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), OdeError> {
         self.evaluations += 1;
         self.inner.rhs(t, y, dydt)
+    }
+}
+
+/// As [`Counting`], with the inner system's own (exact) Jacobian: no
+/// evaluation of f is made inside it.
+struct CountingExact<S> {
+    inner: S,
+    evaluations: usize,
+}
+
+impl<S: OdeSystem> OdeSystem for CountingExact<S> {
+    fn dim(&self) -> usize {
+        self.inner.dim()
+    }
+    fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), OdeError> {
+        self.evaluations += 1;
+        self.inner.rhs(t, y, dydt)
+    }
+    fn jacobian(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        f: &[f64],
+        jac: &mut [f64],
+        work: &mut [f64],
+    ) -> Result<(), OdeError> {
+        self.inner.jacobian(t, y, f, jac, work)
     }
 }
 
@@ -290,7 +409,7 @@ pub fn error(problem: &Problem, y: &[f64]) -> f64 {
             .map(|(a, b)| (a - b) * (a - b))
             .sum::<f64>()
             .sqrt(),
-        Kind::VanDerPol { .. } => y
+        Kind::VanDerPol { .. } | Kind::StiffChain(_) => y
             .iter()
             .zip(r)
             .map(|(a, b)| (a - b).abs() / (1.0 + b.abs()))
@@ -319,6 +438,10 @@ pub fn run(problem: &Problem, method: Method, rtol: f64) -> Record {
         wall_s: 0.0,
         error: f64::NAN,
     };
+    if method == Method::Radau5Exact && !problem.kind.is_multibody() {
+        record.failure = Some("no exact Jacobian: not a multibody model".to_string());
+        return record;
+    }
     let start = Instant::now();
     let (result, evaluations) = final_state(problem, method, rtol, atol);
     record.wall_s = start.elapsed().as_secs_f64();
@@ -347,6 +470,44 @@ pub fn run(problem: &Problem, method: Method, rtol: f64) -> Record {
 
 type Outcome = Result<(Vec<f64>, kane::ode::Stats), OdeError>;
 
+/// One run of a multibody model; `quaternions`: renormalize them after
+/// every step, as `SpaceRobot::simulate` does (f depends on q only through
+/// q/|q| and scales its rate with |q|, so the cached derivative stays
+/// valid). `Radau5Exact` takes the model's exact Jacobian, every other
+/// method differences (or none).
+fn multibody(
+    model: &Model,
+    quaternions: bool,
+    method: Method,
+    stepper: &mut Box<dyn Stepper>,
+    y0: &[f64],
+    t_end: f64,
+) -> (Outcome, usize) {
+    let nq = model.nq();
+    let mut integrator = Integrator::new().output(Output::Final).max_steps(MAX_STEPS);
+    if quaternions {
+        integrator = integrator.post_step(move |_t, y: &mut [f64]| {
+            model.normalize_quaternions(&mut y[..nq])?;
+            Ok(PostStep::Projected)
+        });
+    }
+    if method == Method::Radau5Exact {
+        let mut sys = CountingExact {
+            inner: MultibodySystem::new(model).with_jacobian(JacobianMethod::Exact),
+            evaluations: 0,
+        };
+        let out = integrator.run(&mut sys, stepper, 0.0, y0, t_end);
+        (out.map(|s| (s.y_final, s.stats)), sys.evaluations)
+    } else {
+        let mut sys = Counting {
+            inner: MultibodySystem::new(model),
+            evaluations: 0,
+        };
+        let out = integrator.run(&mut sys, stepper, 0.0, y0, t_end);
+        (out.map(|s| (s.y_final, s.stats)), sys.evaluations)
+    }
+}
+
 /// The final state and statistics of one run, and the evaluations counted
 /// (also for a failed run).
 fn final_state(problem: &Problem, method: Method, rtol: f64, atol: f64) -> (Outcome, usize) {
@@ -360,26 +521,8 @@ fn final_state(problem: &Problem, method: Method, rtol: f64, atol: f64) -> (Outc
     };
     let (y0, t_end) = (&problem.y0, problem.t_end);
     match &problem.kind {
-        Kind::SpaceRobot(robot) => {
-            let model = robot.model();
-            let nq = model.nq();
-            let mut sys = Counting {
-                inner: MultibodySystem::new(model),
-                evaluations: 0,
-            };
-            let mut integrator = Integrator::new()
-                .output(Output::Final)
-                .max_steps(MAX_STEPS)
-                .post_step(|_t, y: &mut [f64]| {
-                    // As SpaceRobot::simulate: f depends on q only through
-                    // q/|q| (and scales its rate with |q|), so the cached
-                    // derivative stays valid.
-                    model.normalize_quaternions(&mut y[..nq])?;
-                    Ok(PostStep::Projected)
-                });
-            let out = integrator.run(&mut sys, &mut stepper, 0.0, y0, t_end);
-            (out.map(|s| (s.y_final, s.stats)), sys.evaluations)
-        }
+        Kind::SpaceRobot(robot) => multibody(robot.model(), true, method, &mut stepper, y0, t_end),
+        Kind::StiffChain(model) => multibody(model, false, method, &mut stepper, y0, t_end),
         &Kind::Arenstorf { mu } => {
             let mut sys = Counting {
                 inner: FnSystem::new(4, move |_t: f64, y: &[f64], d: &mut [f64]| {
