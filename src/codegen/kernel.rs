@@ -310,14 +310,9 @@ pub(crate) fn evaluate<T: Real>(p: &Plan, t: T, q: &[T], u: &[T]) -> Outputs<T> 
         let m = T::c(bp.mass);
         let c = b.position.add(&b.rotation.mul_v(&V3::from_f64(&bp.com)));
         let i_c = rotate_symmetric(&b.rotation, &M3::from_f64(&bp.inertia));
-        let inertia = Inertia::from_body(m, &c, &i_c);
-        let mut f = inertia
-            .mul(&b.bias)
-            .add(&b.twist.cross_force(&inertia.mul(&b.twist)));
-        if gravity_on && !(p.free_root && p.in_root_subtree[k]) {
-            f = f.sub(&Force::at_point(g_c.scale(m), &c));
-        }
-        composite.push(inertia);
+        let gravity = gravity_on && !(p.free_root && p.in_root_subtree[k]);
+        let f = inertial_wrench(m, &c, &i_c, &b.twist, &b.bias, gravity.then_some(&g_c));
+        composite.push(Inertia::from_body(m, &c, &i_c));
         subtree_bias.push(f);
     }
     let mut tau = vec![zero; nu];
@@ -400,6 +395,44 @@ pub(crate) fn evaluate<T: Real>(p: &Plan, t: T, q: &[T], u: &[T]) -> Outputs<T> 
         qdot: kinematic_equations(p, q, u),
         pivots,
     }
+}
+
+/// The body's bias wrench about O', `I a + v ×* I v − (c × m g, m g)`
+/// for the spatial inertia `I` of mass `m`, mass centre `c` (relative to
+/// O') and central inertia `i_c`, twist `v = (ω, v_O')`, bias acceleration
+/// `a = (α, a_O')` and the field `g` (when it acts), by Newton-Euler at
+/// the mass centre:
+///
+/// ```text
+/// v_c = v_O' + ω × c
+/// f   = m (a_O' + α × c + ω × v_c − g)
+/// n   = c × f + I_c α + ω × (I_c ω)
+/// ```
+///
+/// Equal in exact arithmetic to the spatial products (expand
+/// `I = (m, m c, I_c + m [c]ₓ[c]ₓᵀ)` and use the Jacobi identity) in about
+/// two thirds of the operations, as the generic core's inverse dynamics
+/// evaluates it (`algorithms::rnea::newton_euler`).
+fn inertial_wrench<T: Real>(
+    m: T,
+    c: &V3<T>,
+    i_c: &M3<T>,
+    v: &Motion<T>,
+    a: &Motion<T>,
+    g: Option<&V3<T>>,
+) -> Force<T> {
+    let w = &v.ang;
+    let v_c = v.lin.add(&w.cross(c));
+    let mut acc = a.lin.add(&a.ang.cross(c)).add(&w.cross(&v_c));
+    if let Some(g) = g {
+        acc = acc.sub(g);
+    }
+    let f = acc.scale(m);
+    let n = c
+        .cross(&f)
+        .add(&i_c.mul_v(&a.ang))
+        .add(&w.cross(&i_c.mul_v(w)));
+    Force { ang: n, lin: f }
 }
 
 /// `dq/dt = f(q, u)`, joint by joint (the kinds' kinematic equations).

@@ -177,13 +177,6 @@ impl<T: Real> Motion<T> {
             lin: self.ang.cross(&m.lin).add(&self.lin.cross(&m.ang)),
         }
     }
-    /// `self ×* f` (the force cross product).
-    pub fn cross_force(&self, f: &Force<T>) -> Force<T> {
-        Force {
-            ang: self.ang.cross(&f.ang).add(&self.lin.cross(&f.lin)),
-            lin: self.ang.cross(&f.lin),
-        }
-    }
     /// The power pairing `m · f`.
     pub fn dot(&self, f: &Force<T>) -> T {
         self.ang.dot(&f.ang) + self.lin.dot(&f.lin)
@@ -195,19 +188,6 @@ impl<T: Real> Force<T> {
         Force {
             ang: self.ang.add(&b.ang),
             lin: self.lin.add(&b.lin),
-        }
-    }
-    pub fn sub(&self, b: &Self) -> Self {
-        Force {
-            ang: self.ang.sub(&b.ang),
-            lin: self.lin.sub(&b.lin),
-        }
-    }
-    /// The force `f` acting at the point `p`: `(p × f, f)`.
-    pub fn at_point(f: V3<T>, p: &V3<T>) -> Self {
-        Force {
-            ang: p.cross(&f),
-            lin: f,
         }
     }
 }
