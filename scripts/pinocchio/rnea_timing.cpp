@@ -209,6 +209,18 @@ static void time_model(const std::string & name, pin::Model & model, const Vecto
       std::printf("%s: CONSISTENCY CHECK FAILED (%.3g)\n", name.c_str(), err);
       std::exit(1);
     }
+    if (const char * calls = std::getenv("PIN_CALLS"))
+    {
+      if (gz != std::atof(std::getenv("PIN_GZ"))) continue;
+      const long n = std::atol(calls);
+      for (long i = 0; i < n; ++i)
+      {
+        do_not_optimize(q.data()); do_not_optimize(v.data()); do_not_optimize(a.data());
+        g_sink = pin::rnea(model, data, q, v, a)[0];
+        clobber();
+      }
+      continue;
+    }
     const Stats s = time_it(
       [&] {
         do_not_optimize(q.data()); do_not_optimize(v.data()); do_not_optimize(a.data());
@@ -243,6 +255,7 @@ int main(int argc, char ** argv)
   // kane::models::floating_tree(1, 64) and its benchmark state
   // (sample_state; the base velocity here is read in the local frame, which
   // does not change the work) with a_i = 0.3 sin(0.9 i).
+  if (std::getenv("PIN_CALLS") && !std::getenv("PIN_CHAIN")) return 0;
   pin::Model chain = build_model(1, 64);
   VectorXd q = VectorXd::Zero(chain.nq), v(chain.nv), a(chain.nv);
   q.head<3>() << 0.1, -0.2, 0.3;
