@@ -42,13 +42,61 @@
 //!
 //! (Pinocchio's `computeRNEADerivatives` and `computeABADerivatives`; τ_applied
 //! is a generalized force added on the speeds, as a force element's
-//! `add_generalized_force` does.) Time is held fixed: there is no `∂/∂t`
-//! (a prescribed motion gives its position, rate and acceleration at t, not
-//! the jerk that `∂/∂t` of its bias would need: with prescribed coordinates
-//! `q_p(t)`, `∂τ/∂t = Σ_p (∂τ/∂q_p q̇_p + ∂τ/∂q̇_p q̈_p + ∂τ/∂q̈_p q⃛_p)`,
-//! and [`PrescribedMotion`](crate::motion::PrescribedMotion) offers no
-//! `q⃛_p`). The linearization needs none: its `A` and `B` are taken at a
-//! fixed t.
+//! `add_generalized_force` does.) Both also write the explicit time
+//! derivatives (see [Time](#time-the-prescribed-motion)):
+//!
+//! ```text
+//! ∂τ/∂t (nu, at fixed q, u, du/dt),   ∂(du/dt)/∂t = −M⁻¹ ∂τ/∂t (nu, at fixed q, u, τ_applied)
+//! ```
+//!
+//! # Time: the prescribed motion
+//! At fixed q, u (and du/dt) the dynamics depend on t through the
+//! prescribed coordinates `q_p(t)` and the force elements' own time
+//! dependence:
+//!
+//! ```text
+//! ∂τ/∂t = Σ_p (∂τ/∂q_p q̇_p + ∂τ/∂q̇_p q̈_p + ∂τ/∂q̈_p q⃛_p) − ∂F/∂t
+//! ```
+//!
+//! formed by one more tangent pass (O(n)) in which every prescribed joint
+//! moves along its rate, its rate along its acceleration and its
+//! acceleration along its jerk `q⃛_p`
+//! ([`PrescribedMotion::jerk`](crate::motion::PrescribedMotion::jerk)).
+//! Body k then moves rigidly by the prescribed part of its twist,
+//! `w_k = Σ_{p ≤ k} A_p q̇_p` (A_p the world axis of prescribed joint p on
+//! the path from the root to k), which takes the place of `S_r` below,
+//! body by body: `δS_c = w_k ×ᵐ S_c` for every column of k's joint,
+//! `δI_k y = w_k ×* (I_k y) − I_k (w_k ×ᵐ y)`, a prescribed axis turns with
+//! its parent, `δA_p = w_parent ×ᵐ A_p`, and its terms differentiate as
+//!
+//! ```text
+//! δ(A_p q̇_p) = δA_p q̇_p + A_p q̈_p,   δ(A_p q̈_p) = δA_p q̈_p + A_p q⃛_p
+//! ```
+//!
+//! The speeds and du/dt do not move. `∂F/∂t` is the elements' generalized
+//! time rate at fixed q and u
+//! ([`ForceElement::add_time_derivative`](crate::ForceElement::add_time_derivative));
+//! uniform gravity and the joint spring-dampers are time-invariant
+//! (gravity moves with the bodies, which the pass carries). A model without
+//! prescribed joints and time-invariant elements gives exactly zero.
+//!
+//! **When t is unavailable.** A prescribed motion whose `jerk` is `None`
+//! (an [`FnMotion`](crate::motion::FnMotion) without
+//! [`with_jerk`](crate::motion::FnMotion::with_jerk), a user's motion that
+//! does not implement it), or a force element that keeps the default of
+//! `add_time_derivative` (its time dependence unknown), does not fail the
+//! call: the derivatives with respect to q, u, du/dt and τ_applied are
+//! written as always, and the time derivatives are NaN-filled, their
+//! accessors [`DynamicsDerivatives::tau_wrt_t`] and
+//! [`DynamicsDerivatives::udot_wrt_t`] answering
+//! [`EvalError::DerivativesUnavailable`] naming the first such joint (body
+//! order), else the first such element's type. Never a silent zero. A
+//! non-finite jerk fails the whole call
+//! ([`EvalError::NonFiniteInput`] naming the joint), as a non-finite sample
+//! does. The linearization needs no `∂/∂t` (its `A` and `B` are taken at a
+//! fixed t), nor does the ODE layer's exact state Jacobian
+//! ([`MultibodySystem::with_jacobian`](crate::MultibodySystem::with_jacobian):
+//! Radau5 uses `∂f/∂y` alone).
 //!
 //! # The tangent pass
 //! One direction per column, O(n) each, in world components about the
@@ -105,7 +153,8 @@ use crate::workspace::buffer;
 
 /// The exact derivatives of the dynamics at one state, and every buffer
 /// their evaluation needs (sized once by [`DynamicsDerivatives::new`]:
-/// seven nu x nu matrices and O(n) per-body storage). Filled by
+/// seven nu x nu matrices, four nu-vectors for the time derivatives and
+/// O(n) per-body storage). Filled by
 /// [`Model::inverse_dynamics_derivatives`] and [`Model::udot_derivatives`];
 /// the module docs of [`crate::derivatives`] give the equations and the
 /// tangent coordinates of q.
@@ -120,6 +169,19 @@ pub struct DynamicsDerivatives {
     pub(crate) dudot_dq: DMatrix<f64>,
     pub(crate) dudot_du: DMatrix<f64>,
     pub(crate) inverse_mass_matrix: DMatrix<f64>,
+    /// `∂τ/∂t` (nu); NaN while `time_unavailable` is set.
+    pub(crate) dtau_dt: Vec<f64>,
+    /// `∂(du/dt)/∂t` (nu); NaN after the inverse dynamics' derivatives alone.
+    pub(crate) dudot_dt: Vec<f64>,
+    /// The force elements' generalized time rate `∂F/∂t` (nu).
+    pub(crate) force_time_rate: Vec<f64>,
+    /// Why the time derivatives of the last call are unavailable, if they are.
+    pub(crate) time_unavailable: Option<TimeUnavailable>,
+    /// The first force element of the last call whose time dependence is
+    /// unknown (its type name).
+    pub(crate) element_time_unknown: Option<&'static str>,
+    /// The joints' names, to name a prescribed joint without a jerk.
+    pub(crate) joint_names: Vec<String>,
     pub(crate) factor: DMatrix<f64>,
     pub(crate) stiffness: DMatrix<f64>,
     pub(crate) damping: DMatrix<f64>,
@@ -138,6 +200,21 @@ pub(crate) struct TangentBuffers {
     pub da: Vec<Motion>,
     pub df: Vec<Force>,
     pub in_subtree: Vec<bool>,
+    /// Per body: the jerk of its prescribed motion (zero for the others),
+    /// read by the time direction.
+    pub jerk: Vec<f64>,
+}
+
+/// Why the time derivatives are unavailable (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum TimeUnavailable {
+    /// The prescribed motion of body `body`'s joint gives no jerk.
+    Motion {
+        /// The body index.
+        body: usize,
+    },
+    /// A force element (this type) does not state its time dependence.
+    Element(&'static str),
 }
 
 impl DynamicsDerivatives {
@@ -181,6 +258,12 @@ impl DynamicsDerivatives {
             dudot_dq: dense("derivatives: d(du/dt)/dq")?,
             dudot_du: dense("derivatives: d(du/dt)/du")?,
             inverse_mass_matrix: dense("derivatives: inverse mass matrix")?,
+            dtau_dt: buffer("derivatives: dtau/dt", f64::NAN, nu, nu)?,
+            dudot_dt: buffer("derivatives: d(du/dt)/dt", f64::NAN, nu, nu)?,
+            force_time_rate: buffer("derivatives: force time rate", 0.0, nu, nu)?,
+            time_unavailable: None,
+            element_time_unknown: None,
+            joint_names: model.joints.iter().map(|j| j.joint.name.clone()).collect(),
             factor: dense("derivatives: Cholesky factor")?,
             stiffness: dense("derivatives: force stiffness")?,
             damping: dense("derivatives: force damping")?,
@@ -193,6 +276,7 @@ impl DynamicsDerivatives {
                 da: buffer("derivatives: acceleration tangents", Motion::ZERO, nb, nu)?,
                 df: buffer("derivatives: wrench tangents", Force::ZERO, nb, nu)?,
                 in_subtree: buffer("derivatives: subtree marks", false, nb, nu)?,
+                jerk: buffer("derivatives: jerks", 0.0, nb, nu)?,
             },
         })
     }
@@ -265,6 +349,40 @@ impl DynamicsDerivatives {
     #[doc(alias = "Minv")]
     pub fn udot_wrt_tau(&self) -> &DMatrix<f64> {
         &self.inverse_mass_matrix
+    }
+
+    /// `∂τ/∂t` (length nu) at fixed q, u and du/dt: the prescribed motion's
+    /// and the force elements' time dependence (see the module docs).
+    /// Errors: [`EvalError::DerivativesUnavailable`] naming the prescribed
+    /// joint whose motion gives no jerk, or the force element whose time
+    /// dependence is unknown (the values are then NaN); the q and u
+    /// derivatives of the same call are valid regardless.
+    #[doc(alias = "dtau_dt")]
+    pub fn tau_wrt_t(&self) -> Result<&[f64], EvalError> {
+        self.time_available().map(|()| &self.dtau_dt[..])
+    }
+
+    /// `∂(du/dt)/∂t = −M⁻¹ ∂τ/∂t` (length nu) at fixed q, u and applied
+    /// generalized forces, after [`Model::udot_derivatives`]; NaN after
+    /// [`Model::inverse_dynamics_derivatives`] alone. Errors: as
+    /// [`DynamicsDerivatives::tau_wrt_t`].
+    #[doc(alias = "ddq_dt")]
+    pub fn udot_wrt_t(&self) -> Result<&[f64], EvalError> {
+        self.time_available().map(|()| &self.dudot_dt[..])
+    }
+
+    fn time_available(&self) -> Result<(), EvalError> {
+        match self.time_unavailable {
+            None => Ok(()),
+            Some(TimeUnavailable::Motion { body }) => Err(EvalError::DerivativesUnavailable {
+                element: format!("prescribed motion of joint `{}`", self.joint_names[body]),
+                reason: "its PrescribedMotion::jerk is None: the time derivatives need the third derivative of q_p(t)",
+            }),
+            Some(TimeUnavailable::Element(name)) => Err(EvalError::DerivativesUnavailable {
+                element: name.to_owned(),
+                reason: "the element does not implement ForceElement::add_time_derivative: its time dependence is unknown",
+            }),
+        }
     }
 }
 

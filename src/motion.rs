@@ -1,5 +1,7 @@
 //! Prescribed joint motion: a coordinate given as a function of time with its
-//! first and second derivatives, all analytic.
+//! first and second derivatives, all analytic, and optionally its third
+//! (the jerk, [`PrescribedMotion::jerk`]: the time derivatives of the
+//! dynamics need it, [`crate::derivatives`]).
 //!
 //! A prescribed coordinate adds no generalized speed. Its rate enters the
 //! velocities as the remainder terms `v_t`, `ω_t` of the partial velocity
@@ -35,6 +37,24 @@ impl MotionSample {
 pub trait PrescribedMotion: Send + Sync + fmt::Debug {
     /// The coordinate and its first two derivatives at time `t` (s).
     fn sample(&self, t: f64) -> MotionSample;
+
+    /// The third time derivative of the coordinate at `t`, `d³q/dt³` (rad/s³
+    /// or m/s³), exact (never a difference of the acceleration), or `None`
+    /// (the default) when the motion does not know it.
+    ///
+    /// Only the explicit time derivatives of the dynamics read it
+    /// ([`DynamicsDerivatives::tau_wrt_t`](crate::DynamicsDerivatives::tau_wrt_t),
+    /// [`DynamicsDerivatives::udot_wrt_t`](crate::DynamicsDerivatives::udot_wrt_t)):
+    /// with prescribed coordinates `q_p(t)`,
+    /// `∂τ/∂t = Σ_p (∂τ/∂q_p q̇_p + ∂τ/∂q̇_p q̈_p + ∂τ/∂q̈_p q⃛_p)`. A motion
+    /// answering `None` leaves them unavailable, naming its joint; the
+    /// derivatives with respect to q and u do not need it. Every library
+    /// motion answers exactly ([`Sum`]: when all its terms do; [`FnMotion`]:
+    /// when given one, [`FnMotion::with_jerk`]).
+    fn jerk(&self, t: f64) -> Option<f64> {
+        let _ = t;
+        None
+    }
 
     /// The motion as a closed form of `t`, for the code generator
     /// ([`crate::codegen`]), which emits it as arithmetic on `t`. `None`
@@ -101,6 +121,12 @@ impl PrescribedMotion for Sinusoid {
         }
     }
 
+    /// `−amplitude ω³ cos(ω t + phase)`.
+    fn jerk(&self, t: f64) -> Option<f64> {
+        let w = self.angular_frequency;
+        Some(-self.amplitude * w * w * w * (w * t + self.phase).cos())
+    }
+
     fn closed_form(&self) -> Option<MotionForm> {
         Some(MotionForm::Sinusoid(*self))
     }
@@ -126,6 +152,12 @@ impl PrescribedMotion for OneMinusCos {
         }
     }
 
+    /// `−amplitude ω³ sin(ω t)`.
+    fn jerk(&self, t: f64) -> Option<f64> {
+        let w = self.angular_frequency;
+        Some(-self.amplitude * w * w * w * (w * t).sin())
+    }
+
     fn closed_form(&self) -> Option<MotionForm> {
         Some(MotionForm::OneMinusCos(*self))
     }
@@ -142,6 +174,11 @@ impl PrescribedMotion for Constant {
             velocity: 0.0,
             acceleration: 0.0,
         }
+    }
+
+    /// Zero.
+    fn jerk(&self, _t: f64) -> Option<f64> {
+        Some(0.0)
     }
 
     fn closed_form(&self) -> Option<MotionForm> {
@@ -172,6 +209,18 @@ impl PrescribedMotion for Polynomial {
         }
     }
 
+    /// `Σ_i i (i−1) (i−2) c_i t^(i−3)`, by Horner's scheme as `sample`.
+    fn jerk(&self, t: f64) -> Option<f64> {
+        let (mut p, mut dp, mut ddp, mut dddp) = (0.0, 0.0, 0.0, 0.0);
+        for &c in self.coefficients.iter().rev() {
+            dddp = dddp * t + 3.0 * ddp;
+            ddp = ddp * t + 2.0 * dp;
+            dp = dp * t + p;
+            p = p * t + c;
+        }
+        Some(dddp)
+    }
+
     fn closed_form(&self) -> Option<MotionForm> {
         Some(MotionForm::Polynomial(self.coefficients.clone()))
     }
@@ -193,6 +242,11 @@ impl PrescribedMotion for Sum {
         })
     }
 
+    /// The sum of the terms' jerks; `None` if any term has none.
+    fn jerk(&self, t: f64) -> Option<f64> {
+        self.0.iter().try_fold(0.0, |acc, m| Some(acc + m.jerk(t)?))
+    }
+
     fn closed_form(&self) -> Option<MotionForm> {
         self.0
             .iter()
@@ -202,24 +256,49 @@ impl PrescribedMotion for Sum {
     }
 }
 
-/// A motion given by a user closure returning the sample at `t`.
+/// A motion given by a user closure returning the sample at `t`, and
+/// optionally a second closure giving its jerk `d³q/dt³`
+/// ([`FnMotion::with_jerk`]; without one, [`PrescribedMotion::jerk`] is
+/// `None` and the time derivatives of the dynamics are unavailable for the
+/// joint).
 ///
 /// ```
 /// use kane::motion::{FnMotion, MotionSample, PrescribedMotion};
-/// // q = t³: q' = 3t², q'' = 6t.
+/// // q = t³: q' = 3t², q'' = 6t, q''' = 6.
 /// let cubic = FnMotion::new(|t: f64| MotionSample {
 ///     position: t * t * t,
 ///     velocity: 3.0 * t * t,
 ///     acceleration: 6.0 * t,
 /// });
 /// assert_eq!(cubic.sample(2.0).acceleration, 12.0);
+/// assert_eq!(cubic.jerk(2.0), None);
+/// let cubic = cubic.with_jerk(|_t| 6.0);
+/// assert_eq!(cubic.jerk(2.0), Some(6.0));
 /// ```
-pub struct FnMotion<F>(F);
+pub struct FnMotion<F> {
+    sample: F,
+    jerk: Option<JerkFn>,
+}
+
+/// The jerk closure of an [`FnMotion`].
+type JerkFn = Box<dyn Fn(f64) -> f64 + Send + Sync>;
 
 impl<F: Fn(f64) -> MotionSample + Send + Sync> FnMotion<F> {
-    /// Wraps the closure.
+    /// Wraps the closure (no jerk).
     pub fn new(f: F) -> FnMotion<F> {
-        FnMotion(f)
+        FnMotion {
+            sample: f,
+            jerk: None,
+        }
+    }
+
+    /// The same motion with `jerk(t)`, which must be the exact third
+    /// derivative of the sample's position.
+    pub fn with_jerk(self, jerk: impl Fn(f64) -> f64 + Send + Sync + 'static) -> FnMotion<F> {
+        FnMotion {
+            sample: self.sample,
+            jerk: Some(Box::new(jerk)),
+        }
     }
 }
 
@@ -231,7 +310,11 @@ impl<F> fmt::Debug for FnMotion<F> {
 
 impl<F: Fn(f64) -> MotionSample + Send + Sync> PrescribedMotion for FnMotion<F> {
     fn sample(&self, t: f64) -> MotionSample {
-        (self.0)(t)
+        (self.sample)(t)
+    }
+
+    fn jerk(&self, t: f64) -> Option<f64> {
+        self.jerk.as_ref().map(|j| j(t))
     }
 }
 
@@ -240,8 +323,9 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
 
-    /// Checks the derivatives of a motion against central differences
-    /// (tolerance: the O(h²) truncation of the difference at h = 1e-5).
+    /// Checks the derivatives of a motion, the jerk included, against
+    /// central differences (tolerance: the O(h²) truncation of the
+    /// difference at h = 1e-5).
     fn check_derivatives(m: &dyn PrescribedMotion, ts: &[f64]) {
         let h = 1e-5;
         for &t in ts {
@@ -254,6 +338,11 @@ mod tests {
             assert_relative_eq!(
                 s.acceleration,
                 (sp.velocity - sm.velocity) / (2.0 * h),
+                epsilon = 1e-8
+            );
+            assert_relative_eq!(
+                m.jerk(t).unwrap(),
+                (sp.acceleration - sm.acceleration) / (2.0 * h),
                 epsilon = 1e-8
             );
         }
@@ -315,6 +404,66 @@ mod tests {
             .sample(3.0),
             MotionSample::default()
         );
+    }
+
+    #[test]
+    fn jerks_in_closed_form() {
+        // 1 + 2t + 3t² + 4t³ + 5t⁴: q''' = 24 + 120 t, 264 at t = 2.
+        let p = Polynomial {
+            coefficients: vec![1.0, 2.0, 3.0, 4.0, 5.0],
+        };
+        assert_eq!(p.jerk(2.0), Some(264.0));
+        assert_eq!(
+            Polynomial {
+                coefficients: vec![1.0, 2.0, 3.0]
+            }
+            .jerk(2.0),
+            Some(0.0)
+        );
+        // 2 sin(3t + π/2) = 2 cos 3t: q''' = 54 sin 3t, 54 at t = π/6.
+        let s = Sinusoid {
+            amplitude: 2.0,
+            angular_frequency: 3.0,
+            phase: std::f64::consts::FRAC_PI_2,
+            offset: 5.0,
+        };
+        assert_relative_eq!(
+            s.jerk(std::f64::consts::PI / 6.0).unwrap(),
+            54.0,
+            epsilon = 1e-13
+        );
+        // 0.5 (1 − cos 2t): q''' = −4 sin 2t, −4 at t = π/4.
+        let c = OneMinusCos {
+            amplitude: 0.5,
+            angular_frequency: 2.0,
+        };
+        assert_relative_eq!(
+            c.jerk(std::f64::consts::FRAC_PI_4).unwrap(),
+            -4.0,
+            epsilon = 1e-15
+        );
+        assert_eq!(Constant(3.0).jerk(1.0), Some(0.0));
+        let both = Sum(vec![Arc::new(p.clone()), Arc::new(c)]);
+        assert_eq!(both.jerk(0.0), Some(24.0));
+        let cubic = FnMotion::new(|t: f64| MotionSample {
+            position: t * t * t,
+            velocity: 3.0 * t * t,
+            acceleration: 6.0 * t,
+        });
+        assert_eq!(cubic.jerk(1.0), None);
+        let unknown = Sum(vec![Arc::new(p), Arc::new(cubic)]);
+        assert_eq!(
+            unknown.jerk(1.0),
+            None,
+            "a term without jerk: the sum has none"
+        );
+        let known = FnMotion::new(|t: f64| MotionSample {
+            position: t * t * t,
+            velocity: 3.0 * t * t,
+            acceleration: 6.0 * t,
+        })
+        .with_jerk(|_| 6.0);
+        check_derivatives(&known, &[0.0, 1.5]);
     }
 
     #[test]

@@ -307,7 +307,8 @@ fn row_derivatives(
                     &mut scratch_force[..],
                 )
             }
-            Direction::Udot => return Ok(()),
+            // The hook sees the q, u and du/dt directions only.
+            Direction::Udot | Direction::T => return Ok(()),
         };
         let view = Kinematics { model, buf: kin };
         for (k, con) in set.constraints.iter().enumerate() {

@@ -64,6 +64,28 @@ pub trait ForceElement: Send + Sync + fmt::Debug {
         })
     }
 
+    /// Adds the element's generalized time rate `∂F/∂t` at fixed q and u
+    /// into `d` ([`ForceDerivatives::add_generalized_time_rate`]), for the
+    /// explicit time derivatives of the dynamics
+    /// ([`DynamicsDerivatives::tau_wrt_t`](crate::DynamicsDerivatives::tau_wrt_t));
+    /// called after [`ForceElement::add_derivatives`] succeeded. A
+    /// time-invariant element (its forces a function of q and u alone, or
+    /// a uniform field) implements it as `Ok(())`. The default states
+    /// nothing, so the time dependence is unknown: the time derivatives
+    /// are then unavailable, their accessors answering
+    /// [`EvalError::DerivativesUnavailable`] naming the element's type (the
+    /// derivatives with respect to q and u stay available); never a silent
+    /// zero.
+    fn add_time_derivative(
+        &self,
+        kin: &Kinematics<'_>,
+        d: &mut ForceDerivatives<'_>,
+    ) -> Result<(), EvalError> {
+        let _ = kin;
+        d.time_dependence_unknown(std::any::type_name::<Self>());
+        Ok(())
+    }
+
     /// The element in a closed form the code generator ([`crate::codegen`])
     /// emits as arithmetic. `None` (the default: closures, contact, central
     /// gravity) means generating code for a model with it is refused
@@ -222,6 +244,16 @@ impl ForceElement for UniformGravity {
         d: &mut ForceDerivatives<'_>,
     ) -> Result<(), EvalError> {
         d.add_uniform_field(&self.acceleration);
+        Ok(())
+    }
+
+    /// Time-invariant: the field is constant and moves with the bodies
+    /// (the derivative pass carries that).
+    fn add_time_derivative(
+        &self,
+        _kin: &Kinematics<'_>,
+        _d: &mut ForceDerivatives<'_>,
+    ) -> Result<(), EvalError> {
         Ok(())
     }
 
@@ -426,6 +458,16 @@ impl ForceElement for SpringDamper {
             d.add_generalized_stiffness(r, r, -self.stiffness)?;
             d.add_generalized_damping(r, r, -self.damping)?;
         }
+        Ok(())
+    }
+
+    /// Time-invariant: a function of the joint's own q and u (on a
+    /// prescribed joint the drive takes the force up: no generalized force).
+    fn add_time_derivative(
+        &self,
+        _kin: &Kinematics<'_>,
+        _d: &mut ForceDerivatives<'_>,
+    ) -> Result<(), EvalError> {
         Ok(())
     }
 

@@ -14,6 +14,18 @@
 //!   `D[r][c] = ∂F_r/∂u_c`, for an element whose generalized active force
 //!   `F_r` is a joint-space law (a joint spring-damper).
 //!
+//! For the explicit time derivatives of the dynamics
+//! ([`DynamicsDerivatives::tau_wrt_t`](crate::DynamicsDerivatives::tau_wrt_t))
+//! an element states, in
+//! [`ForceElement::add_time_derivative`](crate::ForceElement::add_time_derivative),
+//! its **generalized time rate** `∂F_r/∂t` at fixed q and u
+//! ([`ForceDerivatives::add_generalized_time_rate`]), or nothing for a
+//! time-invariant law. The uniform field needs none (it moves with the
+//! bodies, which the pass differentiates). An element that keeps that
+//! method's default has an unknown time dependence: the time derivatives
+//! are then unavailable, naming it (the q and u derivatives are not
+//! affected).
+//!
 //! An element whose forces are body wrenches that depend on the state in
 //! any other way (drag, contact, central gravity) has no exact derivative
 //! here: its [`ForceElement::add_derivatives`](crate::ForceElement::add_derivatives)
@@ -36,6 +48,10 @@ pub struct ForceDerivatives<'a> {
     pub(crate) stiffness: &'a mut DMatrix<f64>,
     /// `∂F/∂u`, nu x nu.
     pub(crate) damping: &'a mut DMatrix<f64>,
+    /// `∂F/∂t` at fixed q and u, length nu.
+    pub(crate) time_rate: &'a mut [f64],
+    /// The first element whose time dependence is unknown (its type name).
+    pub(crate) time_unknown: &'a mut Option<&'static str>,
 }
 
 impl ForceDerivatives<'_> {
@@ -74,6 +90,26 @@ impl ForceDerivatives<'_> {
         self.kin.model.check_speed(c)?;
         self.damping[(r, c)] += value;
         Ok(())
+    }
+
+    /// Adds `value` to `∂F_r/∂t`: how the element's generalized active
+    /// force on speed `r` changes with time at fixed q and u, its law's
+    /// explicit time dependence and the one it has through the motion of
+    /// prescribed joints (`Σ_p ∂F_r/∂q_p q̇_p + ∂F_r/∂q̇_p q̈_p`) together.
+    /// Called from [`ForceElement::add_time_derivative`](crate::ForceElement::add_time_derivative).
+    /// Errors: [`EvalError::UnknownSpeed`] for `r` out of range.
+    pub fn add_generalized_time_rate(&mut self, r: usize, value: f64) -> Result<(), EvalError> {
+        self.kin.model.check_speed(r)?;
+        self.time_rate[r] += value;
+        Ok(())
+    }
+
+    /// Records that the element `element` (its type name) does not state
+    /// its time dependence: the default of
+    /// [`ForceElement::add_time_derivative`](crate::ForceElement::add_time_derivative).
+    /// The first such element is the one the time derivatives name.
+    pub(crate) fn time_dependence_unknown(&mut self, element: &'static str) {
+        self.time_unknown.get_or_insert(element);
     }
 
     /// The speed of body `joint`'s free 1-DOF coordinate, or `None` for a

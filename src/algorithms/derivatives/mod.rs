@@ -7,6 +7,7 @@
 
 mod chart;
 mod tangent;
+mod time;
 
 pub(crate) use chart::{chart_rate_block, exact_linearization, state_jacobian};
 pub(crate) use tangent::fixed_in_child;
@@ -92,6 +93,8 @@ fn element_terms(
     d.uniform_field = nalgebra::Vector3::zeros();
     d.stiffness.fill(0.0);
     d.damping.fill(0.0);
+    d.force_time_rate.fill(0.0);
+    d.element_time_unknown = None;
     let view = Kinematics {
         model,
         buf: &ws.kin,
@@ -104,14 +107,18 @@ fn element_terms(
         uniform_field: &mut d.uniform_field,
         stiffness: &mut d.stiffness,
         damping: &mut d.damping,
+        time_rate: &mut d.force_time_rate,
+        time_unknown: &mut d.element_time_unknown,
     };
     for element in &model.forces {
         element.add_derivatives(&view, &mut acc)?;
+        element.add_time_derivative(&view, &mut acc)?;
     }
     let finite = d.uniform_field.iter().all(|x| x.is_finite())
         && d.stiffness
             .iter()
             .chain(d.damping.iter())
+            .chain(d.force_time_rate.iter())
             .all(|x| x.is_finite());
     if !finite {
         return Err(EvalError::NonFiniteInput {
@@ -163,7 +170,9 @@ pub(crate) fn inverse_dynamics_derivatives(
         m.fill(f64::NAN);
     }
     d.udot.iter_mut().for_each(|x| *x = f64::NAN);
-    tau_derivatives(model, ws, d, udot)
+    d.dudot_dt.fill(f64::NAN);
+    tau_derivatives(model, ws, d, udot)?;
+    time::tau_wrt_t(model, &ws.kin, d, udot)
 }
 
 /// The forward dynamics at `(t, q, u)` and its derivatives: du/dt, the
@@ -181,7 +190,8 @@ pub(crate) fn udot_derivatives(
     let mut udot = std::mem::take(&mut d.udot);
     let result = model
         .udot(ws, t, q, u, &mut udot)
-        .and_then(|()| tau_derivatives(model, ws, d, &udot));
+        .and_then(|()| tau_derivatives(model, ws, d, &udot))
+        .and_then(|()| time::tau_wrt_t(model, &ws.kin, d, &udot));
     d.udot = udot;
     result?;
     let nu = model.nu;
@@ -213,5 +223,6 @@ pub(crate) fn udot_derivatives(
         minv[r * nu + r] = 1.0;
         solve_in_place(&d.factor, &mut minv[col]);
     }
+    time::udot_wrt_t(d);
     Ok(())
 }

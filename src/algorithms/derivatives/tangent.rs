@@ -20,6 +20,12 @@ pub(crate) enum Direction {
     U,
     /// The acceleration `du_r/dt`.
     Udot,
+    /// Time at fixed q, u and du/dt (`r` is not read): every prescribed
+    /// joint moves along its rate, its rate along its acceleration and its
+    /// acceleration along its jerk (`TangentBuffers::jerk`), so body k moves
+    /// by the prescribed part of its twist, `w_k` (the kinematics'
+    /// `twist_remainder`). The force elements' time rate is the caller's.
+    T,
 }
 
 /// The force elements' derivative data: the uniform field and the
@@ -130,9 +136,15 @@ pub(crate) fn directional(
     out: &mut [f64],
 ) {
     let nb = model.bodies.len();
-    let j0 = model.speed_body[r];
-    let s_r = kin.partial_twist[r];
-    let moves = dir == Direction::Q;
+    let time = dir == Direction::T;
+    // The time direction reaches every body (w_k is zero off the prescribed
+    // joints' subtrees) and has no speed r.
+    let (j0, s_r) = if time {
+        (0, Motion::ZERO)
+    } else {
+        (model.speed_body[r], kin.partial_twist[r])
+    };
+    let moves = dir == Direction::Q || time;
     let field = Motion {
         ang: Vector3::zeros(),
         lin: terms.field,
@@ -140,7 +152,7 @@ pub(crate) fn directional(
     for k in 0..nb {
         let j = &model.joints[k];
         let parent_in = j.parent.is_some_and(|p| b.in_subtree[p]);
-        let inside = k == j0 || (k > j0 && parent_in);
+        let inside = time || k == j0 || (k > j0 && parent_in);
         b.in_subtree[k] = inside;
         if !inside {
             b.dv[k] = Motion::ZERO;
@@ -154,6 +166,10 @@ pub(crate) fn directional(
         };
         let v_k = kin.frame_twist[k];
         let v_rel = minus(&v_k, &v_p);
+        // The twist that carries body k: S_r along q_r, w_k along t (a
+        // joint with speeds is not prescribed: it rides with its parent,
+        // all its columns turning).
+        let carrier = if time { kin.twist_remainder[k] } else { s_r };
         let in_frame = frame_body(model, k);
         let free = matches!(j.joint.kind, JointKind::Free) && !in_frame;
         let (mut dv_rel, mut d_su) = (Motion::ZERO, Motion::ZERO);
@@ -163,8 +179,8 @@ pub(crate) fn directional(
             (Motion::ZERO, Motion::ZERO, Motion::ZERO, Motion::ZERO);
         for (local, c) in (j.u_offset..j.u_offset + j.nu).enumerate() {
             let s = kin.partial_twist[c];
-            let ds = if moves && (k != j0 || fixed_in_child(&j.joint.kind, local)) {
-                s_r.cross_motion(&s)
+            let ds = if moves && (time || k != j0 || fixed_in_child(&j.joint.kind, local)) {
+                carrier.cross_motion(&s)
             } else {
                 Motion::ZERO
             };
@@ -197,11 +213,22 @@ pub(crate) fn directional(
         }
         if moves && j.nu == 0 && j.joint.is_prescribed() {
             // A prescribed axis below j turns with the subtree (k ≠ j0: a
-            // prescribed joint has no speed).
-            let ds = s_r.cross_motion(&kin.joint_axis[k]);
+            // prescribed joint has no speed); along t it turns with its
+            // parent, and its rate and acceleration advance.
+            let axis = &kin.joint_axis[k];
+            let turn = if time {
+                j.parent.map_or(Motion::ZERO, |p| kin.twist_remainder[p])
+            } else {
+                s_r
+            };
+            let ds = turn.cross_motion(axis);
             let sample = &kin.joint_sample[k];
             dv_rel += ds.scaled(sample.velocity);
             d_su += ds.scaled(sample.acceleration);
+            if time {
+                dv_rel += axis.scaled(sample.acceleration);
+                d_su += axis.scaled(b.jerk[k]);
+            }
         }
         let mut da = da_p + dv_p.cross_motion(&v_rel) + v_p.cross_motion(&dv_rel) + d_su;
         if free {
@@ -214,8 +241,8 @@ pub(crate) fn directional(
             + cross_force(&v_k, &inertia.mul(&dv));
         if moves {
             let a_rel = minus(&b.acceleration[k], &field);
-            df += carried_inertia_times(inertia, &s_r, &a_rel)
-                + cross_force(&v_k, &carried_inertia_times(inertia, &s_r, &v_k));
+            df += carried_inertia_times(inertia, &carrier, &a_rel)
+                + cross_force(&v_k, &carried_inertia_times(inertia, &carrier, &v_k));
         }
         b.dv[k] = dv;
         b.da[k] = da;
@@ -225,16 +252,17 @@ pub(crate) fn directional(
         let j = &model.joints[k];
         let df = b.df[k];
         let inside_moved = moves && b.in_subtree[k];
+        let carrier = if time { kin.twist_remainder[k] } else { s_r };
         for (local, c) in (j.u_offset..j.u_offset + j.nu).enumerate() {
             let s = kin.partial_twist[c];
             let mut value = s.dot(&df);
-            if inside_moved && (k != j0 || fixed_in_child(&j.joint.kind, local)) {
-                value += s_r.cross_motion(&s).dot(&b.subtree_wrench[k]);
+            if inside_moved && (time || k != j0 || fixed_in_child(&j.joint.kind, local)) {
+                value += carrier.cross_motion(&s).dot(&b.subtree_wrench[k]);
             }
             value -= match dir {
                 Direction::Q => terms.stiffness[(c, r)],
                 Direction::U => terms.damping[(c, r)],
-                Direction::Udot => 0.0,
+                Direction::Udot | Direction::T => 0.0,
             };
             out[c] = value;
         }
