@@ -122,7 +122,7 @@ fn motion(obj: &Bound<'_, PyAny>) -> PyResult<(Arc<dyn PrescribedMotion>, bool)>
     }
     Err(value_error(
         "`motion` must be kane.Sinusoid, kane.OneMinusCos, kane.Constant, kane.Polynomial \
-         or a callable t -> (q, dq/dt, d2q/dt2)",
+         or a callable t -> (q, dq/dt, d2q/dt2[, d3q/dt3])",
     ))
 }
 

@@ -75,6 +75,15 @@ impl ForceElement for JointTorques {
     ) -> Result<(), EvalError> {
         Ok(())
     }
+
+    /// Inputs, held fixed by `∂/∂t` (`dudot_dt` is at fixed `tau`).
+    fn add_time_derivative(
+        &self,
+        _kin: &Kinematics<'_>,
+        _d: &mut kane::ForceDerivatives<'_>,
+    ) -> Result<(), EvalError> {
+        Ok(())
+    }
 }
 
 /// A force element written in Python: `f(t, q, u) -> generalized forces`
@@ -122,34 +131,55 @@ impl ForceElement for PyForce {
     }
 }
 
-/// A prescribed motion written in Python: `f(t) -> (q, dq/dt, d²q/dt²)`.
-/// A failing callable gives a NaN sample, which the library refuses
-/// (`EvalError`, with the Python exception as its cause).
+/// A prescribed motion written in Python: `f(t) -> (q, dq/dt, d²q/dt²)`,
+/// or `(q, dq/dt, d²q/dt², d³q/dt³)` to give its jerk too (which the time
+/// derivatives of the dynamics need; with three values their `dtau_dt` is
+/// unavailable, naming the joint). A failing callable gives a NaN sample
+/// (or jerk), which the library refuses (`EvalError`, with the Python
+/// exception as its cause).
 #[derive(Debug)]
 pub struct PyMotion {
     /// The callable.
     pub f: Py<PyAny>,
 }
 
-impl PrescribedMotion for PyMotion {
-    fn sample(&self, t: f64) -> MotionSample {
-        let r = Python::attach(|py| -> PyResult<(f64, f64, f64)> {
-            self.f.call1(py, (t,))?.extract(py)
+impl PyMotion {
+    /// The callable's 3 or 4 values at `t`, or NaNs (the exception stashed).
+    fn values(&self, t: f64) -> ([f64; 4], bool) {
+        let r = Python::attach(|py| -> PyResult<Vec<f64>> {
+            let v: Vec<f64> = self.f.call1(py, (t,))?.extract(py)?;
+            if v.len() == 3 || v.len() == 4 {
+                Ok(v)
+            } else {
+                Err(pyo3::exceptions::PyValueError::new_err(format!(
+                    "a prescribed motion callable returns (q, dq/dt, d2q/dt2[, d3q/dt3]), not {} values",
+                    v.len()
+                )))
+            }
         });
         match r {
-            Ok((position, velocity, acceleration)) => MotionSample {
-                position,
-                velocity,
-                acceleration,
-            },
+            Ok(v) => ([v[0], v[1], v[2], v.get(3).copied().unwrap_or(f64::NAN)], v.len() == 4),
             Err(e) => {
                 stash(e);
-                MotionSample {
-                    position: f64::NAN,
-                    velocity: f64::NAN,
-                    acceleration: f64::NAN,
-                }
+                ([f64::NAN; 4], true)
             }
         }
+    }
+}
+
+impl PrescribedMotion for PyMotion {
+    fn sample(&self, t: f64) -> MotionSample {
+        let ([position, velocity, acceleration, _], _) = self.values(t);
+        MotionSample {
+            position,
+            velocity,
+            acceleration,
+        }
+    }
+
+    /// The fourth value, if the callable returns one.
+    fn jerk(&self, t: f64) -> Option<f64> {
+        let ([.., jerk], given) = self.values(t);
+        given.then_some(jerk)
     }
 }

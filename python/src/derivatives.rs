@@ -49,11 +49,17 @@ fn buffers(model: &kane::Model) -> PyResult<(Workspace, DynamicsDerivatives)> {
 ///   rotation vector; a planar joint's motion at constant speeds for unit
 ///   time);
 /// - ``dtau_du`` (nu x nu): ∂τ/∂u;
-/// - ``dtau_dudot`` (nu x nu): ∂τ/∂(du/dt) = M, the mass matrix.
+/// - ``dtau_dudot`` (nu x nu): ∂τ/∂(du/dt) = M, the mass matrix;
+/// - ``dtau_dt`` (nu) or None: ∂τ/∂t at fixed (q, u, udot), from the
+///   prescribed motions (their rates, accelerations and jerks) and the
+///   force elements' time dependence; None when a prescribed motion gives
+///   no jerk (a callable returning three values) or an element's time
+///   dependence is unknown, ``dt_unavailable`` (str or None) then says
+///   which.
 ///
 /// A free joint's speeds (and τ's entries) are the world-component
 /// velocity (force), then the body-component angular velocity (torque).
-/// Time is held fixed (no ∂/∂t). Pinocchio's ``computeRNEADerivatives``
+/// Pinocchio's ``computeRNEADerivatives``
 /// (whose free-flyer translation tangent is in the body frame: δp = R δp_Pin).
 /// O(n) per column.
 ///
@@ -86,6 +92,7 @@ pub fn inverse_dynamics_derivatives<'py>(
                 out.set_item("dtau_dq", to_numpy(py, d.tau_wrt_q())?)?;
                 out.set_item("dtau_du", to_numpy(py, d.tau_wrt_u())?)?;
                 out.set_item("dtau_dudot", to_numpy(py, d.tau_wrt_udot())?)?;
+                time_items(py, &out, &d, false)?;
                 Ok(out)
             })
         })
@@ -103,7 +110,11 @@ pub fn inverse_dynamics_derivatives<'py>(
 /// - ``dtau_dq``, ``dtau_du``, ``dtau_dudot`` (nu x nu): the inverse
 ///   dynamics' derivatives at this du/dt (``dtau_dudot`` = M).
 ///
-/// Time is held fixed (no ∂/∂t). Pinocchio's ``computeABADerivatives``.
+/// - ``dudot_dt`` (nu) or None: ∂(du/dt)/∂t = −M⁻¹ ∂τ/∂t at fixed (q, u,
+///   tau), and ``dtau_dt``, ``dt_unavailable`` as in
+///   `inverse_dynamics_derivatives`.
+///
+/// Pinocchio's ``computeABADerivatives``.
 /// Raises as `inverse_dynamics_derivatives` does, and ValueError for a
 /// `tau` of wrong length or with non-finite entries.
 #[pyfunction]
@@ -136,10 +147,37 @@ pub fn udot_derivatives<'py>(
                 out.set_item("dtau_dq", to_numpy(py, d.tau_wrt_q())?)?;
                 out.set_item("dtau_du", to_numpy(py, d.tau_wrt_u())?)?;
                 out.set_item("dtau_dudot", to_numpy(py, d.tau_wrt_udot())?)?;
+                time_items(py, &out, &d, true)?;
                 Ok(out)
             })
         })
     })
+}
+
+/// `dtau_dt` (and `dudot_dt` with `forward`) as arrays, or None with the
+/// reason in `dt_unavailable`.
+fn time_items(
+    py: Python<'_>,
+    out: &Bound<'_, PyDict>,
+    d: &DynamicsDerivatives,
+    forward: bool,
+) -> PyResult<()> {
+    match (d.tau_wrt_t(), d.udot_wrt_t()) {
+        (Ok(tau), Ok(udot)) => {
+            out.set_item("dtau_dt", PyArray1::from_slice(py, tau))?;
+            if forward {
+                out.set_item("dudot_dt", PyArray1::from_slice(py, udot))?;
+            }
+            out.set_item("dt_unavailable", py.None())
+        }
+        (Err(e), _) | (_, Err(e)) => {
+            out.set_item("dtau_dt", py.None())?;
+            if forward {
+                out.set_item("dudot_dt", py.None())?;
+            }
+            out.set_item("dt_unavailable", e.to_string())
+        }
+    }
 }
 
 /// q ⊕ dq: a new q (length nq), `q` moved along the tangent `dq` (length

@@ -74,7 +74,9 @@ def test_pendulum_closed_form():
     m, l, th = 2.0, 0.5, 0.7
     model = pendulum()
     d = kane.inverse_dynamics_derivatives(model, [th], [3.0], [1.5])
-    assert set(d) == {"tau", "dtau_dq", "dtau_du", "dtau_dudot"}
+    assert set(d) == {"tau", "dtau_dq", "dtau_du", "dtau_dudot", "dtau_dt", "dt_unavailable"}
+    # No prescribed joint: the time derivative is exactly zero.
+    assert d["dt_unavailable"] is None and np.all(d["dtau_dt"] == 0.0)
     for k in ("dtau_dq", "dtau_du", "dtau_dudot"):
         assert d[k].shape == (1, 1) and d[k].dtype == np.float64
     assert np.isclose(d["tau"][0], m * l**2 * 1.5 - m * G * l * np.cos(th), rtol=1e-14)
@@ -251,6 +253,9 @@ def finite_or_refused(f, *a, **k):
         return
     values = out.values() if isinstance(out, dict) else [out]
     for v in values:
+        # dt_unavailable is None or a message, dtau_dt None with it.
+        if v is None or isinstance(v, str):
+            continue
         assert np.all(np.isfinite(v)), (f.__name__, a, k)
 
 

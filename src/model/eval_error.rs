@@ -202,9 +202,16 @@ pub enum EvalError {
     /// element that offers none
     /// ([`ForceElement::add_derivatives`](crate::ForceElement::add_derivatives)
     /// is not implemented for it): no finite difference is substituted.
+    /// Also the answer of the time derivatives' accessors
+    /// ([`DynamicsDerivatives::tau_wrt_t`](crate::DynamicsDerivatives::tau_wrt_t))
+    /// when a prescribed motion gives no jerk or an element does not state
+    /// its time dependence
+    /// ([`ForceElement::add_time_derivative`](crate::ForceElement::add_time_derivative)).
     #[error("force element `{element}` offers no exact derivatives ({reason})")]
     DerivativesUnavailable {
-        /// The element's type name (for a constraint: `constraint `name``).
+        /// The element's type name (for a constraint: `constraint `name``;
+        /// for a prescribed motion without jerk: `prescribed motion of
+        /// joint `name``).
         element: String,
         /// Why (the element's own reason, or that it implements none).
         reason: &'static str,
