@@ -142,7 +142,9 @@
 //! # Prescribed joints
 //! Their motion at t enters exactly: their axes move with the subtree they
 //! sit in, and their rates and accelerations `S q̇(t)`, `S q̈(t)` are
-//! differentiated with the axis. They have no speed, hence no row or column.
+//! differentiated with the axis. They have no speed, hence no row or column
+//! (their drive forces have no derivatives here); they are what `∂/∂t`
+//! differentiates along (see [Time](#time-the-prescribed-motion)).
 
 use nalgebra::{DMatrix, Vector3};
 
@@ -356,7 +358,8 @@ impl DynamicsDerivatives {
     /// Errors: [`EvalError::DerivativesUnavailable`] naming the prescribed
     /// joint whose motion gives no jerk, or the force element whose time
     /// dependence is unknown (the values are then NaN); the q and u
-    /// derivatives of the same call are valid regardless.
+    /// derivatives of the same call are valid regardless. The calls only
+    /// mark the column; the error (its message) is formed here, on request.
     #[doc(alias = "dtau_dt")]
     pub fn tau_wrt_t(&self) -> Result<&[f64], EvalError> {
         self.time_available().map(|()| &self.dtau_dt[..])

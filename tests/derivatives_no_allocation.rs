@@ -1,7 +1,8 @@
 //! The exact derivatives allocate nothing per call once the model, the
 //! workspace and the derivative buffers exist (the first call included): on
 //! a URDF robot with a floating base, gravity, joint damping and a spring,
-//! on a floating tree on the articulated-body path, and in
+//! on a floating tree on the articulated-body path, on a tree with a
+//! prescribed joint (the time column, available or not), and in
 //! `MultibodySystem`'s exact state Jacobian.
 #![cfg(feature = "urdf")]
 
@@ -9,6 +10,10 @@ use kane::models::floating_tree::{floating_tree, sample_state};
 use kane::urdf::{self, Base, JointDynamics, MimicJoints, UrdfOptions};
 use kane::{DynamicsDerivatives, Model, SpringDamper, UniformGravity, Workspace};
 use nalgebra::Vector3;
+
+#[allow(dead_code)]
+#[path = "derivatives_tree/mod.rs"]
+mod derivatives_tree;
 
 #[path = "common/counting_alloc.rs"]
 mod counting_alloc;
@@ -59,6 +64,54 @@ fn derivatives_with_force_elements_allocate_nothing() {
     let u = vec![0.3; model.nu()];
     let n = count(&model, &q, &u);
     assert_eq!(n, 0, "{n} allocations in 100 calls");
+}
+
+#[test]
+fn the_time_column_allocates_nothing_available_or_not() {
+    use kane::motion::{FnMotion, MotionSample};
+    let model = derivatives_tree::tree(true);
+    let (q, u, _) = derivatives_tree::state(&model);
+    let n = count(&model, &q, &u);
+    assert_eq!(n, 0, "{n} allocations in 100 calls");
+    let (mut ws, mut d) = (Workspace::new(&model), DynamicsDerivatives::new(&model));
+    let n = allocations_in(|| {
+        for i in 0..50 {
+            let t = i as f64 * 0.37;
+            model.udot_derivatives(&mut ws, &mut d, t, &q, &u).unwrap();
+            std::hint::black_box(d.udot_wrt_t().unwrap()[0] + d.tau_wrt_t().unwrap()[0]);
+        }
+    });
+    assert_eq!(n, 0, "{n} allocations in 50 calls and reads");
+    // The same tree with a prescribed motion without jerk: the column is
+    // marked unavailable without forming the error (that is the accessor's
+    // work, at the user's request).
+    let mut b = derivatives_tree::tree_builder(true);
+    b.add_body(
+        derivatives_tree::body(
+            "flap",
+            0.2,
+            [0.1, 0.0, 0.0],
+            [0.001, 0.002, 0.002, 0.0, 0.0, 0.0],
+        ),
+        kane::Parent::Ground,
+        kane::Joint::revolute("flap", Vector3::z()).prescribed(FnMotion::new(|t: f64| {
+            MotionSample {
+                position: t,
+                velocity: 1.0,
+                acceleration: 0.0,
+            }
+        })),
+    )
+    .unwrap();
+    let model = b.build().unwrap();
+    let n = count(&model, &q, &u);
+    assert_eq!(n, 0, "{n} allocations in 100 calls");
+    let mut ws = Workspace::new(&model);
+    let mut d = DynamicsDerivatives::new(&model);
+    model
+        .udot_derivatives(&mut ws, &mut d, 0.3, &q, &u)
+        .unwrap();
+    assert!(d.udot_wrt_t().is_err());
 }
 
 #[test]

@@ -10,6 +10,8 @@
 //!   (the forward dynamics: an independent formulation, Kane's equations or
 //!   the articulated-body recursion), so the forward and inverse
 //!   derivatives are consistent (`∂(du/dt)/∂x = −M⁻¹ ∂τ/∂x`);
+//! - `∂τ/∂t` and `∂(du/dt)/∂t` (the prescribed motions advancing) against
+//!   differences in t of the same two functions;
 //! - `∂τ/∂(du/dt)` equals the composite-rigid-body mass matrix to
 //!   round-off, and `∂(du/dt)/∂τ · M = 1`.
 //!
@@ -32,7 +34,7 @@ use spec::{Options, build, system};
 
 /// Richardson differences against the exact derivatives (measured worst
 /// on 4000 cases: 3.5e-11 for τ's, 6.5e-9 for du/dt's, which the
-/// conditioning of M amplifies).
+/// conditioning of M amplifies; for the time column 1.7e-10 and 2.2e-8).
 const DIFFERENCES: f64 = 1e-7;
 /// Two formulations of M (tangent pass, composite inertias; measured 4.6e-16).
 const ROUNDOFF: f64 = 1e-13;
@@ -114,6 +116,13 @@ fn relative(got: &DMatrix<f64>, want: &DMatrix<f64>) -> f64 {
     (got - want).amax() / want.amax().max(1.0)
 }
 
+/// The exact time column against the Richardson difference of `f` in t.
+fn relative_in_t(got: &[f64], t: f64, f: impl Fn(f64) -> Vec<f64>) -> f64 {
+    let want = richardson(|h| f(t + h));
+    let got = DVector::from_column_slice(got);
+    (got - &want).amax() / want.amax().max(1.0)
+}
+
 proptest! {
     #![proptest_config(config())]
 
@@ -145,6 +154,12 @@ proptest! {
         measure("derivatives/tau_u", e[1]);
         measure("derivatives/tau_udot", e[2]);
         prop_assert!(e.iter().all(|&x| x <= DIFFERENCES), "{e:?}");
+        let et = relative_in_t(d.tau_wrt_t().unwrap(), t, |t| {
+            let mut ws = Workspace::new(model);
+            model.inverse_dynamics(&mut ws, t, q, u, udot).unwrap().generalized_forces().to_vec()
+        });
+        measure("derivatives/tau_t", et);
+        prop_assert!(et <= DIFFERENCES, "dtau/dt off by {et:e}");
         let m = model.mass_matrix(&mut ws, t, q).unwrap();
         let em = relative(d.tau_wrt_udot(), m);
         measure("derivatives/mass_matrix", em);
@@ -175,6 +190,14 @@ proptest! {
         measure("derivatives/udot_q", e[0]);
         measure("derivatives/udot_u", e[1]);
         prop_assert!(e.iter().all(|&x| x <= DIFFERENCES), "{e:?}");
+        let et = relative_in_t(d.udot_wrt_t().unwrap(), t, |t| {
+            let mut ws = Workspace::new(model);
+            let mut out = vec![0.0; model.nu()];
+            model.udot(&mut ws, t, q, u, &mut out).unwrap();
+            out
+        });
+        measure("derivatives/udot_t", et);
+        prop_assert!(et <= DIFFERENCES, "d(du/dt)/dt off by {et:e}");
         let n = model.nu();
         let ei = (d.udot_wrt_tau() * d.tau_wrt_udot() - DMatrix::<f64>::identity(n, n)).amax();
         measure("derivatives/minv_m", ei);

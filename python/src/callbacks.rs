@@ -158,7 +158,10 @@ impl PyMotion {
             }
         });
         match r {
-            Ok(v) => ([v[0], v[1], v[2], v.get(3).copied().unwrap_or(f64::NAN)], v.len() == 4),
+            Ok(v) => (
+                [v[0], v[1], v[2], v.get(3).copied().unwrap_or(f64::NAN)],
+                v.len() == 4,
+            ),
             Err(e) => {
                 stash(e);
                 ([f64::NAN; 4], true)

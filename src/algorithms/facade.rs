@@ -402,14 +402,19 @@ impl Model {
     ///
     /// ```text
     /// ∂τ/∂δq,  ∂τ/∂u,  ∂τ/∂(du/dt) = M        (each nu x nu)
+    /// ∂τ/∂t                                   (nu, at fixed q, u, du/dt)
     /// ```
     ///
     /// by a tangent-linear recursive Newton-Euler pass, O(n) per column,
     /// allocation-free; δq is the tangent of [`Model::retract`] (free and
     /// spherical rotations as body-frame rotation vectors). The equations
     /// and conventions are in [`crate::derivatives`]; τ itself is
-    /// [`Model::inverse_dynamics`]'s. The du/dt results of `d` are set to
-    /// NaN. Pinocchio's `computeRNEADerivatives`.
+    /// [`Model::inverse_dynamics`]'s. `∂τ/∂t` is one more pass along the
+    /// prescribed motion (their jerks, [`PrescribedMotion::jerk`](crate::motion::PrescribedMotion::jerk)),
+    /// read with [`DynamicsDerivatives::tau_wrt_t`], which names the joint
+    /// or force element when it is unavailable (the call itself succeeds).
+    /// The du/dt results of `d` are set to NaN. Pinocchio's
+    /// `computeRNEADerivatives`.
     ///
     /// Errors: those of [`Model::inverse_dynamics`];
     /// [`EvalError::DerivativesUnavailable`] for a force element without
@@ -453,11 +458,12 @@ impl Model {
     ///
     /// ```text
     /// ∂(du/dt)/∂δq = −M⁻¹ ∂τ/∂δq,  ∂(du/dt)/∂u = −M⁻¹ ∂τ/∂u,  ∂(du/dt)/∂τ_applied = M⁻¹
+    /// ∂(du/dt)/∂t = −M⁻¹ ∂τ/∂t   (at fixed q, u and applied generalized forces)
     /// ```
     ///
     /// with the derivatives of [`Model::inverse_dynamics_derivatives`] at
     /// du/dt (also left in `d`) and `M` their `∂τ/∂(du/dt)`, factored by
-    /// Cholesky. Time is held fixed (no `∂/∂t`). Pinocchio's
+    /// Cholesky (`∂/∂t`: [`DynamicsDerivatives::udot_wrt_t`]). Pinocchio's
     /// `computeABADerivatives`; see [`crate::derivatives`].
     ///
     /// Errors: those of [`Model::udot`] and of

@@ -101,6 +101,10 @@ impl PrescribedMotion for Shared {
         self.0.sample(t)
     }
 
+    fn jerk(&self, t: f64) -> Option<f64> {
+        self.0.jerk(t)
+    }
+
     fn closed_form(&self) -> Option<kane::motion::MotionForm> {
         self.0.closed_form()
     }
