@@ -535,5 +535,10 @@ fn no_time_dependence_gives_exactly_zero() {
         model.udot_derivatives(&mut ws, &mut d, T, &q, &u).unwrap();
         assert!(d.tau_wrt_t().unwrap().iter().all(|&x| x == 0.0));
         assert!(d.udot_wrt_t().unwrap().iter().all(|&x| x == 0.0));
+        // The inverse dynamics' derivatives alone leave no stale du/dt column.
+        model
+            .inverse_dynamics_derivatives(&mut ws, &mut d, T, &q, &u, &udot)
+            .unwrap();
+        assert!(d.udot_wrt_t().unwrap().iter().all(|x| x.is_nan()));
     }
 }
