@@ -1,7 +1,7 @@
 //! What generated Rust code implements, and the checked entry points and
 //! ODE system every implementation gets.
 
-use crate::model::view::check_finite;
+use crate::model::view::{all_finite, check_finite};
 use crate::model::{EvalError, check_len};
 use crate::ode::{OdeError, OdeSystem};
 
@@ -62,6 +62,9 @@ pub trait GeneratedEquations: Send + Sync {
                 joint: name(self.speed_joints(), index),
                 pivot,
             })?;
+        if all_finite(udot) {
+            return Ok(());
+        }
         match udot.iter().position(|x| !x.is_finite()) {
             None => Ok(()),
             Some(index) => Err(EvalError::Overflow {
@@ -111,7 +114,14 @@ fn check_inputs<E: GeneratedEquations + ?Sized>(
     check_finite("q", q)?;
     check_finite("u", u)?;
     for (i, &at) in e.quaternion_offsets().iter().enumerate() {
-        let n = q[at..at + 4].iter().map(|x| x * x).sum::<f64>().sqrt();
+        let n2 = q[at..at + 4].iter().map(|x| x * x).sum::<f64>();
+        // The test is on the norm n = sqrt(n2); a finite n2 above
+        // 4·MIN_POSITIVE passes it without the root (sqrt is correctly
+        // rounded and monotone: n ≥ 2^-510 > sqrt(MIN_POSITIVE) = 2^-511).
+        if n2.is_finite() && n2 > 4.0 * f64::MIN_POSITIVE {
+            continue;
+        }
+        let n = n2.sqrt();
         if !(n.is_finite() && n > f64::MIN_POSITIVE.sqrt()) {
             return Err(EvalError::DegenerateQuaternion {
                 joint: e

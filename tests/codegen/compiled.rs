@@ -185,3 +185,52 @@ fn the_operation_counts_are_the_listings() {
         count(&regenerate::panda(), "panda")
     );
 }
+
+/// The quaternion test of the checked entry points (a fast path on the
+/// squared norm, the root only near the limit) refuses exactly the
+/// quaternions the generic model refuses, with the same reported norm, at
+/// and around both the limit sqrt(f64::MIN_POSITIVE) = 2^-511 and the fast
+/// path's bound (squared norm 4·MIN_POSITIVE, norm 2^-510).
+#[test]
+fn the_quaternion_norm_limit_is_the_models_to_the_last_bit() {
+    let e = SpaceRobotEquations;
+    let model = regenerate::space_robot();
+    let (mut q, u) = (model.neutral_q(), vec![0.1; 6]);
+    let (mut a, mut b) = (vec![0.0; 7], vec![0.0; 7]);
+    let (mut refused, mut accepted) = (0, 0);
+    let limit = 2f64.powi(-511);
+    // Norms near the limit for one, two and four equal components, and near
+    // the fast path's bound.
+    let bases = [
+        limit,
+        limit / 2f64.sqrt(),
+        limit / 2.0,
+        2.0 * limit,
+        limit * 2f64.sqrt(),
+    ];
+    for base in bases {
+        for k in -4i64..=4 {
+            let s = f64::from_bits((base.to_bits() as i64 + k) as u64);
+            for comps in [[s, 0.0, 0.0, 0.0], [0.0, s, s, 0.0], [s, -s, s, -s]] {
+                q[3..7].copy_from_slice(&comps);
+                let (g, m) = (e.qdot(&q, &u, &mut a), model.qdot(&q, &u, &mut b));
+                match (g, m) {
+                    (Ok(()), Ok(())) => accepted += 1,
+                    (
+                        Err(EvalError::DegenerateQuaternion { norm: ng, .. }),
+                        Err(EvalError::DegenerateQuaternion { norm: nm, .. }),
+                    ) => {
+                        assert_eq!(ng.to_bits(), nm.to_bits(), "{comps:?}");
+                        refused += 1;
+                    }
+                    (g, m) => panic!("{comps:?}: generated {g:?}, model {m:?}"),
+                }
+            }
+        }
+    }
+    // Both outcomes occur on both sides of the limit.
+    assert!(
+        refused > 12 && accepted > 12,
+        "{refused} refused, {accepted} accepted"
+    );
+}

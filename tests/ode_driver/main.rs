@@ -32,6 +32,7 @@ fn oscillator() -> FnSystem<impl FnMut(f64, &[f64], &mut [f64])> {
 }
 
 mod backward_and_state_types;
+mod deferred_dense;
 mod end_rules;
 mod events_and_hooks;
 mod last_step;

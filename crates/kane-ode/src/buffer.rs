@@ -30,7 +30,20 @@ pub(crate) fn zeros(what: &'static str, dim: usize, factor: usize) -> Result<Vec
 /// Index and value of the first NaN or infinite entry.
 #[inline]
 pub(crate) fn first_non_finite(v: &[f64]) -> Option<(usize, f64)> {
+    // One branch-free pass answers the common case; the
+    // search for the first bad entry runs only when there is one.
+    if all_finite(v) {
+        return None;
+    }
     v.iter().position(|x| !x.is_finite()).map(|i| (i, v[i]))
+}
+
+/// Whether every entry is finite, in one branch-free pass.
+#[inline]
+pub(crate) fn all_finite(v: &[f64]) -> bool {
+    // x·0 is ±0 for a finite x and NaN for ±∞ or NaN, so the sum is zero
+    // exactly when every entry is finite (two instructions an entry).
+    v.iter().fold(0.0, |acc, &x| acc + x * 0.0) == 0.0
 }
 
 /// [`OdeError::StateLength`] unless `found == expected`.

@@ -307,8 +307,14 @@ impl Stepper for Dop853 {
         let (t_old, h_last, pending) = (&mut self.t_old, &mut self.h_last, &mut self.pending);
         // Whatever happens, the previous step's dense output is gone.
         *pending = false;
-        self.core
-            .step::<Self>(sys, t, y, t_end, stats, error_norm, |sys, core, t, y, h| {
+        self.core.step::<Self>(
+            sys,
+            t,
+            y,
+            t_end,
+            stats,
+            |core, y, h| error_norm(core, y, h),
+            |sys, core, t, y, h| {
                 *t_old = t;
                 *h_last = h;
                 if dense && deferred {
@@ -322,7 +328,8 @@ impl Stepper for Dop853 {
                     form_dense(sys, core, k0, k_extra, y_extra, cont, t, y, h)?;
                 }
                 Ok(())
-            })
+            },
+        )
     }
 
     fn dense_output(&self, t: f64, out: &mut [f64]) -> Result<(), OdeError> {

@@ -3,10 +3,7 @@
 //! loop is shared with the other embedded pairs (`erk.rs`), the
 //! coefficients are in [`tableaux::dopri5`](crate::tableaux::dopri5).
 
-// The stage loops index several buffers with one component index; zipped
-// iterators would hide the tableau structure.
-#![allow(clippy::needless_range_loop)]
-
+use super::combine::{combine_stages, stage_slices};
 use super::erk::{ErkCore, ErkMethod};
 use crate::interpolant::{Interpolant, InterpolantKind, eval_into};
 use crate::stepper::stepper_accessors;
@@ -78,6 +75,14 @@ impl Dopri5Options {
 /// 1.1 h the step is stretched to it, if it is under 2 h it is split in two
 /// halves, so no sliver step is taken.
 ///
+/// Dense output is the continuous extension of order 4 (Hairer's `contd5`).
+/// A stepper used directly forms it on every accepted step; the
+/// [`Integrator`](crate::Integrator) defers it
+/// ([`Stepper::defer_dense_output`]) and forms it only on the steps whose
+/// dense output it uses (those containing an output time, every step with
+/// events, refined output or a kept dense output), from the same numbers in
+/// the same operations, so the values are the same either way.
+///
 /// Buffers (7 stages, the trial state, 5 dense-output coefficient vectors) are
 /// allocated once in [`Dopri5::new`]; steps do not allocate.
 #[derive(Debug, Clone)]
@@ -87,6 +92,24 @@ pub struct Dopri5 {
     cont: Vec<f64>,
     t_old: f64,
     h_last: f64,
+    /// Dense output formed on request only ([`Stepper::prepare_dense_output`]).
+    deferred: bool,
+    /// Whether `cont` holds the last accepted step's coefficients.
+    dense: DenseState,
+}
+
+/// The state of [`Dopri5`]'s dense-output coefficients.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum DenseState {
+    /// Formed for the step from `t_old` of size `h_last` (or, with
+    /// `h_last = 0`, the initial state).
+    Formed,
+    /// Deferred: what is needed to form them is kept (see
+    /// [`keep_for_dense`]).
+    Pending,
+    /// Deferred and not formed before the next step overwrote the stages:
+    /// dense output is refused until a step is accepted.
+    Lost,
 }
 
 /// The historical name of [`Dopri5`], kept for existing code, the README and
@@ -132,6 +155,8 @@ impl Dopri5 {
             cont: zeros("Rk45", dim, 5)?,
             t_old: 0.0,
             h_last: 0.0,
+            deferred: false,
+            dense: DenseState::Formed,
         })
     }
 }
@@ -143,30 +168,51 @@ stepper_accessors!(Dopri5 {
     last_step,
 });
 
-/// Forms the dense-output coefficients of the accepted step from (t, y)
-/// with size h into `cont`. Must run before the FSAL shift, which
-/// overwrites k_1.
+/// Keeps what the dense output of the accepted step from `y` needs beyond
+/// the stages that stay in `core` until the next trial: `y` itself (r_1)
+/// and the first stage (in r_3's place), which the FSAL shift overwrites.
+/// Must run before that shift.
 #[inline(always)]
-fn form_dense(cont: &mut [f64], core: &ErkCore<7>, y: &[f64], h: f64) {
+fn keep_for_dense(cont: &mut [f64], core: &ErkCore<7>, y: &[f64]) {
+    let n = core.dim;
+    cont[..n].copy_from_slice(&y[..n]);
+    cont[2 * n..3 * n].copy_from_slice(&core.k[..n]);
+}
+
+/// Forms the dense-output coefficients of the accepted step of size `h`
+/// into `cont`, from what [`keep_for_dense`] kept there and stages 2–7 and
+/// the end state in `core` (after the FSAL shift too: it only overwrites
+/// the first stage).
+///
+/// With ydiff = y_new − y and bspl = h k_1 − ydiff: r_1 = y, r_2 = ydiff,
+/// r_3 = bspl, r_4 = ydiff − h k_7 − bspl, r_5 = h Σ_j d_j k_j.
+#[inline(always)]
+fn form_dense(cont: &mut [f64], core: &ErkCore<7>, h: f64) {
     let n = core.dim;
     let (c0, rest) = cont.split_at_mut(n);
     let (c1, rest) = rest.split_at_mut(n);
     let (c2, rest) = rest.split_at_mut(n);
     let (c3, c4) = rest.split_at_mut(n);
     let k = &core.k;
-    let y_new = &core.y_new;
-    for i in 0..n {
-        let ydiff = y_new[i] - y[i];
-        let bspl = h * k[i] - ydiff;
-        c0[i] = y[i];
-        c1[i] = ydiff;
-        c2[i] = bspl;
-        c3[i] = ydiff - h * k[6 * n + i] - bspl;
-        let mut acc = 0.0;
-        for (j, d) in D.iter().enumerate() {
-            acc += d * k[j * n + i];
-        }
-        c4[i] = h * acc;
+    // r_5 first: it reads k_1 from r_3's place.
+    let mut ks = stage_slices::<7>(k, n);
+    ks[0] = c2;
+    combine_stages(c4, None, h, &D, ks, n);
+    let k7 = &k[6 * n..7 * n];
+    let y_new = &core.y_new[..n];
+    for ((((y, y_new), k7), r2), (r3, r4)) in c0
+        .iter()
+        .zip(y_new)
+        .zip(k7)
+        .zip(c1.iter_mut())
+        .zip(c2.iter_mut().zip(c3.iter_mut()))
+    {
+        let k1 = *r3;
+        let ydiff = y_new - y;
+        let bspl = h * k1 - ydiff;
+        *r2 = ydiff;
+        *r3 = bspl;
+        *r4 = ydiff - h * k7 - bspl;
     }
 }
 
@@ -183,6 +229,7 @@ impl Stepper for Dopri5 {
         self.cont[..self.core.dim].copy_from_slice(y0);
         self.t_old = t0;
         self.h_last = 0.0;
+        self.dense = DenseState::Formed;
         Ok(())
     }
 
@@ -199,6 +246,11 @@ impl Stepper for Dopri5 {
             self.init(sys, t, y, t_end)?;
         }
         let (cont, t_old, h_last) = (&mut self.cont, &mut self.t_old, &mut self.h_last);
+        let (deferred, dense) = (self.deferred, &mut self.dense);
+        if *dense == DenseState::Pending {
+            // The trials overwrite the stages it would be formed from.
+            *dense = DenseState::Lost;
+        }
         self.core.step::<Self>(
             sys,
             t,
@@ -207,7 +259,14 @@ impl Stepper for Dopri5 {
             stats,
             |core, y, h| core.standard_error::<Self>(y, h),
             |_sys, core, t, y, h| {
-                form_dense(cont, core, y, h);
+                keep_for_dense(cont, core, y);
+                if deferred {
+                    // Formed only if asked for (prepare_dense_output).
+                    *dense = DenseState::Pending;
+                } else {
+                    form_dense(cont, core, h);
+                    *dense = DenseState::Formed;
+                }
                 *t_old = t;
                 *h_last = h;
                 Ok(())
@@ -217,6 +276,11 @@ impl Stepper for Dopri5 {
 
     fn dense_output(&self, t: f64, out: &mut [f64]) -> Result<(), OdeError> {
         self.core.check_len("dense output", out.len())?;
+        if self.dense != DenseState::Formed {
+            // Deferred and not prepared: refuse rather than answer with
+            // coefficients that are not formed.
+            return Err(OdeError::DenseOutputUnavailable);
+        }
         let n = self.core.dim;
         if self.h_last == 0.0 {
             out.copy_from_slice(&self.cont[..n]);
@@ -234,12 +298,25 @@ impl Stepper for Dopri5 {
     }
 
     fn interpolant(&self) -> Option<Interpolant<'_>> {
-        (self.h_last != 0.0).then_some(Interpolant {
+        (self.dense == DenseState::Formed && self.h_last != 0.0).then_some(Interpolant {
             t_start: self.t_old,
             h: self.h_last,
             kind: InterpolantKind::Dopri5,
             coefficients: &self.cont,
         })
+    }
+
+    fn defer_dense_output(&mut self) -> bool {
+        self.deferred = true;
+        true
+    }
+
+    fn prepare_dense_output(&mut self, _sys: &mut dyn OdeSystem) -> Result<(), OdeError> {
+        if self.dense == DenseState::Pending {
+            form_dense(&mut self.cont, &self.core, self.h_last);
+            self.dense = DenseState::Formed;
+        }
+        Ok(())
     }
 
     fn state_modified(

@@ -8,6 +8,7 @@
 // iterators would hide the tableau structure.
 #![allow(clippy::needless_range_loop)]
 
+use super::combine::{combine, combine_stages, stage_slices};
 use crate::buffer::{check_len, eval_checked, first_non_finite, zeros};
 use crate::stepsize::{
     Landing, PiController, PiState, StepBounds, StepOptions, Weights, hairer_initial_step,
@@ -183,17 +184,16 @@ impl<const S: usize> ErkCore<S> {
     }
 
     /// The standard error norm ‖h Σ e_i k_i‖ of the trial in `k`, `y_new`.
+    /// The error vector is formed in `y_stage`, free after the trial.
     #[inline(always)]
-    pub(crate) fn standard_error<M: ErkMethod<S>>(&self, y: &[f64], h: f64) -> f64 {
+    pub(crate) fn standard_error<M: ErkMethod<S>>(&mut self, y: &[f64], h: f64) -> f64 {
         let n = self.dim;
-        let k = &self.k;
-        self.weights.rms_error(y, &self.y_new, |i| {
-            let mut e = 0.0;
-            for (j, ej) in M::TABLEAU.e.iter().enumerate() {
-                e += ej * k[j * n + i];
-            }
-            h * e
-        })
+        let ks = stage_slices::<S>(&self.k, n);
+        let e: &'static [f64; S] = const { &M::TABLEAU.e };
+        combine_stages(&mut self.y_stage, None, h, e, ks, n);
+        let err = &self.y_stage[..n];
+        self.weights
+            .rms_error(&y[..n], &self.y_new[..n], |i| err[i])
     }
 
     /// One trial step of signed size `h` from (t, y) to `t_new`; leaves the
@@ -208,41 +208,31 @@ impl<const S: usize> ErkCore<S> {
         t_new: f64,
     ) -> Result<Option<(f64, usize, f64)>, OdeError> {
         let n = self.dim;
-        let tab = &M::TABLEAU;
+        // References to statics: `&M::TABLEAU` of a generic constant would
+        // copy the whole tableau onto the stack on every call.
+        let a: &'static [[f64; S]; S] = const { &M::TABLEAU.a };
+        let b: &'static [f64; S] = const { &M::TABLEAU.b };
+        let c: &'static [f64; S] = const { &M::TABLEAU.c };
+        let fsal = M::TABLEAU.fsal;
         for s in 1..S {
             let (done, rest) = self.k.split_at_mut(s * n);
-            let last = tab.fsal && s == S - 1;
+            let last = fsal && s == S - 1;
             let target = if last {
                 &mut self.y_new
             } else {
                 &mut self.y_stage
             };
-            for i in 0..n {
-                let mut acc = 0.0;
-                for (j, a) in tab.a[s][..s].iter().enumerate() {
-                    acc += a * done[j * n + i];
-                }
-                target[i] = y[i] + h * acc;
-            }
+            combine(target, Some(y), h, &a[s][..s], done, n);
             // c = 1: evaluate exactly at t_new (which may be t_end).
-            let ts = if tab.c[s] == 1.0 {
-                t_new
-            } else {
-                t + tab.c[s] * h
-            };
+            let ts = if c[s] == 1.0 { t_new } else { t + c[s] * h };
             let ys = if last { &self.y_new } else { &self.y_stage };
             if let Some((index, value)) = eval_checked(sys, ts, ys, &mut rest[..n])? {
                 return Ok(Some((ts, index, value)));
             }
         }
-        if !tab.fsal {
-            for i in 0..n {
-                let mut acc = 0.0;
-                for (j, b) in tab.b.iter().enumerate() {
-                    acc += b * self.k[j * n + i];
-                }
-                self.y_new[i] = y[i] + h * acc;
-            }
+        if !fsal {
+            let ks = stage_slices::<S>(&self.k, n);
+            combine_stages(&mut self.y_new, Some(y), h, b, ks, n);
         }
         if let Some((index, value)) = first_non_finite(&self.y_new) {
             return Ok(Some((t_new, index, value)));
@@ -263,7 +253,7 @@ impl<const S: usize> ErkCore<S> {
         y: &mut [f64],
         t_end: f64,
         stats: &mut Stats,
-        error_norm: impl Fn(&Self, &[f64], f64) -> f64,
+        error_norm: impl Fn(&mut Self, &[f64], f64) -> f64,
         mut accepted: impl FnMut(&mut dyn OdeSystem, &Self, f64, &[f64], f64) -> Result<(), OdeError>,
     ) -> Result<f64, OdeError> {
         if !self.f_valid {

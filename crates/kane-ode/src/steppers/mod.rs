@@ -3,6 +3,7 @@
 //! MATLAB's `ode45` profile, the classical RK4, and the implicit Radau IIA.
 //! Their coefficients are in [`tableaux`](crate::tableaux).
 
+mod combine;
 pub(crate) mod dop853;
 pub(crate) mod dopri5;
 mod erk;

@@ -123,7 +123,13 @@ impl PiState {
         if self.last_rejected {
             h_new = h_new.min(h.abs());
         }
-        self.err_old_beta = err.max(ERR_OLD_START).powf(beta);
+        // x^0 = 1 for every x (C99 F.9.4.4): skip the pow call of the plain
+        // I controller (β = 0, SciPy's).
+        self.err_old_beta = if beta == 0.0 {
+            1.0
+        } else {
+            err.max(ERR_OLD_START).powf(beta)
+        };
         self.last_rejected = false;
         h.signum() * h_new.min(h_max)
     }

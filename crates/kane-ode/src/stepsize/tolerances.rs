@@ -157,9 +157,12 @@ impl Weights {
         if n == 0 {
             return 0.0;
         }
+        // Cut to one length, so that the loop has no bounds checks.
+        let (y_new, atol) = (&y_new[..n], &self.atol[..n]);
         let mut s = 0.0;
         for i in 0..n {
-            let r = err(i) / self.scale(i, y[i], y_new[i]);
+            // `scale(i, y[i], y_new[i])`, written out on the cut slices.
+            let r = err(i) / (atol[i] + self.rtol * y[i].abs().max(y_new[i].abs()));
             s += r * r;
         }
         (s / n as f64).sqrt()
