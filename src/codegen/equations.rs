@@ -37,6 +37,35 @@ pub trait GeneratedEquations: Send + Sync {
     /// dq/dt with no input check (slices of the wrong lengths write nothing).
     fn qdot_unchecked(&self, q: &[f64], u: &[f64], qdot: &mut [f64]);
 
+    /// Number of the time terms: the terms of du/dt that depend on `t`
+    /// alone (prescribed motions), which evaluations at one time share (an
+    /// explicit Runge–Kutta step evaluates twice at its end time). 0, the
+    /// default, for equations without them.
+    fn time_terms_len(&self) -> usize {
+        0
+    }
+    /// The time terms at `t` into `tt` ([`time_terms_len`](Self::time_terms_len)
+    /// entries; another length writes nothing). The default writes nothing.
+    fn time_terms_unchecked(&self, t: f64, tt: &mut [f64]) {
+        let _ = (t, tt);
+    }
+    /// [`udot_unchecked`](Self::udot_unchecked) with the time terms `tt` of
+    /// [`time_terms_unchecked`](Self::time_terms_unchecked)`(t)` given: the
+    /// same operations on the same numbers, so the same bits. A `tt` of
+    /// another length is not used (du/dt is formed from `t`), as by the
+    /// default, which ignores it.
+    fn udot_with_time_terms_unchecked(
+        &self,
+        t: f64,
+        tt: &[f64],
+        q: &[f64],
+        u: &[f64],
+        udot: &mut [f64],
+    ) -> Result<(), (usize, f64)> {
+        let _ = tt;
+        self.udot_unchecked(t, q, u, udot)
+    }
+
     /// du/dt at `(t, q, u)` into `udot`, with the checks and errors of
     /// [`Model::udot`](crate::Model::udot): lengths
     /// ([`EvalError::StateLength`]), non-finite entries
@@ -45,35 +74,9 @@ pub trait GeneratedEquations: Send + Sync {
     /// a failed pivot ([`EvalError::MassMatrixNotPositiveDefinite`]), an
     /// overflowing result ([`EvalError::Overflow`]).
     fn udot(&self, t: f64, q: &[f64], u: &[f64], udot: &mut [f64]) -> Result<(), EvalError> {
-        check_inputs(self, q, u)?;
-        check_len("du/dt", self.nu(), udot.len())?;
-        if !t.is_finite() {
-            return Err(EvalError::NonFiniteState {
-                what: "t",
-                index: 0,
-                value: t,
-            });
-        }
-        self.udot_unchecked(t, q, u, udot)
-            .map_err(|(index, pivot)| EvalError::MassMatrixNotPositiveDefinite {
-                index,
-                speed: name(self.speed_names(), index),
-                body: name(self.speed_bodies(), index),
-                joint: name(self.speed_joints(), index),
-                pivot,
-            })?;
-        if all_finite(udot) {
-            return Ok(());
-        }
-        match udot.iter().position(|x| !x.is_finite()) {
-            None => Ok(()),
-            Some(index) => Err(EvalError::Overflow {
-                what: "du/dt",
-                index,
-                speed: name(self.speed_names(), index),
-                t,
-            }),
-        }
+        checked_udot(self, t, q, u, udot, |e, udot| {
+            e.udot_unchecked(t, q, u, udot)
+        })
     }
 
     /// dq/dt at `(q, u)` into `qdot`, with the checks of
@@ -98,12 +101,55 @@ pub trait GeneratedEquations: Send + Sync {
     }
 }
 
+/// The checks of [`GeneratedEquations::udot`] around `kernel(e, udot)`, the
+/// unchecked du/dt at `(t, q, u)`: the inputs before it, the pivot and
+/// overflow errors after it.
+#[inline]
+fn checked_udot<E: GeneratedEquations + ?Sized>(
+    e: &E,
+    t: f64,
+    q: &[f64],
+    u: &[f64],
+    udot: &mut [f64],
+    kernel: impl FnOnce(&E, &mut [f64]) -> Result<(), (usize, f64)>,
+) -> Result<(), EvalError> {
+    check_inputs(e, q, u)?;
+    check_len("du/dt", e.nu(), udot.len())?;
+    if !t.is_finite() {
+        return Err(EvalError::NonFiniteState {
+            what: "t",
+            index: 0,
+            value: t,
+        });
+    }
+    kernel(e, udot).map_err(|(index, pivot)| EvalError::MassMatrixNotPositiveDefinite {
+        index,
+        speed: name(e.speed_names(), index),
+        body: name(e.speed_bodies(), index),
+        joint: name(e.speed_joints(), index),
+        pivot,
+    })?;
+    if all_finite(udot) {
+        return Ok(());
+    }
+    match udot.iter().position(|x| !x.is_finite()) {
+        None => Ok(()),
+        Some(index) => Err(EvalError::Overflow {
+            what: "du/dt",
+            index,
+            speed: name(e.speed_names(), index),
+            t,
+        }),
+    }
+}
+
 fn name(names: &[&str], index: usize) -> String {
     names
         .get(index)
         .map_or_else(|| format!("speed {index}"), |s| (*s).to_owned())
 }
 
+#[inline]
 fn check_inputs<E: GeneratedEquations + ?Sized>(
     e: &E,
     q: &[f64],
@@ -141,20 +187,64 @@ fn check_inputs<E: GeneratedEquations + ?Sized>(
 /// evaluation error ends the integration with it, except an overflow of
 /// du/dt, handed to the stepper as the infinite derivative it is so that
 /// the step is rejected and retried shorter.
-#[derive(Debug, Clone, Default)]
+///
+/// It keeps the time terms of the last evaluation
+/// ([`GeneratedEquations::time_terms_len`]: the prescribed motions' sines
+/// and cosines) and reuses them at the same `t` (same bits), as an explicit
+/// Runge–Kutta step's last two stages are: the same numbers as recomputed,
+/// so the same derivative.
+#[derive(Debug, Clone)]
 pub struct GeneratedSystem<E> {
     equations: E,
+    /// The time terms at the time `time_terms_at` (its bits), if any yet.
+    time_terms: Vec<f64>,
+    time_terms_at: Option<u64>,
+}
+
+impl<E: GeneratedEquations + Default> Default for GeneratedSystem<E> {
+    fn default() -> Self {
+        Self::new(E::default())
+    }
 }
 
 impl<E: GeneratedEquations> GeneratedSystem<E> {
-    /// The system of `equations`.
+    /// The system of `equations` (its time-term buffer allocated here, once).
     pub fn new(equations: E) -> Self {
-        GeneratedSystem { equations }
+        GeneratedSystem {
+            time_terms: vec![0.0; equations.time_terms_len()],
+            time_terms_at: None,
+            equations,
+        }
     }
 
     /// The equations.
     pub fn equations(&self) -> &E {
         &self.equations
+    }
+
+    /// [`GeneratedEquations::state_derivative`], its time terms taken from
+    /// the cache when `t` is the cached time.
+    fn state_derivative(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), EvalError> {
+        let e = &self.equations;
+        if self.time_terms.is_empty() {
+            return e.state_derivative(t, y, dydt);
+        }
+        let (nq, nu) = (e.nq(), e.nu());
+        check_len("y", nq + nu, y.len())?;
+        check_len("dy/dt", nq + nu, dydt.len())?;
+        let (q, u) = y.split_at(nq);
+        let (qdot, udot) = dydt.split_at_mut(nq);
+        let (tt, at) = (&mut self.time_terms, &mut self.time_terms_at);
+        checked_udot(e, t, q, u, udot, |e, udot| {
+            // After the checks: t is finite here.
+            if *at != Some(t.to_bits()) {
+                e.time_terms_unchecked(t, tt);
+                *at = Some(t.to_bits());
+            }
+            e.udot_with_time_terms_unchecked(t, tt, q, u, udot)
+        })?;
+        e.qdot_unchecked(q, u, qdot);
+        Ok(())
     }
 }
 
@@ -164,7 +254,7 @@ impl<E: GeneratedEquations> OdeSystem for GeneratedSystem<E> {
     }
 
     fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), OdeError> {
-        match self.equations.state_derivative(t, y, dydt) {
+        match self.state_derivative(t, y, dydt) {
             Err(EvalError::Overflow { index, .. }) => {
                 dydt[self.equations.nq() + index] = f64::INFINITY;
                 Ok(())

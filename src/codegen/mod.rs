@@ -13,7 +13,14 @@
 //!   [`GeneratedEquations`], through which the checked entry points
 //!   ([`GeneratedEquations::udot`], ...) and an ODE system
 //!   ([`GeneratedSystem`]) come: no allocation, no `unsafe`, no dependency
-//!   beyond this crate's trait;
+//!   beyond this crate's trait. Where du/dt has terms that depend on `t`
+//!   alone (prescribed motions: their sines and cosines and what the mass
+//!   matrix takes from them), `udot` is split into `time_terms(t, &mut tt)`
+//!   and `udot_with_time_terms(&tt, &q, &u, &mut udot)`, the same operations
+//!   in two functions, and [`GeneratedSystem`] reuses the terms of the last
+//!   time it saw at that time (an explicit Runge–Kutta step evaluates its
+//!   last two stages at its end time): on the space robot's seed run a sixth
+//!   of the evaluations, with bit-identical results;
 //! - [`GeneratedCode::c_source`] and [`GeneratedCode::c_header`]: the same
 //!   as a self-contained C99 file needing only `math.h`.
 //!

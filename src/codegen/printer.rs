@@ -102,8 +102,51 @@ impl<'g> Listing<'g> {
 
     /// The definitions, one per line, each with `indent`.
     pub fn body(&self, indent: &str) -> String {
+        self.body_of(indent, |_| true)
+    }
+
+    /// The operations of the listing that depend on `t` alone (no `q`, no
+    /// `u`), and of those the ones the rest of the listing or the `roots`
+    /// use: the prescribed motions' terms, which all evaluations at one
+    /// time share.
+    pub fn time_only(&self, roots: &[u32]) -> (Vec<bool>, Vec<u32>) {
+        let nodes = &self.graph.nodes;
+        let mut time_only = vec![false; nodes.len()];
+        for (i, node) in nodes.iter().enumerate() {
+            time_only[i] = match node {
+                Node::Const(_) | Node::Time => true,
+                Node::Q(_) | Node::U(_) => false,
+                op => operands(op).iter().all(|&a| time_only[a as usize]),
+            };
+        }
+        let mut used = vec![false; nodes.len()];
+        for &i in &self.order {
+            if !time_only[i as usize] {
+                for a in operands(&nodes[i as usize]) {
+                    used[a as usize] = true;
+                }
+            }
+        }
+        for &r in roots {
+            used[r as usize] = true;
+        }
+        let frontier = self
+            .order
+            .iter()
+            .copied()
+            .filter(|&i| time_only[i as usize] && used[i as usize])
+            .collect();
+        (time_only, frontier)
+    }
+
+    /// The definitions of the nodes `keep` selects, one per line, each with
+    /// `indent` (in a grouped listing, all of them: see [`LET_GROUP`]).
+    pub fn body_of(&self, indent: &str, keep: impl Fn(u32) -> bool) -> String {
         let mut out = String::new();
         for (n, &i) in self.order.iter().enumerate() {
+            if !self.grouped && !keep(i) {
+                continue;
+            }
             let v = self.var[i as usize].unwrap_or_default();
             let rhs = self.definition(i);
             if self.grouped && n % LET_GROUP == 0 {

@@ -94,14 +94,56 @@ pub(crate) fn module(code: &GeneratedCode, kane: &str) -> String {
             quoted(items)
         );
     }
-    let _ = writeln!(
-        w,
-        "\n    /// du/dt at `(t, q, u)` into `udot`. `Err((k, d))`: the pivot `d` of speed `k`\n    \
-         /// failed the factorization's test (`d > 1e-13 M_kk`).\n    \
-         #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::needless_late_init, clippy::neg_cmp_op_on_partial_ord, clippy::too_many_lines, unused_variables)]\n    \
-         pub fn udot(t: f64, q: &[f64; {nq}], u: &[f64; {nu}], udot: &mut [f64; {nu}]) -> Result<(), (usize, f64)> {{"
-    );
-    s.push_str(&ud.body("        "));
+    let roots = code.udot_roots();
+    let (time_only, frontier) = ud.time_only(&roots);
+    // The time terms are split off where there are any (and the listing is
+    // not grouped, see `printer::LET_GROUP`).
+    let split = !frontier.is_empty() && !ud.grouped;
+    let allow = "#[allow(clippy::approx_constant, clippy::excessive_precision, clippy::needless_late_init, clippy::neg_cmp_op_on_partial_ord, clippy::too_many_lines, unused_variables)]";
+    let udot_doc = "/// du/dt at `(t, q, u)` into `udot`. `Err((k, d))`: the pivot `d` of speed `k`\n    \
+         /// failed the factorization's test (`d > 1e-13 M_kk`).";
+    if split {
+        let k = frontier.len();
+        let _ = writeln!(
+            s,
+            "\n    /// Number of the time terms ([`Self::time_terms`]).\n    \
+             pub const TIME_TERMS: usize = {k};\n\n    \
+             /// The terms of du/dt that depend on `t` alone (the prescribed motions),\n    \
+             /// for [`Self::udot_with_time_terms`]: evaluations at one time share them.\n    \
+             {allow}\n    \
+             pub fn time_terms(t: f64, tt: &mut [f64; {k}]) {{"
+        );
+        s.push_str(&ud.body_of("        ", |i| time_only[i as usize]));
+        for (j, &i) in frontier.iter().enumerate() {
+            let _ = writeln!(s, "        tt[{j}] = {};", ud.name(i));
+        }
+        let _ = writeln!(
+            s,
+            "    }}\n\n    \
+             {udot_doc}\n    \
+             pub fn udot(t: f64, q: &[f64; {nq}], u: &[f64; {nu}], udot: &mut [f64; {nu}]) -> Result<(), (usize, f64)> {{\n        \
+             let mut tt = [0.0; {k}];\n        \
+             Self::time_terms(t, &mut tt);\n        \
+             Self::udot_with_time_terms(&tt, q, u, udot)\n    \
+             }}\n\n    \
+             /// [`Self::udot`] with the time terms `tt` of [`Self::time_terms`]`(t)`: the same\n    \
+             /// operations on the same numbers.\n    \
+             {allow}\n    \
+             pub fn udot_with_time_terms(tt: &[f64; {k}], q: &[f64; {nq}], u: &[f64; {nu}], udot: &mut [f64; {nu}]) -> Result<(), (usize, f64)> {{"
+        );
+        for (j, &i) in frontier.iter().enumerate() {
+            let _ = writeln!(s, "        let {} = tt[{j}];", ud.name(i));
+        }
+        s.push_str(&ud.body_of("        ", |i| !time_only[i as usize]));
+    } else {
+        let _ = writeln!(
+            s,
+            "\n    {udot_doc}\n    \
+             {allow}\n    \
+             pub fn udot(t: f64, q: &[f64; {nq}], u: &[f64; {nu}], udot: &mut [f64; {nu}]) -> Result<(), (usize, f64)> {{"
+        );
+        s.push_str(&ud.body("        "));
+    }
     for k in (0..nu).rev() {
         let (d, b) = code.pivots[k];
         let _ = writeln!(
@@ -176,8 +218,37 @@ pub(crate) fn module(code: &GeneratedCode, kane: &str) -> String {
             Self::qdot(q, u, qdot);
         }}
     }}
-}}
 "
     );
+    if split {
+        s.push_str(
+            "
+    fn time_terms_len(&self) -> usize {
+        Self::TIME_TERMS
+    }
+
+    fn time_terms_unchecked(&self, t: f64, tt: &mut [f64]) {
+        if let Ok(tt) = tt.try_into() {
+            Self::time_terms(t, tt);
+        }
+    }
+
+    fn udot_with_time_terms_unchecked(
+        &self,
+        t: f64,
+        tt: &[f64],
+        q: &[f64],
+        u: &[f64],
+        udot: &mut [f64],
+    ) -> Result<(), (usize, f64)> {
+        match (tt.try_into(), q.try_into(), u.try_into(), udot.try_into()) {
+            (Ok(tt), Ok(q), Ok(u), Ok(udot)) => Self::udot_with_time_terms(tt, q, u, udot),
+            _ => self.udot_unchecked(t, q, u, udot),
+        }
+    }
+",
+        );
+    }
+    s.push_str("}\n");
     s
 }

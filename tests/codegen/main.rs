@@ -19,3 +19,4 @@ mod properties;
 mod compiled;
 mod regenerate;
 mod seed_run;
+mod time_terms;

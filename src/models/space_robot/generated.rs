@@ -30,42 +30,13 @@ impl SpaceRobotEquations {
     /// The joint that owns each speed.
     pub const SPEED_JOINTS: [&'static str; 6] = ["satellite", "satellite", "satellite", "satellite", "satellite", "satellite"];
 
-    /// du/dt at `(t, q, u)` into `udot`. `Err((k, d))`: the pivot `d` of speed `k`
-    /// failed the factorization's test (`d > 1e-13 M_kk`).
+    /// Number of the time terms ([`Self::time_terms`]).
+    pub const TIME_TERMS: usize = 51;
+
+    /// The terms of du/dt that depend on `t` alone (the prescribed motions),
+    /// for [`Self::udot_with_time_terms`]: evaluations at one time share them.
     #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::needless_late_init, clippy::neg_cmp_op_on_partial_ord, clippy::too_many_lines, unused_variables)]
-    pub fn udot(t: f64, q: &[f64; 7], u: &[f64; 6], udot: &mut [f64; 6]) -> Result<(), (usize, f64)> {
-        let x0 = q[3] * q[3];
-        let x1 = q[4] * q[4];
-        let x2 = x0 + x1;
-        let x3 = q[5] * q[5];
-        let x4 = x2 + x3;
-        let x5 = q[6] * q[6];
-        let x6 = x4 + x5;
-        let x7 = 2.0 / x6;
-        let x8 = q[4] * x7;
-        let x9 = q[5] * x7;
-        let x10 = q[6] * x7;
-        let x11 = q[3] * x8;
-        let x12 = q[3] * x9;
-        let x13 = q[3] * x10;
-        let x14 = q[4] * x8;
-        let x15 = q[4] * x9;
-        let x16 = q[4] * x10;
-        let x17 = q[5] * x9;
-        let x18 = q[5] * x10;
-        let x19 = q[6] * x10;
-        let x20 = x17 + x19;
-        let x21 = 1.0 - x20;
-        let x22 = x15 - x13;
-        let x23 = x12 + x16;
-        let x24 = x13 + x15;
-        let x25 = x14 + x19;
-        let x26 = 1.0 - x25;
-        let x27 = x18 - x11;
-        let x28 = x16 - x12;
-        let x29 = x11 + x18;
-        let x30 = x14 + x17;
-        let x31 = 1.0 - x30;
+    pub fn time_terms(t: f64, tt: &mut [f64; 51]) {
         let x32 = t * 1.5;
         let x33 = x32.sin();
         let x34 = x32.cos();
@@ -76,11 +47,6 @@ impl SpaceRobotEquations {
         let x39 = x35.cos();
         let x40 = 0.5 * x36;
         let x41 = 0.5 * x37;
-        let x42 = u[5] * x36;
-        let x43 = u[3] * x36;
-        let x44 = u[4] * x40;
-        let x45 = u[3] * x40;
-        let x46 = u[4] + x36;
         let x47 = t * 0.8;
         let x48 = x47.sin();
         let x49 = x47.cos();
@@ -96,29 +62,6 @@ impl SpaceRobotEquations {
         let x59 = 0.5 * x53;
         let x60 = 0.1 * x54;
         let x61 = 0.5 * x54;
-        let x62 = u[4] * x53;
-        let x63 = u[3] * x53;
-        let x64 = u[5] * x59;
-        let x65 = u[5] * x57;
-        let x66 = -x65;
-        let x67 = u[3] * x59;
-        let x68 = u[4] * x57;
-        let x69 = x68 - x67;
-        let x70 = x64 - x60;
-        let x71 = x66 - x61;
-        let x72 = u[5] - x53;
-        let x73 = u[3] * 0.03333333333333334;
-        let x74 = u[4] * 0.43333333333333335;
-        let x75 = u[5] * 0.43333333333333335;
-        let x76 = u[4] * x75;
-        let x77 = u[5] * x74;
-        let x78 = x76 - x77;
-        let x79 = u[5] * x73;
-        let x80 = u[3] * x75;
-        let x81 = x79 - x80;
-        let x82 = u[3] * x74;
-        let x83 = u[4] * x73;
-        let x84 = x82 - x83;
         let x85 = 0.5 * x39;
         let x86 = 0.5 * x38;
         let x87 = 0.5 - x85;
@@ -127,69 +70,10 @@ impl SpaceRobotEquations {
         let x90 = x38 * x88;
         let x91 = x39 * x89;
         let x92 = x39 * x88;
-        let x93 = x46 * x86;
-        let x94 = u[5] * x87;
-        let x95 = u[3] * x86;
-        let x96 = x94 - x95;
-        let x97 = x46 * x87;
-        let x98 = x40 - x97;
         let x99 = x37 * x86;
-        let x100 = x43 * x87;
-        let x101 = x42 * x86;
-        let x102 = x100 + x101;
         let x103 = x37 * x87;
-        let x104 = x44 - x99;
-        let x105 = x102 - x45;
         let x106 = x103 - x41;
-        let x107 = x46 * x98;
-        let x108 = u[5] * x96;
-        let x109 = x107 - x108;
-        let x110 = u[5] * x93;
-        let x111 = u[3] * x98;
-        let x112 = x110 - x111;
-        let x113 = u[3] * x96;
-        let x114 = x46 * x93;
-        let x115 = x113 - x114;
-        let x116 = x104 + x109;
-        let x117 = x105 + x112;
-        let x118 = x106 + x115;
-        let x119 = 1.25 * x116;
-        let x120 = 1.25 * x117;
-        let x121 = 1.25 * x118;
-        let x122 = x86 * x120;
-        let x123 = x86 * x119;
-        let x124 = x87 * x121;
-        let x125 = x123 - x124;
-        let x126 = x87 * x120;
-        let x127 = x42 * x90;
-        let x128 = x43 * x92;
-        let x129 = x128 - x127;
         let x130 = x37 * 0.10416666666666667;
-        let x131 = x42 * x92;
-        let x132 = x43 * x91;
-        let x133 = x132 - x131;
-        let x134 = x129 - x122;
-        let x135 = x125 - x130;
-        let x136 = x126 + x133;
-        let x137 = u[3] * x90;
-        let x138 = u[5] * x92;
-        let x139 = x137 + x138;
-        let x140 = x46 * 0.10416666666666667;
-        let x141 = u[3] * x92;
-        let x142 = u[5] * x91;
-        let x143 = x141 + x142;
-        let x144 = x46 * x143;
-        let x145 = u[5] * x140;
-        let x146 = x144 - x145;
-        let x147 = u[5] * x139;
-        let x148 = u[3] * x143;
-        let x149 = x147 - x148;
-        let x150 = u[3] * x140;
-        let x151 = x46 * x139;
-        let x152 = x150 - x151;
-        let x153 = x134 + x146;
-        let x154 = x135 + x149;
-        let x155 = x136 + x152;
         let x156 = 1.25 * x87;
         let x157 = 1.25 * x86;
         let x158 = x86 * x157;
@@ -210,72 +94,9 @@ impl SpaceRobotEquations {
         let x173 = x56 * x171;
         let x174 = x56 * x170;
         let x175 = -x174;
-        let x176 = x72 * x169;
-        let x177 = x72 * x168;
-        let x178 = u[3] * x169;
-        let x179 = u[4] * x168;
-        let x180 = x178 - x179;
-        let x181 = x58 - x176;
-        let x182 = x177 - x59;
         let x183 = x54 * x169;
         let x184 = x54 * x168;
-        let x185 = x62 * x169;
-        let x186 = -x185;
-        let x187 = x63 * x168;
-        let x188 = x186 - x187;
-        let x189 = x70 + x183;
-        let x190 = x71 - x184;
-        let x191 = x69 + x188;
-        let x192 = u[4] * x180;
-        let x193 = x72 * x182;
-        let x194 = x192 - x193;
-        let x195 = x72 * x181;
-        let x196 = u[3] * x180;
-        let x197 = x195 - x196;
-        let x198 = u[3] * x182;
-        let x199 = u[4] * x181;
-        let x200 = x198 - x199;
-        let x201 = x189 + x194;
-        let x202 = x190 + x197;
-        let x203 = x191 + x200;
-        let x204 = 1.25 * x201;
-        let x205 = 1.25 * x202;
-        let x206 = 1.25 * x203;
-        let x207 = x169 * x206;
-        let x208 = x168 * x206;
-        let x209 = x168 * x205;
-        let x210 = x169 * x204;
-        let x211 = x209 - x210;
-        let x212 = x62 * x172;
-        let x213 = -x212;
-        let x214 = x63 * x174;
-        let x215 = x213 - x214;
-        let x216 = x62 * x174;
-        let x217 = x63 * x173;
-        let x218 = x216 + x217;
         let x219 = x54 * 0.10416666666666667;
-        let x220 = x207 + x215;
-        let x221 = x218 - x208;
-        let x222 = x211 - x219;
-        let x223 = u[3] * x172;
-        let x224 = u[4] * x174;
-        let x225 = x223 - x224;
-        let x226 = u[3] * x174;
-        let x227 = u[4] * x173;
-        let x228 = x227 - x226;
-        let x229 = x72 * 0.10416666666666667;
-        let x230 = u[4] * x229;
-        let x231 = x72 * x228;
-        let x232 = x230 - x231;
-        let x233 = x72 * x225;
-        let x234 = u[3] * x229;
-        let x235 = x233 - x234;
-        let x236 = u[3] * x228;
-        let x237 = u[4] * x225;
-        let x238 = x236 - x237;
-        let x239 = x220 + x232;
-        let x240 = x221 + x235;
-        let x241 = x222 + x238;
         let x242 = 1.25 * x168;
         let x243 = 1.25 * x169;
         let x244 = x169 * x243;
@@ -289,22 +110,11 @@ impl SpaceRobotEquations {
         let x252 = 0.03333333333333334 + x245;
         let x253 = 0.43333333333333335 + x247;
         let x254 = 0.43333333333333335 + x249;
-        let x255 = x78 + x239;
-        let x256 = x81 + x240;
-        let x257 = x84 + x241;
         let x258 = x159 + x252;
         let x259 = x162 + x253;
         let x260 = x163 + x254;
         let x261 = x156 + x242;
-        let x262 = x153 + x255;
-        let x263 = x154 + x256;
-        let x264 = x155 + x257;
-        let x265 = x119 + x204;
-        let x266 = x120 + x205;
-        let x267 = x121 + x206;
-        let x268 = -x265;
         let x269 = -x157;
-        let x270 = -x267;
         let x271 = 1.0 / x260;
         let x272 = x165 * x271;
         let x273 = x165 * x272;
@@ -363,6 +173,318 @@ impl SpaceRobotEquations {
         let x326 = x320 * x325;
         let x327 = x323 - x326;
         let x328 = 1.0 / x327;
+        let x400 = x258 * 1e-13;
+        let x401 = x259 * 1e-13;
+        let x402 = x260 * 1e-13;
+        tt[0] = x36;
+        tt[1] = x40;
+        tt[2] = x53;
+        tt[3] = x57;
+        tt[4] = x58;
+        tt[5] = x59;
+        tt[6] = x60;
+        tt[7] = x61;
+        tt[8] = x86;
+        tt[9] = x87;
+        tt[10] = x90;
+        tt[11] = x91;
+        tt[12] = x92;
+        tt[13] = x99;
+        tt[14] = x106;
+        tt[15] = x130;
+        tt[16] = x168;
+        tt[17] = x169;
+        tt[18] = x172;
+        tt[19] = x173;
+        tt[20] = x174;
+        tt[21] = x183;
+        tt[22] = x184;
+        tt[23] = x219;
+        tt[24] = x259;
+        tt[25] = x260;
+        tt[26] = x271;
+        tt[27] = x272;
+        tt[28] = x278;
+        tt[29] = x282;
+        tt[30] = x285;
+        tt[31] = x286;
+        tt[32] = x288;
+        tt[33] = x293;
+        tt[34] = x297;
+        tt[35] = x300;
+        tt[36] = x301;
+        tt[37] = x303;
+        tt[38] = x307;
+        tt[39] = x312;
+        tt[40] = x315;
+        tt[41] = x316;
+        tt[42] = x318;
+        tt[43] = x321;
+        tt[44] = x324;
+        tt[45] = x325;
+        tt[46] = x327;
+        tt[47] = x328;
+        tt[48] = x400;
+        tt[49] = x401;
+        tt[50] = x402;
+    }
+
+    /// du/dt at `(t, q, u)` into `udot`. `Err((k, d))`: the pivot `d` of speed `k`
+    /// failed the factorization's test (`d > 1e-13 M_kk`).
+    pub fn udot(t: f64, q: &[f64; 7], u: &[f64; 6], udot: &mut [f64; 6]) -> Result<(), (usize, f64)> {
+        let mut tt = [0.0; 51];
+        Self::time_terms(t, &mut tt);
+        Self::udot_with_time_terms(&tt, q, u, udot)
+    }
+
+    /// [`Self::udot`] with the time terms `tt` of [`Self::time_terms`]`(t)`: the same
+    /// operations on the same numbers.
+    #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::needless_late_init, clippy::neg_cmp_op_on_partial_ord, clippy::too_many_lines, unused_variables)]
+    pub fn udot_with_time_terms(tt: &[f64; 51], q: &[f64; 7], u: &[f64; 6], udot: &mut [f64; 6]) -> Result<(), (usize, f64)> {
+        let x36 = tt[0];
+        let x40 = tt[1];
+        let x53 = tt[2];
+        let x57 = tt[3];
+        let x58 = tt[4];
+        let x59 = tt[5];
+        let x60 = tt[6];
+        let x61 = tt[7];
+        let x86 = tt[8];
+        let x87 = tt[9];
+        let x90 = tt[10];
+        let x91 = tt[11];
+        let x92 = tt[12];
+        let x99 = tt[13];
+        let x106 = tt[14];
+        let x130 = tt[15];
+        let x168 = tt[16];
+        let x169 = tt[17];
+        let x172 = tt[18];
+        let x173 = tt[19];
+        let x174 = tt[20];
+        let x183 = tt[21];
+        let x184 = tt[22];
+        let x219 = tt[23];
+        let x259 = tt[24];
+        let x260 = tt[25];
+        let x271 = tt[26];
+        let x272 = tt[27];
+        let x278 = tt[28];
+        let x282 = tt[29];
+        let x285 = tt[30];
+        let x286 = tt[31];
+        let x288 = tt[32];
+        let x293 = tt[33];
+        let x297 = tt[34];
+        let x300 = tt[35];
+        let x301 = tt[36];
+        let x303 = tt[37];
+        let x307 = tt[38];
+        let x312 = tt[39];
+        let x315 = tt[40];
+        let x316 = tt[41];
+        let x318 = tt[42];
+        let x321 = tt[43];
+        let x324 = tt[44];
+        let x325 = tt[45];
+        let x327 = tt[46];
+        let x328 = tt[47];
+        let x400 = tt[48];
+        let x401 = tt[49];
+        let x402 = tt[50];
+        let x0 = q[3] * q[3];
+        let x1 = q[4] * q[4];
+        let x2 = x0 + x1;
+        let x3 = q[5] * q[5];
+        let x4 = x2 + x3;
+        let x5 = q[6] * q[6];
+        let x6 = x4 + x5;
+        let x7 = 2.0 / x6;
+        let x8 = q[4] * x7;
+        let x9 = q[5] * x7;
+        let x10 = q[6] * x7;
+        let x11 = q[3] * x8;
+        let x12 = q[3] * x9;
+        let x13 = q[3] * x10;
+        let x14 = q[4] * x8;
+        let x15 = q[4] * x9;
+        let x16 = q[4] * x10;
+        let x17 = q[5] * x9;
+        let x18 = q[5] * x10;
+        let x19 = q[6] * x10;
+        let x20 = x17 + x19;
+        let x21 = 1.0 - x20;
+        let x22 = x15 - x13;
+        let x23 = x12 + x16;
+        let x24 = x13 + x15;
+        let x25 = x14 + x19;
+        let x26 = 1.0 - x25;
+        let x27 = x18 - x11;
+        let x28 = x16 - x12;
+        let x29 = x11 + x18;
+        let x30 = x14 + x17;
+        let x31 = 1.0 - x30;
+        let x42 = u[5] * x36;
+        let x43 = u[3] * x36;
+        let x44 = u[4] * x40;
+        let x45 = u[3] * x40;
+        let x46 = u[4] + x36;
+        let x62 = u[4] * x53;
+        let x63 = u[3] * x53;
+        let x64 = u[5] * x59;
+        let x65 = u[5] * x57;
+        let x66 = -x65;
+        let x67 = u[3] * x59;
+        let x68 = u[4] * x57;
+        let x69 = x68 - x67;
+        let x70 = x64 - x60;
+        let x71 = x66 - x61;
+        let x72 = u[5] - x53;
+        let x73 = u[3] * 0.03333333333333334;
+        let x74 = u[4] * 0.43333333333333335;
+        let x75 = u[5] * 0.43333333333333335;
+        let x76 = u[4] * x75;
+        let x77 = u[5] * x74;
+        let x78 = x76 - x77;
+        let x79 = u[5] * x73;
+        let x80 = u[3] * x75;
+        let x81 = x79 - x80;
+        let x82 = u[3] * x74;
+        let x83 = u[4] * x73;
+        let x84 = x82 - x83;
+        let x93 = x46 * x86;
+        let x94 = u[5] * x87;
+        let x95 = u[3] * x86;
+        let x96 = x94 - x95;
+        let x97 = x46 * x87;
+        let x98 = x40 - x97;
+        let x100 = x43 * x87;
+        let x101 = x42 * x86;
+        let x102 = x100 + x101;
+        let x104 = x44 - x99;
+        let x105 = x102 - x45;
+        let x107 = x46 * x98;
+        let x108 = u[5] * x96;
+        let x109 = x107 - x108;
+        let x110 = u[5] * x93;
+        let x111 = u[3] * x98;
+        let x112 = x110 - x111;
+        let x113 = u[3] * x96;
+        let x114 = x46 * x93;
+        let x115 = x113 - x114;
+        let x116 = x104 + x109;
+        let x117 = x105 + x112;
+        let x118 = x106 + x115;
+        let x119 = 1.25 * x116;
+        let x120 = 1.25 * x117;
+        let x121 = 1.25 * x118;
+        let x122 = x86 * x120;
+        let x123 = x86 * x119;
+        let x124 = x87 * x121;
+        let x125 = x123 - x124;
+        let x126 = x87 * x120;
+        let x127 = x42 * x90;
+        let x128 = x43 * x92;
+        let x129 = x128 - x127;
+        let x131 = x42 * x92;
+        let x132 = x43 * x91;
+        let x133 = x132 - x131;
+        let x134 = x129 - x122;
+        let x135 = x125 - x130;
+        let x136 = x126 + x133;
+        let x137 = u[3] * x90;
+        let x138 = u[5] * x92;
+        let x139 = x137 + x138;
+        let x140 = x46 * 0.10416666666666667;
+        let x141 = u[3] * x92;
+        let x142 = u[5] * x91;
+        let x143 = x141 + x142;
+        let x144 = x46 * x143;
+        let x145 = u[5] * x140;
+        let x146 = x144 - x145;
+        let x147 = u[5] * x139;
+        let x148 = u[3] * x143;
+        let x149 = x147 - x148;
+        let x150 = u[3] * x140;
+        let x151 = x46 * x139;
+        let x152 = x150 - x151;
+        let x153 = x134 + x146;
+        let x154 = x135 + x149;
+        let x155 = x136 + x152;
+        let x176 = x72 * x169;
+        let x177 = x72 * x168;
+        let x178 = u[3] * x169;
+        let x179 = u[4] * x168;
+        let x180 = x178 - x179;
+        let x181 = x58 - x176;
+        let x182 = x177 - x59;
+        let x185 = x62 * x169;
+        let x186 = -x185;
+        let x187 = x63 * x168;
+        let x188 = x186 - x187;
+        let x189 = x70 + x183;
+        let x190 = x71 - x184;
+        let x191 = x69 + x188;
+        let x192 = u[4] * x180;
+        let x193 = x72 * x182;
+        let x194 = x192 - x193;
+        let x195 = x72 * x181;
+        let x196 = u[3] * x180;
+        let x197 = x195 - x196;
+        let x198 = u[3] * x182;
+        let x199 = u[4] * x181;
+        let x200 = x198 - x199;
+        let x201 = x189 + x194;
+        let x202 = x190 + x197;
+        let x203 = x191 + x200;
+        let x204 = 1.25 * x201;
+        let x205 = 1.25 * x202;
+        let x206 = 1.25 * x203;
+        let x207 = x169 * x206;
+        let x208 = x168 * x206;
+        let x209 = x168 * x205;
+        let x210 = x169 * x204;
+        let x211 = x209 - x210;
+        let x212 = x62 * x172;
+        let x213 = -x212;
+        let x214 = x63 * x174;
+        let x215 = x213 - x214;
+        let x216 = x62 * x174;
+        let x217 = x63 * x173;
+        let x218 = x216 + x217;
+        let x220 = x207 + x215;
+        let x221 = x218 - x208;
+        let x222 = x211 - x219;
+        let x223 = u[3] * x172;
+        let x224 = u[4] * x174;
+        let x225 = x223 - x224;
+        let x226 = u[3] * x174;
+        let x227 = u[4] * x173;
+        let x228 = x227 - x226;
+        let x229 = x72 * 0.10416666666666667;
+        let x230 = u[4] * x229;
+        let x231 = x72 * x228;
+        let x232 = x230 - x231;
+        let x233 = x72 * x225;
+        let x234 = u[3] * x229;
+        let x235 = x233 - x234;
+        let x236 = u[3] * x228;
+        let x237 = u[4] * x225;
+        let x238 = x236 - x237;
+        let x239 = x220 + x232;
+        let x240 = x221 + x235;
+        let x241 = x222 + x238;
+        let x255 = x78 + x239;
+        let x256 = x81 + x240;
+        let x257 = x84 + x241;
+        let x262 = x153 + x255;
+        let x263 = x154 + x256;
+        let x264 = x155 + x257;
+        let x265 = x119 + x204;
+        let x266 = x120 + x205;
+        let x267 = x121 + x206;
+        let x268 = -x265;
+        let x270 = -x267;
         let x329 = x264 * x272;
         let x330 = x329 - x262;
         let x331 = x264 * x278;
@@ -434,9 +556,6 @@ impl SpaceRobotEquations {
         let x397 = x395 + x396;
         let x398 = x31 * x366;
         let x399 = x397 + x398;
-        let x400 = x258 * 1e-13;
-        let x401 = x259 * 1e-13;
-        let x402 = x260 * 1e-13;
         if !(x260 > x402) { return Err((5, x260)); }
         if !(x259 > x401) { return Err((4, x259)); }
         if !(x288 > x400) { return Err((3, x288)); }
@@ -535,6 +654,30 @@ impl crate::codegen::GeneratedEquations for SpaceRobotEquations {
     fn qdot_unchecked(&self, q: &[f64], u: &[f64], qdot: &mut [f64]) {
         if let (Ok(q), Ok(u), Ok(qdot)) = (q.try_into(), u.try_into(), qdot.try_into()) {
             Self::qdot(q, u, qdot);
+        }
+    }
+
+    fn time_terms_len(&self) -> usize {
+        Self::TIME_TERMS
+    }
+
+    fn time_terms_unchecked(&self, t: f64, tt: &mut [f64]) {
+        if let Ok(tt) = tt.try_into() {
+            Self::time_terms(t, tt);
+        }
+    }
+
+    fn udot_with_time_terms_unchecked(
+        &self,
+        t: f64,
+        tt: &[f64],
+        q: &[f64],
+        u: &[f64],
+        udot: &mut [f64],
+    ) -> Result<(), (usize, f64)> {
+        match (tt.try_into(), q.try_into(), u.try_into(), udot.try_into()) {
+            (Ok(tt), Ok(q), Ok(u), Ok(udot)) => Self::udot_with_time_terms(tt, q, u, udot),
+            _ => self.udot_unchecked(t, q, u, udot),
         }
     }
 }
