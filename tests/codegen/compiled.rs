@@ -228,6 +228,15 @@ fn the_quaternion_norm_limit_is_the_models_to_the_last_bit() {
             }
         }
     }
+    // A squared norm one ulp above MIN_POSITIVE (2^-1022 + 2^-1074) whose
+    // root rounds to the limit itself: refused, although n² > MIN_POSITIVE.
+    q[3..7].copy_from_slice(&[limit, 2f64.powi(-537), 0.0, 0.0]);
+    let err = e.qdot(&q, &u, &mut a).unwrap_err();
+    assert!(
+        matches!(err, EvalError::DegenerateQuaternion { norm, .. } if norm == limit),
+        "{err}"
+    );
+    assert!(model.qdot(&q, &u, &mut b).is_err());
     // Both outcomes occur on both sides of the limit.
     assert!(
         refused > 12 && accepted > 12,

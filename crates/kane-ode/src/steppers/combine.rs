@@ -136,8 +136,12 @@ mod tests {
                 if let Some(first) = k.first_mut() {
                     *first = -0.0;
                 }
-                let y: Vec<f64> = (0..n).map(|_| next()).collect();
-                let h = next();
+                let mut y: Vec<f64> = (0..n).map(|_| next()).collect();
+                if let Some(first) = y.first_mut() {
+                    // With −0 + h·(±0) the sign of the sum's zero shows.
+                    *first = -0.0;
+                }
+                let h = next().abs();
                 for base in [Some(&y[..]), None] {
                     let mut out = vec![f64::NAN; n];
                     combine(&mut out, base, h, &a, &k, n);
