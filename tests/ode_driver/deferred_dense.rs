@@ -141,3 +141,56 @@ fn deferred_dense_output_refuses_what_is_not_formed() {
     );
     assert!(lazy.interpolant().is_none());
 }
+
+/// DOP853 under the same rule: after a pending (deferred, unprepared) step,
+/// a failed attempt leaves the stepper with the pending step's time and
+/// size but an older step's coefficients; its dense output is refused,
+/// never that older polynomial evaluated on the newer step.
+#[test]
+fn dop853_refuses_a_dense_output_lost_to_a_failed_step() {
+    use kane::ode::{Dop853, Dop853Options, Tolerances};
+    let tol = Tolerances {
+        rtol: 1e-6,
+        atol: 1e-9.into(),
+    };
+    let mut stats = Stats::default();
+    let mut sys = NanAfterHalf;
+    let mut lazy = Dop853::new(1, Dop853Options::scipy(tol.clone())).unwrap();
+    assert!(lazy.defer_dense_output());
+    let (mut t, mut y) = (0.0, [1.0]);
+    let mut t_prev = t;
+    // One step prepared (its coefficients formed), the later ones pending.
+    let t1 = lazy.step(&mut sys, t, &mut y, 1.0, &mut stats).unwrap();
+    lazy.prepare_dense_output(&mut sys).unwrap();
+    let mut out = [0.0];
+    lazy.dense_output(0.5 * t1, &mut out).unwrap();
+    assert!((out[0] - (-0.5 * t1).exp()).abs() < 1e-6, "{out:?}");
+    (t_prev, t) = (t, t1);
+    let err = loop {
+        match lazy.step(&mut sys, t, &mut y, 1.0, &mut stats) {
+            Ok(t_new) => (t_prev, t) = (t, t_new),
+            Err(e) => break e,
+        }
+    };
+    assert!(t_prev > 0.0, "at least two steps before the failure");
+    assert!(
+        matches!(err, OdeError::NonFiniteDerivative { .. }),
+        "{err:?}"
+    );
+    lazy.prepare_dense_output(&mut sys).unwrap();
+    assert_eq!(
+        lazy.dense_output(0.5 * (t_prev + t), &mut out),
+        Err(OdeError::DenseOutputUnavailable)
+    );
+    assert!(lazy.interpolant().is_none());
+    // The eager stepper over the same steps still answers after the failure
+    // (its coefficients were formed on every accepted step).
+    let mut eager = Dop853::new(1, Dop853Options::scipy(tol)).unwrap();
+    let (mut te, mut ye) = (0.0, [1.0]);
+    while let Ok(t_new) = eager.step(&mut sys, te, &mut ye, 1.0, &mut stats) {
+        te = t_new;
+    }
+    assert_eq!(te.to_bits(), t.to_bits());
+    eager.dense_output(0.5 * (t_prev + t), &mut out).unwrap();
+    assert!(out[0].is_finite());
+}

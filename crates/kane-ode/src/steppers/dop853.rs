@@ -124,6 +124,10 @@ pub struct Dop853 {
     deferred: bool,
     /// The last accepted step's dense output is not formed yet (deferred).
     pending: bool,
+    /// The last accepted step's dense output can no longer be formed: it was
+    /// pending when a later attempt overwrote its stages and then failed,
+    /// so `cont` still holds an older step's polynomial.
+    lost: bool,
     /// Start state and first stage of the last accepted step, kept for a
     /// deferred dense output (the FSAL shift overwrites the first stage).
     y_prev: Vec<f64>,
@@ -165,6 +169,7 @@ impl Dop853 {
             h_last: 0.0,
             dense: true,
             deferred: false,
+            lost: false,
             pending: false,
             y_prev: zeros("Dop853", dim, 1)?,
             k0_prev: zeros("Dop853", dim, 1)?,
@@ -305,8 +310,14 @@ impl Stepper for Dop853 {
         let (k_extra, y_extra, cont) = (&mut self.k_extra, &mut self.y_extra, &mut self.cont);
         let (y_prev, k0_prev) = (&mut self.y_prev, &mut self.k0_prev);
         let (t_old, h_last, pending) = (&mut self.t_old, &mut self.h_last, &mut self.pending);
-        // Whatever happens, the previous step's dense output is gone.
+        // A pending dense output cannot be formed once this attempt has
+        // overwritten the stages; if the attempt fails, `t_old` and `h_last`
+        // still name that step while `cont` is an older one's: lost.
+        if *pending {
+            self.lost = true;
+        }
         *pending = false;
+        let lost = &mut self.lost;
         self.core.step::<Self>(
             sys,
             t,
@@ -317,6 +328,7 @@ impl Stepper for Dop853 {
             |sys, core, t, y, h| {
                 *t_old = t;
                 *h_last = h;
+                *lost = false;
                 if dense && deferred {
                     // Two copies instead of three evaluations: the stages
                     // are formed only if asked for (prepare_dense_output).
@@ -337,9 +349,9 @@ impl Stepper for Dop853 {
         if !self.dense {
             return Err(OdeError::DenseOutputUnavailable);
         }
-        if self.pending {
-            // Deferred and not prepared: refuse rather than give the
-            // previous step's polynomial.
+        if self.pending || self.lost {
+            // Deferred and not prepared (or no longer preparable): refuse
+            // rather than give an older step's polynomial.
             return Err(OdeError::DenseOutputUnavailable);
         }
         let n = self.core.dim;
@@ -359,7 +371,7 @@ impl Stepper for Dop853 {
     }
 
     fn interpolant(&self) -> Option<Interpolant<'_>> {
-        (self.dense && !self.pending && self.h_last != 0.0).then_some(Interpolant {
+        (self.dense && !self.pending && !self.lost && self.h_last != 0.0).then_some(Interpolant {
             t_start: self.t_old,
             h: self.h_last,
             kind: InterpolantKind::Dop853,
