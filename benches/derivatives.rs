@@ -1,6 +1,6 @@
 //! Criterion benchmarks of the exact derivatives of the dynamics
 //! (`Model::inverse_dynamics_derivatives`, `Model::udot_derivatives`) on the
-//! Franka Emika Panda and UR5 (tests/data/urdf), fixed and floating base,
+//! Franka Emika Panda, UR5 and ANYmal C (tests/data/urdf), fixed and floating base,
 //! with g = (0, 0, −9.81), and on the 64-link chain of
 //! `kane::models::floating_tree(1, 64)`; beside them `Model::udot` and
 //! `Model::inverse_dynamics` on the same models (the ratios the issue asks
@@ -53,7 +53,11 @@ fn state(model: &Model) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
 
 fn models() -> Vec<(String, Model)> {
     let mut out = Vec::new();
-    for (name, file) in [("panda", "panda/panda.urdf"), ("ur5", "ur5/ur5.urdf")] {
+    for (name, file) in [
+        ("panda", "panda/panda.urdf"),
+        ("ur5", "ur5/ur5.urdf"),
+        ("anymal_c", "anymal_c/anymal.urdf"),
+    ] {
         for (label, base) in [("fixed", Base::Fixed), ("floating", Base::Floating)] {
             out.push((format!("{name}_{label}"), load(file, base)));
         }

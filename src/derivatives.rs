@@ -149,6 +149,7 @@
 use nalgebra::{DMatrix, Vector3};
 
 use crate::Model;
+use crate::algorithms::derivatives::SweepBuffers;
 use crate::model::EvalError;
 use crate::spatial::{Force, Inertia, Motion};
 use crate::workspace::buffer;
@@ -189,6 +190,11 @@ pub struct DynamicsDerivatives {
     pub(crate) damping: DMatrix<f64>,
     pub(crate) uniform_field: Vector3<f64>,
     pub(crate) pass: TangentBuffers,
+    /// Per-body and per-speed storage of the all-columns sweep.
+    pub(crate) sweep: SweepBuffers,
+    /// Whether the columns come from the tangent pass (the reference)
+    /// rather than the sweep.
+    pub(crate) reference: bool,
 }
 
 /// Per-body storage of the tangent pass.
@@ -280,6 +286,8 @@ impl DynamicsDerivatives {
                 in_subtree: buffer("derivatives: subtree marks", false, nb, nu)?,
                 jerk: buffer("derivatives: jerks", 0.0, nb, nu)?,
             },
+            sweep: SweepBuffers::try_new(nb, nu)?,
+            reference: false,
         })
     }
 
@@ -294,6 +302,15 @@ impl DynamicsDerivatives {
             });
         }
         Ok(())
+    }
+
+    /// Test support, not part of the API: `true` makes the next calls form
+    /// the columns of `∂τ/∂δq`, `∂τ/∂u` and `M` by one tangent pass per
+    /// column (the reference formulation, O(n) each) instead of the
+    /// all-columns sweep. The results agree to round-off.
+    #[doc(hidden)]
+    pub fn use_tangent_reference(&mut self, on: bool) {
+        self.reference = on;
     }
 
     /// The generalized forces τ at the state of the last call (length nu):

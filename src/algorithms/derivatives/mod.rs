@@ -6,12 +6,14 @@
 //! chart. The equations are in the module docs of [`crate::derivatives`].
 
 mod chart;
+mod sweep;
 mod tangent;
 mod time;
 
 pub(crate) use chart::{chart_rate_block, exact_linearization, state_jacobian};
 pub(crate) use tangent::fixed_in_child;
 
+pub(crate) use sweep::SweepBuffers;
 pub(crate) use tangent::Direction;
 use tangent::ElementTerms;
 
@@ -25,19 +27,65 @@ use crate::workspace::Workspace;
 
 /// The kinematics stage must have run at the state. Fills the applied
 /// forces (whole, no free-falling frame) and the force elements'
-/// derivative data, runs the base pass at `udot` and every direction:
-/// `d.tau`, `d.dtau_dq`, `d.dtau_du`, `d.mass_matrix`.
+/// derivative data, runs the base pass at `udot` and every column:
+/// `d.tau`, `d.dtau_dq`, `d.dtau_du`, `d.mass_matrix`, by the all-columns
+/// sweep ([`sweep`]), or by one tangent pass per column where `d` asks for
+/// the reference ([`DynamicsDerivatives::use_tangent_reference`]).
 fn tau_derivatives(
     model: &Model,
     ws: &mut Workspace,
     d: &mut DynamicsDerivatives,
     udot: &[f64],
 ) -> Result<(), EvalError> {
-    tau_derivatives_with(model, ws, d, udot, |_, _, _, _| Ok(()))
+    if d.reference {
+        return tau_derivatives_with(model, ws, d, udot, |_, _, _, _| Ok(()));
+    }
+    base(model, ws, d, udot)?;
+    let terms = ElementTerms {
+        field: d.uniform_field,
+        stiffness: &d.stiffness,
+        damping: &d.damping,
+    };
+    sweep::all_columns(
+        model,
+        &ws.kin,
+        udot,
+        &terms,
+        &d.pass,
+        &mut d.sweep,
+        &mut d.dtau_dq,
+        &mut d.dtau_du,
+        &mut d.mass_matrix,
+    );
+    check_finite(model, d, ws.kin.t)
 }
 
-/// As [`tau_derivatives`], calling `hook(dir, r, kin, pass)` after each
-/// direction's tangent pass, while its body tangents are in `pass`.
+/// The applied forces, the force elements' derivative data and the base
+/// pass at `udot` (τ and what the columns need).
+fn base(
+    model: &Model,
+    ws: &mut Workspace,
+    d: &mut DynamicsDerivatives,
+    udot: &[f64],
+) -> Result<(), EvalError> {
+    ws.dynamics.free_fall = false;
+    applied_forces::accumulate(model, &ws.kin, &mut ws.dynamics)?;
+    element_terms(model, ws, d)?;
+    tangent::base_pass(
+        model,
+        &ws.kin,
+        &ws.dynamics.external,
+        &ws.dynamics.joint_forces,
+        udot,
+        &mut d.pass,
+        &mut d.tau,
+    );
+    Ok(())
+}
+
+/// As [`tau_derivatives`] by the tangent pass, calling `hook(dir, r, kin,
+/// pass)` after each direction's tangent pass, while its body tangents are
+/// in `pass`.
 pub(crate) fn tau_derivatives_with<E: From<EvalError>>(
     model: &Model,
     ws: &mut Workspace,
@@ -50,19 +98,8 @@ pub(crate) fn tau_derivatives_with<E: From<EvalError>>(
         &crate::derivatives::TangentBuffers,
     ) -> Result<(), E>,
 ) -> Result<(), E> {
-    ws.dynamics.free_fall = false;
-    applied_forces::accumulate(model, &ws.kin, &mut ws.dynamics)?;
-    element_terms(model, ws, d)?;
+    base(model, ws, d, udot)?;
     let kin = &ws.kin;
-    tangent::base_pass(
-        model,
-        kin,
-        &ws.dynamics.external,
-        &ws.dynamics.joint_forces,
-        udot,
-        &mut d.pass,
-        &mut d.tau,
-    );
     let nu = model.nu;
     let terms = ElementTerms {
         field: d.uniform_field,

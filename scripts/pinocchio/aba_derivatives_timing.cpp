@@ -1,0 +1,288 @@
+// Pinocchio timing of the derivatives of the forward dynamics,
+// `computeABADerivatives(model, data, q, v, tau)` (ddq_dq, ddq_dv, Minv), to
+// set beside `cargo bench --bench derivatives` (benches/derivatives.rs,
+// `udot_derivatives`) in the same run (scripts/pinocchio/aba_derivatives_ratio.py
+// interleaves them).
+//
+// Models: the URDF dumps of urdf_dump.py (Panda and ANYmal C, fixed and
+// floating base, Pinocchio's own URDF parser; loaded as urdf_robots_timing.cpp
+// does), and the 64-link chain of `kane::models::floating_tree(1, 64)` (a free
+// base carrying 64 revolute links, built as chains_aba.cpp does). Each model
+// is timed with g = (0, 0, -9.81) (Pinocchio's model.gravity, kane's
+// UniformGravity). Before timing, the results are checked against other
+// algorithms: data.ddq against aba, data.Minv against the inverse of crba's
+// M, and ddq_dv, ddq_dq against central differences of aba (along
+// pin::integrate for q), each to 1e-6 relative.
+//
+// Input: the dump's q, v and tau = rnea(q, v, the dump's a); the timing does
+// not depend on the values. Each variant runs REPS repetitions of about
+// BUDGET seconds, the min and median of the per-call means are printed (ns).
+//
+// Usage: aba_derivatives_timing BUDGET_S REPS DUMP_FILE...
+
+#include <pinocchio/multibody.hpp>
+#include <pinocchio/algorithm/crba.hpp>
+#include <pinocchio/algorithm/rnea.hpp>
+#include <pinocchio/algorithm/aba.hpp>
+#include <pinocchio/algorithm/aba-derivatives.hpp>
+#include <pinocchio/algorithm/joint-configuration.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace pin = pinocchio;
+using Eigen::VectorXd;
+
+template<class T>
+inline void do_not_optimize(T const & value)
+{
+  asm volatile("" : : "r,m"(value) : "memory");
+}
+inline void clobber() { asm volatile("" : : : "memory"); }
+static volatile double g_sink = 0.0;
+
+#ifdef PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION
+static const char * kMode = "linked build flags (-O3, baseline x86-64; libpinocchio_default)";
+#else
+static const char * kMode = "header-only -march=native";
+#endif
+
+struct Dump
+{
+  pin::Model model;
+  VectorXd q, v, a;
+};
+
+static Eigen::Vector3d read3(std::istream & in)
+{
+  Eigen::Vector3d x;
+  in >> x[0] >> x[1] >> x[2];
+  return x;
+}
+
+static pin::JointModel make_joint(const std::string & type, std::istream & in)
+{
+  if (type == "JointModelFreeFlyer") return pin::JointModelFreeFlyer();
+  if (type == "JointModelRX") return pin::JointModelRX();
+  if (type == "JointModelRY") return pin::JointModelRY();
+  if (type == "JointModelRZ") return pin::JointModelRZ();
+  if (type == "JointModelPX") return pin::JointModelPX();
+  if (type == "JointModelPY") return pin::JointModelPY();
+  if (type == "JointModelPZ") return pin::JointModelPZ();
+  if (type == "JointModelRUBX") return pin::JointModelRUBX();
+  if (type == "JointModelRUBY") return pin::JointModelRUBY();
+  if (type == "JointModelRUBZ") return pin::JointModelRUBZ();
+  if (type == "JointModelRevoluteUnaligned") return pin::JointModelRevoluteUnaligned(read3(in));
+  if (type == "JointModelPrismaticUnaligned") return pin::JointModelPrismaticUnaligned(read3(in));
+  if (type == "JointModelRevoluteUnboundedUnaligned")
+    return pin::JointModelRevoluteUnboundedUnaligned(read3(in));
+  throw std::runtime_error("unsupported joint type " + type);
+}
+
+static Dump load(const std::string & path)
+{
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open " + path);
+  int nq, nv, nj;
+  in >> nq >> nv >> nj;
+  Dump d;
+  for (int i = 0; i < nj; ++i)
+  {
+    std::string name, type;
+    int parent;
+    in >> name >> parent >> type;
+    const pin::JointModel jm = make_joint(type, in);
+    Eigen::Matrix3d R;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) in >> R(r, c);
+    const Eigen::Vector3d p = read3(in);
+    double m;
+    in >> m;
+    const Eigen::Vector3d lever = read3(in);
+    double xx, xy, yy, xz, yz, zz;
+    in >> xx >> xy >> yy >> xz >> yz >> zz;
+    Eigen::Matrix3d I;
+    I << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+    const pin::JointIndex id = d.model.addJoint(pin::JointIndex(parent), jm, pin::SE3(R, p), name);
+    d.model.appendBodyToJoint(id, pin::Inertia(m, lever, I), pin::SE3::Identity());
+  }
+  d.model.gravity.setZero();
+  if (d.model.nq != nq || d.model.nv != nv) throw std::runtime_error("nq/nv mismatch in " + path);
+  d.q.resize(nq);
+  d.v.resize(nv);
+  d.a.resize(nv);
+  for (int i = 0; i < nq; ++i) in >> d.q[i];
+  for (int i = 0; i < nv; ++i) in >> d.v[i];
+  for (int i = 0; i < nv; ++i) in >> d.a[i];
+  if (!in) throw std::runtime_error("truncated " + path);
+  return d;
+}
+
+static pin::Model build_model(int limbs, int links)
+{
+  pin::Model model;
+  const double mb = 5.0, side = 0.4;
+  const pin::JointIndex base =
+    model.addJoint(0, pin::JointModelFreeFlyer(), pin::SE3::Identity(), "base");
+  const double ib = mb * (side * side + side * side) / 12.0;
+  model.appendBodyToJoint(
+    base, pin::Inertia(mb, Eigen::Vector3d::Zero(), Eigen::Vector3d(ib, ib, ib).asDiagonal()),
+    pin::SE3::Identity());
+  const double m = 1.0, r = 0.02, len = 0.3;
+  const double axial = m * r * r / 2.0, transverse = m * (3.0 * r * r + len * len) / 12.0;
+  const pin::Inertia link(m, Eigen::Vector3d(len / 2.0, 0.0, 0.0),
+                          Eigen::Vector3d(axial, transverse, transverse).asDiagonal());
+  for (int l = 0; l < limbs; ++l)
+  {
+    pin::JointIndex parent = base;
+    for (int i = 0; i < links; ++i)
+    {
+      pin::SE3 placement = pin::SE3::Identity();
+      if (i == 0)
+      {
+        const Eigen::Matrix3d rz =
+          Eigen::AngleAxisd(l * M_PI / 2.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        placement.rotation() = rz;
+        placement.translation() = rz * Eigen::Vector3d(side / 2.0, 0.0, 0.0);
+      }
+      else
+        placement.translation() << len, 0.0, 0.0;
+      const std::string name = "j" + std::to_string(l) + "_" + std::to_string(i);
+      pin::JointIndex j;
+      switch (i % 3)
+      {
+      case 0: j = model.addJoint(parent, pin::JointModelRZ(), placement, name); break;
+      case 1: j = model.addJoint(parent, pin::JointModelRY(), placement, name); break;
+      default: j = model.addJoint(parent, pin::JointModelRX(), placement, name); break;
+      }
+      model.appendBodyToJoint(j, link, pin::SE3::Identity());
+      parent = j;
+    }
+  }
+  model.gravity.setZero();
+  return model;
+}
+
+struct Stats
+{
+  double min_ns, median_ns;
+};
+
+// Calls per repetition chosen so that one repetition takes about `budget_s`.
+template<class F>
+static Stats time_it(F && f, double budget_s, int reps)
+{
+  auto run = [&](long n) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long i = 0; i < n; ++i) f();
+    const auto t1 = std::chrono::steady_clock::now();
+    return std::chrono::duration<double, std::nano>(t1 - t0).count() / double(n);
+  };
+  const double est = run(200);
+  const long iters = std::max(200L, long(budget_s * 1e9 / est));
+  run(iters / 10);  // warm-up
+  std::vector<double> ns;
+  for (int k = 0; k < reps; ++k) ns.push_back(run(iters));
+  std::sort(ns.begin(), ns.end());
+  return Stats{ns.front(), ns[ns.size() / 2]};
+}
+
+static double rel(const Eigen::MatrixXd & a, const Eigen::MatrixXd & b)
+{
+  return (a - b).lpNorm<Eigen::Infinity>() / std::max(1.0, b.lpNorm<Eigen::Infinity>());
+}
+
+static void time_model(const std::string & name, pin::Model & model, const VectorXd & q,
+                       const VectorXd & v, const VectorXd & a, double budget, int reps)
+{
+  for (const double gz : {-9.81})
+  {
+    model.gravity.setZero();
+    model.gravity.linear()[2] = gz;
+    pin::Data data(model);
+    const VectorXd tau = pin::rnea(model, data, q, v, a);
+    pin::computeABADerivatives(model, data, q, v, tau);
+    const Eigen::MatrixXd dq = data.ddq_dq, dv = data.ddq_dv;
+    Eigen::MatrixXd minv = data.Minv;
+    minv.triangularView<Eigen::StrictlyLower>() = minv.transpose();
+    const VectorXd ddq = data.ddq;
+    pin::Data check(model);
+    const VectorXd ddq_aba = pin::aba(model, check, q, v, tau);
+    pin::crba(model, check, q);
+    Eigen::MatrixXd M = check.M.triangularView<Eigen::Upper>();
+    M.triangularView<Eigen::StrictlyLower>() = M.transpose();
+    Eigen::MatrixXd fd_q(model.nv, model.nv), fd_v(model.nv, model.nv);
+    const double h = 1e-6;
+    for (int c = 0; c < model.nv; ++c)
+    {
+      VectorXd e = VectorXd::Zero(model.nv), qp(model.nq), qm(model.nq);
+      e[c] = h;
+      pin::integrate(model, q, e, qp);
+      pin::integrate(model, q, -e, qm);
+      fd_q.col(c) = (pin::aba(model, check, qp, v, tau) - pin::aba(model, check, qm, v, tau)) / (2 * h);
+      fd_v.col(c) = (pin::aba(model, check, q, v + e, tau) - pin::aba(model, check, q, v - e, tau)) / (2 * h);
+    }
+    const double err = std::max({rel(ddq, ddq_aba), rel(minv * M, Eigen::MatrixXd::Identity(model.nv, model.nv)),
+                                 rel(dq, fd_q), rel(dv, fd_v)});
+    if (!(err < 1e-6))
+    {
+      std::printf("%s: CONSISTENCY CHECK FAILED (%.3g)\n", name.c_str(), err);
+      std::exit(1);
+    }
+    const Stats s = time_it(
+      [&] {
+        do_not_optimize(q.data()); do_not_optimize(v.data()); do_not_optimize(tau.data());
+        pin::computeABADerivatives(model, data, q, v, tau);
+        g_sink = data.ddq_dq(0, 0) + data.ddq_dv(0, 0) + data.Minv(0, 0);
+        clobber();
+      }, budget, reps);
+    std::printf("%-24s %6.2f %4d | %9.1f %9.1f\n", name.c_str(), gz, model.nv, s.min_ns,
+                s.median_ns);
+    std::fflush(stdout);
+  }
+}
+
+int main(int argc, char ** argv)
+{
+  if (argc < 3)
+  {
+    std::fprintf(stderr, "usage: %s BUDGET_S REPS DUMP_FILE...\n", argv[0]);
+    return 2;
+  }
+  const double budget = std::atof(argv[1]);
+  const int reps = std::atoi(argv[2]);
+  std::printf("Pinocchio %s computeABADerivatives, %s; %d repetitions of ~%.2f s; ns per call\n",
+              PINOCCHIO_VERSION, kMode, reps, budget);
+  std::printf("%-24s %6s %4s | %9s %9s\n", "model", "g_z", "nv", "min", "median");
+  for (int k = 3; k < argc; ++k)
+  {
+    Dump d = load(argv[k]);
+    std::string name(argv[k]);
+    name = name.substr(name.find_last_of('/') + 1);
+    time_model(name, d.model, d.q, d.v, d.a, budget, reps);
+  }
+  // kane::models::floating_tree(1, 64) and its benchmark state
+  // (sample_state; the base velocity here is read in the local frame, which
+  // does not change the work) with a_i = 0.3 sin(0.9 i).
+  pin::Model chain = build_model(1, 64);
+  VectorXd q = VectorXd::Zero(chain.nq), v(chain.nv), a(chain.nv);
+  q.head<3>() << 0.1, -0.2, 0.3;
+  Eigen::Vector4d quat(0.1, -0.2, 0.3, 0.9);
+  quat.normalize();
+  q.segment<4>(3) = quat;
+  for (int i = 7; i < chain.nq; ++i) q[i] = 0.1 * std::sin(double(i) - 6.0);
+  for (int i = 0; i < chain.nv; ++i)
+  {
+    v[i] = 0.2 * std::cos(double(i));
+    a[i] = 0.3 * std::sin(0.9 * double(i));
+  }
+  time_model("chain64", chain, q, v, a, budget, reps);
+  return 0;
+}

@@ -1,0 +1,292 @@
+//! The all-columns sweep: `∂τ/∂δq`, `∂τ/∂u` and `M` of the recursive
+//! Newton-Euler inverse dynamics in one backward pass over the bodies and
+//! one walk over the pairs (speed, ancestor speed), O(n d) for depth d (the
+//! analytical derivatives of Carpentier & Mansard, "Analytical derivatives
+//! of rigid body dynamics algorithms", RSS 2018, in this crate's world
+//! components about O' and tangent of q). It computes what the tangent pass
+//! ([`super::tangent::directional`], kept as the reference) computes column
+//! by column; the equations, and how they follow from the tangent pass's
+//! recursion, are in the module docs of [`crate::derivatives`].
+
+use nalgebra::{DMatrix, Matrix6, Vector3, Vector6};
+
+use super::tangent::{ElementTerms, fixed_in_child};
+use crate::Model;
+use crate::derivatives::TangentBuffers;
+use crate::model::JointKind;
+use crate::spatial::{Force, Inertia, Motion};
+use crate::workspace::KinematicsBuffers;
+
+/// Per-body and per-speed storage of the sweep (sized once, in
+/// [`crate::DynamicsDerivatives`]).
+#[derive(Debug, Clone)]
+pub(crate) struct SweepBuffers {
+    /// Composite inertia `Ic_k = Σ_sub I` of each subtree.
+    pub composite: Vec<Inertia>,
+    /// Its rate `İc_k = Σ_sub (v ×* I − I v ×ᵐ)` (symmetric 6 x 6, rows and
+    /// columns ordered (angular, linear)).
+    pub composite_rate: Vec<Matrix6<f64>>,
+    /// Subtree momentum `H_k = Σ_sub I v`.
+    pub momentum: Vec<Force>,
+    /// Subtree inertial wrench `F^I_k = Σ_sub (I (a − a_g) + v ×* I v)`.
+    pub inertial: Vec<Force>,
+    /// Per speed c of body k: `A_c = Ic_k S_c`.
+    pub a: Vec<Force>,
+    /// `B_c = İc_k S_c − S_c ×* H_k`.
+    pub b: Vec<Force>,
+    /// `D_c = −S_c ×* (F^I_k − F_k)`.
+    pub d: Vec<Force>,
+    /// Per speed r: `δF^q_r`, the subtree wrench tangent at its body.
+    pub gq: Vec<Force>,
+    /// `δF^u_r`.
+    pub gu: Vec<Force>,
+    /// `β_r = w ×ᵐ S_r`.
+    pub beta: Vec<Motion>,
+    /// `γ_r = S_r ×ᵐ (a_g − α) − β_r ×ᵐ w`.
+    pub gamma: Vec<Motion>,
+    /// `κ_r` (the u-direction's acceleration offset).
+    pub kappa: Vec<Motion>,
+    /// `S_r` where `u_r` enters the twists, else zero.
+    pub seen: Vec<Motion>,
+}
+
+impl SweepBuffers {
+    pub(crate) fn try_new(nb: usize, nu: usize) -> Result<SweepBuffers, crate::model::EvalError> {
+        use crate::workspace::buffer;
+        Ok(SweepBuffers {
+            composite: buffer("derivatives: composite inertias", Inertia::ZERO, nb, nu)?,
+            composite_rate: buffer("derivatives: inertia rates", Matrix6::zeros(), nb, nu)?,
+            momentum: buffer("derivatives: subtree momenta", Force::ZERO, nb, nu)?,
+            inertial: buffer("derivatives: inertial wrenches", Force::ZERO, nb, nu)?,
+            a: buffer("derivatives: sweep A", Force::ZERO, nu, nu)?,
+            b: buffer("derivatives: sweep B", Force::ZERO, nu, nu)?,
+            d: buffer("derivatives: sweep D", Force::ZERO, nu, nu)?,
+            gq: buffer("derivatives: sweep dF/dq", Force::ZERO, nu, nu)?,
+            gu: buffer("derivatives: sweep dF/du", Force::ZERO, nu, nu)?,
+            beta: buffer("derivatives: sweep beta", Motion::ZERO, nu, nu)?,
+            gamma: buffer("derivatives: sweep gamma", Motion::ZERO, nu, nu)?,
+            kappa: buffer("derivatives: sweep kappa", Motion::ZERO, nu, nu)?,
+            seen: buffer("derivatives: sweep seen axes", Motion::ZERO, nu, nu)?,
+        })
+    }
+}
+
+/// Spatial force cross product `m ×* f`.
+#[inline(always)]
+fn cross_force(m: &Motion, f: &Force) -> Force {
+    Force {
+        ang: m.ang.cross(&f.ang) + m.lin.cross(&f.lin),
+        lin: m.ang.cross(&f.lin),
+    }
+}
+
+#[inline(always)]
+fn neg(f: &Force) -> Force {
+    Force {
+        ang: -f.ang,
+        lin: -f.lin,
+    }
+}
+
+#[inline(always)]
+fn minus(a: &Motion, b: &Motion) -> Motion {
+    Motion {
+        ang: a.ang - b.ang,
+        lin: a.lin - b.lin,
+    }
+}
+
+/// `X y` for a symmetric 6 x 6 map of motions to forces.
+#[inline(always)]
+fn apply(x: &Matrix6<f64>, m: &Motion) -> Force {
+    let y = x * Vector6::new(m.ang.x, m.ang.y, m.ang.z, m.lin.x, m.lin.y, m.lin.z);
+    Force {
+        ang: Vector3::new(y[0], y[1], y[2]),
+        lin: Vector3::new(y[3], y[4], y[5]),
+    }
+}
+
+/// `İ = v ×* I − I (v ×ᵐ)` of one body: with `X = (v ×*) I`, `İ = X + Xᵀ`
+/// (`(v ×ᵐ)ᵀ = −(v ×*)` and I is symmetric).
+#[inline(always)]
+fn inertia_rate(i: &Inertia, v: &Motion) -> Matrix6<f64> {
+    let mut x = Matrix6::zeros();
+    for c in 0..6 {
+        let mut e = Motion::ZERO;
+        if c < 3 {
+            e.ang[c] = 1.0;
+        } else {
+            e.lin[c - 3] = 1.0;
+        }
+        let col = cross_force(v, &i.mul(&e));
+        for r in 0..3 {
+            x[(r, c)] = col.ang[r];
+            x[(r + 3, c)] = col.lin[r];
+        }
+    }
+    x + x.transpose()
+}
+
+/// Writes `∂τ/∂δq` into `dq`, `∂τ/∂u` into `du` and `M` into `m` (nu x nu,
+/// column-major) from the base pass's results in `b` (inertias,
+/// accelerations, subtree wrenches at `udot`) and the force elements'
+/// terms, for every column at once.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn all_columns(
+    model: &Model,
+    kin: &KinematicsBuffers,
+    udot: &[f64],
+    terms: &ElementTerms<'_>,
+    b: &TangentBuffers,
+    s: &mut SweepBuffers,
+    dq: &mut DMatrix<f64>,
+    du: &mut DMatrix<f64>,
+    m: &mut DMatrix<f64>,
+) {
+    let (nb, nu) = (model.bodies.len(), model.nu);
+    let field = Motion {
+        ang: Vector3::zeros(),
+        lin: terms.field,
+    };
+    // Per body: its own terms, then (children before parents) the subtree
+    // sums and every per-speed vector of its joint.
+    for k in 0..nb {
+        let (i, v) = (&b.inertia[k], &kin.frame_twist[k]);
+        let h = i.mul(v);
+        s.composite[k] = *i;
+        s.composite_rate[k] = inertia_rate(i, v);
+        s.momentum[k] = h;
+        s.inertial[k] = i.mul(&minus(&b.acceleration[k], &field)) + cross_force(v, &h);
+    }
+    for k in (0..nb).rev() {
+        let j = &model.joints[k];
+        let (ic, idot, hk, fi) = (
+            s.composite[k],
+            s.composite_rate[k],
+            s.momentum[k],
+            s.inertial[k],
+        );
+        if j.nu > 0 {
+            let fk = &b.subtree_wrench[k];
+            let e = fi - *fk;
+            let (v_p, a_p) = match j.parent {
+                Some(p) => (kin.frame_twist[p], b.acceleration[p]),
+                None => (Motion::ZERO, Motion::ZERO),
+            };
+            let in_frame = k == 0 && model.frame_root;
+            let free = matches!(j.joint.kind, JointKind::Free) && !in_frame;
+            // The part of the joint's motion fixed in its parent (`w`,
+            // the twist the moved subtree's base keeps, and `α`, its
+            // acceleration), and a free joint's translation and rotation
+            // parts of S u for its bias.
+            let (mut v_fixed, mut su_fixed) = (Motion::ZERO, Motion::ZERO);
+            let (mut v_t, mut v_r) = (Motion::ZERO, Motion::ZERO);
+            for (local, c) in (j.u_offset..j.u_offset + j.nu).enumerate() {
+                let sc = kin.partial_twist[c];
+                let u_c = if in_frame && local < 3 { 0.0 } else { kin.u[c] };
+                if !fixed_in_child(&j.joint.kind, local) {
+                    v_fixed += sc.scaled(u_c);
+                    su_fixed += sc.scaled(udot[c]);
+                }
+                if local < 3 {
+                    v_t += sc.scaled(u_c);
+                } else {
+                    v_r += sc.scaled(u_c);
+                }
+            }
+            let w = v_p + v_fixed;
+            let alpha = a_p + v_p.cross_motion(&v_fixed) + su_fixed;
+            let g_minus_alpha = minus(&field, &alpha);
+            let v_k = kin.frame_twist[k];
+            for (local, c) in (j.u_offset..j.u_offset + j.nu).enumerate() {
+                let sc = kin.partial_twist[c];
+                s.a[c] = ic.mul(&sc);
+                s.b[c] = apply(&idot, &sc) - cross_force(&sc, &hk);
+                s.d[c] = neg(&cross_force(&sc, &e));
+                let beta = w.cross_motion(&sc);
+                let gamma = minus(&sc.cross_motion(&g_minus_alpha), &beta.cross_motion(&w));
+                s.beta[c] = beta;
+                s.gamma[c] = gamma;
+                s.gq[c] = cross_force(&sc, &fi)
+                    + ic.mul(&gamma)
+                    + apply(&idot, &beta)
+                    + cross_force(&beta, &hk);
+                let seen = !(in_frame && local < 3);
+                if seen {
+                    let mut da = v_p.cross_motion(&sc);
+                    if free {
+                        da += if local < 3 {
+                            sc.cross_motion(&v_r)
+                        } else {
+                            v_t.cross_motion(&sc)
+                        };
+                    }
+                    let kappa = minus(&da, &sc.cross_motion(&v_k));
+                    s.kappa[c] = kappa;
+                    s.seen[c] = sc;
+                    s.gu[c] = ic.mul(&kappa) + apply(&idot, &sc) + cross_force(&sc, &hk);
+                } else {
+                    s.kappa[c] = Motion::ZERO;
+                    s.seen[c] = Motion::ZERO;
+                    s.gu[c] = Force::ZERO;
+                }
+            }
+        }
+        if let Some(p) = j.parent {
+            s.composite[p] += ic;
+            s.composite_rate[p] += idot;
+            s.momentum[p] += hk;
+            s.inertial[p] += fi;
+        }
+    }
+    let (dq, du, m) = (dq.as_mut_slice(), du.as_mut_slice(), m.as_mut_slice());
+    // Speeds on different branches couple through the force elements only;
+    // every other entry is overwritten below.
+    for (x, k) in dq.iter_mut().zip(terms.stiffness.as_slice()) {
+        *x = -k;
+    }
+    for (x, c) in du.iter_mut().zip(terms.damping.as_slice()) {
+        *x = -c;
+    }
+    m.fill(0.0);
+    // Entry (x, y) with x's body in the subtree of y's joint.
+    let below = |x: usize, y: usize, dq: &mut [f64], du: &mut [f64], m: &mut [f64]| {
+        let (ax, bx) = (&s.a[x], &s.b[x]);
+        let sy = &kin.partial_twist[y];
+        let mut q = s.gamma[y].dot(ax) + s.beta[y].dot(bx) + sy.dot(&s.d[x]);
+        let k = model.speed_body[x];
+        if k == model.speed_body[y] {
+            let j = &model.joints[k];
+            if !fixed_in_child(&j.joint.kind, x - j.u_offset) {
+                // x's axis is fixed in the parent: it does not turn with y.
+                q -= sy
+                    .cross_motion(&kin.partial_twist[x])
+                    .dot(&b.subtree_wrench[k]);
+            }
+        }
+        let at = y * nu + x;
+        dq[at] = q - terms.stiffness[(x, y)];
+        du[at] = s.kappa[y].dot(ax) + s.seen[y].dot(bx) - terms.damping[(x, y)];
+        m[at] = sy.dot(ax);
+    };
+    for c in 0..nu {
+        let kc = model.speed_body[c];
+        below(c, c, dq, du, m);
+        let mut next = model.speed_tree.lambda[c];
+        while let Some(r) = next {
+            below(c, r, dq, du, m);
+            if model.speed_body[r] == kc {
+                below(r, c, dq, du, m);
+            } else {
+                // r above c's joint: its axis dotted with c's subtree
+                // wrench tangents.
+                let sr = &kin.partial_twist[r];
+                let at = c * nu + r;
+                dq[at] = sr.dot(&s.gq[c]) - terms.stiffness[(r, c)];
+                du[at] = sr.dot(&s.gu[c]) - terms.damping[(r, c)];
+                m[at] = m[r * nu + c];
+            }
+            next = model.speed_tree.lambda[r];
+        }
+    }
+}
