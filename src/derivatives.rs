@@ -186,6 +186,8 @@ pub struct DynamicsDerivatives {
     /// The joints' names, to name a prescribed joint without a jerk.
     pub(crate) joint_names: Vec<String>,
     pub(crate) factor: DMatrix<f64>,
+    /// `U⁻ᵀ` of the Cholesky factor `M = Uᵀ U`.
+    pub(crate) inverse_factor: DMatrix<f64>,
     pub(crate) stiffness: DMatrix<f64>,
     pub(crate) damping: DMatrix<f64>,
     pub(crate) uniform_field: Vector3<f64>,
@@ -273,6 +275,7 @@ impl DynamicsDerivatives {
             element_time_unknown: None,
             joint_names: model.joints.iter().map(|j| j.joint.name.clone()).collect(),
             factor: dense("derivatives: Cholesky factor")?,
+            inverse_factor: dense("derivatives: inverse Cholesky factor")?,
             stiffness: dense("derivatives: force stiffness")?,
             damping: dense("derivatives: force damping")?,
             uniform_field: Vector3::zeros(),

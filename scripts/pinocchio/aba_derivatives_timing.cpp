@@ -226,14 +226,22 @@ static void time_model(const std::string & name, pin::Model & model, const Vecto
       e[c] = h;
       pin::integrate(model, q, e, qp);
       pin::integrate(model, q, -e, qm);
-      fd_q.col(c) = (pin::aba(model, check, qp, v, tau) - pin::aba(model, check, qm, v, tau)) / (2 * h);
-      fd_v.col(c) = (pin::aba(model, check, q, v + e, tau) - pin::aba(model, check, q, v - e, tau)) / (2 * h);
+      // aba returns a reference to check.ddq: each result is copied out.
+      const VectorXd aqp = pin::aba(model, check, qp, v, tau);
+      const VectorXd aqm = pin::aba(model, check, qm, v, tau);
+      const VectorXd avp = pin::aba(model, check, q, VectorXd(v + e), tau);
+      const VectorXd avm = pin::aba(model, check, q, VectorXd(v - e), tau);
+      fd_q.col(c) = (aqp - aqm) / (2 * h);
+      fd_v.col(c) = (avp - avm) / (2 * h);
     }
     const double err = std::max({rel(ddq, ddq_aba), rel(minv * M, Eigen::MatrixXd::Identity(model.nv, model.nv)),
                                  rel(dq, fd_q), rel(dv, fd_v)});
     if (!(err < 1e-6))
     {
-      std::printf("%s: CONSISTENCY CHECK FAILED (%.3g)\n", name.c_str(), err);
+      std::printf("%s: CONSISTENCY CHECK FAILED (%.3g: ddq %.3g, Minv %.3g, dq %.3g, dv %.3g)\n",
+                  name.c_str(), err, rel(ddq, ddq_aba),
+                  rel(minv * M, Eigen::MatrixXd::Identity(model.nv, model.nv)), rel(dq, fd_q),
+                  rel(dv, fd_v));
       std::exit(1);
     }
     const Stats s = time_it(

@@ -54,3 +54,82 @@ pub(crate) fn solve_in_place(u: &DMatrix<f64>, x: &mut [f64]) {
         }
     }
 }
+
+/// `Σ a_i b_i` in four interleaved partial sums (independent chains, so the
+/// loop pipelines and vectorizes; the order of the additions differs from a
+/// left-to-right sum by round-off only).
+#[inline(always)]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut s = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            s[l] += x[l] * y[l];
+        }
+    }
+    let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
+    (s[0] + s[2]) + (s[1] + s[3]) + tail
+}
+
+/// `M⁻¹ = U⁻¹ U⁻ᵀ` from the factor `u` of [`cholesky_in_place`]: writes
+/// `Y = U⁻ᵀ` (lower triangular; its strict upper triangle zeroed) into `y`
+/// and the whole symmetric `M⁻¹ = Yᵀ Y` into `inverse`, in about n³/3
+/// multiply-adds (against 2 n³ for n solves with the unit vectors).
+pub(crate) fn inverse_in_place(u: &DMatrix<f64>, y: &mut DMatrix<f64>, inverse: &mut DMatrix<f64>) {
+    let n = u.nrows();
+    let (u, ys) = (u.as_slice(), y.as_mut_slice());
+    // Uᵀ Y = 1, column j from row j down: y_jj = 1/U_jj,
+    // y_ij = −(Σ_{j≤k<i} U_ki y_kj)/U_ii (column i of U is contiguous).
+    for j in 0..n {
+        let col = &mut ys[j * n..(j + 1) * n];
+        col[..j].fill(0.0);
+        col[j] = 1.0 / u[j * n + j];
+        for i in j + 1..n {
+            let ui = &u[i * n..i * n + i];
+            col[i] = -dot(&ui[j..i], &col[j..i]) / u[i * n + i];
+        }
+    }
+    // (M⁻¹)_ij = Σ_{k ≥ max(i, j)} Y_ki Y_kj.
+    let inv = inverse.as_mut_slice();
+    for j in 0..n {
+        for i in 0..=j {
+            let v = dot(&ys[i * n + j..(i + 1) * n], &ys[j * n + j..(j + 1) * n]);
+            inv[j * n + i] = v;
+            inv[i * n + j] = v;
+        }
+    }
+}
+
+/// `out = −A B` for column-major n x n matrices (no allocation: the
+/// matrix-multiply crates behind `DMatrix::gemm` allocate packing buffers).
+/// Each column of `out` is a sum of columns of `A`, four at a time, so the
+/// inner loop runs over contiguous columns with independent lanes.
+pub(crate) fn neg_mul(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
+    let n = a.nrows();
+    let (a, b, out) = (a.as_slice(), b.as_slice(), out.as_mut_slice());
+    for j in 0..n {
+        let (bj, oj) = (&b[j * n..(j + 1) * n], &mut out[j * n..(j + 1) * n]);
+        oj.fill(0.0);
+        let mut k = 0;
+        while k + 4 <= n {
+            let (c0, c1, c2, c3) = (-bj[k], -bj[k + 1], -bj[k + 2], -bj[k + 3]);
+            let cols = &a[k * n..(k + 4) * n];
+            let (a0, rest) = cols.split_at(n);
+            let (a1, rest) = rest.split_at(n);
+            let (a2, a3) = rest.split_at(n);
+            for i in 0..n {
+                oj[i] += (c0 * a0[i] + c1 * a1[i]) + (c2 * a2[i] + c3 * a3[i]);
+            }
+            k += 4;
+        }
+        for (kk, &bk) in bj.iter().enumerate().skip(k) {
+            let ak = &a[kk * n..(kk + 1) * n];
+            for (o, x) in oj.iter_mut().zip(ak) {
+                *o -= bk * x;
+            }
+        }
+    }
+}

@@ -20,7 +20,7 @@ use tangent::ElementTerms;
 use super::{applied_forces, pipeline};
 use crate::derivatives::DynamicsDerivatives;
 use crate::kinematics::Kinematics;
-use crate::math::cholesky::{cholesky_in_place, solve_in_place};
+use crate::math::cholesky::{cholesky_in_place, inverse_in_place, neg_mul, solve_in_place};
 use crate::model::force_derivatives::ForceDerivatives;
 use crate::model::{EvalError, Model};
 use crate::workspace::Workspace;
@@ -231,7 +231,6 @@ pub(crate) fn udot_derivatives(
         .and_then(|()| time::tau_wrt_t(model, &ws.kin, d, &udot));
     d.udot = udot;
     result?;
-    let nu = model.nu;
     cholesky_in_place(&d.mass_matrix, &mut d.factor).map_err(|(index, pivot)| {
         let k = model.speed_body[index];
         EvalError::MassMatrixNotPositiveDefinite {
@@ -242,6 +241,22 @@ pub(crate) fn udot_derivatives(
             pivot,
         }
     })?;
+    if d.reference {
+        // The reference: one pair of triangular solves per column.
+        reference_solves(model.nu, d);
+    } else {
+        // M⁻¹ from the factor, then the two products by matrix multiplication.
+        inverse_in_place(&d.factor, &mut d.inverse_factor, &mut d.inverse_mass_matrix);
+        neg_mul(&d.inverse_mass_matrix, &d.dtau_dq, &mut d.dudot_dq);
+        neg_mul(&d.inverse_mass_matrix, &d.dtau_du, &mut d.dudot_du);
+    }
+    time::udot_wrt_t(d);
+    Ok(())
+}
+
+/// `−M⁻¹ ∂τ/∂δq`, `−M⁻¹ ∂τ/∂u` and `M⁻¹` by two triangular solves per
+/// column with the Cholesky factor in `d.factor`.
+fn reference_solves(nu: usize, d: &mut DynamicsDerivatives) {
     let (dq, du, minv) = (
         d.dudot_dq.as_mut_slice(),
         d.dudot_du.as_mut_slice(),
@@ -260,6 +275,4 @@ pub(crate) fn udot_derivatives(
         minv[r * nu + r] = 1.0;
         solve_in_place(&d.factor, &mut minv[col]);
     }
-    time::udot_wrt_t(d);
-    Ok(())
 }
