@@ -1,7 +1,8 @@
 //! Exact derivatives of the dynamics: of the inverse dynamics τ with respect
 //! to q, u and du/dt, and of the forward dynamics du/dt with respect to q, u
-//! and the applied generalized forces. Analytical (a tangent-linear
-//! recursive Newton-Euler pass), never finite differences.
+//! and the applied generalized forces. Analytical (the derivatives of the
+//! recursive Newton-Euler pass, all columns in one sweep), never finite
+//! differences.
 //!
 //! # Coordinates: the tangent of q
 //! Derivatives with respect to q are taken along the model's retraction
@@ -98,7 +99,7 @@
 //! ([`MultibodySystem::with_jacobian`](crate::MultibodySystem::with_jacobian):
 //! Radau5 uses `∂f/∂y` alone).
 //!
-//! # The tangent pass
+//! # The tangent pass (the reference)
 //! One direction per column, O(n) each, in world components about the
 //! computation origin O' (held fixed: τ does not depend on it). For a
 //! direction `δq_r` of joint j, every body k of j's subtree moves rigidly by
@@ -127,9 +128,67 @@
 //! joint's axis turned as any column below j, and `δτ^el` the force
 //! elements' generalized stiffness or damping (see
 //! [`ForceDerivatives`](crate::ForceDerivatives)). Directions of `u` and
-//! `du/dt` move nothing (`δS = δI = 0`). The whole Jacobian costs
-//! O(n · nu) and allocates nothing: every buffer is in
+//! `du/dt` move nothing (`δS = δI = 0`). This pass is the reference: the
+//! evaluations use the sweep below, which gives the same numbers to
+//! round-off (`tests/derivatives_sweep.rs` compares them on random trees).
+//!
+//! # The all-columns sweep
+//! The tangent recursion has a closed form in the subtree of j (by the
+//! Jacobi identity, `S ×ᵐ (x ×ᵐ y) = (S ×ᵐ x) ×ᵐ y + x ×ᵐ (S ×ᵐ y)`, and
+//! induction from j down; Carpentier & Mansard, "Analytical derivatives of
+//! rigid body dynamics algorithms", RSS 2018, in world components). For
+//! column r of joint j, let `w = v_parent + Σ_{c∈P} S_c u_c` be the twist of
+//! what stays put (`P`: j's columns fixed in its parent, a free joint's
+//! translations, a 1-DOF joint's own column) and
+//! `α = a_parent + v_parent ×ᵐ Σ_{c∈P} S_c u_c + Σ_{c∈P} S_c du_c/dt` its
+//! acceleration. Then for every body k below j (inclusive)
+//!
+//! ```text
+//! δv_k = S_r ×ᵐ (v_k − w),   δa_k = S_r ×ᵐ (a_k − α) + β_r ×ᵐ (v_k − w),   β_r = w ×ᵐ S_r
+//! δf_k = S_r ×* f^I_k + I_k γ_r + İ_k β_r + β_r ×* I_k v_k,   γ_r = S_r ×ᵐ (a_g − α) − β_r ×ᵐ w
+//! ```
+//!
+//! with `f^I_k = I_k (a_k − a_g) + v_k ×* I_k v_k` and `İ_k = v_k ×* I_k − I_k (v_k ×ᵐ)`
+//! (the rate of the world inertia, a symmetric 6 x 6). Along `u_r`,
+//! `δv_k = S_r`, `δa_k = S_r ×ᵐ v_k + κ_r` with
+//! `κ_r = v_parent ×ᵐ S_r (+ S_r ×ᵐ v_rot or v_trans ×ᵐ S_r for a free joint's translation or rotation column) − S_r ×ᵐ v_j`,
+//! so `δf_k = I_k κ_r + İ_k S_r + S_r ×* I_k v_k`; along `du_r/dt`,
+//! `δf_k = I_k S_r`. Every sum over a subtree is then one of the composite
+//! quantities `Ic_k = Σ I`, `İc_k = Σ İ`, `H_k = Σ I v`, `F^I_k = Σ f^I`
+//! and the subtree wrench `F_k`, formed in one backward pass. With, per
+//! speed c of body k,
+//!
+//! ```text
+//! A_c = Ic_k S_c,   B_c = İc_k S_c − S_c ×* H_k,   D_c = −S_c ×* (F^I_k − F_k)
+//! ```
+//!
+//! (`(x ×ᵐ S_c) · f = −x · (S_c ×* f)` moves every per-column factor out
+//! of the body's sums), an entry with row c at or below column r's joint is
+//!
+//! ```text
+//! ∂τ_c/∂δq_r = γ_r · A_c + β_r · B_c + S_r · D_c − K_cr   (− (S_r ×ᵐ S_c) · F_k if c is j's own column in P)
+//! ∂τ_c/∂u_r  = κ_r · A_c + S_r · B_c − C_cr
+//! M_cr       = S_r · A_c
+//! ```
+//!
+//! and one with row c above j is `S_c · δF_j` with j's subtree wrench
+//! tangents `δF_j = S_r ×* F^I_j + Ic_j γ_r + İc_j β_r + β_r ×* H_j`
+//! (along q), `Ic_j κ_r + İc_j S_r + S_r ×* H_j` (along u) and
+//! `Ic_j S_r` (M, the composite-rigid-body algorithm). `K` and `C` are the
+//! force elements' generalized stiffness and damping; speeds on different
+//! branches couple through them alone. Body 0 on a free joint seen from
+//! the computation frame reads its translation speeds as zero (`w` omits
+//! them, and their `u` columns are `−C` alone), as in the kinematics pass.
+//! The cost is O(n) per body (the 6 x 6 `İ`) plus a few 6-vector products
+//! per pair (speed, ancestor speed): O(n d) for depth d, against the
+//! tangent pass's O(n · nu); it allocates nothing: every buffer is in
 //! [`DynamicsDerivatives`], sized once.
+//!
+//! # The derivatives of du/dt
+//! `M = Uᵀ U` by a dense Cholesky factorization, `M⁻¹ = Yᵀ Y` with
+//! `Y = U⁻ᵀ` (about nu³/3 multiply-adds), and `−M⁻¹ ∂τ/∂δq`, `−M⁻¹ ∂τ/∂u`
+//! by two matrix products (2 nu³ each, as Pinocchio's
+//! `computeABADerivatives` forms them).
 //!
 //! # Force elements
 //! Uniform gravity and the joint spring-dampers are exact. Any other
@@ -337,8 +396,9 @@ impl DynamicsDerivatives {
         &self.dtau_du
     }
 
-    /// `∂τ/∂(du/dt) = M`, the mass matrix (nu x nu, symmetric to round-off),
-    /// formed by the tangent pass (not by the composite-rigid-body pass).
+    /// `∂τ/∂(du/dt) = M`, the mass matrix (nu x nu, symmetric), formed by
+    /// the sweep's composite inertias (`M_cr = S_c · Ic S_r`, the
+    /// composite-rigid-body algorithm; module docs).
     #[doc(alias = "dtau_da")]
     pub fn tau_wrt_udot(&self) -> &DMatrix<f64> {
         &self.mass_matrix

@@ -405,8 +405,9 @@ impl Model {
     /// ∂τ/∂t                                   (nu, at fixed q, u, du/dt)
     /// ```
     ///
-    /// by a tangent-linear recursive Newton-Euler pass, O(n) per column,
-    /// allocation-free; δq is the tangent of [`Model::retract`] (free and
+    /// by the analytical derivatives of the recursive Newton-Euler pass,
+    /// all columns in one sweep over the composite inertias (O(n d) for
+    /// depth d; M by the composite-rigid-body algorithm), allocation-free; δq is the tangent of [`Model::retract`] (free and
     /// spherical rotations as body-frame rotation vectors). The equations
     /// and conventions are in [`crate::derivatives`]; τ itself is
     /// [`Model::inverse_dynamics`]'s. `∂τ/∂t` is one more pass along the
@@ -463,7 +464,8 @@ impl Model {
     ///
     /// with the derivatives of [`Model::inverse_dynamics_derivatives`] at
     /// du/dt (also left in `d`) and `M` their `∂τ/∂(du/dt)`, factored by
-    /// Cholesky (`∂/∂t`: [`DynamicsDerivatives::udot_wrt_t`]). Pinocchio's
+    /// Cholesky (`M = Uᵀ U`; `M⁻¹ = U⁻¹ U⁻ᵀ` formed, the products by matrix
+    /// multiplication, O(nu³); `∂/∂t`: [`DynamicsDerivatives::udot_wrt_t`]). Pinocchio's
     /// `computeABADerivatives`; see [`crate::derivatives`].
     ///
     /// Errors: those of [`Model::udot`] and of

@@ -1,7 +1,8 @@
 //! Exact derivatives of the inverse and forward dynamics, as stages of
 //! (model, workspace, derivatives buffers): the force elements' derivative
-//! data, the tangent-linear pass over every direction ([`tangent`]), and
-//! the solves with the mass matrix; [`chart`] carries them to the raw
+//! data, the all-columns sweep ([`sweep`]) or, as the reference and for the
+//! constrained linearization's per-direction hook, the tangent-linear pass
+//! over every direction ([`tangent`]), and the solves with the mass matrix; [`chart`] carries them to the raw
 //! coordinates (the ODE layer's state Jacobian) and to the linearization's
 //! chart. The equations are in the module docs of [`crate::derivatives`].
 
@@ -213,8 +214,8 @@ pub(crate) fn inverse_dynamics_derivatives(
 }
 
 /// The forward dynamics at `(t, q, u)` and its derivatives: du/dt, the
-/// derivatives of τ there, and `−M⁻¹ ∂τ/∂x`, `M⁻¹` by Cholesky of the
-/// tangent pass's M.
+/// derivatives of τ there, and `−M⁻¹ ∂τ/∂x`, `M⁻¹` from the Cholesky
+/// factor of M (the reference: two triangular solves per column).
 pub(crate) fn udot_derivatives(
     model: &Model,
     ws: &mut Workspace,
