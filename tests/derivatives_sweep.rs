@@ -5,7 +5,8 @@
 //! joint kind (free, spherical, planar, revolute, prismatic, fixed, and
 //! prescribed revolute and prescribed prismatic joints), free or fixed
 //! roots, a second tree on the ground, random placements, masses and
-//! states, uniform gravity and joint spring-dampers; and on the hand-built
+//! states, uniform gravity, joint spring-dampers and a constant couple on
+//! a body; and on the hand-built
 //! tree of the other derivative tests. Both formulations compute the same
 //! quantity from the same base pass, so they agree to round-off: the bound
 //! is 2e-12 relative to `max(1, |J|∞)` (measured worst on 2000 cases:
@@ -15,10 +16,11 @@
 
 mod derivatives_tree;
 
+use kane::kinematics::Kinematics;
 use kane::motion::Sinusoid;
 use kane::{
-    Body, BodyId, DynamicsDerivatives, Joint, Model, ModelBuilder, Parent, SpringDamper,
-    UniformGravity, Workspace,
+    Body, BodyId, DynamicsDerivatives, EvalError, ForceAccumulator, ForceDerivatives, ForceElement,
+    Joint, Model, ModelBuilder, Parent, SpringDamper, UniformGravity, Workspace,
 };
 use nalgebra::{DMatrix, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
@@ -146,6 +148,10 @@ fn build(root: &Link, links: &[Link], second: bool, g: [f64; 3]) -> Model {
     b.add_force(UniformGravity {
         acceleration: Vector3::from(g),
     });
+    b.add_force(WorldCouple {
+        body: *ids.last().unwrap(),
+        torque: Vector3::new(g[1], -g[2], g[0]) * 0.7,
+    });
     for (joint, (stiffness, damping, rest)) in springs {
         b.add_force(SpringDamper {
             joint,
@@ -155,6 +161,34 @@ fn build(root: &Link, links: &[Link], second: bool, g: [f64; 3]) -> Model {
         });
     }
     b.build().unwrap()
+}
+
+/// A constant couple in world components on one body: a body wrench the
+/// uniform field does not account for, whose derivatives are zero (a pure
+/// couple does not change as the body moves), so only the turning of the
+/// axes it is projected on enters (`D_c` of the sweep).
+#[derive(Debug)]
+struct WorldCouple {
+    body: BodyId,
+    torque: Vector3<f64>,
+}
+
+impl ForceElement for WorldCouple {
+    fn accumulate(
+        &self,
+        _kin: &Kinematics<'_>,
+        forces: &mut ForceAccumulator<'_>,
+    ) -> Result<(), EvalError> {
+        forces.add_torque(self.body, &self.torque)
+    }
+
+    fn add_derivatives(
+        &self,
+        _kin: &Kinematics<'_>,
+        _d: &mut ForceDerivatives<'_>,
+    ) -> Result<(), EvalError> {
+        Ok(())
+    }
 }
 
 fn relative(got: &DMatrix<f64>, want: &DMatrix<f64>) -> f64 {
