@@ -2,23 +2,25 @@
 //! (`Model::inverse_dynamics_derivatives`, `Model::udot_derivatives`) on the
 //! Franka Emika Panda, UR5 and ANYmal C (tests/data/urdf), fixed and floating base,
 //! with g = (0, 0, −9.81), and on the 64-link chain of
-//! `kane::models::floating_tree(1, 64)`; beside them `Model::udot` and
-//! `Model::inverse_dynamics` on the same models (the ratios the issue asks
-//! for, against Pinocchio's `computeRNEADerivatives` and
-//! `computeABADerivatives`, need Pinocchio's native timings in the same
-//! run: not part of this suite); and Radau5's exact state Jacobian against
+//! `kane::models::floating_tree(1, 64)` with the same gravity; beside them `Model::udot` and
+//! `Model::inverse_dynamics` on the same models (Pinocchio's
+//! `computeABADerivatives` is timed on the same models by
+//! scripts/pinocchio/aba_derivatives_timing.cpp;
+//! scripts/pinocchio/aba_derivatives_ratio.py runs both in one round and
+//! prints the ratios); and Radau5's exact state Jacobian against
 //! its finite-difference one on the Panda.
 
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use kane::models::floating_tree::{floating_tree, sample_state};
+use kane::models::floating_tree::{BASE_SIDE, LINK_LENGTH, floating_tree, sample_state};
 use kane::ode::OdeSystem;
 use kane::urdf::{self, Base, JointDynamics, MimicJoints, UrdfOptions};
 use kane::{
-    DynamicsDerivatives, JacobianMethod, Model, MultibodySystem, UniformGravity, Workspace,
+    Body, DynamicsDerivatives, JacobianMethod, Joint, Model, ModelBuilder, MultibodySystem, Parent,
+    UniformGravity, Workspace,
 };
-use nalgebra::Vector3;
+use nalgebra::{Isometry3, Vector3};
 
 fn load(file: &str, base: Base) -> Model {
     let path = format!("{}/tests/data/urdf/{file}", env!("CARGO_MANIFEST_DIR"));
@@ -51,6 +53,53 @@ fn state(model: &Model) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     (q, u, udot)
 }
 
+/// The 64-link chain of `floating_tree(1, 64)` with g = (0, 0, −9.81) (the
+/// function returns a built model, so the chain is rebuilt here as
+/// benches/inverse_dynamics.rs does; checked to have the same mass matrix).
+fn chain() -> Model {
+    let mut b = ModelBuilder::new();
+    let mut parent = b
+        .add_body(
+            Body::cuboid("base", 5.0, Vector3::repeat(BASE_SIDE)).unwrap(),
+            Parent::Ground,
+            Joint::free("base"),
+        )
+        .unwrap();
+    let axes = [Vector3::z(), Vector3::y(), Vector3::x()];
+    for i in 0..64 {
+        let placement = if i == 0 {
+            Isometry3::translation(BASE_SIDE / 2.0, 0.0, 0.0)
+        } else {
+            Isometry3::translation(LINK_LENGTH, 0.0, 0.0)
+        };
+        let link = Body::solid_cylinder(format!("link0_{i}"), 1.0, 0.02, LINK_LENGTH, Vector3::x())
+            .unwrap()
+            .with_center_of_mass(Vector3::new(LINK_LENGTH / 2.0, 0.0, 0.0))
+            .unwrap();
+        parent = b
+            .add_body(
+                link,
+                parent,
+                Joint::revolute(format!("joint0_{i}"), axes[i % 3])
+                    .with_parent_placement(placement),
+            )
+            .unwrap();
+    }
+    b.add_force(UniformGravity {
+        acceleration: Vector3::new(0.0, 0.0, -9.81),
+    });
+    let model = b.build().unwrap();
+    let reference = floating_tree(1, 64).unwrap();
+    let (q, _) = sample_state(&reference);
+    let (mut wa, mut wb) = (Workspace::new(&model), Workspace::new(&reference));
+    assert_eq!(
+        model.mass_matrix(&mut wa, 0.0, &q).unwrap(),
+        reference.mass_matrix(&mut wb, 0.0, &q).unwrap(),
+        "the bench's chain is floating_tree(1, 64)"
+    );
+    model
+}
+
 fn models() -> Vec<(String, Model)> {
     let mut out = Vec::new();
     for (name, file) in [
@@ -62,7 +111,7 @@ fn models() -> Vec<(String, Model)> {
             out.push((format!("{name}_{label}"), load(file, base)));
         }
     }
-    out.push(("chain64".to_owned(), floating_tree(1, 64).unwrap()));
+    out.push(("chain64".to_owned(), chain()));
     out
 }
 

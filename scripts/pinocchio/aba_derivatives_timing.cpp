@@ -10,9 +10,9 @@
 // base carrying 64 revolute links, built as chains_aba.cpp does). Each model
 // is timed with g = (0, 0, -9.81) (Pinocchio's model.gravity, kane's
 // UniformGravity). Before timing, the results are checked against other
-// algorithms: data.ddq against aba, data.Minv against the inverse of crba's
-// M, and ddq_dv, ddq_dq against central differences of aba (along
-// pin::integrate for q), each to 1e-6 relative.
+// algorithms: data.ddq against aba and data.Minv against the inverse of
+// crba's M to 1e-6 relative, and ddq_dv, ddq_dq against central differences
+// of aba (along pin::integrate for q, h = 1e-6) to 1e-3 relative.
 //
 // Input: the dump's q, v and tau = rnea(q, v, the dump's a); the timing does
 // not depend on the values. Each variant runs REPS repetitions of about
@@ -234,8 +234,11 @@ static void time_model(const std::string & name, pin::Model & model, const Vecto
       fd_q.col(c) = (aqp - aqm) / (2 * h);
       fd_v.col(c) = (avp - avm) / (2 * h);
     }
+    // The exact quantities to 1e-6 (M⁻¹ M − 1 grows with M's condition
+    // number: 3e-8 on the 64-link chain), the differences (truncation
+    // O(h²), round-off O(ε/h)) to 1e-3: a wrong derivative is off by O(1).
     const double err = std::max({rel(ddq, ddq_aba), rel(minv * M, Eigen::MatrixXd::Identity(model.nv, model.nv)),
-                                 rel(dq, fd_q), rel(dv, fd_v)});
+                                 1e-3 * rel(dq, fd_q), 1e-3 * rel(dv, fd_v)});
     if (!(err < 1e-6))
     {
       std::printf("%s: CONSISTENCY CHECK FAILED (%.3g: ddq %.3g, Minv %.3g, dq %.3g, dv %.3g)\n",

@@ -103,33 +103,55 @@ pub(crate) fn inverse_in_place(u: &DMatrix<f64>, y: &mut DMatrix<f64>, inverse: 
     }
 }
 
-/// `out = −A B` for column-major n x n matrices (no allocation: the
+/// `out = −A B` for column-major n x n matrices, `A` symmetric (no allocation: the
 /// matrix-multiply crates behind `DMatrix::gemm` allocate packing buffers).
-/// Each column of `out` is a sum of columns of `A`, four at a time, so the
-/// inner loop runs over contiguous columns with independent lanes.
-pub(crate) fn neg_mul(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
+/// Blocks of 4 x 4 entries of `out` are summed in registers over k (each
+/// step: 4 contiguous entries of a column of `A` times 4 entries of `B`),
+/// so every entry of `A` loaded serves four columns; the edges go entry by
+/// entry, as dot products of columns (`A`'s row i is its column i).
+pub(crate) fn neg_mul_symmetric(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
     let n = a.nrows();
     let (a, b, out) = (a.as_slice(), b.as_slice(), out.as_mut_slice());
-    for j in 0..n {
-        let (bj, oj) = (&b[j * n..(j + 1) * n], &mut out[j * n..(j + 1) * n]);
-        oj.fill(0.0);
-        let mut k = 0;
-        while k + 4 <= n {
-            let (c0, c1, c2, c3) = (-bj[k], -bj[k + 1], -bj[k + 2], -bj[k + 3]);
-            let cols = &a[k * n..(k + 4) * n];
-            let (a0, rest) = cols.split_at(n);
-            let (a1, rest) = rest.split_at(n);
-            let (a2, a3) = rest.split_at(n);
-            for i in 0..n {
-                oj[i] += (c0 * a0[i] + c1 * a1[i]) + (c2 * a2[i] + c3 * a3[i]);
+    let (n4, m4) = (n - n % 4, n - n % 4);
+    for j in (0..m4).step_by(4) {
+        let (b0, b1, b2, b3) = (
+            &b[j * n..(j + 1) * n],
+            &b[(j + 1) * n..(j + 2) * n],
+            &b[(j + 2) * n..(j + 3) * n],
+            &b[(j + 3) * n..(j + 4) * n],
+        );
+        for i in (0..n4).step_by(4) {
+            let mut acc = [[0.0f64; 4]; 4];
+            for k in 0..n {
+                let ak = &a[k * n + i..k * n + i + 4];
+                let bk = [b0[k], b1[k], b2[k], b3[k]];
+                for (c, acc_c) in acc.iter_mut().enumerate() {
+                    for r in 0..4 {
+                        acc_c[r] += ak[r] * bk[c];
+                    }
+                }
             }
-            k += 4;
+            for (c, acc_c) in acc.iter().enumerate() {
+                for r in 0..4 {
+                    out[(j + c) * n + i + r] = -acc_c[r];
+                }
+            }
         }
-        for (kk, &bk) in bj.iter().enumerate().skip(k) {
-            let ak = &a[kk * n..(kk + 1) * n];
-            for (o, x) in oj.iter_mut().zip(ak) {
-                *o -= bk * x;
+        for c in j..j + 4 {
+            for i in n4..n {
+                out[c * n + i] = -edge(a, b, n, i, c);
             }
         }
     }
+    for c in m4..n {
+        for i in 0..n {
+            out[c * n + i] = -edge(a, b, n, i, c);
+        }
+    }
+}
+
+/// `(A B)_ic` for a symmetric `A`.
+#[inline(always)]
+fn edge(a: &[f64], b: &[f64], n: usize, i: usize, c: usize) -> f64 {
+    dot(&a[i * n..(i + 1) * n], &b[c * n..(c + 1) * n])
 }

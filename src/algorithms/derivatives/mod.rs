@@ -21,7 +21,9 @@ use tangent::ElementTerms;
 use super::{applied_forces, pipeline};
 use crate::derivatives::DynamicsDerivatives;
 use crate::kinematics::Kinematics;
-use crate::math::cholesky::{cholesky_in_place, inverse_in_place, neg_mul, solve_in_place};
+use crate::math::cholesky::{
+    cholesky_in_place, inverse_in_place, neg_mul_symmetric, solve_in_place,
+};
 use crate::model::force_derivatives::ForceDerivatives;
 use crate::model::{EvalError, Model};
 use crate::workspace::Workspace;
@@ -154,10 +156,13 @@ fn element_terms(
     }
     let finite = d.uniform_field.iter().all(|x| x.is_finite())
         && d.stiffness
+            .as_slice()
             .iter()
-            .chain(d.damping.iter())
+            .chain(d.damping.as_slice())
             .chain(d.force_time_rate.iter())
-            .all(|x| x.is_finite());
+            .map(|x| x * 0.0)
+            .sum::<f64>()
+            == 0.0;
     if !finite {
         return Err(EvalError::NonFiniteInput {
             source_name: "the force elements' derivatives".to_owned(),
@@ -171,14 +176,25 @@ fn element_terms(
 /// refused, naming the speed, rather than returned.
 fn check_finite(model: &Model, d: &DynamicsDerivatives, t: f64) -> Result<(), EvalError> {
     let nu = model.nu;
-    let bad = |m: &nalgebra::DMatrix<f64>| m.iter().position(|x| !x.is_finite()).map(|i| i % nu);
-    let row = d
-        .tau
+    let all = [
+        d.tau.as_slice(),
+        d.dtau_dq.as_slice(),
+        d.dtau_du.as_slice(),
+        d.mass_matrix.as_slice(),
+    ];
+    // `x · 0` is NaN exactly for the non-finite x: one branch-free sum
+    // first, the search only on failure.
+    if all
         .iter()
-        .position(|x| !x.is_finite())
-        .or_else(|| bad(&d.dtau_dq))
-        .or_else(|| bad(&d.dtau_du))
-        .or_else(|| bad(&d.mass_matrix));
+        .all(|m| m.iter().map(|x| x * 0.0).sum::<f64>() == 0.0)
+    {
+        return Ok(());
+    }
+    let bad = |m: &[f64]| m.iter().position(|x| !x.is_finite()).map(|i| i % nu);
+    let row = bad(all[0])
+        .or_else(|| bad(all[1]))
+        .or_else(|| bad(all[2]))
+        .or_else(|| bad(all[3]));
     match row {
         Some(r) => Err(EvalError::NonFiniteInput {
             source_name: format!(
@@ -248,8 +264,8 @@ pub(crate) fn udot_derivatives(
     } else {
         // M⁻¹ from the factor, then the two products by matrix multiplication.
         inverse_in_place(&d.factor, &mut d.inverse_factor, &mut d.inverse_mass_matrix);
-        neg_mul(&d.inverse_mass_matrix, &d.dtau_dq, &mut d.dudot_dq);
-        neg_mul(&d.inverse_mass_matrix, &d.dtau_du, &mut d.dudot_du);
+        neg_mul_symmetric(&d.inverse_mass_matrix, &d.dtau_dq, &mut d.dudot_dq);
+        neg_mul_symmetric(&d.inverse_mass_matrix, &d.dtau_du, &mut d.dudot_du);
     }
     time::udot_wrt_t(d);
     Ok(())
