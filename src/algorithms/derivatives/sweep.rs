@@ -48,6 +48,14 @@ pub(crate) struct SweepBuffers {
     pub kappa: Vec<Motion>,
     /// `S_r` where `u_r` enters the twists, else zero.
     pub seen: Vec<Motion>,
+    /// Per speed, packed for the pair loop: `(A_c, B_c, D_c)` as a row.
+    pub row: Vec<[f64; 18]>,
+    /// `(γ_r, β_r, S_r)` as a column of `∂τ/∂δq`.
+    pub col_q: Vec<[f64; 18]>,
+    /// `(κ_r, seen S_r)` as a column of `∂τ/∂u`.
+    pub col_u: Vec<[f64; 12]>,
+    /// Whether speed c's axis is fixed in its joint's parent.
+    pub parent_fixed: Vec<bool>,
 }
 
 impl SweepBuffers {
@@ -67,6 +75,10 @@ impl SweepBuffers {
             gamma: buffer("derivatives: sweep gamma", Motion::ZERO, nu, nu)?,
             kappa: buffer("derivatives: sweep kappa", Motion::ZERO, nu, nu)?,
             seen: buffer("derivatives: sweep seen axes", Motion::ZERO, nu, nu)?,
+            row: buffer("derivatives: sweep rows", [0.0; 18], nu, nu)?,
+            col_q: buffer("derivatives: sweep q columns", [0.0; 18], nu, nu)?,
+            col_u: buffer("derivatives: sweep u columns", [0.0; 12], nu, nu)?,
+            parent_fixed: buffer("derivatives: sweep parent-fixed axes", false, nu, nu)?,
         })
     }
 }
@@ -94,6 +106,28 @@ fn minus(a: &Motion, b: &Motion) -> Motion {
         ang: a.ang - b.ang,
         lin: a.lin - b.lin,
     }
+}
+
+/// Packs 6-vectors (angular, then linear parts) into `out`.
+#[inline(always)]
+fn pack<const N: usize>(parts: &[(&Vector3<f64>, &Vector3<f64>)], out: &mut [f64; N]) {
+    for (i, (a, l)) in parts.iter().enumerate() {
+        out[6 * i..6 * i + 3].copy_from_slice(a.as_slice());
+        out[6 * i + 3..6 * i + 6].copy_from_slice(l.as_slice());
+    }
+}
+
+/// `Σ a_i b_i` over the first `N` entries in two interleaved partial sums
+/// (the pairs vectorize).
+#[inline(always)]
+fn dot<const N: usize>(a: &[f64; N], b: &[f64]) -> f64 {
+    let b = &b[..N];
+    let (mut s0, mut s1) = (0.0, 0.0);
+    for i in (0..N).step_by(2) {
+        s0 += a[i] * b[i];
+        s1 += a[i + 1] * b[i + 1];
+    }
+    s0 + s1
 }
 
 /// `X y` for a symmetric 6 x 6 map of motions to forces.
@@ -230,6 +264,25 @@ pub(crate) fn all_columns(
                     s.seen[c] = Motion::ZERO;
                     s.gu[c] = Force::ZERO;
                 }
+                let (a, b, d) = (&s.a[c], &s.b[c], &s.d[c]);
+                pack(
+                    &[(&a.ang, &a.lin), (&b.ang, &b.lin), (&d.ang, &d.lin)],
+                    &mut s.row[c],
+                );
+                pack(
+                    &[
+                        (&gamma.ang, &gamma.lin),
+                        (&beta.ang, &beta.lin),
+                        (&sc.ang, &sc.lin),
+                    ],
+                    &mut s.col_q[c],
+                );
+                let (kappa, seen) = (&s.kappa[c], &s.seen[c]);
+                pack(
+                    &[(&kappa.ang, &kappa.lin), (&seen.ang, &seen.lin)],
+                    &mut s.col_u[c],
+                );
+                s.parent_fixed[c] = !fixed_in_child(&j.joint.kind, local);
             }
         }
         if let Some(p) = j.parent {
@@ -249,41 +302,39 @@ pub(crate) fn all_columns(
         *x = -c;
     }
     m.fill(0.0);
-    // Entry (x, y) with x's body in the subtree of y's joint.
+    // Entry (x, y) with x's body in the subtree of y's joint (added to the
+    // force elements' terms already there).
+    let speed_body = &model.speed_body[..nu];
     let below = |x: usize, y: usize, dq: &mut [f64], du: &mut [f64], m: &mut [f64]| {
-        let (ax, bx) = (&s.a[x], &s.b[x]);
-        let sy = &kin.partial_twist[y];
-        let mut q = s.gamma[y].dot(ax) + s.beta[y].dot(bx) + sy.dot(&s.d[x]);
-        let k = model.speed_body[x];
-        if k == model.speed_body[y] {
-            let j = &model.joints[k];
-            if !fixed_in_child(&j.joint.kind, x - j.u_offset) {
-                // x's axis is fixed in the parent: it does not turn with y.
-                q -= sy
-                    .cross_motion(&kin.partial_twist[x])
-                    .dot(&b.subtree_wrench[k]);
-            }
+        let (row, cq) = (&s.row[x], &s.col_q[y]);
+        let mut q = dot(cq, row);
+        if s.parent_fixed[x] && speed_body[x] == speed_body[y] {
+            // x's axis is fixed in the parent: it does not turn with y.
+            q -= kin.partial_twist[y]
+                .cross_motion(&kin.partial_twist[x])
+                .dot(&b.subtree_wrench[speed_body[x]]);
         }
         let at = y * nu + x;
-        dq[at] = q - terms.stiffness[(x, y)];
-        du[at] = s.kappa[y].dot(ax) + s.seen[y].dot(bx) - terms.damping[(x, y)];
-        m[at] = sy.dot(ax);
+        dq[at] += q;
+        du[at] += dot(&s.col_u[y], row);
+        let s_y = [cq[12], cq[13], cq[14], cq[15], cq[16], cq[17]];
+        m[at] = dot(&s_y, row);
     };
     for c in 0..nu {
-        let kc = model.speed_body[c];
+        let kc = speed_body[c];
         below(c, c, dq, du, m);
         let mut next = model.speed_tree.lambda[c];
         while let Some(r) = next {
             below(c, r, dq, du, m);
-            if model.speed_body[r] == kc {
+            if speed_body[r] == kc {
                 below(r, c, dq, du, m);
             } else {
                 // r above c's joint: its axis dotted with c's subtree
                 // wrench tangents.
                 let sr = &kin.partial_twist[r];
                 let at = c * nu + r;
-                dq[at] = sr.dot(&s.gq[c]) - terms.stiffness[(r, c)];
-                du[at] = sr.dot(&s.gu[c]) - terms.damping[(r, c)];
+                dq[at] += sr.dot(&s.gq[c]);
+                du[at] += sr.dot(&s.gu[c]);
                 m[at] = m[r * nu + c];
             }
             next = model.speed_tree.lambda[r];
