@@ -328,6 +328,9 @@ pub(crate) fn all_columns(
             below(c, r, dq, du, m);
             if speed_body[r] == kc {
                 below(r, c, dq, du, m);
+                // M exactly symmetric (S_c · Ic S_r and S_r · Ic S_c differ
+                // by round-off).
+                m[c * nu + r] = m[r * nu + c];
             } else {
                 // r above c's joint: its axis dotted with c's subtree
                 // wrench tangents.
