@@ -133,10 +133,8 @@ fn build(root: &Link, links: &[Link], second: bool, g: [f64; 3]) -> Model {
                 joint(&format!("j{i}"), l),
             )
             .unwrap();
-        if matches!(l.kind, 3 | 4) {
-            if let Some(s) = l.spring {
-                springs.push((id, s));
-            }
+        if let (3 | 4, Some(s)) = (l.kind, l.spring) {
+            springs.push((id, s));
         }
         ids.push(id);
     }
@@ -214,6 +212,11 @@ fn compare(model: &Model, t: f64, q: &[f64], u: &[f64], udot: &[f64]) -> [f64; 7
         relative(fast.tau_wrt_udot(), reference.tau_wrt_udot()),
     ];
     assert_eq!(fast.tau(), reference.tau());
+    assert_eq!(
+        fast.tau_wrt_udot(),
+        &fast.tau_wrt_udot().transpose(),
+        "the sweep's M is exactly symmetric"
+    );
     model.udot_derivatives(&mut ws, &mut fast, t, q, u).unwrap();
     model
         .udot_derivatives(&mut ws, &mut reference, t, q, u)
