@@ -1,43 +1,94 @@
 //! Exact derivatives of the inverse and forward dynamics, as stages of
 //! (model, workspace, derivatives buffers): the force elements' derivative
-//! data, the tangent-linear pass over every direction ([`tangent`]), and
-//! the solves with the mass matrix; [`chart`] carries them to the raw
+//! data, the all-columns sweep ([`sweep`]) or, as the reference and for the
+//! constrained linearization's per-direction hook, the tangent-linear pass
+//! over every direction ([`tangent`]), and the solves with the mass matrix; [`chart`] carries them to the raw
 //! coordinates (the ODE layer's state Jacobian) and to the linearization's
 //! chart. The equations are in the module docs of [`crate::derivatives`].
 
 mod chart;
+mod sweep;
 mod tangent;
 mod time;
 
 pub(crate) use chart::{chart_rate_block, exact_linearization, state_jacobian};
 pub(crate) use tangent::fixed_in_child;
 
+pub(crate) use sweep::SweepBuffers;
 pub(crate) use tangent::Direction;
 use tangent::ElementTerms;
 
 use super::{applied_forces, pipeline};
 use crate::derivatives::DynamicsDerivatives;
 use crate::kinematics::Kinematics;
-use crate::math::cholesky::{cholesky_in_place, solve_in_place};
+use crate::math::cholesky::{
+    cholesky_in_place, inverse_in_place, neg_mul_symmetric, solve_in_place,
+};
 use crate::model::force_derivatives::ForceDerivatives;
 use crate::model::{EvalError, Model};
 use crate::workspace::Workspace;
 
 /// The kinematics stage must have run at the state. Fills the applied
 /// forces (whole, no free-falling frame) and the force elements'
-/// derivative data, runs the base pass at `udot` and every direction:
-/// `d.tau`, `d.dtau_dq`, `d.dtau_du`, `d.mass_matrix`.
+/// derivative data, runs the base pass at `udot` and every column:
+/// `d.tau`, `d.dtau_dq`, `d.dtau_du`, `d.mass_matrix`, by the all-columns
+/// sweep ([`sweep`]), or by one tangent pass per column where `d` asks for
+/// the reference ([`DynamicsDerivatives::use_tangent_reference`]).
 fn tau_derivatives(
     model: &Model,
     ws: &mut Workspace,
     d: &mut DynamicsDerivatives,
     udot: &[f64],
 ) -> Result<(), EvalError> {
-    tau_derivatives_with(model, ws, d, udot, |_, _, _, _| Ok(()))
+    if d.reference {
+        return tau_derivatives_with(model, ws, d, udot, |_, _, _, _| Ok(()));
+    }
+    base(model, ws, d, udot)?;
+    let terms = ElementTerms {
+        field: d.uniform_field,
+        stiffness: &d.stiffness,
+        damping: &d.damping,
+    };
+    sweep::all_columns(
+        model,
+        &ws.kin,
+        udot,
+        &terms,
+        &d.pass,
+        &mut d.sweep,
+        &mut d.dtau_dq,
+        &mut d.dtau_du,
+        &mut d.mass_matrix,
+    );
+    check_finite(model, d, ws.kin.t)
 }
 
-/// As [`tau_derivatives`], calling `hook(dir, r, kin, pass)` after each
-/// direction's tangent pass, while its body tangents are in `pass`.
+/// The applied forces, the force elements' derivative data and the base
+/// pass at `udot` (τ and what the columns need).
+fn base(
+    model: &Model,
+    ws: &mut Workspace,
+    d: &mut DynamicsDerivatives,
+    udot: &[f64],
+) -> Result<(), EvalError> {
+    ws.dynamics.free_fall = false;
+    applied_forces::accumulate(model, &ws.kin, &mut ws.dynamics)?;
+    element_terms(model, ws, d)?;
+    tangent::base_pass(
+        model,
+        &ws.kin,
+        &ws.dynamics.external,
+        &ws.dynamics.joint_forces,
+        udot,
+        &mut d.pass,
+        &mut d.tau,
+    );
+    Ok(())
+}
+
+/// As [`tau_derivatives`] by the tangent pass, calling `hook(dir, r, kin,
+/// pass)` after each direction's tangent pass, while its body tangents are
+/// in `pass`.
 pub(crate) fn tau_derivatives_with<E: From<EvalError>>(
     model: &Model,
     ws: &mut Workspace,
@@ -50,19 +101,8 @@ pub(crate) fn tau_derivatives_with<E: From<EvalError>>(
         &crate::derivatives::TangentBuffers,
     ) -> Result<(), E>,
 ) -> Result<(), E> {
-    ws.dynamics.free_fall = false;
-    applied_forces::accumulate(model, &ws.kin, &mut ws.dynamics)?;
-    element_terms(model, ws, d)?;
+    base(model, ws, d, udot)?;
     let kin = &ws.kin;
-    tangent::base_pass(
-        model,
-        kin,
-        &ws.dynamics.external,
-        &ws.dynamics.joint_forces,
-        udot,
-        &mut d.pass,
-        &mut d.tau,
-    );
     let nu = model.nu;
     let terms = ElementTerms {
         field: d.uniform_field,
@@ -116,10 +156,13 @@ fn element_terms(
     }
     let finite = d.uniform_field.iter().all(|x| x.is_finite())
         && d.stiffness
+            .as_slice()
             .iter()
-            .chain(d.damping.iter())
+            .chain(d.damping.as_slice())
             .chain(d.force_time_rate.iter())
-            .all(|x| x.is_finite());
+            .map(|x| x * 0.0)
+            .sum::<f64>()
+            == 0.0;
     if !finite {
         return Err(EvalError::NonFiniteInput {
             source_name: "the force elements' derivatives".to_owned(),
@@ -133,14 +176,25 @@ fn element_terms(
 /// refused, naming the speed, rather than returned.
 fn check_finite(model: &Model, d: &DynamicsDerivatives, t: f64) -> Result<(), EvalError> {
     let nu = model.nu;
-    let bad = |m: &nalgebra::DMatrix<f64>| m.iter().position(|x| !x.is_finite()).map(|i| i % nu);
-    let row = d
-        .tau
+    let all = [
+        d.tau.as_slice(),
+        d.dtau_dq.as_slice(),
+        d.dtau_du.as_slice(),
+        d.mass_matrix.as_slice(),
+    ];
+    // `x · 0` is NaN exactly for the non-finite x: one branch-free sum
+    // first, the search only on failure.
+    if all
         .iter()
-        .position(|x| !x.is_finite())
-        .or_else(|| bad(&d.dtau_dq))
-        .or_else(|| bad(&d.dtau_du))
-        .or_else(|| bad(&d.mass_matrix));
+        .all(|m| m.iter().map(|x| x * 0.0).sum::<f64>() == 0.0)
+    {
+        return Ok(());
+    }
+    let bad = |m: &[f64]| m.iter().position(|x| !x.is_finite()).map(|i| i % nu);
+    let row = bad(all[0])
+        .or_else(|| bad(all[1]))
+        .or_else(|| bad(all[2]))
+        .or_else(|| bad(all[3]));
     match row {
         Some(r) => Err(EvalError::NonFiniteInput {
             source_name: format!(
@@ -176,8 +230,8 @@ pub(crate) fn inverse_dynamics_derivatives(
 }
 
 /// The forward dynamics at `(t, q, u)` and its derivatives: du/dt, the
-/// derivatives of τ there, and `−M⁻¹ ∂τ/∂x`, `M⁻¹` by Cholesky of the
-/// tangent pass's M.
+/// derivatives of τ there, and `−M⁻¹ ∂τ/∂x`, `M⁻¹` from the Cholesky
+/// factor of M (the reference: two triangular solves per column).
 pub(crate) fn udot_derivatives(
     model: &Model,
     ws: &mut Workspace,
@@ -194,7 +248,6 @@ pub(crate) fn udot_derivatives(
         .and_then(|()| time::tau_wrt_t(model, &ws.kin, d, &udot));
     d.udot = udot;
     result?;
-    let nu = model.nu;
     cholesky_in_place(&d.mass_matrix, &mut d.factor).map_err(|(index, pivot)| {
         let k = model.speed_body[index];
         EvalError::MassMatrixNotPositiveDefinite {
@@ -205,6 +258,22 @@ pub(crate) fn udot_derivatives(
             pivot,
         }
     })?;
+    if d.reference {
+        // The reference: one pair of triangular solves per column.
+        reference_solves(model.nu, d);
+    } else {
+        // M⁻¹ from the factor, then the two products by matrix multiplication.
+        inverse_in_place(&d.factor, &mut d.inverse_factor, &mut d.inverse_mass_matrix);
+        neg_mul_symmetric(&d.inverse_mass_matrix, &d.dtau_dq, &mut d.dudot_dq);
+        neg_mul_symmetric(&d.inverse_mass_matrix, &d.dtau_du, &mut d.dudot_du);
+    }
+    time::udot_wrt_t(d);
+    Ok(())
+}
+
+/// `−M⁻¹ ∂τ/∂δq`, `−M⁻¹ ∂τ/∂u` and `M⁻¹` by two triangular solves per
+/// column with the Cholesky factor in `d.factor`.
+fn reference_solves(nu: usize, d: &mut DynamicsDerivatives) {
     let (dq, du, minv) = (
         d.dudot_dq.as_mut_slice(),
         d.dudot_du.as_mut_slice(),
@@ -223,6 +292,4 @@ pub(crate) fn udot_derivatives(
         minv[r * nu + r] = 1.0;
         solve_in_place(&d.factor, &mut minv[col]);
     }
-    time::udot_wrt_t(d);
-    Ok(())
 }
