@@ -157,15 +157,14 @@ fn dop853_refuses_a_dense_output_lost_to_a_failed_step() {
     let mut sys = NanAfterHalf;
     let mut lazy = Dop853::new(1, Dop853Options::scipy(tol.clone())).unwrap();
     assert!(lazy.defer_dense_output());
-    let (mut t, mut y) = (0.0, [1.0]);
-    let mut t_prev = t;
+    let mut y = [1.0];
     // One step prepared (its coefficients formed), the later ones pending.
-    let t1 = lazy.step(&mut sys, t, &mut y, 1.0, &mut stats).unwrap();
+    let t1 = lazy.step(&mut sys, 0.0, &mut y, 1.0, &mut stats).unwrap();
     lazy.prepare_dense_output(&mut sys).unwrap();
     let mut out = [0.0];
     lazy.dense_output(0.5 * t1, &mut out).unwrap();
     assert!((out[0] - (-0.5 * t1).exp()).abs() < 1e-6, "{out:?}");
-    (t_prev, t) = (t, t1);
+    let (mut t_prev, mut t) = (0.0, t1);
     let err = loop {
         match lazy.step(&mut sys, t, &mut y, 1.0, &mut stats) {
             Ok(t_new) => (t_prev, t) = (t, t_new),
