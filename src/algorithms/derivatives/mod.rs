@@ -14,7 +14,6 @@ mod time;
 pub(crate) use chart::{chart_rate_block, exact_linearization, state_jacobian};
 pub(crate) use tangent::fixed_in_child;
 
-pub(crate) use sweep::SweepBuffers;
 pub(crate) use tangent::Direction;
 use tangent::ElementTerms;
 

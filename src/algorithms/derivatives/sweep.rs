@@ -12,76 +12,10 @@ use nalgebra::{DMatrix, Matrix6, Vector3, Vector6};
 
 use super::tangent::{ElementTerms, fixed_in_child};
 use crate::Model;
-use crate::derivatives::TangentBuffers;
+use crate::derivatives::{SweepBuffers, TangentBuffers};
 use crate::model::JointKind;
 use crate::spatial::{Force, Inertia, Motion};
 use crate::workspace::KinematicsBuffers;
-
-/// Per-body and per-speed storage of the sweep (sized once, in
-/// [`crate::DynamicsDerivatives`]).
-#[derive(Debug, Clone)]
-pub(crate) struct SweepBuffers {
-    /// Composite inertia `Ic_k = Σ_sub I` of each subtree.
-    pub composite: Vec<Inertia>,
-    /// Its rate `İc_k = Σ_sub (v ×* I − I v ×ᵐ)` (symmetric 6 x 6, rows and
-    /// columns ordered (angular, linear)).
-    pub composite_rate: Vec<Matrix6<f64>>,
-    /// Subtree momentum `H_k = Σ_sub I v`.
-    pub momentum: Vec<Force>,
-    /// Subtree inertial wrench `F^I_k = Σ_sub (I (a − a_g) + v ×* I v)`.
-    pub inertial: Vec<Force>,
-    /// Per speed c of body k: `A_c = Ic_k S_c`.
-    pub a: Vec<Force>,
-    /// `B_c = İc_k S_c − S_c ×* H_k`.
-    pub b: Vec<Force>,
-    /// `D_c = −S_c ×* (F^I_k − F_k)`.
-    pub d: Vec<Force>,
-    /// Per speed r: `δF^q_r`, the subtree wrench tangent at its body.
-    pub gq: Vec<Force>,
-    /// `δF^u_r`.
-    pub gu: Vec<Force>,
-    /// `β_r = w ×ᵐ S_r`.
-    pub beta: Vec<Motion>,
-    /// `γ_r = S_r ×ᵐ (a_g − α) − β_r ×ᵐ w`.
-    pub gamma: Vec<Motion>,
-    /// `κ_r` (the u-direction's acceleration offset).
-    pub kappa: Vec<Motion>,
-    /// `S_r` where `u_r` enters the twists, else zero.
-    pub seen: Vec<Motion>,
-    /// Per speed, packed for the pair loop: `(A_c, B_c, D_c)` as a row.
-    pub row: Vec<[f64; 18]>,
-    /// `(γ_r, β_r, S_r)` as a column of `∂τ/∂δq`.
-    pub col_q: Vec<[f64; 18]>,
-    /// `(κ_r, seen S_r)` as a column of `∂τ/∂u`.
-    pub col_u: Vec<[f64; 12]>,
-    /// Whether speed c's axis is fixed in its joint's parent.
-    pub parent_fixed: Vec<bool>,
-}
-
-impl SweepBuffers {
-    pub(crate) fn try_new(nb: usize, nu: usize) -> Result<SweepBuffers, crate::model::EvalError> {
-        use crate::workspace::buffer;
-        Ok(SweepBuffers {
-            composite: buffer("derivatives: composite inertias", Inertia::ZERO, nb, nu)?,
-            composite_rate: buffer("derivatives: inertia rates", Matrix6::zeros(), nb, nu)?,
-            momentum: buffer("derivatives: subtree momenta", Force::ZERO, nb, nu)?,
-            inertial: buffer("derivatives: inertial wrenches", Force::ZERO, nb, nu)?,
-            a: buffer("derivatives: sweep A", Force::ZERO, nu, nu)?,
-            b: buffer("derivatives: sweep B", Force::ZERO, nu, nu)?,
-            d: buffer("derivatives: sweep D", Force::ZERO, nu, nu)?,
-            gq: buffer("derivatives: sweep dF/dq", Force::ZERO, nu, nu)?,
-            gu: buffer("derivatives: sweep dF/du", Force::ZERO, nu, nu)?,
-            beta: buffer("derivatives: sweep beta", Motion::ZERO, nu, nu)?,
-            gamma: buffer("derivatives: sweep gamma", Motion::ZERO, nu, nu)?,
-            kappa: buffer("derivatives: sweep kappa", Motion::ZERO, nu, nu)?,
-            seen: buffer("derivatives: sweep seen axes", Motion::ZERO, nu, nu)?,
-            row: buffer("derivatives: sweep rows", [0.0; 18], nu, nu)?,
-            col_q: buffer("derivatives: sweep q columns", [0.0; 18], nu, nu)?,
-            col_u: buffer("derivatives: sweep u columns", [0.0; 12], nu, nu)?,
-            parent_fixed: buffer("derivatives: sweep parent-fixed axes", false, nu, nu)?,
-        })
-    }
-}
 
 /// Spatial force cross product `m ×* f`.
 #[inline(always)]
