@@ -238,6 +238,9 @@ pub struct DynamicsDerivatives {
     pub(crate) force_time_rate: Vec<f64>,
     /// Why the time derivatives of the last call are unavailable, if they are.
     pub(crate) time_unavailable: Option<TimeUnavailable>,
+    /// Whether `dudot_dt` belongs to the last call (a successful
+    /// `udot_derivatives` with the time column).
+    pub(crate) udot_time_formed: bool,
     /// The first force element of the last call whose time dependence is
     /// unknown (its type name).
     pub(crate) element_time_unknown: Option<&'static str>,
@@ -348,6 +351,10 @@ pub(crate) enum TimeUnavailable {
     },
     /// A force element (this type) does not state its time dependence.
     Element(&'static str),
+    /// The last call did not form the column: it failed, or it was a
+    /// derivative call that skips the time column (the exact state
+    /// Jacobian and the exact linearization, which hold t fixed).
+    NotFormed,
 }
 
 impl DynamicsDerivatives {
@@ -394,7 +401,8 @@ impl DynamicsDerivatives {
             dtau_dt: buffer("derivatives: dtau/dt", f64::NAN, nu, nu)?,
             dudot_dt: buffer("derivatives: d(du/dt)/dt", f64::NAN, nu, nu)?,
             force_time_rate: buffer("derivatives: force time rate", 0.0, nu, nu)?,
-            time_unavailable: None,
+            time_unavailable: Some(TimeUnavailable::NotFormed),
+            udot_time_formed: false,
             element_time_unknown: None,
             joint_names: model.joints.iter().map(|j| j.joint.name.clone()).collect(),
             factor: dense("derivatives: Cholesky factor")?,
@@ -510,12 +518,21 @@ impl DynamicsDerivatives {
     }
 
     /// `∂(du/dt)/∂t = −M⁻¹ ∂τ/∂t` (length nu) at fixed q, u and applied
-    /// generalized forces, after [`Model::udot_derivatives`]; NaN after
-    /// [`Model::inverse_dynamics_derivatives`] alone. Errors: as
-    /// [`DynamicsDerivatives::tau_wrt_t`].
+    /// generalized forces, after [`Model::udot_derivatives`]. Errors: as
+    /// [`DynamicsDerivatives::tau_wrt_t`], and
+    /// [`EvalError::DerivativesUnavailable`] after
+    /// [`Model::inverse_dynamics_derivatives`] (which does not form it) or
+    /// after a failed call (no column of an earlier call is returned).
     #[doc(alias = "ddq_dt")]
     pub fn udot_wrt_t(&self) -> Result<&[f64], EvalError> {
-        self.time_available().map(|()| &self.dudot_dt[..])
+        self.time_available()?;
+        if !self.udot_time_formed {
+            return Err(EvalError::DerivativesUnavailable {
+                element: "d(du/dt)/dt".to_owned(),
+                reason: "it is formed by Model::udot_derivatives; the last call was Model::inverse_dynamics_derivatives",
+            });
+        }
+        Ok(&self.dudot_dt[..])
     }
 
     fn time_available(&self) -> Result<(), EvalError> {
@@ -528,6 +545,10 @@ impl DynamicsDerivatives {
             Some(TimeUnavailable::Element(name)) => Err(EvalError::DerivativesUnavailable {
                 element: name.to_owned(),
                 reason: "the element does not implement ForceElement::add_time_derivative: its time dependence is unknown",
+            }),
+            Some(TimeUnavailable::NotFormed) => Err(EvalError::DerivativesUnavailable {
+                element: "the time column".to_owned(),
+                reason: "the last derivative call did not form it (it failed, or it was the exact state Jacobian or linearization, which hold t fixed)",
             }),
         }
     }

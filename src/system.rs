@@ -196,7 +196,15 @@ impl OdeSystem for MultibodySystem<'_> {
         check_len("y", n, y.len())?;
         check_len("jacobian", n * n, jac.len())?;
         let (q, u) = y.split_at(model.nq());
-        model.udot_derivatives(&mut self.ws, d, t, q, u)?;
+        crate::algorithms::derivatives::udot_derivatives_with(
+            model,
+            &mut self.ws,
+            d,
+            t,
+            q,
+            u,
+            false,
+        )?;
         crate::algorithms::derivatives::state_jacobian(model, q, u, d, jac);
         Ok(())
     }

@@ -531,7 +531,7 @@ fn no_time_dependence_gives_exactly_zero() {
             .inverse_dynamics_derivatives(&mut ws, &mut d, T, &q, &u, &udot)
             .unwrap();
         assert!(d.tau_wrt_t().unwrap().iter().all(|&x| x == 0.0));
-        assert!(d.udot_wrt_t().unwrap().iter().all(|x| x.is_nan()));
+        assert!(d.udot_wrt_t().is_err());
         model.udot_derivatives(&mut ws, &mut d, T, &q, &u).unwrap();
         assert!(d.tau_wrt_t().unwrap().iter().all(|&x| x == 0.0));
         assert!(d.udot_wrt_t().unwrap().iter().all(|&x| x == 0.0));
@@ -539,6 +539,52 @@ fn no_time_dependence_gives_exactly_zero() {
         model
             .inverse_dynamics_derivatives(&mut ws, &mut d, T, &q, &u, &udot)
             .unwrap();
-        assert!(d.udot_wrt_t().unwrap().iter().all(|x| x.is_nan()));
+        assert!(d.udot_wrt_t().is_err());
     }
+}
+
+/// No time column of an earlier call is ever returned: after a failed call,
+/// and for d(du/dt)/dt after the inverse dynamics' derivatives (which do
+/// not form it), the accessors refuse.
+#[test]
+fn a_failed_or_inverse_only_call_leaves_no_stale_time_column() {
+    let model = timed(false);
+    let (q, u, udot) = state(&model);
+    let mut ws = Workspace::new(&model);
+    let mut d = DynamicsDerivatives::new(&model);
+    assert!(d.tau_wrt_t().is_err() && d.udot_wrt_t().is_err());
+    model.udot_derivatives(&mut ws, &mut d, T, &q, &u).unwrap();
+    assert!(d.tau_wrt_t().is_ok() && d.udot_wrt_t().is_ok());
+    let mut bad = q.clone();
+    bad[0] = f64::NAN;
+    assert!(
+        model
+            .udot_derivatives(&mut ws, &mut d, T, &bad, &u)
+            .is_err()
+    );
+    assert!(d.tau_wrt_t().is_err() && d.udot_wrt_t().is_err());
+    model
+        .inverse_dynamics_derivatives(&mut ws, &mut d, T, &q, &u, &udot)
+        .unwrap();
+    assert!(d.tau_wrt_t().is_ok());
+    let e = d.udot_wrt_t().unwrap_err().to_string();
+    assert!(e.contains("inverse_dynamics_derivatives"), "{e}");
+}
+
+/// The exact state Jacobian holds t fixed: a jerk that fails the time
+/// column does not fail it.
+#[test]
+fn the_exact_state_jacobian_skips_the_time_column() {
+    use kane::ode::OdeSystem;
+    let model = timed_builder(false, Arc::new(cubic().with_jerk(|_| f64::INFINITY)))
+        .build()
+        .unwrap();
+    let (q, u, _) = state(&model);
+    let y: Vec<f64> = q.iter().chain(&u).copied().collect();
+    let n = y.len();
+    let mut sys = kane::MultibodySystem::new(&model).with_jacobian(kane::JacobianMethod::Exact);
+    let (mut f, mut jac, mut work) = (vec![0.0; n], vec![f64::NAN; n * n], vec![0.0; 5 * n]);
+    sys.rhs(T, &y, &mut f).unwrap();
+    sys.jacobian(T, &y, &f, &mut jac, &mut work).unwrap();
+    assert!(jac.iter().all(|x| x.is_finite()));
 }

@@ -162,10 +162,16 @@ fn time_items(
     d: &DynamicsDerivatives,
     forward: bool,
 ) -> PyResult<()> {
-    match (d.tau_wrt_t(), d.udot_wrt_t()) {
+    // The du/dt column exists after the forward dynamics' call only.
+    let udot = if forward {
+        d.udot_wrt_t().map(Some)
+    } else {
+        Ok(None)
+    };
+    match (d.tau_wrt_t(), udot) {
         (Ok(tau), Ok(udot)) => {
             out.set_item("dtau_dt", PyArray1::from_slice(py, tau))?;
-            if forward {
+            if let Some(udot) = udot {
                 out.set_item("dudot_dt", PyArray1::from_slice(py, udot))?;
             }
             out.set_item("dt_unavailable", py.None())

@@ -193,3 +193,28 @@ fn dop853_refuses_a_dense_output_lost_to_a_failed_step() {
     eager.dense_output(0.5 * (t_prev + t), &mut out).unwrap();
     assert!(out[0].is_finite());
 }
+
+/// A DOP853 stepper reused for a second run starts clean: nothing of the
+/// first run's last (pending) step stays, so the second run's output is the
+/// same, bit for bit, as a fresh stepper's.
+#[test]
+fn dop853_reused_for_a_second_run_starts_clean() {
+    use kane::ode::{Dop853, Dop853Options, Tolerances};
+    let tol = Tolerances {
+        rtol: 1e-8,
+        atol: 1e-10.into(),
+    };
+    let times: Vec<f64> = (1..8).map(|i| 0.7 * i as f64 + 0.01).collect();
+    let run = |st: &mut Dop853| {
+        Integrator::new()
+            .output(Output::Times(times.clone()))
+            .run(&mut oscillator(), st, 0.0, &[1.0, 0.0], 6.0)
+            .unwrap()
+    };
+    let mut reused = Dop853::new(2, Dop853Options::scipy(tol.clone())).unwrap();
+    let first = run(&mut reused);
+    let second = run(&mut reused);
+    let fresh = run(&mut Dop853::new(2, Dop853Options::scipy(tol)).unwrap());
+    assert_eq!(bits(&second.y), bits(&fresh.y));
+    assert_eq!(bits(&first.y), bits(&fresh.y));
+}

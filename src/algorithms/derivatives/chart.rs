@@ -229,7 +229,7 @@ pub(crate) fn exact_linearization(
     let nu = model.nu;
     let mut ws = crate::Workspace::try_new(model)?;
     let mut d = DynamicsDerivatives::try_new(model)?;
-    model.udot_derivatives(&mut ws, &mut d, t, q0, u0)?;
+    super::udot_derivatives_with(model, &mut ws, &mut d, t, q0, u0, false)?;
     let mut full = DMatrix::zeros(2 * nu, 2 * nu);
     chart_state_matrix(model, u0, &d, &mut full);
     let index: Vec<usize> = coordinates

@@ -218,12 +218,12 @@ pub(crate) fn inverse_dynamics_derivatives(
     udot: &[f64],
 ) -> Result<(), EvalError> {
     d.check(model)?;
+    time::not_formed(d);
     pipeline::kinematics(model, ws, t, q, u)?;
     for m in [&mut d.dudot_dq, &mut d.dudot_du, &mut d.inverse_mass_matrix] {
         m.fill(f64::NAN);
     }
     d.udot.iter_mut().for_each(|x| *x = f64::NAN);
-    d.dudot_dt.fill(f64::NAN);
     tau_derivatives(model, ws, d, udot)?;
     time::tau_wrt_t(model, &ws.kin, d, udot)
 }
@@ -239,15 +239,45 @@ pub(crate) fn udot_derivatives(
     q: &[f64],
     u: &[f64],
 ) -> Result<(), EvalError> {
+    udot_derivatives_with(model, ws, d, t, q, u, true)
+}
+
+/// [`udot_derivatives`], with the time column only if `with_time` (the
+/// exact state Jacobian and linearization hold t fixed: they skip it, so
+/// neither its cost nor its failures, a jerk's or an overflow of `∂τ/∂t`,
+/// reach them). A failed call leaves the time column marked not formed.
+pub(crate) fn udot_derivatives_with(
+    model: &Model,
+    ws: &mut Workspace,
+    d: &mut DynamicsDerivatives,
+    t: f64,
+    q: &[f64],
+    u: &[f64],
+    with_time: bool,
+) -> Result<(), EvalError> {
     d.check(model)?;
+    time::not_formed(d);
     let mut udot = std::mem::take(&mut d.udot);
     let result = model
         .udot(ws, t, q, u, &mut udot)
         .and_then(|()| tau_derivatives(model, ws, d, &udot))
-        .and_then(|()| time::tau_wrt_t(model, &ws.kin, d, &udot));
+        .and_then(|()| {
+            if with_time {
+                time::tau_wrt_t(model, &ws.kin, d, &udot)
+            } else {
+                Ok(())
+            }
+        });
     d.udot = udot;
-    result?;
-    cholesky_in_place(&d.mass_matrix, &mut d.factor).map_err(|(index, pivot)| {
+    if let Err(e) = result {
+        time::not_formed(d);
+        return Err(e);
+    }
+    let factored = cholesky_in_place(&d.mass_matrix, &mut d.factor);
+    if factored.is_err() {
+        time::not_formed(d);
+    }
+    factored.map_err(|(index, pivot)| {
         let k = model.speed_body[index];
         EvalError::MassMatrixNotPositiveDefinite {
             index,
@@ -266,7 +296,9 @@ pub(crate) fn udot_derivatives(
         neg_mul_symmetric(&d.inverse_mass_matrix, &d.dtau_dq, &mut d.dudot_dq);
         neg_mul_symmetric(&d.inverse_mass_matrix, &d.dtau_du, &mut d.dudot_du);
     }
-    time::udot_wrt_t(d);
+    if with_time {
+        time::udot_wrt_t(d);
+    }
     Ok(())
 }
 

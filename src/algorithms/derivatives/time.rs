@@ -72,15 +72,27 @@ pub(super) fn tau_wrt_t(
         *x -= f;
     }
     match d.dtau_dt.iter().position(|x| !x.is_finite()) {
-        Some(r) => Err(EvalError::NonFiniteInput {
-            source_name: format!(
-                "the time derivative of the inverse dynamics (an overflow of the state or du/dt) on speed `{}`",
-                model.speed_names[r]
-            ),
-            t,
+        Some(r) => Err({
+            not_formed(d);
+            EvalError::NonFiniteInput {
+                source_name: format!(
+                    "the time derivative of the inverse dynamics (an overflow of the state or du/dt) on speed `{}`",
+                    model.speed_names[r]
+                ),
+                t,
+            }
         }),
         None => Ok(()),
     }
+}
+
+/// Marks the time column not formed (NaN), as each derivative call starts
+/// and as a failed one ends: no column of an earlier call is ever read.
+pub(super) fn not_formed(d: &mut DynamicsDerivatives) {
+    d.time_unavailable = Some(TimeUnavailable::NotFormed);
+    d.udot_time_formed = false;
+    d.dtau_dt.fill(f64::NAN);
+    d.dudot_dt.fill(f64::NAN);
 }
 
 /// `d.dudot_dt = −M⁻¹ d.dtau_dt` by the Cholesky factor in `d.factor`
@@ -94,4 +106,5 @@ pub(super) fn udot_wrt_t(d: &mut DynamicsDerivatives) {
         *x = -tau;
     }
     solve_in_place(&d.factor, &mut d.dudot_dt);
+    d.udot_time_formed = true;
 }

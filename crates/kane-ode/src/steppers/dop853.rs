@@ -291,6 +291,9 @@ impl Stepper for Dop853 {
         self.cont[..self.core.dim].copy_from_slice(y0);
         self.t_old = t0;
         self.h_last = 0.0;
+        // Nothing of an earlier run stays pending or lost.
+        self.pending = false;
+        self.lost = false;
         Ok(())
     }
 
