@@ -11,6 +11,8 @@
 use std::fmt;
 use std::sync::Arc;
 
+use crate::math::trig;
+
 /// A coordinate's value and its first two time derivatives at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct MotionSample {
@@ -113,7 +115,7 @@ impl Sinusoid {
 impl PrescribedMotion for Sinusoid {
     fn sample(&self, t: f64) -> MotionSample {
         let w = self.angular_frequency;
-        let (s, c) = (w * t + self.phase).sin_cos();
+        let (s, c) = trig::sin_cos(w * t + self.phase);
         MotionSample {
             position: self.amplitude * s + self.offset,
             velocity: self.amplitude * w * c,
@@ -124,7 +126,7 @@ impl PrescribedMotion for Sinusoid {
     /// `−amplitude ω³ cos(ω t + phase)`.
     fn jerk(&self, t: f64) -> Option<f64> {
         let w = self.angular_frequency;
-        Some(-self.amplitude * w * w * w * (w * t + self.phase).cos())
+        Some(-self.amplitude * w * w * w * trig::cos(w * t + self.phase))
     }
 
     fn closed_form(&self) -> Option<MotionForm> {
@@ -144,7 +146,7 @@ pub struct OneMinusCos {
 impl PrescribedMotion for OneMinusCos {
     fn sample(&self, t: f64) -> MotionSample {
         let w = self.angular_frequency;
-        let (s, c) = (w * t).sin_cos();
+        let (s, c) = trig::sin_cos(w * t);
         MotionSample {
             position: self.amplitude * (1.0 - c),
             velocity: self.amplitude * w * s,
@@ -155,7 +157,7 @@ impl PrescribedMotion for OneMinusCos {
     /// `−amplitude ω³ sin(ω t)`.
     fn jerk(&self, t: f64) -> Option<f64> {
         let w = self.angular_frequency;
-        Some(-self.amplitude * w * w * w * (w * t).sin())
+        Some(-self.amplitude * w * w * w * trig::sin(w * t))
     }
 
     fn closed_form(&self) -> Option<MotionForm> {

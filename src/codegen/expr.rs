@@ -223,10 +223,10 @@ impl Sym {
         with(|g| g.constant_of(self.0))
     }
     pub fn sin(self) -> Sym {
-        Sym(with(|g| g.unary(self.0, Node::Sin, f64::sin)))
+        Sym(with(|g| g.unary(self.0, Node::Sin, crate::math::trig::sin)))
     }
     pub fn cos(self) -> Sym {
-        Sym(with(|g| g.unary(self.0, Node::Cos, f64::cos)))
+        Sym(with(|g| g.unary(self.0, Node::Cos, crate::math::trig::cos)))
     }
 }
 

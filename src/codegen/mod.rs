@@ -77,6 +77,7 @@ mod printer;
 mod real;
 mod rust;
 
+pub use crate::math::trig::{cos, sin, sin_cos};
 pub use equations::{GeneratedEquations, GeneratedSystem};
 pub use error::CodegenError;
 pub use printer::OperationCount;

@@ -5,6 +5,7 @@
 use std::fmt::Write as _;
 
 use super::expr::{Graph, Node};
+use crate::math::trig;
 
 /// The language printed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -23,6 +24,9 @@ pub(crate) struct Listing<'g> {
     pub order: Vec<u32>,
     /// Rust: the temporaries are declared in groups (see [`LET_GROUP`]).
     pub grouped: bool,
+    /// Rust: the path of the `kane` crate, whose `codegen::{sin, cos}` the
+    /// code calls (C: the `kane_sin`, `kane_cos` printed by `c::trig_functions`).
+    kane: String,
 }
 
 /// Above this many operations a Rust listing declares its temporaries
@@ -64,7 +68,14 @@ impl<'g> Listing<'g> {
             var,
             order,
             grouped,
+            kane: "kane".to_owned(),
         }
+    }
+
+    /// The listing with `kane` as the path of the `kane` crate (Rust).
+    pub fn with_kane_path(mut self, kane: &str) -> Listing<'g> {
+        self.kane = kane.to_owned();
+        self
     }
 
     /// How node `i` is referred to.
@@ -84,9 +95,12 @@ impl<'g> Listing<'g> {
     /// The right-hand side of node `i`'s definition.
     pub fn definition(&self, i: u32) -> String {
         let n = |a: u32| self.name(a);
+        // The crate's own sine and cosine in both languages, the same
+        // operations (src/math/trig.rs), so Rust, C and the interpreter
+        // agree bit for bit.
         let call = |f: &str, a: u32| match self.lang {
-            Lang::Rust => format!("{}.{f}()", n(a)),
-            Lang::C => format!("{f}({})", n(a)),
+            Lang::Rust => format!("{}::codegen::{f}({})", self.kane, n(a)),
+            Lang::C => format!("kane_{f}({})", n(a)),
         };
         match self.graph.nodes[i as usize] {
             Node::Add(a, b) => format!("{} + {}", n(a), n(b)),
@@ -250,8 +264,8 @@ pub(crate) fn interpret(graph: &Graph, t: f64, q: &[f64], u: &[f64]) -> Vec<f64>
             Node::Mul(a, b) => x(a) * x(b),
             Node::Div(a, b) => x(a) / x(b),
             Node::Neg(a) => -x(a),
-            Node::Sin(a) => x(a).sin(),
-            Node::Cos(a) => x(a).cos(),
+            Node::Sin(a) => trig::sin(x(a)),
+            Node::Cos(a) => trig::cos(x(a)),
         };
     }
     v

@@ -25,10 +25,10 @@ impl Real for f64 {
         x
     }
     fn sin(self) -> f64 {
-        f64::sin(self)
+        crate::math::trig::sin(self)
     }
     fn cos(self) -> f64 {
-        f64::cos(self)
+        crate::math::trig::cos(self)
     }
 }
 

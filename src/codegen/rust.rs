@@ -21,8 +21,8 @@ fn quoted(items: &[String]) -> String {
 pub(crate) fn module(code: &GeneratedCode, kane: &str) -> String {
     let (nq, nu) = (code.nq, code.nu);
     let ty = code.type_name();
-    let ud = Listing::new(&code.graph, &code.udot_roots(), Lang::Rust);
-    let qd = Listing::new(&code.graph, &code.qdot, Lang::Rust);
+    let ud = Listing::new(&code.graph, &code.udot_roots(), Lang::Rust).with_kane_path(kane);
+    let qd = Listing::new(&code.graph, &code.qdot, Lang::Rust).with_kane_path(kane);
     let (ou, oq) = (OperationCount::of(&ud), OperationCount::of(&qd));
     let mut s = String::new();
     let w = &mut s;

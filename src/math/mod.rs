@@ -21,6 +21,7 @@ pub(crate) mod cholesky_fixed;
 pub(crate) mod dense;
 pub(crate) mod ltdl;
 pub(crate) mod spatial;
+pub(crate) mod trig;
 
 /// Relative pivot threshold of the Cholesky factorizations: below ~450 ulps
 /// (1e-13) of the diagonal entry it came from, the pivot is round-off (the speed is

@@ -133,7 +133,7 @@ pub(crate) fn state_jacobian(
             }
             JointKind::Spherical => quaternion(qo, uo, &mut set),
             JointKind::Planar { .. } => {
-                let (s, c) = qj[2].sin_cos();
+                let (s, c) = crate::math::trig::sin_cos(qj[2]);
                 // dq/dt = (R₂(θ) (v_x, v_y), ω).
                 set(qo, nq + uo, c);
                 set(qo, nq + uo + 1, -s);

@@ -80,7 +80,7 @@ pub(super) fn motion(
 
 #[inline]
 pub(super) fn kinematic_equations(q: &[f64], u: &[f64], qdot: &mut [f64]) {
-    let (s, c) = q[2].sin_cos();
+    let (s, c) = crate::math::trig::sin_cos(q[2]);
     qdot[0] = c * u[0] - s * u[1];
     qdot[1] = s * u[0] + c * u[1];
     qdot[2] = u[2];
@@ -99,7 +99,7 @@ pub(super) fn retract(q: &mut [f64], du: &[f64]) {
         (phi.sin() / phi, 2.0 * h * h / phi)
     };
     let (d0, d1) = (a * du[0] - b * du[1], b * du[0] + a * du[1]);
-    let (s, c) = q[2].sin_cos();
+    let (s, c) = crate::math::trig::sin_cos(q[2]);
     q[0] += c * d0 - s * d1;
     q[1] += s * d0 + c * d1;
     q[2] += phi;

@@ -25,7 +25,7 @@ pub(super) const SPEED_LABELS: &[&str] = &["angle_rate"];
 /// Only the sign of an entry that is exactly zero can differ.
 #[inline(always)]
 fn rotate_about_coordinate_axis(r: &Matrix3<f64>, i: usize, sign: f64, angle: f64) -> Matrix3<f64> {
-    let (s, c) = angle.sin_cos();
+    let (s, c) = crate::math::trig::sin_cos(angle);
     // Exact: σ = ±1 (the sine of −angle is not computed, so nothing relies
     // on the library's sine being odd).
     let s = s * sign;

@@ -35,10 +35,10 @@ impl PandaEquations {
     #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::needless_late_init, clippy::neg_cmp_op_on_partial_ord, clippy::too_many_lines, unused_variables)]
     pub fn udot(t: f64, q: &[f64; 9], u: &[f64; 9], udot: &mut [f64; 9]) -> Result<(), (usize, f64)> {
         let (x0, x1, x2, x3, x4, x5, x6, x7, x8, x9, x10, x11, x12, x13, x14, x15, x16, x17, x18, x19, x20, x21, x22, x23, x24, x25, x26, x27, x28, x29, x30, x31, x32, x33, x34, x35, x36, x37, x38, x39, x40, x41, x42, x43, x44, x45, x46, x47, x48, x49, x50, x51, x52, x53, x54, x55, x56, x57, x58, x59, x60, x61, x62, x63, x64, x65, x66, x67, x68, x69, x70, x71, x72, x73, x74, x75, x76, x77, x78, x79, x80, x81, x82, x83, x84, x85, x86, x87, x88, x89, x90, x91, x92, x93, x94, x95, x96, x97, x98, x99, x100, x101, x102, x103, x104, x105, x106, x107, x108, x109, x110, x111, x112, x113, x114, x115, x116, x117, x118, x119, x120, x121, x122, x123, x124, x125, x126, x127,);
-        x0 = q[0].sin();
-        x1 = q[0].cos();
-        x2 = q[1].sin();
-        x3 = q[1].cos();
+        x0 = kane::codegen::sin(q[0]);
+        x1 = kane::codegen::cos(q[0]);
+        x2 = kane::codegen::sin(q[1]);
+        x3 = kane::codegen::cos(q[1]);
         x4 = x1 * x3;
         x5 = x1 * x2;
         x6 = x0 * x3;
@@ -57,8 +57,8 @@ impl PandaEquations {
         x19 = x7 * 0.316;
         x20 = x3 * 0.316;
         x21 = 0.333 + x20;
-        x22 = q[2].sin();
-        x23 = q[2].cos();
+        x22 = kane::codegen::sin(q[2]);
+        x23 = kane::codegen::cos(q[2]);
         x24 = x4 * x23;
         x25 = x0 * x22;
         x26 = x24 - x25;
@@ -132,8 +132,8 @@ impl PandaEquations {
         x94 = x18 + x91;
         x95 = x19 + x92;
         x96 = x21 - x93;
-        x97 = q[3].sin();
-        x98 = q[3].cos();
+        x97 = kane::codegen::sin(q[3]);
+        x98 = kane::codegen::cos(q[3]);
         x99 = x26 * x98;
         x100 = x5 * x97;
         x101 = x99 + x100;
@@ -222,8 +222,8 @@ impl PandaEquations {
         x183 = x94 + x176;
         x184 = x95 + x179;
         x185 = x96 + x182;
-        x186 = q[4].sin();
-        x187 = q[4].cos();
+        x186 = kane::codegen::sin(q[4]);
+        x187 = kane::codegen::cos(q[4]);
         x188 = x101 * x187;
         x189 = x30 * x186;
         x190 = x188 + x189;
@@ -300,8 +300,8 @@ impl PandaEquations {
         x260 = x171 + x218;
         x261 = x172 + x219;
         x262 = x173 + x220;
-        x263 = q[5].sin();
-        x264 = q[5].cos();
+        x263 = kane::codegen::sin(q[5]);
+        x264 = kane::codegen::cos(q[5]);
         x265 = x190 * x264;
         x266 = x104 * x263;
         x267 = x265 + x266;
@@ -383,8 +383,8 @@ impl PandaEquations {
         x343 = x183 + x340;
         x344 = x184 + x341;
         x345 = x185 + x342;
-        x346 = q[6].sin();
-        x347 = q[6].cos();
+        x346 = kane::codegen::sin(q[6]);
+        x347 = kane::codegen::cos(q[6]);
         x348 = x267 * x347;
         x349 = x193 * x346;
         x350 = x348 - x349;

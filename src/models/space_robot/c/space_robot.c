@@ -3,6 +3,95 @@
 #include <math.h>
 #include "space_robot.h"
 
+/* sin x and cos x within 1 ulp by fdlibm's method: the operations of
+   kane::codegen::sin and cos, so that this file and the Rust code agree bit for bit. */
+static inline double kane_sin_small(double r0)
+{
+    if (fabs(r0) < 7.450580596923828e-9) return r0;
+    const double z = r0 * r0;
+    const double w = z * z;
+    const double r = 0.00833333333332249 + z * (-0.0001984126982985795 + z * 2.7557313707070068e-6) + z * w * (-2.5050760253406863e-8 + z * 1.58969099521155e-10);
+    return r0 + z * r0 * (-0.16666666666666632 + z * r);
+}
+
+static inline double kane_sin_kernel(double y0, double y1)
+{
+    const double z = y0 * y0;
+    const double w = z * z;
+    const double r = 0.00833333333332249 + z * (-0.0001984126982985795 + z * 2.7557313707070068e-6) + z * w * (-2.5050760253406863e-8 + z * 1.58969099521155e-10);
+    const double v = z * y0;
+    return y0 - ((z * (0.5 * y1 - v * r) - y1) - v * -0.16666666666666632);
+}
+
+static inline double kane_cos_kernel(double y0, double y1)
+{
+    const double z = y0 * y0;
+    const double w = z * z;
+    const double r = z * (0.0416666666666666 + z * (-0.001388888888887411 + z * 2.480158728947673e-5)) + w * w * (-2.7557314351390663e-7 + z * (2.087572321298175e-9 + z * -1.1359647557788195e-11));
+    const double hz = 0.5 * z;
+    const double one_minus_hz = 1.0 - hz;
+    return one_minus_hz + (((1.0 - one_minus_hz) - hz) + (z * r - y0 * y1));
+}
+
+/* x = n pi/2 + y0 + y1 for |x| < 1647099.0; returns n mod 4. */
+static inline int kane_reduce(double x, double *y0, double *y1)
+{
+    const double f = x * 0.6366197723675814 + 6755399441055744.0 - 6755399441055744.0;
+    double r = x - f * 1.5707963267341256;
+    double w = f * 6.077100506506192e-11;
+    double y = r - w;
+    const double ax = fabs(x);
+    if (fabs(y) < ax * 1.52587890625e-5) {
+        double t = r;
+        w = f * 6.077100506303966e-11;
+        r = t - w;
+        w = f * 2.0222662487959506e-21 - ((t - r) - w);
+        y = r - w;
+        if (fabs(y) < ax * 1.7763568394002505e-15) {
+            t = r;
+            w = f * 2.0222662487111665e-21;
+            r = t - w;
+            w = f * 8.4784276603689e-32 - ((t - r) - w);
+            y = r - w;
+        }
+    }
+    *y0 = y;
+    *y1 = (r - y) - w;
+    return (int)((long)f & 3);
+}
+
+static inline double kane_sin(double x)
+{
+    const double ax = fabs(x);
+    double y0, y1;
+    int n;
+    if (ax <= 0.7853981633974483) return kane_sin_small(x);
+    if (!(ax < 1647099.0)) return sin(x);
+    n = kane_reduce(x, &y0, &y1);
+    switch (n) {
+    case 0: return kane_sin_kernel(y0, y1);
+    case 1: return kane_cos_kernel(y0, y1);
+    case 2: return -kane_sin_kernel(y0, y1);
+    default: return -kane_cos_kernel(y0, y1);
+    }
+}
+
+static inline double kane_cos(double x)
+{
+    const double ax = fabs(x);
+    double y0, y1;
+    int n;
+    if (ax <= 0.7853981633974483) return kane_cos_kernel(x, 0.0);
+    if (!(ax < 1647099.0)) return cos(x);
+    n = kane_reduce(x, &y0, &y1);
+    switch (n) {
+    case 0: return kane_cos_kernel(y0, y1);
+    case 1: return -kane_sin_kernel(y0, y1);
+    case 2: return -kane_cos_kernel(y0, y1);
+    default: return kane_sin_kernel(y0, y1);
+    }
+}
+
 int space_robot_udot(double t, const double q[7], const double u[6], double udot[6])
 {
     (void)t;
@@ -41,13 +130,13 @@ int space_robot_udot(double t, const double q[7], const double u[6], double udot
     const double x30 = x14 + x17;
     const double x31 = 1.0 - x30;
     const double x32 = t * 1.5;
-    const double x33 = sin(x32);
-    const double x34 = cos(x32);
+    const double x33 = kane_sin(x32);
+    const double x34 = kane_cos(x32);
     const double x35 = x33 * 0.3490658503988659;
     const double x36 = x34 * 0.5235987755982988;
     const double x37 = x33 * 0.7853981633974483;
-    const double x38 = sin(x35);
-    const double x39 = cos(x35);
+    const double x38 = kane_sin(x35);
+    const double x39 = kane_cos(x35);
     const double x40 = 0.5 * x36;
     const double x41 = 0.5 * x37;
     const double x42 = u[5] * x36;
@@ -56,15 +145,15 @@ int space_robot_udot(double t, const double q[7], const double u[6], double udot
     const double x45 = u[3] * x40;
     const double x46 = u[4] + x36;
     const double x47 = t * 0.8;
-    const double x48 = sin(x47);
-    const double x49 = cos(x47);
+    const double x48 = kane_sin(x47);
+    const double x49 = kane_cos(x47);
     const double x50 = 1.0 - x49;
     const double x51 = x50 * 0.17453292519943295;
     const double x52 = -x51;
     const double x53 = x48 * 0.13962634015954636;
     const double x54 = x49 * 0.1117010721276371;
-    const double x55 = sin(x52);
-    const double x56 = cos(x52);
+    const double x55 = kane_sin(x52);
+    const double x56 = kane_cos(x52);
     const double x57 = 0.1 * x53;
     const double x58 = -x57;
     const double x59 = 0.5 * x53;
