@@ -157,11 +157,27 @@ impl<'g> Listing<'g> {
     /// `indent` (in a grouped listing, all of them: see [`LET_GROUP`]).
     pub fn body_of(&self, indent: &str, keep: impl Fn(u32) -> bool) -> String {
         let mut out = String::new();
+        let pairs = self.sin_cos_pairs();
         for (n, &i) in self.order.iter().enumerate() {
             if !self.grouped && !keep(i) {
                 continue;
             }
             let v = self.var[i as usize].unwrap_or_default();
+            if let Some(&(first, sin, cos, a)) = pairs.get(&i) {
+                // Rust: the sine and cosine of one argument in one call (one
+                // reduction), at the first of the two; the same bits.
+                if first {
+                    let _ = writeln!(
+                        out,
+                        "{indent}let ({}, {}) = {}::codegen::sin_cos({});",
+                        self.name(sin),
+                        self.name(cos),
+                        self.kane,
+                        self.name(a)
+                    );
+                }
+                continue;
+            }
             let rhs = self.definition(i);
             if self.grouped && n % LET_GROUP == 0 {
                 let end = (n + LET_GROUP).min(self.order.len());
@@ -176,6 +192,42 @@ impl<'g> Listing<'g> {
             .unwrap_or(());
         }
         out
+    }
+}
+
+impl Listing<'_> {
+    /// Rust, not grouped: the listed `Sin(a)` and `Cos(a)` nodes of one
+    /// argument `a`, each mapped to (whether it comes first, the sine, the
+    /// cosine, `a`). (A grouped listing declares its variables group by
+    /// group, so it keeps the two calls.)
+    fn sin_cos_pairs(&self) -> std::collections::HashMap<u32, (bool, u32, u32, u32)> {
+        let mut pairs = std::collections::HashMap::new();
+        if self.lang != Lang::Rust || self.grouped {
+            return pairs;
+        }
+        let (mut sin_of, mut cos_of) = (
+            std::collections::HashMap::new(),
+            std::collections::HashMap::new(),
+        );
+        for &i in &self.order {
+            match self.graph.nodes[i as usize] {
+                Node::Sin(a) => {
+                    sin_of.insert(a, i);
+                }
+                Node::Cos(a) => {
+                    cos_of.insert(a, i);
+                }
+                _ => {}
+            }
+        }
+        for (a, &s) in &sin_of {
+            if let Some(&c) = cos_of.get(a) {
+                // Nodes are listed in creation order: the lower index first.
+                pairs.insert(s, (s < c, s, c, *a));
+                pairs.insert(c, (c < s, s, c, *a));
+            }
+        }
+        pairs
     }
 }
 

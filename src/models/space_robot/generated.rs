@@ -38,25 +38,21 @@ impl SpaceRobotEquations {
     #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::needless_late_init, clippy::neg_cmp_op_on_partial_ord, clippy::too_many_lines, unused_variables)]
     pub fn time_terms(t: f64, tt: &mut [f64; 51]) {
         let x32 = t * 1.5;
-        let x33 = crate::codegen::sin(x32);
-        let x34 = crate::codegen::cos(x32);
+        let (x33, x34) = crate::codegen::sin_cos(x32);
         let x35 = x33 * 0.3490658503988659;
         let x36 = x34 * 0.5235987755982988;
         let x37 = x33 * 0.7853981633974483;
-        let x38 = crate::codegen::sin(x35);
-        let x39 = crate::codegen::cos(x35);
+        let (x38, x39) = crate::codegen::sin_cos(x35);
         let x40 = 0.5 * x36;
         let x41 = 0.5 * x37;
         let x47 = t * 0.8;
-        let x48 = crate::codegen::sin(x47);
-        let x49 = crate::codegen::cos(x47);
+        let (x48, x49) = crate::codegen::sin_cos(x47);
         let x50 = 1.0 - x49;
         let x51 = x50 * 0.17453292519943295;
         let x52 = -x51;
         let x53 = x48 * 0.13962634015954636;
         let x54 = x49 * 0.1117010721276371;
-        let x55 = crate::codegen::sin(x52);
-        let x56 = crate::codegen::cos(x52);
+        let (x55, x56) = crate::codegen::sin_cos(x52);
         let x57 = 0.1 * x53;
         let x58 = -x57;
         let x59 = 0.5 * x53;
