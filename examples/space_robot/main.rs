@@ -82,6 +82,9 @@ use cli::{Config, PROGRAM};
 use sim::{Method, SimOptions};
 use support::{Error, num};
 
+/// Calls of [`Progress::update`] between two reads of the clock.
+const CLOCK_EVERY: u32 = 64;
+
 /// Runs that take longer than this show a progress indication on stderr.
 const PROGRESS_AFTER: Duration = Duration::from_secs(1);
 
@@ -231,6 +234,8 @@ struct Progress {
     last: Option<Instant>,
     /// Whether stderr is a terminal.
     terminal: bool,
+    /// Calls since the clock was last read.
+    calls: u32,
 }
 
 impl Progress {
@@ -241,6 +246,7 @@ impl Progress {
             start: Instant::now(),
             last: None,
             terminal,
+            calls: 0,
         }
     }
 
@@ -253,8 +259,15 @@ impl Progress {
         }
     }
 
-    /// Draws the indication if it is due.
+    /// Draws the indication if it is due. The clock is read every
+    /// [`CLOCK_EVERY`] calls (one per step): read at every step, the clock
+    /// took 2 % of the seed run's integration time.
     fn update(&mut self, fraction: f64) {
+        self.calls += 1;
+        if self.calls < CLOCK_EVERY {
+            return;
+        }
+        self.calls = 0;
         let now = Instant::now();
         let elapsed = now.duration_since(self.start);
         if elapsed < PROGRESS_AFTER {

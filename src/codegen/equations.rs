@@ -115,20 +115,8 @@ fn checked_udot<E: GeneratedEquations + ?Sized>(
 ) -> Result<(), EvalError> {
     check_inputs(e, q, u)?;
     check_len("du/dt", e.nu(), udot.len())?;
-    if !t.is_finite() {
-        return Err(EvalError::NonFiniteState {
-            what: "t",
-            index: 0,
-            value: t,
-        });
-    }
-    kernel(e, udot).map_err(|(index, pivot)| EvalError::MassMatrixNotPositiveDefinite {
-        index,
-        speed: name(e.speed_names(), index),
-        body: name(e.speed_bodies(), index),
-        joint: name(e.speed_joints(), index),
-        pivot,
-    })?;
+    check_time(t)?;
+    kernel(e, udot).map_err(|(index, pivot)| pivot_error(e, index, pivot))?;
     if all_finite(udot) {
         return Ok(());
     }
@@ -140,6 +128,51 @@ fn checked_udot<E: GeneratedEquations + ?Sized>(
             speed: name(e.speed_names(), index),
             t,
         }),
+    }
+}
+
+/// [`checked_udot`] for a stepper, whose own check finds a non-finite
+/// derivative: `y = (q, u)` is tested in one pass (the detailed test names
+/// the entry only when it fails) and du/dt is not tested after the kernel
+/// (an overflow reaches the stepper as the non-finite values it is, which
+/// reject the step, as [`GeneratedSystem`]'s docs state).
+#[inline]
+fn checked_udot_for_stepper<E: GeneratedEquations + ?Sized>(
+    e: &E,
+    t: f64,
+    y: &[f64],
+    q: &[f64],
+    u: &[f64],
+    udot: &mut [f64],
+    kernel: impl FnOnce(&E, &mut [f64]) -> Result<(), (usize, f64)>,
+) -> Result<(), EvalError> {
+    if all_finite(y) && t.is_finite() {
+        check_quaternions(e, q)?;
+    } else {
+        check_inputs(e, q, u)?;
+        check_time(t)?;
+    }
+    kernel(e, udot).map_err(|(index, pivot)| pivot_error(e, index, pivot))
+}
+
+fn check_time(t: f64) -> Result<(), EvalError> {
+    if !t.is_finite() {
+        return Err(EvalError::NonFiniteState {
+            what: "t",
+            index: 0,
+            value: t,
+        });
+    }
+    Ok(())
+}
+
+fn pivot_error<E: GeneratedEquations + ?Sized>(e: &E, index: usize, pivot: f64) -> EvalError {
+    EvalError::MassMatrixNotPositiveDefinite {
+        index,
+        speed: name(e.speed_names(), index),
+        body: name(e.speed_bodies(), index),
+        joint: name(e.speed_joints(), index),
+        pivot,
     }
 }
 
@@ -159,6 +192,13 @@ fn check_inputs<E: GeneratedEquations + ?Sized>(
     check_len("u", e.nu(), u.len())?;
     check_finite("q", q)?;
     check_finite("u", u)?;
+    check_quaternions(e, q)
+}
+
+/// `EvalError::DegenerateQuaternion` for a quaternion of `q` whose norm is
+/// not finite or not above `sqrt(MIN_POSITIVE)`.
+#[inline]
+fn check_quaternions<E: GeneratedEquations + ?Sized>(e: &E, q: &[f64]) -> Result<(), EvalError> {
     for (i, &at) in e.quaternion_offsets().iter().enumerate() {
         let n2 = q[at..at + 4].iter().map(|x| x * x).sum::<f64>();
         // The test is on the norm n = sqrt(n2); a finite n2 above
@@ -185,8 +225,9 @@ fn check_inputs<E: GeneratedEquations + ?Sized>(
 /// Generated equations as an [`OdeSystem`] with the state `y = (q, u)`,
 /// as [`MultibodySystem`](crate::MultibodySystem) is for a model: an
 /// evaluation error ends the integration with it, except an overflow of
-/// du/dt, handed to the stepper as the infinite derivative it is so that
-/// the step is rejected and retried shorter.
+/// du/dt, handed to the stepper as the non-finite derivative it is so that
+/// the step is rejected and retried shorter (with time terms, du/dt is not
+/// tested here at all: every stepper tests the derivatives it is given).
 ///
 /// It keeps the time terms of the last evaluation
 /// ([`GeneratedEquations::time_terms_len`]: the prescribed motions' sines
@@ -235,7 +276,7 @@ impl<E: GeneratedEquations> GeneratedSystem<E> {
         let (q, u) = y.split_at(nq);
         let (qdot, udot) = dydt.split_at_mut(nq);
         let (tt, at) = (&mut self.time_terms, &mut self.time_terms_at);
-        checked_udot(e, t, q, u, udot, |e, udot| {
+        checked_udot_for_stepper(e, t, y, q, u, udot, |e, udot| {
             // After the checks: t is finite here.
             if *at != Some(t.to_bits()) {
                 e.time_terms_unchecked(t, tt);

@@ -140,9 +140,9 @@ fn checked_entry_points_refuse_what_the_model_refuses() {
     assert!(e.qdot(&q, &u[..5], &mut qdot).is_err());
 }
 
-/// The ODE system hands an overflowing du/dt entry to the stepper as +∞ in
-/// its place in dy/dt (after the nq entries of dq/dt), so that the step is
-/// rejected; other errors end the integration.
+/// The ODE system hands an overflowing du/dt entry to the stepper as the
+/// non-finite value it is, in its place in dy/dt (after the nq entries of
+/// dq/dt), so that the step is rejected; other errors end the integration.
 #[test]
 fn the_ode_system_reports_an_overflow_as_an_infinite_derivative() {
     use kane::ode::OdeSystem;
@@ -158,7 +158,7 @@ fn the_ode_system_reports_an_overflow_as_an_infinite_derivative() {
     };
     let mut dydt = vec![0.0; nq + nu];
     system.rhs(0.0, &y, &mut dydt).unwrap();
-    assert_eq!(dydt[nq + index], f64::INFINITY);
+    assert!(!dydt[nq + index].is_finite(), "{dydt:?}");
     assert!(dydt[..nq].iter().all(|x| x.is_finite()), "{dydt:?}");
     y[0] = f64::NAN;
     assert!(system.rhs(0.0, &y, &mut dydt).is_err());
