@@ -30,7 +30,10 @@
 //! - `math/`: spatial algebra, the articulated-body inertia, the dense
 //!   Cholesky kernels, the tree-sparse `LᵀDL` (`ltdl.rs`) and the small
 //!   row-major Cholesky and LU kernels of the constraint equations
-//!   (`dense.rs`), one pivot rule per kind of kernel; no bodies.
+//!   (`dense.rs`), one pivot rule per kind of kernel, and the inlined sine
+//!   and cosine within 1 ulp (`trig.rs`, public as
+//!   [`codegen::sin_cos`]) that joint rotations, prescribed motions and
+//!   generated code share; no bodies.
 //!
 //! The imports run one way (`python3 scripts/import_graph.py` prints the
 //! graph of the top-level modules and finds no cycle): `math`, `motion`,

@@ -24,6 +24,13 @@
 //! - [`GeneratedCode::c_source`] and [`GeneratedCode::c_header`]: the same
 //!   as a self-contained C99 file needing only `math.h`.
 //!
+//! Sines and cosines are this crate's [`sin`], [`cos`] and [`sin_cos`]
+//! (within 1 ulp, inlined; the printed Rust calls them, one `sin_cos` where
+//! both of one argument are needed) and, in C, the same operations printed
+//! into the source as `static inline` functions: the Rust code, the C code
+//! and [`GeneratedCode::interpret`] agree bit for bit, and with the generic
+//! core's joint rotations and motions, which use them too.
+//!
 //! # The equations
 //! They are the generic core's: the kinematics pass, Kane's equations over
 //! the tree (`M du/dt = F − C` with `M_sr = S_s · I^c S_r`) and the

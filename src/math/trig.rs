@@ -135,8 +135,20 @@ fn reduce(x: f64) -> (i64, f64, f64) {
     (f as i64, y0, (r - y0) - w)
 }
 
-/// (sin x, cos x), each within 1 ulp (module docs); NaN for NaN and ±∞.
-/// The same bits as [`sin`] and [`cos`].
+/// (sin x, cos x), each within 1 ulp of the exact values (fdlibm's method:
+/// Cody–Waite reduction by 33-bit pieces of π/2 below 2²⁰·π/2, the
+/// platform's functions above; minimax kernels on |r| ≤ π/4); NaN for NaN
+/// and ±∞. The same bits as [`sin`] and [`cos`].
+///
+/// ```
+/// use kane::codegen::{cos, sin, sin_cos};
+/// let (s, c) = sin_cos(2.5);
+/// assert_eq!((s, c), (sin(2.5), cos(2.5)));
+/// // Within 1 ulp of the platform's (itself within 1 ulp of the exact).
+/// assert!((s - 2.5f64.sin()).abs() <= 2.0 * f64::EPSILON * s.abs());
+/// assert!((c - 2.5f64.cos()).abs() <= 2.0 * f64::EPSILON * c.abs());
+/// assert!(sin_cos(f64::NAN).0.is_nan());
+/// ```
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     let ax = x.abs();
