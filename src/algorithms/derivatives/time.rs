@@ -24,9 +24,11 @@ pub(super) fn tau_wrt_t(
 ) -> Result<(), EvalError> {
     let t = kin.t;
     let mut missing = None;
+    let mut prescribed = false;
     for (k, j) in model.joints.iter().enumerate() {
         d.pass.jerk[k] = 0.0;
         if let Drive::Prescribed(motion) = &j.joint.drive {
+            prescribed = true;
             match motion.jerk(t) {
                 Some(x) if x.is_finite() => d.pass.jerk[k] = x,
                 Some(_) => {
@@ -52,21 +54,28 @@ pub(super) fn tau_wrt_t(
     if model.nu == 0 {
         return Ok(());
     }
-    let terms = ElementTerms {
-        field: d.uniform_field,
-        stiffness: &d.stiffness,
-        damping: &d.damping,
-    };
-    tangent::directional(
-        model,
-        kin,
-        udot,
-        &terms,
-        &mut d.pass,
-        Direction::T,
-        0,
-        &mut d.dtau_dt,
-    );
+    if prescribed {
+        let terms = ElementTerms {
+            field: d.uniform_field,
+            stiffness: &d.stiffness,
+            damping: &d.damping,
+        };
+        tangent::directional(
+            model,
+            kin,
+            udot,
+            &terms,
+            &mut d.pass,
+            Direction::T,
+            0,
+            &mut d.dtau_dt,
+        );
+    } else {
+        // Without prescribed joints the pass along t has a zero direction
+        // (no coordinate, speed or acceleration moves with t): its result
+        // is zero, exactly, and only the elements' own rate remains.
+        d.dtau_dt.fill(0.0);
+    }
     // τ = ID − F: the elements' own rate enters with a minus sign.
     for (x, f) in d.dtau_dt.iter_mut().zip(&d.force_time_rate) {
         *x -= f;
