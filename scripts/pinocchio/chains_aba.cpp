@@ -26,96 +26,18 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
-namespace pin = pinocchio;
-using Eigen::VectorXd;
-
-template<class T>
-inline void do_not_optimize(T const & value)
-{
-  asm volatile("" : : "r,m"(value) : "memory");
-}
-inline void clobber() { asm volatile("" : : : "memory"); }
-
-static volatile double g_sink = 0.0;
+#include "timing_common.hpp"
 
 #ifdef PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION
 static const char * kMode = "linked libpinocchio_default (explicit instantiations)";
 #else
 static const char * kMode = "header-only (all algorithms compiled in this TU)";
 #endif
-
-static pin::Model build_model(int limbs, int links)
-{
-  pin::Model model;
-  const double mb = 5.0, side = 0.4;
-  const pin::JointIndex base =
-    model.addJoint(0, pin::JointModelFreeFlyer(), pin::SE3::Identity(), "base");
-  const double ib = mb * (side * side + side * side) / 12.0;
-  model.appendBodyToJoint(
-    base, pin::Inertia(mb, Eigen::Vector3d::Zero(), Eigen::Vector3d(ib, ib, ib).asDiagonal()),
-    pin::SE3::Identity());
-  const double m = 1.0, r = 0.02, len = 0.3;
-  const double axial = m * r * r / 2.0, transverse = m * (3.0 * r * r + len * len) / 12.0;
-  const pin::Inertia link(m, Eigen::Vector3d(len / 2.0, 0.0, 0.0),
-                          Eigen::Vector3d(axial, transverse, transverse).asDiagonal());
-  for (int l = 0; l < limbs; ++l)
-  {
-    pin::JointIndex parent = base;
-    for (int i = 0; i < links; ++i)
-    {
-      pin::SE3 placement = pin::SE3::Identity();
-      if (i == 0)
-      {
-        const Eigen::Matrix3d rz =
-          Eigen::AngleAxisd(l * M_PI / 2.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-        placement.rotation() = rz;
-        placement.translation() = rz * Eigen::Vector3d(side / 2.0, 0.0, 0.0);
-      }
-      else
-        placement.translation() << len, 0.0, 0.0;
-      const std::string name = "j" + std::to_string(l) + "_" + std::to_string(i);
-      pin::JointIndex j;
-      switch (i % 3)
-      {
-      case 0: j = model.addJoint(parent, pin::JointModelRZ(), placement, name); break;
-      case 1: j = model.addJoint(parent, pin::JointModelRY(), placement, name); break;
-      default: j = model.addJoint(parent, pin::JointModelRX(), placement, name); break;
-      }
-      model.appendBodyToJoint(j, link, pin::SE3::Identity());
-      parent = j;
-    }
-  }
-  model.gravity.setZero();
-  return model;
-}
-
-struct Stats
-{
-  double min_ns, median_ns;
-  long iters;
-};
-
-// Calls per repetition chosen so that one repetition takes about `budget_s`.
-template<class F>
-static Stats time_it(F && f, double budget_s, int reps)
-{
-  auto run = [&](long n) {
-    const auto t0 = std::chrono::steady_clock::now();
-    for (long i = 0; i < n; ++i) f();
-    const auto t1 = std::chrono::steady_clock::now();
-    return std::chrono::duration<double, std::nano>(t1 - t0).count() / double(n);
-  };
-  const double est = run(200);
-  const long iters = std::max(200L, long(budget_s * 1e9 / est));
-  run(iters / 10);  // warm-up
-  std::vector<double> ns;
-  for (int k = 0; k < reps; ++k) ns.push_back(run(iters));
-  std::sort(ns.begin(), ns.end());
-  return Stats{ns.front(), ns[ns.size() / 2], iters};
-}
 
 int main(int argc, char ** argv)
 {

@@ -1,7 +1,8 @@
 // Shared by the Pinocchio timing programs of this directory (rnea_timing.cpp,
-// aba_derivatives_timing.cpp): the optimization barriers, the reader of the
-// URDF model dumps of urdf_dump.py, the builder of the chains of
-// kane::models::floating_tree (as chains_aba.cpp), and the timing loop.
+// aba_derivatives_timing.cpp, urdf_robots_timing.cpp, chains_aba.cpp): the
+// optimization barriers, the reader of the URDF model dumps of urdf_dump.py,
+// the builder of the chains of kane::models::floating_tree, and the timing
+// loop.
 // Include it after the Pinocchio and standard headers.
 #pragma once
 
@@ -136,6 +137,7 @@ static pin::Model build_model(int limbs, int links)
 struct Stats
 {
   double min_ns, median_ns;
+  long iters = 0;  // calls per repetition (time_it)
 };
 
 // Calls per repetition chosen so that one repetition takes about `budget_s`.
@@ -154,5 +156,5 @@ static Stats time_it(F && f, double budget_s, int reps)
   std::vector<double> ns;
   for (int k = 0; k < reps; ++k) ns.push_back(run(iters));
   std::sort(ns.begin(), ns.end());
-  return Stats{ns.front(), ns[ns.size() / 2]};
+  return Stats{ns.front(), ns[ns.size() / 2], iters};
 }

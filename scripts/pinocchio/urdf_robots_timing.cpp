@@ -30,16 +30,7 @@
 #include <string>
 #include <vector>
 
-namespace pin = pinocchio;
-using Eigen::VectorXd;
-
-template<class T>
-inline void do_not_optimize(T const & value)
-{
-  asm volatile("" : : "r,m"(value) : "memory");
-}
-inline void clobber() { asm volatile("" : : : "memory"); }
-static volatile double g_sink = 0.0;
+#include "timing_common.hpp"
 
 #ifdef PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION
 static const char * kMode = "linked libpinocchio_default (explicit instantiations)";
@@ -48,77 +39,6 @@ using ArgVec = Eigen::Ref<const VectorXd>;
 static const char * kMode = "header-only (all algorithms compiled in this TU)";
 using ArgVec = const VectorXd &;
 #endif
-
-struct Dump
-{
-  pin::Model model;
-  VectorXd q, v, a;
-};
-
-static Eigen::Vector3d read3(std::istream & in)
-{
-  Eigen::Vector3d x;
-  in >> x[0] >> x[1] >> x[2];
-  return x;
-}
-
-static pin::JointModel make_joint(const std::string & type, std::istream & in)
-{
-  if (type == "JointModelFreeFlyer") return pin::JointModelFreeFlyer();
-  if (type == "JointModelRX") return pin::JointModelRX();
-  if (type == "JointModelRY") return pin::JointModelRY();
-  if (type == "JointModelRZ") return pin::JointModelRZ();
-  if (type == "JointModelPX") return pin::JointModelPX();
-  if (type == "JointModelPY") return pin::JointModelPY();
-  if (type == "JointModelPZ") return pin::JointModelPZ();
-  if (type == "JointModelRUBX") return pin::JointModelRUBX();
-  if (type == "JointModelRUBY") return pin::JointModelRUBY();
-  if (type == "JointModelRUBZ") return pin::JointModelRUBZ();
-  if (type == "JointModelRevoluteUnaligned") return pin::JointModelRevoluteUnaligned(read3(in));
-  if (type == "JointModelPrismaticUnaligned") return pin::JointModelPrismaticUnaligned(read3(in));
-  if (type == "JointModelRevoluteUnboundedUnaligned")
-    return pin::JointModelRevoluteUnboundedUnaligned(read3(in));
-  throw std::runtime_error("unsupported joint type " + type);
-}
-
-static Dump load(const std::string & path)
-{
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open " + path);
-  int nq, nv, nj;
-  in >> nq >> nv >> nj;
-  Dump d;
-  for (int i = 0; i < nj; ++i)
-  {
-    std::string name, type;
-    int parent;
-    in >> name >> parent >> type;
-    const pin::JointModel jm = make_joint(type, in);
-    Eigen::Matrix3d R;
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) in >> R(r, c);
-    const Eigen::Vector3d p = read3(in);
-    double m;
-    in >> m;
-    const Eigen::Vector3d lever = read3(in);
-    double xx, xy, yy, xz, yz, zz;
-    in >> xx >> xy >> yy >> xz >> yz >> zz;
-    Eigen::Matrix3d I;
-    I << xx, xy, xz, xy, yy, yz, xz, yz, zz;
-    const pin::JointIndex id = d.model.addJoint(pin::JointIndex(parent), jm, pin::SE3(R, p), name);
-    d.model.appendBodyToJoint(id, pin::Inertia(m, lever, I), pin::SE3::Identity());
-  }
-  d.model.gravity.setZero();
-  if (d.model.nq != nq || d.model.nv != nv) throw std::runtime_error("nq/nv mismatch in " + path);
-  d.q.resize(nq);
-  d.v.resize(nv);
-  d.a.resize(nv);
-  for (int i = 0; i < nq; ++i) in >> d.q[i];
-  for (int i = 0; i < nv; ++i) in >> d.v[i];
-  for (int i = 0; i < nv; ++i) in >> d.a[i];
-  if (!in) throw std::runtime_error("truncated " + path);
-  return d;
-}
 
 static inline const VectorXd & eval_aba(
   const pin::Model & model, pin::Data & data, ArgVec q, ArgVec v, ArgVec tau)
@@ -147,13 +67,10 @@ static inline void eval_crba_dense(
   llt.solveInPlace(a);
 }
 
-struct Stats
-{
-  double min_ns, median_ns;
-};
-
+// A fixed number of calls per repetition (the shared time_it sizes them by
+// a time budget instead).
 template<class F>
-static Stats time_it(F && f, long iters, int reps)
+static Stats time_calls(F && f, long iters, int reps)
 {
   for (long i = 0; i < iters / 10; ++i) f();
   std::vector<double> ns;
@@ -200,20 +117,20 @@ int main(int argc, char ** argv)
       std::printf("%s: CONSISTENCY CHECK FAILED (%.3g %.3g %.3g)\n", argv[k], e1, e2, e3);
       return 1;
     }
-    const Stats sa = time_it(
+    const Stats sa = time_calls(
       [&] {
         do_not_optimize(d.q.data()); do_not_optimize(d.v.data());
         g_sink = eval_aba(d.model, data, d.q, d.v, tau)[0];
         clobber();
       }, iters, reps);
-    const Stats sb = time_it(
+    const Stats sb = time_calls(
       [&] {
         do_not_optimize(d.q.data()); do_not_optimize(d.v.data());
         eval_crba_sparse(d.model, data, d.q, d.v, a);
         g_sink = a[0];
         clobber();
       }, iters, reps);
-    const Stats sc = time_it(
+    const Stats sc = time_calls(
       [&] {
         do_not_optimize(d.q.data()); do_not_optimize(d.v.data());
         eval_crba_dense(d.model, data, d.q, d.v, llt, a2);
