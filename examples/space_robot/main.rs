@@ -259,15 +259,14 @@ impl Progress {
         }
     }
 
-    /// Draws the indication if it is due. The clock is read every
-    /// [`CLOCK_EVERY`] calls (one per step): read at every step, the clock
-    /// took 2 % of the seed run's integration time.
+    /// Draws the indication if it is due. The clock is read at the first
+    /// call and then every [`CLOCK_EVERY`] calls (one per step): read at
+    /// every step, it took 2 % of the seed run's integration time.
     fn update(&mut self, fraction: f64) {
-        self.calls += 1;
-        if self.calls < CLOCK_EVERY {
+        self.calls = self.calls.wrapping_add(1);
+        if self.calls % CLOCK_EVERY != 1 {
             return;
         }
-        self.calls = 0;
         let now = Instant::now();
         let elapsed = now.duration_since(self.start);
         if elapsed < PROGRESS_AFTER {

@@ -42,10 +42,11 @@ pub(crate) fn source(code: &GeneratedCode) -> String {
         ou.total(),
         oq.total()
     );
-    if ou.functions + oq.functions > 0 {
-        s.push_str(&trig_functions());
-        s.push('\n');
-    }
+    let (sin, cos) = (ud.uses_sin_cos(), qd.uses_sin_cos());
+    s.push_str(&super::c_trig::trig_functions(
+        sin.0 || cos.0,
+        sin.1 || cos.1,
+    ));
     let _ = writeln!(
         s,
         "int {name}_udot(double t, const double q[{nq}], const double u[{nu}], double udot[{nu}])\n{{\n    \
@@ -71,87 +72,4 @@ pub(crate) fn source(code: &GeneratedCode) -> String {
     }
     s.push_str("}\n");
     s
-}
-
-/// The C twins of `kane::codegen::{sin, cos}` (src/math/trig.rs), printed
-/// into every source file: the same operations on the same constants (each
-/// printed as the shortest decimal that reads back as the same double), so
-/// C, Rust and the interpreter agree bit for bit.
-pub(crate) fn trig_functions() -> String {
-    use crate::math::trig::*;
-    let k = |x: f64| format!("{x:?}");
-    format!(
-        "/* sin x and cos x within 1 ulp by fdlibm's method: the operations of\n   \
-         kane::codegen::sin and cos, so that this file and the Rust code agree bit for bit. */\n\
-         static inline double kane_sin_small(double r0)\n{{\n    \
-         if (fabs(r0) < {tiny}) return r0;\n    \
-         const double z = r0 * r0;\n    const double w = z * z;\n    \
-         const double r = {s2} + z * ({s3} + z * {s4}) + z * w * ({s5} + z * {s6});\n    \
-         return r0 + z * r0 * ({s1} + z * r);\n}}\n\n\
-         static inline double kane_sin_kernel(double y0, double y1)\n{{\n    \
-         const double z = y0 * y0;\n    const double w = z * z;\n    \
-         const double r = {s2} + z * ({s3} + z * {s4}) + z * w * ({s5} + z * {s6});\n    \
-         const double v = z * y0;\n    \
-         return y0 - ((z * (0.5 * y1 - v * r) - y1) - v * {s1});\n}}\n\n\
-         static inline double kane_cos_kernel(double y0, double y1)\n{{\n    \
-         const double z = y0 * y0;\n    const double w = z * z;\n    \
-         const double r = z * ({c1} + z * ({c2} + z * {c3})) + w * w * ({c4} + z * ({c5} + z * {c6}));\n    \
-         const double hz = 0.5 * z;\n    const double one_minus_hz = 1.0 - hz;\n    \
-         return one_minus_hz + (((1.0 - one_minus_hz) - hz) + (z * r - y0 * y1));\n}}\n\n\
-         /* x = n pi/2 + y0 + y1 for |x| < {medium}; returns n mod 4. */\n\
-         static inline int kane_reduce(double x, double *y0, double *y1)\n{{\n    \
-         const double f = x * {inv_pio2} + {to_int} - {to_int};\n    \
-         double r = x - f * {p1};\n    double w = f * {p1t};\n    double y = r - w;\n    \
-         const double ax = fabs(x);\n    \
-         if (fabs(y) < ax * {cancel16}) {{\n        \
-         double t = r;\n        w = f * {p2};\n        r = t - w;\n        \
-         w = f * {p2t} - ((t - r) - w);\n        y = r - w;\n        \
-         if (fabs(y) < ax * {cancel49}) {{\n            \
-         t = r;\n            w = f * {p3};\n            r = t - w;\n            \
-         w = f * {p3t} - ((t - r) - w);\n            y = r - w;\n        }}\n    }}\n    \
-         *y0 = y;\n    *y1 = (r - y) - w;\n    return (int)((long)f & 3);\n}}\n\n\
-         static inline double kane_sin(double x)\n{{\n    \
-         const double ax = fabs(x);\n    double y0, y1;\n    int n;\n    \
-         if (ax <= {pio4}) return kane_sin_small(x);\n    \
-         if (!(ax < {medium})) return sin(x);\n    \
-         n = kane_reduce(x, &y0, &y1);\n    \
-         switch (n) {{\n    case 0: return kane_sin_kernel(y0, y1);\n    \
-         case 1: return kane_cos_kernel(y0, y1);\n    \
-         case 2: return -kane_sin_kernel(y0, y1);\n    \
-         default: return -kane_cos_kernel(y0, y1);\n    }}\n}}\n\n\
-         static inline double kane_cos(double x)\n{{\n    \
-         const double ax = fabs(x);\n    double y0, y1;\n    int n;\n    \
-         if (ax <= {pio4}) return kane_cos_kernel(x, 0.0);\n    \
-         if (!(ax < {medium})) return cos(x);\n    \
-         n = kane_reduce(x, &y0, &y1);\n    \
-         switch (n) {{\n    case 0: return kane_cos_kernel(y0, y1);\n    \
-         case 1: return -kane_sin_kernel(y0, y1);\n    \
-         case 2: return -kane_cos_kernel(y0, y1);\n    \
-         default: return kane_sin_kernel(y0, y1);\n    }}\n}}\n",
-        tiny = k(TINY),
-        s1 = k(S1),
-        s2 = k(S2),
-        s3 = k(S3),
-        s4 = k(S4),
-        s5 = k(S5),
-        s6 = k(S6),
-        c1 = k(C1),
-        c2 = k(C2),
-        c3 = k(C3),
-        c4 = k(C4),
-        c5 = k(C5),
-        c6 = k(C6),
-        medium = k(MEDIUM),
-        inv_pio2 = k(INV_PIO2),
-        to_int = k(TO_INT),
-        p1 = k(PIO2_1),
-        p1t = k(PIO2_1T),
-        p2 = k(PIO2_2),
-        p2t = k(PIO2_2T),
-        p3 = k(PIO2_3),
-        p3t = k(PIO2_3T),
-        cancel16 = k(CANCEL_16),
-        cancel49 = k(CANCEL_49),
-        pio4 = k(core::f64::consts::FRAC_PI_4),
-    )
 }

@@ -225,9 +225,13 @@ fn check_quaternions<E: GeneratedEquations + ?Sized>(e: &E, q: &[f64]) -> Result
 /// Generated equations as an [`OdeSystem`] with the state `y = (q, u)`,
 /// as [`MultibodySystem`](crate::MultibodySystem) is for a model: an
 /// evaluation error ends the integration with it, except an overflow of
-/// du/dt, handed to the stepper as the non-finite derivative it is so that
-/// the step is rejected and retried shorter (with time terms, du/dt is not
-/// tested here at all: every stepper tests the derivatives it is given).
+/// du/dt, handed to the stepper as a non-finite derivative so that the
+/// step is rejected and retried shorter: with time terms du/dt is not
+/// tested here and the stepper gets the kernel's own non-finite values;
+/// without, the overflowing entry is set to +∞. (The explicit steppers and
+/// Radau5's Newton iteration test every derivative they get; Radau5's
+/// difference Jacobian and error refinement reject through a non-finite
+/// iteration matrix or error norm.)
 ///
 /// It keeps the time terms of the last evaluation
 /// ([`GeneratedEquations::time_terms_len`]: the prescribed motions' sines

@@ -26,10 +26,16 @@
 //!
 //! Sines and cosines are this crate's [`sin`], [`cos`] and [`sin_cos`]
 //! (within 1 ulp, inlined; the printed Rust calls them, one `sin_cos` where
-//! both of one argument are needed) and, in C, the same operations printed
-//! into the source as `static inline` functions: the Rust code, the C code
-//! and [`GeneratedCode::interpret`] agree bit for bit, and with the generic
-//! core's joint rotations and motions, which use them too.
+//! both of one argument are needed, in listings of up to 1,000 operations)
+//! and, in C, the same operations printed into the source as `static
+//! inline` functions `kane_sin`, `kane_cos`: the Rust code, the C code and
+//! [`GeneratedCode::interpret`] agree bit for bit, and take the same sines
+//! as the generic core's coordinate-axis revolute rotations, planar joints
+//! and sinusoidal motions. The C file's agreement needs `double` evaluated
+//! in `double` (`FLT_EVAL_METHOD` 0; the file refuses an x87 build with
+//! `#error`), no fused multiply-adds (clang is told so by the file; with
+//! GCC compile with `-std=c99` or `-ffp-contract=off`: its GNU modes
+//! contract) and the default rounding mode.
 //!
 //! # The equations
 //! They are the generic core's: the kinematics pass, Kane's equations over
@@ -75,6 +81,7 @@
 //! ```
 
 mod c;
+mod c_trig;
 mod equations;
 mod error;
 mod expr;

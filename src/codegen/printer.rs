@@ -25,7 +25,7 @@ pub(crate) struct Listing<'g> {
     /// Rust: the temporaries are declared in groups (see [`LET_GROUP`]).
     pub grouped: bool,
     /// Rust: the path of the `kane` crate, whose `codegen::{sin, cos}` the
-    /// code calls (C: the `kane_sin`, `kane_cos` printed by `c::trig_functions`).
+    /// code calls (C: the `kane_sin`, `kane_cos` printed by `c_trig::trig_functions`).
     kane: String,
 }
 
@@ -70,6 +70,15 @@ impl<'g> Listing<'g> {
             grouped,
             kane: "kane".to_owned(),
         }
+    }
+
+    /// Whether the listing computes a sine, and a cosine.
+    pub fn uses_sin_cos(&self) -> (bool, bool) {
+        let node = |i: &u32| &self.graph.nodes[*i as usize];
+        (
+            self.order.iter().any(|i| matches!(node(i), Node::Sin(_))),
+            self.order.iter().any(|i| matches!(node(i), Node::Cos(_))),
+        )
     }
 
     /// The listing with `kane` as the path of the `kane` crate (Rust).

@@ -24,32 +24,39 @@
 //! Each result is within 1 ulp of the exact value (fdlibm's bound), as the
 //! platform's `sin` and `cos` are; `tests/trig.rs` checks this against
 //! 60-digit references (worst 0.67 ulp there, the platform's 0.56). The two
-//! are not always the same bits. The generic core's joint rotations and
-//! prescribed motions use these too, so generated and generic code take
-//! the same sines.
+//! are not always the same bits. The generic core's coordinate-axis
+//! revolute rotations, planar joints and `Sinusoid`/`OneMinusCos` motions
+//! use these too, so generated and generic code take the same sines there
+//! (a revolute joint about a general axis still turns by nalgebra's
+//! `Rotation3::from_axis_angle`, the platform's functions: the two may
+//! differ by an ulp in that sine).
 
 /// 2/π to 53 bits. The constants below are fdlibm's, given by their bits.
 pub(crate) const INV_PIO2: f64 = core::f64::consts::FRAC_2_PI;
-/// The first 33 bits of π/2, and π/2 minus them.
+/// The first 33 bits of π/2.
 pub(crate) const PIO2_1: f64 = f64::from_bits(0x3ff9_21fb_5440_0000);
+/// π/2 minus [`PIO2_1`].
 pub(crate) const PIO2_1T: f64 = f64::from_bits(0x3dd0_b461_1a62_6331);
-/// The second 33 bits, and π/2 minus the first two pieces.
+/// The second 33 bits of π/2.
 pub(crate) const PIO2_2: f64 = f64::from_bits(0x3dd0_b461_1a60_0000);
+/// π/2 minus the first two pieces.
 pub(crate) const PIO2_2T: f64 = f64::from_bits(0x3ba3_198a_2e03_7073);
-/// The third 33 bits, and π/2 minus the first three pieces.
+/// The third 33 bits of π/2.
 pub(crate) const PIO2_3: f64 = f64::from_bits(0x3ba3_198a_2e00_0000);
+/// π/2 minus the first three pieces.
 pub(crate) const PIO2_3T: f64 = f64::from_bits(0x397b_839a_2520_49c1);
 /// 1.5·2⁵²: x + TO_INT − TO_INT rounds x to the nearest integer (ties to
 /// even) for |x| < 2⁵¹, without a call on targets lacking `roundsd`.
 pub(crate) const TO_INT: f64 = 1.5 / f64::EPSILON;
-/// 2⁻¹⁶ and 2⁻⁴⁹: a first (second) reduction that leaves |r| below this
-/// times |x| has cancelled so many bits that the next piece of π/2 is taken.
+/// 2⁻¹⁶: a first reduction that leaves |r| below this times |x| has
+/// cancelled so many bits that the second piece of π/2 is taken.
 pub(crate) const CANCEL_16: f64 = 1.0 / 65_536.0;
+/// 2⁻⁴⁹: the same test for the third piece, after the second reduction.
 pub(crate) const CANCEL_49: f64 = 1.0 / 562_949_953_421_312.0;
 /// 2⁻²⁷: below it sin r rounds to r (r³/6 < ulp(r)/2).
 pub(crate) const TINY: f64 = 1.0 / 134_217_728.0;
-/// Reduced here: |x| below this, just under 2²⁰·π/2 (n fits 20 bits, so
-/// each n·PIO2_k is exact).
+/// Reduced here: |x| below this, just under 2²⁰·π/2 (n ≤ 2²⁰, so each
+/// n·PIO2_k, a 33-bit piece times at most 21 bits, is exact).
 pub(crate) const MEDIUM: f64 = 1_647_099.0;
 
 /// fdlibm's sine coefficients: sin r ≈ r + S1 r³ + … + S6 r¹³ on |r| ≤ π/4.

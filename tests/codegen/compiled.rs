@@ -144,7 +144,7 @@ fn checked_entry_points_refuse_what_the_model_refuses() {
 /// non-finite value it is, in its place in dy/dt (after the nq entries of
 /// dq/dt), so that the step is rejected; other errors end the integration.
 #[test]
-fn the_ode_system_reports_an_overflow_as_an_infinite_derivative() {
+fn the_ode_system_hands_an_overflow_to_the_stepper_as_non_finite() {
     use kane::ode::OdeSystem;
     let mut system = codegen::GeneratedSystem::new(SpaceRobotEquations);
     let (nq, nu) = (SpaceRobotEquations::NQ, SpaceRobotEquations::NU);

@@ -73,7 +73,8 @@ pub(super) fn tau_wrt_t(
     } else {
         // Without prescribed joints the pass along t has a zero direction
         // (no coordinate, speed or acceleration moves with t): its result
-        // is zero, exactly, and only the elements' own rate remains.
+        // is zero, exactly (up to the sign of a zero: the pass could give
+        // −0), and only the elements' own rate remains.
         d.dtau_dt.fill(0.0);
     }
     // τ = ID − F: the elements' own rate enters with a minus sign.

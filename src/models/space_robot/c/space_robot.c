@@ -4,16 +4,18 @@
 #include "space_robot.h"
 
 /* sin x and cos x within 1 ulp by fdlibm's method: the operations of
-   kane::codegen::sin and cos, so that this file and the Rust code agree bit for bit. */
-static inline double kane_sin_small(double r0)
-{
-    if (fabs(r0) < 7.450580596923828e-9) return r0;
-    const double z = r0 * r0;
-    const double w = z * z;
-    const double r = 0.00833333333332249 + z * (-0.0001984126982985795 + z * 2.7557313707070068e-6) + z * w * (-2.5050760253406863e-8 + z * 1.58969099521155e-10);
-    return r0 + z * r0 * (-0.16666666666666632 + z * r);
-}
-
+   kane::codegen::sin and cos, so that this file and the Rust code agree bit
+   for bit (double evaluation, no fused multiply-adds: -std=c99 or
+   -ffp-contract=off, the default rounding mode). */
+#include <float.h>
+#if !defined(FLT_EVAL_METHOD) || FLT_EVAL_METHOD != 0
+#error "kane_sin and kane_cos need double arithmetic evaluated in double (FLT_EVAL_METHOD 0, e.g. SSE2)"
+#endif
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#endif
+#ifndef KANE_TRIG_COMMON
+#define KANE_TRIG_COMMON
 static inline double kane_sin_kernel(double y0, double y1)
 {
     const double z = y0 * y0;
@@ -59,6 +61,17 @@ static inline int kane_reduce(double x, double *y0, double *y1)
     *y1 = (r - y) - w;
     return (int)((long)f & 3);
 }
+#endif
+#ifndef KANE_TRIG_SIN
+#define KANE_TRIG_SIN
+static inline double kane_sin_small(double r0)
+{
+    if (fabs(r0) < 7.450580596923828e-9) return r0;
+    const double z = r0 * r0;
+    const double w = z * z;
+    const double r = 0.00833333333332249 + z * (-0.0001984126982985795 + z * 2.7557313707070068e-6) + z * w * (-2.5050760253406863e-8 + z * 1.58969099521155e-10);
+    return r0 + z * r0 * (-0.16666666666666632 + z * r);
+}
 
 static inline double kane_sin(double x)
 {
@@ -75,7 +88,9 @@ static inline double kane_sin(double x)
     default: return -kane_cos_kernel(y0, y1);
     }
 }
-
+#endif
+#ifndef KANE_TRIG_COS
+#define KANE_TRIG_COS
 static inline double kane_cos(double x)
 {
     const double ax = fabs(x);
@@ -91,6 +106,7 @@ static inline double kane_cos(double x)
     default: return kane_sin_kernel(y0, y1);
     }
 }
+#endif
 
 int space_robot_udot(double t, const double q[7], const double u[6], double udot[6])
 {
