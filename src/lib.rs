@@ -32,8 +32,8 @@
 //!   row-major Cholesky and LU kernels of the constraint equations
 //!   (`dense.rs`), one pivot rule per kind of kernel, and the inlined sine
 //!   and cosine within 1 ulp (`trig.rs`, public as
-//!   [`codegen::sin_cos`]) that coordinate-axis joint rotations, planar
-//!   joints, sinusoidal motions and generated code share; no bodies.
+//!   [`codegen::sin_cos`]) that joint rotations, planar joints,
+//!   sinusoidal motions and generated code share; no bodies.
 //!
 //! The imports run one way (`python3 scripts/import_graph.py` prints the
 //! graph of the top-level modules and finds no cycle): `math`, `motion`,

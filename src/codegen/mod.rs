@@ -30,8 +30,8 @@
 //! and, in C, the same operations printed into the source as `static
 //! inline` functions `kane_sin`, `kane_cos`: the Rust code, the C code and
 //! [`GeneratedCode::interpret`] agree bit for bit, and take the same sines
-//! as the generic core's coordinate-axis revolute rotations, planar joints
-//! and sinusoidal motions. The C file's agreement needs `double` evaluated
+//! as the generic core's revolute rotations, planar joints and sinusoidal
+//! motions. The C file's agreement needs `double` evaluated
 //! in `double` (`FLT_EVAL_METHOD` 0; the file refuses an x87 build with
 //! `#error`), no fused multiply-adds (clang is told so by the file; with
 //! GCC compile with `-std=c99` or `-ffp-contract=off`: its GNU modes

@@ -24,12 +24,10 @@
 //! Each result is within 1 ulp of the exact value (fdlibm's bound), as the
 //! platform's `sin` and `cos` are; `tests/trig.rs` checks this against
 //! 60-digit references (worst 0.67 ulp there, the platform's 0.56). The two
-//! are not always the same bits. The generic core's coordinate-axis
-//! revolute rotations, planar joints and `Sinusoid`/`OneMinusCos` motions
-//! use these too, so generated and generic code take the same sines there
-//! (a revolute joint about a general axis still turns by nalgebra's
-//! `Rotation3::from_axis_angle`, the platform's functions: the two may
-//! differ by an ulp in that sine).
+//! are not always the same bits. The generic core's revolute rotations
+//! (about coordinate and general axes), planar joints and
+//! `Sinusoid`/`OneMinusCos` motions use these too, so generated and generic
+//! code take the same sines.
 
 /// 2/π to 53 bits. The constants below are fdlibm's, given by their bits.
 pub(crate) const INV_PIO2: f64 = core::f64::consts::FRAC_2_PI;

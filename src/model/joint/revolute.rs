@@ -6,7 +6,7 @@
 //! dq/dt = u                       across-joint bias: 0 (S is fixed in the parent)
 //! ```
 
-use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 use super::{Frames, JointData, one_dof_motion};
 use crate::motion::MotionSample;
@@ -56,11 +56,35 @@ fn mix_columns<const A: usize, const B: usize>(r: &Matrix3<f64>, s: f64, c: f64)
 pub(super) fn rotate(j: &JointData, r_j: &Matrix3<f64>, angle: f64) -> Matrix3<f64> {
     match j.coordinate_axis {
         Some((i, sign)) => rotate_about_coordinate_axis(r_j, i, sign, angle),
-        None => {
-            let rot = Rotation3::from_axis_angle(&Unit::new_unchecked(j.axis), angle);
-            mat_mat(r_j, rot.matrix())
-        }
+        None => mat_mat(r_j, &axis_angle(&j.axis, angle)),
     }
+}
+
+/// `Rot(a, angle)` for a unit axis `a` by Rodrigues' formula
+/// `c I + (1 − c) a aᵀ + s [a]×` (the terms as nalgebra's
+/// `Rotation3::from_axis_angle` groups them, the identity at angle 0),
+/// with the crate's sine and cosine ([`crate::math::trig`]), which
+/// generated code takes too.
+#[inline]
+pub(super) fn axis_angle(a: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
+    if angle == 0.0 {
+        return Matrix3::identity();
+    }
+    let (ux, uy, uz) = (a.x, a.y, a.z);
+    let (sqx, sqy, sqz) = (ux * ux, uy * uy, uz * uz);
+    let (sin, cos) = crate::math::trig::sin_cos(angle);
+    let one_m_cos = 1.0 - cos;
+    Matrix3::new(
+        sqx + (1.0 - sqx) * cos,
+        ux * uy * one_m_cos - uz * sin,
+        ux * uz * one_m_cos + uy * sin,
+        ux * uy * one_m_cos + uz * sin,
+        sqy + (1.0 - sqy) * cos,
+        uy * uz * one_m_cos - ux * sin,
+        ux * uz * one_m_cos - uy * sin,
+        uy * uz * one_m_cos + ux * sin,
+        sqz + (1.0 - sqz) * cos,
+    )
 }
 
 #[inline]
@@ -88,6 +112,37 @@ pub(super) fn motion(
 mod tests {
     use super::*;
     use crate::model::joint::Joint;
+    use nalgebra::{Rotation3, Unit};
+
+    /// Rodrigues' formula with the crate's sines is nalgebra's rotation to
+    /// round-off (the two sines differ by at most an ulp), orthonormal, and
+    /// the identity at zero.
+    #[test]
+    fn axis_angle_is_the_rotation_about_the_axis() {
+        let axes = [
+            Vector3::new(0.0, -1.0, 1e-3).normalize(),
+            Vector3::new(0.3, 0.4, -0.5).normalize(),
+            Vector3::new(-0.8, 0.1, 0.2).normalize(),
+        ];
+        for a in &axes {
+            assert_eq!(axis_angle(a, 0.0), Matrix3::identity());
+            for angle in [0.7, -2.9, 1e-9, 40.0, 1e4] {
+                let m = axis_angle(a, angle);
+                let want = *Rotation3::from_axis_angle(&Unit::new_unchecked(*a), angle).matrix();
+                assert!(
+                    (m - want).abs().max() <= 4.0 * f64::EPSILON,
+                    "{a:?} {angle}"
+                );
+                assert!(
+                    (m.transpose() * m - Matrix3::identity()).abs().max() <= 8.0 * f64::EPSILON
+                );
+                // The axis is fixed, and a turn by −angle undoes it.
+                assert!((m * a - a).abs().max() <= 4.0 * f64::EPSILON);
+                let back = axis_angle(a, -angle) * m;
+                assert!((back - Matrix3::identity()).abs().max() <= 8.0 * f64::EPSILON);
+            }
+        }
+    }
 
     /// The two-column rotation about `±e_i` gives the general axis-angle
     /// formula's numbers (zeros compared by value), and the fast path is
@@ -102,8 +157,7 @@ mod tests {
                 assert_eq!(j.coordinate_axis, Some((i, sign)));
                 for angle in [0.0, 0.7, -2.9, 1e-9, 40.0] {
                     let fast = rotate(&j, &r, angle);
-                    let rot = Rotation3::from_axis_angle(&Unit::new_unchecked(axis), angle);
-                    let general = mat_mat(&r, rot.matrix());
+                    let general = mat_mat(&r, &axis_angle(&axis, angle));
                     assert_eq!(fast, general, "axis {axis:?} angle {angle}");
                 }
             }
