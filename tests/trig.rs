@@ -3,7 +3,8 @@
 //! (tests/data/trig_reference.json, written by scripts/trig_reference.py):
 //! every result within 1 ulp of the exact value, as the platform's `sin`
 //! and `cos` are, over small, medium and huge arguments and the doubles
-//! nearest multiples of π/2, where the reduction cancels.
+//! nearest multiples of π/2, where the reduction cancels (down to 1.4e-22
+//! |x|, where it needs its third piece of π/2).
 
 use kane::codegen::{cos, sin, sin_cos};
 
@@ -97,4 +98,37 @@ fn odd_and_even_and_periodic_to_round_off() {
         );
         assert!((s * s + c * c - 1.0).abs() <= 4.0 * f64::EPSILON, "x = {x}");
     }
+}
+
+/// |x| below which `kane` reduces the argument itself (src/math/trig.rs's
+/// `MEDIUM`, just under 2²⁰·π/2); above it the platform's reduction.
+const REDUCED_BELOW: f64 = 1_647_099.0;
+
+#[test]
+fn the_data_reaches_each_round_of_the_reduction() {
+    // For x = nπ/2 + r, |r| ≤ π/4, the smaller of |sin x| and |cos x| is
+    // |sin r|, within [0.9 |r|, |r|]: the references give |r| without the
+    // code under test. The reduction takes a second piece of π/2 when |r| <
+    // 2⁻¹⁶ |x| and a third when |r| < 2⁻⁴⁹ |x|. A cargo-mutants run passed
+    // with the third round deleted (and with a sign flipped in the second or
+    // third) while the data had no argument within 2⁻⁶⁶ |x| of a multiple of
+    // π/2 and 10 taking the second round alone: keep both kinds.
+    let rows = rows();
+    let reduced = || {
+        rows.iter()
+            .filter(|r| r[0].abs() > std::f64::consts::FRAC_PI_4 && r[0].abs() < REDUCED_BELOW)
+            .map(|r| r[1].abs().min(r[3].abs()) / r[0].abs())
+    };
+    let third = reduced().filter(|&m| m < 2f64.powi(-66)).count();
+    let second_only = reduced()
+        .filter(|&m| m > 2f64.powi(-48) && m < 2f64.powi(-17))
+        .count();
+    assert!(
+        third >= 50,
+        "{third} arguments within 2^-66 |x| of a multiple of π/2"
+    );
+    assert!(
+        second_only >= 1000,
+        "{second_only} arguments taking the second round alone"
+    );
 }
