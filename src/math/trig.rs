@@ -23,7 +23,8 @@
 //!
 //! Each result is within 1 ulp of the exact value (fdlibm's bound), as the
 //! platform's `sin` and `cos` are; `tests/trig.rs` checks this against
-//! 60-digit references (worst 0.67 ulp there, the platform's 0.56). The two
+//! 60-digit references (worst 0.650 ulp for sin and 0.713 for cos there,
+//! the platform's 0.561), the doubles nearest multiples of π/2 included. The two
 //! are not always the same bits. The generic core's revolute rotations
 //! (about coordinate and general axes), planar joints and
 //! `Sinusoid`/`OneMinusCos` motions use these too, so generated and generic
