@@ -255,14 +255,7 @@ fn scaled(f: &Force, s: f64) -> Force {
 #[inline(always)]
 fn check_pivot(model: &Model, r: usize, pivot: f64, scale: f64) -> Result<(), EvalError> {
     if pivot.is_nan() || pivot <= PIVOT_RTOL * scale.abs() {
-        let k = model.speed_body[r];
-        return Err(EvalError::MassMatrixNotPositiveDefinite {
-            index: r,
-            speed: model.speed_names[r].clone(),
-            body: model.bodies[k].name().to_owned(),
-            joint: model.joints[k].joint.name.clone(),
-            pivot,
-        });
+        return Err(EvalError::not_positive_definite(model, r, pivot));
     }
     Ok(())
 }

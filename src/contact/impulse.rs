@@ -408,16 +408,8 @@ pub(crate) fn apply_sites(
     // X = M⁻¹ Jᵀ (nu x 3m, one column per contact row), W = J X.
     let mass = model.mass_matrix(ws, t, q)?.clone();
     let mut factor = DMatrix::zeros(nu, nu);
-    cholesky_in_place(&mass, &mut factor).map_err(|(index, pivot)| {
-        let k = model.speed_body[index];
-        EvalError::MassMatrixNotPositiveDefinite {
-            index,
-            speed: model.speed_names[index].clone(),
-            body: model.bodies[k].name().to_owned(),
-            joint: model.joints[k].joint.name.clone(),
-            pivot,
-        }
-    })?;
+    cholesky_in_place(&mass, &mut factor)
+        .map_err(|(index, pivot)| EvalError::not_positive_definite(model, index, pivot))?;
     let mut x = vec![0.0; 3 * m * nu];
     for (col, row) in x.chunks_exact_mut(nu).zip(jac.chunks_exact(nu)) {
         col.copy_from_slice(row);

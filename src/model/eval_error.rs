@@ -217,3 +217,22 @@ pub enum EvalError {
         reason: &'static str,
     },
 }
+
+impl EvalError {
+    /// [`EvalError::MassMatrixNotPositiveDefinite`] for speed `index` of
+    /// `model` (its name, body and joint), with the failing `pivot`.
+    pub(crate) fn not_positive_definite(
+        model: &super::Model,
+        index: usize,
+        pivot: f64,
+    ) -> EvalError {
+        let k = model.speed_body[index];
+        EvalError::MassMatrixNotPositiveDefinite {
+            index,
+            speed: model.speed_names[index].clone(),
+            body: model.bodies[k].name().to_owned(),
+            joint: model.joints[k].joint.name.clone(),
+            pivot,
+        }
+    }
+}

@@ -277,16 +277,7 @@ pub(crate) fn udot_derivatives_with(
     if factored.is_err() {
         time::not_formed(d);
     }
-    factored.map_err(|(index, pivot)| {
-        let k = model.speed_body[index];
-        EvalError::MassMatrixNotPositiveDefinite {
-            index,
-            speed: model.speed_names[index].clone(),
-            body: model.bodies[k].name().to_owned(),
-            joint: model.joints[k].joint.name.clone(),
-            pivot,
-        }
-    })?;
+    factored.map_err(|(index, pivot)| EvalError::not_positive_definite(model, index, pivot))?;
     if d.reference {
         // The reference: one pair of triangular solves per column.
         reference_solves(model.nu, d);
