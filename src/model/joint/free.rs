@@ -35,6 +35,16 @@ pub(super) fn place(r_j: &Matrix3<f64>, q: &[f64]) -> (Matrix3<f64>, Vector3<f64
     (mat_mat(r_j, &r), mat_vec(r_j, &t_j))
 }
 
+/// [`place`] with `r_j` the identity (a free joint on the ground whose
+/// joint frame is not rotated).
+#[inline]
+pub(super) fn place_in_ground(q: &[f64]) -> (Matrix3<f64>, Vector3<f64>) {
+    (
+        quaternion::rotation(&q[3..7]),
+        Vector3::new(q[0], q[1], q[2]),
+    )
+}
+
 #[inline]
 pub(super) fn motion(f: &Frames, u: &[f64], partial: &mut [Motion]) -> (Motion, Motion) {
     let (v_trans, v_rot) = motion_parts(f, u, partial);

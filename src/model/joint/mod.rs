@@ -282,6 +282,11 @@ impl JointData {
         match self.joint.kind {
             JointKind::Revolute { .. } => revolute::place(self, r_j, sample),
             JointKind::Prismatic { .. } => prismatic::place(self, r_j, sample),
+            // On the ground with an unrotated joint frame, r_j is the
+            // identity: no product with it.
+            JointKind::Free if self.parent.is_none() && self.parent_rotation_is_identity => {
+                free::place_in_ground(q())
+            }
             JointKind::Free => free::place(r_j, q()),
             JointKind::Spherical => spherical::place(r_j, q()),
             JointKind::Fixed => fixed::place(r_j),
