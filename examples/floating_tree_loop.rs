@@ -40,6 +40,21 @@ fn main() {
         "{:<10} {:>4} {:>16} {:>12} {:>12}",
         "model", "nu", "method", "min ns", "median ns"
     );
+    // Warm-up: 0.2 s of the first model's calls before anything is timed, so
+    // that the first model is not timed while the core is still ramping up
+    // its clock (scripts/pinocchio/chains_aba.cpp does the same).
+    {
+        let model = floating_tree(1, 1).expect("valid model");
+        let (q, u) = sample_state(&model);
+        let mut ws = Workspace::new(&model);
+        let mut udot = vec![0.0; model.nu()];
+        let start = Instant::now();
+        while start.elapsed().as_secs_f64() < 0.2 {
+            model
+                .udot(&mut ws, 0.0, std::hint::black_box(&q), &u, &mut udot)
+                .expect("du/dt");
+        }
+    }
     for (name, limbs, links) in cases {
         let model = floating_tree(limbs, links)
             .expect("valid model")

@@ -51,6 +51,21 @@ int main(int argc, char ** argv)
   const Case cases[] = {{"chain/1", 1, 1},   {"chain/2", 1, 2},   {"chain/4", 1, 4},
                         {"chain/8", 1, 8},   {"chain/16", 1, 16}, {"chain/32", 1, 32},
                         {"chain/64", 1, 64}, {"tree/4x6", 4, 6}};
+  // Warm-up: 0.2 s of the first model's calls before anything is timed, so
+  // that the first model is not timed while the core is still ramping up its
+  // clock (kane's floating_tree_loop does the same).
+  {
+    const pin::Model model = build_model(1, 1);
+    pin::Data data(model);
+    const VectorXd q = pin::neutral(model), v = VectorXd::Zero(model.nv), tau = v;
+    const auto t0 = std::chrono::steady_clock::now();
+    while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 0.2)
+    {
+      do_not_optimize(q.data());
+      g_sink = pin::aba(model, data, q, v, tau)[0];
+      clobber();
+    }
+  }
   for (const Case & c : cases)
   {
     const pin::Model model = build_model(c.limbs, c.links);

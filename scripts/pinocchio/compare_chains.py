@@ -16,13 +16,19 @@ gives the medians of the times and the median and range of the ratios.
 Usage (from the crate root, after scripts/pinocchio/build_chains.sh and
 `cargo build --release --example floating_tree_loop`):
     python3 scripts/pinocchio/compare_chains.py [ROUNDS] [BUDGET] [REPS] [PIN_DIR]
+
+Each process reports the median of its REPS repetitions; with STAT=min in
+the environment the fastest repetition is used instead, for every program
+alike (on a shared machine whose speed switches between modes, the fastest
+of a few repetitions is the time of the quiet mode).
 """
-import re, statistics, subprocess, sys
+import os, re, statistics, subprocess, sys
 
 rounds = int(sys.argv[1]) if len(sys.argv) > 1 else 9
 budget = sys.argv[2] if len(sys.argv) > 2 else "0.02"
 reps = sys.argv[3] if len(sys.argv) > 3 else "5"
 pin_dir = sys.argv[4] if len(sys.argv) > 4 else "/tmp"
+use_min = os.environ.get("STAT", "median") == "min"
 PIN = {"native": f"{pin_dir}/pin_chains_header_native", "linked": f"{pin_dir}/pin_chains_linked"}
 KANE = "target/release/examples/floating_tree_loop"
 MODELS = [f"chain/{n}" for n in (1, 2, 4, 8, 16, 32, 64)] + ["tree/4x6"]
@@ -41,7 +47,8 @@ def pinocchio(path):
     for line in run([path, budget, reps]).splitlines():
         m = re.match(r"(\S+)\s+\d+\s+([\d.]+) ns\s+([\d.]+) ns\s+([\d.]+) ns\s+([\d.]+) ns", line)
         if m:
-            rows[m.group(1)] = {"aba": float(m.group(3)), "crba+chol": float(m.group(5))}
+            aba, crba = (m.group(2), m.group(4)) if use_min else (m.group(3), m.group(5))
+            rows[m.group(1)] = {"aba": float(aba), "crba+chol": float(crba)}
     return rows
 
 
@@ -50,10 +57,11 @@ def kane(method):
     for line in run([KANE, budget, reps, method]).splitlines():
         f = line.split()
         if f and f[0] in MODELS:
-            rows[f[0]] = float(f[4])
+            rows[f[0]] = float(f[3] if use_min else f[4])
     return rows
 
 
+print("per process:", "fastest repetition" if use_min else "median of the repetitions")
 print("uptime before:", uptime())
 results = []
 for r in range(rounds):
