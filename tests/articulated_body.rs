@@ -203,6 +203,39 @@ fn automatic_choice_follows_the_model_size() {
     assert_eq!(small.forward_dynamics(), ForwardDynamics::MassMatrix);
     let large = floating_tree(4, 6).unwrap();
     assert_eq!(large.forward_dynamics(), ForwardDynamics::ArticulatedBody);
+    // On a free-floating base the mass matrix up to 10 speeds (its free
+    // root in closed form), without one up to 8.
+    use kane::forward_dynamics::AUTO_MASS_MATRIX_MAX_NU_FREE_ROOT;
+    for (links, method) in [
+        (4, ForwardDynamics::MassMatrix),
+        (5, ForwardDynamics::ArticulatedBody),
+    ] {
+        let m = floating_tree(1, links).unwrap();
+        assert_eq!(
+            m.nu() <= AUTO_MASS_MATRIX_MAX_NU_FREE_ROOT,
+            method == ForwardDynamics::MassMatrix
+        );
+        assert_eq!(m.forward_dynamics(), method, "free base + {links} links");
+        let m = m.with_forward_dynamics(ForwardDynamics::Auto);
+        assert_eq!(
+            m.forward_dynamics(),
+            method,
+            "free base + {links} links, set again"
+        );
+    }
+    // Nine hinges on the ground: 9 speeds, no free root.
+    let mut b = ModelBuilder::new();
+    let mut parent = Parent::Ground;
+    for i in 0..9 {
+        let rod = kane::Body::slender_rod(format!("rod{i}"), 1.0, 0.5, Vector3::x()).unwrap();
+        parent = Parent::Body(
+            b.add_body(rod, parent, Joint::revolute(format!("j{i}"), Vector3::z()))
+                .unwrap(),
+        );
+    }
+    let fixed = b.build().unwrap();
+    assert_eq!(fixed.nu(), 9);
+    assert_eq!(fixed.forward_dynamics(), ForwardDynamics::ArticulatedBody);
     // The user's choice wins either way.
     let forced = large.with_forward_dynamics(ForwardDynamics::MassMatrix);
     assert_eq!(forced.forward_dynamics(), ForwardDynamics::MassMatrix);

@@ -6,10 +6,10 @@
 
 use nalgebra::{DMatrix, Vector3};
 
-use super::applied_forces;
+use super::{applied_forces, free_root};
 use crate::Model;
 use crate::math::cholesky::{cholesky_in_place, solve_in_place};
-use crate::math::cholesky_fixed::solve_fixed;
+use crate::math::cholesky_fixed::{solve_fixed, solve_fixed_free_root};
 use crate::math::{PIVOT_RTOL, ltdl};
 use crate::model::EvalError;
 use crate::spatial::{Force, Inertia, Motion};
@@ -84,24 +84,57 @@ pub(crate) fn equations_pass(
     d: &mut DynamicsBuffers,
 ) -> Result<(), EvalError> {
     applied_forces::accumulate(model, kin, d)?;
+    let (nb, nu) = (model.bodies.len(), model.nu);
+    // The buffers as slices of one length, borrowed apart: the loops then
+    // index local slices without bounds checks on `k` and `r`.
+    let DynamicsBuffers {
+        external,
+        joint_forces,
+        inertial_bias,
+        composite,
+        active,
+        bias,
+        mass_matrix,
+        ..
+    } = d;
+    let (joints, bodies) = (&model.joints[..nb], &model.bodies[..nb]);
+    let (external, inertial_bias, composite) = (
+        &mut external[..nb],
+        &mut inertial_bias[..nb],
+        &mut composite[..nb],
+    );
+    let (joint_forces, active, bias) = (&joint_forces[..nu], &mut active[..nu], &mut bias[..nu]);
+    let (com, inertia_world) = (&kin.com[..nb], &kin.inertia_world[..nb]);
+    let (frame_twist, frame_bias) = (&kin.frame_twist[..nb], &kin.frame_bias_acceleration[..nb]);
+    let partial_twist = &kin.partial_twist[..nu];
+    for k in 0..nb {
+        let inertia = Inertia::from_body(bodies[k].mass(), &com[k], &inertia_world[k]);
+        composite[k] = inertia;
+        inertial_bias[k] = inertia.mul(&frame_bias[k]) + inertia.bias_force(&frame_twist[k]);
+    }
     // Backward pass: composite inertias and subtree force sums; children have
     // larger indices than their parents, so a reverse sweep sees every child
     // before its parent.
-    for k in 0..model.bodies.len() {
-        let inertia =
-            Inertia::from_body(model.bodies[k].mass(), &kin.com[k], &kin.inertia_world[k]);
-        let tw = &kin.frame_twist[k];
-        d.composite[k] = inertia;
-        d.inertial_bias[k] = inertia.mul(&kin.frame_bias_acceleration[k]) + inertia.bias_force(tw);
-    }
-    let m = &mut d.mass_matrix;
-    for k in (0..model.bodies.len()).rev() {
-        let j = &model.joints[k];
-        let ic = d.composite[k];
+    let m = mass_matrix.as_mut_slice();
+    for k in (0..nb).rev() {
+        let j = &joints[k];
+        let ic = composite[k];
+        if k == 0 && model.frame_root {
+            // The free root's rows in closed form (`free_root`); body 0 has
+            // no parent to pass its sums to.
+            let f = free_root::project(kin, &external[0]);
+            let c = free_root::project(kin, &inertial_bias[0]);
+            for r in 0..6 {
+                active[r] = joint_forces[r] + f[r];
+                bias[r] = c[r];
+            }
+            free_root::mass_block(kin, &ic, m, nu);
+            continue;
+        }
         for r in j.u_offset..j.u_offset + j.nu {
-            let s_r = &kin.partial_twist[r];
-            d.active[r] = d.joint_forces[r] + s_r.dot(&d.external[k]);
-            d.bias[r] = s_r.dot(&d.inertial_bias[k]);
+            let s_r = &partial_twist[r];
+            active[r] = joint_forces[r] + s_r.dot(&external[k]);
+            bias[r] = s_r.dot(&inertial_bias[k]);
             // Column r of M: the subtree's momentum per unit u_r, paired with
             // the partial twists of this joint and of every ancestor joint.
             fill_mass_matrix_column(model, kin, m, k, r, &ic.mul(s_r));
@@ -109,10 +142,10 @@ pub(crate) fn equations_pass(
         // Entries between speeds of bodies on different branches are
         // structurally zero and never written.
         if let Some(p) = j.parent {
-            let (c, b, e) = (d.composite[k], d.inertial_bias[k], d.external[k]);
-            d.composite[p] += c;
-            d.inertial_bias[p] += b;
-            d.external[p] += e;
+            let (c, b, e) = (composite[k], inertial_bias[k], external[k]);
+            composite[p] += c;
+            inertial_bias[p] += b;
+            external[p] += e;
         }
     }
     Ok(())
@@ -140,16 +173,26 @@ fn solve_mass_matrix(model: &Model, d: &mut DynamicsBuffers) -> Result<(), EvalE
             }
         };
     }
-    fixed!(1 2 3 4 5 6 7 8 9 10 11 12).map_err(|(index, pivot)| {
-        let k = model.speed_body[index];
-        EvalError::MassMatrixNotPositiveDefinite {
-            index,
-            speed: model.speed_names[index].clone(),
-            body: model.bodies[k].name().to_owned(),
-            joint: model.joints[k].joint.name.clone(),
-            pivot,
-        }
-    })
+    let m = d.mass_matrix.as_slice();
+    let free = |x: &mut [f64]| match model.nu {
+        // The free root's translations eliminated first (their block is m 1).
+        6 => Some(solve_fixed_free_root::<6, 3>(m, x)),
+        7 => Some(solve_fixed_free_root::<7, 4>(m, x)),
+        8 => Some(solve_fixed_free_root::<8, 5>(m, x)),
+        9 => Some(solve_fixed_free_root::<9, 6>(m, x)),
+        10 => Some(solve_fixed_free_root::<10, 7>(m, x)),
+        11 => Some(solve_fixed_free_root::<11, 8>(m, x)),
+        12 => Some(solve_fixed_free_root::<12, 9>(m, x)),
+        _ => None,
+    };
+    let solved = if model.frame_root {
+        free(&mut d.udot)
+    } else {
+        None
+    };
+    solved
+        .unwrap_or_else(|| fixed!(1 2 3 4 5 6 7 8 9 10 11 12))
+        .map_err(|(index, pivot)| EvalError::not_positive_definite(model, index, pivot))
 }
 
 /// Composite inertias and the mass matrix only.
@@ -161,11 +204,15 @@ pub(crate) fn mass_matrix_pass(model: &Model, kin: &KinematicsBuffers, d: &mut D
     for k in (0..model.bodies.len()).rev() {
         let j = &model.joints[k];
         let ic = d.composite[k];
+        if k == 0 && model.frame_root {
+            free_root::mass_block(kin, &ic, d.mass_matrix.as_mut_slice(), model.nu);
+            continue;
+        }
         for r in j.u_offset..j.u_offset + j.nu {
             fill_mass_matrix_column(
                 model,
                 kin,
-                &mut d.mass_matrix,
+                d.mass_matrix.as_mut_slice(),
                 k,
                 r,
                 &ic.mul(&kin.partial_twist[r]),
@@ -185,15 +232,15 @@ pub(crate) fn mass_matrix_pass(model: &Model, kin: &KinematicsBuffers, d: &mut D
 fn fill_mass_matrix_column(
     model: &Model,
     kin: &KinematicsBuffers,
-    m: &mut DMatrix<f64>,
+    m: &mut [f64],
     k: usize,
     r: usize,
     f: &Force,
 ) {
     let nu = model.nu;
-    let column = &mut m.as_mut_slice()[r * nu..r * nu + r + 1];
+    let column = &mut m[r * nu..r * nu + r + 1];
     let j = &model.joints[k];
-    let mut fill = |speeds: std::ops::Range<usize>| {
+    let fill = |column: &mut [f64], speeds: std::ops::Range<usize>| {
         for (entry, s) in column[speeds.clone()]
             .iter_mut()
             .zip(&kin.partial_twist[speeds])
@@ -201,11 +248,15 @@ fn fill_mass_matrix_column(
             *entry = s.dot(f);
         }
     };
-    fill(j.u_offset..r + 1);
+    fill(column, j.u_offset..r + 1);
     let mut anc = j.parent;
     while let Some(a) = anc {
         let ja = &model.joints[a];
-        fill(ja.u_offset..ja.u_offset + ja.nu);
+        if a == 0 && model.frame_root {
+            column[..6].copy_from_slice(&free_root::project(kin, f));
+        } else {
+            fill(column, ja.u_offset..ja.u_offset + ja.nu);
+        }
         anc = ja.parent;
     }
 }

@@ -82,6 +82,7 @@ fn pass<const AT_REST: bool>(
         q: q_used,
         origin,
         frame_velocity,
+        root_point,
         rotation,
         position,
         com,
@@ -206,6 +207,7 @@ fn pass<const AT_REST: bool>(
         if k == 0 && model.frame_root {
             let (v_trans, v_rot) = j.free_root_motion(&frames, u, partial_twist);
             *frame_velocity = v_trans.lin;
+            *root_point = p_jc;
             v_rel = v_trans + v_rot;
             v_rel_f = v_rot;
             a_local_f = Motion::ZERO;

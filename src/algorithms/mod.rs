@@ -32,6 +32,7 @@ pub(crate) mod centroidal;
 pub(crate) mod derivatives;
 pub(crate) mod drive_forces;
 mod facade;
+pub(crate) mod free_root;
 pub(crate) mod jacobians;
 pub(crate) mod kane;
 pub(crate) mod kinematics;

@@ -97,7 +97,7 @@ impl Model {
     /// The model with `method` as its way of solving for du/dt. It is the
     /// same system: workspaces of `self` stay valid for it.
     pub fn with_forward_dynamics(mut self, method: crate::ForwardDynamics) -> Model {
-        self.forward_dynamics = method.resolve(self.nu);
+        self.forward_dynamics = method.resolve_for(self.nu, self.frame_root);
         self
     }
 
@@ -566,7 +566,7 @@ impl ModelBuilder {
             id: self.id,
             body_by_name: self.body_names,
             body_by_joint_name: self.joint_names,
-            forward_dynamics: self.forward_dynamics.resolve(self.nu),
+            forward_dynamics: self.forward_dynamics.resolve_for(self.nu, frame_root),
             sparse_factor: use_sparse_factor(&speed_parent),
             speed_tree: crate::math::ltdl::SpeedTree::new(speed_parent.clone()),
             speed_parent,

@@ -67,6 +67,10 @@ pub(crate) struct KinematicsBuffers {
     /// is on a free joint to the ground, then the velocity of that joint's
     /// translation (so that the root moves in the frame only by rotating).
     pub frame_velocity: Vector3<f64>,
+    /// With body 0 on a free joint to the ground: the origin of that joint's
+    /// child-side frame relative to O', the point its rotation speeds turn
+    /// about (`crate::algorithms::free_root`); zero otherwise.
+    pub root_point: Vector3<f64>,
     /// The part of each twist that does not multiply a generalized speed
     /// (from prescribed motion): the remainder terms `ω_t`, `v_t`.
     pub twist_remainder: Vec<Motion>,
@@ -100,6 +104,7 @@ impl KinematicsBuffers {
             twist: buffer("twists", Motion::ZERO, nb, nu)?,
             frame_twist: buffer("twists in the computation frame", Motion::ZERO, nb, nu)?,
             frame_velocity: Vector3::zeros(),
+            root_point: Vector3::zeros(),
             twist_remainder: buffer("twist remainders", Motion::ZERO, nb, nu)?,
             frame_bias_acceleration: buffer("bias accelerations", Motion::ZERO, nb, nu)?,
             partial_twist: buffer("partial twists", Motion::ZERO, nu, nu)?,

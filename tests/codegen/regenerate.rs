@@ -48,6 +48,8 @@ pub fn panda() -> Model {
 }
 
 pub fn targets() -> Vec<Target> {
+    // Mutable for the URDF targets, pushed only with that feature.
+    #[cfg_attr(not(feature = "urdf"), allow(unused_mut))]
     let mut t = vec![
         Target {
             name: "space_robot",
