@@ -1,5 +1,13 @@
 //! Dense Cholesky factorization `M = Uᵀ U` into a caller's buffer and the
-//! solve of `M x = b`, for systems of any size (the workspace holds `U`).
+//! solve of `M x = b`, for systems of any size (the workspace holds `U`),
+//! `M⁻¹` from the factor, and the product `−M⁻¹ B`.
+//!
+//! On an x86-64 CPU with AVX2 (detected at run time) the factorization, the
+//! inverse and the product run the same arithmetic in 256-bit registers:
+//! every sum keeps its order and every product and sum is rounded as in the
+//! portable code (no fused multiply-add), so the results are the same bits
+//! on every CPU; only more lanes go at once. The unit tests below compare
+//! the two paths bit for bit.
 
 use nalgebra::DMatrix;
 
@@ -15,6 +23,25 @@ pub(crate) fn cholesky_in_place(
     m: &DMatrix<f64>,
     u: &mut DMatrix<f64>,
 ) -> Result<(), (usize, f64)> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (detected just above), the one
+        // requirement of calling a `target_feature(enable = "avx2")` function.
+        return unsafe { cholesky_avx2(m, u) };
+    }
+    cholesky_kernel(m, u)
+}
+
+/// [`cholesky_kernel`] compiled for AVX2: its dot products keep their four
+/// partial sums (now one register), so the same bits.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn cholesky_avx2(m: &DMatrix<f64>, u: &mut DMatrix<f64>) -> Result<(), (usize, f64)> {
+    cholesky_kernel(m, u)
+}
+
+#[inline(always)]
+fn cholesky_kernel(m: &DMatrix<f64>, u: &mut DMatrix<f64>) -> Result<(), (usize, f64)> {
     let n = m.nrows();
     let m = m.as_slice();
     let u = u.as_mut_slice();
@@ -24,10 +51,9 @@ pub(crate) fn cholesky_in_place(
         col_j.copy_from_slice(&m[j * n..j * n + j + 1]);
         for i in 0..j {
             let col_i = &done[i * n..i * n + i + 1];
-            let dot: f64 = col_i[..i].iter().zip(&col_j[..i]).map(|(a, b)| a * b).sum();
-            col_j[i] = (col_j[i] - dot) / col_i[i];
+            col_j[i] = (col_j[i] - dot(&col_i[..i], &col_j[..i])) / col_i[i];
         }
-        let pivot = col_j[j] - col_j[..j].iter().map(|x| x * x).sum::<f64>();
+        let pivot = col_j[j] - dot(&col_j[..j], &col_j[..j]);
         if pivot.is_nan() || pivot <= PIVOT_RTOL * m[j * n + j].abs() {
             return Err((j, pivot));
         }
@@ -79,6 +105,26 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 /// and the whole symmetric `M⁻¹ = Yᵀ Y` into `inverse`, in about n³/3
 /// multiply-adds (against 2 n³ for n solves with the unit vectors).
 pub(crate) fn inverse_in_place(u: &DMatrix<f64>, y: &mut DMatrix<f64>, inverse: &mut DMatrix<f64>) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (detected just above), the one
+        // requirement of calling a `target_feature(enable = "avx2")` function.
+        unsafe { inverse_in_place_avx2(u, y, inverse) };
+        return;
+    }
+    inverse_kernel(u, y, inverse);
+}
+
+/// [`inverse_kernel`] compiled for AVX2: its dot products keep their four
+/// partial sums (now one register), so the same bits.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn inverse_in_place_avx2(u: &DMatrix<f64>, y: &mut DMatrix<f64>, inverse: &mut DMatrix<f64>) {
+    inverse_kernel(u, y, inverse);
+}
+
+#[inline(always)]
+fn inverse_kernel(u: &DMatrix<f64>, y: &mut DMatrix<f64>, inverse: &mut DMatrix<f64>) {
     let n = u.nrows();
     let (u, ys) = (u.as_slice(), y.as_mut_slice());
     // Uᵀ Y = 1, column j from row j down: y_jj = 1/U_jj,
@@ -110,6 +156,89 @@ pub(crate) fn inverse_in_place(u: &DMatrix<f64>, y: &mut DMatrix<f64>, inverse: 
 /// so every entry of `A` loaded serves four columns; the edges go entry by
 /// entry, as dot products of columns (`A`'s row i is its column i).
 pub(crate) fn neg_mul_symmetric(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (detected just above), the one
+        // requirement of calling a `target_feature(enable = "avx2")` function.
+        unsafe { neg_mul_symmetric_avx2(a, b, out) };
+        return;
+    }
+    neg_mul_symmetric_kernel(a, b, out);
+}
+
+/// [`neg_mul_symmetric_kernel`] in AVX2 registers: each block entry of
+/// `out` is still `Σ_k a_ik b_kc` summed over k in order, one rounded
+/// product and one rounded sum per step (no fused multiply-add), and the
+/// edges are the same dot products, so the result is the same to the bit;
+/// only four (or eight) rows go at once.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn neg_mul_symmetric_avx2(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
+    use std::arch::x86_64::{
+        __m256d, _mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_set1_pd, _mm256_setzero_pd,
+        _mm256_storeu_pd, _mm256_xor_pd,
+    };
+    // Negation flips the sign bit alone, as `-x` (`0 − x` would give +0 for +0).
+    let sign = _mm256_set1_pd(-0.0);
+    let n = a.nrows();
+    let (a, b, out) = (a.as_slice(), b.as_slice(), out.as_mut_slice());
+    let n4 = n - n % 4;
+    for j in (0..n4).step_by(4) {
+        let mut i = 0;
+        while i < n4 {
+            // Eight rows where they fit, else four: two or one register per column.
+            let wide = i + 8 <= n4;
+            let mut acc: [[__m256d; 2]; 4] = [[_mm256_setzero_pd(); 2]; 4];
+            let cols: [&[f64]; 4] = std::array::from_fn(|c| &b[(j + c) * n..(j + c + 1) * n]);
+            for (k, a_col) in a.chunks_exact(n).enumerate() {
+                // Column k of `a` is its row k (symmetric). The slices are
+                // bounds-checked, so each load reads four entries inside them.
+                let ak = &a_col[i..i + if wide { 8 } else { 4 }];
+                // SAFETY: `ak` has at least 4 entries (8 when `wide`).
+                let ak0 = unsafe { _mm256_loadu_pd(ak.as_ptr()) };
+                let ak1 = if wide {
+                    // SAFETY: as above, entries 4..8 of `ak`.
+                    unsafe { _mm256_loadu_pd(ak[4..].as_ptr()) }
+                } else {
+                    _mm256_setzero_pd()
+                };
+                for (c, acc_c) in acc.iter_mut().enumerate() {
+                    let bk = _mm256_set1_pd(cols[c][k]);
+                    acc_c[0] = _mm256_add_pd(acc_c[0], _mm256_mul_pd(ak0, bk));
+                    if wide {
+                        acc_c[1] = _mm256_add_pd(acc_c[1], _mm256_mul_pd(ak1, bk));
+                    }
+                }
+            }
+            for (c, acc_c) in acc.iter().enumerate() {
+                let at = (j + c) * n + i;
+                let dst = &mut out[at..at + if wide { 8 } else { 4 }];
+                // SAFETY: `dst` has at least 4 entries (8 when `wide`).
+                unsafe {
+                    _mm256_storeu_pd(dst.as_mut_ptr(), _mm256_xor_pd(acc_c[0], sign));
+                    if wide {
+                        let minus = _mm256_xor_pd(acc_c[1], sign);
+                        _mm256_storeu_pd(dst[4..].as_mut_ptr(), minus);
+                    }
+                }
+            }
+            i += if wide { 8 } else { 4 };
+        }
+        for c in j..j + 4 {
+            for i in n4..n {
+                out[c * n + i] = -edge(a, b, n, i, c);
+            }
+        }
+    }
+    for c in n4..n {
+        for i in 0..n {
+            out[c * n + i] = -edge(a, b, n, i, c);
+        }
+    }
+}
+
+#[inline(always)]
+fn neg_mul_symmetric_kernel(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
     let n = a.nrows();
     let (a, b, out) = (a.as_slice(), b.as_slice(), out.as_mut_slice());
     let (n4, m4) = (n - n % 4, n - n % 4);
@@ -154,4 +283,116 @@ pub(crate) fn neg_mul_symmetric(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DM
 #[inline(always)]
 fn edge(a: &[f64], b: &[f64], n: usize, i: usize, c: usize) -> f64 {
     dot(&a[i * n..(i + 1) * n], &b[c * n..(c + 1) * n])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A symmetric positive definite n x n matrix with entries of order 1
+    /// and a spread of scales (a random `Aᵀ A + n 1`, then rows and columns
+    /// scaled by up to 10³), from a fixed linear congruential sequence.
+    fn spd(n: usize, seed: u64) -> DMatrix<f64> {
+        let mut x = seed;
+        let mut next = || {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let a = DMatrix::from_fn(n, n, |_, _| next());
+        let scale: Vec<f64> = (0..n)
+            .map(|i| 10f64.powf(3.0 * (i as f64 / n as f64)))
+            .collect();
+        let m = a.transpose() * &a + DMatrix::identity(n, n) * n as f64;
+        DMatrix::from_fn(n, n, |i, j| m[(i, j)] * scale[i] * scale[j])
+    }
+
+    fn bits(m: &DMatrix<f64>) -> Vec<u64> {
+        m.iter().map(|x| x.to_bits()).collect()
+    }
+
+    #[test]
+    fn factor_inverse_and_product_are_right() {
+        for n in 1..=21 {
+            let m = spd(n, n as u64);
+            let mut u = DMatrix::zeros(n, n);
+            cholesky_in_place(&m, &mut u).unwrap();
+            let ut = DMatrix::from_fn(n, n, |i, j| if i <= j { u[(i, j)] } else { 0.0 });
+            let norm = m.amax();
+            assert!(
+                (ut.transpose() * &ut - &m).amax() <= 1e-14 * norm,
+                "n {n}: Uᵀ U"
+            );
+            let (mut y, mut inv) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
+            inverse_in_place(&u, &mut y, &mut inv);
+            let eye = DMatrix::<f64>::identity(n, n);
+            let cond = norm * inv.amax();
+            assert!((&inv * &m - &eye).amax() <= 1e-14 * cond, "n {n}: M⁻¹ M");
+            assert!(
+                (0..n).all(|j| (0..j).all(|i| y[(i, j)] == 0.0)),
+                "n {n}: Y lower"
+            );
+            let b = spd(n, 100 + n as u64).map(|x| x.sin());
+            let mut out = DMatrix::zeros(n, n);
+            neg_mul_symmetric(&inv, &b, &mut out);
+            let want = -(&inv * &b);
+            assert!(
+                (&out - &want).amax() <= 1e-14 * want.amax().max(1e-300),
+                "n {n}: −A B"
+            );
+            let mut x: Vec<f64> = (0..n).map(|i| (i as f64).cos()).collect();
+            let rhs = DMatrix::from_column_slice(n, 1, &x);
+            solve_in_place(&u, &mut x);
+            let r = &m * DMatrix::from_column_slice(n, 1, &x) - rhs;
+            assert!(r.amax() <= 1e-13 * norm * inv.amax(), "n {n}: solve");
+        }
+    }
+
+    #[test]
+    fn failing_pivots_are_reported() {
+        // Indefinite: the second pivot is 1 − 4 < 0.
+        let m = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]);
+        let mut u = DMatrix::zeros(2, 2);
+        assert_eq!(cholesky_in_place(&m, &mut u).map_err(|e| e.0), Err(1));
+        // Singular to round-off: the pivot is tiny against its diagonal.
+        let m = DMatrix::from_row_slice(2, 2, &[1.0, 1.0, 1.0, 1.0 + 1e-15]);
+        assert_eq!(cholesky_in_place(&m, &mut u).map_err(|e| e.0), Err(1));
+        let m = DMatrix::from_row_slice(1, 1, &[f64::NAN]);
+        assert!(cholesky_in_place(&m, &mut u.columns(0, 1).into_owned()).is_err());
+    }
+
+    /// The AVX2 path and the portable kernels give the same bits (sizes
+    /// covering every remainder of the 8- and 4-row blocks).
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn wide_registers_change_no_bit() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            eprintln!("skipped: this CPU has no AVX2, only the portable path runs");
+            return;
+        }
+        for n in 1..=21 {
+            let m = spd(n, 7 * n as u64);
+            let (mut u1, mut u2) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
+            cholesky_kernel(&m, &mut u1).unwrap();
+            // SAFETY: AVX2 detected above.
+            unsafe { cholesky_avx2(&m, &mut u2) }.unwrap();
+            assert_eq!(bits(&u1), bits(&u2), "n {n}: factor");
+            let (mut y1, mut y2) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
+            let (mut i1, mut i2) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
+            inverse_kernel(&u1, &mut y1, &mut i1);
+            // SAFETY: AVX2 detected above.
+            unsafe { inverse_in_place_avx2(&u1, &mut y2, &mut i2) };
+            assert_eq!(bits(&y1), bits(&y2), "n {n}: U⁻ᵀ");
+            assert_eq!(bits(&i1), bits(&i2), "n {n}: M⁻¹");
+            // A zero column: the entries there must come out as −0, as `-x`.
+            let mut b = spd(n, 300 + n as u64).map(|x| x.cos());
+            b.column_mut(n / 2).fill(0.0);
+            let (mut o1, mut o2) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
+            neg_mul_symmetric_kernel(&i1, &b, &mut o1);
+            // SAFETY: AVX2 detected above.
+            unsafe { neg_mul_symmetric_avx2(&i1, &b, &mut o2) };
+            assert_eq!(bits(&o1), bits(&o2), "n {n}: −A B");
+        }
+    }
 }
