@@ -1,9 +1,9 @@
 //! Dense Cholesky factorization `M = Uᵀ U` into a caller's buffer and the
 //! solve of `M x = b`, for systems of any size (the workspace holds `U`),
-//! `M⁻¹` from the factor, and the product `−M⁻¹ B`.
+//! and `M⁻¹` from the factor.
 //!
-//! On an x86-64 CPU with AVX2 (detected at run time) the factorization, the
-//! inverse and the product run the same arithmetic in 256-bit registers:
+//! On an x86-64 CPU with AVX2 (detected at run time) the factorization and
+//! the inverse run the same arithmetic in 256-bit registers:
 //! every sum keeps its order and every product and sum is rounded as in the
 //! portable code (no fused multiply-add), so the results are the same bits
 //! on every CPU; only more lanes go at once. The unit tests below compare
@@ -149,142 +149,6 @@ fn inverse_kernel(u: &DMatrix<f64>, y: &mut DMatrix<f64>, inverse: &mut DMatrix<
     }
 }
 
-/// `out = −A B` for column-major n x n matrices, `A` symmetric (no allocation: the
-/// matrix-multiply crates behind `DMatrix::gemm` allocate packing buffers).
-/// Blocks of 4 x 4 entries of `out` are summed in registers over k (each
-/// step: 4 contiguous entries of a column of `A` times 4 entries of `B`),
-/// so every entry of `A` loaded serves four columns; the edges go entry by
-/// entry, as dot products of columns (`A`'s row i is its column i).
-pub(crate) fn neg_mul_symmetric(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2 (detected just above), the one
-        // requirement of calling a `target_feature(enable = "avx2")` function.
-        unsafe { neg_mul_symmetric_avx2(a, b, out) };
-        return;
-    }
-    neg_mul_symmetric_kernel(a, b, out);
-}
-
-/// [`neg_mul_symmetric_kernel`] in AVX2 registers: each block entry of
-/// `out` is still `Σ_k a_ik b_kc` summed over k in order, one rounded
-/// product and one rounded sum per step (no fused multiply-add), and the
-/// edges are the same dot products, so the result is the same to the bit;
-/// only four (or eight) rows go at once.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn neg_mul_symmetric_avx2(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
-    use std::arch::x86_64::{
-        __m256d, _mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_set1_pd, _mm256_setzero_pd,
-        _mm256_storeu_pd, _mm256_xor_pd,
-    };
-    // Negation flips the sign bit alone, as `-x` (`0 − x` would give +0 for +0).
-    let sign = _mm256_set1_pd(-0.0);
-    let n = a.nrows();
-    let (a, b, out) = (a.as_slice(), b.as_slice(), out.as_mut_slice());
-    let n4 = n - n % 4;
-    for j in (0..n4).step_by(4) {
-        let mut i = 0;
-        while i < n4 {
-            // Eight rows where they fit, else four: two or one register per column.
-            let wide = i + 8 <= n4;
-            let mut acc: [[__m256d; 2]; 4] = [[_mm256_setzero_pd(); 2]; 4];
-            let cols: [&[f64]; 4] = std::array::from_fn(|c| &b[(j + c) * n..(j + c + 1) * n]);
-            for (k, a_col) in a.chunks_exact(n).enumerate() {
-                // Column k of `a` is its row k (symmetric). The slices are
-                // bounds-checked, so each load reads four entries inside them.
-                let ak = &a_col[i..i + if wide { 8 } else { 4 }];
-                // SAFETY: `ak` has at least 4 entries (8 when `wide`).
-                let ak0 = unsafe { _mm256_loadu_pd(ak.as_ptr()) };
-                let ak1 = if wide {
-                    // SAFETY: as above, entries 4..8 of `ak`.
-                    unsafe { _mm256_loadu_pd(ak[4..].as_ptr()) }
-                } else {
-                    _mm256_setzero_pd()
-                };
-                for (c, acc_c) in acc.iter_mut().enumerate() {
-                    let bk = _mm256_set1_pd(cols[c][k]);
-                    acc_c[0] = _mm256_add_pd(acc_c[0], _mm256_mul_pd(ak0, bk));
-                    if wide {
-                        acc_c[1] = _mm256_add_pd(acc_c[1], _mm256_mul_pd(ak1, bk));
-                    }
-                }
-            }
-            for (c, acc_c) in acc.iter().enumerate() {
-                let at = (j + c) * n + i;
-                let dst = &mut out[at..at + if wide { 8 } else { 4 }];
-                // SAFETY: `dst` has at least 4 entries (8 when `wide`).
-                unsafe {
-                    _mm256_storeu_pd(dst.as_mut_ptr(), _mm256_xor_pd(acc_c[0], sign));
-                    if wide {
-                        let minus = _mm256_xor_pd(acc_c[1], sign);
-                        _mm256_storeu_pd(dst[4..].as_mut_ptr(), minus);
-                    }
-                }
-            }
-            i += if wide { 8 } else { 4 };
-        }
-        for c in j..j + 4 {
-            for i in n4..n {
-                out[c * n + i] = -edge(a, b, n, i, c);
-            }
-        }
-    }
-    for c in n4..n {
-        for i in 0..n {
-            out[c * n + i] = -edge(a, b, n, i, c);
-        }
-    }
-}
-
-#[inline(always)]
-fn neg_mul_symmetric_kernel(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
-    let n = a.nrows();
-    let (a, b, out) = (a.as_slice(), b.as_slice(), out.as_mut_slice());
-    let (n4, m4) = (n - n % 4, n - n % 4);
-    for j in (0..m4).step_by(4) {
-        let (b0, b1, b2, b3) = (
-            &b[j * n..(j + 1) * n],
-            &b[(j + 1) * n..(j + 2) * n],
-            &b[(j + 2) * n..(j + 3) * n],
-            &b[(j + 3) * n..(j + 4) * n],
-        );
-        for i in (0..n4).step_by(4) {
-            let mut acc = [[0.0f64; 4]; 4];
-            for k in 0..n {
-                let ak = &a[k * n + i..k * n + i + 4];
-                let bk = [b0[k], b1[k], b2[k], b3[k]];
-                for (c, acc_c) in acc.iter_mut().enumerate() {
-                    for r in 0..4 {
-                        acc_c[r] += ak[r] * bk[c];
-                    }
-                }
-            }
-            for (c, acc_c) in acc.iter().enumerate() {
-                for r in 0..4 {
-                    out[(j + c) * n + i + r] = -acc_c[r];
-                }
-            }
-        }
-        for c in j..j + 4 {
-            for i in n4..n {
-                out[c * n + i] = -edge(a, b, n, i, c);
-            }
-        }
-    }
-    for c in m4..n {
-        for i in 0..n {
-            out[c * n + i] = -edge(a, b, n, i, c);
-        }
-    }
-}
-
-/// `(A B)_ic` for a symmetric `A`.
-#[inline(always)]
-fn edge(a: &[f64], b: &[f64], n: usize, i: usize, c: usize) -> f64 {
-    dot(&a[i * n..(i + 1) * n], &b[c * n..(c + 1) * n])
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -313,7 +177,7 @@ mod tests {
     }
 
     #[test]
-    fn factor_inverse_and_product_are_right() {
+    fn factor_inverse_and_solve_are_right() {
         for n in 1..=21 {
             let m = spd(n, n as u64);
             let mut u = DMatrix::zeros(n, n);
@@ -332,14 +196,6 @@ mod tests {
             assert!(
                 (0..n).all(|j| (0..j).all(|i| y[(i, j)] == 0.0)),
                 "n {n}: Y lower"
-            );
-            let b = spd(n, 100 + n as u64).map(|x| x.sin());
-            let mut out = DMatrix::zeros(n, n);
-            neg_mul_symmetric(&inv, &b, &mut out);
-            let want = -(&inv * &b);
-            assert!(
-                (&out - &want).amax() <= 1e-14 * want.amax().max(1e-300),
-                "n {n}: −A B"
             );
             let mut x: Vec<f64> = (0..n).map(|i| (i as f64).cos()).collect();
             let rhs = DMatrix::from_column_slice(n, 1, &x);
@@ -362,8 +218,7 @@ mod tests {
         assert!(cholesky_in_place(&m, &mut u.columns(0, 1).into_owned()).is_err());
     }
 
-    /// The AVX2 path and the portable kernels give the same bits (sizes
-    /// covering every remainder of the 8- and 4-row blocks).
+    /// The AVX2 path and the portable kernels give the same bits.
     #[test]
     #[cfg(target_arch = "x86_64")]
     fn wide_registers_change_no_bit() {
@@ -385,14 +240,6 @@ mod tests {
             unsafe { inverse_in_place_avx2(&u1, &mut y2, &mut i2) };
             assert_eq!(bits(&y1), bits(&y2), "n {n}: U⁻ᵀ");
             assert_eq!(bits(&i1), bits(&i2), "n {n}: M⁻¹");
-            // A zero column: the entries there must come out as −0, as `-x`.
-            let mut b = spd(n, 300 + n as u64).map(|x| x.cos());
-            b.column_mut(n / 2).fill(0.0);
-            let (mut o1, mut o2) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
-            neg_mul_symmetric_kernel(&i1, &b, &mut o1);
-            // SAFETY: AVX2 detected above.
-            unsafe { neg_mul_symmetric_avx2(&i1, &b, &mut o2) };
-            assert_eq!(bits(&o1), bits(&o2), "n {n}: −A B");
         }
     }
 }

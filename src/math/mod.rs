@@ -21,6 +21,7 @@ pub(crate) mod cholesky_fixed;
 pub(crate) mod dense;
 pub(crate) mod ltdl;
 pub(crate) mod spatial;
+pub(crate) mod symmetric_product;
 pub(crate) mod trig;
 
 /// Relative pivot threshold of the Cholesky factorizations: below ~450 ulps

@@ -20,9 +20,8 @@ use tangent::ElementTerms;
 use super::{applied_forces, pipeline};
 use crate::derivatives::DynamicsDerivatives;
 use crate::kinematics::Kinematics;
-use crate::math::cholesky::{
-    cholesky_in_place, inverse_in_place, neg_mul_symmetric, solve_in_place,
-};
+use crate::math::cholesky::{cholesky_in_place, inverse_in_place, solve_in_place};
+use crate::math::symmetric_product::neg_mul_symmetric;
 use crate::model::force_derivatives::ForceDerivatives;
 use crate::model::{EvalError, Model};
 use crate::workspace::Workspace;
