@@ -214,6 +214,14 @@ mod tests {
         // Singular to round-off: the pivot is tiny against its diagonal.
         let m = DMatrix::from_row_slice(2, 2, &[1.0, 1.0, 1.0, 1.0 + 1e-15]);
         assert_eq!(cholesky_in_place(&m, &mut u).map_err(|e| e.0), Err(1));
+        // The test is against the pivot's own diagonal entry, not 1 nor
+        // another entry: pivot 1e-12 of a diagonal 100 (10⁻¹⁴ of it) fails;
+        // against an off-diagonal 1 or with 10⁻¹³ / 100 it would pass.
+        let m = DMatrix::from_row_slice(2, 2, &[1e-2, 1.0, 1.0, 100.0 + 1e-12]);
+        assert_eq!(cholesky_in_place(&m, &mut u).map_err(|e| e.0), Err(1));
+        // And a pivot well above the bound passes: 10⁻⁹ of 100.
+        let m = DMatrix::from_row_slice(2, 2, &[1e-2, 1.0, 1.0, 100.0 + 1e-7]);
+        assert!(cholesky_in_place(&m, &mut u).is_ok());
         let m = DMatrix::from_row_slice(1, 1, &[f64::NAN]);
         assert!(cholesky_in_place(&m, &mut u.columns(0, 1).into_owned()).is_err());
     }
