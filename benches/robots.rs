@@ -1,6 +1,7 @@
 //! Criterion benchmarks of du/dt for the vendored URDF robots
-//! (tests/data/urdf): the Franka Emika Panda and ANYmal C, fixed and floating
-//! base, and the synthetic test tree; zero gravity, zero joint forces, as
+//! (tests/data/urdf): the Franka Emika Panda, ANYmal C and the UR5, fixed
+//! and floating base (the UR5 on a free base is the small arm of 12 speeds
+//! on a free-flying base), and the synthetic test tree; zero gravity, zero joint forces, as
 //! timed for Pinocchio by scripts/pinocchio/urdf_robots_timing.cpp.
 
 use std::hint::black_box;
@@ -9,9 +10,10 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use kane::urdf::{self, Base, JointDynamics, MimicJoints, UrdfOptions};
 use kane::{Model, Workspace};
 
-const ROBOTS: [(&str, &str); 3] = [
+const ROBOTS: [(&str, &str); 4] = [
     ("panda", "panda/panda.urdf"),
     ("anymal_c", "anymal_c/anymal.urdf"),
+    ("ur5", "ur5/ur5.urdf"),
     ("kane_test_tree", "kane_test_tree/kane_test_tree.urdf"),
 ];
 

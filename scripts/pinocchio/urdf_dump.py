@@ -30,6 +30,7 @@ DATA = os.path.abspath(os.path.join(HERE, "..", "..", "tests", "data", "urdf"))
 ROBOTS = [
     ("panda", "panda/panda.urdf"),
     ("anymal_c", "anymal_c/anymal.urdf"),
+    ("ur5", "ur5/ur5.urdf"),
     ("kane_test_tree", "kane_test_tree/kane_test_tree.urdf"),
 ]
 AXIS_TYPES = {
@@ -43,40 +44,46 @@ def g(x):
     return " ".join(repr(float(v)) for v in np.asarray(x).ravel())
 
 
+def dump(path, base, f, rng):
+    """Writes the dump of the URDF at `path` on a `base` ("fixed" or
+    "floating") to the file `f`, with a state from `rng`; returns (nq, nv)."""
+    if base == "fixed":
+        model = pin.buildModelFromUrdf(path)
+    else:
+        model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer())
+    model.gravity.linear = np.zeros(3)
+    data = model.createData()
+    lines = [f"{model.nq} {model.nv} {model.njoints - 1}"]
+    for i in range(1, model.njoints):
+        j = model.joints[i]
+        short = j.shortname()
+        axis = ""
+        if short in AXIS_TYPES:
+            axis = " " + g(j.extract().axis)
+        M = model.jointPlacements[i]
+        I = model.inertias[i]
+        s = I.inertia  # 3x3 about the com
+        lines.append(
+            f"{model.names[i]} {model.parents[i]} {short}{axis} {g(M.rotation)} {g(M.translation)} "
+            f"{I.mass!r} {g(I.lever)} {g([s[0,0], s[0,1], s[1,1], s[0,2], s[1,2], s[2,2]])}"
+        )
+    q = pin.integrate(model, pin.neutral(model), rng.uniform(-1, 1, model.nv))
+    v = rng.uniform(-1, 1, model.nv)
+    a = pin.aba(model, data, q, v, np.zeros(model.nv))
+    lines += [g(q), g(v), g(a)]
+    with open(f, "w") as fh:
+        fh.write("\n".join(lines) + "\n")
+    return model.nq, model.nv
+
+
 def main():
     out = sys.argv[1] if len(sys.argv) > 1 else "/tmp"
     rng = np.random.default_rng(7)
     for label, rel in ROBOTS:
         for base in ["fixed", "floating"]:
-            path = os.path.join(DATA, rel)
-            if base == "fixed":
-                model = pin.buildModelFromUrdf(path)
-            else:
-                model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer())
-            model.gravity.linear = np.zeros(3)
-            data = model.createData()
-            lines = [f"{model.nq} {model.nv} {model.njoints - 1}"]
-            for i in range(1, model.njoints):
-                j = model.joints[i]
-                short = j.shortname()
-                axis = ""
-                if short in AXIS_TYPES:
-                    axis = " " + g(j.extract().axis)
-                M = model.jointPlacements[i]
-                I = model.inertias[i]
-                s = I.inertia  # 3x3 about the com
-                lines.append(
-                    f"{model.names[i]} {model.parents[i]} {short}{axis} {g(M.rotation)} {g(M.translation)} "
-                    f"{I.mass!r} {g(I.lever)} {g([s[0,0], s[0,1], s[1,1], s[0,2], s[1,2], s[2,2]])}"
-                )
-            q = pin.integrate(model, pin.neutral(model), rng.uniform(-1, 1, model.nv))
-            v = rng.uniform(-1, 1, model.nv)
-            a = pin.aba(model, data, q, v, np.zeros(model.nv))
-            lines += [g(q), g(v), g(a)]
             f = os.path.join(out, f"pin_{label}_{base}.txt")
-            with open(f, "w") as fh:
-                fh.write("\n".join(lines) + "\n")
-            print(f"wrote {f} (nq {model.nq}, nv {model.nv})")
+            nq, nv = dump(os.path.join(DATA, rel), base, f, rng)
+            print(f"wrote {f} (nq {nq}, nv {nv})")
 
 
 if __name__ == "__main__":

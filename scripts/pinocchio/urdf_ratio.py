@@ -21,7 +21,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 OUT = os.environ.get("OUT", "/tmp")
-CASES = [(r, b) for r in ["panda", "anymal_c", "kane_test_tree"] for b in ["fixed", "floating"]]
+CASES = [(r, b) for r in ["panda", "anymal_c", "ur5", "kane_test_tree"] for b in ["fixed", "floating"]]
 BINARIES = [b for b in ["pin_urdf_linked", "pin_urdf_header_native"] if os.path.exists(os.path.join(OUT, b))]
 
 
