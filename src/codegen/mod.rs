@@ -45,9 +45,16 @@
 //! and its pivot). The kernel's module docs give the two changes of
 //! coordinates that keep the code short (components in the free root's
 //! frame, the root's body-frame speeds); the results agree with
-//! [`Model::udot`] to round-off (the tests check 1e-14 relative on the space
-//! robot, the bicycle, a URDF Panda and a 12-link chain at 1,000 random
-//! states each).
+//! [`Model::udot`] to round-off. The tests check, at 1,000 random states
+//! each on the space robot, the bicycle, a URDF Panda, a 12-link chain, a
+//! prescribed chain and a floating tree: a backward error of at most 1e-14
+//! (the generated du/dt solves the core's `M du/dt = F − C` to 1e-14
+//! relative), and a difference from the core's du/dt within 4 times the
+//! difference between the core's own two formulations (mass matrix and
+//! articulated body) at the same states, or 1e-14 relative if that is
+//! larger. Where M is ill-conditioned no two formulations agree to 1e-14
+//! (the core's own two differ by up to 7e-13 on the floating tree), so the
+//! difference is held to theirs.
 //!
 //! # What can be generated
 //! Every joint kind, placements, prescribed motions with a closed form

@@ -3,7 +3,7 @@
 
 use crate::common::Rng;
 use kane::codegen;
-use kane::{Model, Workspace};
+use kane::{ForwardDynamics, Model, Workspace};
 
 /// `max_i |a_i − b_i| / max(|b|_∞, 1)`: round-off relative to the size of
 /// the result (an entry that cancels to near zero is measured against the
@@ -80,11 +80,52 @@ pub fn worst_interpreted(model: &Model, name: &str, n: usize, seed: u64) -> (f64
     (forward, backward)
 }
 
-/// The recorded equations solve the core's equations to round-off.
+/// Over `n` random states (those of [`worst_interpreted`] for the same
+/// seed): the largest difference (`rel_err`) between the generic core's own
+/// two formulations of du/dt, the mass-matrix path and the articulated-body
+/// recursion. Both are exact in exact arithmetic, so this is how far
+/// round-off alone moves du/dt at these states (it grows with the condition
+/// of M: 1e-15 on the space robot, 1e-12 on the floating tree).
+pub fn generic_spread(model: &Model, n: usize, seed: u64) -> f64 {
+    let mm = model
+        .clone()
+        .with_forward_dynamics(ForwardDynamics::MassMatrix);
+    let ab = model
+        .clone()
+        .with_forward_dynamics(ForwardDynamics::ArticulatedBody);
+    let (mut wm, mut wa) = (Workspace::new(&mm), Workspace::new(&ab));
+    let mut rng = Rng(seed);
+    let nu = model.nu();
+    let (mut a, mut b) = (vec![0.0; nu], vec![0.0; nu]);
+    let mut spread = 0.0f64;
+    for _ in 0..n {
+        let (t, q, u) = random_state(model, &mut rng);
+        mm.udot(&mut wm, t, &q, &u, &mut a).unwrap();
+        ab.udot(&mut wa, t, &q, &u, &mut b).unwrap();
+        spread = spread.max(rel_err(&a, &b));
+    }
+    spread
+}
+
+/// The recorded equations solve the core's equations to round-off
+/// (backward error), and their du/dt is as close to the core's as the
+/// core's two formulations are to each other: within 4 times their spread
+/// (the generated code is a third formulation, with its own rounding) or
+/// 1e-14, whichever is larger. Measured at these states: 0.5 (bicycle) to
+/// 3.4 (Panda with damping: the generated code against the articulated
+/// body) times the spread. A wrong term differs by its own size.
 fn check(model: &Model, name: &str) {
     let (forward, backward) = worst_interpreted(model, name, 1000, 7);
-    println!("{name}: du/dt {forward:.2e} from the core's, backward error {backward:.2e}");
+    let spread = generic_spread(model, 1000, 7);
+    println!(
+        "{name}: du/dt {forward:.2e} from the core's (the core's own spread {spread:.2e}), backward error {backward:.2e}"
+    );
     assert!(backward <= 1e-14, "{name}: backward error {backward:e}");
+    let bound = (4.0 * spread).max(1e-14);
+    assert!(
+        forward <= bound,
+        "{name}: du/dt {forward:e} from the core's, bound {bound:e}"
+    );
 }
 
 #[test]
