@@ -23,8 +23,10 @@ fn usage() -> ! {
 /// (−1, 1), the free joint's quaternion away from the identity.
 fn state(model: &Model) -> (Vec<f64>, Vec<f64>) {
     let mut q: Vec<f64> = (0..model.nq()).map(|i| ((i as f64) * 0.7).sin()).collect();
-    if let Some(root) = model.joint_id(urdf::ROOT_JOINT) {
-        let r = model.q_range(root).expect("the root joint is in the model");
+    // The root joint of a fixed base is fixed (no coordinates): only a free
+    // one (7 coordinates, the quaternion last) is set.
+    let root = model.joint_id(urdf::ROOT_JOINT).and_then(|j| model.q_range(j).ok());
+    if let Some(r) = root.filter(|r| r.len() == 7) {
         let quat = [0.5, -0.3, 0.7, 0.4];
         let n = quat.iter().map(|x| x * x).sum::<f64>().sqrt();
         for k in 0..4 {
@@ -79,7 +81,7 @@ fn main() {
                 std::hint::black_box(&u),
                 &mut udot,
             )
-            .map(|()| udot[0])
+            .map(|()| udot.first().copied().unwrap_or(0.0))
     };
     let warm = std::time::Instant::now();
     while warm.elapsed().as_secs_f64() < 0.2 {
