@@ -447,3 +447,49 @@ fn a_contact_no_free_speed_can_move_is_refused() {
     );
     assert_eq!(u, [0.7]);
 }
+
+/// A model without speeds (a body welded to the ground, or moved only by a
+/// prescribed joint): no impulse can act. At rest the impact is a no-op; a
+/// prescribed approach is refused as immovable (it panicked before: a
+/// chunk length of zero).
+#[test]
+fn a_model_without_speeds_takes_no_impulse() {
+    let law = ImpactLaw::frictionless(0.5).unwrap();
+    let mut b = ModelBuilder::new();
+    let welded = b
+        .add_body(
+            Body::point_mass("welded", 1.0).unwrap(),
+            Parent::Ground,
+            Joint::fixed("weld"),
+        )
+        .unwrap();
+    let model = b.build().unwrap();
+    assert_eq!(model.nu(), 0);
+    let mut ws = Workspace::new(&model);
+    let c = UnilateralContact::point_on_plane(welded, Vector3::zeros(), Vector3::z(), 0.0, law)
+        .unwrap();
+    let mut u: [f64; 0] = [];
+    let report = apply_impact(&model, &mut ws, 0.0, &[], &mut u, &[c]).unwrap();
+    assert_eq!(report.sites[0].normal_impulse, 0.0);
+
+    let mut b = ModelBuilder::new();
+    let driven = b
+        .add_body(
+            Body::point_mass("driven", 1.0).unwrap(),
+            Parent::Ground,
+            Joint::prismatic("z", Vector3::z()).prescribed(kane::motion::Sinusoid::new(1.0, 1.0)),
+        )
+        .unwrap();
+    let model = b.build().unwrap();
+    assert_eq!(model.nu(), 0);
+    let mut ws = Workspace::new(&model);
+    let c = UnilateralContact::point_on_plane(driven, Vector3::zeros(), Vector3::z(), 0.0, law)
+        .unwrap();
+    // z = sin t falls at t = 3π/4.
+    let t = std::f64::consts::PI * 0.75;
+    let result = apply_impact(&model, &mut ws, t, &[], &mut u, &[c]);
+    assert!(
+        matches!(result, Err(Error::Impact(ImpactError::Immovable { .. }))),
+        "{result:?}"
+    );
+}

@@ -411,9 +411,12 @@ pub(crate) fn apply_sites(
     cholesky_in_place(&mass, &mut factor)
         .map_err(|(index, pivot)| EvalError::not_positive_definite(model, index, pivot))?;
     let mut x = vec![0.0; 3 * m * nu];
-    for (col, row) in x.chunks_exact_mut(nu).zip(jac.chunks_exact(nu)) {
-        col.copy_from_slice(row);
-        solve_in_place(&factor, col);
+    // Without speeds X is empty (and chunks of length 0 are refused).
+    if nu > 0 {
+        for (col, row) in x.chunks_exact_mut(nu).zip(jac.chunks_exact(nu)) {
+            col.copy_from_slice(row);
+            solve_in_place(&factor, col);
+        }
     }
     let n = 3 * m;
     let mut w = vec![0.0; n * n];
