@@ -50,6 +50,9 @@ fn main() {
     ) else {
         usage()
     };
+    if calls == 0 {
+        usage()
+    }
     let reps = match args.get(4).map(|a| a.parse::<usize>()) {
         None => 5,
         Some(Ok(r)) if r > 0 => r,

@@ -34,7 +34,8 @@ sys.path.insert(0, HERE)
 from urdf_dump import dump  # noqa: E402
 
 BINARIES = [b for b in ["pin_urdf_linked", "pin_urdf_header_native"] if os.path.exists(os.path.join(OUT, b))]
-KANE = os.path.join(ROOT, "target", "release", "examples", "urdf_udot_loop")
+KANE = os.path.join(os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target")),
+                    "release", "examples", "urdf_udot_loop")
 
 
 def pinocchio_best(dump_file):
@@ -59,27 +60,37 @@ def main():
             name = os.path.basename(path)[: -len(".urdf")]
             f = os.path.join(OUT, f"pin_all_{name}_{base}.txt")
             try:
-                dump(path, base, f, rng)
-                cases.append((name, base, path, f))
+                _, nv = dump(path, base, f, rng)
+                cases.append((name, base, path, f, nv))
             except Exception as e:  # Pinocchio's parser refuses the file
                 print(f"{name:60s} {base:8s} Pinocchio refused: {e}")
     ratios = {}
     for k in range(rounds):
         print(f"== round {k + 1}: {subprocess.run(['uptime'], capture_output=True, text=True).stdout.strip()}")
-        for name, base, path, f in cases:
+        for name, base, path, f, nv in cases:
             pin = pinocchio_best(f)
             r = subprocess.run([KANE, path, base, "20000", "5"], capture_output=True, text=True)
             if r.returncode != 0 or pin == float("inf"):
-                why = r.stderr.strip().splitlines()[-1] if r.returncode != 0 else "Pinocchio's check failed"
+                lines = r.stderr.strip().splitlines()
+                # A panic's message, else the error line, else the exit status.
+                why = next((x for x in lines if "panicked" in x), lines[0] if lines else f"exit {r.returncode}")
+                if r.returncode == 0:
+                    why = "Pinocchio's check failed"
                 print(f"{name:60s} {base:8s} not timed: {why}")
                 continue
             _, _, nu, med, _ = r.stdout.split()
+            if int(nu) != nv:
+                print(f"{name:60s} {base:8s} not timed: kane has {nu} speeds, Pinocchio {nv}")
+                continue
             ratio = float(med) / pin
             ratios.setdefault((name, base), []).append(ratio)
             print(f"{name:60s} {base:8s} nu {int(nu):3d}  kane {float(med):9.1f} ns  Pinocchio best {pin:9.1f} ns  ratio {ratio:.2f}")
             sys.stdout.flush()
         print(f"   end of round: {subprocess.run(['uptime'], capture_output=True, text=True).stdout.strip()}")
     med = {c: statistics.median(v) for c, v in ratios.items()}
+    if not med:
+        print("== no case timed")
+        return
     worst = max(med, key=med.get)
     print(f"== {len(med)} cases timed; median ratio {statistics.median(med.values()):.2f}; "
           f"largest {med[worst]:.2f} ({worst[0]} {worst[1]})")
