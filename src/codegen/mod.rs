@@ -49,12 +49,13 @@
 //! each on the space robot, the bicycle, a URDF Panda, a 12-link chain, a
 //! prescribed chain and a floating tree: a backward error of at most 1e-14
 //! (the generated du/dt solves the core's `M du/dt = F − C` to 1e-14
-//! relative), and a difference from the core's du/dt within 4 times the
-//! difference between the core's own two formulations (mass matrix and
-//! articulated body) at the same states, or 1e-14 relative if that is
-//! larger. Where M is ill-conditioned no two formulations agree to 1e-14
-//! (the core's own two differ by up to 7e-13 on the floating tree), so the
-//! difference is held to theirs.
+//! relative), and a largest difference from the core's du/dt over those
+//! states within 4 times the largest difference over the same states
+//! between the core's own two formulations (mass matrix and articulated
+//! body), or 1e-14 relative if that is larger. Where M is ill-conditioned no
+//! two formulations agree to 1e-14 (the core's own two differ by up to
+//! 7e-13 on the floating tree), so the difference is held to theirs (worst
+//! case against worst case: at a single state the ratio can be larger).
 //!
 //! # What can be generated
 //! Every joint kind, placements, prescribed motions with a closed form

@@ -6,7 +6,7 @@
 //! the inverse run the same arithmetic in 256-bit registers:
 //! every sum keeps its order and every product and sum is rounded as in the
 //! portable code (no fused multiply-add), so the results are the same bits
-//! on every CPU; only more lanes go at once. The unit tests below compare
+//! on every CPU (up to the payload of a NaN); only more lanes go at once. The unit tests below compare
 //! the two paths bit for bit.
 
 use nalgebra::DMatrix;

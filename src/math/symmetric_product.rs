@@ -10,7 +10,8 @@
 //! loading 4 or 8 contiguous entries of a column of `A` (its row, by
 //! symmetry) that serve every column of the block. So the value of an entry
 //! never depends on the block it fell in, nor on the CPU: the AVX2 path and
-//! the portable one give the same bits (tested below).
+//! the portable one give the same bits (up to the payload of a NaN, which
+//! Rust leaves unspecified; tested below).
 
 use nalgebra::DMatrix;
 

@@ -109,9 +109,11 @@ pub fn generic_spread(model: &Model, n: usize, seed: u64) -> f64 {
 
 /// The recorded equations solve the core's equations to round-off
 /// (backward error), and their du/dt is as close to the core's as the
-/// core's two formulations are to each other: within 4 times their spread
-/// (the generated code is a third formulation, with its own rounding) or
-/// 1e-14, whichever is larger. Measured at these states: 0.5 (bicycle) to
+/// core's two formulations are to each other, worst state against worst
+/// state: the largest difference within 4 times the largest spread (the
+/// generated code is a third formulation, with its own rounding) or 1e-14,
+/// whichever is larger (state by state the ratio varies more: up to about
+/// 90 where the spread happens to be tiny). Measured at these states: 0.5 (bicycle) to
 /// 3.4 (Panda with damping: the generated code against the articulated
 /// body) times the spread. A wrong term differs by its own size.
 fn check(model: &Model, name: &str) {
