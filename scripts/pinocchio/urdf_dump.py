@@ -30,8 +30,9 @@ DATA = os.path.abspath(os.path.join(HERE, "..", "..", "tests", "data", "urdf"))
 ROBOTS = [
     ("panda", "panda/panda.urdf"),
     ("anymal_c", "anymal_c/anymal.urdf"),
-    ("ur5", "ur5/ur5.urdf"),
     ("kane_test_tree", "kane_test_tree/kane_test_tree.urdf"),
+    # Last, so that the states drawn for the robots before it stay as they were.
+    ("ur5", "ur5/ur5.urdf"),
 ]
 AXIS_TYPES = {
     "JointModelRevoluteUnaligned",
