@@ -3,6 +3,8 @@
 //! loads and generalized forces), and a 100,000-link chain that builds and
 //! evaluates in memory that grows linearly with the model.
 
+mod common;
+
 #[path = "properties/spec.rs"]
 #[allow(dead_code)]
 mod spec;
@@ -18,25 +20,8 @@ use nalgebra::Vector3;
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
 
+use common::EverySpeed;
 use spec::{Options, gravity, system, system_with_fixed_joint};
-
-/// A generalized force on every speed, `Q_r = sin(r + t)` (N or N m): joint
-/// torques and base forces at once.
-#[derive(Debug)]
-struct EverySpeed;
-
-impl ForceElement for EverySpeed {
-    fn accumulate(
-        &self,
-        kin: &Kinematics<'_>,
-        f: &mut ForceAccumulator<'_>,
-    ) -> Result<(), EvalError> {
-        for r in 0..kin.model().nu() {
-            f.add_generalized_force(r, (r as f64 + kin.time()).sin())?;
-        }
-        Ok(())
-    }
-}
 
 fn udot(model: &Model, t: f64, q: &[f64], u: &[f64]) -> Vec<f64> {
     let mut ws = Workspace::new(model);

@@ -8,14 +8,11 @@
 //! point away from the body origin, `h_p` and `J_p` of the closed form), and
 //! with identity placements.
 
-use kane::kinematics::Kinematics;
 mod common;
 
-use common::Rng;
-use kane::model::force::ForceAccumulator;
+use common::{EverySpeed, Rng};
 use kane::{
-    Body, BodyId, EvalError, ForceElement, ForwardDynamics, Joint, Model, ModelBuilder, Parent,
-    UniformGravity, Workspace,
+    Body, BodyId, ForwardDynamics, Joint, Model, ModelBuilder, Parent, UniformGravity, Workspace,
 };
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 
@@ -31,24 +28,6 @@ fn placement(t: [f64; 3], axis: [f64; 3], angle: f64) -> Isometry3<f64> {
         Translation3::new(t[0], t[1], t[2]),
         UnitQuaternion::from_scaled_axis(Vector3::from(axis).normalize() * angle),
     )
-}
-
-/// Generalized forces on every speed, so that `F` of the root rows is
-/// exercised beside gravity.
-#[derive(Debug)]
-struct EverySpeed;
-
-impl ForceElement for EverySpeed {
-    fn accumulate(
-        &self,
-        kin: &Kinematics<'_>,
-        f: &mut ForceAccumulator<'_>,
-    ) -> Result<(), EvalError> {
-        for r in 0..kin.model().nu() {
-            f.add_generalized_force(r, 0.3 * (r as f64 + 1.0).cos())?;
-        }
-        Ok(())
-    }
 }
 
 /// A free base carrying a two-link arm and a single-link branch; `placed`

@@ -157,13 +157,8 @@ mod tests {
     /// and a spread of scales (a random `Aᵀ A + n 1`, then rows and columns
     /// scaled by up to 10³), from a fixed linear congruential sequence.
     fn spd(n: usize, seed: u64) -> DMatrix<f64> {
-        let mut x = seed;
-        let mut next = || {
-            x = x
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut unit = crate::math::test_sequence(seed);
+        let mut next = || unit() * 2.0 - 1.0;
         let a = DMatrix::from_fn(n, n, |_, _| next());
         let scale: Vec<f64> = (0..n)
             .map(|i| 10f64.powf(3.0 * (i as f64 / n as f64)))

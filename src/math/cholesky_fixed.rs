@@ -117,13 +117,8 @@ mod tests {
     /// A column-major N x N mass matrix `[[m 1, B], [Bᵀ, D]]`, positive
     /// definite: `D = Bᵀ B / m + G Gᵀ + 1` for pseudo-random B and G.
     fn free_root_matrix<const N: usize>(mass: f64, seed: u64) -> Vec<f64> {
-        let mut state = seed;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut unit = crate::math::test_sequence(seed);
+        let mut next = || unit() - 0.5;
         let r = N - 3;
         let b: Vec<[f64; 3]> = (0..r).map(|_| [next(), next(), next()]).collect();
         let g: Vec<Vec<f64>> = (0..r).map(|_| (0..r).map(|_| next()).collect()).collect();

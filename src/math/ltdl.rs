@@ -139,13 +139,8 @@ mod tests {
     /// tree `lambda`: `M = Σ_leaf-paths` of rank-one terms plus a diagonal.
     fn tree_matrix(lambda: &[Option<usize>], seed: u64) -> Vec<f64> {
         let n = lambda.len();
-        let mut rng = seed;
-        let mut next = || {
-            rng = rng
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((rng >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-        };
+        let mut unit = crate::math::test_sequence(seed);
+        let mut next = || unit() - 0.5;
         let mut m = vec![0.0; n * n];
         // For each speed k, a random vector on its ancestor path: its outer
         // product keeps the tree pattern (like a body's inertia seen by the

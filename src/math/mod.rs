@@ -28,3 +28,16 @@ pub(crate) mod trig;
 /// (1e-13) of the diagonal entry it came from, the pivot is round-off (the speed is
 /// numerically dependent on earlier ones) and du/dt would be noise.
 pub(crate) const PIVOT_RTOL: f64 = 1e-13;
+
+/// A seeded linear congruential sequence for the unit tests of the dense
+/// kernels: uniform in [0, 1), reproducible, no dependency.
+#[cfg(test)]
+pub(crate) fn test_sequence(seed: u64) -> impl FnMut() -> f64 {
+    let mut x = seed;
+    move || {
+        x = x
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (x >> 11) as f64 / (1u64 << 53) as f64
+    }
+}

@@ -183,13 +183,8 @@ mod tests {
     /// An n x n matrix from a fixed linear congruential sequence, entries in
     /// (−1, 1), symmetric if asked, with column `zero` set to zeros.
     fn matrix(n: usize, seed: u64, symmetric: bool, zero: Option<usize>) -> DMatrix<f64> {
-        let mut x = seed;
-        let mut next = || {
-            x = x
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut unit = crate::math::test_sequence(seed);
+        let mut next = || unit() * 2.0 - 1.0;
         let mut m = DMatrix::from_fn(n, n, |_, _| next());
         if symmetric {
             m = &m + m.transpose();

@@ -49,3 +49,21 @@ impl Rng {
         (i + i.transpose()) * 0.5
     }
 }
+
+/// A generalized force on every speed, `Q_r = sin(r + t)` (N or N m): joint
+/// torques and base forces at once.
+#[derive(Debug)]
+pub struct EverySpeed;
+
+impl kane::ForceElement for EverySpeed {
+    fn accumulate(
+        &self,
+        kin: &kane::kinematics::Kinematics<'_>,
+        f: &mut kane::model::force::ForceAccumulator<'_>,
+    ) -> Result<(), kane::EvalError> {
+        for r in 0..kin.model().nu() {
+            f.add_generalized_force(r, (r as f64 + kin.time()).sin())?;
+        }
+        Ok(())
+    }
+}
