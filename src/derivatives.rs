@@ -186,8 +186,9 @@
 //!
 //! # The derivatives of du/dt
 //! `M = Uᵀ U` by a dense Cholesky factorization, `M⁻¹ = Yᵀ Y` with
-//! `Y = U⁻ᵀ` (about nu³/3 multiply-adds), and `−M⁻¹ ∂τ/∂δq`, `−M⁻¹ ∂τ/∂u`
-//! by two matrix products (2 nu³ each, as Pinocchio's
+//! `Y = U⁻ᵀ` (about nu³/3 multiply-adds), `∂(du/dt)/∂t = −M⁻¹ ∂τ/∂t`,
+//! and `−M⁻¹ ∂τ/∂δq`,
+//! `−M⁻¹ ∂τ/∂u` by two matrix products (2 nu³ each, as Pinocchio's
 //! `computeABADerivatives` forms them).
 //!
 //! # Force elements
@@ -246,8 +247,9 @@ pub struct DynamicsDerivatives {
     pub(crate) element_time_unknown: Option<&'static str>,
     /// The joints' names, to name a prescribed joint without a jerk.
     pub(crate) joint_names: Vec<String>,
+    /// `U` of the Cholesky factorization `M = Uᵀ U`.
     pub(crate) factor: DMatrix<f64>,
-    /// `U⁻ᵀ` of the Cholesky factor `M = Uᵀ U`.
+    /// `U⁻ᵀ`.
     pub(crate) inverse_factor: DMatrix<f64>,
     pub(crate) stiffness: DMatrix<f64>,
     pub(crate) damping: DMatrix<f64>,

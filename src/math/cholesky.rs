@@ -40,24 +40,51 @@ fn cholesky_avx2(m: &DMatrix<f64>, u: &mut DMatrix<f64>) -> Result<(), (usize, f
     cholesky_kernel(m, u)
 }
 
+/// Columns factored (or inverted) together: their entries are independent
+/// chains of a dot product and a division, which the CPU overlaps, where one
+/// column alone waits on each division before the next dot product.
+const BLOCK: usize = 4;
+
 #[inline(always)]
 fn cholesky_kernel(m: &DMatrix<f64>, u: &mut DMatrix<f64>) -> Result<(), (usize, f64)> {
     let n = m.nrows();
     let m = m.as_slice();
     let u = u.as_mut_slice();
-    for j in 0..n {
-        let (done, rest) = u.split_at_mut(j * n);
-        let col_j = &mut rest[..=j];
-        col_j.copy_from_slice(&m[j * n..j * n + j + 1]);
-        for i in 0..j {
+    let mut j0 = 0;
+    while j0 < n {
+        let w = BLOCK.min(n - j0);
+        let (done, rest) = u.split_at_mut(j0 * n);
+        for x in 0..w {
+            let j = j0 + x;
+            rest[x * n..x * n + j + 1].copy_from_slice(&m[j * n..j * n + j + 1]);
+        }
+        // Rows of the finished columns: each entry as in a column alone,
+        // u_ij = (m_ij − Σ_{k<i} u_ki u_kj) / u_ii, the block's columns
+        // interleaved.
+        for i in 0..j0 {
             let col_i = &done[i * n..i * n + i + 1];
-            col_j[i] = (col_j[i] - dot(&col_i[..i], &col_j[..i])) / col_i[i];
+            for x in 0..w {
+                let col_j = &mut rest[x * n..x * n + i + 1];
+                col_j[i] = (col_j[i] - dot(&col_i[..i], &col_j[..i])) / col_i[i];
+            }
         }
-        let pivot = col_j[j] - dot(&col_j[..j], &col_j[..j]);
-        if pivot.is_nan() || pivot <= PIVOT_RTOL * m[j * n + j].abs() {
-            return Err((j, pivot));
+        // Within the block, column by column: each needs the pivots before it.
+        for x in 0..w {
+            let j = j0 + x;
+            let (block_done, block_rest) = rest.split_at_mut(x * n);
+            let col_j = &mut block_rest[..=j];
+            for y in 0..x {
+                let i = j0 + y;
+                let col_i = &block_done[y * n..y * n + i + 1];
+                col_j[i] = (col_j[i] - dot(&col_i[..i], &col_j[..i])) / col_i[i];
+            }
+            let pivot = col_j[j] - dot(&col_j[..j], &col_j[..j]);
+            if pivot.is_nan() || pivot <= PIVOT_RTOL * m[j * n + j].abs() {
+                return Err((j, pivot));
+            }
+            col_j[j] = pivot.sqrt();
         }
-        col_j[j] = pivot.sqrt();
+        j0 += w;
     }
     Ok(())
 }
@@ -128,15 +155,25 @@ fn inverse_kernel(u: &DMatrix<f64>, y: &mut DMatrix<f64>, inverse: &mut DMatrix<
     let n = u.nrows();
     let (u, ys) = (u.as_slice(), y.as_mut_slice());
     // Uᵀ Y = 1, column j from row j down: y_jj = 1/U_jj,
-    // y_ij = −(Σ_{j≤k<i} U_ki y_kj)/U_ii (column i of U is contiguous).
-    for j in 0..n {
-        let col = &mut ys[j * n..(j + 1) * n];
-        col[..j].fill(0.0);
-        col[j] = 1.0 / u[j * n + j];
-        for i in j + 1..n {
-            let ui = &u[i * n..i * n + i];
-            col[i] = -dot(&ui[j..i], &col[j..i]) / u[i * n + i];
+    // y_ij = −(Σ_{j≤k<i} U_ki y_kj)/U_ii (column i of U is contiguous),
+    // [`BLOCK`] columns interleaved row by row (each entry as alone).
+    let mut j0 = 0;
+    while j0 < n {
+        let w = BLOCK.min(n - j0);
+        for j in j0..j0 + w {
+            let col = &mut ys[j * n..(j + 1) * n];
+            col[..j].fill(0.0);
+            col[j] = 1.0 / u[j * n + j];
         }
+        for i in j0 + 1..n {
+            let ui = &u[i * n..i * n + i];
+            let uii = u[i * n + i];
+            for j in j0..(j0 + w).min(i) {
+                let col = &mut ys[j * n..(j + 1) * n];
+                col[i] = -dot(&ui[j..i], &col[j..i]) / uii;
+            }
+        }
+        j0 += w;
     }
     // (M⁻¹)_ij = Σ_{k ≥ max(i, j)} Y_ki Y_kj.
     let inv = inverse.as_mut_slice();
@@ -219,6 +256,63 @@ mod tests {
         assert!(cholesky_in_place(&m, &mut u).is_ok());
         let m = DMatrix::from_row_slice(1, 1, &[f64::NAN]);
         assert!(cholesky_in_place(&m, &mut u.columns(0, 1).into_owned()).is_err());
+    }
+
+    /// The column-at-a-time factor and inverse (the kernels before
+    /// [`BLOCK`]): the blocked kernels must give their bits, each entry's
+    /// sums being the same.
+    fn unblocked(m: &DMatrix<f64>) -> (DMatrix<f64>, DMatrix<f64>) {
+        let n = m.nrows();
+        let mut u = DMatrix::zeros(n, n);
+        for j in 0..n {
+            for i in 0..=j {
+                u[(i, j)] = m[(i, j)];
+            }
+            for i in 0..j {
+                let s = dot(
+                    &u.as_slice()[i * n..i * n + i],
+                    &u.as_slice()[j * n..j * n + i],
+                );
+                u[(i, j)] = (u[(i, j)] - s) / u[(i, i)];
+            }
+            let s = dot(
+                &u.as_slice()[j * n..j * n + j],
+                &u.as_slice()[j * n..j * n + j],
+            );
+            u[(j, j)] = (u[(j, j)] - s).sqrt();
+        }
+        let mut y = DMatrix::zeros(n, n);
+        for j in 0..n {
+            y[(j, j)] = 1.0 / u[(j, j)];
+            for i in j + 1..n {
+                let s = dot(
+                    &u.as_slice()[i * n + j..i * n + i],
+                    &y.as_slice()[j * n + j..j * n + i],
+                );
+                y[(i, j)] = -s / u[(i, i)];
+            }
+        }
+        (u, y)
+    }
+
+    #[test]
+    fn blocked_columns_change_no_bit() {
+        for n in (1..=21).chain([31, 64, 70]) {
+            let m = spd(n, 3 * n as u64 + 1);
+            let (u0, y0) = unblocked(&m);
+            let mut u = DMatrix::zeros(n, n);
+            cholesky_in_place(&m, &mut u).unwrap();
+            let upper = |a: &DMatrix<f64>| -> Vec<u64> {
+                (0..n)
+                    .flat_map(|j| (0..=j).map(move |i| (i, j)))
+                    .map(|(i, j)| a[(i, j)].to_bits())
+                    .collect()
+            };
+            assert_eq!(upper(&u), upper(&u0), "n {n}: factor");
+            let (mut y, mut inv) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
+            inverse_in_place(&u, &mut y, &mut inv);
+            assert_eq!(bits(&y), bits(&y0), "n {n}: U⁻ᵀ");
+        }
     }
 
     /// The AVX2 path and the portable kernels give the same bits.

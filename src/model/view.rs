@@ -114,15 +114,9 @@ impl KinematicsBuffers {
     }
 }
 
-/// Whether every entry of `v` is finite, in one branch-free pass: the
-/// common case of the input checks, which search for the first bad entry
-/// only when there is one.
-#[inline]
-pub(crate) fn all_finite(v: &[f64]) -> bool {
-    // x·0 is ±0 for a finite x and NaN for ±∞ or NaN, so the sum is zero
-    // exactly when every entry is finite (two instructions an entry).
-    v.iter().fold(0.0, |acc, &x| acc + x * 0.0) == 0.0
-}
+// Whether every entry is finite, in one branch-free pass (the ODE layer's
+// check, shared).
+pub(crate) use kane_ode::all_finite;
 
 /// [`EvalError::NonFiniteState`] naming `what` and the first non-finite
 /// entry of `v`, if there is one.

@@ -38,12 +38,32 @@ pub(crate) fn first_non_finite(v: &[f64]) -> Option<(usize, f64)> {
     v.iter().position(|x| !x.is_finite()).map(|i| (i, v[i]))
 }
 
-/// Whether every entry is finite, in one branch-free pass.
+/// Whether every entry of `v` is finite (no NaN, no ±∞), in one
+/// branch-free pass: the common case of input checks, which can then
+/// search for the first bad entry only when there is one.
+///
+/// ```
+/// use kane_ode::all_finite;
+/// assert!(all_finite(&[1.0, -0.0, f64::MAX, f64::MIN_POSITIVE]));
+/// assert!(!all_finite(&[1.0, f64::NEG_INFINITY]));
+/// assert!(!all_finite(&[f64::NAN; 20]));
+/// assert!(all_finite(&[]));
+/// ```
 #[inline]
-pub(crate) fn all_finite(v: &[f64]) -> bool {
-    // x·0 is ±0 for a finite x and NaN for ±∞ or NaN, so the sum is zero
-    // exactly when every entry is finite (two instructions an entry).
-    v.iter().fold(0.0, |acc, &x| acc + x * 0.0) == 0.0
+pub fn all_finite(v: &[f64]) -> bool {
+    // x·0 is ±0 for a finite x and NaN for ±∞ or NaN, so a sum of them is
+    // zero exactly when every entry is finite, in whatever order it is
+    // added: eight independent sums (vector registers) run at the speed of
+    // the loads, where one chain would wait on each addition's latency.
+    let chunks = v.chunks_exact(8);
+    let tail = chunks.remainder().iter().fold(0.0, |acc, &x| acc + x * 0.0);
+    let mut lanes = [0.0f64; 8];
+    for chunk in chunks {
+        for (lane, &x) in lanes.iter_mut().zip(chunk) {
+            *lane += x * 0.0;
+        }
+    }
+    lanes.iter().sum::<f64>() + tail == 0.0
 }
 
 /// [`OdeError::StateLength`] unless `found == expected`.

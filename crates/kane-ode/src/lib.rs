@@ -105,6 +105,7 @@ mod system;
 mod tableau;
 pub mod tableaux;
 
+pub use buffer::all_finite;
 pub use error::{OdeError, SystemError};
 pub use events::{Direction, Event, EventHit};
 pub use integrator::Integrator;

@@ -23,6 +23,7 @@ use crate::kinematics::Kinematics;
 use crate::math::cholesky::{cholesky_in_place, inverse_in_place, solve_in_place};
 use crate::math::symmetric_product::neg_mul_symmetric;
 use crate::model::force_derivatives::ForceDerivatives;
+use crate::model::view::all_finite;
 use crate::model::{EvalError, Model};
 use crate::workspace::Workspace;
 
@@ -129,8 +130,10 @@ fn element_terms(
     d: &mut DynamicsDerivatives,
 ) -> Result<(), EvalError> {
     d.uniform_field = nalgebra::Vector3::zeros();
-    d.stiffness.fill(0.0);
-    d.damping.fill(0.0);
+    // Through the slices: one memset each (nalgebra's `fill` walks the
+    // matrix by index).
+    d.stiffness.as_mut_slice().fill(0.0);
+    d.damping.as_mut_slice().fill(0.0);
     d.force_time_rate.fill(0.0);
     d.element_time_unknown = None;
     let view = Kinematics {
@@ -152,15 +155,10 @@ fn element_terms(
         element.add_derivatives(&view, &mut acc)?;
         element.add_time_derivative(&view, &mut acc)?;
     }
-    let finite = d.uniform_field.iter().all(|x| x.is_finite())
-        && d.stiffness
-            .as_slice()
-            .iter()
-            .chain(d.damping.as_slice())
-            .chain(d.force_time_rate.iter())
-            .map(|x| x * 0.0)
-            .sum::<f64>()
-            == 0.0;
+    let finite = all_finite(d.uniform_field.as_slice())
+        && all_finite(d.stiffness.as_slice())
+        && all_finite(d.damping.as_slice())
+        && all_finite(&d.force_time_rate);
     if !finite {
         return Err(EvalError::NonFiniteInput {
             source_name: "the force elements' derivatives".to_owned(),
@@ -180,12 +178,8 @@ fn check_finite(model: &Model, d: &DynamicsDerivatives, t: f64) -> Result<(), Ev
         d.dtau_du.as_slice(),
         d.mass_matrix.as_slice(),
     ];
-    // `x · 0` is NaN exactly for the non-finite x: one branch-free sum
-    // first, the search only on failure.
-    if all
-        .iter()
-        .all(|m| m.iter().map(|x| x * 0.0).sum::<f64>() == 0.0)
-    {
+    // One branch-free pass first, the search only on failure.
+    if all.iter().all(|m| all_finite(m)) {
         return Ok(());
     }
     let bad = |m: &[f64]| m.iter().position(|x| !x.is_finite()).map(|i| i % nu);

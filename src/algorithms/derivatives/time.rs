@@ -105,16 +105,34 @@ pub(super) fn not_formed(d: &mut DynamicsDerivatives) {
     d.dudot_dt.fill(f64::NAN);
 }
 
-/// `d.dudot_dt = −M⁻¹ d.dtau_dt` by the Cholesky factor in `d.factor`
-/// (NaN when the time column is unavailable).
+/// `d.dudot_dt = −M⁻¹ d.dtau_dt`, by the Cholesky factor in `d.factor` on
+/// the reference path and by `M⁻¹` (formed by then) otherwise: a product
+/// of independent entries, where the solves chain their divisions (NaN
+/// when the time column is unavailable).
 pub(super) fn udot_wrt_t(d: &mut DynamicsDerivatives) {
     if d.time_unavailable.is_some() {
         d.dudot_dt.fill(f64::NAN);
         return;
     }
-    for (x, tau) in d.dudot_dt.iter_mut().zip(&d.dtau_dt) {
-        *x = -tau;
+    if d.reference {
+        for (x, tau) in d.dudot_dt.iter_mut().zip(&d.dtau_dt) {
+            *x = -tau;
+        }
+        solve_in_place(&d.factor, &mut d.dudot_dt);
+    } else {
+        // −Σ_k (M⁻¹)_·k τ_t,k, column by column (M⁻¹ is column-major).
+        let n = d.dtau_dt.len();
+        d.dudot_dt.fill(0.0);
+        for (column, &tau) in d
+            .inverse_mass_matrix
+            .as_slice()
+            .chunks_exact(n.max(1))
+            .zip(&d.dtau_dt)
+        {
+            for (x, &minv) in d.dudot_dt.iter_mut().zip(column) {
+                *x -= minv * tau;
+            }
+        }
     }
-    solve_in_place(&d.factor, &mut d.dudot_dt);
     d.udot_time_formed = true;
 }
