@@ -206,9 +206,10 @@
 //! (their drive forces have no derivatives here); they are what `∂/∂t`
 //! differentiates along (see [Time](#time-the-prescribed-motion)).
 
-use nalgebra::{DMatrix, Matrix6, Vector3};
+use nalgebra::{DMatrix, Vector3};
 
 use crate::Model;
+use crate::math::inertia_rate::InertiaRate;
 use crate::model::EvalError;
 use crate::spatial::{Force, Inertia, Motion};
 use crate::workspace::buffer;
@@ -268,9 +269,9 @@ pub struct DynamicsDerivatives {
 pub(crate) struct SweepBuffers {
     /// Composite inertia `Ic_k = Σ_sub I` of each subtree.
     pub composite: Vec<Inertia>,
-    /// Its rate `İc_k = Σ_sub (v ×* I − I v ×ᵐ)` (symmetric 6 x 6, rows and
-    /// columns ordered (angular, linear)).
-    pub composite_rate: Vec<Matrix6<f64>>,
+    /// Its rate `İc_k = Σ_sub (v ×* I − I v ×ᵐ)` (nine numbers, see
+    /// [`InertiaRate`]).
+    pub composite_rate: Vec<InertiaRate>,
     /// Subtree momentum `H_k = Σ_sub I v`.
     pub momentum: Vec<Force>,
     /// Subtree inertial wrench `F^I_k = Σ_sub (I (a − a_g) + v ×* I v)`.
@@ -307,7 +308,7 @@ impl SweepBuffers {
     pub(crate) fn try_new(nb: usize, nu: usize) -> Result<SweepBuffers, crate::model::EvalError> {
         Ok(SweepBuffers {
             composite: buffer("derivatives: composite inertias", Inertia::ZERO, nb, nu)?,
-            composite_rate: buffer("derivatives: inertia rates", Matrix6::zeros(), nb, nu)?,
+            composite_rate: buffer("derivatives: inertia rates", InertiaRate::ZERO, nb, nu)?,
             momentum: buffer("derivatives: subtree momenta", Force::ZERO, nb, nu)?,
             inertial: buffer("derivatives: inertial wrenches", Force::ZERO, nb, nu)?,
             a: buffer("derivatives: sweep A", Force::ZERO, nu, nu)?,

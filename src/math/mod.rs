@@ -19,6 +19,7 @@ pub(crate) mod articulated_inertia;
 pub(crate) mod cholesky;
 pub(crate) mod cholesky_fixed;
 pub(crate) mod dense;
+pub(crate) mod inertia_rate;
 pub(crate) mod ltdl;
 pub(crate) mod spatial;
 pub(crate) mod symmetric_product;

@@ -8,13 +8,14 @@
 //! by column; the equations, and how they follow from the tangent pass's
 //! recursion, are in the module docs of [`crate::derivatives`].
 
-use nalgebra::{DMatrix, Matrix6, Vector3, Vector6};
+use nalgebra::{DMatrix, Vector3};
 
 use super::tangent::{ElementTerms, fixed_in_child};
 use crate::Model;
 use crate::derivatives::{SweepBuffers, TangentBuffers};
+use crate::math::inertia_rate::InertiaRate;
 use crate::model::JointKind;
-use crate::spatial::{Force, Inertia, Motion};
+use crate::spatial::{Force, Motion};
 use crate::workspace::KinematicsBuffers;
 
 /// Spatial force cross product `m ×* f`.
@@ -64,37 +65,6 @@ fn dot<const N: usize>(a: &[f64; N], b: &[f64]) -> f64 {
     s0 + s1
 }
 
-/// `X y` for a symmetric 6 x 6 map of motions to forces.
-#[inline(always)]
-fn apply(x: &Matrix6<f64>, m: &Motion) -> Force {
-    let y = x * Vector6::new(m.ang.x, m.ang.y, m.ang.z, m.lin.x, m.lin.y, m.lin.z);
-    Force {
-        ang: Vector3::new(y[0], y[1], y[2]),
-        lin: Vector3::new(y[3], y[4], y[5]),
-    }
-}
-
-/// `İ = v ×* I − I (v ×ᵐ)` of one body: with `X = (v ×*) I`, `İ = X + Xᵀ`
-/// (`(v ×ᵐ)ᵀ = −(v ×*)` and I is symmetric).
-#[inline(always)]
-fn inertia_rate(i: &Inertia, v: &Motion) -> Matrix6<f64> {
-    let mut x = Matrix6::zeros();
-    for c in 0..6 {
-        let mut e = Motion::ZERO;
-        if c < 3 {
-            e.ang[c] = 1.0;
-        } else {
-            e.lin[c - 3] = 1.0;
-        }
-        let col = cross_force(v, &i.mul(&e));
-        for r in 0..3 {
-            x[(r, c)] = col.ang[r];
-            x[(r + 3, c)] = col.lin[r];
-        }
-    }
-    x + x.transpose()
-}
-
 /// Writes `∂τ/∂δq` into `dq`, `∂τ/∂u` into `du` and `M` into `m` (nu x nu,
 /// column-major) from the base pass's results in `b` (inertias,
 /// accelerations, subtree wrenches at `udot`) and the force elements'
@@ -122,7 +92,7 @@ pub(crate) fn all_columns(
         let (i, v) = (&b.inertia[k], &kin.frame_twist[k]);
         let h = i.mul(v);
         s.composite[k] = *i;
-        s.composite_rate[k] = inertia_rate(i, v);
+        s.composite_rate[k] = InertiaRate::of(i, v);
         s.momentum[k] = h;
         s.inertial[k] = i.mul(&minus(&b.acceleration[k], &field)) + cross_force(v, &h);
     }
@@ -169,7 +139,7 @@ pub(crate) fn all_columns(
             for (local, c) in (j.u_offset..j.u_offset + j.nu).enumerate() {
                 let sc = kin.partial_twist[c];
                 s.a[c] = ic.mul(&sc);
-                s.b[c] = apply(&idot, &sc) - cross_force(&sc, &hk);
+                s.b[c] = idot.apply(&sc) - cross_force(&sc, &hk);
                 s.d[c] = neg(&cross_force(&sc, &e));
                 let beta = w.cross_motion(&sc);
                 let gamma = minus(&sc.cross_motion(&g_minus_alpha), &beta.cross_motion(&w));
@@ -177,7 +147,7 @@ pub(crate) fn all_columns(
                 s.gamma[c] = gamma;
                 s.gq[c] = cross_force(&sc, &fi)
                     + ic.mul(&gamma)
-                    + apply(&idot, &beta)
+                    + idot.apply(&beta)
                     + cross_force(&beta, &hk);
                 let seen = !(in_frame && local < 3);
                 if seen {
@@ -192,7 +162,7 @@ pub(crate) fn all_columns(
                     let kappa = minus(&da, &sc.cross_motion(&v_k));
                     s.kappa[c] = kappa;
                     s.seen[c] = sc;
-                    s.gu[c] = ic.mul(&kappa) + apply(&idot, &sc) + cross_force(&sc, &hk);
+                    s.gu[c] = ic.mul(&kappa) + idot.apply(&sc) + cross_force(&sc, &hk);
                 } else {
                     s.kappa[c] = Motion::ZERO;
                     s.seen[c] = Motion::ZERO;
