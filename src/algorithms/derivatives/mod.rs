@@ -7,6 +7,7 @@
 //! chart. The equations are in the module docs of [`crate::derivatives`].
 
 mod chart;
+mod pairs;
 mod sweep;
 mod tangent;
 mod time;

@@ -10,6 +10,7 @@
 
 use nalgebra::{DMatrix, Vector3};
 
+use super::pairs;
 use super::tangent::{ElementTerms, fixed_in_child};
 use crate::Model;
 use crate::derivatives::{SweepBuffers, TangentBuffers};
@@ -52,19 +53,6 @@ fn pack<const N: usize>(parts: &[(&Vector3<f64>, &Vector3<f64>)], out: &mut [f64
     }
 }
 
-/// `Σ a_i b_i` over the first `N` entries in two interleaved partial sums
-/// (the pairs vectorize).
-#[inline(always)]
-fn dot<const N: usize>(a: &[f64; N], b: &[f64]) -> f64 {
-    let b = &b[..N];
-    let (mut s0, mut s1) = (0.0, 0.0);
-    for i in (0..N).step_by(2) {
-        s0 += a[i] * b[i];
-        s1 += a[i + 1] * b[i + 1];
-    }
-    s0 + s1
-}
-
 /// Writes `∂τ/∂δq` into `dq`, `∂τ/∂u` into `du` and `M` into `m` (nu x nu,
 /// column-major) from the base pass's results in `b` (inertias,
 /// accelerations, subtree wrenches at `udot`) and the force elements'
@@ -81,7 +69,7 @@ pub(crate) fn all_columns(
     du: &mut DMatrix<f64>,
     m: &mut DMatrix<f64>,
 ) {
-    let (nb, nu) = (model.bodies.len(), model.nu);
+    let nb = model.bodies.len();
     let field = Motion {
         ang: Vector3::zeros(),
         lin: terms.field,
@@ -206,45 +194,5 @@ pub(crate) fn all_columns(
         *x = -c;
     }
     m.fill(0.0);
-    // Entry (x, y) with x's body in the subtree of y's joint (added to the
-    // force elements' terms already there).
-    let speed_body = &model.speed_body[..nu];
-    let below = |x: usize, y: usize, dq: &mut [f64], du: &mut [f64], m: &mut [f64]| {
-        let (row, cq) = (&s.row[x], &s.col_q[y]);
-        let mut q = dot(cq, row);
-        if s.parent_fixed[x] && speed_body[x] == speed_body[y] {
-            // x's axis is fixed in the parent: it does not turn with y.
-            q -= kin.partial_twist[y]
-                .cross_motion(&kin.partial_twist[x])
-                .dot(&b.subtree_wrench[speed_body[x]]);
-        }
-        let at = y * nu + x;
-        dq[at] += q;
-        du[at] += dot(&s.col_u[y], row);
-        let s_y = [cq[12], cq[13], cq[14], cq[15], cq[16], cq[17]];
-        m[at] = dot(&s_y, row);
-    };
-    for c in 0..nu {
-        let kc = speed_body[c];
-        below(c, c, dq, du, m);
-        let mut next = model.speed_tree.lambda[c];
-        while let Some(r) = next {
-            below(c, r, dq, du, m);
-            if speed_body[r] == kc {
-                below(r, c, dq, du, m);
-                // M exactly symmetric (S_c · Ic S_r and S_r · Ic S_c differ
-                // by round-off).
-                m[c * nu + r] = m[r * nu + c];
-            } else {
-                // r above c's joint: its axis dotted with c's subtree
-                // wrench tangents.
-                let sr = &kin.partial_twist[r];
-                let at = c * nu + r;
-                dq[at] += sr.dot(&s.gq[c]);
-                du[at] += sr.dot(&s.gu[c]);
-                m[at] = m[r * nu + c];
-            }
-            next = model.speed_tree.lambda[r];
-        }
-    }
+    pairs::fill(model, kin, b, s, dq, du, m);
 }
