@@ -18,6 +18,14 @@ use nalgebra::DMatrix;
 /// `out = −A B` (see the module docs).
 pub(crate) fn neg_mul_symmetric(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
     #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx2")
+    {
+        // SAFETY: the CPU has AVX-512F and AVX2 (detected just above), the
+        // requirements of calling this `target_feature` function.
+        unsafe { neg_mul_avx512(a, b, out) };
+        return;
+    }
+    #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2 (detected just above), the one
         // requirement of calling a `target_feature(enable = "avx2")` function.
@@ -176,6 +184,80 @@ fn block_avx2<const C: usize, const W: usize>(
     }
 }
 
+/// The same entries as [`neg_mul_avx2`], 16 or 8 rows to a block in
+/// 512-bit registers (the rows left over by the AVX2 and portable blocks).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2")]
+fn neg_mul_avx512(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
+    let n = a.nrows();
+    let (a, b, out) = (a.as_slice(), b.as_slice(), out.as_mut_slice());
+    by_columns!(n, |j, C| {
+        let mut i = 0;
+        while i + 16 <= n {
+            block_avx512::<C, 2>(a, b, n, i, j, out);
+            i += 16;
+        }
+        if i + 8 <= n {
+            block_avx512::<C, 1>(a, b, n, i, j, out);
+            i += 8;
+        }
+        if i + 4 <= n {
+            block_avx2::<C, 1>(a, b, n, i, j, out);
+            i += 4;
+        }
+        if i < n {
+            rows::<C>(a, b, n, i, j, out);
+        }
+    });
+}
+
+/// [`block`] with `R = 8 W` rows held in `W` 512-bit registers per column.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[inline]
+fn block_avx512<const C: usize, const W: usize>(
+    a: &[f64],
+    b: &[f64],
+    n: usize,
+    i: usize,
+    j: usize,
+    out: &mut [f64],
+) {
+    use std::arch::x86_64::{
+        __m512d, _mm512_add_pd, _mm512_castpd_si512, _mm512_castsi512_pd, _mm512_loadu_pd,
+        _mm512_mul_pd, _mm512_set1_epi64, _mm512_set1_pd, _mm512_setzero_pd, _mm512_storeu_pd,
+        _mm512_xor_si512,
+    };
+    let mut acc: [[__m512d; W]; C] = [[_mm512_setzero_pd(); W]; C];
+    let cols: [&[f64]; C] = std::array::from_fn(|c| &b[(j + c) * n..(j + c + 1) * n]);
+    for (k, a_col) in a.chunks_exact(n).enumerate() {
+        // Bounds-checked: each load below reads 8 entries inside `ak`.
+        let ak = &a_col[i..i + 8 * W];
+        let lanes: [__m512d; W] = std::array::from_fn(|w| {
+            // SAFETY: `ak` has 8 W entries; this reads entries 8w..8w + 8.
+            unsafe { _mm512_loadu_pd(ak[8 * w..].as_ptr()) }
+        });
+        for (acc_c, col) in acc.iter_mut().zip(&cols) {
+            let bk = _mm512_set1_pd(col[k]);
+            for (x, lane) in acc_c.iter_mut().zip(&lanes) {
+                *x = _mm512_add_pd(*x, _mm512_mul_pd(*lane, bk));
+            }
+        }
+    }
+    // Negation flips the sign bit alone, as `-x`.
+    let sign = _mm512_set1_epi64(i64::MIN);
+    for (c, acc_c) in acc.iter().enumerate() {
+        let at = (j + c) * n + i;
+        let dst = &mut out[at..at + 8 * W];
+        for (w, x) in acc_c.iter().enumerate() {
+            let d = &mut dst[8 * w..8 * w + 8];
+            let negated = _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(*x), sign));
+            // SAFETY: `d` has 8 entries.
+            unsafe { _mm512_storeu_pd(d.as_mut_ptr(), negated) };
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -201,7 +283,7 @@ mod tests {
     /// a zero column of B checks the sign of zero entries).
     #[test]
     fn every_entry_is_its_ordered_sum_on_both_paths() {
-        for n in 1..=21 {
+        for n in (1..=21).chain([30, 33, 47, 70]) {
             let a = matrix(n, n as u64, true, None);
             let b = matrix(n, 50 + n as u64, false, Some(n / 2));
             let want = DMatrix::from_fn(n, n, |i, c| {
@@ -226,6 +308,17 @@ mod tests {
                 assert_eq!(bits(&out), bits(&want), "n {n}: AVX2");
             } else {
                 eprintln!("this CPU has no AVX2: only the portable path was run");
+            }
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx2")
+            {
+                let mut out = DMatrix::from_element(n, n, f64::NAN);
+                // SAFETY: AVX-512F and AVX2 detected just above.
+                unsafe { neg_mul_avx512(&a, &b, &mut out) };
+                assert_eq!(bits(&out), bits(&want), "n {n}: AVX-512");
+            } else {
+                eprintln!("this CPU has no AVX-512F: its path was not run");
             }
             // And it is −A B.
             assert!((&out + &a * &b).amax() <= 1e-14 * (n as f64), "n {n}");
