@@ -210,6 +210,7 @@ use nalgebra::{DMatrix, Vector3};
 
 use crate::Model;
 use crate::math::inertia_rate::InertiaRate;
+use crate::math::spd_inverse::panel_len;
 use crate::model::EvalError;
 use crate::spatial::{Force, Inertia, Motion};
 use crate::workspace::buffer;
@@ -250,8 +251,8 @@ pub struct DynamicsDerivatives {
     pub(crate) joint_names: Vec<String>,
     /// `U` of the Cholesky factorization `M = Uᵀ U`.
     pub(crate) factor: DMatrix<f64>,
-    /// `U⁻ᵀ`.
-    pub(crate) inverse_factor: DMatrix<f64>,
+    /// `U⁻ᵀ` in panels of four columns (`math::spd_inverse`).
+    pub(crate) inverse_factor: Vec<f64>,
     pub(crate) stiffness: DMatrix<f64>,
     pub(crate) damping: DMatrix<f64>,
     pub(crate) uniform_field: Vector3<f64>,
@@ -409,7 +410,15 @@ impl DynamicsDerivatives {
             element_time_unknown: None,
             joint_names: model.joints.iter().map(|j| j.joint.name.clone()).collect(),
             factor: dense("derivatives: Cholesky factor")?,
-            inverse_factor: dense("derivatives: inverse Cholesky factor")?,
+            inverse_factor: {
+                let what = "derivatives: inverse Cholesky factor";
+                let len = panel_len(nu).ok_or(EvalError::WorkspaceTooLarge {
+                    what,
+                    bytes: (nu as u128 + 3) * nu as u128 * 8,
+                    nu,
+                })?;
+                buffer(what, f64::NAN, len, nu)?
+            },
             stiffness: dense("derivatives: force stiffness")?,
             damping: dense("derivatives: force damping")?,
             uniform_field: Vector3::zeros(),

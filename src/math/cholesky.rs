@@ -1,9 +1,9 @@
 //! Dense Cholesky factorization `M = Uᵀ U` into a caller's buffer and the
-//! solve of `M x = b`, for systems of any size (the workspace holds `U`),
-//! and `M⁻¹` from the factor.
+//! solve of `M x = b`, for systems of any size (the workspace holds `U`;
+//! `M⁻¹` from the factor is in [`super::spd_inverse`]).
 //!
-//! On an x86-64 CPU with AVX2 (detected at run time) the factorization and
-//! the inverse run the same arithmetic in 256-bit registers:
+//! On an x86-64 CPU with AVX2 (detected at run time) the factorization
+//! runs the same arithmetic in 256-bit registers:
 //! every sum keeps its order and every product and sum is rounded as in the
 //! portable code (no fused multiply-add), so the results are the same bits
 //! on every CPU (up to the payload of a NaN); only more lanes go at once. The unit tests below compare
@@ -40,7 +40,7 @@ fn cholesky_avx2(m: &DMatrix<f64>, u: &mut DMatrix<f64>) -> Result<(), (usize, f
     cholesky_kernel(m, u)
 }
 
-/// Columns factored (or inverted) together: their entries are independent
+/// Columns factored together: their entries are independent
 /// chains of a dot product and a division, which the CPU overlaps, where one
 /// column alone waits on each division before the next dot product.
 const BLOCK: usize = 4;
@@ -127,65 +127,6 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     (s[0] + s[2]) + (s[1] + s[3]) + tail
 }
 
-/// `M⁻¹ = U⁻¹ U⁻ᵀ` from the factor `u` of [`cholesky_in_place`]: writes
-/// `Y = U⁻ᵀ` (lower triangular; its strict upper triangle zeroed) into `y`
-/// and the whole symmetric `M⁻¹ = Yᵀ Y` into `inverse`, in about n³/3
-/// multiply-adds (against 2 n³ for n solves with the unit vectors).
-pub(crate) fn inverse_in_place(u: &DMatrix<f64>, y: &mut DMatrix<f64>, inverse: &mut DMatrix<f64>) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2 (detected just above), the one
-        // requirement of calling a `target_feature(enable = "avx2")` function.
-        unsafe { inverse_in_place_avx2(u, y, inverse) };
-        return;
-    }
-    inverse_kernel(u, y, inverse);
-}
-
-/// [`inverse_kernel`] compiled for AVX2: its dot products keep their four
-/// partial sums (now one register), so the same bits.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn inverse_in_place_avx2(u: &DMatrix<f64>, y: &mut DMatrix<f64>, inverse: &mut DMatrix<f64>) {
-    inverse_kernel(u, y, inverse);
-}
-
-#[inline(always)]
-fn inverse_kernel(u: &DMatrix<f64>, y: &mut DMatrix<f64>, inverse: &mut DMatrix<f64>) {
-    let n = u.nrows();
-    let (u, ys) = (u.as_slice(), y.as_mut_slice());
-    // Uᵀ Y = 1, column j from row j down: y_jj = 1/U_jj,
-    // y_ij = −(Σ_{j≤k<i} U_ki y_kj)/U_ii (column i of U is contiguous),
-    // [`BLOCK`] columns interleaved row by row (each entry as alone).
-    let mut j0 = 0;
-    while j0 < n {
-        let w = BLOCK.min(n - j0);
-        for j in j0..j0 + w {
-            let col = &mut ys[j * n..(j + 1) * n];
-            col[..j].fill(0.0);
-            col[j] = 1.0 / u[j * n + j];
-        }
-        for i in j0 + 1..n {
-            let ui = &u[i * n..i * n + i];
-            let uii = u[i * n + i];
-            for j in j0..(j0 + w).min(i) {
-                let col = &mut ys[j * n..(j + 1) * n];
-                col[i] = -dot(&ui[j..i], &col[j..i]) / uii;
-            }
-        }
-        j0 += w;
-    }
-    // (M⁻¹)_ij = Σ_{k ≥ max(i, j)} Y_ki Y_kj.
-    let inv = inverse.as_mut_slice();
-    for j in 0..n {
-        for i in 0..=j {
-            let v = dot(&ys[i * n + j..(i + 1) * n], &ys[j * n + j..(j + 1) * n]);
-            inv[j * n + i] = v;
-            inv[i * n + j] = v;
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -209,7 +150,7 @@ mod tests {
     }
 
     #[test]
-    fn factor_inverse_and_solve_are_right() {
+    fn factor_and_solve_are_right() {
         for n in 1..=21 {
             let m = spd(n, n as u64);
             let mut u = DMatrix::zeros(n, n);
@@ -220,15 +161,7 @@ mod tests {
                 (ut.transpose() * &ut - &m).amax() <= 1e-14 * norm,
                 "n {n}: Uᵀ U"
             );
-            let (mut y, mut inv) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
-            inverse_in_place(&u, &mut y, &mut inv);
-            let eye = DMatrix::<f64>::identity(n, n);
-            let cond = norm * inv.amax();
-            assert!((&inv * &m - &eye).amax() <= 1e-14 * cond, "n {n}: M⁻¹ M");
-            assert!(
-                (0..n).all(|j| (0..j).all(|i| y[(i, j)] == 0.0)),
-                "n {n}: Y lower"
-            );
+            let inv = m.clone().try_inverse().unwrap();
             let mut x: Vec<f64> = (0..n).map(|i| (i as f64).cos()).collect();
             let rhs = DMatrix::from_column_slice(n, 1, &x);
             solve_in_place(&u, &mut x);
@@ -258,10 +191,9 @@ mod tests {
         assert!(cholesky_in_place(&m, &mut u.columns(0, 1).into_owned()).is_err());
     }
 
-    /// The column-at-a-time factor and inverse (the kernels before
-    /// [`BLOCK`]): the blocked kernels must give their bits, each entry's
-    /// sums being the same.
-    fn unblocked(m: &DMatrix<f64>) -> (DMatrix<f64>, DMatrix<f64>) {
+    /// The column-at-a-time factor (the kernel before [`BLOCK`]): the
+    /// blocked kernel must give its bits, each entry's sums being the same.
+    fn unblocked(m: &DMatrix<f64>) -> DMatrix<f64> {
         let n = m.nrows();
         let mut u = DMatrix::zeros(n, n);
         for j in 0..n {
@@ -281,25 +213,14 @@ mod tests {
             );
             u[(j, j)] = (u[(j, j)] - s).sqrt();
         }
-        let mut y = DMatrix::zeros(n, n);
-        for j in 0..n {
-            y[(j, j)] = 1.0 / u[(j, j)];
-            for i in j + 1..n {
-                let s = dot(
-                    &u.as_slice()[i * n + j..i * n + i],
-                    &y.as_slice()[j * n + j..j * n + i],
-                );
-                y[(i, j)] = -s / u[(i, i)];
-            }
-        }
-        (u, y)
+        u
     }
 
     #[test]
     fn blocked_columns_change_no_bit() {
         for n in (1..=21).chain([31, 64, 70]) {
             let m = spd(n, 3 * n as u64 + 1);
-            let (u0, y0) = unblocked(&m);
+            let u0 = unblocked(&m);
             let mut u = DMatrix::zeros(n, n);
             cholesky_in_place(&m, &mut u).unwrap();
             let upper = |a: &DMatrix<f64>| -> Vec<u64> {
@@ -309,9 +230,6 @@ mod tests {
                     .collect()
             };
             assert_eq!(upper(&u), upper(&u0), "n {n}: factor");
-            let (mut y, mut inv) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
-            inverse_in_place(&u, &mut y, &mut inv);
-            assert_eq!(bits(&y), bits(&y0), "n {n}: U⁻ᵀ");
         }
     }
 
@@ -323,20 +241,13 @@ mod tests {
             eprintln!("skipped: this CPU has no AVX2, only the portable path runs");
             return;
         }
-        for n in 1..=21 {
+        for n in (1..=21).chain([33, 70]) {
             let m = spd(n, 7 * n as u64);
             let (mut u1, mut u2) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
             cholesky_kernel(&m, &mut u1).unwrap();
             // SAFETY: AVX2 detected above.
             unsafe { cholesky_avx2(&m, &mut u2) }.unwrap();
             assert_eq!(bits(&u1), bits(&u2), "n {n}: factor");
-            let (mut y1, mut y2) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
-            let (mut i1, mut i2) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
-            inverse_kernel(&u1, &mut y1, &mut i1);
-            // SAFETY: AVX2 detected above.
-            unsafe { inverse_in_place_avx2(&u1, &mut y2, &mut i2) };
-            assert_eq!(bits(&y1), bits(&y2), "n {n}: U⁻ᵀ");
-            assert_eq!(bits(&i1), bits(&i2), "n {n}: M⁻¹");
         }
     }
 }

@@ -22,6 +22,7 @@ pub(crate) mod dense;
 pub(crate) mod inertia_rate;
 pub(crate) mod ltdl;
 pub(crate) mod spatial;
+pub(crate) mod spd_inverse;
 pub(crate) mod symmetric_product;
 pub(crate) mod trig;
 

@@ -21,7 +21,8 @@ use tangent::ElementTerms;
 use super::{applied_forces, pipeline};
 use crate::derivatives::DynamicsDerivatives;
 use crate::kinematics::Kinematics;
-use crate::math::cholesky::{cholesky_in_place, inverse_in_place, solve_in_place};
+use crate::math::cholesky::{cholesky_in_place, solve_in_place};
+use crate::math::spd_inverse::inverse_from_factor;
 use crate::math::symmetric_product::neg_mul_symmetric;
 use crate::model::force_derivatives::ForceDerivatives;
 use crate::model::view::all_finite;
@@ -277,7 +278,7 @@ pub(crate) fn udot_derivatives_with(
         reference_solves(model.nu, d);
     } else {
         // M⁻¹ from the factor, then the two products by matrix multiplication.
-        inverse_in_place(&d.factor, &mut d.inverse_factor, &mut d.inverse_mass_matrix);
+        inverse_from_factor(&d.factor, &mut d.inverse_factor, &mut d.inverse_mass_matrix);
         neg_mul_symmetric(&d.inverse_mass_matrix, &d.dtau_dq, &mut d.dudot_dq);
         neg_mul_symmetric(&d.inverse_mass_matrix, &d.dtau_du, &mut d.dudot_du);
     }
