@@ -295,12 +295,13 @@ pub(crate) struct SweepBuffers {
     pub kappa: Vec<Motion>,
     /// `S_r` where `u_r` enters the twists, else zero.
     pub seen: Vec<Motion>,
-    /// Per speed, packed for the pair loop: `(A_c, B_c, D_c)` as a row.
-    pub row: Vec<[f64; 18]>,
+    /// Per speed, packed for the pair loop (each 6-vector in 8 entries, the
+    /// last two zero): `(A_c, B_c, D_c)` as a row.
+    pub row: Vec<[f64; 24]>,
     /// `(γ_r, β_r, S_r)` as a column of `∂τ/∂δq`.
-    pub col_q: Vec<[f64; 18]>,
+    pub col_q: Vec<[f64; 24]>,
     /// `(κ_r, seen S_r)` as a column of `∂τ/∂u`.
-    pub col_u: Vec<[f64; 12]>,
+    pub col_u: Vec<[f64; 16]>,
     /// Whether speed c's axis is fixed in its joint's parent.
     pub parent_fixed: Vec<bool>,
 }
@@ -321,9 +322,9 @@ impl SweepBuffers {
             gamma: buffer("derivatives: sweep gamma", Motion::ZERO, nu, nu)?,
             kappa: buffer("derivatives: sweep kappa", Motion::ZERO, nu, nu)?,
             seen: buffer("derivatives: sweep seen axes", Motion::ZERO, nu, nu)?,
-            row: buffer("derivatives: sweep rows", [0.0; 18], nu, nu)?,
-            col_q: buffer("derivatives: sweep q columns", [0.0; 18], nu, nu)?,
-            col_u: buffer("derivatives: sweep u columns", [0.0; 12], nu, nu)?,
+            row: buffer("derivatives: sweep rows", [0.0; 24], nu, nu)?,
+            col_q: buffer("derivatives: sweep q columns", [0.0; 24], nu, nu)?,
+            col_u: buffer("derivatives: sweep u columns", [0.0; 16], nu, nu)?,
             parent_fixed: buffer("derivatives: sweep parent-fixed axes", false, nu, nu)?,
         })
     }

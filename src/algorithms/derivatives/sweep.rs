@@ -44,12 +44,14 @@ fn minus(a: &Motion, b: &Motion) -> Motion {
     }
 }
 
-/// Packs 6-vectors (angular, then linear parts) into `out`.
+/// Packs 6-vectors (angular, then linear parts) into `out`, each in a
+/// group of 8 entries padded with two zeros (the pair walk's vector lanes).
 #[inline(always)]
 fn pack<const N: usize>(parts: &[(&Vector3<f64>, &Vector3<f64>)], out: &mut [f64; N]) {
     for (i, (a, l)) in parts.iter().enumerate() {
-        out[6 * i..6 * i + 3].copy_from_slice(a.as_slice());
-        out[6 * i + 3..6 * i + 6].copy_from_slice(l.as_slice());
+        out[8 * i..8 * i + 3].copy_from_slice(a.as_slice());
+        out[8 * i + 3..8 * i + 6].copy_from_slice(l.as_slice());
+        out[8 * i + 6..8 * i + 8].fill(0.0);
     }
 }
 
