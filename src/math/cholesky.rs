@@ -23,30 +23,135 @@ pub(crate) fn cholesky_in_place(
     m: &DMatrix<f64>,
     u: &mut DMatrix<f64>,
 ) -> Result<(), (usize, f64)> {
+    factor(m, u, None)
+}
+
+/// [`cholesky_in_place`] with `scratch` (at least 4 n entries) for the
+/// rows of each panel of four columns, one vector register a row: the same
+/// sums, the same bits, fewer waits.
+pub(crate) fn cholesky_in_place_with(
+    m: &DMatrix<f64>,
+    u: &mut DMatrix<f64>,
+    scratch: &mut [f64],
+) -> Result<(), (usize, f64)> {
+    factor(m, u, Some(scratch))
+}
+
+fn factor(
+    m: &DMatrix<f64>,
+    u: &mut DMatrix<f64>,
+    panel: Option<&mut [f64]>,
+) -> Result<(), (usize, f64)> {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2 (detected just above), the one
         // requirement of calling a `target_feature(enable = "avx2")` function.
-        return unsafe { cholesky_avx2(m, u) };
+        return unsafe { cholesky_avx2(m, u, panel) };
     }
-    cholesky_kernel(m, u)
+    cholesky_kernel(m, u, panel, panel_rows_portable)
 }
 
 /// [`cholesky_kernel`] compiled for AVX2: its dot products keep their four
-/// partial sums (now one register), so the same bits.
+/// partial sums (now one register) and a panel's row is one register
+/// ([`panel_rows_avx2`]), so the same bits.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn cholesky_avx2(m: &DMatrix<f64>, u: &mut DMatrix<f64>) -> Result<(), (usize, f64)> {
-    cholesky_kernel(m, u)
+fn cholesky_avx2(
+    m: &DMatrix<f64>,
+    u: &mut DMatrix<f64>,
+    panel: Option<&mut [f64]>,
+) -> Result<(), (usize, f64)> {
+    // SAFETY: this function runs only where the CPU has AVX2.
+    cholesky_kernel(m, u, panel, |done, m, n, j0, rows| unsafe {
+        panel_rows_avx2(done, m, n, j0, rows)
+    })
 }
 
-/// Columns factored together: their entries are independent
+/// Columns factored together (a panel): their entries are independent
 /// chains of a dot product and a division, which the CPU overlaps, where one
 /// column alone waits on each division before the next dot product.
 const BLOCK: usize = 4;
 
+/// The rows `0..j0` of the columns `j0..j0 + 4` of U into `panel` (row i at
+/// `4i..4i + 4`), from the finished columns in `done`:
+/// `u_i,j = (m_ij − dot(u_·i[..i], u_·j[..i])) / u_ii`, each sum as
+/// [`dot`] forms it (four partial sums by k mod 4, the rest from −0 in
+/// order).
 #[inline(always)]
-fn cholesky_kernel(m: &DMatrix<f64>, u: &mut DMatrix<f64>) -> Result<(), (usize, f64)> {
+fn panel_rows_portable(done: &[f64], m: &[f64], n: usize, j0: usize, panel: &mut [f64]) {
+    for i in 0..j0 {
+        let col_i = &done[i * n..i * n + i + 1];
+        let body = i - i % 4;
+        for l in 0..BLOCK {
+            let mut s = [0.0; 4];
+            for k in (0..body).step_by(4) {
+                for (q, s_q) in s.iter_mut().enumerate() {
+                    *s_q += col_i[k + q] * panel[4 * (k + q) + l];
+                }
+            }
+            let tail = (body..i).fold(-0.0, |t, k| t + col_i[k] * panel[4 * k + l]);
+            let d = ((s[0] + s[2]) + (s[1] + s[3])) + tail;
+            panel[4 * i + l] = (m[(j0 + l) * n + i] - d) / col_i[i];
+        }
+    }
+}
+
+/// [`panel_rows_portable`] with a row of the panel in one 256-bit register.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn panel_rows_avx2(done: &[f64], m: &[f64], n: usize, j0: usize, panel: &mut [f64]) {
+    use std::arch::x86_64::{
+        _mm256_add_pd, _mm256_div_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_set_pd,
+        _mm256_set1_pd, _mm256_setzero_pd, _mm256_storeu_pd, _mm256_sub_pd,
+    };
+    for i in 0..j0 {
+        let col_i = &done[i * n..i * n + i + 1];
+        let body = i - i % 4;
+        let (above, row) = panel.split_at_mut(4 * i);
+        let load = |k: usize| {
+            let r = &above[4 * k..4 * k + 4];
+            // SAFETY: `r` has 4 entries.
+            unsafe { _mm256_loadu_pd(r.as_ptr()) }
+        };
+        let mut s = [_mm256_setzero_pd(); 4];
+        for k in (0..body).step_by(4) {
+            for (q, s_q) in s.iter_mut().enumerate() {
+                *s_q = _mm256_add_pd(
+                    *s_q,
+                    _mm256_mul_pd(_mm256_set1_pd(col_i[k + q]), load(k + q)),
+                );
+            }
+        }
+        let mut tail = _mm256_set1_pd(-0.0);
+        for k in body..i {
+            tail = _mm256_add_pd(tail, _mm256_mul_pd(_mm256_set1_pd(col_i[k]), load(k)));
+        }
+        let d = _mm256_add_pd(
+            _mm256_add_pd(_mm256_add_pd(s[0], s[2]), _mm256_add_pd(s[1], s[3])),
+            tail,
+        );
+        let b = _mm256_set_pd(
+            m[(j0 + 3) * n + i],
+            m[(j0 + 2) * n + i],
+            m[(j0 + 1) * n + i],
+            m[j0 * n + i],
+        );
+        let v = _mm256_div_pd(_mm256_sub_pd(b, d), _mm256_set1_pd(col_i[i]));
+        // SAFETY: `row` has at least 4 entries (the panel holds j0 > i rows).
+        unsafe { _mm256_storeu_pd(row[..4].as_mut_ptr(), v) };
+    }
+}
+
+#[inline(always)]
+fn cholesky_kernel(
+    m: &DMatrix<f64>,
+    u: &mut DMatrix<f64>,
+    mut panel: Option<&mut [f64]>,
+    panel_rows: impl Fn(&[f64], &[f64], usize, usize, &mut [f64]),
+) -> Result<(), (usize, f64)> {
     let n = m.nrows();
     let m = m.as_slice();
     let u = u.as_mut_slice();
@@ -59,13 +164,25 @@ fn cholesky_kernel(m: &DMatrix<f64>, u: &mut DMatrix<f64>) -> Result<(), (usize,
             rest[x * n..x * n + j + 1].copy_from_slice(&m[j * n..j * n + j + 1]);
         }
         // Rows of the finished columns: each entry as in a column alone,
-        // u_ij = (m_ij − Σ_{k<i} u_ki u_kj) / u_ii, the block's columns
-        // interleaved.
-        for i in 0..j0 {
-            let col_i = &done[i * n..i * n + i + 1];
-            for x in 0..w {
-                let col_j = &mut rest[x * n..x * n + i + 1];
-                col_j[i] = (col_j[i] - dot(&col_i[..i], &col_j[..i])) / col_i[i];
+        // u_ij = (m_ij − Σ_{k<i} u_ki u_kj) / u_ii.
+        match panel.as_deref_mut() {
+            Some(panel) if w == BLOCK && panel.len() >= BLOCK * j0 => {
+                let panel = &mut panel[..BLOCK * j0];
+                panel_rows(done, m, n, j0, panel);
+                for x in 0..w {
+                    for i in 0..j0 {
+                        rest[x * n + i] = panel[BLOCK * i + x];
+                    }
+                }
+            }
+            _ => {
+                for i in 0..j0 {
+                    let col_i = &done[i * n..i * n + i + 1];
+                    for x in 0..w {
+                        let col_j = &mut rest[x * n..x * n + i + 1];
+                        col_j[i] = (col_j[i] - dot(&col_i[..i], &col_j[..i])) / col_i[i];
+                    }
+                }
             }
         }
         // Within the block, column by column: each needs the pivots before it.
@@ -230,6 +347,10 @@ mod tests {
                     .collect()
             };
             assert_eq!(upper(&u), upper(&u0), "n {n}: factor");
+            let mut scratch = vec![f64::NAN; 4 * n];
+            let mut u2 = DMatrix::zeros(n, n);
+            cholesky_in_place_with(&m, &mut u2, &mut scratch).unwrap();
+            assert_eq!(upper(&u2), upper(&u0), "n {n}: panels");
         }
     }
 
@@ -244,10 +365,17 @@ mod tests {
         for n in (1..=21).chain([33, 70]) {
             let m = spd(n, 7 * n as u64);
             let (mut u1, mut u2) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
-            cholesky_kernel(&m, &mut u1).unwrap();
+            cholesky_kernel(&m, &mut u1, None, panel_rows_portable).unwrap();
             // SAFETY: AVX2 detected above.
-            unsafe { cholesky_avx2(&m, &mut u2) }.unwrap();
+            unsafe { cholesky_avx2(&m, &mut u2, None) }.unwrap();
             assert_eq!(bits(&u1), bits(&u2), "n {n}: factor");
+            let mut scratch = vec![f64::NAN; 4 * n];
+            let (mut u3, mut u4) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
+            cholesky_kernel(&m, &mut u3, Some(&mut scratch), panel_rows_portable).unwrap();
+            // SAFETY: AVX2 detected above.
+            unsafe { cholesky_avx2(&m, &mut u4, Some(&mut scratch)) }.unwrap();
+            assert_eq!(bits(&u1), bits(&u3), "n {n}: panels");
+            assert_eq!(bits(&u1), bits(&u4), "n {n}: panels, AVX2");
         }
     }
 }

@@ -21,7 +21,7 @@ use tangent::ElementTerms;
 use super::{applied_forces, pipeline};
 use crate::derivatives::DynamicsDerivatives;
 use crate::kinematics::Kinematics;
-use crate::math::cholesky::{cholesky_in_place, solve_in_place};
+use crate::math::cholesky::{cholesky_in_place_with, solve_in_place};
 use crate::math::spd_inverse::inverse_from_factor;
 use crate::math::symmetric_product::neg_mul_symmetric;
 use crate::model::force_derivatives::ForceDerivatives;
@@ -268,7 +268,8 @@ pub(crate) fn udot_derivatives_with(
         time::not_formed(d);
         return Err(e);
     }
-    let factored = cholesky_in_place(&d.mass_matrix, &mut d.factor);
+    // `d.inverse_factor` is scratch until the inverse below fills it.
+    let factored = cholesky_in_place_with(&d.mass_matrix, &mut d.factor, &mut d.inverse_factor);
     if factored.is_err() {
         time::not_formed(d);
     }
