@@ -351,6 +351,12 @@ mod tests {
             let mut u2 = DMatrix::zeros(n, n);
             cholesky_in_place_with(&m, &mut u2, &mut scratch).unwrap();
             assert_eq!(upper(&u2), upper(&u0), "n {n}: panels");
+            // Scratch too short for the later panels: those take the dot
+            // products instead, the same bits, no panic.
+            let mut short = vec![f64::NAN; 4];
+            let mut u3 = DMatrix::zeros(n, n);
+            cholesky_in_place_with(&m, &mut u3, &mut short).unwrap();
+            assert_eq!(upper(&u3), upper(&u0), "n {n}: short scratch");
         }
     }
 
