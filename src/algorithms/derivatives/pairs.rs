@@ -239,6 +239,38 @@ mod tests {
         assert!(narrow[2].iter().any(|&x| f64::from_bits(x).is_finite()));
     }
 
+    /// The walk's entries against the tangent pass, direction by
+    /// direction (the reference path): a free root (pairs within one
+    /// body, its axes fixed in the parent), branches and ancestor pairs.
+    #[test]
+    fn the_walk_gives_the_tangent_reference() {
+        let model = crate::models::floating_tree::floating_tree(3, 4).unwrap();
+        let (q, u) = crate::models::floating_tree::sample_state(&model);
+        let mut ws = Workspace::new(&model);
+        let mut d = DynamicsDerivatives::new(&model);
+        model
+            .udot_derivatives(&mut ws, &mut d, 0.0, &q, &u)
+            .unwrap();
+        let mut r = DynamicsDerivatives::new(&model);
+        r.use_tangent_reference(true);
+        model
+            .udot_derivatives(&mut ws, &mut r, 0.0, &q, &u)
+            .unwrap();
+        for (what, a, b) in [
+            ("∂τ/∂δq", &d.dtau_dq, &r.dtau_dq),
+            ("∂τ/∂u", &d.dtau_du, &r.dtau_du),
+            ("M", &d.mass_matrix, &r.mass_matrix),
+        ] {
+            let scale = b.amax().max(1.0);
+            assert!(
+                (a - b).amax() <= 1e-12 * scale,
+                "{what}: {}",
+                (a - b).amax()
+            );
+            assert!(b.amax() > 0.1, "{what}: a zero reference sees nothing");
+        }
+    }
+
     /// The lane sums follow the stated order (a cancellation shows it).
     #[test]
     fn pair_sums_follow_their_stated_order() {
@@ -252,10 +284,16 @@ mod tests {
             cq[l] = v;
         }
         cu[..8].copy_from_slice(&[3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        // lanes 2, 3 and 6 of u too: ((3 + 0) + (5 + 0)) + ((0 + 0) + (7 + 0))
+        // only if each pair is added (a difference anywhere changes 15).
+        for (l, v) in [(2, 5.0), (3, 7.0)] {
+            row[l] = 1.0;
+            cu[l] = v;
+        }
         cq[16] = 0.5;
         let [q, u, m] = pair_sums_portable(&row, &cq, &cu);
         assert_eq!(q, 3.0);
-        assert_eq!(u, 3.0);
+        assert_eq!(u, 15.0);
         assert_eq!(m, 0.5);
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
