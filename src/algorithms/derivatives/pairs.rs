@@ -269,7 +269,11 @@ mod tests {
             );
             assert!(b.amax() > 0.1, "{what}: a zero reference sees nothing");
         }
-        assert_eq!(d.mass_matrix, d.mass_matrix.transpose(), "M exactly symmetric");
+        assert_eq!(
+            d.mass_matrix,
+            d.mass_matrix.transpose(),
+            "M exactly symmetric"
+        );
     }
 
     /// The lane sums follow the stated order (a cancellation shows it).
