@@ -126,8 +126,8 @@ unsafe fn panel_rows_avx2(done: &[f64], m: &[f64], n: usize, j0: usize, panel: &
             }
         }
         let mut tail = _mm256_set1_pd(-0.0);
-        for k in body..i {
-            tail = _mm256_add_pd(tail, _mm256_mul_pd(_mm256_set1_pd(col_i[k]), load(k)));
+        for (k, &c) in (body..i).zip(&col_i[body..i]) {
+            tail = _mm256_add_pd(tail, _mm256_mul_pd(_mm256_set1_pd(c), load(k)));
         }
         let d = _mm256_add_pd(
             _mm256_add_pd(_mm256_add_pd(s[0], s[2]), _mm256_add_pd(s[1], s[3])),

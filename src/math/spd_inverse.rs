@@ -94,8 +94,8 @@ fn inverse_factor_portable(u: &[f64], n: usize, panels: &mut [f64]) {
                     }
                 }
                 let mut tail = 0.0;
-                for k in j0 + body..i {
-                    tail += col[k] * y(k);
+                for (k, &c) in (j0 + body..i).zip(&col[j0 + body..i]) {
+                    tail += c * y(k);
                 }
                 let sum = ((s[0] + s[2]) + (s[1] + s[3])) + tail;
                 *out = -(sum / u[i * n + i]);
@@ -176,8 +176,8 @@ fn inverse_factor_avx2(u: &[f64], n: usize, panels: &mut [f64]) {
                 }
             }
             let mut tail = _mm256_setzero_pd();
-            for k in j0 + body..i {
-                tail = _mm256_add_pd(tail, _mm256_mul_pd(_mm256_set1_pd(col[k]), load(k)));
+            for (k, &c) in (j0 + body..i).zip(&col[j0 + body..i]) {
+                tail = _mm256_add_pd(tail, _mm256_mul_pd(_mm256_set1_pd(c), load(k)));
             }
             let sum = _mm256_add_pd(
                 _mm256_add_pd(_mm256_add_pd(s[0], s[2]), _mm256_add_pd(s[1], s[3])),
