@@ -248,19 +248,7 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 mod tests {
     use super::*;
 
-    /// A symmetric positive definite n x n matrix with entries of order 1
-    /// and a spread of scales (a random `Aᵀ A + n 1`, then rows and columns
-    /// scaled by up to 10³), from a fixed linear congruential sequence.
-    fn spd(n: usize, seed: u64) -> DMatrix<f64> {
-        let mut unit = crate::math::test_sequence(seed);
-        let mut next = || unit() * 2.0 - 1.0;
-        let a = DMatrix::from_fn(n, n, |_, _| next());
-        let scale: Vec<f64> = (0..n)
-            .map(|i| 10f64.powf(3.0 * (i as f64 / n as f64)))
-            .collect();
-        let m = a.transpose() * &a + DMatrix::identity(n, n) * n as f64;
-        DMatrix::from_fn(n, n, |i, j| m[(i, j)] * scale[i] * scale[j])
-    }
+    use crate::math::test_spd as spd;
 
     fn bits(m: &DMatrix<f64>) -> Vec<u64> {
         m.iter().map(|x| x.to_bits()).collect()

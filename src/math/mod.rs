@@ -43,3 +43,19 @@ pub(crate) fn test_sequence(seed: u64) -> impl FnMut() -> f64 {
         (x >> 11) as f64 / (1u64 << 53) as f64
     }
 }
+
+/// A symmetric positive definite n x n matrix for the dense kernels' unit
+/// tests: `Aᵀ A + n 1` with A from [`test_sequence`] in (−1, 1), then rows
+/// and columns scaled by up to 10³ (a spread of scales).
+#[cfg(test)]
+pub(crate) fn test_spd(n: usize, seed: u64) -> nalgebra::DMatrix<f64> {
+    use nalgebra::DMatrix;
+    let mut unit = test_sequence(seed);
+    let mut next = || unit() * 2.0 - 1.0;
+    let a = DMatrix::from_fn(n, n, |_, _| next());
+    let scale: Vec<f64> = (0..n)
+        .map(|i| 10f64.powf(3.0 * (i as f64 / n as f64)))
+        .collect();
+    let m = a.transpose() * &a + DMatrix::identity(n, n) * n as f64;
+    DMatrix::from_fn(n, n, |i, j| m[(i, j)] * scale[i] * scale[j])
+}

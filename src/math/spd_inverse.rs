@@ -233,18 +233,7 @@ mod tests {
     use super::*;
     use crate::math::cholesky::cholesky_in_place;
 
-    /// A symmetric positive definite matrix with a spread of scales, as in
-    /// the Cholesky tests.
-    fn spd(n: usize, seed: u64) -> DMatrix<f64> {
-        let mut unit = crate::math::test_sequence(seed);
-        let mut next = || unit() * 2.0 - 1.0;
-        let a = DMatrix::from_fn(n, n, |_, _| next());
-        let scale: Vec<f64> = (0..n)
-            .map(|i| 10f64.powf(3.0 * (i as f64 / n as f64)))
-            .collect();
-        let m = a.transpose() * &a + DMatrix::identity(n, n) * n as f64;
-        DMatrix::from_fn(n, n, |i, j| m[(i, j)] * scale[i] * scale[j])
-    }
+    use crate::math::test_spd as spd;
 
     fn inverse(m: &DMatrix<f64>, wide: bool) -> DMatrix<f64> {
         let n = m.nrows();
