@@ -175,6 +175,7 @@ fn radau5_integrates_stiff_contact_to_the_law() {
             h_max: 1e-4,
             ..StepOptions::default()
         },
+        ..Default::default()
     };
     let mut stepper = Radau5::new(13, options).unwrap();
     let e = rebound_speed(&mut stepper, k, c, v) / v;

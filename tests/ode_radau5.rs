@@ -466,6 +466,7 @@ fn newton_failure_is_a_typed_error() {
             h_init: Some(0.1),
             ..Default::default()
         },
+        ..Default::default()
     };
     let mut stepper = Radau5::new(1, opts).unwrap();
     let err = Integrator::new()
@@ -482,7 +483,8 @@ fn options_are_validated() {
             step: StepOptions {
                 h_max: 0.0,
                 ..Default::default()
-            }
+            },
+            ..Default::default()
         }),
         OdeError::InvalidStepSize { name: "h_max", .. }
     ));
@@ -492,7 +494,8 @@ fn options_are_validated() {
                 h_min: 2.0,
                 h_max: 1.0,
                 ..Default::default()
-            }
+            },
+            ..Default::default()
         }),
         OdeError::StepBounds { .. }
     ));

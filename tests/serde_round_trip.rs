@@ -166,6 +166,17 @@ fn ode_options_and_solutions_round_trip_exactly() {
     assert_eq!(round_trip(&ode45), ode45);
     let dop853 = Dop853Options::default();
     assert_eq!(round_trip(&dop853), dop853);
+    let radau = kane::ode::Radau5Options::with_tol(tol.clone())
+        .with_jacobian_refresh(kane::ode::JacobianRefresh::WhenSlow { rate: 0.0 });
+    assert_eq!(round_trip(&radau), radau);
+    // Options written before the refresh rule existed read as SciPy's rule.
+    let mut old = serde_json::to_value(&radau).unwrap();
+    old.as_object_mut().unwrap().remove("jacobian_refresh");
+    let back: kane::ode::Radau5Options = serde_json::from_value(old).unwrap();
+    assert_eq!(back.jacobian_refresh, kane::ode::JacobianRefresh::default());
+    let every = radau.with_jacobian_refresh(kane::ode::JacobianRefresh::EveryStep);
+    assert_eq!(round_trip(&every), every);
+    assert_eq!(back.step, every.step);
     for step in [Rk4Step::Size(0.01), Rk4Step::Steps(100)] {
         assert_eq!(round_trip(&step), step);
     }

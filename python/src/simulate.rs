@@ -77,6 +77,7 @@ pub fn stepper(method: Method, dim: usize) -> Result<Box<dyn Stepper + Send>, ka
                     tol: tol(rtol, atol),
                     ..Radau5Options::default().step
                 },
+                ..Default::default()
             };
             Box::new(Radau5::new(dim, opts)?)
         }

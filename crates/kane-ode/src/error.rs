@@ -117,6 +117,14 @@ pub enum OdeError {
         /// What the parameter must satisfy.
         reason: &'static str,
     },
+    /// The contraction rate of
+    /// [`JacobianRefresh::WhenSlow`](crate::JacobianRefresh::WhenSlow) is
+    /// negative, NaN or infinite.
+    #[error("Radau5's Jacobian refresh rate {rate} is invalid: it must be finite and non-negative")]
+    InvalidJacobianRefresh {
+        /// The rate given.
+        rate: f64,
+    },
     /// A step size, step bound, step count or output interval is not a finite
     /// positive number (`h_min` may be zero, `h_max` may be infinite).
     #[error("`{name}` = {value} is invalid: it must be finite and positive")]

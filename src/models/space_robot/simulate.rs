@@ -314,6 +314,7 @@ impl SpaceRobot {
                         },
                         ..Radau5Options::default().step
                     },
+                    ..Default::default()
                 };
                 integrator.run(system, &mut Radau5::new(dim, opts)?, t0, &y0, t_end)?
             }

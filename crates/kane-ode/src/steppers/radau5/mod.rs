@@ -60,6 +60,9 @@
 
 mod error_estimate;
 mod newton;
+mod options;
+
+pub use options::{JacobianRefresh, Radau5Options};
 
 use nalgebra::Complex;
 
@@ -70,7 +73,7 @@ use crate::buffer::{check_len, first_non_finite, zeros};
 use crate::dense_lu::DenseLu;
 use crate::interpolant::{Interpolant, InterpolantKind, eval_into};
 use crate::stepper::stepper_accessors;
-use crate::stepsize::{StepBounds, StepOptions, Tolerances, Weights, hairer_initial_step};
+use crate::stepsize::{StepBounds, Weights, hairer_initial_step};
 use crate::tableaux::radau5::P;
 use crate::{OdeError, OdeSystem, Stats, Stepper};
 
@@ -81,28 +84,6 @@ const MIN_FACTOR: f64 = 0.2;
 const MAX_FACTOR: f64 = 10.0;
 /// Consecutive singular iteration matrices (each halving h) tolerated.
 const MAX_SINGULAR: usize = 5;
-
-/// Options of [`Radau5`]: the tolerances and step bounds every adaptive
-/// stepper shares.
-///
-/// Defaults: those of [`StepOptions`] (rtol 1e-3, atol 1e-6, Hairer's
-/// initial step, here with the third-order error exponent 1/4 as SciPy,
-/// `h_min = 0`, `h_max = ∞`).
-#[derive(Debug, Clone, PartialEq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct Radau5Options {
-    /// Tolerances and step-size bounds.
-    pub step: StepOptions,
-}
-
-impl Radau5Options {
-    /// The defaults with the tolerances `tol`.
-    pub fn with_tol(tol: Tolerances) -> Self {
-        Self {
-            step: StepOptions::with_tol(tol),
-        }
-    }
-}
 
 /// Radau IIA order-5 implicit stepper for stiff systems (Hairer & Wanner's
 /// RADAU5, SciPy's `Radau`).
@@ -115,11 +96,12 @@ impl Radau5Options {
 /// per-column increments the stepper keeps for the whole integration, with
 /// its atol as threshold) and two LU decompositions, of the real
 /// (μ_real/h·I − J) and of the complex (μ_complex/h·I − J) iteration
-/// matrix. J is kept across steps while the iteration converges fast (it is
-/// re-evaluated after a step that needed more than 2 iterations at a
-/// contraction rate above 10⁻³, or when an iteration fails); the LU
-/// factors are kept while the step size is unchanged (a proposed change
-/// below 20 % is not made, to keep them).
+/// matrix. J is kept across steps while the iteration converges fast (by
+/// default it is re-evaluated after a step that needed more than 2
+/// iterations at a contraction rate above 10⁻³, or when an iteration
+/// fails; [`JacobianRefresh`] sets the rule: renew a cheap analytic J
+/// more often); the LU factors are kept while the step size is unchanged
+/// (a proposed change below 20 % is not made, to keep them).
 ///
 /// Failures: an iteration that does not converge with a fresh Jacobian
 /// halves h; when h falls below the minimum that way the integration ends
@@ -163,6 +145,7 @@ pub struct Radau5 {
     h_min: f64,
     h_max: f64,
     newton_tol: f64,
+    jacobian_refresh: JacobianRefresh,
     /// Unsigned size of the next attempt.
     h_abs: f64,
     /// Accepted step size and error norm of the previous step (predictive
@@ -219,10 +202,11 @@ impl Radau5 {
     ///
     /// # Errors
     /// [`OdeError::InvalidTolerance`] and [`OdeError::StateLength`] for bad
-    /// tolerances (as [`Tolerances`]), [`OdeError::InvalidStepSize`] for a
+    /// tolerances (as [`Tolerances`](crate::Tolerances)), [`OdeError::InvalidStepSize`] for a
     /// bad `h_init`, `h_min` or `h_max`, [`OdeError::StepBounds`] if
-    /// `h_min > h_max`, [`OdeError::DimensionTooLarge`] if the buffers
-    /// (three n×n matrices) cannot be allocated.
+    /// `h_min > h_max`, [`OdeError::InvalidJacobianRefresh`] for a
+    /// negative or non-finite refresh rate, [`OdeError::DimensionTooLarge`]
+    /// if the buffers (three n×n matrices) cannot be allocated.
     pub fn new(dim: usize, options: Radau5Options) -> Result<Self, OdeError> {
         const NAME: &str = "Radau5";
         let StepBounds {
@@ -231,6 +215,7 @@ impl Radau5 {
             h_min,
             h_max,
         } = options.step.validate(dim, NAME)?;
+        let jacobian_refresh = options.jacobian_refresh.validate()?;
         let rtol = weights.rtol;
         // SciPy's Newton tolerance: max(10 eps / rtol, min(0.03, √rtol)).
         let newton_tol = (10.0 * f64::EPSILON / rtol).max(0.03f64.min(rtol.sqrt()));
@@ -249,6 +234,7 @@ impl Radau5 {
             h_min,
             h_max,
             newton_tol,
+            jacobian_refresh,
             h_abs: 0.0,
             h_abs_old: 0.0,
             err_old: 0.0,
@@ -463,7 +449,7 @@ impl Stepper for Radau5 {
             let safety =
                 0.9 * (2 * NEWTON_MAXITER + 1) as f64 / (2 * NEWTON_MAXITER + iterations) as f64;
             if err_norm <= 1.0 && first_non_finite(&self.y_new).is_none() {
-                let recompute = iterations > 2 && rate > 1e-3;
+                let recompute = self.jacobian_refresh.renews(iterations, rate);
                 break (t_new, h, err_norm, safety, recompute);
             }
             let factor = predict_factor(h_abs, h_abs_old, err_norm, err_old);

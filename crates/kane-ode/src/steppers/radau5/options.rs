@@ -1,0 +1,148 @@
+//! The options of [`Radau5`](super::Radau5): tolerances and step bounds,
+//! and the rule for renewing the Jacobian.
+
+use crate::OdeError;
+use crate::stepsize::{StepOptions, Tolerances};
+
+/// Options of [`Radau5`](super::Radau5): the tolerances and step bounds every adaptive
+/// stepper shares, and when the Jacobian is evaluated anew.
+///
+/// Defaults: those of [`StepOptions`] (rtol 1e-3, atol 1e-6, Hairer's
+/// initial step, here with the third-order error exponent 1/4 as SciPy,
+/// `h_min = 0`, `h_max = ∞`) and [`JacobianRefresh::default`] (SciPy's
+/// rule: J renewed after a step that needed more than 2 Newton iterations
+/// at a contraction rate above 10⁻³).
+#[derive(Debug, Clone, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Radau5Options {
+    /// Tolerances and step-size bounds.
+    pub step: StepOptions,
+    /// When the Jacobian is evaluated anew.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub jacobian_refresh: JacobianRefresh,
+}
+
+impl Radau5Options {
+    /// The defaults with the tolerances `tol`.
+    pub fn with_tol(tol: Tolerances) -> Self {
+        Self {
+            step: StepOptions::with_tol(tol),
+            ..Self::default()
+        }
+    }
+
+    /// These options with the Jacobian refresh rule `refresh`.
+    pub fn with_jacobian_refresh(self, refresh: JacobianRefresh) -> Self {
+        Self {
+            jacobian_refresh: refresh,
+            ..self
+        }
+    }
+}
+
+/// When [`Radau5`](super::Radau5) evaluates its Jacobian J anew after an accepted step
+/// (it always does at the start, and when the Newton iteration fails with
+/// an older J).
+///
+/// A new J costs its evaluation and the two LU decompositions of the
+/// iteration matrices (μ/h·I − J), real and complex; a kept J costs
+/// Newton iterations once the state has moved on (each iteration 3
+/// evaluations of f and the solves). A finite-difference J costs n
+/// evaluations of f and is worth keeping while the iteration converges
+/// fast, which SciPy's rule does; an analytic J cheaper than a Newton
+/// iteration (the exact Jacobian of a multibody model costs about 3
+/// evaluations of f) is worth renewing after every step that needed a
+/// third iteration: `WhenSlow { rate: 0.0 }`. (Hairer and Wanner's RADAU5
+/// calls the threshold `WORK(3)`, to be increased where Jacobians are
+/// costly; a negative one there renews J after every accepted step, here
+/// [`EveryStep`](Self::EveryStep).)
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum JacobianRefresh {
+    /// After an accepted step that needed more than 2 Newton iterations at
+    /// a contraction rate above `rate` (finite, ≥ 0). The default,
+    /// `rate: 1e-3`, is SciPy's `Radau` (and RADAU5's default threshold).
+    WhenSlow {
+        /// The contraction rate of the last iteration above which J is
+        /// renewed.
+        rate: f64,
+    },
+    /// After every accepted step: the iteration matrices are then formed
+    /// at every step, and the step size follows the controller without
+    /// being held to keep them.
+    EveryStep,
+}
+
+impl Default for JacobianRefresh {
+    /// SciPy's rule, `WhenSlow { rate: 1e-3 }`.
+    fn default() -> Self {
+        Self::WhenSlow { rate: 1e-3 }
+    }
+}
+
+impl JacobianRefresh {
+    /// Whether an accepted step that took `iterations` Newton iterations,
+    /// the last at contraction `rate`, renews J.
+    pub(super) fn renews(self, iterations: usize, rate: f64) -> bool {
+        match self {
+            Self::WhenSlow { rate: threshold } => iterations > 2 && rate > threshold,
+            Self::EveryStep => true,
+        }
+    }
+
+    /// The rule, or [`OdeError::InvalidJacobianRefresh`] for a rate that
+    /// is negative, NaN or infinite.
+    pub(super) fn validate(self) -> Result<Self, OdeError> {
+        match self {
+            Self::WhenSlow { rate } if !(rate.is_finite() && rate >= 0.0) => {
+                Err(OdeError::InvalidJacobianRefresh { rate })
+            }
+            _ => Ok(self),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::JacobianRefresh;
+
+    #[test]
+    fn renews_after_a_third_iteration_above_the_rate_or_every_step() {
+        let scipy = JacobianRefresh::default();
+        let any = JacobianRefresh::WhenSlow { rate: 0.0 };
+        // (iterations, rate, SciPy's rule, rate 0)
+        for (iterations, rate, by_scipy, by_any) in [
+            (2, 0.5, false, false),
+            (3, 5e-4, false, true),
+            (3, 1e-3, false, true),
+            (3, 2e-3, true, true),
+            (6, 0.9, true, true),
+            (3, 0.0, false, false),
+            (1, f64::NAN, false, false),
+        ] {
+            assert_eq!(
+                scipy.renews(iterations, rate),
+                by_scipy,
+                "{iterations} {rate}"
+            );
+            assert_eq!(any.renews(iterations, rate), by_any, "{iterations} {rate}");
+            assert!(JacobianRefresh::EveryStep.renews(iterations, rate));
+        }
+    }
+
+    #[test]
+    fn only_finite_non_negative_rates_are_valid() {
+        for rate in [0.0, 1e-3, 1.0, f64::MAX] {
+            let r = JacobianRefresh::WhenSlow { rate };
+            assert_eq!(r.validate().unwrap(), r);
+        }
+        for rate in [-0.0 - 1e-300, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(
+                JacobianRefresh::WhenSlow { rate }.validate().is_err(),
+                "{rate}"
+            );
+        }
+        let every = JacobianRefresh::EveryStep;
+        assert_eq!(every.validate().unwrap(), every);
+    }
+}
