@@ -174,6 +174,27 @@ fn stiff_chain_radau_beats_explicit_methods_and_the_exact_jacobian_saves_evaluat
         ex.total_evaluations,
         fd.total_evaluations
     );
+    // At 1e-8 the differences take 8 Jacobians; the exact run, renewing its
+    // Jacobian after every step that needed a third Newton iteration, 18:
+    // fewer iterations as well as no evaluations inside Jacobians (over 32
+    // perturbed initial states the exact run is the cheaper on all 32,
+    // 361 ± 10 evaluations fewer: `work_precision --ensemble 32`).
+    let (fd, ex) = (
+        ok(&p, Method::Radau5, 1e-8),
+        ok(&p, Method::Radau5Exact, 1e-8),
+    );
+    assert!(
+        ex.jacobians > 2 * fd.jacobians,
+        "{} vs {}",
+        ex.jacobians,
+        fd.jacobians
+    );
+    assert!(
+        ex.total_evaluations + 300 < fd.total_evaluations,
+        "exact {} vs differences {}",
+        ex.total_evaluations,
+        fd.total_evaluations
+    );
 }
 
 /// The exact method refuses a problem that is not a multibody model, with

@@ -17,14 +17,18 @@
 //! `docs/work_precision.md`.
 //!
 //! ```text
-//! cargo run --release --example work_precision [-- [--quick] [OUTPUT_DIR]]
+//! cargo run --release --example work_precision [-- [--quick] [--repeat N] [--ensemble N] [OUTPUT_DIR]]
 //! ```
 //!
 //! Writes `OUTPUT_DIR` (default `work_precision_out/`): `work_precision.png`
 //! (one log-log panel per problem), `table.csv` (every counter of every
 //! run) and `table.md` (evaluations and error per method and rtol).
-//! `--quick` runs rtol = 1e-4, 1e-8 and 1e-12 only.
+//! `--quick` runs rtol = 1e-4, 1e-8 and 1e-12 only; `--repeat N` times
+//! Radau5's two Jacobians on the multibody problems by the median of N
+//! interleaved runs; `--ensemble N` compares those two on the stiff chain
+//! over N perturbed initial states (`ensemble.md`).
 
+mod ensemble;
 mod plot;
 mod runner;
 #[path = "../support/mod.rs"]
@@ -46,6 +50,15 @@ struct Cli {
     /// Only rtol = 1e-4, 1e-8 and 1e-12 (for CI).
     #[arg(long)]
     quick: bool,
+    /// Time Radau5's two Jacobians by the median of N runs each,
+    /// interleaved (finite differences, exact, finite differences, ...) on
+    /// the multibody problems; the other wall times are single runs.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    repeat: u32,
+    /// Also compare Radau5's two Jacobians on the stiff chain over N
+    /// perturbed initial states (mean evaluations; `ensemble.md`).
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u32).range(0..=10_000))]
+    ensemble: u32,
     /// Output directory.
     #[arg(default_value = "work_precision_out")]
     output_dir: PathBuf,
@@ -189,7 +202,52 @@ fn write_file(path: &Path, text: &str) -> Result<(), Error> {
 }
 
 /// Runs the comparison at `rtols` and writes the three files into `dir`.
-fn run_into(dir: &Path, rtols: &[f64]) -> Result<Vec<Record>, Error> {
+/// The median wall time of `repeat` runs of each Radau5 variant on each
+/// multibody problem and rtol, the two variants alternating so that both
+/// see the same machine (it is shared, and changes speed).
+fn retime_radau(problems: &[Problem], rtols: &[f64], records: &mut [Record], repeat: usize) {
+    let methods = [Method::Radau5, Method::Radau5Exact];
+    for p in problems.iter().filter(|p| p.kind.is_multibody()) {
+        for &rtol in rtols {
+            let mut times = [Vec::with_capacity(repeat), Vec::with_capacity(repeat)];
+            for _ in 0..repeat {
+                for (k, &m) in methods.iter().enumerate() {
+                    times[k].push(runner::run(p, m, rtol).wall_s);
+                }
+            }
+            for (k, &m) in methods.iter().enumerate() {
+                let t = &mut times[k];
+                t.sort_by(f64::total_cmp);
+                let median = if t.len() % 2 == 1 {
+                    t[t.len() / 2]
+                } else {
+                    0.5 * (t[t.len() / 2 - 1] + t[t.len() / 2])
+                };
+                if let Some(r) = records
+                    .iter_mut()
+                    .find(|r| r.problem == p.name && r.method == m && r.rtol == rtol)
+                {
+                    r.wall_s = median;
+                }
+            }
+            say(format_args!(
+                "{:<12} rtol {:<6} Radau5 wall time, median of {repeat}: {:.4} s (exact J {:.4} s)\n",
+                p.name,
+                support::num(rtol),
+                records
+                    .iter()
+                    .find(|r| r.problem == p.name && r.method == methods[0] && r.rtol == rtol)
+                    .map_or(f64::NAN, |r| r.wall_s),
+                records
+                    .iter()
+                    .find(|r| r.problem == p.name && r.method == methods[1] && r.rtol == rtol)
+                    .map_or(f64::NAN, |r| r.wall_s),
+            ));
+        }
+    }
+}
+
+fn run_into(dir: &Path, rtols: &[f64], repeat: usize) -> Result<Vec<Record>, Error> {
     let problems = runner::problems().map_err(Error::Run)?;
     support::create_output_dir(dir)?;
     let mut records = Vec::new();
@@ -221,6 +279,9 @@ fn run_into(dir: &Path, rtols: &[f64]) -> Result<Vec<Record>, Error> {
                 records.push(r);
             }
         }
+    }
+    if repeat > 1 {
+        retime_radau(&problems, rtols, &mut records, repeat);
     }
     // The cross-check of the space robot's reference: kane's DOP853 at the
     // reference's own tolerance and at 1e-13, against SciPy's DOP853 on the
@@ -266,7 +327,15 @@ fn run(cli: &Cli) -> Result<(), Error> {
         &runner::RTOLS
     };
     let start = Instant::now();
-    run_into(&cli.output_dir, rtols)?;
+    run_into(&cli.output_dir, rtols, cli.repeat as usize)?;
+    if cli.ensemble > 0 {
+        let problems = runner::problems().map_err(Error::Run)?;
+        if let Some(chain) = problems.iter().find(|p| p.name == "stiff_chain") {
+            let table = ensemble::compare(chain, rtols, cli.ensemble as usize);
+            write_file(&cli.output_dir.join("ensemble.md"), &table)?;
+            say(format_args!("{table}"));
+        }
+    }
     say(format_args!(
         "Wrote {} (table.csv, table.md, work_precision.png) in {:.1} s\n",
         cli.output_dir.display(),

@@ -7,8 +7,9 @@ use std::time::Instant;
 
 use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
 use kane::ode::{
-    Dop853, Dop853Options, FnSystem, Integrator, OdeError, OdeSystem, Output, PiController,
-    PostStep, Radau5, Radau5Options, Rk45, Rk45Options, StepOptions, Stepper, Tolerances,
+    Dop853, Dop853Options, FnSystem, Integrator, JacobianRefresh, OdeError, OdeSystem, Output,
+    PiController, PostStep, Radau5, Radau5Options, Rk45, Rk45Options, StepOptions, Stepper,
+    Tolerances,
 };
 use kane::system::MultibodySystem;
 use kane::{
@@ -89,15 +90,20 @@ impl Method {
                 },
             )?),
             Method::Dop853 => Box::new(Dop853::new(dim, Dop853Options::scipy(tol))?),
-            Method::Radau5 | Method::Radau5Exact => Box::new(Radau5::new(
-                dim,
-                Radau5Options {
-                    step: StepOptions {
-                        tol,
-                        ..Radau5Options::default().step
+            Method::Radau5 | Method::Radau5Exact => {
+                let options = Radau5Options::with_tol(tol);
+                // The exact Jacobian costs about 3 evaluations of f, the
+                // third Newton iteration it saves 3 and the solves: renewed
+                // after every step that needed one (JacobianRefresh's docs).
+                Box::new(Radau5::new(
+                    dim,
+                    if self == Method::Radau5Exact {
+                        options.with_jacobian_refresh(JacobianRefresh::WhenSlow { rate: 0.0 })
+                    } else {
+                        options
                     },
-                },
-            )?),
+                )?)
+            }
         })
     }
 }
@@ -421,6 +427,12 @@ pub fn error(problem: &Problem, y: &[f64]) -> f64 {
 /// end time and measures the work and the error there. A failed run (too
 /// many steps, a Newton failure, ...) is a record with `failure` set.
 pub fn run(problem: &Problem, method: Method, rtol: f64) -> Record {
+    run_from(problem, method, rtol, &problem.y0)
+}
+
+/// As [`run`], from the initial state `y0` instead of the problem's; the
+/// error is measured (against the problem's reference) only from its own.
+pub fn run_from(problem: &Problem, method: Method, rtol: f64, y0: &[f64]) -> Record {
     let atol = rtol * problem.atol_scale;
     let mut record = Record {
         problem: problem.name,
@@ -443,7 +455,7 @@ pub fn run(problem: &Problem, method: Method, rtol: f64) -> Record {
         return record;
     }
     let start = Instant::now();
-    let (result, evaluations) = final_state(problem, method, rtol, atol);
+    let (result, evaluations) = final_state(problem, method, rtol, atol, y0);
     record.wall_s = start.elapsed().as_secs_f64();
     record.total_evaluations = evaluations;
     match result {
@@ -454,7 +466,9 @@ pub fn run(problem: &Problem, method: Method, rtol: f64) -> Record {
             record.jacobians = stats.jacobian_evaluations;
             record.lu_decompositions = stats.lu_decompositions;
             record.jacobian_rhs_evaluations = evaluations.saturating_sub(stats.rhs_evaluations);
-            record.error = error(problem, &y);
+            if y0 == problem.y0.as_slice() {
+                record.error = error(problem, &y);
+            }
         }
         Err(e) => {
             record.failure = Some(match e {
@@ -510,16 +524,22 @@ fn multibody(
 
 /// The final state and statistics of one run, and the evaluations counted
 /// (also for a failed run).
-fn final_state(problem: &Problem, method: Method, rtol: f64, atol: f64) -> (Outcome, usize) {
+fn final_state(
+    problem: &Problem,
+    method: Method,
+    rtol: f64,
+    atol: f64,
+    y0: &[f64],
+) -> (Outcome, usize) {
     let tol = Tolerances {
         rtol,
         atol: atol.into(),
     };
-    let mut stepper = match method.stepper(problem.y0.len(), tol) {
+    let mut stepper = match method.stepper(y0.len(), tol) {
         Ok(s) => s,
         Err(e) => return (Err(e), 0),
     };
-    let (y0, t_end) = (&problem.y0, problem.t_end);
+    let t_end = problem.t_end;
     match &problem.kind {
         Kind::SpaceRobot(robot) => multibody(robot.model(), true, method, &mut stepper, y0, t_end),
         Kind::StiffChain(model) => multibody(model, false, method, &mut stepper, y0, t_end),
