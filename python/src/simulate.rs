@@ -1,12 +1,13 @@
 //! `kane.simulate` and `kane.simulate_batch`: integration of a model's
 //! equations of motion with the library's steppers, the GIL released.
 
-use kane::Model;
 use kane::ode::{
-    Dop853, Dop853Options, Integrator, Output, PiController, PostStep, Radau5, Radau5Options, Rk4,
-    Rk4Step, Rk45, Rk45Options, Solution, StepOptions, Stepper, Termination, Tolerances,
+    Dop853, Dop853Options, Integrator, JacobianRefresh, Output, PiController, PostStep, Radau5,
+    Radau5Options, Rk4, Rk4Step, Rk45, Rk45Options, Solution, StepOptions, Stepper, Termination,
+    Tolerances,
 };
 use kane::system::MultibodySystem;
+use kane::{JacobianMethod, Model};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -47,8 +48,32 @@ pub fn method(name: &str, rtol: f64, atol: f64, dt: Option<f64>) -> PyResult<Met
     })
 }
 
-/// The stepper of `method` for a state of dimension `dim`.
+/// The Jacobian named `name` ("finite_difference" or "exact").
+pub fn jacobian(name: &str) -> PyResult<JacobianMethod> {
+    match name {
+        "finite_difference" => Ok(JacobianMethod::FiniteDifference),
+        "exact" => Ok(JacobianMethod::Exact),
+        other => Err(value_error(format!(
+            "`jacobian` = {other:?}: expected \"finite_difference\" or \"exact\""
+        ))),
+    }
+}
+
+/// The stepper of `method` for a state of dimension `dim`, with SciPy's
+/// rule for renewing Radau's Jacobian.
 pub fn stepper(method: Method, dim: usize) -> Result<Box<dyn Stepper + Send>, kane::Error> {
+    stepper_for(method, dim, JacobianMethod::FiniteDifference)
+}
+
+/// The stepper of `method` for a state of dimension `dim`; Radau with the
+/// exact Jacobian renews it after every step that needed a third Newton
+/// iteration (`JacobianRefresh::WhenSlow { rate: 0.0 }`: it costs less
+/// than that iteration), with differences by SciPy's rule.
+pub fn stepper_for(
+    method: Method,
+    dim: usize,
+    jacobian: JacobianMethod,
+) -> Result<Box<dyn Stepper + Send>, kane::Error> {
     let tol = |rtol: f64, atol: f64| Tolerances {
         rtol,
         atol: atol.into(),
@@ -72,12 +97,16 @@ pub fn stepper(method: Method, dim: usize) -> Result<Box<dyn Stepper + Send>, ka
             Box::new(Dop853::new(dim, Dop853Options::scipy(tol(rtol, atol)))?)
         }
         Method::Radau { rtol, atol } => {
+            let refresh = match jacobian {
+                JacobianMethod::Exact => JacobianRefresh::WhenSlow { rate: 0.0 },
+                _ => JacobianRefresh::default(),
+            };
             let opts = Radau5Options {
                 step: StepOptions {
                     tol: tol(rtol, atol),
                     ..Radau5Options::default().step
                 },
-                ..Default::default()
+                jacobian_refresh: refresh,
             };
             Box::new(Radau5::new(dim, opts)?)
         }
@@ -87,7 +116,8 @@ pub fn stepper(method: Method, dim: usize) -> Result<Box<dyn Stepper + Send>, ka
 
 /// Integrates `model` from `y0` over `(t0, t1)`, renormalizing the
 /// quaternions after every step (as the space robot does); output at
-/// `t_eval` or at every accepted step.
+/// `t_eval` or at every accepted step; Radau's Jacobian by `jacobian`.
+#[allow(clippy::too_many_arguments)]
 pub fn run(
     model: &Model,
     y0: &[f64],
@@ -95,9 +125,10 @@ pub fn run(
     t1: f64,
     t_eval: Option<&[f64]>,
     method: Method,
+    jacobian: JacobianMethod,
     max_steps: usize,
 ) -> Result<Solution, kane::Error> {
-    let mut system = MultibodySystem::new(model);
+    let mut system = MultibodySystem::new(model).with_jacobian(jacobian);
     let nq = model.nq();
     let output = match t_eval {
         Some(t) => Output::Times(t.to_vec()),
@@ -110,7 +141,7 @@ pub fn run(
             model.normalize_quaternions(&mut y[..nq])?;
             Ok(PostStep::Projected)
         });
-    let mut stepper = stepper(method, y0.len())?;
+    let mut stepper = stepper_for(method, y0.len(), jacobian)?;
     let sol = integrator.run(&mut system, &mut *stepper, t0, y0, t1)?;
     Ok(sol)
 }
@@ -188,6 +219,7 @@ pub struct Args {
     pub t1: f64,
     pub t_eval: Option<Vec<f64>>,
     pub method: Method,
+    pub jacobian: JacobianMethod,
 }
 
 /// Reads the arguments shared by the simulate functions.
@@ -198,6 +230,7 @@ pub fn args(
     rtol: f64,
     atol: f64,
     dt: Option<f64>,
+    jacobian: &str,
 ) -> PyResult<Args> {
     let (t0, t1) = t_span;
     let t_eval = match t_eval {
@@ -209,6 +242,7 @@ pub fn args(
         t1,
         t_eval,
         method: self::method(method, rtol, atol, dt)?,
+        jacobian: self::jacobian(jacobian)?,
     })
 }
 
@@ -217,11 +251,17 @@ pub fn args(
 /// "dop853", "radau" (implicit, stiff) or "rk4" (fixed step `dt`), at
 /// tolerances `rtol`, `atol`. Output at the times `t_eval` (from the dense
 /// output; they do not change the steps) or, if None, after every step.
+/// `jacobian`: Radau's Jacobian, "finite_difference" (n + 1 evaluations
+/// of the equations each, kept while the Newton iteration converges fast:
+/// SciPy's rule) or "exact" (the model's analytical derivatives, renewed
+/// after every step that needed a third Newton iteration; a force element
+/// or motion without derivatives fails the run with `kane.EvalError`);
+/// the explicit methods use no Jacobian and ignore it.
 /// Quaternions are renormalized after every step. The GIL is released.
 /// Errors: `kane.OdeError` (tolerances, step, output times), the model's
 /// `kane.EvalError`, `ValueError` for shapes and options.
 #[pyfunction]
-#[pyo3(signature = (model, y0, t_span, t_eval = None, method = "rk45", rtol = 1e-8, atol = 1e-10, dt = None, max_steps = 10_000_000))]
+#[pyo3(signature = (model, y0, t_span, t_eval = None, method = "rk45", rtol = 1e-8, atol = 1e-10, dt = None, max_steps = 10_000_000, jacobian = "finite_difference"))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
     py: Python<'_>,
@@ -234,10 +274,11 @@ pub fn simulate(
     atol: f64,
     dt: Option<f64>,
     max_steps: usize,
+    jacobian: &str,
 ) -> PyResult<PySolution> {
     let m = model.model.clone();
     let y0 = arrays::vec(y0, "y0", m.nq() + m.nu())?;
-    let a = args(t_span, t_eval, method, rtol, atol, dt)?;
+    let a = args(t_span, t_eval, method, rtol, atol, dt, jacobian)?;
     let sol = py
         .detach(|| {
             run(
@@ -247,6 +288,7 @@ pub fn simulate(
                 a.t1,
                 a.t_eval.as_deref(),
                 a.method,
+                a.jacobian,
                 max_steps,
             )
         })
@@ -258,7 +300,7 @@ pub fn simulate(
 /// threads (None: all cores), the GIL released. Returns a list of N
 /// Solutions, each equal to the serial `simulate` of its row.
 #[pyfunction]
-#[pyo3(signature = (model, Y0, t_span, t_eval = None, method = "rk45", rtol = 1e-8, atol = 1e-10, dt = None, max_steps = 10_000_000, threads = None))]
+#[pyo3(signature = (model, Y0, t_span, t_eval = None, method = "rk45", rtol = 1e-8, atol = 1e-10, dt = None, max_steps = 10_000_000, threads = None, jacobian = "finite_difference"))]
 #[allow(clippy::too_many_arguments, non_snake_case)]
 pub fn simulate_batch(
     py: Python<'_>,
@@ -272,11 +314,12 @@ pub fn simulate_batch(
     dt: Option<f64>,
     max_steps: usize,
     threads: Option<usize>,
+    jacobian: &str,
 ) -> PyResult<Vec<PySolution>> {
     let m = model.model.clone();
     let dim = m.nq() + m.nu();
     let (n, y0) = arrays::matrix(Y0, "Y0", None, dim)?;
-    let a = args(t_span, t_eval, method, rtol, atol, dt)?;
+    let a = args(t_span, t_eval, method, rtol, atol, dt, jacobian)?;
     let pool = batch::pool(threads)?;
     let result = py.detach(|| {
         let errors = FirstError::new();
@@ -285,7 +328,8 @@ pub fn simulate_batch(
                 .into_par_iter()
                 .map(|i| {
                     let y = &y0[i * dim..(i + 1) * dim];
-                    match run(&m, y, a.t0, a.t1, a.t_eval.as_deref(), a.method, max_steps) {
+                    let t_eval = a.t_eval.as_deref();
+                    match run(&m, y, a.t0, a.t1, t_eval, a.method, a.jacobian, max_steps) {
                         Ok(s) => Some(s),
                         Err(e) => {
                             errors.record(i, e);
