@@ -164,7 +164,7 @@ fn inverse_factor_avx2(u: &[f64], n: usize, panels: &mut [f64]) {
             // Rows j0..i of the panel, all written by earlier iterations.
             let rows = &panels[at(n, p, j0)..at(n, p, i)];
             let load = |k: usize| {
-                let r = &rows[(k - j0) * LANES..(k - j0 + 1) * LANES];
+                let r = &rows[(k - j0) * LANES..][..LANES];
                 // SAFETY: `r` has LANES = 4 entries.
                 unsafe { _mm256_loadu_pd(r.as_ptr()) }
             };
