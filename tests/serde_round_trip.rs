@@ -174,9 +174,33 @@ fn ode_options_and_solutions_round_trip_exactly() {
     old.as_object_mut().unwrap().remove("jacobian_refresh");
     let back: kane::ode::Radau5Options = serde_json::from_value(old).unwrap();
     assert_eq!(back.jacobian_refresh, kane::ode::JacobianRefresh::default());
-    let every = radau.with_jacobian_refresh(kane::ode::JacobianRefresh::EveryStep);
+    let every = radau
+        .clone()
+        .with_jacobian_refresh(kane::ode::JacobianRefresh::EveryStep);
     assert_eq!(round_trip(&every), every);
     assert_eq!(back.step, every.step);
+    // A misspelt key is refused, not read as the default rule.
+    let mut typo = serde_json::to_value(&radau).unwrap();
+    let rule = typo
+        .as_object_mut()
+        .unwrap()
+        .remove("jacobian_refresh")
+        .unwrap();
+    typo.as_object_mut()
+        .unwrap()
+        .insert("jacobian_refesh".into(), rule);
+    let e = serde_json::from_value::<kane::ode::Radau5Options>(typo).unwrap_err();
+    assert!(e.to_string().contains("jacobian_refesh"), "{e}");
+    // A rule read from a file is validated where the stepper is made.
+    let bad: kane::ode::Radau5Options = serde_json::from_value(serde_json::json!({
+        "step": serde_json::to_value(&radau.step).unwrap(),
+        "jacobian_refresh": {"WhenSlow": {"rate": -1.0}},
+    }))
+    .unwrap();
+    assert!(matches!(
+        kane::ode::Radau5::new(2, bad),
+        Err(kane::ode::OdeError::InvalidJacobianRefresh { rate }) if rate == -1.0
+    ));
     for step in [Rk4Step::Size(0.01), Rk4Step::Steps(100)] {
         assert_eq!(round_trip(&step), step);
     }

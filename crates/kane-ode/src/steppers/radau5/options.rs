@@ -14,6 +14,7 @@ use crate::stepsize::{StepOptions, Tolerances};
 /// at a contraction rate above 10⁻³).
 #[derive(Debug, Clone, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Radau5Options {
     /// Tolerances and step-size bounds.
     pub step: StepOptions,
@@ -40,28 +41,36 @@ impl Radau5Options {
     }
 }
 
-/// When [`Radau5`](super::Radau5) evaluates its Jacobian J anew after an accepted step
-/// (it always does at the start, and when the Newton iteration fails with
-/// an older J).
+/// When [`Radau5`](super::Radau5) evaluates its Jacobian J anew after an
+/// accepted step (it always does at the start, and when the Newton
+/// iteration fails with an older J).
 ///
-/// A new J costs its evaluation and the two LU decompositions of the
-/// iteration matrices (μ/h·I − J), real and complex; a kept J costs
-/// Newton iterations once the state has moved on (each iteration 3
-/// evaluations of f and the solves). A finite-difference J costs n
-/// evaluations of f and is worth keeping while the iteration converges
-/// fast, which SciPy's rule does; an analytic J cheaper than a Newton
-/// iteration (the exact Jacobian of a multibody model costs about 3
-/// evaluations of f) is worth renewing after every step that needed a
-/// third iteration: `WhenSlow { rate: 0.0 }`. (Hairer and Wanner's RADAU5
-/// calls the threshold `WORK(3)`, to be increased where Jacobians are
-/// costly; a negative one there renews J after every accepted step, here
-/// [`EveryStep`](Self::EveryStep).)
+/// A renewal costs the Jacobian and the two LU decompositions of the
+/// iteration matrices (μ/h·I − J), real and complex; a kept J costs Newton
+/// iterations once the state has moved on (each iteration 3 evaluations of
+/// f and the solves). A finite-difference J costs n evaluations of f and
+/// is worth keeping while the iteration converges fast, which SciPy's rule
+/// does. A cheap analytic J may be worth renewing after every step that
+/// needed a third iteration, `WhenSlow { rate: 0.0 }`, when a fresh one
+/// spares later third iterations: on the stiff chain of the
+/// work-precision comparison (the exact Jacobian of a multibody model,
+/// about 3.3 evaluations of f) it does, 4,412 evaluations at rtol 1e-8
+/// against 4,747 with SciPy's rule, for 11 more renewals
+/// (`docs/work_precision.md`). The
+/// threshold plays the part of RADAU5's `WORK(3)` (Hairer and Wanner: to
+/// be increased where Jacobians are costly, negative to renew J after
+/// every accepted step, here [`EveryStep`](Self::EveryStep)).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub enum JacobianRefresh {
-    /// After an accepted step that needed more than 2 Newton iterations at
-    /// a contraction rate above `rate` (finite, ≥ 0). The default,
-    /// `rate: 1e-3`, is SciPy's `Radau` (and RADAU5's default threshold).
+    /// After an accepted step that needed more than 2 Newton iterations,
+    /// the last at a contraction rate above `rate` (finite, ≥ 0). The
+    /// default, `rate: 1e-3`, is SciPy's `Radau`. `rate: 0.0` renews J
+    /// after every step that needed a third iteration (its rate is
+    /// positive unless the correction vanished); a rate of 1 or more
+    /// never renews it after an accepted step (an iteration contracting
+    /// that slowly fails, and is retried with a fresh J).
     WhenSlow {
         /// The contraction rate of the last iteration above which J is
         /// renewed.
@@ -136,7 +145,7 @@ mod tests {
             let r = JacobianRefresh::WhenSlow { rate };
             assert_eq!(r.validate().unwrap(), r);
         }
-        for rate in [-0.0 - 1e-300, -1.0, f64::NAN, f64::INFINITY] {
+        for rate in [-1e-300, -1.0, f64::NAN, f64::INFINITY] {
             assert!(
                 JacobianRefresh::WhenSlow { rate }.validate().is_err(),
                 "{rate}"
