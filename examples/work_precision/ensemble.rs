@@ -3,9 +3,11 @@
 //! At tight tolerances a single run cannot rank the two: each run keeps
 //! a handful of Jacobians, and which state each was taken at sets the
 //! Newton iterations and the error estimates of the thousands of steps
-//! after it, so a change of the Jacobian by round-off moves the count by
-//! up to about 0.6 %. The mean over perturbed initial states, with the
-//! standard error of the paired difference, ranks them.
+//! after it, so a small change of the Jacobian or the initial state moves
+//! the count by more than the differences' own evaluations. The mean over
+//! perturbed initial states, with the standard error of the paired
+//! difference, ranks them. (Evaluations and time only: the reference, and
+//! so the error, belongs to the problem's own initial state.)
 
 use std::fmt::Write as _;
 
@@ -44,32 +46,39 @@ fn initial_states(problem: &Problem, states: usize) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// Per rtol, over `states` initial states (the two methods alternating
-/// state by state): the mean evaluations of each, the mean of the paired
-/// difference (differences − exact) with its standard error, how many
-/// states the exact run is the cheaper on, and each method's total wall
-/// time. Markdown.
+/// Per rtol, over `states` initial states (the two methods alternating,
+/// each first on every other state): the mean evaluations of each, the
+/// mean of the paired difference (differences − exact) with its standard
+/// error, how many states the exact run is the cheaper on, each method's
+/// total wall time, and the states on which either run failed (left out
+/// of the means). Markdown.
 pub fn compare(problem: &Problem, rtols: &[f64], states: usize) -> String {
     let y0s = initial_states(problem, states);
     let mut s = format!(
         "### {}: Radau5's Jacobians over {states} initial states\n\n\
          First joint's angle moved by up to ±0.05 rad, the sprung joints' by up to \
-         ±5e-5 rad; the two methods alternate state by state. Difference: \
-         differences' evaluations − exact's, mean ± standard error.\n\n\
-         | rtol | differences: mean evals | exact J: mean evals | difference | exact cheaper | wall s (exact J), total |\n\
-         |---:|---:|---:|---:|---:|---:|\n",
+         ±5e-5 rad; the two methods alternate, each first on every other state. \
+         Difference: differences' evaluations − exact's, mean ± standard error.\n\n\
+         | rtol | differences: mean evals | exact J: mean evals | difference | exact cheaper | wall s (exact J), total | failed |\n\
+         |---:|---:|---:|---:|---:|---:|---:|\n",
         problem.title
     );
     for &rtol in rtols {
         let (mut fd, mut ex, mut d, mut d2) = (0.0, 0.0, 0.0, 0.0);
-        let (mut t_fd, mut t_ex, mut wins, mut failed) = (0.0, 0.0, 0, 0);
-        for y0 in &y0s {
-            let a = runner::run_from(problem, Method::Radau5, rtol, y0);
-            let b = runner::run_from(problem, Method::Radau5Exact, rtol, y0);
+        let (mut t_fd, mut t_ex, mut wins, mut ok) = (0.0, 0.0, 0usize, 0usize);
+        for (k, y0) in y0s.iter().enumerate() {
+            let run = |m| runner::run_from(problem, m, rtol, y0);
+            let (a, b) = if k % 2 == 0 {
+                let a = run(Method::Radau5);
+                (a, run(Method::Radau5Exact))
+            } else {
+                let b = run(Method::Radau5Exact);
+                (run(Method::Radau5), b)
+            };
             if a.failure.is_some() || b.failure.is_some() {
-                failed += 1;
                 continue;
             }
+            ok += 1;
             let (ea, eb) = (a.total_evaluations as f64, b.total_evaluations as f64);
             fd += ea;
             ex += eb;
@@ -79,16 +88,26 @@ pub fn compare(problem: &Problem, rtols: &[f64], states: usize) -> String {
             t_ex += b.wall_s;
             wins += usize::from(eb < ea);
         }
-        let n = (states - failed) as f64;
+        let rtol_text = support::num(rtol);
+        let failed = states - ok;
+        if ok == 0 {
+            let _ = writeln!(s, "| {rtol_text} | - | - | - | - | - | {failed} |");
+            continue;
+        }
+        let n = ok as f64;
         let mean = d / n;
-        let se = ((d2 / n - mean * mean).max(0.0) / (n - 1.0).max(1.0)).sqrt();
+        let spread = if ok > 1 {
+            // The sample variance of the differences over n, square-rooted.
+            let se = ((d2 / n - mean * mean).max(0.0) / (n - 1.0)).sqrt();
+            format!("{mean:.1} ± {se:.1}")
+        } else {
+            format!("{mean:.1}")
+        };
         let _ = writeln!(
             s,
-            "| {} | {:.1} | {:.1} | {mean:.1} ± {se:.1} | {wins} of {} | {t_fd:.3} ({t_ex:.3}) |",
-            support::num(rtol),
+            "| {rtol_text} | {:.1} | {:.1} | {spread} | {wins} of {ok} | {t_fd:.3} ({t_ex:.3}) | {failed} |",
             fd / n,
             ex / n,
-            states - failed
         );
     }
     s
