@@ -14,6 +14,8 @@ use nalgebra::{Matrix3, Vector3};
 /// Which part of its derivatives the element states as NaN.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Bad {
+    /// None: every part finite.
+    Nothing,
     Field,
     Stiffness,
     Damping,
@@ -21,7 +23,7 @@ enum Bad {
 }
 
 /// A force element that applies nothing and states one part of its
-/// derivatives as NaN (the others finite and non-zero).
+/// derivatives as NaN (the others finite and non-zero), or none.
 #[derive(Debug)]
 struct NanPart(Bad);
 
@@ -109,60 +111,12 @@ fn a_force_element_with_non_finite_derivatives_is_refused() {
         }
     }
     // The same element with every part finite is accepted.
-    #[derive(Debug)]
-    struct Finite;
-    impl ForceElement for Finite {
-        fn accumulate(
-            &self,
-            _: &Kinematics<'_>,
-            _: &mut ForceAccumulator<'_>,
-        ) -> Result<(), EvalError> {
-            Ok(())
-        }
-        fn add_derivatives(
-            &self,
-            _: &Kinematics<'_>,
-            d: &mut ForceDerivatives<'_>,
-        ) -> Result<(), EvalError> {
-            d.add_generalized_stiffness(1, 0, 0.5)
-        }
-        fn add_time_derivative(
-            &self,
-            _: &Kinematics<'_>,
-            _: &mut ForceDerivatives<'_>,
-        ) -> Result<(), EvalError> {
-            Ok(())
-        }
-    }
-    let mut b = ModelBuilder::new();
-    let arm = Body::new(
-        "arm",
-        1.0,
-        Vector3::new(0.3, 0.0, 0.0),
-        Matrix3::identity() * 0.02,
-    )
-    .unwrap();
-    let id = b
-        .add_body(arm, Parent::Ground, Joint::revolute("hinge", Vector3::z()))
-        .unwrap();
-    let arm2 = Body::new(
-        "arm2",
-        1.0,
-        Vector3::new(0.3, 0.0, 0.0),
-        Matrix3::identity() * 0.02,
-    )
-    .unwrap();
-    b.add_body(
-        arm2,
-        Parent::Body(id),
-        Joint::revolute("elbow", Vector3::z()),
-    )
-    .unwrap();
-    b.add_force(Finite);
-    let m = b.build().unwrap();
+    let m = two_branches(Some(NanPart(Bad::Nothing)));
     let (mut ws, mut d) = (Workspace::new(&m), DynamicsDerivatives::new(&m));
-    m.udot_derivatives(&mut ws, &mut d, 0.0, &m.neutral_q(), &[0.1, 0.2])
+    let (q, u) = (m.neutral_q(), vec![0.1; m.nu()]);
+    m.inverse_dynamics_derivatives(&mut ws, &mut d, 0.0, &q, &u, &[0.2; 4])
         .unwrap();
+    m.udot_derivatives(&mut ws, &mut d, 0.0, &q, &u).unwrap();
 }
 
 /// A spin of 1e160 rad/s is finite; its gyroscopic torque (~1e320) is not.

@@ -251,12 +251,14 @@ pub fn args(
 /// "dop853", "radau" (implicit, stiff) or "rk4" (fixed step `dt`), at
 /// tolerances `rtol`, `atol`. Output at the times `t_eval` (from the dense
 /// output; they do not change the steps) or, if None, after every step.
-/// `jacobian`: Radau's Jacobian, "finite_difference" (n + 1 evaluations
-/// of the equations each, kept while the Newton iteration converges fast:
-/// SciPy's rule) or "exact" (the model's analytical derivatives, renewed
-/// after every step that needed a third Newton iteration; a force element
-/// or motion without derivatives fails the run with `kane.EvalError`);
-/// the explicit methods use no Jacobian and ignore it.
+/// `jacobian`: Radau's Jacobian, "finite_difference" (one evaluation of
+/// the equations per state component, and one more per column whose
+/// difference is mostly round-off; kept while the Newton iteration
+/// converges fast: SciPy's rule) or "exact" (the model's analytical
+/// derivatives, renewed after every step that needed a third Newton
+/// iteration; a force element without derivatives, a Python force for
+/// one, fails the run with `kane.EvalError` naming it); the explicit
+/// methods use no Jacobian and ignore it.
 /// Quaternions are renormalized after every step. The GIL is released.
 /// Errors: `kane.OdeError` (tolerances, step, output times), the model's
 /// `kane.EvalError`, `ValueError` for shapes and options.
