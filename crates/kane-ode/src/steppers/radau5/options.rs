@@ -60,6 +60,54 @@ impl Radau5Options {
 /// threshold plays the part of RADAU5's `WORK(3)` (Hairer and Wanner: to
 /// be increased where Jacobians are costly, negative to renew J after
 /// every accepted step, here [`EveryStep`](Self::EveryStep)).
+///
+/// ```
+/// use kane_ode::{
+///     Integrator, JacobianRefresh, OdeError, OdeSystem, Output, Radau5, Radau5Options,
+///     Tolerances,
+/// };
+///
+/// /// Van der Pol with μ = 1000 and its analytic Jacobian, which it counts.
+/// struct VanDerPol(usize);
+/// impl OdeSystem for VanDerPol {
+///     fn dim(&self) -> usize { 2 }
+///     fn rhs(&mut self, _t: f64, y: &[f64], d: &mut [f64]) -> Result<(), OdeError> {
+///         d[0] = y[1];
+///         d[1] = 1e3 * ((1.0 - y[0] * y[0]) * y[1] - y[0]);
+///         Ok(())
+///     }
+///     fn jacobian(&mut self, _t: f64, y: &[f64], _f: &[f64], jac: &mut [f64],
+///                 _work: &mut [f64]) -> Result<(), OdeError> {
+///         self.0 += 1;
+///         // Column-major.
+///         jac.copy_from_slice(&[0.0, 1e3 * (-2.0 * y[0] * y[1] - 1.0), 1.0,
+///                               1e3 * (1.0 - y[0] * y[0])]);
+///         Ok(())
+///     }
+/// }
+///
+/// let tol = Tolerances { rtol: 1e-6, atol: 1e-6.into() };
+/// let mut jacobians = Vec::new();
+/// for refresh in [JacobianRefresh::default(), JacobianRefresh::EveryStep] {
+///     let options = Radau5Options::with_tol(tol.clone()).with_jacobian_refresh(refresh);
+///     let mut stepper = Radau5::new(2, options)?;
+///     let mut sys = VanDerPol(0);
+///     let sol = Integrator::new()
+///         .output(Output::Final)
+///         .run(&mut sys, &mut stepper, 0.0, &[2.0, 0.0], 3.0)?;
+///     assert_eq!(sys.0, sol.stats.jacobian_evaluations);
+///     jacobians.push((sys.0, sol.stats.accepted_steps));
+/// }
+/// // SciPy's rule keeps the Jacobian over many steps; `EveryStep` takes one
+/// // at the start and one after each accepted step.
+/// assert!(jacobians[0].0 < jacobians[0].1);
+/// assert_eq!(jacobians[1].0, jacobians[1].1 + 1);
+/// // A negative rate is refused.
+/// let bad = Radau5Options::default()
+///     .with_jacobian_refresh(JacobianRefresh::WhenSlow { rate: -1.0 });
+/// assert!(matches!(Radau5::new(2, bad), Err(OdeError::InvalidJacobianRefresh { .. })));
+/// # Ok::<(), OdeError>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
