@@ -100,8 +100,12 @@ fn check_chain() {
 /// A deterministic state away from every symmetry, as benches/robots.rs.
 fn state(model: &Model) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let mut q: Vec<f64> = (0..model.nq()).map(|i| ((i as f64) * 0.7).sin()).collect();
-    if let Some(root) = model.joint_id(urdf::ROOT_JOINT) {
-        let r = model.q_range(root).unwrap();
+    // The root joint of a fixed base is fixed (no coordinates): only a free
+    // one (7 coordinates, the quaternion last) is set.
+    let root = model
+        .joint_id(urdf::ROOT_JOINT)
+        .and_then(|j| model.q_range(j).ok());
+    if let Some(r) = root.filter(|r| r.len() == 7) {
         let quat = [0.5, -0.3, 0.7, 0.4];
         let n = quat.iter().map(|x| x * x).sum::<f64>().sqrt();
         for k in 0..4 {
