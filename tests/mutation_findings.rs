@@ -10,6 +10,10 @@ use kane::ode::{
 use kane::{Body, EvalError, ForwardDynamics, Joint, Model, ModelBuilder, Parent, Workspace};
 use nalgebra::{Matrix3, Vector3};
 
+#[path = "common/van_der_pol.rs"]
+mod van_der_pol;
+use van_der_pol::VanDerPol;
+
 // ---------------------------------------------------------------------------
 // Articulated body: a near-singular multi-DOF parent with a multi-DOF child.
 
@@ -138,39 +142,6 @@ fn reference() -> serde_json::Value {
     serde_json::from_str(include_str!("data/radau_newton_scipy.json")).unwrap()
 }
 
-const MU: f64 = 1000.0;
-
-/// Van der Pol, μ = 1000, Hairer & Wanner's scaled form, analytic Jacobian.
-struct VanDerPol;
-
-impl OdeSystem for VanDerPol {
-    fn dim(&self) -> usize {
-        2
-    }
-    fn rhs(&mut self, _t: f64, y: &[f64], d: &mut [f64]) -> Result<(), OdeError> {
-        d[0] = y[1];
-        d[1] = MU * ((1.0 - y[0] * y[0]) * y[1] - y[0]);
-        Ok(())
-    }
-    fn jacobian(
-        &mut self,
-        _t: f64,
-        y: &[f64],
-        _f: &[f64],
-        jac: &mut [f64],
-        _work: &mut [f64],
-    ) -> Result<(), OdeError> {
-        // Column-major.
-        jac.copy_from_slice(&[
-            0.0,
-            MU * (-2.0 * y[0] * y[1] - 1.0),
-            1.0,
-            MU * (1.0 - y[0] * y[0]),
-        ]);
-        Ok(())
-    }
-}
-
 /// Robertson's kinetics, analytic Jacobian.
 struct Robertson;
 
@@ -249,7 +220,7 @@ fn work(name: &str, rtol: f64) -> (Work, Work) {
     let mut stepper = Radau5::new(y0.len(), opts).unwrap();
     let mut integ = Integrator::new().output(Output::Final).max_steps(1_000_000);
     let sol = match name {
-        "van_der_pol" => integ.run(&mut VanDerPol, &mut stepper, 0.0, &y0, t_end),
+        "van_der_pol" => integ.run(&mut VanDerPol::default(), &mut stepper, 0.0, &y0, t_end),
         _ => integ.run(&mut Robertson, &mut stepper, 0.0, &y0, t_end),
     }
     .unwrap();

@@ -11,8 +11,12 @@ use kane::ode::{
     FnSystem, Integrator, OdeError, OdeSystem, Output, Radau5, Radau5Options, Rk45, Rk45Options,
     StepOptions, Stepper, Tolerances,
 };
+#[path = "common/van_der_pol.rs"]
+mod van_der_pol;
+
 use kane::{Body, Joint, ModelBuilder, MultibodySystem, Parent, SpringDamper, UniformGravity};
 use nalgebra::Vector3;
+use van_der_pol::{VanDerPol, vdp_rhs};
 
 fn tol(rtol: f64, atol: f64) -> Radau5Options {
     Radau5Options::with_tol(Tolerances {
@@ -33,48 +37,6 @@ fn floats(v: &serde_json::Value) -> Vec<f64> {
         .collect()
 }
 
-const MU: f64 = 1000.0;
-
-/// Van der Pol in Hairer & Wanner's scaled form (*Solving ODEs II*,
-/// eq. IV.1.5', ε = 1/μ = 1e-3): y0' = y1, y1' = μ((1 − y0²) y1 − y0), with
-/// its analytic Jacobian. The relaxation period is ≈ 3 − 2 ln 2 ≈ 1.61 in
-/// these units, so [0, 20] holds about twelve periods, each with two fast
-/// jumps; the Jacobian's eigenvalues reach −3μ.
-struct VanDerPol;
-
-impl OdeSystem for VanDerPol {
-    fn dim(&self) -> usize {
-        2
-    }
-    fn rhs(&mut self, _t: f64, y: &[f64], d: &mut [f64]) -> Result<(), OdeError> {
-        d[0] = y[1];
-        d[1] = MU * ((1.0 - y[0] * y[0]) * y[1] - y[0]);
-        Ok(())
-    }
-    fn jacobian(
-        &mut self,
-        _t: f64,
-        y: &[f64],
-        _f: &[f64],
-        jac: &mut [f64],
-        _work: &mut [f64],
-    ) -> Result<(), OdeError> {
-        // Column-major: (∂f0/∂y0, ∂f1/∂y0, ∂f0/∂y1, ∂f1/∂y1).
-        jac.copy_from_slice(&[
-            0.0,
-            MU * (-2.0 * y[0] * y[1] - 1.0),
-            1.0,
-            MU * (1.0 - y[0] * y[0]),
-        ]);
-        Ok(())
-    }
-}
-
-fn vdp_rhs(_t: f64, y: &[f64], d: &mut [f64]) {
-    d[0] = y[1];
-    d[1] = MU * ((1.0 - y[0] * y[0]) * y[1] - y[0]);
-}
-
 #[test]
 fn van_der_pol_mu_1000_matches_scipy_radau() {
     let r = reference();
@@ -85,7 +47,13 @@ fn van_der_pol_mu_1000_matches_scipy_radau() {
         let mut stepper = Radau5::new(2, tol(1e-8, 1e-8)).unwrap();
         let mut integ = Integrator::new().output(Output::Times(times.clone()));
         let sol = if analytic {
-            integ.run(&mut VanDerPol, &mut stepper, 0.0, &[2.0, 0.0], 20.0)
+            integ.run(
+                &mut VanDerPol::default(),
+                &mut stepper,
+                0.0,
+                &[2.0, 0.0],
+                20.0,
+            )
         } else {
             integ.run(
                 &mut FnSystem::new(2, vdp_rhs),
@@ -133,7 +101,13 @@ fn van_der_pol_work_is_comparable_with_scipy() {
     let mut stepper = Radau5::new(2, tol(1e-6, 1e-6)).unwrap();
     let sol = Integrator::new()
         .output(Output::Final)
-        .run(&mut VanDerPol, &mut stepper, 0.0, &[2.0, 0.0], 20.0)
+        .run(
+            &mut VanDerPol::default(),
+            &mut stepper,
+            0.0,
+            &[2.0, 0.0],
+            20.0,
+        )
         .unwrap();
     let steps = sol.stats.accepted_steps as f64;
     eprintln!(

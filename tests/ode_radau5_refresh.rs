@@ -9,45 +9,12 @@ use kane::ode::{
     Stats, Tolerances,
 };
 
-const MU: f64 = 1000.0;
+#[path = "common/van_der_pol.rs"]
+mod van_der_pol;
+use van_der_pol::{MU, VanDerPol};
+
 const SCIPY: JacobianRefresh = JacobianRefresh::WhenSlow { rate: 1e-3 };
 const ANY_THIRD_ITERATION: JacobianRefresh = JacobianRefresh::WhenSlow { rate: 0.0 };
-
-/// Van der Pol in Hairer & Wanner's scaled form with its analytic
-/// Jacobian, recording the time of every Jacobian evaluation.
-#[derive(Default)]
-struct VanDerPol {
-    jacobian_times: Vec<f64>,
-}
-
-impl OdeSystem for VanDerPol {
-    fn dim(&self) -> usize {
-        2
-    }
-    fn rhs(&mut self, _t: f64, y: &[f64], d: &mut [f64]) -> Result<(), OdeError> {
-        d[0] = y[1];
-        d[1] = MU * ((1.0 - y[0] * y[0]) * y[1] - y[0]);
-        Ok(())
-    }
-    fn jacobian(
-        &mut self,
-        t: f64,
-        y: &[f64],
-        _f: &[f64],
-        jac: &mut [f64],
-        _work: &mut [f64],
-    ) -> Result<(), OdeError> {
-        self.jacobian_times.push(t);
-        // Column-major: (∂f0/∂y0, ∂f1/∂y0, ∂f0/∂y1, ∂f1/∂y1).
-        jac.copy_from_slice(&[
-            0.0,
-            MU * (-2.0 * y[0] * y[1] - 1.0),
-            1.0,
-            MU * (1.0 - y[0] * y[0]),
-        ]);
-        Ok(())
-    }
-}
 
 fn options(refresh: JacobianRefresh) -> Radau5Options {
     Radau5Options::with_tol(Tolerances {

@@ -201,7 +201,6 @@ fn write_file(path: &Path, text: &str) -> Result<(), Error> {
     std::fs::write(path, text).map_err(|e| support::write_error(path, &e))
 }
 
-/// Runs the comparison at `rtols` and writes the three files into `dir`.
 /// The median wall time of `repeat` runs of each Radau5 variant on each
 /// multibody problem and rtol, the two variants alternating so that both
 /// see the same machine (it is shared, and changes speed).
@@ -211,18 +210,20 @@ fn retime_radau(problems: &[Problem], rtols: &[f64], records: &mut [Record], rep
         for &rtol in rtols {
             let mut times = [Vec::with_capacity(repeat), Vec::with_capacity(repeat)];
             for _ in 0..repeat {
-                for (k, &m) in methods.iter().enumerate() {
-                    times[k].push(runner::run(p, m, rtol).wall_s);
+                for (t, &m) in times.iter_mut().zip(&methods) {
+                    t.push(runner::run(p, m, rtol).wall_s);
                 }
             }
-            for (k, &m) in methods.iter().enumerate() {
-                let t = &mut times[k];
+            let medians = times.map(|mut t| {
                 t.sort_by(f64::total_cmp);
-                let median = if t.len() % 2 == 1 {
-                    t[t.len() / 2]
+                let h = t.len() / 2;
+                if t.len() % 2 == 1 {
+                    t[h]
                 } else {
-                    0.5 * (t[t.len() / 2 - 1] + t[t.len() / 2])
-                };
+                    0.5 * (t[h - 1] + t[h])
+                }
+            });
+            for (&median, &m) in medians.iter().zip(&methods) {
                 if let Some(r) = records
                     .iter_mut()
                     .find(|r| r.problem == p.name && r.method == m && r.rtol == rtol)
@@ -234,19 +235,14 @@ fn retime_radau(problems: &[Problem], rtols: &[f64], records: &mut [Record], rep
                 "{:<12} rtol {:<6} Radau5 wall time, median of {repeat}: {:.4} s (exact J {:.4} s)\n",
                 p.name,
                 support::num(rtol),
-                records
-                    .iter()
-                    .find(|r| r.problem == p.name && r.method == methods[0] && r.rtol == rtol)
-                    .map_or(f64::NAN, |r| r.wall_s),
-                records
-                    .iter()
-                    .find(|r| r.problem == p.name && r.method == methods[1] && r.rtol == rtol)
-                    .map_or(f64::NAN, |r| r.wall_s),
+                medians[0],
+                medians[1],
             ));
         }
     }
 }
 
+/// Runs the comparison at `rtols` and writes the three files into `dir`.
 fn run_into(dir: &Path, rtols: &[f64], repeat: usize) -> Result<Vec<Record>, Error> {
     let problems = runner::problems().map_err(Error::Run)?;
     support::create_output_dir(dir)?;

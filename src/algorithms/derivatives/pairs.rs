@@ -289,7 +289,7 @@ mod tests {
             cq[l] = v;
         }
         cu[..8].copy_from_slice(&[3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
-        // lanes 2, 3 and 6 of u too: ((3 + 0) + (5 + 0)) + ((0 + 0) + (7 + 0))
+        // u: lanes 0, 2 and 3: ((3 + 0) + (5 + 0)) + ((0 + 0) + (7 + 0)) = 15
         // only if each pair is added (a difference anywhere changes 15).
         for (l, v) in [(2, 5.0), (3, 7.0)] {
             row[l] = 1.0;
