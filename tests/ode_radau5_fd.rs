@@ -10,7 +10,10 @@
 //! tests/data/radau_fd_scipy.json, written by scripts/radau_fd_scipy.py
 //! (the error measure is defined there).
 
-use kane::ode::{FnSystem, Integrator, OdeError, Output, Radau5, Radau5Options, Stats, Tolerances};
+use kane::ode::{
+    FnSystem, Integrator, NewtonConvergence, OdeError, Output, Radau5, Radau5Options, Stats,
+    Tolerances,
+};
 
 fn reference() -> serde_json::Value {
     serde_json::from_str(include_str!("data/radau_fd_scipy.json")).unwrap()
@@ -53,13 +56,24 @@ fn oregonator(_t: f64, y: &[f64], d: &mut [f64]) {
     d[2] = 0.161 * (y[0] - y[2]);
 }
 
-/// One run of kane's Radau5 with the default Jacobian: its statistics and
+/// One run of kane's Radau5 with the default options: its statistics and
 /// its error in the script's measure.
 fn run(
     f: fn(f64, &[f64], &mut [f64]),
     problem: &serde_json::Value,
     rtol: f64,
     atol: f64,
+) -> Result<(Stats, f64), OdeError> {
+    run_with(f, problem, rtol, atol, NewtonConvergence::default())
+}
+
+/// One run with the default Jacobian and the Newton test `newton`.
+fn run_with(
+    f: fn(f64, &[f64], &mut [f64]),
+    problem: &serde_json::Value,
+    rtol: f64,
+    atol: f64,
+    newton: NewtonConvergence,
 ) -> Result<(Stats, f64), OdeError> {
     let y0 = floats(&problem["y0"]);
     let y_ref = floats(&problem["y_ref"]);
@@ -70,7 +84,8 @@ fn run(
         Radau5Options::with_tol(Tolerances {
             rtol,
             atol: atol.into(),
-        }),
+        })
+        .with_newton_convergence(newton),
     )?;
     let sol = Integrator::new().output(Output::Final).run(
         &mut FnSystem::new(n, f),
@@ -292,6 +307,48 @@ fn errors_no_worse_than_scipy_num_jac() {
     ] {
         for failure in check(name, f, Compare::Error) {
             failures.push(format!("{name}: {failure}"));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// Hairer and Wanner's Newton test (`NewtonConvergence::HairerWanner`)
+/// against the default (SciPy's) on the four problems at every rtol of the
+/// data, with finite differences: the error at t_end within the tolerance
+/// asked for, and fewer evaluations in all (each run may take a few more:
+/// its first iterations stop early, so it takes other steps).
+#[test]
+fn hairer_wanners_newton_test_is_cheaper_within_the_tolerance() {
+    let data = reference();
+    let mut failures = Vec::new();
+    for (name, f) in [
+        ("robertson", robertson as fn(f64, &[f64], &mut [f64])),
+        ("van_der_pol", van_der_pol),
+        ("hires", hires),
+        ("oregonator", oregonator),
+    ] {
+        let problem = &data[name];
+        let (mut scipy_total, mut hw_total) = (0, 0);
+        for r in problem["runs"].as_array().unwrap() {
+            let get = |k: &str| r[k].as_f64().unwrap();
+            let (rtol, atol) = (get("rtol"), get("atol"));
+            let (s, _) = run(f, problem, rtol, atol).unwrap();
+            let (h, err) =
+                run_with(f, problem, rtol, atol, NewtonConvergence::HairerWanner).unwrap();
+            eprintln!(
+                "{name} {rtol:.0e}: evaluations {} (SciPy's test {}), error {err:.3e}",
+                h.rhs_evaluations, s.rhs_evaluations
+            );
+            scipy_total += s.rhs_evaluations;
+            hw_total += h.rhs_evaluations;
+            if err.is_nan() || err >= 1.0 {
+                failures.push(format!("{name} rtol {rtol:e}: error {err:.3e}"));
+            }
+        }
+        if hw_total >= scipy_total {
+            failures.push(format!(
+                "{name}: {hw_total} evaluations in all, SciPy's test {scipy_total}"
+            ));
         }
     }
     assert!(failures.is_empty(), "{failures:#?}");

@@ -120,7 +120,7 @@ pub use stepper::{Stats, Stepper};
 pub use steppers::dop853::{Dop853, Dop853Options};
 pub use steppers::dopri5::{Dopri5, Dopri5Options, Rk45, Rk45Options};
 pub use steppers::ode45::{Ode45, Ode45Options};
-pub use steppers::radau5::{JacobianRefresh, Radau5, Radau5Options};
+pub use steppers::radau5::{JacobianRefresh, NewtonConvergence, Radau5, Radau5Options};
 pub use steppers::rk4::{Rk4, Rk4Step};
 pub use stepsize::{AbsTol, Landing, PiController, StepOptions, Tolerances};
 pub use system::{FnSystem, OdeSystem};

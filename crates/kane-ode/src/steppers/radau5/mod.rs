@@ -62,7 +62,7 @@ mod error_estimate;
 mod newton;
 mod options;
 
-pub use options::{JacobianRefresh, Radau5Options};
+pub use options::{JacobianRefresh, NewtonConvergence, Radau5Options};
 
 use nalgebra::Complex;
 
@@ -146,6 +146,10 @@ pub struct Radau5 {
     h_max: f64,
     newton_tol: f64,
     jacobian_refresh: JacobianRefresh,
+    newton_convergence: NewtonConvergence,
+    /// θ/(1 − θ) of the last Newton iteration that measured a rate θ (the
+    /// first iteration's test under [`NewtonConvergence::HairerWanner`]).
+    contraction: f64,
     /// Unsigned size of the next attempt.
     h_abs: f64,
     /// Accepted step size and error norm of the previous step (predictive
@@ -235,6 +239,8 @@ impl Radau5 {
             h_max,
             newton_tol,
             jacobian_refresh,
+            newton_convergence: options.newton_convergence,
+            contraction: 1.0,
             h_abs: 0.0,
             h_abs_old: 0.0,
             err_old: 0.0,
@@ -351,6 +357,7 @@ impl Stepper for Radau5 {
         // A new integration: the finite-difference factors start afresh.
         crate::init_finite_difference_work(&mut self.jac_work, &self.weights.atol)?;
         self.lu_valid = false;
+        self.contraction = 1.0;
         self.cont[..self.dim].copy_from_slice(y0);
         self.t_old = t0;
         self.h_last = 0.0;
@@ -516,6 +523,7 @@ impl Stepper for Radau5 {
         self.jac_current = false;
         self.lu_valid = false;
         self.predict = false;
+        self.contraction = 1.0;
         Ok(())
     }
 }

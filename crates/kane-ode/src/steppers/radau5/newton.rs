@@ -105,6 +105,15 @@ impl Radau5 {
         }
         let mut dw_norm_old = f64::NAN;
         let mut rate = f64::NAN;
+        // The first iteration's factor (none under SciPy's test), kept as
+        // the carried factor so that it grows at every attempt without a
+        // measured rate (RADAU5's FACCON).
+        let first_factor = self
+            .newton_convergence
+            .first_iteration_factor(self.contraction);
+        if let Some(c0) = first_factor {
+            self.contraction = c0;
+        }
         let mut iterations = 0;
         for k in 0..NEWTON_MAXITER {
             iterations = k + 1;
@@ -152,6 +161,7 @@ impl Radau5 {
                 if rate >= 1.0 || rate.powi(left) / (1.0 - rate) * dw_norm > self.newton_tol {
                     return Ok((false, iterations, rate));
                 }
+                self.contraction = rate / (1.0 - rate);
             }
             for i in 0..n {
                 self.w[i] += self.rhs_real[i];
@@ -163,6 +173,7 @@ impl Radau5 {
                 }
             }
             if dw_norm == 0.0
+                || first_factor.is_some_and(|c0| k == 0 && c0 * dw_norm <= self.newton_tol)
                 || (rate.is_finite() && rate / (1.0 - rate) * dw_norm < self.newton_tol)
             {
                 return Ok((true, iterations, rate));

@@ -1,17 +1,20 @@
 //! The options of [`Radau5`](super::Radau5): tolerances and step bounds,
-//! and the rule for renewing the Jacobian.
+//! the rule for renewing the Jacobian and the Newton convergence test.
 
 use crate::OdeError;
 use crate::stepsize::{StepOptions, Tolerances};
 
 /// Options of [`Radau5`](super::Radau5): the tolerances and step bounds every adaptive
-/// stepper shares, and when the Jacobian is evaluated anew.
+/// stepper shares, when the Jacobian is evaluated anew, and when the
+/// Newton iteration has converged.
 ///
 /// Defaults: those of [`StepOptions`] (rtol 1e-3, atol 1e-6, Hairer's
 /// initial step, here with the third-order error exponent 1/4 as SciPy,
-/// `h_min = 0`, `h_max = ∞`) and [`JacobianRefresh::default`] (SciPy's
+/// `h_min = 0`, `h_max = ∞`), [`JacobianRefresh::default`] (SciPy's
 /// rule: J renewed after a step that needed more than 2 Newton iterations
-/// at a contraction rate above 10⁻³).
+/// at a contraction rate above 10⁻³) and [`NewtonConvergence::Scipy`] (at
+/// least two iterations per step), so that a default run takes SciPy's
+/// steps.
 #[derive(Debug, Clone, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
@@ -21,6 +24,9 @@ pub struct Radau5Options {
     /// When the Jacobian is evaluated anew.
     #[cfg_attr(feature = "serde", serde(default))]
     pub jacobian_refresh: JacobianRefresh,
+    /// When the simplified Newton iteration has converged.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub newton_convergence: NewtonConvergence,
 }
 
 impl Radau5Options {
@@ -39,6 +45,107 @@ impl Radau5Options {
             ..self
         }
     }
+
+    /// These options with the Newton convergence test `test`.
+    pub fn with_newton_convergence(self, test: NewtonConvergence) -> Self {
+        Self {
+            newton_convergence: test,
+            ..self
+        }
+    }
+}
+
+/// When [`Radau5`](super::Radau5)'s simplified Newton iteration for the
+/// stages has converged.
+///
+/// With ‖ΔW_k‖ the scaled norm of the k-th correction (k from 0), the
+/// rate θ_k = ‖ΔW_k‖ / ‖ΔW_{k−1}‖ and the tolerance η of the module
+/// docs, both tests stop at iteration k ≥ 1 when θ_k / (1 − θ_k) ·
+/// ‖ΔW_k‖ < η, the error left after a contraction θ_k. They differ at
+/// the first iteration, which has no rate of its own:
+///
+/// - [`Scipy`](Self::Scipy) (the default, SciPy's `Radau`): it does not
+///   stop there unless the correction vanished, so every step costs at
+///   least two iterations (6 evaluations of f, and 1 at the new point).
+/// - [`HairerWanner`](Self::HairerWanner) (Hairer and Wanner's RADAU5,
+///   *Solving ODEs II*, §IV.8, its `FACCON`): it stops when
+///   c₀ ‖ΔW₀‖ ≤ η, with c₀ = max(c, eps)^0.8 and c = θ/(1 − θ) the factor
+///   of the last iteration that measured a rate (1 at the start and after
+///   a change of state). The power 0.8 raises a small c at every attempt
+///   that does not measure a rate, so a rate gone stale is measured again
+///   within a few steps.
+///
+/// Where the iteration contracts fast, as with a fresh Jacobian, one
+/// iteration then suffices. On the stiff chain of the work-precision
+/// comparison (`docs/work_precision.md`, means over 32 initial states)
+/// the Hairer–Wanner test takes fewer evaluations than SciPy's with the
+/// exact Jacobian at every rtol from 1e-4 to 1e-12 (0.06-10 %, most at the
+/// loosest and the tightest), with differences 0-6.5 % fewer (level at
+/// 1e-8 and 1e-10); it is what lets a cheap exact Jacobian, renewed often
+/// ([`JacobianRefresh::WhenSlow`] with `rate: 0.0`), pay at tight
+/// tolerances, where SciPy's test holds every step at two iterations
+/// however fast they contract.
+///
+/// The price: a step that stops after one iteration keeps a Newton error
+/// up to η in the scaled norm, where a second iteration would have cut it
+/// by its rate, and η grows as 10 eps / rtol at tight tolerances (0.022 at
+/// rtol 1e-13). Where errors are amplified along the solution and not
+/// damped, that shows: on the Arenstorf orbit (non-stiff) with
+/// differences, Radau5 ends 3.1e-10 from the reference at rtol 1e-11 with
+/// either test, but at 1e-12 4.5e-8 against SciPy's test's 1.1e-10, and at
+/// 1e-13 1.4e-6 against 5.8e-10. Prefer it for stiff, damped problems;
+/// the default stays SciPy's.
+///
+/// ```
+/// use kane_ode::{FnSystem, Integrator, NewtonConvergence, Output, Radau5, Radau5Options,
+///                Tolerances};
+///
+/// // Van der Pol, μ = 1000, from its limit cycle's neighbourhood.
+/// let vdp = |_t: f64, y: &[f64], d: &mut [f64]| {
+///     d[0] = y[1];
+///     d[1] = 1e3 * ((1.0 - y[0] * y[0]) * y[1] - y[0]);
+/// };
+/// let tol = Tolerances { rtol: 1e-6, atol: 1e-6.into() };
+/// let mut runs = Vec::new();
+/// for test in [NewtonConvergence::Scipy, NewtonConvergence::HairerWanner] {
+///     let options = Radau5Options::with_tol(tol.clone()).with_newton_convergence(test);
+///     let mut stepper = Radau5::new(2, options)?;
+///     let sol = Integrator::new()
+///         .output(Output::Final)
+///         .run(&mut FnSystem::new(2, vdp), &mut stepper, 0.0, &[2.0, 0.0], 3.0)?;
+///     runs.push(sol);
+/// }
+/// // SciPy's test: at least 2 iterations of 3 evaluations per attempt.
+/// let s = &runs[0].stats;
+/// assert!(s.rhs_evaluations >= 6 * (s.accepted_steps + s.rejected_steps));
+/// // Hairer and Wanner's: fewer evaluations, the same solution to the
+/// // tolerance asked for.
+/// assert!(runs[1].stats.rhs_evaluations < s.rhs_evaluations);
+/// let (a, b) = (&runs[0].y_final, &runs[1].y_final);
+/// assert!((a[0] - b[0]).abs() < 1e-4 * (1.0 + a[0].abs()));
+/// # Ok::<(), kane_ode::OdeError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum NewtonConvergence {
+    /// From the second iteration on (SciPy's `Radau`).
+    #[default]
+    Scipy,
+    /// From the first iteration on, with the previous contraction factor
+    /// raised to the power 0.8 (Hairer and Wanner's RADAU5).
+    HairerWanner,
+}
+
+impl NewtonConvergence {
+    /// The factor c₀ the first iteration's correction is multiplied by in
+    /// the test, from the factor `c` carried over, or `None` if the first
+    /// iteration does not end the iteration (SciPy's test).
+    pub(super) fn first_iteration_factor(self, c: f64) -> Option<f64> {
+        match self {
+            Self::Scipy => None,
+            Self::HairerWanner => Some(c.max(f64::EPSILON).powf(0.8)),
+        }
+    }
 }
 
 /// When [`Radau5`](super::Radau5) evaluates its Jacobian J anew after an
@@ -55,8 +162,9 @@ impl Radau5Options {
 /// spares later third iterations: on the stiff chain of the
 /// work-precision comparison (the exact Jacobian of a multibody model,
 /// about 3.3 evaluations of f) it does, 4,412 evaluations at rtol 1e-8
-/// against 4,747 with SciPy's rule, for 11 more renewals
-/// (`docs/work_precision.md`). The
+/// against 4,747 with SciPy's rule, for 11 more renewals (under SciPy's
+/// Newton test; with [`NewtonConvergence::HairerWanner`] a fresh J also
+/// lets more steps stop after one iteration, `docs/work_precision.md`). The
 /// threshold plays the part of RADAU5's `WORK(3)` (Hairer and Wanner: to
 /// be increased where Jacobians are costly, negative to renew J after
 /// every accepted step, here [`EveryStep`](Self::EveryStep)).
