@@ -127,8 +127,8 @@ fn space_robot_counts_and_reference_agreement() {
 /// explicit method at rtol 1e-6 (whose cost is set by stability: within 1 %
 /// the same at 1e-4 as at 1e-6); both Radau5 runs stay within 10 rtol of
 /// the reference in the mixed error and reach 1e-13 at rtol 1e-12; the exact
-/// Jacobian evaluates f inside no Jacobian, and at rtol 1e-4, where the two
-/// take the same 70 steps, it saves the differences' evaluations.
+/// Jacobian evaluates f inside no Jacobian and takes fewer evaluations at
+/// rtol 1e-4, 1e-8 and 1e-12 (Hairer and Wanner's Newton test in both).
 #[test]
 fn stiff_chain_radau_beats_explicit_methods_and_the_exact_jacobian_saves_evaluations() {
     let p = problem("stiff_chain");
@@ -151,50 +151,52 @@ fn stiff_chain_radau_beats_explicit_methods_and_the_exact_jacobian_saves_evaluat
             "{m:?}"
         );
     }
-    for rtol in [1e-4, 1e-8, 1e-12] {
-        for m in [Method::Radau5, Method::Radau5Exact] {
-            let r = ok(&p, m, rtol);
-            assert!(r.error < 10.0 * rtol, "{m:?} rtol {rtol}: {}", r.error);
+    // The margins: at 1e-4 the differences' evaluations are saved with
+    // the same steps to within one; at 1e-8 the exact run, renewing its
+    // Jacobian after every step that needed a third Newton iteration (18
+    // Jacobians against 9), saves iterations as well; at 1e-12, where
+    // steps converge in one or two iterations, the fresh Jacobian lets
+    // more of them stop after one (over 32 perturbed initial states the
+    // exact run is the cheaper on all 32 at every rtol, at 1e-12 by 2,194
+    // ± 33 evaluations: `work_precision --ensemble 32`).
+    for (rtol, margin) in [(1e-4, 0), (1e-8, 300), (1e-12, 1000)] {
+        let (fd, ex) = (
+            ok(&p, Method::Radau5, rtol),
+            ok(&p, Method::Radau5Exact, rtol),
+        );
+        for r in [&fd, &ex] {
+            assert!(
+                r.error < 10.0 * rtol,
+                "{:?} rtol {rtol}: {}",
+                r.method,
+                r.error
+            );
             if rtol == 1e-12 {
-                assert!(r.error < 1e-13, "{m:?}: {}", r.error);
+                assert!(r.error < 1e-13, "{:?}: {}", r.method, r.error);
             }
         }
+        assert_eq!(ex.jacobian_rhs_evaluations, 0);
+        assert!(ex.jacobians > 0);
+        assert!(fd.jacobian_rhs_evaluations >= 16 * fd.jacobians);
+        assert!(
+            ex.total_evaluations + margin < fd.total_evaluations,
+            "rtol {rtol}: exact {} vs differences {}",
+            ex.total_evaluations,
+            fd.total_evaluations
+        );
+        if rtol == 1e-4 {
+            assert!(fd.accepted_steps.abs_diff(ex.accepted_steps) <= 1);
+            assert!(ex.total_evaluations < fd.rhs_evaluations);
+        }
+        if rtol == 1e-8 {
+            assert!(
+                ex.jacobians > fd.jacobians,
+                "{} vs {}",
+                ex.jacobians,
+                fd.jacobians
+            );
+        }
     }
-    let (fd, ex) = (
-        ok(&p, Method::Radau5, 1e-4),
-        ok(&p, Method::Radau5Exact, 1e-4),
-    );
-    assert_eq!(ex.jacobian_rhs_evaluations, 0);
-    assert!(ex.jacobians > 0);
-    assert!(fd.jacobian_rhs_evaluations >= 16 * fd.jacobians);
-    assert_eq!(fd.accepted_steps, ex.accepted_steps);
-    assert!(
-        ex.total_evaluations < fd.total_evaluations,
-        "exact {} vs differences {}",
-        ex.total_evaluations,
-        fd.total_evaluations
-    );
-    // At 1e-8 the differences take 8 Jacobians; the exact run, renewing its
-    // Jacobian after every step that needed a third Newton iteration, 18:
-    // fewer iterations as well as no evaluations inside Jacobians (over 32
-    // perturbed initial states the exact run is the cheaper on all 32,
-    // 361 ± 10 evaluations fewer: `work_precision --ensemble 32`).
-    let (fd, ex) = (
-        ok(&p, Method::Radau5, 1e-8),
-        ok(&p, Method::Radau5Exact, 1e-8),
-    );
-    assert!(
-        ex.jacobians > fd.jacobians,
-        "{} vs {}",
-        ex.jacobians,
-        fd.jacobians
-    );
-    assert!(
-        ex.total_evaluations + 300 < fd.total_evaluations,
-        "exact {} vs differences {}",
-        ex.total_evaluations,
-        fd.total_evaluations
-    );
 }
 
 /// The exact method refuses a problem that is not a multibody model, with

@@ -7,9 +7,9 @@ use std::time::Instant;
 
 use kane::models::space_robot::{Scenario, SpaceRobot, SpaceRobotParams};
 use kane::ode::{
-    Dop853, Dop853Options, FnSystem, Integrator, JacobianRefresh, OdeError, OdeSystem, Output,
-    PiController, PostStep, Radau5, Radau5Options, Rk45, Rk45Options, StepOptions, Stepper,
-    Tolerances,
+    Dop853, Dop853Options, FnSystem, Integrator, JacobianRefresh, NewtonConvergence, OdeError,
+    OdeSystem, Output, PiController, PostStep, Radau5, Radau5Options, Rk45, Rk45Options,
+    StepOptions, Stepper, Tolerances,
 };
 use kane::system::MultibodySystem;
 use kane::{
@@ -72,8 +72,14 @@ impl Method {
         }
     }
 
-    /// The stepper for `dim` components at these tolerances.
-    pub fn stepper(self, dim: usize, tol: Tolerances) -> Result<Box<dyn Stepper>, OdeError> {
+    /// The stepper for `dim` components at these tolerances; Radau5 with
+    /// the Newton test `newton`.
+    pub fn stepper(
+        self,
+        dim: usize,
+        tol: Tolerances,
+        newton: NewtonConvergence,
+    ) -> Result<Box<dyn Stepper>, OdeError> {
         Ok(match self {
             Method::Rk45 => Box::new(Rk45::new(
                 dim,
@@ -91,7 +97,7 @@ impl Method {
             )?),
             Method::Dop853 => Box::new(Dop853::new(dim, Dop853Options::scipy(tol))?),
             Method::Radau5 | Method::Radau5Exact => {
-                let options = Radau5Options::with_tol(tol);
+                let options = Radau5Options::with_tol(tol).with_newton_convergence(newton);
                 // The exact Jacobian costs about 3 evaluations of f, the
                 // third Newton iteration it saves 3 and the solves: renewed
                 // after every step that needed one (JacobianRefresh's docs).
@@ -535,7 +541,17 @@ fn final_state(
         rtol,
         atol: atol.into(),
     };
-    let mut stepper = match method.stepper(y0.len(), tol) {
+    // On the multibody problems Hairer and Wanner's Newton test, which lets
+    // a fast-contracting iteration (a fresh exact Jacobian) stop after one
+    // iteration; elsewhere the default, SciPy's (NewtonConvergence's docs:
+    // on the Arenstorf orbit Hairer and Wanner's loses accuracy below rtol
+    // 3e-12).
+    let newton = if problem.kind.is_multibody() {
+        NewtonConvergence::HairerWanner
+    } else {
+        NewtonConvergence::Scipy
+    };
+    let mut stepper = match method.stepper(y0.len(), tol, newton) {
         Ok(s) => s,
         Err(e) => return (Err(e), 0),
     };
