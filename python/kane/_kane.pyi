@@ -319,12 +319,14 @@ def load_urdf_string(text: str, base: str = "fixed", gravity: Optional[_ArrayLik
 def simulate(model: Model, y0: _ArrayLike, t_span: Tuple[float, float],
              t_eval: Optional[_ArrayLike] = None, method: str = "rk45", rtol: float = 1e-8,
              atol: float = 1e-10, dt: Optional[float] = None,
-             max_steps: int = 10000000, jacobian: str = "finite_difference") -> Solution: ...
+             max_steps: int = 10000000, jacobian: str = "finite_difference",
+             newton: str = "scipy") -> Solution: ...
 def simulate_batch(model: Model, Y0: _ArrayLike, t_span: Tuple[float, float],
                    t_eval: Optional[_ArrayLike] = None, method: str = "rk45",
                    rtol: float = 1e-8, atol: float = 1e-10, dt: Optional[float] = None,
                    max_steps: int = 10000000, threads: Optional[int] = None,
-                   jacobian: str = "finite_difference") -> List[Solution]: ...
+                   jacobian: str = "finite_difference",
+                   newton: str = "scipy") -> List[Solution]: ...
 def simulate_with_impacts(model: Model, y0: _ArrayLike, t_span: Tuple[float, float],
                           contacts: Optional[Sequence[PointContact]] = None,
                           method: str = "rk45", rtol: float = 1e-8, atol: float = 1e-10,

@@ -2,9 +2,9 @@
 //! equations of motion with the library's steppers, the GIL released.
 
 use kane::ode::{
-    Dop853, Dop853Options, Integrator, JacobianRefresh, Output, PiController, PostStep, Radau5,
-    Radau5Options, Rk4, Rk4Step, Rk45, Rk45Options, Solution, StepOptions, Stepper, Termination,
-    Tolerances,
+    Dop853, Dop853Options, Integrator, JacobianRefresh, NewtonConvergence, Output, PiController,
+    PostStep, Radau5, Radau5Options, Rk4, Rk4Step, Rk45, Rk45Options, Solution, StepOptions,
+    Stepper, Termination, Tolerances,
 };
 use kane::system::MultibodySystem;
 use kane::{JacobianMethod, Model};
@@ -59,20 +59,39 @@ pub fn jacobian(name: &str) -> PyResult<JacobianMethod> {
     }
 }
 
+/// Radau's Newton convergence test named `name` ("scipy" or
+/// "hairer_wanner").
+pub fn newton(name: &str) -> PyResult<NewtonConvergence> {
+    match name {
+        "scipy" => Ok(NewtonConvergence::Scipy),
+        "hairer_wanner" => Ok(NewtonConvergence::HairerWanner),
+        other => Err(value_error(format!(
+            "`newton` = {other:?}: expected \"scipy\" or \"hairer_wanner\""
+        ))),
+    }
+}
+
 /// The stepper of `method` for a state of dimension `dim`, with SciPy's
-/// rule for renewing Radau's Jacobian.
+/// rules for Radau.
 pub fn stepper(method: Method, dim: usize) -> Result<Box<dyn Stepper + Send>, kane::Error> {
-    stepper_for(method, dim, JacobianMethod::FiniteDifference)
+    stepper_for(
+        method,
+        dim,
+        JacobianMethod::FiniteDifference,
+        NewtonConvergence::Scipy,
+    )
 }
 
 /// The stepper of `method` for a state of dimension `dim`; Radau with the
 /// exact Jacobian renews it after every step that needed a third Newton
 /// iteration (`JacobianRefresh::WhenSlow { rate: 0.0 }`: it costs less
-/// than that iteration), with differences by SciPy's rule.
+/// than that iteration), with differences by SciPy's rule; its Newton
+/// iteration stops by `newton`.
 pub fn stepper_for(
     method: Method,
     dim: usize,
     jacobian: JacobianMethod,
+    newton: NewtonConvergence,
 ) -> Result<Box<dyn Stepper + Send>, kane::Error> {
     let tol = |rtol: f64, atol: f64| Tolerances {
         rtol,
@@ -107,6 +126,7 @@ pub fn stepper_for(
                     ..Radau5Options::default().step
                 },
                 jacobian_refresh: refresh,
+                newton_convergence: newton,
             };
             Box::new(Radau5::new(dim, opts)?)
         }
@@ -116,7 +136,8 @@ pub fn stepper_for(
 
 /// Integrates `model` from `y0` over `(t0, t1)`, renormalizing the
 /// quaternions after every step (as the space robot does); output at
-/// `t_eval` or at every accepted step; Radau's Jacobian by `jacobian`.
+/// `t_eval` or at every accepted step; Radau's Jacobian by `jacobian`,
+/// its Newton test by `newton`.
 #[allow(clippy::too_many_arguments)]
 pub fn run(
     model: &Model,
@@ -126,6 +147,7 @@ pub fn run(
     t_eval: Option<&[f64]>,
     method: Method,
     jacobian: JacobianMethod,
+    newton: NewtonConvergence,
     max_steps: usize,
 ) -> Result<Solution, kane::Error> {
     let mut system = MultibodySystem::new(model).with_jacobian(jacobian);
@@ -141,7 +163,7 @@ pub fn run(
             model.normalize_quaternions(&mut y[..nq])?;
             Ok(PostStep::Projected)
         });
-    let mut stepper = stepper_for(method, y0.len(), jacobian)?;
+    let mut stepper = stepper_for(method, y0.len(), jacobian, newton)?;
     let sol = integrator.run(&mut system, &mut *stepper, t0, y0, t1)?;
     Ok(sol)
 }
@@ -220,9 +242,11 @@ pub struct Args {
     pub t_eval: Option<Vec<f64>>,
     pub method: Method,
     pub jacobian: JacobianMethod,
+    pub newton: NewtonConvergence,
 }
 
 /// Reads the arguments shared by the simulate functions.
+#[allow(clippy::too_many_arguments)]
 pub fn args(
     t_span: (f64, f64),
     t_eval: Option<&Bound<'_, PyAny>>,
@@ -231,6 +255,7 @@ pub fn args(
     atol: f64,
     dt: Option<f64>,
     jacobian: &str,
+    newton: &str,
 ) -> PyResult<Args> {
     let (t0, t1) = t_span;
     let t_eval = match t_eval {
@@ -243,6 +268,7 @@ pub fn args(
         t_eval,
         method: self::method(method, rtol, atol, dt)?,
         jacobian: self::jacobian(jacobian)?,
+        newton: self::newton(newton)?,
     })
 }
 
@@ -258,12 +284,18 @@ pub fn args(
 /// derivatives, renewed after every step that needed a third Newton
 /// iteration; a force element without derivatives, a Python force for
 /// one, fails the run with `kane.EvalError` naming it); the explicit
-/// methods use no Jacobian and ignore it.
+/// methods use no Jacobian and ignore it. `newton`: when Radau's Newton
+/// iteration stops, "scipy" (SciPy's test: at least two iterations per
+/// step) or "hairer_wanner" (Hairer and Wanner's RADAU5: after one where
+/// the last measured contraction allows; cheaper on stiff, damped models,
+/// most with `jacobian="exact"`, but less accurate at tight tolerances
+/// where errors grow along the solution, as on an orbit); the explicit
+/// methods ignore it.
 /// Quaternions are renormalized after every step. The GIL is released.
 /// Errors: `kane.OdeError` (tolerances, step, output times), the model's
 /// `kane.EvalError`, `ValueError` for shapes and options.
 #[pyfunction]
-#[pyo3(signature = (model, y0, t_span, t_eval = None, method = "rk45", rtol = 1e-8, atol = 1e-10, dt = None, max_steps = 10_000_000, jacobian = "finite_difference"))]
+#[pyo3(signature = (model, y0, t_span, t_eval = None, method = "rk45", rtol = 1e-8, atol = 1e-10, dt = None, max_steps = 10_000_000, jacobian = "finite_difference", newton = "scipy"))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
     py: Python<'_>,
@@ -277,10 +309,11 @@ pub fn simulate(
     dt: Option<f64>,
     max_steps: usize,
     jacobian: &str,
+    newton: &str,
 ) -> PyResult<PySolution> {
     let m = model.model.clone();
     let y0 = arrays::vec(y0, "y0", m.nq() + m.nu())?;
-    let a = args(t_span, t_eval, method, rtol, atol, dt, jacobian)?;
+    let a = args(t_span, t_eval, method, rtol, atol, dt, jacobian, newton)?;
     let sol = py
         .detach(|| {
             run(
@@ -291,6 +324,7 @@ pub fn simulate(
                 a.t_eval.as_deref(),
                 a.method,
                 a.jacobian,
+                a.newton,
                 max_steps,
             )
         })
@@ -302,7 +336,7 @@ pub fn simulate(
 /// threads (None: all cores), the GIL released. Returns a list of N
 /// Solutions, each equal to the serial `simulate` of its row.
 #[pyfunction]
-#[pyo3(signature = (model, Y0, t_span, t_eval = None, method = "rk45", rtol = 1e-8, atol = 1e-10, dt = None, max_steps = 10_000_000, threads = None, jacobian = "finite_difference"))]
+#[pyo3(signature = (model, Y0, t_span, t_eval = None, method = "rk45", rtol = 1e-8, atol = 1e-10, dt = None, max_steps = 10_000_000, threads = None, jacobian = "finite_difference", newton = "scipy"))]
 #[allow(clippy::too_many_arguments, non_snake_case)]
 pub fn simulate_batch(
     py: Python<'_>,
@@ -317,11 +351,12 @@ pub fn simulate_batch(
     max_steps: usize,
     threads: Option<usize>,
     jacobian: &str,
+    newton: &str,
 ) -> PyResult<Vec<PySolution>> {
     let m = model.model.clone();
     let dim = m.nq() + m.nu();
     let (n, y0) = arrays::matrix(Y0, "Y0", None, dim)?;
-    let a = args(t_span, t_eval, method, rtol, atol, dt, jacobian)?;
+    let a = args(t_span, t_eval, method, rtol, atol, dt, jacobian, newton)?;
     let pool = batch::pool(threads)?;
     let result = py.detach(|| {
         let errors = FirstError::new();
@@ -331,7 +366,9 @@ pub fn simulate_batch(
                 .map(|i| {
                     let y = &y0[i * dim..(i + 1) * dim];
                     let t_eval = a.t_eval.as_deref();
-                    match run(&m, y, a.t0, a.t1, t_eval, a.method, a.jacobian, max_steps) {
+                    match run(
+                        &m, y, a.t0, a.t1, t_eval, a.method, a.jacobian, a.newton, max_steps,
+                    ) {
                         Ok(s) => Some(s),
                         Err(e) => {
                             errors.record(i, e);

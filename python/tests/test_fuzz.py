@@ -102,13 +102,14 @@ def test_space_robot_params(p):
 
 @SETTINGS
 @given(weird_float, weird_float, weird_float, st.sampled_from(["rk45", "dop853", "radau", "rk4", "?"]),
-       weird_float, weird_value, st.sampled_from(["finite_difference", "exact", "?", "", 3, None]))
-def test_simulate(t1, rtol, atol, method, dt, t_eval, jacobian):
+       weird_float, weird_value, st.sampled_from(["finite_difference", "exact", "?", "", 3, None]),
+       st.sampled_from(["scipy", "hairer_wanner", "Scipy", "", 0, None]))
+def test_simulate(t1, rtol, atol, method, dt, t_eval, jacobian, newton):
     y0 = SPACE.initial_state()
     if np.isfinite(t1):
         t1 = float(np.clip(t1, -0.2, 0.2))
     call(kane.simulate, SPACE.model, y0, (0.0, t1), t_eval=t_eval, method=method,
-         rtol=rtol, atol=atol, dt=dt, max_steps=2000, jacobian=jacobian)
+         rtol=rtol, atol=atol, dt=dt, max_steps=2000, jacobian=jacobian, newton=newton)
 
 
 @SETTINGS

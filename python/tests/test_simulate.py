@@ -84,6 +84,35 @@ def test_radau_with_the_exact_jacobian():
     assert np.array_equal(r1.y, r2.y)
 
 
+def test_radau_with_hairer_wanners_newton_test():
+    """newton="hairer_wanner" lets a fast-contracting Newton iteration stop
+    after one iteration: on the stiff chain with the exact Jacobian at rtol
+    1e-12 over 2 s, 10 % fewer evaluations than SciPy's test (which takes at
+    least two per step; 29,428 against 33,143 when written), the same
+    solution within the tolerance, and simulate_batch bit for bit equal to
+    simulate."""
+    m = stiff_chain()
+    y0 = np.zeros(16)
+    y0[:8] = [0.5, 0.1, -0.1, 0.1, -0.1, 0.1, -0.1, 0.1]
+    t_eval = np.linspace(0.0, 2.0, 5)
+    opts = dict(t_eval=t_eval, method="radau", rtol=1e-12, atol=1e-12, jacobian="exact")
+    sp = kane.simulate(m, y0, (0.0, 2.0), **opts)
+    assert sp.stats == kane.simulate(m, y0, (0.0, 2.0), newton="scipy", **opts).stats
+    hw = kane.simulate(m, y0, (0.0, 2.0), newton="hairer_wanner", **opts)
+    assert sp.status == hw.status == "completed"
+    steps = sp.stats["accepted_steps"] + sp.stats["rejected_steps"]
+    assert sp.stats["rhs_evaluations"] >= 6 * steps
+    assert hw.stats["rhs_evaluations"] < 0.95 * sp.stats["rhs_evaluations"]
+    assert np.max(np.abs(hw.y - sp.y) / (1.0 + np.abs(sp.y))) < 1e-10
+    [b] = kane.simulate_batch(m, y0[None, :], (0.0, 2.0), newton="hairer_wanner", **opts)
+    assert np.array_equal(b.y, hw.y) and b.stats == hw.stats
+    for bad in ["HairerWanner", "", "hairer"]:
+        with pytest.raises(ValueError, match="newton"):
+            kane.simulate(m, y0, (0.0, 1.0), method="radau", newton=bad)
+    with pytest.raises(TypeError):
+        kane.simulate(m, y0, (0.0, 1.0), method="radau", newton=None)
+
+
 def test_the_jacobian_option_is_checked():
     m = stiff_chain(links=2)
     for bad in ["Exact", "", "finite"]:
