@@ -174,6 +174,24 @@ fn ode_options_and_solutions_round_trip_exactly() {
     old.as_object_mut().unwrap().remove("jacobian_refresh");
     let back: kane::ode::Radau5Options = serde_json::from_value(old).unwrap();
     assert_eq!(back.jacobian_refresh, kane::ode::JacobianRefresh::default());
+    // And without the Newton test, as SciPy's; Hairer and Wanner's survives
+    // the trip under its name, and an unknown name is refused.
+    let hw = radau
+        .clone()
+        .with_newton_convergence(kane::ode::NewtonConvergence::HairerWanner);
+    assert_eq!(round_trip(&hw), hw);
+    let mut text = serde_json::to_value(&hw).unwrap();
+    assert_eq!(text["newton_convergence"], "HairerWanner");
+    text.as_object_mut().unwrap().remove("newton_convergence");
+    let back_hw: kane::ode::Radau5Options = serde_json::from_value(text.clone()).unwrap();
+    assert_eq!(
+        back_hw.newton_convergence,
+        kane::ode::NewtonConvergence::Scipy
+    );
+    text.as_object_mut()
+        .unwrap()
+        .insert("newton_convergence".into(), "Hairer".into());
+    assert!(serde_json::from_value::<kane::ode::Radau5Options>(text).is_err());
     let every = radau
         .clone()
         .with_jacobian_refresh(kane::ode::JacobianRefresh::EveryStep);
