@@ -107,11 +107,17 @@ fn hairer_wanner_stops_after_one_iteration_when_the_rate_allows() {
         assert!(err < 10.0, "{newton:?}: {err} tolerances from the solution");
         per_step.push(s.rhs_evaluations as f64 / (s.accepted_steps + s.rejected_steps) as f64);
     }
+    eprintln!(
+        "evaluations per attempt: SciPy's test {:.3}, Hairer and Wanner's {:.3}",
+        per_step[0], per_step[1]
+    );
     // SciPy: 7 per accepted step (6 per rejected one), and f at the start
     // and the initial-step estimate.
     assert!(per_step[0] >= 6.9, "SciPy's test: {per_step:?}");
-    // Hairer–Wanner: 4 per one-iteration step, some steps with two.
-    assert!(per_step[1] > 4.0 && per_step[1] < 5.5, "{per_step:?}");
+    // Hairer–Wanner: 4 per one-iteration step, 7 per two-iteration one,
+    // about a third of the steps with two (4.98 per attempt when written):
+    // the carried factor does make it measure a rate again.
+    assert!(per_step[1] > 4.5 && per_step[1] < 5.5, "{per_step:?}");
 }
 
 /// The carried factor starts at 1 in every integration: a stepper used

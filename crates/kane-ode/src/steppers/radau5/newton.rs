@@ -161,7 +161,7 @@ impl Radau5 {
                 if rate >= 1.0 || rate.powi(left) / (1.0 - rate) * dw_norm > self.newton_tol {
                     return Ok((false, iterations, rate));
                 }
-                self.contraction = rate / (1.0 - rate);
+                self.contraction = contraction_factor(rate);
             }
             for i in 0..n {
                 self.w[i] += self.rhs_real[i];
@@ -174,7 +174,7 @@ impl Radau5 {
             }
             if dw_norm == 0.0
                 || first_factor.is_some_and(|c0| k == 0 && c0 * dw_norm <= self.newton_tol)
-                || (rate.is_finite() && rate / (1.0 - rate) * dw_norm < self.newton_tol)
+                || (rate.is_finite() && contraction_factor(rate) * dw_norm < self.newton_tol)
             {
                 return Ok((true, iterations, rate));
             }
@@ -249,5 +249,28 @@ impl Radau5 {
             // A fresh start from the same guess.
             self.start_guess(t, y, h, self.h_last != 0.0);
         }
+    }
+}
+
+/// θ/(1 − θ) for a contraction rate θ < 1: the error an iteration
+/// contracting by θ leaves, per unit of its last correction (the sum of the
+/// geometric series of the corrections still to come).
+fn contraction_factor(rate: f64) -> f64 {
+    rate / (1.0 - rate)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::contraction_factor;
+
+    #[test]
+    fn the_contraction_factor_sums_the_corrections_to_come() {
+        assert_eq!(contraction_factor(0.5), 1.0);
+        assert_eq!(contraction_factor(0.75), 3.0);
+        assert_eq!(contraction_factor(0.0), 0.0);
+        // θ + θ² + ... to many terms.
+        let theta: f64 = 0.3;
+        let series: f64 = (1..200).map(|k| theta.powi(k)).sum();
+        assert!((contraction_factor(theta) - series).abs() < 1e-15);
     }
 }

@@ -269,7 +269,20 @@ impl JacobianRefresh {
 
 #[cfg(test)]
 mod tests {
-    use super::JacobianRefresh;
+    use super::{JacobianRefresh, NewtonConvergence};
+
+    #[test]
+    fn the_first_iteration_factor_is_the_carried_one_to_the_power_0_8() {
+        let hw = NewtonConvergence::HairerWanner;
+        assert_eq!(NewtonConvergence::Scipy.first_iteration_factor(0.5), None);
+        assert_eq!(hw.first_iteration_factor(1.0), Some(1.0));
+        let c0 = hw.first_iteration_factor(1e-10).unwrap();
+        assert!((c0 / 1e-8 - 1.0).abs() < 1e-12, "{c0}");
+        // A vanished rate counts as eps, so the factor still grows.
+        let floor = hw.first_iteration_factor(0.0).unwrap();
+        assert_eq!(floor, f64::EPSILON.powf(0.8));
+        assert!(hw.first_iteration_factor(floor).unwrap() > floor);
+    }
 
     #[test]
     fn renews_after_a_third_iteration_above_the_rate_or_every_step() {
