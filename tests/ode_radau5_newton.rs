@@ -120,15 +120,56 @@ fn hairer_wanner_stops_after_one_iteration_when_the_rate_allows() {
     assert!(per_step[1] > 4.5 && per_step[1] < 5.5, "{per_step:?}");
 }
 
-/// The carried factor starts at 1 in every integration: a stepper used
-/// twice takes the same steps both times.
+/// The carried factor starts at 1 in every integration: a stepper whose
+/// last integration ended right after a step that measured a rate of
+/// round-off size (a second iteration of a linear system) still takes two
+/// iterations at the first attempt of the next one (from a zero guess),
+/// and that integration takes the steps of a fresh stepper.
 #[test]
 fn every_integration_starts_the_factor_afresh() {
-    let mut stepper = Radau5::new(2, options(NewtonConvergence::HairerWanner)).unwrap();
-    let first = run(&mut stepper);
-    let second = run(&mut stepper);
-    assert_eq!(first.0, second.0);
-    assert_eq!(first.1.to_bits(), second.1.to_bits());
+    // A loose atol keeps the first correction small enough in the scaled
+    // norm for a carried round-off rate to end it after one iteration.
+    let options = options_atol(NewtonConvergence::HairerWanner, 1e-5);
+    let mut stepper = Radau5::new(2, options.clone()).unwrap();
+    let mut sys = Linear::default();
+    let times = sys.times.clone();
+    let mut steps = 0;
+    let stopped = Cell::new(false);
+    Integrator::new()
+        .output(Output::Final)
+        .post_step(|t, _y| {
+            steps += 1;
+            let v = times.borrow();
+            let n = v.len();
+            let two = n > 7 && v[n - 1] == t && v[n - 7..n - 4] == v[n - 4..n - 1];
+            Ok(if steps > 20 && two {
+                stopped.set(true);
+                PostStep::Stop
+            } else {
+                PostStep::Continue
+            })
+        })
+        .run(&mut sys, &mut stepper, 0.0, &[1.0, 0.0], 10.0)
+        .unwrap();
+    assert!(stopped.get());
+    let again = Linear::default();
+    let times = again.times.clone();
+    let mut again = again;
+    let reused = Integrator::new()
+        .output(Output::Final)
+        .run(&mut again, &mut stepper, 0.0, &[1.0, 0.0], 1.0)
+        .unwrap();
+    // f(0), the initial step's probe, then the first attempt: its three
+    // stage times twice.
+    let v = times.borrow();
+    assert_eq!(v[2..5], v[5..8], "{:?}", &v[..8]);
+    let mut fresh = Radau5::new(2, options).unwrap();
+    let new = Integrator::new()
+        .output(Output::Final)
+        .run(&mut Linear::default(), &mut fresh, 0.0, &[1.0, 0.0], 1.0)
+        .unwrap();
+    assert_eq!(reused.stats, new.stats);
+    assert_eq!(reused.y_final, new.y_final);
 }
 
 /// After a change of state the factor starts at 1 again: the first attempt

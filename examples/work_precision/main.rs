@@ -177,12 +177,12 @@ fn markdown(problems: &[Problem], rtols: &[f64], records: &[Record], notes: &[St
                         Some(e) => {
                             let _ = writeln!(
                                 s,
-                                " (exact J: {} / {}) | {:.3} ({:.3}) |",
+                                " (exact J: {} / {}) | {:.6} ({:.6}) |",
                                 e.jacobians, e.lu_decompositions, r.wall_s, e.wall_s
                             );
                         }
                         None => {
-                            let _ = writeln!(s, " | {:.3} |", r.wall_s);
+                            let _ = writeln!(s, " | {:.6} |", r.wall_s);
                         }
                     }
                 }

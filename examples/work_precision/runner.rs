@@ -544,8 +544,8 @@ fn final_state(
     // On the multibody problems Hairer and Wanner's Newton test, which lets
     // a fast-contracting iteration (a fresh exact Jacobian) stop after one
     // iteration; elsewhere the default, SciPy's (NewtonConvergence's docs:
-    // on the Arenstorf orbit Hairer and Wanner's loses accuracy below rtol
-    // 3e-12).
+    // on the Arenstorf orbit Hairer and Wanner's loses accuracy from rtol
+    // 3e-12 down).
     let newton = if problem.kind.is_multibody() {
         NewtonConvergence::HairerWanner
     } else {

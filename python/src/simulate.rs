@@ -290,7 +290,7 @@ pub fn args(
 /// the last measured contraction allows; cheaper on stiff, damped models,
 /// most with `jacobian="exact"`, but less accurate at tight tolerances
 /// where errors grow along the solution, as on an orbit); the explicit
-/// methods ignore it.
+/// methods ignore it (a bad name is refused with any method).
 /// Quaternions are renormalized after every step. The GIL is released.
 /// Errors: `kane.OdeError` (tolerances, step, output times), the model's
 /// `kane.EvalError`, `ValueError` for shapes and options.

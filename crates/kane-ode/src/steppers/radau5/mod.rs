@@ -27,7 +27,10 @@
 //! θ_k^(k_max − k) / (1 − θ_k) · ‖ΔW_k‖ > η (η is out of reach in the
 //! k_max = 6 iterations allowed; k counted from 0). Given up with a
 //! Jacobian of an earlier step, J is evaluated afresh and the attempt
-//! repeated; given up with a fresh J, h is halved.
+//! repeated; given up with a fresh J, h is halved. The first iteration,
+//! which has no rate, ends the iteration only if ‖ΔW₀‖ = 0, unless
+//! [`NewtonConvergence::HairerWanner`] is chosen (Hairer and Wanner's
+//! test with the factor carried from the last measured rate).
 //!
 //! **Error estimate.** With γ₀ = μ_real and e the embedded formula's
 //! weights (E in [`tableaux::radau5`](crate::tableaux::radau5)),
@@ -100,7 +103,9 @@ const MAX_SINGULAR: usize = 5;
 /// default it is re-evaluated after a step that needed more than 2
 /// iterations at a contraction rate above 10⁻³, or when an iteration
 /// fails; [`JacobianRefresh`] sets the rule: renew a cheap analytic J
-/// more often); the LU factors are kept while the step size is unchanged
+/// more often; [`NewtonConvergence`] when the iteration stops: SciPy's
+/// test, at least two iterations, or Hairer and Wanner's); the LU factors
+/// are kept while the step size is unchanged
 /// (a proposed change below 20 % is not made, to keep them).
 ///
 /// Failures: an iteration that does not converge with a fresh Jacobian

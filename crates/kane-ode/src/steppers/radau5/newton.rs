@@ -157,11 +157,16 @@ impl Radau5 {
             }
             if dw_norm_old.is_finite() {
                 rate = dw_norm / dw_norm_old;
+                // Carried before the test, so that an iteration given up
+                // for contracting too slowly leaves its factor to the retry
+                // (RADAU5 sets FACCON before its DYTH test).
+                if rate < 1.0 {
+                    self.contraction = contraction_factor(rate);
+                }
                 let left = (NEWTON_MAXITER - k) as i32;
                 if rate >= 1.0 || rate.powi(left) / (1.0 - rate) * dw_norm > self.newton_tol {
                     return Ok((false, iterations, rate));
                 }
-                self.contraction = contraction_factor(rate);
             }
             for i in 0..n {
                 self.w[i] += self.rhs_real[i];

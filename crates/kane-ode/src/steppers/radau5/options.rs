@@ -91,10 +91,10 @@ impl Radau5Options {
 /// by its rate, and η grows as 10 eps / rtol at tight tolerances (0.022 at
 /// rtol 1e-13). Where errors are amplified along the solution and not
 /// damped, that shows: on the Arenstorf orbit (non-stiff) with
-/// differences, Radau5 ends 3.1e-10 from the reference at rtol 1e-11 with
-/// either test, but at 1e-12 4.5e-8 against SciPy's test's 1.1e-10, and at
-/// 1e-13 1.4e-6 against 5.8e-10. Prefer it for stiff, damped problems;
-/// the default stays SciPy's.
+/// differences, Radau5 ends 3.1e-10 from the reference at rtol 1e-11
+/// (SciPy's test 9.5e-10), but 9.2e-10 at 3e-12 (7.4e-10), 4.5e-8 at
+/// 1e-12 (1.1e-10) and 1.4e-6 at 1e-13 (5.8e-10). Prefer it for stiff,
+/// damped problems; the default stays SciPy's.
 ///
 /// ```
 /// use kane_ode::{FnSystem, Integrator, NewtonConvergence, Output, Radau5, Radau5Options,
@@ -162,9 +162,11 @@ impl NewtonConvergence {
 /// spares later third iterations: on the stiff chain of the
 /// work-precision comparison (the exact Jacobian of a multibody model,
 /// about 3.3 evaluations of f) it does, 4,412 evaluations at rtol 1e-8
-/// against 4,747 with SciPy's rule, for 11 more renewals (under SciPy's
-/// Newton test; with [`NewtonConvergence::HairerWanner`] a fresh J also
-/// lets more steps stop after one iteration, `docs/work_precision.md`). The
+/// against 4,747 with SciPy's rule, for 11 more renewals (measured under
+/// SciPy's Newton test when the rule was added; with
+/// [`NewtonConvergence::HairerWanner`] a fresh J also lets more steps stop
+/// after one iteration: 4,342 evaluations at 1e-8 against 4,843 with
+/// differences, `docs/work_precision.md`). The
 /// threshold plays the part of RADAU5's `WORK(3)` (Hairer and Wanner: to
 /// be increased where Jacobians are costly, negative to renew J after
 /// every accepted step, here [`EveryStep`](Self::EveryStep)).
