@@ -56,6 +56,17 @@ fn oregonator(_t: f64, y: &[f64], d: &mut [f64]) {
     d[2] = 0.161 * (y[0] - y[2]);
 }
 
+/// A right-hand side f(t, y) written into its third argument.
+type Rhs = fn(f64, &[f64], &mut [f64]);
+
+/// The four problems of SciPy's comparison, by their names in the data.
+const PROBLEMS: [(&str, Rhs); 4] = [
+    ("robertson", robertson),
+    ("van_der_pol", van_der_pol),
+    ("hires", hires),
+    ("oregonator", oregonator),
+];
+
 /// One run of kane's Radau5 with the default options: its statistics and
 /// its error in the script's measure.
 fn run(
@@ -299,12 +310,7 @@ fn a_bounded_step_follows_scipys_rule() {
 #[ignore = "issue 20.11: 13 of 28 runs up to 1.5x SciPy's single-run error (Robertson rtol 1e-6), all within 1.14x of SciPy's own spread under a 1e-13 change of its first step"]
 fn errors_no_worse_than_scipy_num_jac() {
     let mut failures = Vec::new();
-    for (name, f) in [
-        ("robertson", robertson as fn(f64, &[f64], &mut [f64])),
-        ("van_der_pol", van_der_pol),
-        ("hires", hires),
-        ("oregonator", oregonator),
-    ] {
+    for (name, f) in PROBLEMS {
         for failure in check(name, f, Compare::Error) {
             failures.push(format!("{name}: {failure}"));
         }
@@ -321,12 +327,7 @@ fn errors_no_worse_than_scipy_num_jac() {
 fn hairer_wanners_newton_test_is_cheaper_within_the_tolerance() {
     let data = reference();
     let mut failures = Vec::new();
-    for (name, f) in [
-        ("robertson", robertson as fn(f64, &[f64], &mut [f64])),
-        ("van_der_pol", van_der_pol),
-        ("hires", hires),
-        ("oregonator", oregonator),
-    ] {
+    for (name, f) in PROBLEMS {
         let problem = &data[name];
         let (mut scipy_total, mut hw_total) = (0, 0);
         for r in problem["runs"].as_array().unwrap() {

@@ -80,8 +80,9 @@ impl Radau5Options {
 /// comparison (`docs/work_precision.md`, means over 32 initial states)
 /// the Hairer–Wanner test takes fewer evaluations than SciPy's with the
 /// exact Jacobian at every rtol from 1e-4 to 1e-12 (0.06-10 %, most at the
-/// loosest and the tightest), with differences 0-6.5 % fewer (level at
-/// 1e-8 and 1e-10); it is what lets a cheap exact Jacobian, renewed often
+/// loosest and the tightest), with differences 0.2-6.5 % fewer except at
+/// 1e-8 (0.07 % more) and 1e-10 (level); it is what lets a cheap exact
+/// Jacobian, renewed often
 /// ([`JacobianRefresh::WhenSlow`] with `rate: 0.0`), pay at tight
 /// tolerances, where SciPy's test holds every step at two iterations
 /// however fast they contract.
