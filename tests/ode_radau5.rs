@@ -506,18 +506,19 @@ fn the_state_advances_by_the_step_as_represented() {
     assert!(drift < 1e-10, "y - (t_end - t0) = {drift:e}");
 }
 
-/// A step cut to land on t_end forms the iteration matrices for its own h
-/// (Hairer's RADAU5; SciPy keeps the longer step's): from a state where
-/// the next step would reuse the LU factors, a step cut to half its size
-/// costs two LU decompositions.
-#[test]
-fn a_step_cut_to_land_on_t_end_forms_its_own_iteration_matrices() {
+/// From a Van der Pol state where the next full step reuses the LU factors
+/// (under `newton`), the stepper, its statistics and the state, and the
+/// step a cut to land on `t + fraction h` takes from there: its time and the
+/// statistics before and after.
+fn cut_step(
+    newton: kane::ode::NewtonConvergence,
+    fraction: f64,
+) -> (f64, f64, kane::ode::Stats, kane::ode::Stats) {
     let mut sys = FnSystem::new(2, vdp_rhs);
-    let mut stepper = Radau5::new(2, tol(1e-6, 1e-6)).unwrap();
+    let mut stepper = Radau5::new(2, tol(1e-6, 1e-6).with_newton_convergence(newton)).unwrap();
     let mut stats = kane::ode::Stats::default();
     let (mut t, mut y) = (0.0, vec![2.0, 0.0]);
     stepper.init(&mut sys, t, &y, 2.0).unwrap();
-    // Find a state from which the next full step reuses the LU factors.
     let mut found = false;
     for _ in 0..500 {
         let mut probe = stepper.clone();
@@ -533,12 +534,34 @@ fn a_step_cut_to_land_on_t_end_forms_its_own_iteration_matrices() {
     }
     assert!(found, "no step reusing the LU factors in 500 steps");
     let before = stats;
-    let t_end = t + 0.5 * stepper.next_step_size();
+    let t_end = t + fraction * stepper.next_step_size();
     let t_new = stepper
         .step(&mut sys, t, &mut y, t_end, &mut stats)
         .unwrap();
+    (t_new, t_end, before, stats)
+}
+
+/// Under SciPy's Newton test a step cut to land on t_end keeps the LU
+/// factors of the longer step, as SciPy's `Radau` does: a cut by 1 % costs
+/// no decomposition and no Jacobian.
+#[test]
+fn a_step_cut_to_land_on_t_end_keeps_the_factors_under_scipys_test() {
+    let (t_new, t_end, before, after) = cut_step(kane::ode::NewtonConvergence::Scipy, 0.99);
     assert_eq!(t_new, t_end);
-    assert_eq!(stats.rejected_steps, before.rejected_steps);
-    assert_eq!(stats.jacobian_evaluations, before.jacobian_evaluations);
-    assert_eq!(stats.lu_decompositions, before.lu_decompositions + 2);
+    assert_eq!(after.rejected_steps, before.rejected_steps);
+    assert_eq!(after.jacobian_evaluations, before.jacobian_evaluations);
+    assert_eq!(after.lu_decompositions, before.lu_decompositions);
+}
+
+/// Under Hairer and Wanner's test a step cut to land on t_end forms the
+/// iteration matrices for its own h (RADAU5: its first iteration may end on
+/// a rate measured with the longer step's): a cut to half costs two LU
+/// decompositions and no Jacobian.
+#[test]
+fn a_step_cut_to_land_on_t_end_forms_its_own_iteration_matrices_under_hairer_wanners_test() {
+    let (t_new, t_end, before, after) = cut_step(kane::ode::NewtonConvergence::HairerWanner, 0.5);
+    assert_eq!(t_new, t_end);
+    assert_eq!(after.rejected_steps, before.rejected_steps);
+    assert_eq!(after.jacobian_evaluations, before.jacobian_evaluations);
+    assert_eq!(after.lu_decompositions, before.lu_decompositions + 2);
 }

@@ -5,8 +5,8 @@
 //! (μ = 1000, tests/data/radau_scipy.json).
 
 use kane::ode::{
-    FnSystem, Integrator, JacobianRefresh, OdeError, OdeSystem, Output, Radau5, Radau5Options,
-    Stats, Tolerances,
+    FnSystem, Integrator, JacobianRefresh, NewtonConvergence, OdeError, OdeSystem, Output, Radau5,
+    Radau5Options, Stats, Stepper, Tolerances,
 };
 
 #[path = "common/van_der_pol.rs"]
@@ -106,6 +106,11 @@ fn each_rule_takes_its_jacobians_where_steps_start() {
 /// On an affine problem the exact Jacobian is the same everywhere, so the
 /// simplified Newton iteration converges in 2 iterations at every step
 /// (the second only measures the rate): no rule but `EveryStep` renews it.
+/// The last step, cut to land on t_end, is the exception under SciPy's
+/// Newton test: it keeps the factors of the longer step (as SciPy's
+/// `Radau` does), and where they do not contract the iteration takes a
+/// fresh J. Under Hairer and Wanner's test the cut step factors anew and
+/// needs none.
 #[test]
 fn an_affine_problem_needs_one_jacobian_unless_every_step_is_asked() {
     struct Affine(usize);
@@ -130,26 +135,49 @@ fn an_affine_problem_needs_one_jacobian_unless_every_step_is_asked() {
             Ok(())
         }
     }
-    for refresh in [SCIPY, ANY_THIRD_ITERATION, JacobianRefresh::EveryStep] {
-        let mut sys = Affine(0);
-        let opts = Radau5Options::with_tol(Tolerances {
-            rtol: 1e-8,
-            atol: 1e-10.into(),
-        })
-        .with_jacobian_refresh(refresh);
-        let mut stepper = Radau5::new(1, opts).unwrap();
-        let sol = Integrator::new()
-            .output(Output::Final)
-            .run(&mut sys, &mut stepper, 0.0, &[1.0], 10.0)
-            .unwrap();
-        let exact = (1e6 * 10f64.cos() + 1e3 * 10f64.sin()) / (1e6 + 1.0);
-        assert!((sol.y_final[0] - exact).abs() < 1e-7, "{refresh:?}");
-        let expected = match refresh {
-            JacobianRefresh::EveryStep => sol.stats.accepted_steps + 1,
-            _ => 1,
-        };
-        assert_eq!(sys.0, expected, "{refresh:?}: {:?}", sol.stats);
-        assert!(sol.stats.accepted_steps > 10);
+    let t_end = 10.0;
+    for newton in [NewtonConvergence::Scipy, NewtonConvergence::HairerWanner] {
+        for refresh in [SCIPY, ANY_THIRD_ITERATION, JacobianRefresh::EveryStep] {
+            let mut sys = Affine(0);
+            let opts = Radau5Options::with_tol(Tolerances {
+                rtol: 1e-8,
+                atol: 1e-10.into(),
+            })
+            .with_jacobian_refresh(refresh)
+            .with_newton_convergence(newton);
+            let mut stepper = Radau5::new(1, opts).unwrap();
+            let mut stats = Stats::default();
+            let (mut t, mut y) = (0.0, vec![1.0]);
+            stepper.init(&mut sys, t, &y, t_end).unwrap();
+            // Jacobians after each step.
+            let mut counts = Vec::new();
+            while t < t_end {
+                t = stepper
+                    .step(&mut sys, t, &mut y, t_end, &mut stats)
+                    .unwrap();
+                counts.push(sys.0);
+            }
+            let exact = (1e6 * t_end.cos() + 1e3 * t_end.sin()) / (1e6 + 1.0);
+            assert!((y[0] - exact).abs() < 1e-7, "{newton:?} {refresh:?}");
+            // The stepper's statistics count its own work; the steps are
+            // the driver's to count.
+            let steps = counts.len();
+            assert!(steps > 10);
+            assert_eq!(sys.0, stats.jacobian_evaluations);
+            let (before_last, last) = (counts[counts.len() - 2], counts[counts.len() - 1]);
+            match refresh {
+                // One at t0 and one after each accepted step.
+                JacobianRefresh::EveryStep => assert_eq!(last, steps + 1, "{newton:?}: {counts:?}"),
+                _ => {
+                    assert_eq!(before_last, 1, "{newton:?} {refresh:?}: {counts:?}");
+                    let cut = match newton {
+                        NewtonConvergence::Scipy => 1,
+                        NewtonConvergence::HairerWanner => 0,
+                    };
+                    assert_eq!(last, 1 + cut, "{newton:?} {refresh:?}: {counts:?}");
+                }
+            }
+        }
     }
 }
 

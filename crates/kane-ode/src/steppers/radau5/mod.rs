@@ -115,7 +115,10 @@ const MAX_SINGULAR: usize = 5;
 /// An error estimate above 1 rejects the step ([`Stats::rejected_steps`])
 /// and shrinks h by Gustafsson's predictive controller.
 ///
-/// The last step is cut to land on `t_end`. Dense output is the
+/// The last step is cut to land on `t_end`; under SciPy's Newton test it
+/// keeps the LU factors of the longer step, as SciPy does (the iteration
+/// fails and renews them if they do not contract), under Hairer and
+/// Wanner's it factors anew, as RADAU5 does. Dense output is the
 /// collocation polynomial of the step (order 3 uniformly, exact at the
 /// step's ends). [`Stats::jacobian_evaluations`] and
 /// [`Stats::lu_decompositions`] count the linear-algebra work. Buffers
@@ -403,7 +406,7 @@ impl Stepper for Radau5 {
             let h = dir * h_abs;
             let mut t_new = t + h;
             if dir * (t_new - t_end) >= 0.0 {
-                if dir * (t_new - t_end) > 0.0 {
+                if dir * (t_new - t_end) > 0.0 && self.newton_convergence.refactors_cut_step() {
                     // Cut to land on t_end: another step size.
                     self.lu_valid = false;
                 }

@@ -147,6 +147,19 @@ impl NewtonConvergence {
             Self::HairerWanner => Some(c.max(f64::EPSILON).powf(0.8)),
         }
     }
+
+    /// Whether the last step, cut to land on `t_end`, factors its iteration
+    /// matrices anew. SciPy's test keeps the factors of the longer step (as
+    /// SciPy does: a simplified Newton iteration, its rate measured in this
+    /// step, that fails and renews them if they no longer contract).
+    /// Hairer and Wanner's refactors, as RADAU5 does: its first iteration
+    /// may end on a rate measured with the factors of the longer step.
+    pub(super) fn refactors_cut_step(self) -> bool {
+        match self {
+            Self::Scipy => false,
+            Self::HairerWanner => true,
+        }
+    }
 }
 
 /// When [`Radau5`](super::Radau5) evaluates its Jacobian J anew after an
