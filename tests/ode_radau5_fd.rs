@@ -3,12 +3,13 @@
 //! SciPy's `num_jac`) against SciPy's `Radau` with `num_jac`, on Robertson's
 //! kinetics, Van der Pol (μ = 1000), HIRES and the Oregonator at rtol 1e-4
 //! to 1e-10 (issue 20, point 11): Jacobians, LU decompositions and
-//! evaluations within 1.2x SciPy's and the error at t_end against a tight
-//! reference within the tolerance; the error no worse than SciPy's is the
-//! issue's target, met to SciPy's own round-off spread but not run by run
-//! (an ignored test, the figures below). Reference data:
-//! tests/data/radau_fd_scipy.json, written by scripts/radau_fd_scipy.py
-//! (the error measure is defined there).
+//! evaluations within 1.2x SciPy's, the error at t_end against a tight
+//! reference within the tolerance, and the errors no worse than SciPy's
+//! over round-off (both over the same 32 first steps, compared by rank).
+//! Reference data: tests/data/radau_fd_scipy.json, written by
+//! scripts/radau_fd_scipy.py (the error measure is defined there), and
+//! tests/data/radau_fd_ensemble_scipy.json, by
+//! scripts/radau_fd_ensemble_scipy.py.
 
 use kane::ode::{
     FnSystem, Integrator, NewtonConvergence, OdeError, Output, Radau5, Radau5Options, Stats,
@@ -75,29 +76,31 @@ fn run(
     rtol: f64,
     atol: f64,
 ) -> Result<(Stats, f64), OdeError> {
-    run_with(f, problem, rtol, atol, NewtonConvergence::default())
+    run_from(f, problem, rtol, atol, NewtonConvergence::default(), None)
 }
 
-/// One run with the default Jacobian and the Newton test `newton`.
-fn run_with(
+/// One run with the default Jacobian, the Newton test `newton` and, if
+/// given, the first step `h_init` (else the stepper's own choice, SciPy's
+/// rule): its statistics and its error in the script's measure.
+fn run_from(
     f: fn(f64, &[f64], &mut [f64]),
     problem: &serde_json::Value,
     rtol: f64,
     atol: f64,
     newton: NewtonConvergence,
+    h_init: Option<f64>,
 ) -> Result<(Stats, f64), OdeError> {
     let y0 = floats(&problem["y0"]);
     let y_ref = floats(&problem["y_ref"]);
     let t_end = problem["t_end"].as_f64().unwrap();
     let n = y0.len();
-    let mut stepper = Radau5::new(
-        n,
-        Radau5Options::with_tol(Tolerances {
-            rtol,
-            atol: atol.into(),
-        })
-        .with_newton_convergence(newton),
-    )?;
+    let mut options = Radau5Options::with_tol(Tolerances {
+        rtol,
+        atol: atol.into(),
+    })
+    .with_newton_convergence(newton);
+    options.step.h_init = h_init;
+    let mut stepper = Radau5::new(n, options)?;
     let sol = Integrator::new().output(Output::Final).run(
         &mut FnSystem::new(n, f),
         &mut stepper,
@@ -114,19 +117,11 @@ fn run_with(
     Ok((sol.stats, err))
 }
 
-/// What [`check`] compares with SciPy's.
-#[derive(Clone, Copy, PartialEq)]
-enum Compare {
-    /// Evaluations, Jacobians and LU decompositions within 1.2x SciPy's,
-    /// and the error at t_end below 1 (within the tolerance asked for).
-    Work,
-    /// The error at t_end no larger than SciPy's (the issue's target).
-    Error,
-}
-
-/// Runs `name` at every rtol of the data and compares with SciPy's: the
-/// comparisons that fail.
-fn check(name: &str, f: fn(f64, &[f64], &mut [f64]), compare: Compare) -> Vec<String> {
+/// Runs `name` at every rtol of the data and compares with SciPy's work
+/// (evaluations, Jacobians and LU decompositions within 1.2x SciPy's, the
+/// error at t_end below 1, within the tolerance asked for): the comparisons
+/// that fail.
+fn check(name: &str, f: fn(f64, &[f64], &mut [f64])) -> Vec<String> {
     let data = reference();
     let problem = &data[name];
     let mut failures = Vec::new();
@@ -149,38 +144,26 @@ fn check(name: &str, f: fn(f64, &[f64], &mut [f64]), compare: Compare) -> Vec<St
             get("nlu"),
             get("error"),
         );
-        match compare {
-            Compare::Work => {
-                for (what, ours, scipy) in [
-                    ("evaluations", s.rhs_evaluations, get("nfev")),
-                    ("Jacobians", s.jacobian_evaluations, get("njev")),
-                    ("LU decompositions", s.lu_decompositions, get("nlu")),
-                ] {
-                    if ours as f64 > 1.2 * scipy {
-                        failures.push(format!("rtol {rtol:e}: {ours} {what}, SciPy {scipy}"));
-                    }
-                }
-                if err.is_nan() || err >= 1.0 {
-                    failures.push(format!(
-                        "rtol {rtol:e}: error {err:.3e} above the tolerance"
-                    ));
-                }
+        for (what, ours, scipy) in [
+            ("evaluations", s.rhs_evaluations, get("nfev")),
+            ("Jacobians", s.jacobian_evaluations, get("njev")),
+            ("LU decompositions", s.lu_decompositions, get("nlu")),
+        ] {
+            if ours as f64 > 1.2 * scipy {
+                failures.push(format!("rtol {rtol:e}: {ours} {what}, SciPy {scipy}"));
             }
-            Compare::Error => {
-                if err.is_nan() || err > get("error") {
-                    failures.push(format!(
-                        "rtol {rtol:e}: error {err:.3e}, SciPy {:.3e}",
-                        get("error")
-                    ));
-                }
-            }
+        }
+        if err.is_nan() || err >= 1.0 {
+            failures.push(format!(
+                "rtol {rtol:e}: error {err:.3e} above the tolerance"
+            ));
         }
     }
     failures
 }
 
 fn assert_work(name: &str, f: fn(f64, &[f64], &mut [f64])) {
-    let failures = check(name, f, Compare::Work);
+    let failures = check(name, f);
     assert!(failures.is_empty(), "{name}: {failures:#?}");
 }
 
@@ -205,11 +188,10 @@ fn oregonator_work_within_1_2x_scipy_num_jac() {
 }
 
 /// On the two problems that do not amplify round-off into the step
-/// sequence, kane's Radau5 takes SciPy's steps: the same accepted steps and
-/// LU decompositions at every rtol (the same controller, Newton rule and
-/// Jacobian rule; Jacobians may differ by the one SciPy evaluates after
-/// its last Newton iteration there, which needs two more iterations with
-/// the iteration matrix of the step before the cut to t_end).
+/// sequence, kane's Radau5 takes SciPy's steps: the same accepted steps,
+/// evaluations, Jacobians and LU decompositions at every rtol (the same controller,
+/// Newton rule and Jacobian rule, and the last step, cut to land on t_end,
+/// keeps the factors of the longer step as SciPy's does).
 #[test]
 fn van_der_pol_and_hires_take_scipys_steps() {
     let data = reference();
@@ -224,6 +206,8 @@ fn van_der_pol_and_hires_take_scipys_steps() {
             let (s, _) = run(f, problem, get("rtol"), get("atol")).unwrap();
             for (what, ours, scipy) in [
                 ("steps", s.accepted_steps, get("steps")),
+                ("evaluations", s.rhs_evaluations, get("nfev")),
+                ("Jacobians", s.jacobian_evaluations, get("njev")),
                 ("LU decompositions", s.lu_decompositions, get("nlu")),
             ] {
                 if ours as f64 != scipy {
@@ -232,14 +216,6 @@ fn van_der_pol_and_hires_take_scipys_steps() {
                         get("rtol")
                     ));
                 }
-            }
-            if (s.jacobian_evaluations as f64 - get("njev")).abs() > 1.0 {
-                failures.push(format!(
-                    "{name} rtol {}: {} Jacobians, SciPy {}",
-                    get("rtol"),
-                    s.jacobian_evaluations,
-                    get("njev")
-                ));
             }
         }
     }
@@ -293,29 +269,116 @@ fn a_bounded_step_follows_scipys_rule() {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
-// The issue's error target, not met run by run: a single SciPy run is not
-// a sharper yardstick than SciPy's own round-off. With the step as
-// represented (h = t_new - t) and SciPy's predictive memory, kane takes
-// SciPy's step sequence (Jacobians, LUs and evaluations within 1.01x on
-// every run) and the Oregonator at rtol 1e-10 went from 2.86x SciPy's
-// error to 1.007x. The 13 of 28 runs still above SciPy's error are within
-// 1.14x of the largest of SciPy's own errors when its first step is changed
-// by 1e-13 to 4e-13 relative (scripts/radau_fd_spread_scipy.py; Robertson
-// rtol 1e-6: kane 2.45e-5, SciPy 1.63e-5 to 2.15e-5; Oregonator 1e-10: kane
-// 4.80e-3, SciPy 4.14e-3 to 4.77e-3); 6 of them inside that spread. HIRES at
-// 1e-7 (1.001x, where SciPy's spread is nil) differs in the last step only:
-// kane refactors the iteration matrix for the step cut to land on t_end
-// (Hairer's RADAU5), SciPy keeps the one of the longer step.
+/// `P(a > b)` for `a` drawn from `ours` and `b` from `theirs` (ties count
+/// a half): the Mann–Whitney statistic U / (n m), 1/2 when neither sample
+/// tends to be the larger.
+fn probability_larger(ours: &[f64], theirs: &[f64]) -> f64 {
+    let u: f64 = ours
+        .iter()
+        .flat_map(|a| theirs.iter().map(move |b| (a, b)))
+        .map(|(a, b)| match a.total_cmp(b) {
+            std::cmp::Ordering::Greater => 1.0,
+            std::cmp::Ordering::Equal => 0.5,
+            std::cmp::Ordering::Less => 0.0,
+        })
+        .sum();
+    u / (ours.len() * theirs.len()) as f64
+}
+
+/// The standard score of [`probability_larger`] under the hypothesis that
+/// both samples come from one distribution: (P − 1/2) / √((n + m + 1) / (12 n m)).
+fn rank_score(p: f64, n: usize, m: usize) -> f64 {
+    let (n, m) = (n as f64, m as f64);
+    (p - 0.5) / ((n + m + 1.0) / (12.0 * n * m)).sqrt()
+}
+
+fn median(v: &[f64]) -> f64 {
+    let mut v = v.to_vec();
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    0.5 * (v[(n - 1) / 2] + v[n / 2])
+}
+
+/// The one-sided 5 % point of the largest of 28 standard scores (Bonferroni:
+/// Φ⁻¹(1 − 0.05/28)).
+const FAMILY_WISE_5_PERCENT_OF_28: f64 = 2.91;
+
+/// The issue's error target, "errors no worse than SciPy's", over
+/// round-off. One SciPy run is no yardstick on Robertson and the
+/// Oregonator: a change of 1e-13 in its first step moves its error at t_end
+/// by up to 40x (Robertson rtol 1e-7: 3.6e-7 to 1.4e-5), as two
+/// implementations of the same method differ. (The data also give each
+/// run's reference resolution, printed here: where two errors differ by
+/// less, the reference cannot rank them.) So both run over the same 32
+/// first steps, SciPy's h0 (1 + k 1e-13), k = 0..31
+/// (tests/data/radau_fd_ensemble_scipy.json, written by
+/// scripts/radau_fd_ensemble_scipy.py), and the two ensembles of errors are
+/// compared by rank: kane's may not be the larger at the family-wise 5 %
+/// level over the 28 runs (no standard score above 2.91), nor on the whole
+/// (the mean score times √28 at most 1.645, the one-sided 5 % point).
 #[test]
-#[ignore = "issue 20.11: 13 of 28 runs up to 1.5x SciPy's single-run error (Robertson rtol 1e-6), all within 1.14x of SciPy's own spread under a 1e-13 change of its first step"]
-fn errors_no_worse_than_scipy_num_jac() {
-    let mut failures = Vec::new();
+fn errors_no_worse_than_scipys_over_round_off() {
+    let data = reference();
+    let ensemble: serde_json::Value =
+        serde_json::from_str(include_str!("data/radau_fd_ensemble_scipy.json")).unwrap();
+    let perturbation = ensemble["perturbation"].as_f64().unwrap();
+    let (mut failures, mut scores) = (Vec::new(), Vec::new());
     for (name, f) in PROBLEMS {
-        for failure in check(name, f, Compare::Error) {
-            failures.push(format!("{name}: {failure}"));
+        for r in ensemble[name]["runs"].as_array().unwrap() {
+            let get = |k: &str| r[k].as_f64().unwrap();
+            let (rtol, atol, h0) = (get("rtol"), get("atol"), get("h0"));
+            let theirs = floats(&r["errors"]);
+            let ours: Vec<f64> = (0..theirs.len())
+                .map(|k| {
+                    let h = h0 * (1.0 + k as f64 * perturbation);
+                    run_from(
+                        f,
+                        &data[name],
+                        rtol,
+                        atol,
+                        NewtonConvergence::Scipy,
+                        Some(h),
+                    )
+                    .unwrap()
+                    .1
+                })
+                .collect();
+            let p = probability_larger(&ours, &theirs);
+            let z = rank_score(p, ours.len(), theirs.len());
+            eprintln!(
+                "{name} {rtol:.0e}: median error {:.4e} (SciPy {:.4e}, reference resolution {:.1e}), P(kane's larger) {p:.3}, score {z:+.2}",
+                median(&ours),
+                median(&theirs),
+                get("resolution")
+            );
+            if z.is_nan() || z > FAMILY_WISE_5_PERCENT_OF_28 {
+                failures.push(format!("{name} rtol {rtol:e}: score {z:.2}"));
+            }
+            scores.push(z);
         }
     }
+    let pooled = scores.iter().sum::<f64>() / (scores.len() as f64).sqrt();
+    eprintln!("pooled score {pooled:+.2} over {} runs", scores.len());
+    assert_eq!(scores.len(), 28);
+    assert!(pooled <= 1.645, "pooled score {pooled:.2}");
     assert!(failures.is_empty(), "{failures:#?}");
+}
+
+#[test]
+fn the_rank_statistic_sees_a_shift() {
+    let a: Vec<f64> = (0..32).map(|k| 1.0 + k as f64).collect();
+    let shifted: Vec<f64> = a.iter().map(|x| x + 10.0).collect();
+    assert_eq!(probability_larger(&a, &a), 0.5);
+    assert_eq!(rank_score(0.5, 32, 32), 0.0);
+    let p = probability_larger(&shifted, &a);
+    // 33..=42 lie above all 32 of a; x in 11..=32 above x − 1 of them and
+    // level with one.
+    let expected = (10.0 * 32.0 + (11..=32).map(|x| x as f64 - 0.5).sum::<f64>()) / 1024.0;
+    assert!((p - expected).abs() < 1e-15, "{p} against {expected}");
+    assert!(rank_score(p, 32, 32) > FAMILY_WISE_5_PERCENT_OF_28);
+    assert!(probability_larger(&a, &shifted) < 0.5);
+    assert_eq!(median(&[3.0, 1.0, 2.0]), 2.0);
+    assert_eq!(median(&[4.0, 1.0, 2.0, 3.0]), 2.5);
 }
 
 /// Hairer and Wanner's Newton test (`NewtonConvergence::HairerWanner`)
@@ -334,8 +397,15 @@ fn hairer_wanners_newton_test_is_cheaper_within_the_tolerance() {
             let get = |k: &str| r[k].as_f64().unwrap();
             let (rtol, atol) = (get("rtol"), get("atol"));
             let (s, _) = run(f, problem, rtol, atol).unwrap();
-            let (h, err) =
-                run_with(f, problem, rtol, atol, NewtonConvergence::HairerWanner).unwrap();
+            let (h, err) = run_from(
+                f,
+                problem,
+                rtol,
+                atol,
+                NewtonConvergence::HairerWanner,
+                None,
+            )
+            .unwrap();
             eprintln!(
                 "{name} {rtol:.0e}: evaluations {} (SciPy's test {}), error {err:.3e}",
                 h.rhs_evaluations, s.rhs_evaluations
