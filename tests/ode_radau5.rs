@@ -553,6 +553,28 @@ fn a_step_cut_to_land_on_t_end_keeps_the_factors_under_scipys_test() {
     assert_eq!(after.lu_decompositions, before.lu_decompositions);
 }
 
+/// A step that lands on t_end exactly is not cut: under either Newton test
+/// it keeps its LU factors (no decomposition, no Jacobian).
+#[test]
+fn a_step_landing_on_t_end_exactly_keeps_its_factors() {
+    for newton in [
+        kane::ode::NewtonConvergence::Scipy,
+        kane::ode::NewtonConvergence::HairerWanner,
+    ] {
+        let (t_new, t_end, before, after) = cut_step(newton, 1.0);
+        assert_eq!(t_new, t_end, "{newton:?}");
+        assert_eq!(after.rejected_steps, before.rejected_steps, "{newton:?}");
+        assert_eq!(
+            after.jacobian_evaluations, before.jacobian_evaluations,
+            "{newton:?}"
+        );
+        assert_eq!(
+            after.lu_decompositions, before.lu_decompositions,
+            "{newton:?}"
+        );
+    }
+}
+
 /// Under Hairer and Wanner's test a step cut to land on t_end forms the
 /// iteration matrices for its own h (RADAU5: its first iteration may end on
 /// a rate measured with the longer step's): a cut to half costs two LU
