@@ -290,3 +290,65 @@ fn the_triangle_inequality_is_enforced_unless_the_rule_says_otherwise() {
         other => panic!("{other:?}"),
     }
 }
+
+/// du/dt of the vendored iCub at a fixed state, with its `<mass value>`s
+/// as written or each multiplied by (1 + ε) (one rounding of the data).
+fn icub_udot(scale_masses: bool, base: Base) -> Vec<f64> {
+    let file = path("icub_description__icub").unwrap();
+    let mut text = std::fs::read_to_string(file).unwrap();
+    if scale_masses {
+        let key = "<mass value=\"";
+        let mut out = String::new();
+        let mut rest = text.as_str();
+        while let Some(i) = rest.find(key) {
+            out.push_str(&rest[..i + key.len()]);
+            rest = &rest[i + key.len()..];
+            let end = rest.find('"').unwrap();
+            let m: f64 = rest[..end].trim().parse().unwrap();
+            out.push_str(&format!("{:e}", m * (1.0 + f64::EPSILON)));
+            rest = &rest[end..];
+        }
+        out.push_str(rest);
+        assert_ne!(out, text, "the masses were scaled");
+        text = out;
+    }
+    let robot = urdf::load_str(&text, &options(base)).unwrap();
+    let mut builder = robot.into_builder().unwrap();
+    builder.add_force(UniformGravity {
+        acceleration: Vector3::new(0.0, 0.0, -9.81),
+    });
+    let model = builder.build().unwrap();
+    let q: Vec<f64> = (model.neutral_q().iter().enumerate())
+        .map(|(i, x)| x + 0.1 * (0.7 * i as f64).sin())
+        .collect();
+    let u: Vec<f64> = (0..model.nu())
+        .map(|i| 0.5 * (1.3 * i as f64).cos())
+        .collect();
+    let mut udot = vec![0.0; model.nu()];
+    model
+        .udot(&mut Workspace::new(&model), 0.0, &q, &u, &mut udot)
+        .unwrap();
+    udot
+}
+
+/// Why iCub is held to its conditioning rather than to 1e-10: one rounding
+/// of its masses alone (each × (1 + ε), 2.2e-16 relative) moves its du/dt
+/// by 1.1e-9 (fixed base) and 6.8e-9 (floating) relative, 6 and 24 times
+/// the gap between kane and Pinocchio reading the same file (1.8e-10 and
+/// 2.8e-10, printed by the test above). Two codes that round the file's
+/// derived data (placements, inertias about the joint) differently cannot
+/// agree more closely than that.
+#[test]
+fn icub_moves_more_under_one_rounding_of_its_masses_than_kane_differs_from_pinocchio() {
+    for (base, gap) in [(Base::Fixed, 1.8e-10), (Base::Floating, 2.8e-10)] {
+        let (a, b) = (icub_udot(false, base), icub_udot(true, base));
+        let scale = a.iter().fold(1.0_f64, |m, x| m.max(x.abs()));
+        let moved = a
+            .iter()
+            .zip(&b)
+            .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
+            / scale;
+        println!("iCub {base:?}: one rounding of the masses moves du/dt by {moved:.2e} relative");
+        assert!(moved > 5.0 * gap, "{base:?}: {moved:e}");
+    }
+}
