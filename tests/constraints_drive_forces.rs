@@ -51,6 +51,15 @@ fn rod(name: &str, mass: f64, len: f64) -> Body {
 /// slider on the ground's x axis, a planar ball closure coupler-tip to
 /// slider. Returns the model and the coupler and slider ids.
 fn slider_crank(extra_tip_mass: Option<f64>) -> (Model, BodyId, BodyId) {
+    slider_crank_with_crank_torque(extra_tip_mass, None)
+}
+
+/// The slider-crank, with a constant joint torque `crank_torque` (N m) on
+/// the prescribed crank's joint if given.
+fn slider_crank_with_crank_torque(
+    extra_tip_mass: Option<f64>,
+    crank_torque: Option<f64>,
+) -> (Model, BodyId, BodyId) {
     let mut mb = ModelBuilder::new();
     let crank = mb
         .add_body(
@@ -91,6 +100,9 @@ fn slider_crank(extra_tip_mass: Option<f64>) -> (Model, BodyId, BodyId) {
     mb.add_force(UniformGravity {
         acceleration: Vector3::new(0.0, -G, 0.0),
     });
+    if let Some(tau0) = crank_torque {
+        mb.add_force(kane::JointForce::new(crank, move |_, _, _| tau0));
+    }
     (mb.build().unwrap(), coupler, slider)
 }
 
@@ -193,6 +205,27 @@ fn the_prescribed_crank_torque_includes_the_loop_and_matches_virtual_work() {
         let power = eval.drive_power().unwrap();
         assert!((power - want * s.theta[1]).abs() < 1e-10 * power.abs());
         eprintln!("t = {t}: tau = {got:.12} N m, virtual work {want:.12} N m");
+    }
+}
+
+/// A joint torque τ0 on the prescribed crank does not change the motion
+/// (the crank's angle is given) and the drive supplies the rest: its torque
+/// is the virtual-work torque less τ0.
+#[test]
+fn a_joint_torque_on_the_prescribed_crank_is_netted_from_its_drive() {
+    let tau0 = 2.5;
+    let (model, coupler, slider) = slider_crank_with_crank_torque(None, Some(tau0));
+    let set = ConstraintSet::new(&model, vec![Box::new(closure(coupler, slider))]).unwrap();
+    let mut ws = ConstraintWorkspace::new(&model, &set).unwrap();
+    for &t in &[0.0, 0.13] {
+        let s = closed_form(t);
+        let eval = set.evaluate(&model, &mut ws, t, &s.q, &s.u).unwrap();
+        let want = virtual_work_torque(&s) - tau0;
+        let got = eval.drive_forces().unwrap()[0].force;
+        assert!(
+            (got - want).abs() < 1e-10 * want.abs().max(1.0),
+            "t = {t}: drive torque {got} N m vs {want} N m"
+        );
     }
 }
 
