@@ -347,4 +347,23 @@ mod tests {
         assert!((jac[0] + 1.0).abs() < 1e-7, "{}", jac[0]);
         assert!(init_finite_difference_work(&mut [0.0; 4], &[1.0]).is_err());
     }
+
+    #[test]
+    fn the_increment_goes_where_f_points_and_forwards_where_f_vanishes() {
+        // f = y² − 1 at y = 1 has f = 0: SciPy's sign rule (f ≥ 0: +1)
+        // takes a forward difference, (f(1 + h) − f(1)) / h = 2 + h above
+        // the derivative 2; at y = −1 + 1e-3 (f < 0, J = −2 + 2e-3) the
+        // increment goes towards −∞: a backward difference, 2y − h below J.
+        let mut sys = FnSystem::new(1, |_t: f64, y: &[f64], d: &mut [f64]| {
+            d[0] = y[0] * y[0] - 1.0
+        });
+        let mut work = vec![0.0; 5];
+        init_finite_difference_work(&mut work, &[1e-6]).unwrap();
+        let (jac, _) = run(&mut sys, &[1.0], &mut work);
+        assert!(jac[0] > 2.0 && jac[0] - 2.0 < 1e-6, "{}", jac[0]);
+        let y = -1.0 + 1e-3;
+        init_finite_difference_work(&mut work, &[1e-6]).unwrap();
+        let (jac, _) = run(&mut sys, &[y], &mut work);
+        assert!(jac[0] < 2.0 * y && 2.0 * y - jac[0] < 1e-6, "{}", jac[0]);
+    }
 }
