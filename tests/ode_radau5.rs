@@ -514,31 +514,57 @@ fn cut_step(
     newton: kane::ode::NewtonConvergence,
     fraction: f64,
 ) -> (f64, f64, kane::ode::Stats, kane::ode::Stats) {
-    let mut sys = FnSystem::new(2, vdp_rhs);
-    let mut stepper = Radau5::new(2, tol(1e-6, 1e-6).with_newton_convergence(newton)).unwrap();
-    let mut stats = kane::ode::Stats::default();
-    let (mut t, mut y) = (0.0, vec![2.0, 0.0]);
-    stepper.init(&mut sys, t, &y, 2.0).unwrap();
-    let mut found = false;
-    for _ in 0..500 {
-        let mut probe = stepper.clone();
-        let (mut yp, mut sp) = (y.clone(), stats);
-        probe.step(&mut sys, t, &mut yp, 2.0, &mut sp).unwrap();
-        if sp.lu_decompositions == stats.lu_decompositions
-            && sp.rejected_steps == stats.rejected_steps
-        {
-            found = true;
-            break;
-        }
-        t = stepper.step(&mut sys, t, &mut y, 2.0, &mut stats).unwrap();
-    }
-    assert!(found, "no step reusing the LU factors in 500 steps");
+    let mut sys = Vdp::new(2, vdp_rhs);
+    let (mut stepper, t, mut y, mut stats) = reusing_state(&mut sys, newton);
     let before = stats;
     let t_end = t + fraction * stepper.next_step_size();
     let t_new = stepper
         .step(&mut sys, t, &mut y, t_end, &mut stats)
         .unwrap();
     (t_new, t_end, before, stats)
+}
+
+/// Van der Pol as a plain system.
+type Vdp = FnSystem<fn(f64, &[f64], &mut [f64])>;
+
+/// A Van der Pol stepper (under `newton`) at a state where the next full
+/// step reuses the LU factors: the stepper, t, y and the statistics.
+fn reusing_state(
+    sys: &mut Vdp,
+    newton: kane::ode::NewtonConvergence,
+) -> (Radau5, f64, Vec<f64>, kane::ode::Stats) {
+    let mut stepper = Radau5::new(2, tol(1e-6, 1e-6).with_newton_convergence(newton)).unwrap();
+    let mut stats = kane::ode::Stats::default();
+    let (mut t, mut y) = (0.0, vec![2.0, 0.0]);
+    stepper.init(sys, t, &y, 2.0).unwrap();
+    for _ in 0..500 {
+        let mut probe = stepper.clone();
+        let (mut yp, mut sp) = (y.clone(), stats);
+        probe.step(sys, t, &mut yp, 2.0, &mut sp).unwrap();
+        if sp.lu_decompositions == stats.lu_decompositions
+            && sp.rejected_steps == stats.rejected_steps
+        {
+            return (stepper, t, y, stats);
+        }
+        t = stepper.step(sys, t, &mut y, 2.0, &mut stats).unwrap();
+    }
+    panic!("no step reusing the LU factors in 500 steps");
+}
+
+/// After a step cut to `t + fraction h` from [`reusing_state`]: the system,
+/// the stepper, t_end, y and the statistics.
+fn cut_stepper(
+    newton: kane::ode::NewtonConvergence,
+    fraction: f64,
+) -> (Vdp, Radau5, f64, Vec<f64>, kane::ode::Stats) {
+    let mut sys = Vdp::new(2, vdp_rhs);
+    let (mut stepper, t, mut y, mut stats) = reusing_state(&mut sys, newton);
+    let t_end = t + fraction * stepper.next_step_size();
+    let t_new = stepper
+        .step(&mut sys, t, &mut y, t_end, &mut stats)
+        .unwrap();
+    assert_eq!(t_new, t_end);
+    (sys, stepper, t_end, y, stats)
 }
 
 /// Under SciPy's Newton test a step cut to land on t_end keeps the LU
@@ -573,6 +599,23 @@ fn a_step_landing_on_t_end_exactly_keeps_its_factors() {
             "{newton:?}"
         );
     }
+}
+
+/// The factors a cut step used under SciPy's test belong to the longer
+/// step: stepping on from t_end (to a later end) factors anew.
+#[test]
+fn a_step_on_from_a_cut_under_scipys_test_factors_anew() {
+    let (mut sys, mut stepper, t_end, mut y, mut stats) =
+        cut_stepper(kane::ode::NewtonConvergence::Scipy, 0.99);
+    let before = stats;
+    stepper
+        .step(&mut sys, t_end, &mut y, t_end + 1.0, &mut stats)
+        .unwrap();
+    assert_eq!(
+        stats.lu_decompositions,
+        before.lu_decompositions + 2,
+        "{stats:?}"
+    );
 }
 
 /// Under Hairer and Wanner's test a step cut to land on t_end forms the

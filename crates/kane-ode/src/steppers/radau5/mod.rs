@@ -106,7 +106,8 @@ const MAX_SINGULAR: usize = 5;
 /// more often; [`NewtonConvergence`] when the iteration stops: SciPy's
 /// test, at least two iterations, or Hairer and Wanner's); the LU factors
 /// are kept while the step size is unchanged
-/// (a proposed change below 20 % is not made, to keep them).
+/// (a proposed change below 20 % is not made, to keep them; on the cut
+/// last step, see below).
 ///
 /// Failures: an iteration that does not converge with a fresh Jacobian
 /// halves h; when h falls below the minimum that way the integration ends
@@ -115,10 +116,12 @@ const MAX_SINGULAR: usize = 5;
 /// An error estimate above 1 rejects the step ([`Stats::rejected_steps`])
 /// and shrinks h by Gustafsson's predictive controller.
 ///
-/// The last step is cut to land on `t_end`; under SciPy's Newton test it
-/// keeps the LU factors of the longer step, as SciPy does (the iteration
-/// fails and renews them if they do not contract), under Hairer and
-/// Wanner's it factors anew, as RADAU5 does. Dense output is the
+/// The last step is cut to land on `t_end`. Under SciPy's Newton test its
+/// iteration uses the LU factors of the longer step, as SciPy's does (if
+/// they do not contract, the iteration takes a fresh Jacobian and
+/// factors, or, with a fresh Jacobian already, halves h), and drops them
+/// after the step; under Hairer and Wanner's it factors anew, as RADAU5
+/// does. Dense output is the
 /// collocation polynomial of the step (order 3 uniformly, exact at the
 /// step's ends). [`Stats::jacobian_evaluations`] and
 /// [`Stats::lu_decompositions`] count the linear-algebra work. Buffers
@@ -181,7 +184,8 @@ pub struct Radau5 {
     /// The LU factors belong to the current Jacobian and step size: they
     /// are formed anew only after a change of either (SciPy's rule; the
     /// step as represented, t_new − t, varies by round-off from step to
-    /// step without being a change).
+    /// step without being a change), except in a last step cut under
+    /// SciPy's Newton test, which uses the longer step's and drops them.
     lu_valid: bool,
     /// Z, W (3 vectors each), a stage state and derivative, the error.
     z: Vec<f64>,
@@ -402,13 +406,20 @@ impl Stepper for Radau5 {
         let mut rejected = false;
         let mut newton_failed = false;
         let mut singular = 0;
+        // The attempt is a cut whose iteration uses the longer step's factors.
+        let mut kept_for_longer;
         let (t_new, h, err_norm, safety, recompute_jac) = loop {
             let h = dir * h_abs;
             let mut t_new = t + h;
+            kept_for_longer = false;
             if dir * (t_new - t_end) >= 0.0 {
-                if dir * (t_new - t_end) > 0.0 && self.newton_convergence.refactors_cut_step() {
+                if dir * (t_new - t_end) > 0.0 {
                     // Cut to land on t_end: another step size.
-                    self.lu_valid = false;
+                    if self.newton_convergence.refactors_cut_step() {
+                        self.lu_valid = false;
+                    } else {
+                        kept_for_longer = self.lu_valid;
+                    }
                 }
                 t_new = t_end;
             } else if h_abs < min_step {
@@ -480,6 +491,11 @@ impl Stepper for Radau5 {
             // Keep h, and with it the LU factors.
             factor = 1.0;
         } else {
+            self.lu_valid = false;
+        }
+        if kept_for_longer {
+            // They belong to the longer step: a step on from here (past
+            // the old t_end) factors anew.
             self.lu_valid = false;
         }
         self.accept(sys, t, y, t_new, h, recompute_jac, stats)?;
