@@ -113,7 +113,14 @@ fn run_from(
         .iter()
         .zip(&y_ref)
         .map(|(y, r)| (y - r).abs() / (atol + rtol * r.abs()))
-        .fold(0.0, f64::max);
+        // A NaN component makes the error NaN (`f64::max` would drop it).
+        .fold(0.0, |m: f64, e| {
+            if m.is_nan() || e.is_nan() {
+                f64::NAN
+            } else {
+                m.max(e)
+            }
+        });
     Ok((sol.stats, err))
 }
 
