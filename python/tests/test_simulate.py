@@ -88,7 +88,7 @@ def test_radau_with_hairer_wanners_newton_test():
     """newton="hairer_wanner" lets a fast-contracting Newton iteration stop
     after one iteration: on the stiff chain with the exact Jacobian at rtol
     1e-12 over 2 s, 11 % fewer evaluations than SciPy's test (which takes at
-    least two per step; 29,428 against 33,143 when written), the same
+    least two per step; 29,428 against 33,149 when written), the same
     solution within the tolerance, and simulate_batch bit for bit equal to
     simulate."""
     m = stiff_chain()
