@@ -332,6 +332,54 @@ mod tests {
         let (jac, _) = run(&mut sys, &[1.0], &mut work);
         assert!((jac[0] - 1e3).abs() < 0.1 * 1e3, "{}", jac[0]);
         assert!(work[0] >= 1e3 * f64::EPSILON, "{}", work[0]);
+        // Tenfold at a time: it stops at the first factor that moves y
+        // (about 1e-15) and ends near the round-off floor, not at the
+        // largest factor.
+        assert!(work[0] < 1e-11, "{}", work[0]);
+    }
+
+    #[test]
+    fn a_refined_difference_is_kept_only_if_relatively_larger() {
+        // f = 1e3 + 1e-4 g(y − 1), g(x) = x up to 2H (H = √eps, the first
+        // increment) and falling beyond, to H/2 at 10H: the first
+        // difference, 1.5e-12, is round-off for |f| = 1e3 (below
+        // eps^(7/8) · 1e3 = 2e-11), the tenfold one is half of it, so the
+        // first quotient, 1e-4, is kept (to the ulps of 1e3 it resolves).
+        let h = INITIAL_FACTOR;
+        let g = move |x: f64| {
+            if x <= 2.0 * h {
+                x
+            } else {
+                2.0 * h - (x - 2.0 * h) * 0.1875
+            }
+        };
+        let mut sys = FnSystem::new(1, move |_t: f64, y: &[f64], d: &mut [f64]| {
+            d[0] = 1e3 + 1e-4 * g(y[0] - 1.0)
+        });
+        let mut work = vec![0.0; 5];
+        init_finite_difference_work(&mut work, &[1e-6]).unwrap();
+        let (jac, _) = run(&mut sys, &[1.0], &mut work);
+        assert!((jac[0] - 1e-4).abs() < 2e-5, "{}", jac[0]);
+    }
+
+    #[test]
+    fn the_scale_is_that_of_the_first_row_reaching_the_largest_difference() {
+        // Column 0 moves f_0 = 1 + a y_0 and f_1 = 2^20 + a y_0 by exactly
+        // 2^-10 each (h = 2^-26, a = 2^16): measured against |f_0| ≈ 1 the
+        // difference is above eps^(1/4), so the factor shrinks tenfold;
+        // against |f_1| it would not be.
+        let a = 65536.0;
+        let mut sys = FnSystem::new(2, move |_t: f64, y: &[f64], d: &mut [f64]| {
+            d[0] = 1.0 + a * y[0];
+            d[1] = 1048576.0 + a * y[0];
+        });
+        let mut work = vec![0.0; finite_difference_work_len(2).unwrap()];
+        init_finite_difference_work(&mut work, &[1.0, 1.0]).unwrap();
+        work[0] = 2f64.powi(-26);
+        let (jac, _) = run(&mut sys, &[0.0, 0.0], &mut work);
+        assert_eq!(jac[0], a);
+        assert_eq!(jac[1], a);
+        assert_eq!(work[0], 2f64.powi(-26) * 0.1);
     }
 
     #[test]
