@@ -506,65 +506,54 @@ fn the_state_advances_by_the_step_as_represented() {
     assert!(drift < 1e-10, "y - (t_end - t0) = {drift:e}");
 }
 
-/// From a Van der Pol state where the next full step reuses the LU factors
-/// (under `newton`), the stepper, its statistics and the state, and the
-/// step a cut to land on `t + fraction h` takes from there: its time and the
-/// statistics before and after.
-fn cut_step(
-    newton: kane::ode::NewtonConvergence,
-    fraction: f64,
-) -> (f64, f64, kane::ode::Stats, kane::ode::Stats) {
-    let mut sys = Vdp::new(2, vdp_rhs);
-    let (mut stepper, t, mut y, mut stats) = reusing_state(&mut sys, newton);
-    let before = stats;
-    let t_end = t + fraction * stepper.next_step_size();
-    let t_new = stepper
-        .step(&mut sys, t, &mut y, t_end, &mut stats)
-        .unwrap();
-    (t_new, t_end, before, stats)
-}
-
 /// Van der Pol as a plain system.
 type Vdp = FnSystem<fn(f64, &[f64], &mut [f64])>;
 
-/// A Van der Pol stepper (under `newton`) at a state where the next full
-/// step reuses the LU factors: the stepper, t, y and the statistics.
-fn reusing_state(
-    sys: &mut Vdp,
-    newton: kane::ode::NewtonConvergence,
-) -> (Radau5, f64, Vec<f64>, kane::ode::Stats) {
+/// A step cut to land on `t + fraction h` from a Van der Pol state where
+/// the next full step reuses the LU factors (under `newton`): the system
+/// and stepper after it, its time, t_end, the state, and the statistics
+/// before and after.
+struct Cut {
+    sys: Vdp,
+    stepper: Radau5,
+    t_new: f64,
+    t_end: f64,
+    y: Vec<f64>,
+    before: kane::ode::Stats,
+    after: kane::ode::Stats,
+}
+
+fn cut_step(newton: kane::ode::NewtonConvergence, fraction: f64) -> Cut {
+    let mut sys = Vdp::new(2, vdp_rhs);
     let mut stepper = Radau5::new(2, tol(1e-6, 1e-6).with_newton_convergence(newton)).unwrap();
     let mut stats = kane::ode::Stats::default();
     let (mut t, mut y) = (0.0, vec![2.0, 0.0]);
-    stepper.init(sys, t, &y, 2.0).unwrap();
+    stepper.init(&mut sys, t, &y, 2.0).unwrap();
     for _ in 0..500 {
         let mut probe = stepper.clone();
         let (mut yp, mut sp) = (y.clone(), stats);
-        probe.step(sys, t, &mut yp, 2.0, &mut sp).unwrap();
+        probe.step(&mut sys, t, &mut yp, 2.0, &mut sp).unwrap();
         if sp.lu_decompositions == stats.lu_decompositions
             && sp.rejected_steps == stats.rejected_steps
         {
-            return (stepper, t, y, stats);
+            let before = stats;
+            let t_end = t + fraction * stepper.next_step_size();
+            let t_new = stepper
+                .step(&mut sys, t, &mut y, t_end, &mut stats)
+                .unwrap();
+            return Cut {
+                sys,
+                stepper,
+                t_new,
+                t_end,
+                y,
+                before,
+                after: stats,
+            };
         }
-        t = stepper.step(sys, t, &mut y, 2.0, &mut stats).unwrap();
+        t = stepper.step(&mut sys, t, &mut y, 2.0, &mut stats).unwrap();
     }
     panic!("no step reusing the LU factors in 500 steps");
-}
-
-/// After a step cut to `t + fraction h` from [`reusing_state`]: the system,
-/// the stepper, t_end, y and the statistics.
-fn cut_stepper(
-    newton: kane::ode::NewtonConvergence,
-    fraction: f64,
-) -> (Vdp, Radau5, f64, Vec<f64>, kane::ode::Stats) {
-    let mut sys = Vdp::new(2, vdp_rhs);
-    let (mut stepper, t, mut y, mut stats) = reusing_state(&mut sys, newton);
-    let t_end = t + fraction * stepper.next_step_size();
-    let t_new = stepper
-        .step(&mut sys, t, &mut y, t_end, &mut stats)
-        .unwrap();
-    assert_eq!(t_new, t_end);
-    (sys, stepper, t_end, y, stats)
 }
 
 /// Under SciPy's Newton test a step cut to land on t_end keeps the LU
@@ -572,7 +561,13 @@ fn cut_stepper(
 /// no decomposition and no Jacobian.
 #[test]
 fn a_step_cut_to_land_on_t_end_keeps_the_factors_under_scipys_test() {
-    let (t_new, t_end, before, after) = cut_step(kane::ode::NewtonConvergence::Scipy, 0.99);
+    let Cut {
+        t_new,
+        t_end,
+        before,
+        after,
+        ..
+    } = cut_step(kane::ode::NewtonConvergence::Scipy, 0.99);
     assert_eq!(t_new, t_end);
     assert_eq!(after.rejected_steps, before.rejected_steps);
     assert_eq!(after.jacobian_evaluations, before.jacobian_evaluations);
@@ -587,7 +582,13 @@ fn a_step_landing_on_t_end_exactly_keeps_its_factors() {
         kane::ode::NewtonConvergence::Scipy,
         kane::ode::NewtonConvergence::HairerWanner,
     ] {
-        let (t_new, t_end, before, after) = cut_step(newton, 1.0);
+        let Cut {
+            t_new,
+            t_end,
+            before,
+            after,
+            ..
+        } = cut_step(newton, 1.0);
         assert_eq!(t_new, t_end, "{newton:?}");
         assert_eq!(after.rejected_steps, before.rejected_steps, "{newton:?}");
         assert_eq!(
@@ -605,8 +606,16 @@ fn a_step_landing_on_t_end_exactly_keeps_its_factors() {
 /// step: stepping on from t_end (to a later end) factors anew.
 #[test]
 fn a_step_on_from_a_cut_under_scipys_test_factors_anew() {
-    let (mut sys, mut stepper, t_end, mut y, mut stats) =
-        cut_stepper(kane::ode::NewtonConvergence::Scipy, 0.99);
+    let Cut {
+        mut sys,
+        mut stepper,
+        t_new,
+        t_end,
+        mut y,
+        after: mut stats,
+        ..
+    } = cut_step(kane::ode::NewtonConvergence::Scipy, 0.99);
+    assert_eq!(t_new, t_end);
     let before = stats;
     stepper
         .step(&mut sys, t_end, &mut y, t_end + 1.0, &mut stats)
@@ -624,7 +633,13 @@ fn a_step_on_from_a_cut_under_scipys_test_factors_anew() {
 /// decompositions and no Jacobian.
 #[test]
 fn a_step_cut_to_land_on_t_end_forms_its_own_iteration_matrices_under_hairer_wanners_test() {
-    let (t_new, t_end, before, after) = cut_step(kane::ode::NewtonConvergence::HairerWanner, 0.5);
+    let Cut {
+        t_new,
+        t_end,
+        before,
+        after,
+        ..
+    } = cut_step(kane::ode::NewtonConvergence::HairerWanner, 0.5);
     assert_eq!(t_new, t_end);
     assert_eq!(after.rejected_steps, before.rejected_steps);
     assert_eq!(after.jacobian_evaluations, before.jacobian_evaluations);
