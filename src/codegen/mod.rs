@@ -5,7 +5,9 @@
 //! every operation in a hash-consed expression graph (so every repeated
 //! subexpression is one node), folding operations on constants and the
 //! exact identities of finite arithmetic as it goes: the zero entries of
-//! inertias, axes and placements vanish, unit factors disappear. The graph
+//! inertias, axes and placements vanish, unit factors disappear. Nothing
+//! else is rounded: a placement's rotation is the model's to the last bit
+//! (a quarter turn read from a URDF keeps its 6e-17 entries). The graph
 //! is then printed as one assignment per operation:
 //! - [`GeneratedCode::rust`]: a module with a zero-sized type whose
 //!   associated functions `udot(t, &q, &u, &mut udot)` and
@@ -57,6 +59,18 @@
 //! 7e-13 on the floating tree), so the difference is held to theirs (worst
 //! case against worst case: at a single state the ratio can be larger).
 //!
+//! Which one is nearer the truth is measured against the same equations
+//! evaluated in double-double arithmetic (about 32 digits) at 1,000 random
+//! states: the generated du/dt's largest error is 2.8e-15 on the bicycle,
+//! 3.2e-15 on the space robot and 2.1e-15 on the prescribed chain, within
+//! 1e-14 of the exact du/dt where the core's own paths are up to 1.8e-14
+//! from it; on the ill-conditioned models it is 2.3e-13 (12-link chain),
+//! 7.9e-13 (floating tree) and 5.8e-14 (Panda with damping) against the
+//! core's 3.0e-13, 1.5e-12 and 3.7e-14. The difference from
+//! [`Model::udot`] there is the core's own round-off as much as the
+//! generated code's; copying the core's operations one for one would
+//! reproduce its errors, not remove them.
+//!
 //! # What can be generated
 //! Every joint kind, placements, prescribed motions with a closed form
 //! ([`MotionForm`](crate::motion::MotionForm): the library's `Sinusoid`,
@@ -92,6 +106,8 @@ mod c;
 mod c_trig;
 mod equations;
 mod error;
+#[cfg(test)]
+mod exact;
 mod expr;
 mod kernel;
 mod plan;

@@ -95,9 +95,9 @@ impl Plan {
                 parent: j.parent,
                 axis: j.axis,
                 plane_axes: j.plane_axes,
-                parent_rotation: (!j.parent_rotation_is_identity).then(|| snap(&j.parent_rotation)),
+                parent_rotation: (!j.parent_rotation_is_identity).then_some(j.parent_rotation),
                 parent_translation: j.parent_translation,
-                child_rotation: (!j.child_rotation_is_identity).then(|| snap(&j.child_rotation)),
+                child_rotation: (!j.child_rotation_is_identity).then_some(j.child_rotation),
                 child_translation: j.child_translation,
                 q_offset: j.q_offset,
                 u_offset: j.u_offset,
@@ -168,23 +168,4 @@ impl Plan {
             speed_names: model.speed_names.clone(),
         })
     }
-}
-
-/// A placement rotation with the entries that are round-off away from 0 or
-/// ±1 made exact (within 4 ulps of 1: a quarter turn given as
-/// `rpy = "1.5707963267948966"` has `cos` entries of 6e-17). The rotation
-/// changes by at most 1e-15, below the round-off of one evaluation, and its
-/// products with vectors and inertias become exact permutations, which cost
-/// no operation in the generated code.
-fn snap(r: &Matrix3<f64>) -> Matrix3<f64> {
-    const TOL: f64 = 4.0 * f64::EPSILON;
-    r.map(|x| {
-        if x.abs() <= TOL {
-            0.0
-        } else if (x.abs() - 1.0).abs() <= TOL {
-            x.signum()
-        } else {
-            x
-        }
-    })
 }

@@ -114,8 +114,10 @@ pub fn generic_spread(model: &Model, n: usize, seed: u64) -> f64 {
 /// generated code is a third formulation, with its own rounding) or 1e-14,
 /// whichever is larger (state by state the ratio varies more: up to about
 /// 90 where the spread happens to be tiny). Measured at these states: 0.5 (bicycle) to
-/// 3.4 (Panda with damping: the generated code against the articulated
-/// body) times the spread. A wrong term differs by its own size.
+/// 2.1 (floating tree) times the spread. A wrong term differs by its own
+/// size. Which of the two is nearer the exact du/dt is measured against a
+/// double-double evaluation in `src/codegen/exact.rs`: the generated code
+/// is, on five of these six models.
 fn check(model: &Model, name: &str) {
     let (forward, backward) = worst_interpreted(model, name, 1000, 7);
     let spread = generic_spread(model, 1000, 7);
