@@ -4,7 +4,10 @@
 //! model's exact du/dt to about 1e-30 times the condition of M, so it
 //! measures how far each `f64` formulation (the generic core's and the
 //! generated code's) is from the exact result, which two formulations'
-//! difference alone cannot say.
+//! difference alone cannot say. Exact, that is, for the kernel's
+//! constants: a prescribed motion's `amplitude · ω` and `amplitude · ω²`
+//! are folded once in `f64` (a relative change of at most 2.2e-16 in those
+//! two constants, one rounding of the data).
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
