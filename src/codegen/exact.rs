@@ -1,13 +1,17 @@
 //! A reference for the tests: the kernel's equations run in double-double
 //! arithmetic (about 32 significant digits, Dekker 1971; Hida, Li and
-//! Bailey 2001) on the model's own `f64` data, unsnapped. Its du/dt is the
+//! Bailey 2001) on the model's own `f64` data. Its du/dt is the
 //! model's exact du/dt to about 1e-30 times the condition of M, so it
 //! measures how far each `f64` formulation (the generic core's and the
 //! generated code's) is from the exact result, which two formulations'
 //! difference alone cannot say. Exact, that is, for the kernel's
 //! constants: a prescribed motion's `amplitude · ω` and `amplitude · ω²`
-//! are folded once in `f64` (a relative change of at most 2.2e-16 in those
-//! two constants, one rounding of the data).
+//! are folded in `f64` (one and two roundings), and so is the sum of
+//! several uniform-gravity elements (none of the models here has two).
+//! Because the reference is the generator's own kernel, a modelling error
+//! common to it and the generated code would not show against it; the
+//! tests therefore also hold the generic core, an independent
+//! formulation, to the reference.
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -62,7 +66,7 @@ impl Dd {
         ];
         let k = (self.to_f64() / PIO2[0]).round();
         let r = self
-            - Dd::c(k * PIO2[0])
+            - Dd::c(k) * Dd::c(PIO2[0])
             - Dd::c(k) * Dd::new(PIO2[1], 0.0)
             - Dd::c(k) * Dd::new(PIO2[2], 0.0);
         let r2 = r * r;
@@ -155,7 +159,9 @@ mod tests {
         let third = Dd::c(1.0) / Dd::c(3.0);
         let one = third * Dd::c(3.0) - Dd::c(1.0);
         assert!(one.to_f64().abs() < 1e-31, "{one:?}");
-        for x in [-7.3, -2.0, -0.3, 0.0, 0.7, 1.6, 3.2, 4.9, 9.99] {
+        for x in [
+            -7.3, -2.0, -0.3, 0.0, 0.7, 1.6, 3.2, 4.9, 9.99, 17.3, 20.0, 100.0,
+        ] {
             let (s, c) = Dd::c(x).sin_cos();
             let unit = s * s + c * c - Dd::c(1.0);
             assert!(unit.to_f64().abs() < 1e-30, "{x}: {unit:?}");
@@ -273,6 +279,9 @@ mod tests {
     fn check(e: &Errors, name: &str, well_conditioned: bool) {
         if well_conditioned {
             assert!(e.generated <= 1e-14, "{name}: {e:?}");
+            // The core near the reference too: the reference is not a
+            // different model (measured up to 1.8e-14, the bicycle).
+            assert!(e.core() <= 5e-14, "{name}: {e:?}");
         }
         assert!(e.generated <= (2.0 * e.core()).max(1e-14), "{name}: {e:?}");
     }
