@@ -61,15 +61,15 @@
 //!
 //! Which one is nearer the truth is measured against the same equations
 //! evaluated in double-double arithmetic (about 32 digits) at 1,000 random
-//! states: the generated du/dt's largest error is 2.8e-15 on the bicycle,
-//! 3.2e-15 on the space robot and 2.1e-15 on the prescribed chain, within
-//! 1e-14 of the exact du/dt where the core's own paths are up to 1.8e-14
-//! from it; on the ill-conditioned models it is 2.3e-13 (12-link chain),
-//! 7.9e-13 (floating tree) and 5.8e-14 (Panda with damping) against the
-//! core's 3.0e-13, 1.5e-12 and 3.7e-14. The difference from
-//! [`Model::udot`] there is the core's own round-off as much as the
-//! generated code's; copying the core's operations one for one would
-//! reproduce its errors, not remove them.
+//! states: the generated du/dt's largest error is 2.4e-15 on the bicycle,
+//! 3.0e-15 on the space robot and 2.8e-15 on the prescribed chain, within
+//! 1e-14 of the exact du/dt where the core's own paths are up to 2.0e-14
+//! from it; on the 12-link chain and the floating tree it is 2.7e-13 and
+//! 7.8e-13 against the core's 2.0e-13 to 2.8e-13 and 1.2e-12 to 1.3e-12.
+//! There the difference from [`Model::udot`] is the core's round-off as
+//! much as the generated code's. On the Panda (damping and gravity) the
+//! generated du/dt is further from the exact one than the core's, 6.7e-14
+//! against 2.8e-14 at the wrist joints: a deficit not yet located.
 //!
 //! # What can be generated
 //! Every joint kind, placements, prescribed motions with a closed form
