@@ -264,10 +264,10 @@ mod tests {
     /// Where M is well conditioned the generated du/dt is the exact one to
     /// 1e-14 (the bicycle: 2.4e-15, while the core's two paths are 1.6e-14
     /// and 2.0e-14 from it: their difference from the generated code is
-    /// theirs). On the 12-link chain and the floating tree it is no further
-    /// from the exact du/dt than the core's less accurate path (`ratio` 1:
-    /// measured 0.99 and 0.62; against the nearer path 1.37 and 0.63). On
-    /// the Panda it is further than both (see its test).
+    /// theirs). On the 12-link chain, the floating tree and the Panda it is
+    /// no further from the exact du/dt than the core's less accurate path
+    /// (`ratio` 1: measured 0.99, 0.62 and 0.76; against the nearer path
+    /// 1.37, 0.63 and 0.79).
     fn check(e: &Errors, name: &str, well_conditioned: bool, ratio: f64) {
         if well_conditioned {
             assert!(e.generated <= 1e-14, "{name}: {e:?}");
@@ -306,17 +306,9 @@ mod tests {
     }
 
     /// The Panda with its joints' viscous damping and gravity, as in
-    /// `tests/codegen/agreement.rs`: a known deficit (issue 25 stays open
-    /// on it). The generated du/dt is further from the exact one than
-    /// either of the core's paths, at the wrist joints (the smallest
-    /// pivots): 6.7e-14 against 2.6e-14 (mass matrix) and 2.8e-14 here,
-    /// 2.5 times the less accurate path (1.6 times at another 1,000 states). Not yet
-    /// located; one difference is the solve (the core's 9-speed mass-matrix
-    /// path factors from the root, the generated code from the leaves).
-    /// The bound keeps it from growing, it does not state an accuracy.
+    /// `tests/codegen/agreement.rs`.
     #[cfg(feature = "urdf")]
-    #[test]
-    fn panda_as_accurate_as_the_core_against_a_double_double_reference() {
+    fn panda() -> Model {
         let mut b = crate::urdf::load_file(
             format!(
                 "{}/tests/data/urdf/panda/panda.urdf",
@@ -332,11 +324,76 @@ mod tests {
         b.add_force(crate::UniformGravity {
             acceleration: nalgebra::Vector3::new(0.0, 0.0, -9.81),
         });
+        b.build().unwrap()
+    }
+
+    /// 2.1e-14 from the exact du/dt, against 2.6e-14 (mass matrix) and
+    /// 2.8e-14 for the core; 6.7e-14 when the reference point was the
+    /// ground's origin (see the next test).
+    #[cfg(feature = "urdf")]
+    #[test]
+    fn panda_as_accurate_as_the_core_against_a_double_double_reference() {
         check(
-            &errors(&b.build().unwrap(), "panda_damped"),
+            &errors(&panda(), "panda_damped"),
             "panda_damped",
             false,
-            3.0,
+            1.0,
+        );
+    }
+
+    /// Where the Panda's error comes from, against the double-double
+    /// evaluation at the 1,000 states of [`errors`]: the `f64` mass matrix
+    /// (entry by entry relative to `sqrt(M_ii M_jj)`: 3.0e-14 at most, the
+    /// wrist's diagonal; 8.2e-14 when the reference point was the ground's
+    /// origin, 0.33 m below the first joint) and the `f64` factorization
+    /// and solve, which with `M` and `F − C` correctly rounded is 7.7e-15
+    /// from the exact du/dt (so two independent `f64` solutions of the same
+    /// equations can differ by about 1e-14 on the Panda from the solve
+    /// alone).
+    #[cfg(feature = "urdf")]
+    #[test]
+    fn panda_mass_matrix_and_solve_to_round_off() {
+        let model = panda();
+        let plan = Plan::new(&model).unwrap();
+        let mut unit = crate::math::test_sequence(7);
+        let nu = model.nu();
+        let lift = |x: &[f64]| x.iter().map(|&v| Dd::c(v)).collect::<Vec<_>>();
+        let (mut m_err, mut solve_err) = (0.0f64, 0.0f64);
+        for _ in 0..1000 {
+            let q: Vec<f64> = model
+                .neutral_q()
+                .iter()
+                .map(|x| x + 1.6 * unit() - 0.8)
+                .collect();
+            let u: Vec<f64> = (0..nu).map(|_| 2.0 * unit() - 1.0).collect();
+            let t = 10.0 * unit();
+            let exact = kernel::evaluate(&plan, Dd::c(t), &lift(&q), &lift(&u));
+            let approx = kernel::evaluate(&plan, t, &q, &u);
+            let m = &exact.mass_matrix;
+            for r in 0..nu {
+                for s in 0..=r {
+                    let scale = (m[r][r].to_f64() * m[s][s].to_f64()).sqrt();
+                    let e = (Dd::c(approx.mass_matrix[r][s]) - m[r][s]).to_f64();
+                    m_err = m_err.max(e.abs() / scale);
+                }
+            }
+            let rounded = |x: &[Dd]| x.iter().map(|v| v.to_f64()).collect::<Vec<_>>();
+            let (udot, _) = kernel::solve_tree_ltdl(
+                &plan.speed_parent,
+                m.iter().map(|row| rounded(row)).collect(),
+                rounded(&exact.forces),
+            );
+            solve_err = solve_err.max(rel_err(&udot, &rounded(&exact.udot)));
+        }
+        println!(
+            "panda: mass matrix {m_err:.2e} from exact, the solve of the rounded equations {solve_err:.2e}"
+        );
+        assert!(m_err <= 4e-14, "mass matrix {m_err:e}");
+        assert!(solve_err <= 1e-14, "solve {solve_err:e}");
+        // Not below round-off either: the measurement sees the f64 error.
+        assert!(
+            m_err > 1e-15 && solve_err > 1e-16,
+            "{m_err:e} {solve_err:e}"
         );
     }
 }

@@ -18,10 +18,11 @@
 //! Two choices make the code short. Components and moments are taken in
 //! the computation frame C: body 0's child-side joint frame when body 0 is
 //! on a free joint to the ground (its pose then enters only through
-//! gravity and the final change of speeds), the ground frame otherwise.
-//! Trees on the ground beside a free root take C's orientation but the
-//! ground's origin (they are decoupled from the root's subtree, so the
-//! reference point is free, and the root's distance never enters them).
+//! gravity and the final change of speeds), the ground's orientation
+//! otherwise. Every other tree on the ground takes C's orientation and has
+//! its root joint's origin as reference point (trees are decoupled, so
+//! each one's point is free; the nearest loses the fewest digits, and the
+//! root's distance never enters them).
 //! In C the free root's speeds are the body-frame twist `w = (R(Q)ᵀ v, ω)`,
 //! whose partial twists are unit vectors, so that `M` does not depend on
 //! the root's attitude; the solved `dw/dt` gives
@@ -50,6 +51,13 @@ pub(crate) struct Outputs<T> {
     pub udot: Vec<T>,
     pub qdot: Vec<T>,
     pub pivots: Vec<(T, T)>,
+    /// `M` before the factorization, `m[r][s]` for the speeds `s <= r` on
+    /// r's path to the root (zero off the tree's pattern). For the tests.
+    #[cfg(test)]
+    pub mass_matrix: Vec<Vec<T>>,
+    /// `F − C`, the right-hand side (of the free root's speeds in C).
+    #[cfg(test)]
+    pub forces: Vec<T>,
 }
 
 /// `(q, q̇, q̈)` of a closed-form motion at `t`.
@@ -229,15 +237,16 @@ pub(crate) fn evaluate<T: Real>(p: &Plan, t: T, q: &[T], u: &[T]) -> Outputs<T> 
     let mut w: Vec<T> = u.to_vec();
     let g = V3::<T>::from_f64(&p.gravity);
     let gravity_on = p.gravity != Vector3::zeros();
-    // The ground's orientation in C: R_G takes E components to C. Trees on
-    // the ground beside a free root are placed from the ground's origin,
-    // not from the root's: they share no body and no speed with the root's
-    // subtree (M is block-diagonal between trees and no wrench crosses), so
-    // the reference point of their spatial quantities is free, and placing
-    // them at −R_G (root position) would lose digits as the root moves away
-    // (products of distances that cancel: 2e-8 relative at 1 km).
+    // The ground's orientation in C: R_G takes E components to C. Each tree
+    // on the ground has its own reference point, its root joint's origin:
+    // trees share no body and no speed (M is block-diagonal between them
+    // and no wrench crosses), so the point is free, and the nearest one
+    // loses the fewest digits. A body at distance r from the point enters
+    // M through `m |c|²`-sized terms that cancel down to the joint's own
+    // inertia: from the ground's origin instead, the Panda's wrist rows
+    // were three times less accurate (and a tree beside a free root placed
+    // from the root would lose 2e-8 relative at 1 km).
     let mut r_ground = M3::identity();
-    let p_ground = V3::zero();
     let mut root_rotation = None;
     if p.free_root {
         let j = &p.joints[0];
@@ -279,13 +288,17 @@ pub(crate) fn evaluate<T: Real>(p: &Plan, t: T, q: &[T], u: &[T]) -> Outputs<T> 
                     let b = &bodies[i];
                     (b.rotation, b.position, b.twist, b.bias)
                 }
-                None => (r_ground, p_ground, Motion::zero(), Motion::zero()),
+                None => (r_ground, V3::zero(), Motion::zero(), Motion::zero()),
             };
             let r_j = match mat(&j.parent_rotation) {
                 Some(r) => r_par.mul(&r),
                 None => r_par,
             };
-            let p_j = p_par.add(&r_par.mul_v(&V3::from_f64(&j.parent_translation)));
+            let p_j = match j.parent {
+                Some(_) => p_par.add(&r_par.mul_v(&V3::from_f64(&j.parent_translation))),
+                // The tree's reference point.
+                None => V3::zero(),
+            };
             let (r_jc, p_jc, v_rel, a_local) = joint_motion(j, &r_j, &p_j, t, q, &w, &mut partial);
             let bias = a_par.add(&v_par.cross_motion(&v_rel)).add(&a_local);
             (r_jc, p_jc, v_par.add(&v_rel), bias)
@@ -342,45 +355,9 @@ pub(crate) fn evaluate<T: Real>(p: &Plan, t: T, q: &[T], u: &[T]) -> Outputs<T> 
         }
     }
 
-    // M = Lᵀ D L from the leaves up; L's entries replace M's.
-    // Each pivot with the diagonal entry of M it came from.
-    let mut pivots: Vec<(T, T)> = (0..nu).map(|k| (zero, m[k][k])).collect();
-    let mut inv_d = vec![zero; nu];
-    for k in (0..nu).rev() {
-        let d = m[k][k];
-        pivots[k].0 = d;
-        inv_d[k] = T::c(1.0) / d;
-        let mut i = p.speed_parent[k];
-        while let Some(ii) = i {
-            let a = m[k][ii] * inv_d[k];
-            let mut jj = Some(ii);
-            while let Some(j) = jj {
-                m[ii][j] = m[ii][j] - a * m[k][j];
-                jj = p.speed_parent[j];
-            }
-            m[k][ii] = a;
-            i = p.speed_parent[ii];
-        }
-    }
-    let mut y = rhs;
-    for k in (0..nu).rev() {
-        let mut i = p.speed_parent[k];
-        while let Some(ii) = i {
-            y[ii] = y[ii] - m[k][ii] * y[k];
-            i = p.speed_parent[ii];
-        }
-    }
-    for k in 0..nu {
-        y[k] = y[k] * inv_d[k];
-    }
-    for k in 0..nu {
-        let mut i = p.speed_parent[k];
-        while let Some(ii) = i {
-            y[k] = y[k] - m[k][ii] * y[ii];
-            i = p.speed_parent[ii];
-        }
-    }
-    let mut udot = y;
+    #[cfg(test)]
+    let (mass_matrix, forces) = (m.clone(), rhs.clone());
+    let (mut udot, pivots) = solve_tree_ltdl(&p.speed_parent, m, rhs);
     if let Some(rq) = root_rotation {
         // v = R(Q) w_v with w_v = 0 at this instant: dv/dt = R(Q) dw_v/dt.
         let mut a = rq.mul_v(&V3([udot[0], udot[1], udot[2]]));
@@ -394,7 +371,62 @@ pub(crate) fn evaluate<T: Real>(p: &Plan, t: T, q: &[T], u: &[T]) -> Outputs<T> 
         udot,
         qdot: kinematic_equations(p, q, u),
         pivots,
+        #[cfg(test)]
+        mass_matrix,
+        #[cfg(test)]
+        forces,
     }
+}
+
+/// `M x = b` by the tree-sparse `LᵀDL` factorization (Featherstone 2005)
+/// from the leaves up, `m` in the storage of [`Outputs::mass_matrix`]
+/// (`L`'s entries replace `M`'s); `speed_parent` the speed tree. Returns
+/// `x` and each pivot `d_k` with the diagonal entry `M_kk` it came from.
+pub(crate) fn solve_tree_ltdl<T: Real>(
+    speed_parent: &[Option<usize>],
+    mut m: Vec<Vec<T>>,
+    rhs: Vec<T>,
+) -> (Vec<T>, Vec<(T, T)>) {
+    let nu = rhs.len();
+    let zero = T::c(0.0);
+    // Each pivot with the diagonal entry of M it came from.
+    let mut pivots: Vec<(T, T)> = (0..nu).map(|k| (zero, m[k][k])).collect();
+    let mut inv_d = vec![zero; nu];
+    for k in (0..nu).rev() {
+        let d = m[k][k];
+        pivots[k].0 = d;
+        inv_d[k] = T::c(1.0) / d;
+        let mut i = speed_parent[k];
+        while let Some(ii) = i {
+            let a = m[k][ii] * inv_d[k];
+            let mut jj = Some(ii);
+            while let Some(j) = jj {
+                m[ii][j] = m[ii][j] - a * m[k][j];
+                jj = speed_parent[j];
+            }
+            m[k][ii] = a;
+            i = speed_parent[ii];
+        }
+    }
+    let mut y = rhs;
+    for k in (0..nu).rev() {
+        let mut i = speed_parent[k];
+        while let Some(ii) = i {
+            y[ii] = y[ii] - m[k][ii] * y[k];
+            i = speed_parent[ii];
+        }
+    }
+    for k in 0..nu {
+        y[k] = y[k] * inv_d[k];
+    }
+    for k in 0..nu {
+        let mut i = speed_parent[k];
+        while let Some(ii) = i {
+            y[k] = y[k] - m[k][ii] * y[ii];
+            i = speed_parent[ii];
+        }
+    }
+    (y, pivots)
 }
 
 /// The body's bias wrench about O', `I a + v ×* I v − (c × m g, m g)`

@@ -67,9 +67,8 @@
 //! from it; on the 12-link chain and the floating tree it is 2.7e-13 and
 //! 7.8e-13 against the core's 2.0e-13 to 2.8e-13 and 1.2e-12 to 1.3e-12.
 //! There the difference from [`Model::udot`] is the core's round-off as
-//! much as the generated code's. On the Panda (damping and gravity) the
-//! generated du/dt is further from the exact one than the core's, 6.7e-14
-//! against 2.8e-14 at the wrist joints: a deficit not yet located.
+//! much as the generated code's. On the Panda (damping and gravity) it is
+//! 2.1e-14 against the core's 2.6e-14 and 2.8e-14.
 //!
 //! # What can be generated
 //! Every joint kind, placements, prescribed motions with a closed form

@@ -117,8 +117,8 @@ pub fn generic_spread(model: &Model, n: usize, seed: u64) -> f64 {
 /// 2.1 (floating tree) times the spread. A wrong term differs by its own
 /// size. Which of the two is nearer the exact du/dt is measured against a
 /// double-double evaluation in `src/codegen/exact.rs`: the generated code
-/// is, on four of these six models (on the 12-link chain it lies between
-/// the core's two paths, on the Panda further than both).
+/// is, on five of these six models (on the 12-link chain it lies between
+/// the core's two paths).
 fn check(model: &Model, name: &str) {
     let (forward, backward) = worst_interpreted(model, name, 1000, 7);
     let spread = generic_spread(model, 1000, 7);
