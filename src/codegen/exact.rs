@@ -347,9 +347,10 @@ mod tests {
     /// wrist's diagonal; 8.2e-14 when the reference point was the ground's
     /// origin, 0.33 m below the first joint) and the `f64` factorization
     /// and solve, which with `M` and `F − C` correctly rounded is 7.7e-15
-    /// from the exact du/dt (so two independent `f64` solutions of the same
-    /// equations can differ by about 1e-14 on the Panda from the solve
-    /// alone).
+    /// from the exact du/dt. The core's dense Cholesky of the same rounded
+    /// equations is 5.0e-15 from it, and the two solutions are up to
+    /// 1.1e-14 apart: two correct `f64` solves of the same correctly
+    /// rounded equations differ by more than 1e-14 on the Panda.
     #[cfg(feature = "urdf")]
     #[test]
     fn panda_mass_matrix_and_solve_to_round_off() {
@@ -359,6 +360,7 @@ mod tests {
         let nu = model.nu();
         let lift = |x: &[f64]| x.iter().map(|&v| Dd::c(v)).collect::<Vec<_>>();
         let (mut m_err, mut solve_err) = (0.0f64, 0.0f64);
+        let (mut core_solve_err, mut solve_gap) = (0.0f64, 0.0f64);
         for _ in 0..1000 {
             let q: Vec<f64> = model
                 .neutral_q()
@@ -384,12 +386,25 @@ mod tests {
                 rounded(&exact.forces),
             );
             solve_err = solve_err.max(rel_err(&udot, &rounded(&exact.udot)));
+            // The core's 9-speed solve (dense Cholesky from the root) of the
+            // same rounded equations.
+            let mut dense = [0.0; 81];
+            for r in 0..nu {
+                for s in 0..=r {
+                    dense[r * nu + s] = m[r][s].to_f64();
+                }
+            }
+            let mut x = rounded(&exact.forces);
+            crate::math::cholesky_fixed::solve_fixed::<9>(&dense, &mut x).unwrap();
+            core_solve_err = core_solve_err.max(rel_err(&x, &rounded(&exact.udot)));
+            solve_gap = solve_gap.max(rel_err(&udot, &x));
         }
         println!(
-            "panda: mass matrix {m_err:.2e} from exact, the solve of the rounded equations {solve_err:.2e}"
+            "panda: mass matrix {m_err:.2e} from exact; the solve of the rounded equations {solve_err:.2e}, the core's dense Cholesky's {core_solve_err:.2e}, the two apart by {solve_gap:.2e}"
         );
         assert!(m_err <= 4e-14, "mass matrix {m_err:e}");
         assert!(solve_err <= 1e-14, "solve {solve_err:e}");
+        assert!(core_solve_err <= 1e-14, "core's solve {core_solve_err:e}");
         // Not below round-off either: the measurement sees the f64 error.
         assert!(
             m_err > 1e-15 && solve_err > 1e-16,
