@@ -500,3 +500,66 @@ fn kinematic_equations<T: Real>(p: &Plan, q: &[T], u: &[T]) -> Vec<T> {
     }
     qdot
 }
+
+#[cfg(test)]
+mod tests {
+    use super::solve_tree_ltdl;
+    use nalgebra::{DMatrix, DVector};
+
+    /// The tree-sparse LᵀDL solve against a dense Cholesky on a branched
+    /// tree (speeds 2 and 3 are siblings under 1; 4 hangs from 0), with a
+    /// symmetric positive definite M that has the tree's pattern: its
+    /// solution, its pivots (their product is det M, and each carries its
+    /// diagonal entry of M), and M itself read only below the diagonal.
+    #[test]
+    fn tree_ltdl_solves_a_branched_tree() {
+        let parent = [None, Some(0), Some(1), Some(1), Some(0)];
+        let ancestor = |i: usize, j: usize| {
+            let mut k = Some(i);
+            while let Some(kk) = k {
+                if kk == j {
+                    return true;
+                }
+                k = parent[kk];
+            }
+            false
+        };
+        let n = parent.len();
+        let mut m = vec![vec![0.0; n]; n];
+        for i in 0..n {
+            for j in 0..n {
+                if i == j {
+                    m[i][j] = 6.0 + i as f64;
+                } else if ancestor(i, j) || ancestor(j, i) {
+                    m[i][j] = 1.0 + 0.25 * (i + j) as f64;
+                }
+            }
+        }
+        let rhs = vec![1.0, -2.0, 0.5, 3.0, -1.5];
+        let dense = DMatrix::from_fn(n, n, |i, j| m[i][j]);
+        let exact = dense
+            .clone()
+            .cholesky()
+            .unwrap()
+            .solve(&DVector::from_vec(rhs.clone()));
+        // Poison what a tree-sparse solve must not read: the upper
+        // triangle.
+        let mut lower = m.clone();
+        for (i, row) in lower.iter_mut().enumerate() {
+            for x in row.iter_mut().skip(i + 1) {
+                *x = f64::NAN;
+            }
+        }
+        let (x, pivots) = solve_tree_ltdl(&parent, lower, rhs);
+        for i in 0..n {
+            assert!((x[i] - exact[i]).abs() <= 1e-14, "{x:?} {exact}");
+            assert_eq!(pivots[i].1, m[i][i]);
+        }
+        let det: f64 = pivots.iter().map(|p| p.0).product();
+        assert!((det / dense.determinant() - 1.0).abs() <= 1e-13, "{pivots:?}");
+        // The leaves' pivots are their diagonal entries, the root's is not.
+        assert_eq!(pivots[2].0, m[2][2]);
+        assert_eq!(pivots[4].0, m[4][4]);
+        assert!(pivots[0].0 < m[0][0]);
+    }
+}
