@@ -349,8 +349,9 @@ mod tests {
     /// and solve, which with `M` and `F − C` correctly rounded is 7.7e-15
     /// from the exact du/dt. The core's dense Cholesky of the same rounded
     /// equations is 5.0e-15 from it, and the two solutions are up to
-    /// 1.1e-14 apart: two correct `f64` solves of the same correctly
-    /// rounded equations differ by more than 1e-14 on the Panda.
+    /// 1.1e-14 apart (measured; asserted above 5e-15): two correct `f64`
+    /// solves of the same correctly rounded equations differ by about
+    /// 1e-14 on the Panda.
     #[cfg(feature = "urdf")]
     #[test]
     fn panda_mass_matrix_and_solve_to_round_off() {
@@ -388,6 +389,7 @@ mod tests {
             solve_err = solve_err.max(rel_err(&udot, &rounded(&exact.udot)));
             // The core's 9-speed solve (dense Cholesky from the root) of the
             // same rounded equations.
+            assert_eq!(nu, 9, "the dense solve below is for 9 speeds");
             let mut dense = [0.0; 81];
             for r in 0..nu {
                 for s in 0..=r {
@@ -405,6 +407,7 @@ mod tests {
         assert!(m_err <= 4e-14, "mass matrix {m_err:e}");
         assert!(solve_err <= 1e-14, "solve {solve_err:e}");
         assert!(core_solve_err <= 1e-14, "core's solve {core_solve_err:e}");
+        assert!(solve_gap > 5e-15, "the two solves {solve_gap:e} apart");
         // Not below round-off either: the measurement sees the f64 error.
         assert!(
             m_err > 1e-15 && solve_err > 1e-16,

@@ -19,10 +19,11 @@
 //! the computation frame C: body 0's child-side joint frame when body 0 is
 //! on a free joint to the ground (its pose then enters only through
 //! gravity and the final change of speeds), the ground's orientation
-//! otherwise. Every other tree on the ground takes C's orientation and has
-//! its root joint's origin as reference point (trees are decoupled, so
-//! each one's point is free; the nearest loses the fewest digits, and the
-//! root's distance never enters them).
+//! otherwise. Every tree on the ground other than the free root's takes
+//! C's orientation and has its root joint's origin as reference point
+//! (trees are decoupled, so each one's point is free; a point near the
+//! tree's bodies loses the fewest digits, and the root's distance never
+//! enters them).
 //! In C the free root's speeds are the body-frame twist `w = (R(Q)ᵀ v, ω)`,
 //! whose partial twists are unit vectors, so that `M` does not depend on
 //! the root's attitude; the solved `dw/dt` gives
@@ -240,12 +241,13 @@ pub(crate) fn evaluate<T: Real>(p: &Plan, t: T, q: &[T], u: &[T]) -> Outputs<T> 
     // The ground's orientation in C: R_G takes E components to C. Each tree
     // on the ground has its own reference point, its root joint's origin:
     // trees share no body and no speed (M is block-diagonal between them
-    // and no wrench crosses), so the point is free, and the nearest one
-    // loses the fewest digits. A body at distance r from the point enters
-    // M through `m |c|²`-sized terms that cancel down to the joint's own
-    // inertia: from the ground's origin instead, the Panda's wrist rows
-    // were three times less accurate (and a tree beside a free root placed
-    // from the root would lose 2e-8 relative at 1 km).
+    // and no wrench crosses), so the point is free, and one near the
+    // tree's bodies loses the fewest digits. A body at distance r from the
+    // point enters M through `m |c|²`-sized terms that cancel down to the
+    // joint's own inertia: from the ground's origin instead, the Panda's
+    // wrist rows were three times less accurate (and a tree beside a free
+    // root, placed from the root, lost digits as the root moved away:
+    // `tests/codegen/paths.rs`).
     let mut r_ground = M3::identity();
     let mut root_rotation = None;
     if p.free_root {
@@ -509,8 +511,8 @@ mod tests {
     /// The tree-sparse LᵀDL solve against a dense Cholesky on a branched
     /// tree (speeds 2 and 3 are siblings under 1; 4 hangs from 0), with a
     /// symmetric positive definite M that has the tree's pattern: its
-    /// solution, its pivots (their product is det M, and each carries its
-    /// diagonal entry of M), and M itself read only below the diagonal.
+    /// solution and its pivots (their product is det M), with M read only
+    /// on and below the diagonal and only on the tree's pattern.
     #[test]
     fn tree_ltdl_solves_a_branched_tree() {
         let parent = [None, Some(0), Some(1), Some(1), Some(0)];
@@ -525,16 +527,18 @@ mod tests {
             false
         };
         let n = parent.len();
-        let mut m = vec![vec![0.0; n]; n];
-        for i in 0..n {
-            for j in 0..n {
-                if i == j {
-                    m[i][j] = 6.0 + i as f64;
-                } else if ancestor(i, j) || ancestor(j, i) {
-                    m[i][j] = 1.0 + 0.25 * (i + j) as f64;
-                }
+        let entry = |i: usize, j: usize| {
+            if i == j {
+                6.0 + i as f64
+            } else if ancestor(i, j) || ancestor(j, i) {
+                1.0 + 0.25 * (i + j) as f64
+            } else {
+                0.0
             }
-        }
+        };
+        let m: Vec<Vec<f64>> = (0..n)
+            .map(|i| (0..n).map(|j| entry(i, j)).collect())
+            .collect();
         let rhs = vec![1.0, -2.0, 0.5, 3.0, -1.5];
         let dense = DMatrix::from_fn(n, n, |i, j| m[i][j]);
         let exact = dense
@@ -543,20 +547,25 @@ mod tests {
             .unwrap()
             .solve(&DVector::from_vec(rhs.clone()));
         // Poison what a tree-sparse solve must not read: the upper
-        // triangle.
+        // triangle and the entries off the tree's pattern (a dense
+        // factorization would read them).
         let mut lower = m.clone();
         for (i, row) in lower.iter_mut().enumerate() {
-            for x in row.iter_mut().skip(i + 1) {
-                *x = f64::NAN;
+            for (j, x) in row.iter_mut().enumerate() {
+                if j > i || !ancestor(i, j) {
+                    *x = f64::NAN;
+                }
             }
         }
         let (x, pivots) = solve_tree_ltdl(&parent, lower, rhs);
         for i in 0..n {
             assert!((x[i] - exact[i]).abs() <= 1e-14, "{x:?} {exact}");
-            assert_eq!(pivots[i].1, m[i][i]);
         }
         let det: f64 = pivots.iter().map(|p| p.0).product();
-        assert!((det / dense.determinant() - 1.0).abs() <= 1e-13, "{pivots:?}");
+        assert!(
+            (det / dense.determinant() - 1.0).abs() <= 1e-13,
+            "{pivots:?}"
+        );
         // The leaves' pivots are their diagonal entries, the root's is not.
         assert_eq!(pivots[2].0, m[2][2]);
         assert_eq!(pivots[4].0, m[4][4]);

@@ -3,6 +3,8 @@
 //! spherical and fixed links, sinusoids without offset) do not take: a free
 //! joint below the root, a planar joint, a free root with a rotated parent
 //! placement under gravity, a second tree on the ground beside a free root,
+//! trees of every root kind on the ground placed off the origin (each its
+//! own reference point, so the placement's translation never enters),
 //! spring-dampers with stiffness and a rest position, a spring on a
 //! prescribed joint, a sinusoid with an offset. Each model's recorded
 //! equations must solve the generic core's Kane's equations to round-off
@@ -281,4 +283,92 @@ fn a_tree_on_the_ground_does_not_see_how_far_the_free_root_is() {
             assert!(e <= 1e-14, "root {far:e} m away: backward error {e:e}");
         }
     }
+}
+
+/// Trees of every root kind on the ground, no free root at body 0: a
+/// prismatic, a spherical, a planar, a prescribed revolute and a free root,
+/// each placed off the ground's origin with a rotation, under gravity.
+/// Each tree's reference point is its root joint's origin.
+fn ground_roots(shift: [f64; 3]) -> Model {
+    let at = |t: [f64; 3], r: [f64; 3]| {
+        placement([t[0] + shift[0], t[1] + shift[1], t[2] + shift[2]], r)
+    };
+    let mut b = ModelBuilder::new();
+    let slider = b
+        .add_body(
+            block("slider", 1.4, [0.1, 0.0, 0.05]),
+            Parent::Ground,
+            Joint::prismatic("slide", Vector3::new(0.0, 0.6, 0.8))
+                .with_parent_placement(at([0.5, -0.3, 0.8], [0.2, -0.4, 0.3])),
+        )
+        .unwrap();
+    b.add_body(
+        block("slider_arm", 0.7, [0.2, 0.0, 0.0]),
+        Parent::Body(slider),
+        Joint::revolute("slider_hinge", Vector3::z())
+            .with_parent_placement(placement([0.1, 0.0, 0.2], [0.0, 0.3, 0.0])),
+    )
+    .unwrap();
+    b.add_body(
+        block("ball", 0.9, [0.0, 0.1, -0.2]),
+        Parent::Ground,
+        Joint::spherical("socket").with_parent_placement(at([-0.7, 0.4, 1.1], [0.5, 0.1, -0.2])),
+    )
+    .unwrap();
+    b.add_body(
+        block("puck", 0.5, [0.03, -0.02, 0.0]),
+        Parent::Ground,
+        Joint::planar("table", Vector3::new(2.0, -1.0, 2.0).normalize())
+            .with_parent_placement(at([0.2, 0.9, -0.4], [-0.3, 0.0, 0.6])),
+    )
+    .unwrap();
+    let crank = b
+        .add_body(
+            block("crank", 1.1, [0.15, 0.0, 0.0]),
+            Parent::Ground,
+            Joint::revolute("crank_hinge", Vector3::x())
+                .with_parent_placement(at([-0.2, -0.8, 0.6], [0.0, 0.4, 0.7]))
+                .prescribed(Sinusoid {
+                    amplitude: 0.4,
+                    angular_frequency: 1.3,
+                    phase: 0.2,
+                    offset: 0.1,
+                }),
+        )
+        .unwrap();
+    b.add_body(
+        block("crank_link", 0.4, [0.1, 0.05, 0.0]),
+        Parent::Body(crank),
+        Joint::revolute("crank_link_hinge", Vector3::y())
+            .with_parent_placement(placement([0.3, 0.0, 0.0], [0.0, 0.0, 0.2])),
+    )
+    .unwrap();
+    b.add_body(
+        block("drifter", 0.8, [0.05, 0.05, -0.02]),
+        Parent::Ground,
+        Joint::free("drifter").with_parent_placement(at([1.2, 0.3, 0.5], [0.6, -0.2, 0.1])),
+    )
+    .unwrap();
+    b.add_force(gravity());
+    b.build().unwrap()
+}
+
+#[test]
+fn roots_of_every_kind_on_the_ground_placed_off_the_origin() {
+    check(&ground_roots([0.0; 3]), "ground_roots");
+}
+
+/// The root joints' placements translated by 1 km: a tree's reference
+/// point is its root joint's origin, so the translation never enters the
+/// equations, and the listing is the same, character for character.
+#[test]
+fn a_root_placement_translation_does_not_enter_the_generated_code() {
+    let near = codegen::generate(&ground_roots([0.0; 3]), "ground_roots").unwrap();
+    let far = codegen::generate(&ground_roots([1e3, -2e3, 5e2]), "ground_roots").unwrap();
+    // Not `assert_eq!`: the listings are thousands of lines.
+    assert!(
+        near.rust("kane") == far.rust("kane"),
+        "the Rust listings differ"
+    );
+    assert!(near.c_source() == far.c_source(), "the C listings differ");
 }
