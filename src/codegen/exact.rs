@@ -381,7 +381,7 @@ mod tests {
                 }
             }
             let rounded = |x: &[Dd]| x.iter().map(|v| v.to_f64()).collect::<Vec<_>>();
-            let (udot, _) = kernel::solve_tree_ltdl(
+            let (udot, _) = crate::codegen::ltdl::solve_tree_ltdl(
                 &plan.speed_parent,
                 m.iter().map(|row| rounded(row)).collect(),
                 rounded(&exact.forces),

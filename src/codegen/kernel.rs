@@ -13,7 +13,9 @@
 //!    `M_sr = S_s · I^c_k S_r` and `F_r − C_r`;
 //! 3. `M du/dt = F − C` by the tree-sparse `LᵀDL` factorization
 //!    (Featherstone 2005), unrolled: only the entries on the tree's
-//!    sparsity pattern exist.
+//!    sparsity pattern exist (`ltdl.rs`). A free root with no speeds
+//!    below it has its translations eliminated first: their block of M
+//!    is the total mass times 1, so three of its six pivots are constants.
 //!
 //! Two choices make the code short. Components and moments are taken in
 //! the computation frame C: body 0's child-side joint frame when body 0 is
@@ -38,6 +40,7 @@
 
 use nalgebra::Vector3;
 
+use super::ltdl::{solve_translations_first, solve_tree_ltdl};
 use super::plan::{JointPlan, Plan};
 use super::real::rotate_symmetric;
 use super::real::{Force, Inertia, M3, Motion, Real, V3, axis_rotation, quaternion_rotation};
@@ -359,7 +362,11 @@ pub(crate) fn evaluate<T: Real>(p: &Plan, t: T, q: &[T], u: &[T]) -> Outputs<T> 
 
     #[cfg(test)]
     let (mass_matrix, forces) = (m.clone(), rhs.clone());
-    let (mut udot, pivots) = solve_tree_ltdl(&p.speed_parent, m, rhs);
+    let (mut udot, pivots) = if p.free_root && !p.speed_parent.contains(&Some(5)) {
+        solve_translations_first(&p.speed_parent, &m, &rhs)
+    } else {
+        solve_tree_ltdl(&p.speed_parent, m, rhs)
+    };
     if let Some(rq) = root_rotation {
         // v = R(Q) w_v with w_v = 0 at this instant: dv/dt = R(Q) dw_v/dt.
         let mut a = rq.mul_v(&V3([udot[0], udot[1], udot[2]]));
@@ -378,57 +385,6 @@ pub(crate) fn evaluate<T: Real>(p: &Plan, t: T, q: &[T], u: &[T]) -> Outputs<T> 
         #[cfg(test)]
         forces,
     }
-}
-
-/// `M x = b` by the tree-sparse `LᵀDL` factorization (Featherstone 2005)
-/// from the leaves up, `m` in the storage of [`Outputs::mass_matrix`]
-/// (`L`'s entries replace `M`'s); `speed_parent` the speed tree. Returns
-/// `x` and each pivot `d_k` with the diagonal entry `M_kk` it came from.
-pub(crate) fn solve_tree_ltdl<T: Real>(
-    speed_parent: &[Option<usize>],
-    mut m: Vec<Vec<T>>,
-    rhs: Vec<T>,
-) -> (Vec<T>, Vec<(T, T)>) {
-    let nu = rhs.len();
-    let zero = T::c(0.0);
-    // Each pivot with the diagonal entry of M it came from.
-    let mut pivots: Vec<(T, T)> = (0..nu).map(|k| (zero, m[k][k])).collect();
-    let mut inv_d = vec![zero; nu];
-    for k in (0..nu).rev() {
-        let d = m[k][k];
-        pivots[k].0 = d;
-        inv_d[k] = T::c(1.0) / d;
-        let mut i = speed_parent[k];
-        while let Some(ii) = i {
-            let a = m[k][ii] * inv_d[k];
-            let mut jj = Some(ii);
-            while let Some(j) = jj {
-                m[ii][j] = m[ii][j] - a * m[k][j];
-                jj = speed_parent[j];
-            }
-            m[k][ii] = a;
-            i = speed_parent[ii];
-        }
-    }
-    let mut y = rhs;
-    for k in (0..nu).rev() {
-        let mut i = speed_parent[k];
-        while let Some(ii) = i {
-            y[ii] = y[ii] - m[k][ii] * y[k];
-            i = speed_parent[ii];
-        }
-    }
-    for k in 0..nu {
-        y[k] = y[k] * inv_d[k];
-    }
-    for k in 0..nu {
-        let mut i = speed_parent[k];
-        while let Some(ii) = i {
-            y[k] = y[k] - m[k][ii] * y[ii];
-            i = speed_parent[ii];
-        }
-    }
-    (y, pivots)
 }
 
 /// The body's bias wrench about O', `I a + v ×* I v − (c × m g, m g)`
@@ -501,74 +457,4 @@ fn kinematic_equations<T: Real>(p: &Plan, q: &[T], u: &[T]) -> Vec<T> {
         }
     }
     qdot
-}
-
-#[cfg(test)]
-mod tests {
-    use super::solve_tree_ltdl;
-    use nalgebra::{DMatrix, DVector};
-
-    /// The tree-sparse LᵀDL solve against a dense Cholesky on a branched
-    /// tree (speeds 2 and 3 are siblings under 1; 4 hangs from 0), with a
-    /// symmetric positive definite M that has the tree's pattern: its
-    /// solution and its pivots (their product is det M), with M read only
-    /// on and below the diagonal and only on the tree's pattern.
-    #[test]
-    fn tree_ltdl_solves_a_branched_tree() {
-        let parent = [None, Some(0), Some(1), Some(1), Some(0)];
-        let ancestor = |i: usize, j: usize| {
-            let mut k = Some(i);
-            while let Some(kk) = k {
-                if kk == j {
-                    return true;
-                }
-                k = parent[kk];
-            }
-            false
-        };
-        let n = parent.len();
-        let entry = |i: usize, j: usize| {
-            if i == j {
-                6.0 + i as f64
-            } else if ancestor(i, j) || ancestor(j, i) {
-                1.0 + 0.25 * (i + j) as f64
-            } else {
-                0.0
-            }
-        };
-        let m: Vec<Vec<f64>> = (0..n)
-            .map(|i| (0..n).map(|j| entry(i, j)).collect())
-            .collect();
-        let rhs = vec![1.0, -2.0, 0.5, 3.0, -1.5];
-        let dense = DMatrix::from_fn(n, n, |i, j| m[i][j]);
-        let exact = dense
-            .clone()
-            .cholesky()
-            .unwrap()
-            .solve(&DVector::from_vec(rhs.clone()));
-        // Poison what a tree-sparse solve must not read: the upper
-        // triangle and the entries off the tree's pattern (a dense
-        // factorization would read them).
-        let mut lower = m.clone();
-        for (i, row) in lower.iter_mut().enumerate() {
-            for (j, x) in row.iter_mut().enumerate() {
-                if j > i || !ancestor(i, j) {
-                    *x = f64::NAN;
-                }
-            }
-        }
-        let (x, pivots) = solve_tree_ltdl(&parent, lower, rhs);
-        for i in 0..n {
-            assert!((x[i] - exact[i]).abs() <= 1e-14, "{x:?} {exact}");
-        }
-        let det: f64 = pivots.iter().map(|p| p.0).product();
-        assert!(
-            (det / dense.determinant() - 1.0).abs() <= 1e-13,
-            "{pivots:?}"
-        );
-        // The leaves' pivots are their diagonal entries, the root's is not.
-        assert_eq!(pivots[2].0, m[2][2]);
-        assert_eq!(pivots[4].0, m[4][4]);
-        assert!(pivots[0].0 < m[0][0]);
-    }
 }

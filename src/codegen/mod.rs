@@ -109,6 +109,7 @@ mod error;
 mod exact;
 mod expr;
 mod kernel;
+mod ltdl;
 mod plan;
 mod printer;
 mod real;
