@@ -205,8 +205,24 @@ mod tests {
         }
     }
 
-    /// Over 1,000 random states (as `tests/codegen/agreement.rs` draws
-    /// them: q from neutral ± 0.8, u in (−1, 1), t in (0, 10)).
+    /// A random state as `tests/codegen/agreement.rs` draws them: q from
+    /// neutral ± 0.8, u in (−1, 1), t in (0, 10).
+    fn random_state(model: &Model, unit: &mut impl FnMut() -> f64) -> (f64, Vec<f64>, Vec<f64>) {
+        let q = model
+            .neutral_q()
+            .iter()
+            .map(|x| x + 1.6 * unit() - 0.8)
+            .collect();
+        let u = (0..model.nu()).map(|_| 2.0 * unit() - 1.0).collect();
+        (10.0 * unit(), q, u)
+    }
+
+    /// The double-double value of each entry.
+    fn lift(x: &[f64]) -> Vec<Dd> {
+        x.iter().map(|&v| Dd::c(v)).collect()
+    }
+
+    /// Over 1,000 random states ([`random_state`]).
     fn errors(model: &Model, name: &str) -> Errors {
         let code = crate::codegen::generate(model, name).unwrap();
         let plan = Plan::new(model).unwrap();
@@ -231,15 +247,8 @@ mod tests {
             articulated_body: 0.0,
             gap: 0.0,
         };
-        let lift = |x: &[f64]| x.iter().map(|&v| Dd::c(v)).collect::<Vec<_>>();
         for _ in 0..1000 {
-            let q: Vec<f64> = model
-                .neutral_q()
-                .iter()
-                .map(|x| x + 1.6 * unit() - 0.8)
-                .collect();
-            let u: Vec<f64> = (0..nu).map(|_| 2.0 * unit() - 1.0).collect();
-            let t = 10.0 * unit();
+            let (t, q, u) = random_state(model, &mut unit);
             let exact: Vec<f64> = kernel::evaluate(&plan, Dd::c(t), &lift(&q), &lift(&u))
                 .udot
                 .iter()
@@ -266,43 +275,34 @@ mod tests {
     /// and 2.0e-14 from it: their difference from the generated code is
     /// theirs). On the 12-link chain, the floating tree and the Panda it is
     /// no further from the exact du/dt than the core's less accurate path
-    /// (`ratio` 1: measured 0.99, 0.62 and 0.76; against the nearer path
+    /// (measured 0.99, 0.62 and 0.76 times it; against the nearer path
     /// 1.37, 0.63 and 0.79).
-    fn check(e: &Errors, name: &str, well_conditioned: bool, ratio: f64) {
+    fn check(e: &Errors, name: &str, well_conditioned: bool) {
         if well_conditioned {
             assert!(e.generated <= 1e-14, "{name}: {e:?}");
             // The core near the reference too: the reference is not a
             // different model (measured up to 2.0e-14, the bicycle).
             assert!(e.core() <= 5e-14, "{name}: {e:?}");
         }
-        assert!(
-            e.generated <= (ratio * e.core()).max(1e-14),
-            "{name}: {e:?}"
-        );
+        assert!(e.generated <= e.core().max(1e-14), "{name}: {e:?}");
     }
 
     #[test]
     fn as_accurate_as_the_core_against_a_double_double_reference() {
         let robot = crate::models::space_robot::SpaceRobot::new(&Default::default()).unwrap();
-        check(
-            &errors(robot.model(), "space_robot"),
-            "space_robot",
-            true,
-            1.0,
-        );
+        check(&errors(robot.model(), "space_robot"), "space_robot", true);
         let chain = crate::models::chain::prescribed_chain(6).unwrap();
         check(
             &errors(&chain, "prescribed_chain"),
             "prescribed_chain",
             true,
-            1.0,
         );
         let b = crate::models::bicycle::WhippleBicycle::new(&Default::default()).unwrap();
-        check(&errors(b.model(), "bicycle"), "bicycle", true, 1.0);
+        check(&errors(b.model(), "bicycle"), "bicycle", true);
         let chain = crate::models::chain::chain(12).unwrap();
-        check(&errors(&chain, "chain12"), "chain12", false, 1.0);
+        check(&errors(&chain, "chain12"), "chain12", false);
         let tree = crate::models::floating_tree::floating_tree(3, 3).unwrap();
-        check(&errors(&tree, "floating_tree"), "floating_tree", false, 1.0);
+        check(&errors(&tree, "floating_tree"), "floating_tree", false);
     }
 
     /// The Panda with its joints' viscous damping and gravity, as in
@@ -333,12 +333,7 @@ mod tests {
     #[cfg(feature = "urdf")]
     #[test]
     fn panda_as_accurate_as_the_core_against_a_double_double_reference() {
-        check(
-            &errors(&panda(), "panda_damped"),
-            "panda_damped",
-            false,
-            1.0,
-        );
+        check(&errors(&panda(), "panda_damped"), "panda_damped", false);
     }
 
     /// Where the Panda's error comes from, against the double-double
@@ -359,17 +354,10 @@ mod tests {
         let plan = Plan::new(&model).unwrap();
         let mut unit = crate::math::test_sequence(7);
         let nu = model.nu();
-        let lift = |x: &[f64]| x.iter().map(|&v| Dd::c(v)).collect::<Vec<_>>();
         let (mut m_err, mut solve_err) = (0.0f64, 0.0f64);
         let (mut core_solve_err, mut solve_gap) = (0.0f64, 0.0f64);
         for _ in 0..1000 {
-            let q: Vec<f64> = model
-                .neutral_q()
-                .iter()
-                .map(|x| x + 1.6 * unit() - 0.8)
-                .collect();
-            let u: Vec<f64> = (0..nu).map(|_| 2.0 * unit() - 1.0).collect();
-            let t = 10.0 * unit();
+            let (t, q, u) = random_state(&model, &mut unit);
             let exact = kernel::evaluate(&plan, Dd::c(t), &lift(&q), &lift(&u));
             let approx = kernel::evaluate(&plan, t, &q, &u);
             let m = &exact.mass_matrix;
