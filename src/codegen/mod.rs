@@ -61,8 +61,8 @@
 //!
 //! Which one is nearer the truth is measured against the same equations
 //! evaluated in double-double arithmetic (about 32 digits) at 1,000 random
-//! states: the generated du/dt's largest error is 2.4e-15 on the bicycle,
-//! 3.0e-15 on the space robot and 2.8e-15 on the prescribed chain, within
+//! states: the generated du/dt's largest error is 2.4e-15 on the bicycle and
+//! 3.0e-15 on the space robot and on the prescribed chain, within
 //! 1e-14 of the exact du/dt where the core's own paths are up to 2.0e-14
 //! from it; on the 12-link chain and the floating tree it is 2.7e-13 and
 //! 7.8e-13 against the core's 2.0e-13 to 2.8e-13 and 1.2e-12 to 1.3e-12.

@@ -114,7 +114,9 @@ pub fn generic_spread(model: &Model, n: usize, seed: u64) -> f64 {
 /// generated code is a third formulation, with its own rounding) or 1e-14,
 /// whichever is larger (state by state the ratio varies more: up to about
 /// 90 where the spread happens to be tiny). Measured at these states: 0.5 (bicycle) to
-/// 2.1 (floating tree) times the spread. A wrong term differs by its own
+/// 2.1 (floating tree) times the spread where 4 times it is above 1e-14
+/// (the space robot's 4.3e-15 is under the 1e-14 floor, 6.5 times its
+/// spread of 6.7e-16). A wrong term differs by its own
 /// size. Which of the two is nearer the exact du/dt is measured against a
 /// double-double evaluation in `src/codegen/exact.rs`: the generated code
 /// is, on five of these six models (on the 12-link chain it lies between
